@@ -1,0 +1,19 @@
+//! Exact algebra: rational coefficients, sparse (Laurent) polynomials with trigonometric and
+//! algebraic atoms in normal form, canonical rational functions, matrices, printing and parsing.
+
+pub mod gcd;
+pub mod matrix;
+pub mod parse;
+pub mod poly;
+pub mod print;
+pub mod ratfunc;
+pub mod sign;
+pub mod var;
+
+pub use gcd::{div_exact, gcd, lcm};
+pub use matrix::Matrix;
+pub use parse::{parse_expr, parse_str, Scope};
+pub use poly::{q, Monomial, Poly, Q};
+pub use print::{Format, Printer};
+pub use ratfunc::RatFunc;
+pub use var::{Role, Sign, Symbol, SymbolKind, Symbols, Var};

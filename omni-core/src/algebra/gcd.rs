@@ -1,0 +1,257 @@
+//! Multivariate polynomial GCD over ℚ (recursive primitive remainder sequences) and exact division.
+//!
+//! These routines work in the free polynomial ring: every variable, atoms included, is an
+//! independent indeterminate, and exponents are nonnegative. The rational-function layer only
+//! calls them on operands free of algebraic atoms (see `ratfunc.rs`), where the free-ring GCD is
+//! the GCD of the normal-form ring.
+
+use super::poly::{Monomial, Poly, Q};
+use super::var::Var;
+use num_traits::{One, Zero};
+
+/// Coefficients of `p` as a polynomial in `x`, index = exponent (exponents must be ≥ 0).
+fn univariate(p: &Poly, x: Var) -> Vec<Poly> {
+    let groups = p.coefficients_in(x);
+    let deg = groups.last().map(|g| g.0).unwrap_or(0);
+    debug_assert!(groups.first().map(|g| g.0 >= 0).unwrap_or(true));
+    let mut v = vec![Poly::zero(); deg as usize + 1];
+    for (e, c) in groups {
+        v[e as usize] = c;
+    }
+    v
+}
+
+fn from_univariate(c: &[Poly], x: Var) -> Poly {
+    let mut acc = Poly::zero();
+    for (e, ce) in c.iter().enumerate() {
+        if !ce.is_zero() {
+            acc = &acc + &ce.mul_monomial(&Monomial::var(x, e as i32));
+        }
+    }
+    acc
+}
+
+fn trim(c: &mut Vec<Poly>) {
+    while c.len() > 1 && c.last().map(|p| p.is_zero()).unwrap_or(false) {
+        c.pop();
+    }
+}
+
+fn max_var(a: &Poly, b: &Poly) -> Option<Var> {
+    let va = a.vars().into_iter().next_back();
+    let vb = b.vars().into_iter().next_back();
+    va.max(vb)
+}
+
+/// Normalizes a GCD: coprime integer coefficients, positive leading coefficient.
+fn normalize(p: Poly) -> Poly {
+    p.primitive_integer().1
+}
+
+/// The greatest common divisor of two polynomials with nonnegative exponents, normalized to
+/// coprime integer coefficients and a positive leading coefficient; `gcd(0, 0) = 0`.
+pub fn gcd(a: &Poly, b: &Poly) -> Poly {
+    if a.is_zero() {
+        return normalize(b.clone());
+    }
+    if b.is_zero() {
+        return normalize(a.clone());
+    }
+    if a.is_constant() || b.is_constant() {
+        return Poly::one();
+    }
+    if a == b {
+        return normalize(a.clone());
+    }
+    let x = max_var(a, b).expect("nonconstant operands have variables");
+    let (ina, inb) = (a.contains(x), b.contains(x));
+    if !ina {
+        return gcd(a, &content(&univariate(b, x)));
+    }
+    if !inb {
+        return gcd(&content(&univariate(a, x)), b);
+    }
+    let ua = univariate(a, x);
+    let ub = univariate(b, x);
+    let ca = content(&ua);
+    let cb = content(&ub);
+    let c = gcd(&ca, &cb);
+    let pa = divide_coeffs(&ua, &ca);
+    let pb = divide_coeffs(&ub, &cb);
+    let g = prs_gcd(pa, pb);
+    normalize(&from_univariate(&g, x) * &c)
+}
+
+fn content(c: &[Poly]) -> Poly {
+    let mut g = Poly::zero();
+    for p in c {
+        if p.is_zero() {
+            continue;
+        }
+        g = gcd(&g, p);
+        if g.is_one() {
+            break;
+        }
+    }
+    g
+}
+
+fn divide_coeffs(c: &[Poly], d: &Poly) -> Vec<Poly> {
+    c.iter()
+        .map(|p| div_exact(p, d).expect("content divides every coefficient"))
+        .collect()
+}
+
+fn primitive(c: Vec<Poly>) -> Vec<Poly> {
+    let g = content(&c);
+    if g.is_one() || g.is_zero() {
+        return c;
+    }
+    divide_coeffs(&c, &g)
+}
+
+/// GCD of two primitive univariate polynomials (coefficients in the ring of the other
+/// variables) by the primitive PRS.
+fn prs_gcd(mut a: Vec<Poly>, mut b: Vec<Poly>) -> Vec<Poly> {
+    trim(&mut a);
+    trim(&mut b);
+    if a.len() < b.len() {
+        std::mem::swap(&mut a, &mut b);
+    }
+    loop {
+        if b.len() == 1 {
+            return if b[0].is_zero() { a } else { vec![Poly::one()] };
+        }
+        let r = prem(&a, &b);
+        if r.len() == 1 && r[0].is_zero() {
+            return b;
+        }
+        if r.len() == 1 {
+            return vec![Poly::one()];
+        }
+        a = b;
+        b = primitive(r);
+    }
+}
+
+/// A pseudo-remainder: lc(b)^k · a mod b for some k ≥ 0.
+fn prem(a: &[Poly], b: &[Poly]) -> Vec<Poly> {
+    let mut r: Vec<Poly> = a.to_vec();
+    let db = b.len() - 1;
+    let lb = &b[db];
+    while r.len() > db && !(r.len() == 1 && r[0].is_zero()) {
+        let dr = r.len() - 1;
+        let lr = r[dr].clone();
+        let shift = dr - db;
+        for c in r.iter_mut() {
+            *c = &*c * lb;
+        }
+        for (i, bc) in b.iter().enumerate() {
+            r[i + shift] = &r[i + shift] - &(&lr * bc);
+        }
+        debug_assert!(r[dr].is_zero());
+        r.pop();
+        if r.is_empty() {
+            r.push(Poly::zero());
+        }
+        trim(&mut r);
+        if r.len() <= db {
+            break;
+        }
+    }
+    trim(&mut r);
+    r
+}
+
+/// Exact quotient `a / b` when `b` divides `a` in the free ring; `None` otherwise.
+///
+/// # Panics
+/// If `b` is zero.
+pub fn div_exact(a: &Poly, b: &Poly) -> Option<Poly> {
+    assert!(!b.is_zero(), "division by the zero polynomial");
+    if a.is_zero() {
+        return Some(Poly::zero());
+    }
+    if let Some(c) = b.as_constant() {
+        return Some(a.scale(&c.recip()));
+    }
+    if a == b {
+        return Some(Poly::one());
+    }
+    let x = max_var(a, b)?;
+    if !b.contains(x) {
+        let mut acc = Poly::zero();
+        for (e, ce) in a.coefficients_in(x) {
+            let qd = div_exact(&ce, b)?;
+            acc = &acc + &qd.mul_monomial(&Monomial::var(x, e));
+        }
+        return Some(acc);
+    }
+    if !a.contains(x) {
+        return None;
+    }
+    let mut r = univariate(a, x);
+    let ub = univariate(b, x);
+    let db = ub.len() - 1;
+    if r.len() - 1 < db {
+        return None;
+    }
+    let mut quot = vec![Poly::zero(); r.len() - db];
+    while r.len() > db && !(r.len() == 1 && r[0].is_zero()) {
+        let dr = r.len() - 1;
+        if r[dr].is_zero() {
+            r.pop();
+            continue;
+        }
+        let qc = div_exact(&r[dr], &ub[db])?;
+        let shift = dr - db;
+        for (i, bc) in ub.iter().enumerate() {
+            r[i + shift] = &r[i + shift] - &(&qc * bc);
+        }
+        quot[shift] = qc;
+        r.pop();
+    }
+    if r.iter().any(|c| !c.is_zero()) {
+        return None;
+    }
+    Some(from_univariate(&quot, x))
+}
+
+/// The least common multiple, normalized as [`gcd`].
+pub fn lcm(a: &Poly, b: &Poly) -> Poly {
+    if a.is_zero() || b.is_zero() {
+        return Poly::zero();
+    }
+    let g = gcd(a, b);
+    normalize(&div_exact(a, &g).expect("gcd divides") * b)
+}
+
+/// The constant `1/c` as a polynomial.
+pub fn inverse_constant(c: &Q) -> Poly {
+    assert!(!c.is_zero(), "inverse of zero");
+    Poly::constant(Q::one() / c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algebra::var::Role;
+
+    fn v(i: u32) -> Poly {
+        Poly::var(Var {
+            index: i,
+            role: Role::Real,
+        })
+    }
+
+    #[test]
+    fn gcd_of_products() {
+        let (x, y, z) = (v(0), v(1), v(2));
+        let g = &(&x * &y) + &Poly::int(1);
+        let a = &g * &(&x + &z);
+        let b = &g * &(&y - &z);
+        assert_eq!(gcd(&a, &b), g);
+        assert!(gcd(&(&x + &y), &(&x - &y)).is_one());
+        assert!(Q::zero().is_zero());
+    }
+}

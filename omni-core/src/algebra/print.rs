@@ -1,0 +1,307 @@
+//! Printing in three forms: Unicode (for people and snapshots), ASCII (declared identifiers,
+//! `+ - * /`, `^` for integer powers, `sin() cos() sqrt()`; parsed back by `parse.rs`) and LaTeX.
+//! Output depends only on the expression and the symbol table, so it is deterministic.
+
+use super::poly::{Monomial, Poly, Q};
+use super::ratfunc::RatFunc;
+use super::var::{Role, Symbols, Var};
+use num_bigint::BigInt;
+use num_traits::{One, Signed};
+
+/// The three printed forms.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Format {
+    /// Unicode: Λ⁻¹ν₂ν₃, cos θ, √3.
+    Unicode,
+    /// Plain ASCII, parseable back: `nu2*nu3/Lambda`, `cos(theta)`, `sqrt(3)`.
+    Ascii,
+    /// LaTeX: `\Lambda^{-1} \nu_{2} \nu_{3}`.
+    Latex,
+}
+
+/// Prints expressions whose variables belong to a symbol table.
+#[derive(Clone, Copy)]
+pub struct Printer<'a> {
+    symbols: &'a Symbols,
+}
+
+const SUPERSCRIPT: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+
+fn superscript(e: i32) -> String {
+    let mut s = String::new();
+    if e < 0 {
+        s.push('⁻');
+    }
+    for c in e.unsigned_abs().to_string().chars() {
+        s.push(SUPERSCRIPT[c.to_digit(10).unwrap_or(0) as usize]);
+    }
+    s
+}
+
+/// Visible width of a display name, ignoring combining marks and subscripts.
+fn is_single_glyph(s: &str) -> bool {
+    s.chars()
+        .filter(|c| !('\u{0300}'..='\u{036f}').contains(c) && !('₀'..='₉').contains(c))
+        .count()
+        == 1
+}
+
+impl<'a> Printer<'a> {
+    /// A printer for the given table.
+    pub fn new(symbols: &'a Symbols) -> Self {
+        Printer { symbols }
+    }
+
+    /// The table.
+    pub fn symbols(&self) -> &'a Symbols {
+        self.symbols
+    }
+
+    /// Prints a rational function.
+    pub fn print(&self, r: &RatFunc, f: Format) -> String {
+        if r.denom().is_one() {
+            return self.poly(r.numer(), f);
+        }
+        let n = self.poly(r.numer(), f);
+        let d = self.poly(r.denom(), f);
+        match f {
+            Format::Latex => format!("\\frac{{{n}}}{{{d}}}"),
+            _ => {
+                let n = if r.numer().len() > 1 {
+                    format!("({n})")
+                } else {
+                    n
+                };
+                let d = if r.denom().len() > 1
+                    || r.denom().terms()[0].0.factors().len() > 1
+                    || !r.denom().terms()[0].1.is_one()
+                {
+                    format!("({d})")
+                } else {
+                    d
+                };
+                format!("{n}/{d}")
+            }
+        }
+    }
+
+    /// Prints a polynomial; terms in order of increasing total degree, then canonical order.
+    pub fn poly(&self, p: &Poly, f: Format) -> String {
+        if p.is_zero() {
+            return "0".to_string();
+        }
+        let mut terms: Vec<&(Monomial, Q)> = p.terms().iter().collect();
+        terms.sort_by_key(|t| t.0.total_degree());
+        let mut out = String::new();
+        for (i, (m, c)) in terms.into_iter().enumerate() {
+            let neg = c.is_negative();
+            let body = self.term(m, &c.abs(), f);
+            let minus = if f == Format::Unicode { "−" } else { "-" };
+            match (i, neg) {
+                (0, false) => out.push_str(&body),
+                (0, true) => {
+                    out.push_str(minus);
+                    out.push_str(&body);
+                }
+                (_, false) => {
+                    out.push_str(" + ");
+                    out.push_str(&body);
+                }
+                (_, true) => {
+                    out.push(' ');
+                    out.push_str(minus);
+                    out.push(' ');
+                    out.push_str(&body);
+                }
+            }
+        }
+        out
+    }
+
+    /// Prints a polynomial collected in the powers of `v`, highest first:
+    /// `(…)v² + (…)v + …`.
+    pub fn collected(&self, p: &Poly, v: Var, f: Format) -> String {
+        if p.is_zero() {
+            return "0".to_string();
+        }
+        let groups = p.coefficients_in(v);
+        let mut parts = Vec::new();
+        for (e, c) in groups.iter().rev() {
+            let vm = Monomial::var(v, *e);
+            let head = self.poly(c, f);
+            if *e == 0 {
+                parts.push(if c.len() > 1 {
+                    format!("({head})")
+                } else {
+                    head
+                });
+                continue;
+            }
+            let vs = self.term(&vm, &Q::one(), f);
+            let sep = match f {
+                Format::Ascii => "*",
+                Format::Latex => " ",
+                Format::Unicode => "",
+            };
+            if c.is_one() {
+                parts.push(vs);
+            } else if c.len() == 1 && c.terms()[0].0.is_one() {
+                parts.push(format!("{head}{sep}{vs}"));
+            } else {
+                parts.push(format!("({head}){sep}{vs}"));
+            }
+        }
+        parts.join(" + ")
+    }
+
+    fn atom(&self, v: Var, f: Format) -> String {
+        match v.role {
+            Role::Real | Role::NonZero => {
+                let s = self.symbols.get(v.index);
+                match f {
+                    Format::Unicode => s.unicode.clone(),
+                    Format::Ascii => s.name.clone(),
+                    Format::Latex => s.latex.clone(),
+                }
+            }
+            Role::Cos | Role::Sin => {
+                let s = self.symbols.get(v.index);
+                let fun = if v.role == Role::Cos { "cos" } else { "sin" };
+                match f {
+                    Format::Unicode => format!("{fun} {}", s.unicode),
+                    Format::Ascii => format!("{fun}({})", s.name),
+                    Format::Latex => format!("\\{fun}{{{}}}", s.latex),
+                }
+            }
+            Role::Sqrt => match f {
+                Format::Unicode => format!("√{}", v.index),
+                Format::Ascii => format!("sqrt({})", v.index),
+                Format::Latex => format!("\\sqrt{{{}}}", v.index),
+            },
+        }
+    }
+
+    fn power(&self, v: Var, e: i32, f: Format) -> String {
+        let a = self.atom(v, f);
+        if e == 1 {
+            return a;
+        }
+        match f {
+            Format::Unicode => {
+                if matches!(v.role, Role::Cos | Role::Sin) {
+                    // cos²θ
+                    let s = self.symbols.get(v.index);
+                    let fun = if v.role == Role::Cos { "cos" } else { "sin" };
+                    format!("{fun}{} {}", superscript(e), s.unicode)
+                } else {
+                    format!("{a}{}", superscript(e))
+                }
+            }
+            Format::Ascii => format!("{a}^{e}"),
+            Format::Latex => {
+                if matches!(v.role, Role::Cos | Role::Sin) {
+                    let s = self.symbols.get(v.index);
+                    let fun = if v.role == Role::Cos { "cos" } else { "sin" };
+                    format!("\\{fun}^{{{e}}}{{{}}}", s.latex)
+                } else {
+                    format!("{a}^{{{e}}}")
+                }
+            }
+        }
+    }
+
+    /// One term with a nonnegative coefficient.
+    fn term(&self, m: &Monomial, c: &Q, f: Format) -> String {
+        let (cn, cd) = (c.numer().clone(), c.denom().clone());
+        match f {
+            Format::Unicode => {
+                // Juxtapose single glyphs (MR²ν₁); separate longer names and atoms by a dot.
+                let mut pieces: Vec<(String, bool)> = Vec::new();
+                if m.is_one() || !cn.is_one() {
+                    pieces.push((cn.to_string(), false));
+                }
+                for &(v, e) in m.factors() {
+                    let multi = !is_single_glyph(&self.atom(v, f));
+                    pieces.push((self.power(v, e, f), multi));
+                }
+                let mut s = String::new();
+                for (i, (p, multi)) in pieces.iter().enumerate() {
+                    if i > 0 && (*multi || pieces[i - 1].1) {
+                        s.push('·');
+                    }
+                    s.push_str(p);
+                }
+                if !cd.is_one() {
+                    s.push('/');
+                    s.push_str(&cd.to_string());
+                }
+                s
+            }
+            Format::Ascii => {
+                let mut num: Vec<String> = Vec::new();
+                let mut den: Vec<String> = Vec::new();
+                if !cn.is_one() {
+                    num.push(cn.to_string());
+                }
+                if !cd.is_one() {
+                    den.push(cd.to_string());
+                }
+                for &(v, e) in m.factors() {
+                    if e > 0 {
+                        num.push(self.power(v, e, f));
+                    } else {
+                        den.push(self.power(v, -e, f));
+                    }
+                }
+                let n = if num.is_empty() {
+                    "1".to_string()
+                } else {
+                    num.join("*")
+                };
+                match den.len() {
+                    0 => n,
+                    1 => format!("{n}/{}", den[0]),
+                    _ => format!("{n}/({})", den.join("*")),
+                }
+            }
+            Format::Latex => {
+                let mut parts: Vec<String> = Vec::new();
+                for &(v, e) in m.factors() {
+                    parts.push(self.power(v, e, f));
+                }
+                let body = parts.join(" ");
+                if cd.is_one() {
+                    if m.is_one() {
+                        cn.to_string()
+                    } else if cn.is_one() {
+                        body
+                    } else {
+                        format!("{cn} {body}")
+                    }
+                } else if m.is_one() {
+                    format!("\\frac{{{cn}}}{{{cd}}}")
+                } else {
+                    format!("\\frac{{{cn}}}{{{cd}}} {body}")
+                }
+            }
+        }
+    }
+}
+
+/// Prints a rational number in the given form.
+pub fn print_rational(c: &Q, f: Format) -> String {
+    let (n, d) = (c.numer(), c.denom());
+    if d == &BigInt::one() {
+        return n.to_string();
+    }
+    match f {
+        Format::Latex => {
+            if n.is_negative() {
+                format!("-\\frac{{{}}}{{{d}}}", -n)
+            } else {
+                format!("\\frac{{{n}}}{{{d}}}")
+            }
+        }
+        _ => format!("{n}/{d}"),
+    }
+}

@@ -1,0 +1,441 @@
+//! Rational functions in canonical form.
+
+use super::gcd::{div_exact, gcd};
+use super::poly::{forward_owned, Monomial, Poly, Q};
+use super::var::{Role, Var};
+use num_traits::{One, Zero};
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A rational function `num / den`.
+///
+/// Invariant (canonical form, so that equal functions are equal structures):
+/// - `den` has nonnegative exponents, contains no algebraic atom (`sin`, `√`: denominators are
+///   rationalized by conjugates), has no monomial factor in `NonZero` variables (those move to
+///   `num` as negative exponents), has coprime integer coefficients and a positive leading
+///   coefficient;
+/// - `num` may carry negative exponents on `NonZero` variables only;
+/// - `num` and `den` have no common factor; zero is `0/1`.
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+pub struct RatFunc {
+    num: Poly,
+    den: Poly,
+}
+
+impl Default for RatFunc {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl From<Poly> for RatFunc {
+    fn from(p: Poly) -> Self {
+        // A polynomial is already canonical as a rational function with denominator 1.
+        RatFunc {
+            num: p,
+            den: Poly::one(),
+        }
+    }
+}
+
+impl From<Q> for RatFunc {
+    fn from(c: Q) -> Self {
+        RatFunc::from(Poly::constant(c))
+    }
+}
+
+impl RatFunc {
+    /// Zero.
+    pub fn zero() -> Self {
+        RatFunc::from(Poly::zero())
+    }
+
+    /// One.
+    pub fn one() -> Self {
+        RatFunc::from(Poly::one())
+    }
+
+    /// An integer.
+    pub fn int(n: i64) -> Self {
+        RatFunc::from(Poly::int(n))
+    }
+
+    /// A variable.
+    pub fn var(v: Var) -> Self {
+        RatFunc::from(Poly::var(v))
+    }
+
+    /// The numerator.
+    pub fn numer(&self) -> &Poly {
+        &self.num
+    }
+
+    /// The denominator.
+    pub fn denom(&self) -> &Poly {
+        &self.den
+    }
+
+    /// Whether this is zero.
+    pub fn is_zero(&self) -> bool {
+        self.num.is_zero()
+    }
+
+    /// Whether this is one.
+    pub fn is_one(&self) -> bool {
+        self.num.is_one() && self.den.is_one()
+    }
+
+    /// The polynomial, when the denominator is 1.
+    pub fn as_poly(&self) -> Option<&Poly> {
+        if self.den.is_one() {
+            Some(&self.num)
+        } else {
+            None
+        }
+    }
+
+    /// The constant value, when this is a constant.
+    pub fn as_constant(&self) -> Option<Q> {
+        let n = self.num.as_constant()?;
+        let d = self.den.as_constant()?;
+        Some(n / d)
+    }
+
+    /// `num / den` brought to canonical form.
+    ///
+    /// # Panics
+    /// If `den` is zero (use [`RatFunc::checked_div`] for a fallible division).
+    pub fn new(num: Poly, den: Poly) -> Self {
+        assert!(!den.is_zero(), "rational function with zero denominator");
+        if num.is_zero() {
+            return Self::zero();
+        }
+        if let Some(c) = den.as_constant() {
+            return RatFunc {
+                num: num.scale(&c.recip()),
+                den: Poly::one(),
+            };
+        }
+        let (mut num, mut den) = (num, den);
+        // Rationalize: multiply by the conjugate of each algebraic atom in the denominator.
+        while let Some(a) = den.vars().into_iter().find(|v| v.is_algebraic()) {
+            let d1 = den.coefficient(a, 1);
+            let d0 = den.coefficient(a, 0);
+            let conj = &d0 - &d1.mul_monomial(&Monomial::var(a, 1));
+            num = &num * &conj;
+            den = &den * &conj;
+            assert!(
+                !den.is_zero(),
+                "conjugate of a nonzero denominator vanished"
+            );
+        }
+        if num.is_zero() {
+            return Self::zero();
+        }
+        // Move monomial factors in invertible variables to the numerator.
+        let mc = den.nonzero_monomial_content();
+        if !mc.is_one() {
+            let inv = Poly::monomial_inverse(&mc);
+            den = den.mul_monomial(&inv);
+            num = num.mul_monomial(&inv);
+        }
+        // Cancel the GCD. The numerator is made polynomial by a unit monomial shift and split
+        // by its algebraic-atom pattern, so that only atom-free polynomials enter the GCD.
+        if !den.is_constant() {
+            let shift = Poly::monomial_inverse(&num.nonzero_monomial_content());
+            let shifted = num.mul_monomial(&shift);
+            let mut g = den.clone();
+            for part in algebraic_parts(&shifted) {
+                g = gcd(&g, &part);
+                if g.is_one() {
+                    break;
+                }
+            }
+            if !g.is_constant() {
+                let reduced = div_exact(&shifted, &g).expect("gcd divides the numerator");
+                num = reduced.mul_monomial(&Poly::monomial_inverse(&shift));
+                den = div_exact(&den, &g).expect("gcd divides the denominator");
+            }
+        }
+        let (c, pp) = den.primitive_integer();
+        RatFunc {
+            num: num.scale(&c.recip()),
+            den: pp,
+        }
+    }
+
+    /// `self / o`, or `None` when `o` is zero.
+    pub fn checked_div(&self, o: &RatFunc) -> Option<RatFunc> {
+        if o.is_zero() {
+            return None;
+        }
+        Some(self * &o.recip_unchecked())
+    }
+
+    fn recip_unchecked(&self) -> RatFunc {
+        RatFunc::new(self.den.clone(), self.num.clone())
+    }
+
+    /// `1 / self`, or `None` for zero.
+    pub fn recip(&self) -> Option<RatFunc> {
+        if self.is_zero() {
+            None
+        } else {
+            Some(self.recip_unchecked())
+        }
+    }
+
+    /// `self^n` for an integer `n` (`None` for a negative power of zero).
+    pub fn pow(&self, n: i32) -> Option<RatFunc> {
+        if n >= 0 {
+            // Powers of coprime parts stay coprime, but atoms may need reduction: renormalize.
+            if self.den.is_one() {
+                return Some(RatFunc::from(self.num.pow(n as u32)));
+            }
+            Some(RatFunc::new(self.num.pow(n as u32), self.den.pow(n as u32)))
+        } else {
+            self.recip().and_then(|r| r.pow(-n))
+        }
+    }
+
+    /// Multiplies by a rational constant.
+    pub fn scale(&self, c: &Q) -> RatFunc {
+        if c.is_zero() {
+            return RatFunc::zero();
+        }
+        RatFunc {
+            num: self.num.scale(c),
+            den: self.den.clone(),
+        }
+    }
+
+    /// Partial derivative with respect to a plain variable.
+    pub fn diff_var(&self, v: Var) -> RatFunc {
+        self.diff_with(|p| p.diff_var(v))
+    }
+
+    /// Partial derivative with respect to the symbol `index` (its plain variable and its trig
+    /// atoms).
+    pub fn diff_symbol(&self, index: u32) -> RatFunc {
+        self.diff_with(|p| p.diff_symbol(index))
+    }
+
+    fn diff_with(&self, d: impl Fn(&Poly) -> Poly) -> RatFunc {
+        let dn = d(&self.num);
+        if self.den.is_one() {
+            return RatFunc::from(dn);
+        }
+        let dd = d(&self.den);
+        if dd.is_zero() {
+            return RatFunc::new(dn, self.den.clone());
+        }
+        RatFunc::new(
+            &(&dn * &self.den) - &(&self.num * &dd),
+            &self.den * &self.den,
+        )
+    }
+
+    /// Whether the variable occurs.
+    pub fn contains(&self, v: Var) -> bool {
+        self.num.contains(v) || self.den.contains(v)
+    }
+
+    /// Whether a variable satisfying the predicate occurs.
+    pub fn contains_where(&self, f: impl Fn(Var) -> bool + Copy) -> bool {
+        self.num.contains_where(f) || self.den.contains_where(f)
+    }
+
+    /// All variables that occur.
+    pub fn vars(&self) -> std::collections::BTreeSet<Var> {
+        let mut s = self.num.vars();
+        s.extend(self.den.vars());
+        s
+    }
+
+    /// Simultaneous substitution of rational functions for variables; variables without a
+    /// replacement are kept. Returns `None` if a substitution divides by zero.
+    pub fn subs(&self, f: &dyn Fn(Var) -> Option<RatFunc>) -> Option<RatFunc> {
+        let n = subs_poly(&self.num, f)?;
+        let d = subs_poly(&self.den, f)?;
+        n.checked_div(&d)
+    }
+
+    /// Evaluates with `f64` values of the variables.
+    pub fn eval_f64(&self, f: &dyn Fn(Var) -> f64) -> f64 {
+        self.num.eval_f64(f) / self.den.eval_f64(f)
+    }
+
+    /// Evaluates exactly (`None` on division by zero).
+    pub fn eval_exact(&self, f: &dyn Fn(Var) -> Q) -> Option<Q> {
+        let n = self.num.eval_exact(f)?;
+        let d = self.den.eval_exact(f)?;
+        if d.is_zero() {
+            None
+        } else {
+            Some(n / d)
+        }
+    }
+}
+
+/// Substitutes into a polynomial, term by term, allowing negative exponents.
+fn subs_poly(p: &Poly, f: &dyn Fn(Var) -> Option<RatFunc>) -> Option<RatFunc> {
+    if p.vars().into_iter().all(|v| f(v).is_none()) {
+        return Some(RatFunc::from(p.clone()));
+    }
+    // Polynomial fast path: every replacement polynomial and every exponent nonnegative.
+    let mut polys: std::collections::BTreeMap<Var, Poly> = Default::default();
+    let mut poly_path = p.is_polynomial();
+    for v in p.vars() {
+        if let Some(r) = f(v) {
+            match r.as_poly() {
+                Some(pp) => {
+                    polys.insert(v, pp.clone());
+                }
+                None => poly_path = false,
+            }
+        }
+    }
+    if poly_path {
+        return Some(RatFunc::from(p.subs_many(&|v| polys.get(&v).cloned())));
+    }
+    let mut acc = RatFunc::zero();
+    for (m, c) in p.terms() {
+        let mut keep = Vec::new();
+        let mut t = RatFunc::from(Poly::constant(c.clone()));
+        for &(v, e) in m.factors() {
+            match f(v) {
+                Some(r) => t = &t * &r.pow(e)?,
+                None => keep.push((v, e)),
+            }
+        }
+        let mono = RatFunc::from(Poly::term(Monomial::from_factors(keep), Q::one()));
+        acc = &acc + &(&t * &mono);
+    }
+    Some(acc)
+}
+
+/// Splits a polynomial by the pattern of algebraic atoms in its monomials and returns the
+/// atom-free coefficient of each pattern.
+fn algebraic_parts(p: &Poly) -> Vec<Poly> {
+    let mut groups: std::collections::BTreeMap<Vec<Var>, Vec<(Monomial, Q)>> = Default::default();
+    for (m, c) in p.terms() {
+        let atoms: Vec<Var> = m
+            .factors()
+            .iter()
+            .filter(|x| x.0.is_algebraic())
+            .map(|x| x.0)
+            .collect();
+        let rest: Vec<(Var, i32)> = m
+            .factors()
+            .iter()
+            .copied()
+            .filter(|x| !x.0.is_algebraic())
+            .collect();
+        groups
+            .entry(atoms)
+            .or_default()
+            .push((Monomial::from_factors(rest), c.clone()));
+    }
+    groups.into_values().map(Poly::from_terms).collect()
+}
+
+impl Add for &RatFunc {
+    type Output = RatFunc;
+    fn add(self, o: &RatFunc) -> RatFunc {
+        if self.is_zero() {
+            return o.clone();
+        }
+        if o.is_zero() {
+            return self.clone();
+        }
+        if self.den == o.den {
+            if self.den.is_one() {
+                return RatFunc::from(&self.num + &o.num);
+            }
+            return RatFunc::new(&self.num + &o.num, self.den.clone());
+        }
+        if o.den.is_one() {
+            return RatFunc::new(&self.num + &(&o.num * &self.den), self.den.clone());
+        }
+        if self.den.is_one() {
+            return RatFunc::new(&(&self.num * &o.den) + &o.num, o.den.clone());
+        }
+        RatFunc::new(
+            &(&self.num * &o.den) + &(&o.num * &self.den),
+            &self.den * &o.den,
+        )
+    }
+}
+
+impl Neg for &RatFunc {
+    type Output = RatFunc;
+    fn neg(self) -> RatFunc {
+        RatFunc {
+            num: -&self.num,
+            den: self.den.clone(),
+        }
+    }
+}
+
+impl Sub for &RatFunc {
+    type Output = RatFunc;
+    fn sub(self, o: &RatFunc) -> RatFunc {
+        self + &(-o)
+    }
+}
+
+impl Mul for &RatFunc {
+    type Output = RatFunc;
+    fn mul(self, o: &RatFunc) -> RatFunc {
+        if self.is_zero() || o.is_zero() {
+            return RatFunc::zero();
+        }
+        if self.den.is_one() && o.den.is_one() {
+            return RatFunc::from(&self.num * &o.num);
+        }
+        RatFunc::new(&self.num * &o.num, &self.den * &o.den)
+    }
+}
+
+impl Div for &RatFunc {
+    type Output = RatFunc;
+    /// # Panics
+    /// On division by zero; see [`RatFunc::checked_div`].
+    fn div(self, o: &RatFunc) -> RatFunc {
+        self.checked_div(o).expect("division by zero")
+    }
+}
+
+forward_owned!(Add, add, RatFunc);
+forward_owned!(Sub, sub, RatFunc);
+forward_owned!(Mul, mul, RatFunc);
+forward_owned!(Div, div, RatFunc);
+
+impl Neg for RatFunc {
+    type Output = RatFunc;
+    fn neg(self) -> RatFunc {
+        -&self
+    }
+}
+
+/// Whether a variable is a plain symbol (not a trigonometric or algebraic atom).
+pub fn is_plain(v: Var) -> bool {
+    matches!(v.role, Role::Real | Role::NonZero)
+}
+
+impl RatFunc {
+    /// Whether this is the constant `c`.
+    pub fn is_constant_value(&self, c: &Q) -> bool {
+        self.as_constant().map(|x| &x == c).unwrap_or(false)
+    }
+
+    /// `-1`.
+    pub fn minus_one() -> Self {
+        RatFunc::int(-1)
+    }
+
+    /// Whether numerator and denominator are both free of negative exponents and the
+    /// denominator is 1.
+    pub fn is_polynomial(&self) -> bool {
+        self.den.is_one() && self.num.is_polynomial()
+    }
+}

@@ -1,0 +1,467 @@
+//! Code emission: exact expressions to straight-line `f64` Rust, and the expansion of
+//! `#[derive(NonholonomicModel)]`.
+//!
+//! Emitted functions evaluate only the variables their outputs use, share every repeated power,
+//! monomial and coefficient (hash-consing), and compute what depends on the parameters alone
+//! first: each polynomial is grouped by its monomials in the state (q, ν), and the coefficient
+//! of each group, a polynomial in the parameters divided by a parameter-only denominator, is
+//! one hoisted `let`.
+
+use crate::algebra::{Monomial, Poly, RatFunc, Role, Var, Q};
+use crate::mechanics::{Equations, ModelSpec};
+use crate::syntax::{parse_and_derive, ParsedModel};
+use num_traits::{One, ToPrimitive};
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::HashMap;
+use syn::DeriveInput;
+
+/// How the variables of an expression are read in the emitted code.
+pub struct Bindings<'a> {
+    /// The model.
+    pub spec: &'a ModelSpec,
+    /// Expression for the k-th parameter value (e.g. `self.lambda`).
+    pub parameter: &'a dyn Fn(usize) -> TokenStream,
+    /// Expression for coordinate i (e.g. `q[2]`).
+    pub coordinate: &'a dyn Fn(usize) -> TokenStream,
+    /// Expression for pseudovelocity α (e.g. `nu[0]`).
+    pub pseudovelocity: &'a dyn Fn(usize) -> TokenStream,
+}
+
+/// Straight-line code under construction.
+pub struct Emitter<'a> {
+    b: Bindings<'a>,
+    params: Vec<TokenStream>,
+    state: Vec<TokenStream>,
+    cache: HashMap<Key, Ident>,
+    next: usize,
+}
+
+#[derive(Hash, PartialEq, Eq, Clone)]
+enum Key {
+    Var(Var),
+    Pow(Var, i32),
+    Mono(Monomial),
+    Coeff(Poly, Poly),
+    Recip(Poly),
+}
+
+fn lit(c: &Q) -> TokenStream {
+    let x = c.to_f64().unwrap_or(f64::NAN);
+    let l = Literal::f64_unsuffixed(x.abs());
+    if x < 0.0 {
+        quote!((-#l))
+    } else {
+        quote!(#l)
+    }
+}
+
+impl<'a> Emitter<'a> {
+    /// A new emitter with the given bindings.
+    pub fn new(b: Bindings<'a>) -> Self {
+        Emitter {
+            b,
+            params: Vec::new(),
+            state: Vec::new(),
+            cache: HashMap::new(),
+            next: 0,
+        }
+    }
+
+    fn is_param(&self, v: Var) -> bool {
+        self.b.spec.is_parameter_var(v)
+    }
+
+    fn fresh(&mut self, prefix: &str) -> Ident {
+        self.next += 1;
+        format_ident!("{}{}", prefix, self.next)
+    }
+
+    fn push(&mut self, param: bool, id: &Ident, e: TokenStream) {
+        let stmt = quote!(let #id: f64 = #e;);
+        if param {
+            self.params.push(stmt);
+        } else {
+            self.state.push(stmt);
+        }
+    }
+
+    fn var(&mut self, v: Var) -> Ident {
+        if let Some(id) = self.cache.get(&Key::Var(v)) {
+            return id.clone();
+        }
+        let spec = self.b.spec;
+        let param = self.is_param(v);
+        let (id, e) = match v.role {
+            Role::Sqrt => {
+                let x = (v.index as f64).sqrt();
+                let l = Literal::f64_unsuffixed(x);
+                (self.fresh("r"), quote!(#l))
+            }
+            Role::Real | Role::NonZero => {
+                let i = v.index;
+                let e = if let Some(k) = spec.parameters.iter().position(|p| p.symbol == i) {
+                    (self.b.parameter)(k)
+                } else if let Some(k) = spec.coordinates.iter().position(|&c| c == i) {
+                    (self.b.coordinate)(k)
+                } else if let Some(k) = spec.pseudovelocities.iter().position(|&c| c == i) {
+                    (self.b.pseudovelocity)(k)
+                } else {
+                    panic!(
+                        "codegen: variable `{}` has no binding",
+                        spec.symbols.get(i).name
+                    )
+                };
+                (self.fresh(if param { "p" } else { "s" }), e)
+            }
+            Role::Cos | Role::Sin => {
+                let plain = spec.symbols.var(v.index);
+                let x = self.var(plain);
+                let e = if v.role == Role::Cos {
+                    quote!(#x.cos())
+                } else {
+                    quote!(#x.sin())
+                };
+                (self.fresh(if param { "p" } else { "s" }), e)
+            }
+        };
+        self.push(param, &id, e);
+        self.cache.insert(Key::Var(v), id.clone());
+        id
+    }
+
+    fn pow(&mut self, v: Var, e: i32) -> Ident {
+        if e == 1 {
+            return self.var(v);
+        }
+        if let Some(id) = self.cache.get(&Key::Pow(v, e)) {
+            return id.clone();
+        }
+        let param = self.is_param(v);
+        let expr = if e < 0 {
+            let p = self.pow(v, -e);
+            quote!(1.0 / #p)
+        } else if e % 2 == 0 {
+            let h = self.pow(v, e / 2);
+            quote!(#h * #h)
+        } else {
+            let h = self.pow(v, e - 1);
+            let x = self.var(v);
+            quote!(#h * #x)
+        };
+        let id = self.fresh(if param { "p" } else { "s" });
+        self.push(param, &id, expr);
+        self.cache.insert(Key::Pow(v, e), id.clone());
+        id
+    }
+
+    /// A product of powers; prefixes are shared.
+    fn mono(&mut self, m: &Monomial) -> Option<Ident> {
+        let f = m.factors();
+        match f.len() {
+            0 => None,
+            1 => Some(self.pow(f[0].0, f[0].1)),
+            _ => {
+                if let Some(id) = self.cache.get(&Key::Mono(m.clone())) {
+                    return Some(id.clone());
+                }
+                let head = Monomial::from_factors(f[..f.len() - 1].to_vec());
+                let h = self.mono(&head).expect("nonempty");
+                let (v, e) = f[f.len() - 1];
+                let t = self.pow(v, e);
+                let param = f.iter().all(|x| self.is_param(x.0));
+                let id = self.fresh(if param { "p" } else { "s" });
+                self.push(param, &id, quote!(#h * #t));
+                self.cache.insert(Key::Mono(m.clone()), id.clone());
+                Some(id)
+            }
+        }
+    }
+
+    /// Σ c·m over the terms of a polynomial, as an expression.
+    fn sum(&mut self, p: &Poly) -> TokenStream {
+        if p.is_zero() {
+            return quote!(0.0);
+        }
+        let mut parts: Vec<TokenStream> = Vec::new();
+        for (m, c) in p.terms() {
+            let mono = self.mono(m);
+            let t = match (mono, c.is_one(), (-c).is_one()) {
+                (None, _, _) => lit(c),
+                (Some(id), true, _) => quote!(#id),
+                (Some(id), _, true) => quote!((-#id)),
+                (Some(id), _, _) => {
+                    let l = lit(c);
+                    quote!(#l * #id)
+                }
+            };
+            parts.push(t);
+        }
+        quote!(#(#parts)+*)
+    }
+
+    /// A hoisted parameter-only value `num / den`.
+    fn coefficient(&mut self, num: &Poly, den: &Poly) -> TokenStream {
+        if den.is_one() {
+            if let Some(c) = num.as_constant() {
+                return lit(&c);
+            }
+            if num.len() == 1 && num.terms()[0].1.is_one() {
+                let id = self.mono(&num.terms()[0].0).expect("nonconstant");
+                return quote!(#id);
+            }
+        }
+        let key = Key::Coeff(num.clone(), den.clone());
+        if let Some(id) = self.cache.get(&key) {
+            return quote!(#id);
+        }
+        let n = self.sum(num);
+        let e = if den.is_one() {
+            n
+        } else {
+            let r = self.recip(den);
+            quote!((#n) * #r)
+        };
+        let id = self.fresh("k");
+        self.push(true, &id, e);
+        self.cache.insert(key, id.clone());
+        quote!(#id)
+    }
+
+    fn recip(&mut self, den: &Poly) -> Ident {
+        if let Some(id) = self.cache.get(&Key::Recip(den.clone())) {
+            return id.clone();
+        }
+        let d = self.sum(den);
+        let param = den.vars().into_iter().all(|v| self.is_param(v));
+        let id = self.fresh(if param { "k" } else { "s" });
+        self.push(param, &id, quote!(1.0 / (#d)));
+        self.cache.insert(Key::Recip(den.clone()), id.clone());
+        id
+    }
+
+    /// Emits an expression for a rational function and returns it.
+    pub fn expr(&mut self, r: &RatFunc) -> TokenStream {
+        if r.is_zero() {
+            return quote!(0.0);
+        }
+        let den = r.denom().clone();
+        let den_param = den.vars().into_iter().all(|v| self.is_param(v));
+        let (coef_den, state_den) = if den_param {
+            (den, None)
+        } else {
+            (Poly::one(), Some(den))
+        };
+        // Group the numerator by state monomial.
+        let mut groups: Vec<(Monomial, Vec<(Monomial, Q)>)> = Vec::new();
+        for (m, c) in r.numer().terms() {
+            let (s, p) = m.split(|v| !self.is_param(v));
+            match groups.iter_mut().find(|g| g.0 == s) {
+                Some(g) => g.1.push((p, c.clone())),
+                None => groups.push((s, vec![(p, c.clone())])),
+            }
+        }
+        let mut parts = Vec::new();
+        for (s, terms) in groups {
+            let coef = Poly::from_terms(terms);
+            let unit = coef_den.is_one() && (coef.is_one() || (-&coef).is_one());
+            let t = match self.mono(&s) {
+                None => self.coefficient(&coef, &coef_den),
+                Some(id) if unit && coef.is_one() => quote!(#id),
+                Some(id) if unit => quote!((-#id)),
+                Some(id) => {
+                    let k = self.coefficient(&coef, &coef_den);
+                    quote!(#k * #id)
+                }
+            };
+            parts.push(t);
+        }
+        let sum = quote!(#(#parts)+*);
+        match state_den {
+            None => sum,
+            Some(d) => {
+                let r = self.recip(&d);
+                quote!((#sum) * #r)
+            }
+        }
+    }
+
+    /// The statements emitted so far: parameter-only first, then state-dependent.
+    pub fn statements(&self) -> TokenStream {
+        let p = &self.params;
+        let s = &self.state;
+        quote!(#(#p)* #(#s)*)
+    }
+}
+
+/// Emits a function body computing the given outputs; `wrap` builds the return value from the
+/// output expressions.
+pub fn body(
+    b: Bindings,
+    outputs: &[RatFunc],
+    wrap: impl FnOnce(Vec<TokenStream>) -> TokenStream,
+) -> TokenStream {
+    let mut em = Emitter::new(b);
+    let exprs: Vec<TokenStream> = outputs
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let e = em.expr(r);
+            let id = format_ident!("out{}", i);
+            em.state.push(quote!(let #id: f64 = #e;));
+            quote!(#id)
+        })
+        .collect();
+    let stmts = em.statements();
+    let ret = wrap(exprs);
+    quote!({ #stmts #ret })
+}
+
+/// The expansion of `#[derive(NonholonomicModel)]`: the impl of the facade trait, or the
+/// compile errors beside a stub impl.
+pub fn expand(input: &DeriveInput) -> TokenStream {
+    match parse_and_derive(input) {
+        Ok((parsed, eq)) => emit_impl(input, &parsed, &eq),
+        Err(e) => fallback(input, e),
+    }
+}
+
+fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> TokenStream {
+    let spec = &eq.spec;
+    let ident = &parsed.ident;
+    let krate = &parsed.krate;
+    let (n, m) = (spec.n(), spec.m());
+    let name = &spec.name;
+    let source = quote!(#input).to_string();
+    let fields = &parsed.fields;
+    let param = |k: usize| {
+        let f = &fields[k];
+        quote!(self.#f)
+    };
+    let coord = |i: usize| {
+        let i = Literal::usize_unsuffixed(i);
+        quote!(q[#i])
+    };
+    let nu = |a: usize| {
+        let a = Literal::usize_unsuffixed(a);
+        quote!(nu[#a])
+    };
+    let bindings = || Bindings {
+        spec,
+        parameter: &param,
+        coordinate: &coord,
+        pseudovelocity: &nu,
+    };
+    let na = quote!(#krate::__private::nalgebra);
+    let nn = Literal::usize_unsuffixed(n);
+    let mm = Literal::usize_unsuffixed(m);
+    let mass: Vec<RatFunc> = (0..m)
+        .flat_map(|i| (0..m).map(move |j| (i, j)))
+        .map(|(i, j)| eq.mass_matrix[(i, j)].clone())
+        .collect();
+    let mass_body = body(
+        bindings(),
+        &mass,
+        |e| quote!(#na::SMatrix::<f64, #mm, #mm>::from_row_slice(&[#(#e),*])),
+    );
+    let vec_m = |e: Vec<TokenStream>| quote!(#na::SVector::<f64, #mm>::from([#(#e),*]));
+    let forces_body = body(bindings(), &eq.rhs, vec_m);
+    let acc_body = body(bindings(), &eq.acceleration, vec_m);
+    let qdot: Vec<RatFunc> = (0..n).map(|i| spec.velocity_in_nu(i)).collect();
+    let kin_body = body(
+        bindings(),
+        &qdot,
+        |e| quote!(#na::SVector::<f64, #nn>::from([#(#e),*])),
+    );
+    let energy_body = body(
+        bindings(),
+        std::slice::from_ref(&eq.energy),
+        |e| quote!(#(#e)*),
+    );
+    let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
+    let pcount = Literal::usize_unsuffixed(fields.len());
+    quote! {
+        #[doc(hidden)]
+        #[allow(non_upper_case_globals, unused_qualifications, clippy::all)]
+        const _: () = {
+            #[automatically_derived]
+            #[allow(unused_variables, clippy::all)]
+            impl #krate::NonholonomicModel for #ident {
+                const NAME: &'static str = #name;
+                const COORDINATES: usize = #nn;
+                const PSEUDOVELOCITIES: usize = #mm;
+                const PARAMETERS: usize = #pcount;
+                const SOURCE: &'static str = #source;
+                type Config = #na::SVector<f64, #nn>;
+                type Velocity = #na::SVector<f64, #mm>;
+                type Mass = #na::SMatrix<f64, #mm, #mm>;
+
+                fn equations() -> &'static #krate::Equations {
+                    static EQUATIONS: ::std::sync::OnceLock<#krate::Equations> =
+                        ::std::sync::OnceLock::new();
+                    EQUATIONS.get_or_init(|| #krate::__private::equations_from_source(#source))
+                }
+
+                fn parameter_values(&self) -> ::std::vec::Vec<f64> {
+                    ::std::vec![#(#values),*]
+                }
+
+                #[inline]
+                fn mass_matrix(&self, q: &Self::Config) -> Self::Mass #mass_body
+
+                #[inline]
+                fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #forces_body
+
+                #[inline]
+                fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #acc_body
+
+                #[inline]
+                fn kinematics(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Config #kin_body
+
+                #[inline]
+                fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64 #energy_body
+            }
+        };
+    }
+}
+
+/// The compile errors, beside a stub impl so that one mistake shows as one error: uses of the
+/// model elsewhere still type-check.
+fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
+    let errors = err.to_compile_error();
+    let is_struct = matches!(input.data, syn::Data::Struct(_)) && input.generics.params.is_empty();
+    if !is_struct {
+        return errors;
+    }
+    let ident = &input.ident;
+    let krate = crate::syntax::crate_path(input);
+    let (n, m) = crate::syntax::dimensions(input).unwrap_or((1, 1));
+    let na = quote!(#krate::__private::nalgebra);
+    let nn = Literal::usize_unsuffixed(n);
+    let mm = Literal::usize_unsuffixed(m);
+    let stub = quote!({ ::core::panic!("this model did not compile") });
+    quote! {
+        #errors
+        const _: () = {
+            #[automatically_derived]
+            #[allow(unused_variables, clippy::all)]
+            impl #krate::NonholonomicModel for #ident {
+                const NAME: &'static str = "";
+                const COORDINATES: usize = #nn;
+                const PSEUDOVELOCITIES: usize = #mm;
+                const PARAMETERS: usize = 0;
+                const SOURCE: &'static str = "";
+                type Config = #na::SVector<f64, #nn>;
+                type Velocity = #na::SVector<f64, #mm>;
+                type Mass = #na::SMatrix<f64, #mm, #mm>;
+                fn equations() -> &'static #krate::Equations #stub
+                fn parameter_values(&self) -> ::std::vec::Vec<f64> #stub
+                fn mass_matrix(&self, q: &Self::Config) -> Self::Mass #stub
+                fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #stub
+                fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #stub
+                fn kinematics(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Config #stub
+                fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64 #stub
+            }
+        };
+    }
+}

@@ -1,0 +1,10 @@
+//! omni-core: the exact algebra, nonholonomic mechanics and code emission behind omni.
+//!
+//! Everything on the symbolic path is exact (`BigRational` coefficients); floating point appears
+//! only in emitted code and numeric evaluation.
+#![warn(missing_docs)]
+
+pub mod algebra;
+pub mod codegen;
+pub mod mechanics;
+pub mod syntax;

@@ -1,0 +1,13 @@
+//! Nonholonomic mechanics: the model specification, Tatarinov's equations, the Lagrange
+//! multiplier method used as an independent oracle, conservation laws and constraint structure.
+
+pub mod constraints;
+pub mod derive;
+pub mod integrals;
+pub mod lagrange;
+pub mod spec;
+
+pub use constraints::{ConstraintStructure, IntegrableCombination};
+pub use derive::{derive, DeriveError, Equations};
+pub use integrals::{FirstIntegral, IntegralKind, InvariantMeasure};
+pub use spec::{Declaration, ExprPlace, ModelSpec, Parameter, SpecBuilder, SpecError};

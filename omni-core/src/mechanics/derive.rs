@@ -1,0 +1,257 @@
+//! Tatarinov's equations in their general form (the paper's §1, after [2, 3]):
+//!
+//! ```text
+//! d/dt ∂L*/∂ν_α + {P_α, L*} = Σ_β ν_β {P_α, P_β}*,
+//! ```
+//!
+//! with L*(q, ν) = L(q, V(q)ν), P_α = Σ_i p_i V_iα(q), {·,·} the canonical Poisson bracket over
+//! formal (q, p) and * the evaluation on p = ∂L/∂q̇ at q̇ = V(q)ν. Writing
+//! d/dt ∂L*/∂ν_α = Σ_β A_αβ ν̇_β + Σ_i (Vν)_i ∂²L*/∂q_i∂ν_α gives A ν̇ = F.
+
+use super::constraints::{self, ConstraintStructure};
+use super::integrals::{self, FirstIntegral, InvariantMeasure};
+use super::spec::ModelSpec;
+use crate::algebra::{Matrix, RatFunc, Var};
+use std::fmt;
+
+/// The exact equations of motion of a model and everything derived on the way.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Equations {
+    /// The model.
+    pub spec: ModelSpec,
+    /// L*(q, ν) = L(q, V(q)ν), not normalized.
+    pub lagrangian: RatFunc,
+    /// p_i* = ∂L/∂q̇_i at q̇ = V(q)ν.
+    pub momenta: Vec<RatFunc>,
+    /// P_α = Σ_i p_i V_iα(q), in the formal momenta.
+    pub p_functions: Vec<RatFunc>,
+    /// Formal brackets {P_α, P_β}.
+    pub brackets: Matrix,
+    /// Starred brackets {P_α, P_β}*.
+    pub brackets_star: Matrix,
+    /// {P_α, L*}.
+    pub lagrangian_brackets: Vec<RatFunc>,
+    /// The mass matrix A = ∂²L*/∂ν², divided by the normalization.
+    pub mass_matrix: Matrix,
+    /// The right-hand side F of A ν̇ = F, divided by the normalization.
+    pub rhs: Vec<RatFunc>,
+    /// ν̇ = A⁻¹F.
+    pub acceleration: Vec<RatFunc>,
+    /// The energy (Jacobi integral) Σ q̇ ∂L/∂q̇ − L at q̇ = V(q)ν, not normalized.
+    pub energy: RatFunc,
+    /// First integrals proved along the equations.
+    pub first_integrals: Vec<FirstIntegral>,
+    /// An invariant measure ∏|ν_k|^{a_k} dν, when the reduced system admits one.
+    pub invariant_measure: Option<InvariantMeasure>,
+    /// Integrable combinations of the constraints and the nonholonomic rank.
+    pub constraints: ConstraintStructure,
+}
+
+/// Why a derivation failed.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum DeriveError {
+    /// det A = 0 identically.
+    SingularMassMatrix,
+    /// A leading principal minor of A is provably not positive.
+    NotPositiveDefinite {
+        /// Order of the minor.
+        order: usize,
+        /// The minor, ASCII form.
+        minor: String,
+    },
+}
+
+impl fmt::Display for DeriveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DeriveError::SingularMassMatrix => write!(
+                f,
+                "the mass matrix A = ∂²L*/∂ν² is singular (det A = 0): the kinetic energy does \
+                 not depend on every pseudovelocity; check the kinetic energy and the map"
+            ),
+            DeriveError::NotPositiveDefinite { order, minor } => write!(
+                f,
+                "the mass matrix is not positive definite: its leading minor of order {order} is \
+                 `{minor}`, which is not positive under the declared signs"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for DeriveError {}
+
+/// The canonical Poisson bracket {f, g} = Σ_i ∂f/∂q_i ∂g/∂p_i − ∂f/∂p_i ∂g/∂q_i.
+pub fn poisson(spec: &ModelSpec, f: &RatFunc, g: &RatFunc) -> RatFunc {
+    let mut acc = RatFunc::zero();
+    for i in 0..spec.n() {
+        let qi = spec.coordinates[i];
+        let pi = spec.p(i);
+        let fp = f.diff_var(pi);
+        let gp = g.diff_var(pi);
+        if !gp.is_zero() {
+            let fq = f.diff_symbol(qi);
+            if !fq.is_zero() {
+                acc = &acc + &(&fq * &gp);
+            }
+        }
+        if !fp.is_zero() {
+            let gq = g.diff_symbol(qi);
+            if !gq.is_zero() {
+                acc = &acc - &(&fp * &gq);
+            }
+        }
+    }
+    acc
+}
+
+/// Substitutes q̇ = V(q)ν.
+pub fn on_constraints(spec: &ModelSpec, e: &RatFunc, qdot: &[RatFunc]) -> RatFunc {
+    let vel: Vec<Var> = (0..spec.n()).map(|i| spec.qdot(i)).collect();
+    e.subs(&|v| vel.iter().position(|&w| w == v).map(|i| qdot[i].clone()))
+        .expect("substituting polynomials cannot divide by zero")
+}
+
+/// Derives the equations of motion by Tatarinov's method.
+pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
+    let (n, m) = (spec.n(), spec.m());
+    let qdot: Vec<RatFunc> = (0..n).map(|i| spec.velocity_in_nu(i)).collect();
+    let lag = &spec.kinetic_energy - &spec.potential_energy;
+    let lstar = on_constraints(spec, &lag, &qdot);
+    let norm = &spec.normalization;
+
+    let dl_dnu: Vec<RatFunc> = (0..m).map(|a| lstar.diff_var(spec.nu(a))).collect();
+    let a_raw = Matrix::from_fn(m, m, |a, b| dl_dnu[a].diff_var(spec.nu(b)));
+    let mass_matrix = a_raw.map(|e| e / norm);
+    check_mass_matrix(spec, &mass_matrix)?;
+
+    let momenta: Vec<RatFunc> = (0..n)
+        .map(|i| on_constraints(spec, &lag.diff_var(spec.qdot(i)), &qdot))
+        .collect();
+    let p_functions: Vec<RatFunc> = (0..m)
+        .map(|a| {
+            let mut acc = RatFunc::zero();
+            for i in 0..n {
+                let v = &spec.map[(i, a)];
+                if !v.is_zero() {
+                    acc = &acc + &(v * &RatFunc::var(spec.p(i)));
+                }
+            }
+            acc
+        })
+        .collect();
+    let mut brackets = Matrix::zeros(m, m);
+    for a in 0..m {
+        for b in a + 1..m {
+            let br = poisson(spec, &p_functions[a], &p_functions[b]);
+            brackets[(b, a)] = -&br;
+            brackets[(a, b)] = br;
+        }
+    }
+    let pvars: Vec<Var> = (0..n).map(|i| spec.p(i)).collect();
+    let star = |e: &RatFunc| {
+        e.subs(&|v| {
+            pvars
+                .iter()
+                .position(|&w| w == v)
+                .map(|i| momenta[i].clone())
+        })
+        .expect("substituting polynomials cannot divide by zero")
+    };
+    let brackets_star = brackets.map(star);
+    let lagrangian_brackets: Vec<RatFunc> = p_functions
+        .iter()
+        .map(|pa| poisson(spec, pa, &lstar))
+        .collect();
+
+    let rhs_raw: Vec<RatFunc> = (0..m)
+        .map(|a| {
+            let mut f = -&lagrangian_brackets[a];
+            for b in 0..m {
+                let br = &brackets_star[(a, b)];
+                if !br.is_zero() {
+                    f = &f + &(&RatFunc::var(spec.nu(b)) * br);
+                }
+            }
+            // Move the q-dependent part of d/dt ∂L*/∂ν_α to the right-hand side.
+            for i in 0..n {
+                if !qdot[i].is_zero() {
+                    let d = dl_dnu[a].diff_symbol(spec.coordinates[i]);
+                    if !d.is_zero() {
+                        f = &f - &(&qdot[i] * &d);
+                    }
+                }
+            }
+            f
+        })
+        .collect();
+    let rhs: Vec<RatFunc> = rhs_raw.iter().map(|e| e / norm).collect();
+    let acceleration = mass_matrix
+        .solve(&rhs)
+        .ok_or(DeriveError::SingularMassMatrix)?;
+
+    let mut energy = RatFunc::zero();
+    for i in 0..n {
+        energy = &energy + &(&qdot[i] * &momenta[i]);
+    }
+    let energy = &energy - &lstar;
+
+    let mut eq = Equations {
+        spec: spec.clone(),
+        lagrangian: lstar,
+        momenta,
+        p_functions,
+        brackets,
+        brackets_star,
+        lagrangian_brackets,
+        mass_matrix,
+        rhs,
+        acceleration,
+        energy,
+        first_integrals: Vec::new(),
+        invariant_measure: None,
+        constraints: ConstraintStructure::default(),
+    };
+    eq.first_integrals = integrals::first_integrals(&eq);
+    eq.invariant_measure = integrals::invariant_measure(&eq);
+    eq.constraints = constraints::analyze(spec);
+    Ok(eq)
+}
+
+fn check_mass_matrix(spec: &ModelSpec, a: &Matrix) -> Result<(), DeriveError> {
+    let m = a.nrows();
+    if a.determinant().is_zero() {
+        return Err(DeriveError::SingularMassMatrix);
+    }
+    for k in 1..=m {
+        let minor = a.leading_minor(k);
+        if crate::algebra::sign::provably_nonpositive(&minor, &spec.symbols) {
+            return Err(DeriveError::NotPositiveDefinite {
+                order: k,
+                minor: crate::algebra::Printer::new(&spec.symbols)
+                    .print(&minor, crate::algebra::Format::Ascii),
+            });
+        }
+    }
+    Ok(())
+}
+
+impl Equations {
+    /// d/dt of a function of (q, ν) along the equations: ∇_ν f · A⁻¹F + ∇_q f · V(q)ν.
+    pub fn time_derivative(&self, f: &RatFunc) -> RatFunc {
+        let spec = &self.spec;
+        let mut acc = RatFunc::zero();
+        for a in 0..spec.m() {
+            let d = f.diff_var(spec.nu(a));
+            if !d.is_zero() {
+                acc = &acc + &(&d * &self.acceleration[a]);
+            }
+        }
+        for i in 0..spec.n() {
+            let d = f.diff_symbol(spec.coordinates[i]);
+            if !d.is_zero() {
+                acc = &acc + &(&d * &spec.velocity_in_nu(i));
+            }
+        }
+        acc
+    }
+}

@@ -1,0 +1,176 @@
+//! Conservation laws found and proved exactly along the equations: the energy integral,
+//! linear integrals Σ c_k ∂L*/∂ν_k with constant coefficients, and invariant measures
+//! ∏|ν_k|^{a_k} dν of the reduced system.
+
+use super::derive::Equations;
+use crate::algebra::{lcm, Matrix, Monomial, Poly, RatFunc, Var};
+use std::collections::BTreeMap;
+
+/// What kind of first integral.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum IntegralKind {
+    /// The energy (Jacobi) integral.
+    Energy,
+    /// A linear integral Σ c_k ∂L*/∂ν_k.
+    Linear,
+}
+
+/// A first integral, with the exact proof that it is conserved.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct FirstIntegral {
+    /// Kind.
+    pub kind: IntegralKind,
+    /// The conserved function of (q, ν).
+    pub expr: RatFunc,
+    /// For a linear integral, the coefficients c_k of ∂L*/∂ν_k (empty for the energy).
+    pub coefficients: Vec<RatFunc>,
+    /// Its derivative along the equations, computed exactly: zero.
+    pub derivative: RatFunc,
+}
+
+/// An invariant measure ∏_k |ν_k|^{a_k} dν₁∧…∧dν_m of the reduced system ν̇ = A⁻¹F(ν).
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct InvariantMeasure {
+    /// The exponents a_k (a particular solution: free exponents set to zero).
+    pub exponents: Vec<RatFunc>,
+    /// Dimension of the family of solutions (0: the exponents are unique).
+    pub free_directions: usize,
+    /// div(ρ f)/ρ, computed exactly: zero.
+    pub divergence: RatFunc,
+}
+
+/// Splits expressions over a common denominator and collects the numerators by the monomials
+/// of the variables selected by `state`; returns the matrix whose columns are the expressions
+/// and whose rows are the state monomials, entries free of the state variables.
+pub fn coefficient_matrix(exprs: &[RatFunc], state: &dyn Fn(Var) -> bool) -> Matrix {
+    let mut den = Poly::one();
+    for e in exprs {
+        if !e.is_zero() {
+            den = lcm(&den, e.denom());
+        }
+    }
+    let mut rows: BTreeMap<Monomial, Vec<Poly>> = BTreeMap::new();
+    for (k, e) in exprs.iter().enumerate() {
+        if e.is_zero() {
+            continue;
+        }
+        let factor = crate::algebra::div_exact(&den, e.denom()).expect("lcm is a multiple");
+        let num = e.numer() * &factor;
+        for (m, c) in num.terms() {
+            let (s, p) = m.split(state);
+            let entry = rows
+                .entry(s)
+                .or_insert_with(|| vec![Poly::zero(); exprs.len()]);
+            entry[k] = &entry[k] + &Poly::term(p, c.clone());
+        }
+    }
+    Matrix::from_rows(
+        rows.into_values()
+            .map(|r| r.into_iter().map(RatFunc::from).collect())
+            .collect(),
+    )
+}
+
+/// Scales a vector so that its first nonzero entry is 1.
+pub fn normalize_vector(v: Vec<RatFunc>) -> Vec<RatFunc> {
+    match v.iter().find(|x| !x.is_zero()).and_then(|x| x.recip()) {
+        Some(s) => v.iter().map(|x| x * &s).collect(),
+        None => v,
+    }
+}
+
+/// The energy and the linear integrals of a derived model.
+pub fn first_integrals(eq: &Equations) -> Vec<FirstIntegral> {
+    let spec = &eq.spec;
+    let mut out = Vec::new();
+    let de = eq.time_derivative(&eq.energy);
+    if de.is_zero() {
+        out.push(FirstIntegral {
+            kind: IntegralKind::Energy,
+            expr: eq.energy.clone(),
+            coefficients: Vec::new(),
+            derivative: de,
+        });
+    }
+    let m = spec.m();
+    let momenta: Vec<RatFunc> = (0..m).map(|a| eq.lagrangian.diff_var(spec.nu(a))).collect();
+    let g: Vec<RatFunc> = momenta.iter().map(|p| eq.time_derivative(p)).collect();
+    let state = |v: Var| !spec.is_parameter_var(v);
+    let mat = coefficient_matrix(&g, &state);
+    let basis = if mat.nrows() == 0 {
+        (0..m)
+            .map(|k| {
+                (0..m)
+                    .map(|j| {
+                        if j == k {
+                            RatFunc::one()
+                        } else {
+                            RatFunc::zero()
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    } else {
+        mat.null_space()
+    };
+    for c in basis {
+        let c = normalize_vector(c);
+        let mut expr = RatFunc::zero();
+        for (ck, pk) in c.iter().zip(&momenta) {
+            if !ck.is_zero() {
+                expr = &expr + &(ck * pk);
+            }
+        }
+        if expr.is_zero() {
+            continue;
+        }
+        let d = eq.time_derivative(&expr);
+        if d.is_zero() {
+            out.push(FirstIntegral {
+                kind: IntegralKind::Linear,
+                expr,
+                coefficients: c,
+                derivative: d,
+            });
+        }
+    }
+    out
+}
+
+/// Solves div(ρ f) = 0 for ρ = ∏|ν_k|^{a_k}, f = A⁻¹F, when the reduced system is closed in ν
+/// (A and F free of the coordinates). `None` when it is not closed or has no such measure.
+pub fn invariant_measure(eq: &Equations) -> Option<InvariantMeasure> {
+    let spec = &eq.spec;
+    let m = spec.m();
+    let on_q = |e: &RatFunc| e.contains_where(|v| spec.is_coordinate_var(v));
+    if eq.acceleration.iter().any(on_q) {
+        return None;
+    }
+    let f = &eq.acceleration;
+    let mut div = RatFunc::zero();
+    for k in 0..m {
+        div = &div + &f[k].diff_var(spec.nu(k));
+    }
+    // Σ_k a_k f_k/ν_k = −div f, linear in a.
+    let mut cols: Vec<RatFunc> = (0..m).map(|k| &f[k] / &RatFunc::var(spec.nu(k))).collect();
+    cols.push(div.clone());
+    let state = |v: Var| !spec.is_parameter_var(v);
+    let mat = coefficient_matrix(&cols, &state);
+    let basis = mat.null_space();
+    let particular = basis.iter().find(|v| !v[m].is_zero())?;
+    let scale = particular[m].recip()?;
+    let exponents: Vec<RatFunc> = particular[..m].iter().map(|x| x * &scale).collect();
+    let free_directions = basis.len() - 1;
+    let mut check = div;
+    for k in 0..m {
+        if !exponents[k].is_zero() {
+            check = &check + &(&exponents[k] * &cols[k]);
+        }
+    }
+    Some(InvariantMeasure {
+        exponents,
+        free_directions,
+        divergence: check,
+    })
+}

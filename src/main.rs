@@ -1,0 +1,55 @@
+//! The `omni` command line.
+
+use clap::{Parser, Subcommand};
+use omni::cli::{derive_command, models_command, OutputFormat};
+
+/// Exact equations of motion for nonholonomic wheeled vehicles.
+#[derive(Parser)]
+#[command(name = "omni", version, about)]
+struct Args {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in models.
+    Models,
+    /// Derive the exact equations of a model: a built-in name or a Rust source file.
+    Derive {
+        /// A built-in model name (see `omni models`) or a `.rs` file.
+        model: String,
+        /// Which model of the file (struct name or model name), when it has several.
+        #[arg(long = "model")]
+        select: Option<String>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+        format: OutputFormat,
+    },
+}
+
+fn main() {
+    let args = Args::parse();
+    let result = match args.command.unwrap_or(Command::Derive {
+        model: "omniwheel".into(),
+        select: None,
+        format: OutputFormat::Text,
+    }) {
+        Command::Models => Ok(models_command()),
+        Command::Derive {
+            model,
+            select,
+            format,
+        } => derive_command(&model, select.as_deref(), format),
+    };
+    match result {
+        Ok(out) => print!("{out}"),
+        Err(e) => {
+            eprint!("{}", e.message);
+            if !e.message.ends_with('\n') {
+                eprintln!();
+            }
+            std::process::exit(e.code);
+        }
+    }
+}

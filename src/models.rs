@@ -1,0 +1,76 @@
+//! The paper's vehicles as library models, written with the derive exactly as a user would.
+
+use crate::{Equations, NonholonomicModel};
+
+/// The omniwheel vehicle of §1 of the paper: wheels 1 and 3 parallel, wheel 2 perpendicular,
+/// centres at the vertices of an isosceles triangle, moving by inertia on a horizontal plane.
+///
+/// The constraint matrix Ξ and the pseudovelocity map (2) are the printed ones; the kinetic
+/// energy is 2T = M(ẋ² + ẏ²) + I_S θ̇² + J(χ̇₁² + χ̇₂² + χ̇₃²) with I_S = Λ²MR², J = λ²MR²
+/// (the paper prints the last term as χ̇₃, without the square: an OCR or print slip, since T is
+/// quadratic). The equations are divided by MR², as the paper does.
+#[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
+#[model(
+    name = "omniwheel",
+    coordinates(x, y, theta, chi1, chi2, chi3),
+    pseudovelocities(nu1, nu2, nu3),
+    kinematics(
+        x = R*cos(theta)*nu1 - R*sin(theta)*nu2,
+        y = R*sin(theta)*nu1 + R*cos(theta)*nu2,
+        theta = nu3/Lambda,
+    ),
+    constraint_matrix(chi1, chi2, chi3) = [
+        [0, 1, sigma],
+        [-1, 0, rho],
+        [0, -1, sigma],
+    ],
+    define(I_S = Lambda^2*M*R^2, J = lambda^2*M*R^2),
+    kinetic_energy = (M*(dot(x)^2 + dot(y)^2) + I_S*dot(theta)^2
+        + J*(dot(chi1)^2 + dot(chi2)^2 + dot(chi3)^2))/2,
+    normalize = M*R^2,
+)]
+pub struct OmniVehicle {
+    /// λ: the wheel's axial moment of inertia is J = λ²MR².
+    #[param(positive)]
+    pub lambda: f64,
+    /// Λ: the body's moment of inertia about the vertical through S is I_S = Λ²MR².
+    #[param(symbol = "Lambda", positive)]
+    pub big_lambda: f64,
+    /// ρ = Λ⁻¹(δ₂ − Δ).
+    pub rho: f64,
+    /// σ = Λ⁻¹δ₁.
+    pub sigma: f64,
+    /// M, the total mass.
+    #[param(symbol = "M", positive)]
+    pub mass: f64,
+    /// R, the wheel radius.
+    #[param(symbol = "R", positive)]
+    pub radius: f64,
+}
+
+/// A built-in model: its name, a one-line description and its exact equations.
+pub struct Builtin {
+    /// The name used on the command line.
+    pub name: &'static str,
+    /// What it is.
+    pub description: &'static str,
+    /// Its exact equations.
+    pub equations: fn() -> &'static Equations,
+    /// The model's source as the compiler saw it.
+    pub source: &'static str,
+}
+
+/// The built-in models, in a fixed order.
+pub fn builtin() -> Vec<Builtin> {
+    vec![Builtin {
+        name: OmniVehicle::NAME,
+        description: "omniwheel vehicle moving by inertia (paper, section 1)",
+        equations: OmniVehicle::equations,
+        source: OmniVehicle::SOURCE,
+    }]
+}
+
+/// A built-in model by name.
+pub fn find(name: &str) -> Option<Builtin> {
+    builtin().into_iter().find(|b| b.name == name)
+}

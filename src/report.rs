@@ -1,0 +1,438 @@
+//! Renderings of derived equations: a Unicode review text (what snapshots hold), JSON with
+//! every expression in the ASCII form, and LaTeX.
+
+use crate::core::algebra::{Format, Matrix, Printer, RatFunc, Sign, SymbolKind};
+use crate::core::mechanics::{IntegralKind, ModelSpec};
+use crate::Equations;
+use serde_json::{json, Value};
+use std::fmt::Write;
+
+fn sign_suffix(s: Sign) -> &'static str {
+    match s {
+        Sign::Positive => " > 0",
+        Sign::NonZero => " ≠ 0",
+        Sign::Real => "",
+    }
+}
+
+fn names(spec: &ModelSpec, idx: &[u32], f: Format) -> Vec<String> {
+    idx.iter()
+        .map(|&i| {
+            let s = spec.symbols.get(i);
+            match f {
+                Format::Unicode => s.unicode.clone(),
+                Format::Ascii => s.name.clone(),
+                Format::Latex => s.latex.clone(),
+            }
+        })
+        .collect()
+}
+
+fn subscript(k: usize) -> String {
+    const D: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
+    k.to_string()
+        .chars()
+        .map(|c| D[c.to_digit(10).unwrap_or(0) as usize])
+        .collect()
+}
+
+fn matrix_text(p: &Printer, m: &Matrix) -> String {
+    let mut out = String::new();
+    for i in 0..m.nrows() {
+        let row: Vec<String> = m
+            .row(i)
+            .iter()
+            .map(|e| p.print(e, Format::Unicode))
+            .collect();
+        let _ = writeln!(out, "  [{}]", row.join(", "));
+    }
+    out
+}
+
+/// The derivation as a review text in Unicode, section by section, in the paper's order.
+pub fn text(eq: &Equations) -> String {
+    let spec = &eq.spec;
+    let p = Printer::new(&spec.symbols);
+    let u = |e: &RatFunc| p.print(e, Format::Unicode);
+    let mut o = String::new();
+    let _ = writeln!(o, "model {} ({})", spec.name, spec.type_name);
+    let params: Vec<String> = spec
+        .parameters
+        .iter()
+        .map(|par| {
+            let s = spec.symbols.get(par.symbol);
+            format!("{}{}", s.unicode, sign_suffix(s.sign))
+        })
+        .collect();
+    let _ = writeln!(o, "parameters: {}", params.join(", "));
+    let _ = writeln!(
+        o,
+        "coordinates q: {}",
+        names(spec, &spec.coordinates, Format::Unicode).join(", ")
+    );
+    let _ = writeln!(
+        o,
+        "pseudovelocities ν: {}",
+        names(spec, &spec.pseudovelocities, Format::Unicode).join(", ")
+    );
+    if !spec.normalization.is_one() {
+        let _ = writeln!(o, "equations divided by {}", u(&spec.normalization));
+    }
+    for (n, v) in &spec.definitions {
+        let (du, _) = crate::core::algebra::var::default_display(n);
+        let _ = writeln!(o, "where {du} = {}", u(v));
+    }
+    let _ = writeln!(o, "\npseudovelocity map q̇ = V(q)ν:");
+    for i in 0..spec.n() {
+        let vel = &spec.symbols.get(spec.velocities[i]).unicode;
+        let _ = writeln!(o, "  {vel} = {}", u(&spec.velocity_in_nu(i)));
+    }
+    if !spec.constraint_rows.is_empty() {
+        let rows: Vec<String> = spec
+            .constraint_rows
+            .iter()
+            .map(|&i| spec.symbols.get(spec.coordinates[i]).unicode.clone())
+            .collect();
+        let _ = writeln!(o, "constraint matrix Ξ (rows {}):", rows.join(", "));
+        for &i in &spec.constraint_rows {
+            let r: Vec<String> = spec.map.row(i).iter().map(&u).collect();
+            let _ = writeln!(o, "  [{}]", r.join(", "));
+        }
+    }
+    let _ = writeln!(o, "kinetic energy T = {}", u(&spec.kinetic_energy));
+    if !spec.potential_energy.is_zero() {
+        let _ = writeln!(o, "potential energy U = {}", u(&spec.potential_energy));
+    }
+    let _ = writeln!(o, "\nL* = {}", u(&eq.lagrangian));
+    let _ = writeln!(o, "\nmass matrix A = ∂²L*/∂ν²:");
+    o.push_str(&matrix_text(&p, &eq.mass_matrix));
+    let _ = writeln!(o, "\nP_α = Σ p_i V_iα:");
+    for (a, pa) in eq.p_functions.iter().enumerate() {
+        let _ = writeln!(o, "  P{} = {}", subscript(a + 1), u(pa));
+    }
+    let _ = writeln!(o, "\nmomenta p* = ∂L/∂q̇ at q̇ = V(q)ν:");
+    for (i, pi) in eq.momenta.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            "  {}* = {}",
+            spec.symbols.get(spec.momenta[i]).unicode,
+            u(pi)
+        );
+    }
+    let m = spec.m();
+    let _ = writeln!(o, "\nbrackets {{P_α, P_β}}:");
+    for a in 0..m {
+        for b in a + 1..m {
+            let _ = writeln!(
+                o,
+                "  {{P{}, P{}}} = {}",
+                subscript(a + 1),
+                subscript(b + 1),
+                u(&eq.brackets[(a, b)])
+            );
+        }
+    }
+    let _ = writeln!(o, "\nstarred brackets {{P_α, P_β}}*:");
+    for a in 0..m {
+        for b in a + 1..m {
+            let _ = writeln!(
+                o,
+                "  {{P{}, P{}}}* = {}",
+                subscript(a + 1),
+                subscript(b + 1),
+                u(&eq.brackets_star[(a, b)])
+            );
+        }
+    }
+    let _ = writeln!(o, "\n{{P_α, L*}}:");
+    for (a, e) in eq.lagrangian_brackets.iter().enumerate() {
+        let _ = writeln!(o, "  {{P{}, L*}} = {}", subscript(a + 1), u(e));
+    }
+    let _ = writeln!(o, "\nright-hand side F of A ν̇ = F:");
+    for (a, e) in eq.rhs.iter().enumerate() {
+        let _ = writeln!(o, "  F{} = {}", subscript(a + 1), u(e));
+    }
+    let _ = writeln!(o, "\nν̇ = A⁻¹F:");
+    for (a, e) in eq.acceleration.iter().enumerate() {
+        let nd = &spec.symbols.get(spec.pseudo_accelerations[a]).unicode;
+        let _ = writeln!(o, "  {nd} = {}", u(e));
+    }
+    let _ = writeln!(o, "\nenergy h = Σ q̇ ∂L/∂q̇ − L = {}", u(&eq.energy));
+    let _ = writeln!(
+        o,
+        "\nfirst integrals (derivative along the equations computed exactly):"
+    );
+    for fi in &eq.first_integrals {
+        let kind = match fi.kind {
+            IntegralKind::Energy => "energy",
+            IntegralKind::Linear => "linear",
+        };
+        let _ = writeln!(
+            o,
+            "  {kind}: {}   d/dt = {}",
+            u(&fi.expr),
+            u(&fi.derivative)
+        );
+        if fi.kind == IntegralKind::Linear {
+            let terms: Vec<String> = fi
+                .coefficients
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| !c.is_zero())
+                .map(|(k, c)| {
+                    let nu = &spec.symbols.get(spec.pseudovelocities[k]).unicode;
+                    if c.is_one() {
+                        format!("∂L*/∂{nu}")
+                    } else {
+                        format!("({})·∂L*/∂{nu}", u(c))
+                    }
+                })
+                .collect();
+            let _ = writeln!(o, "    = {}", terms.join(" + "));
+        }
+    }
+    match &eq.invariant_measure {
+        Some(im) => {
+            let _ = writeln!(
+                o,
+                "\ninvariant measure {}   div(ρf)/ρ = {}",
+                measure_text(spec, &im.exponents),
+                u(&im.divergence)
+            );
+            if im.free_directions > 0 {
+                let _ = writeln!(o, "  ({} more free exponents)", im.free_directions);
+            }
+        }
+        None => {
+            let _ = writeln!(o, "\ninvariant measure: none of the form ∏|ν_k|^a_k dν");
+        }
+    }
+    let c = &eq.constraints;
+    let _ = writeln!(o, "\nconstraints:");
+    for (j, f) in c.forms.iter().enumerate() {
+        let _ = writeln!(o, "  ω{} = {}", subscript(j + 1), form_text(spec, &p, f));
+    }
+    for ic in &c.integrable {
+        let combo: Vec<String> = ic
+            .coefficients
+            .iter()
+            .enumerate()
+            .filter(|(_, x)| !x.is_zero())
+            .map(|(j, x)| {
+                if x.is_one() {
+                    format!("ω{}", subscript(j + 1))
+                } else {
+                    format!("({})ω{}", u(x), subscript(j + 1))
+                }
+            })
+            .collect();
+        let _ = writeln!(
+            o,
+            "  integrable: {} = {}",
+            combo.join(" + "),
+            form_text(spec, &p, &ic.form)
+        );
+        if let Some(phi) = &ic.integral {
+            let _ = writeln!(o, "    {} = const", u(phi));
+        }
+    }
+    let _ = writeln!(
+        o,
+        "  rank of the distribution {}, of its Lie closure {}: {} holonomic, {} nonholonomic of {} constraints",
+        c.distribution_rank,
+        c.closure_rank,
+        c.holonomic,
+        c.nonholonomic,
+        spec.n() - spec.m()
+    );
+    o
+}
+
+fn form_text(spec: &ModelSpec, p: &Printer, f: &[RatFunc]) -> String {
+    let parts: Vec<String> = f
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| !e.is_zero())
+        .map(|(i, e)| {
+            let q = &spec.symbols.get(spec.coordinates[i]).unicode;
+            if e.is_one() {
+                format!("d{q}")
+            } else if (-e).is_one() {
+                format!("−d{q}")
+            } else {
+                format!("({})d{q}", p.print(e, Format::Unicode))
+            }
+        })
+        .collect();
+    if parts.is_empty() {
+        "0".into()
+    } else {
+        parts.join(" + ")
+    }
+}
+
+fn measure_text(spec: &ModelSpec, a: &[RatFunc]) -> String {
+    let p = Printer::new(&spec.symbols);
+    let wedge: Vec<String> = spec
+        .pseudovelocities
+        .iter()
+        .map(|&i| format!("d{}", spec.symbols.get(i).unicode))
+        .collect();
+    let mut dens = Vec::new();
+    for (k, e) in a.iter().enumerate() {
+        if e.is_zero() {
+            continue;
+        }
+        let nu = &spec.symbols.get(spec.pseudovelocities[k]).unicode;
+        dens.push(format!("|{nu}|^({})", p.print(e, Format::Unicode)));
+    }
+    if dens.is_empty() {
+        wedge.join("∧")
+    } else {
+        format!("{} · {}", dens.join(" "), wedge.join("∧"))
+    }
+}
+
+fn ascii_matrix(p: &Printer, m: &Matrix) -> Value {
+    Value::Array(
+        (0..m.nrows())
+            .map(|i| {
+                Value::Array(
+                    m.row(i)
+                        .iter()
+                        .map(|e| Value::String(p.print(e, Format::Ascii)))
+                        .collect(),
+                )
+            })
+            .collect(),
+    )
+}
+
+/// One model as a JSON object, every expression in the ASCII form.
+pub fn json_model(eq: &Equations) -> Value {
+    let spec = &eq.spec;
+    let p = Printer::new(&spec.symbols);
+    let a = |e: &RatFunc| Value::String(p.print(e, Format::Ascii));
+    let params: Vec<Value> = spec
+        .parameters
+        .iter()
+        .map(|par| Value::String(spec.symbols.get(par.symbol).name.clone()))
+        .collect();
+    let integrals: Vec<Value> = eq
+        .first_integrals
+        .iter()
+        .map(|fi| {
+            json!({
+                "kind": match fi.kind { IntegralKind::Energy => "energy", IntegralKind::Linear => "linear" },
+                "expr": a(&fi.expr),
+            })
+        })
+        .collect();
+    let measure = match &eq.invariant_measure {
+        Some(im) => json!({
+            "exponents": im.exponents.iter().map(a).collect::<Vec<_>>(),
+            "free_directions": im.free_directions,
+        }),
+        None => Value::Null,
+    };
+    json!({
+        "name": spec.name,
+        "parameters": params,
+        "coordinates": names(spec, &spec.coordinates, Format::Ascii),
+        "pseudovelocities": names(spec, &spec.pseudovelocities, Format::Ascii),
+        "normalization": a(&spec.normalization),
+        "kinematics": (0..spec.n()).map(|i| a(&spec.velocity_in_nu(i))).collect::<Vec<_>>(),
+        "lagrangian": a(&eq.lagrangian),
+        "mass_matrix": ascii_matrix(&p, &eq.mass_matrix),
+        "p_functions": eq.p_functions.iter().map(a).collect::<Vec<_>>(),
+        "brackets": ascii_matrix(&p, &eq.brackets_star),
+        "formal_brackets": ascii_matrix(&p, &eq.brackets),
+        "rhs": eq.rhs.iter().map(a).collect::<Vec<_>>(),
+        "acceleration": eq.acceleration.iter().map(a).collect::<Vec<_>>(),
+        "energy": a(&eq.energy),
+        "first_integrals": integrals,
+        "invariant_measure": measure,
+        "constraints": {
+            "holonomic": eq.constraints.holonomic,
+            "nonholonomic": eq.constraints.nonholonomic,
+            "integrable": eq.constraints.integrable.iter().map(|ic| json!({
+                "form": ic.form.iter().map(a).collect::<Vec<_>>(),
+                "integral": ic.integral.as_ref().map(a),
+            })).collect::<Vec<_>>(),
+        },
+    })
+}
+
+/// Several models as `{"models": [...]}`.
+pub fn json(eqs: &[&Equations]) -> Value {
+    json!({ "models": eqs.iter().map(|e| json_model(e)).collect::<Vec<_>>() })
+}
+
+fn latex_matrix(p: &Printer, m: &Matrix) -> String {
+    let rows: Vec<String> = (0..m.nrows())
+        .map(|i| {
+            m.row(i)
+                .iter()
+                .map(|e| p.print(e, Format::Latex))
+                .collect::<Vec<_>>()
+                .join(" & ")
+        })
+        .collect();
+    format!(
+        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
+        rows.join(" \\\\ ")
+    )
+}
+
+/// The derivation as LaTeX (an `align*` block per section).
+pub fn latex(eq: &Equations) -> String {
+    let spec = &eq.spec;
+    let p = Printer::new(&spec.symbols);
+    let l = |e: &RatFunc| p.print(e, Format::Latex);
+    let mut o = String::new();
+    let _ = writeln!(o, "% omni: model {}", spec.name);
+    let _ = writeln!(o, "\\begin{{align*}}");
+    let _ = writeln!(o, "L^* &= {} \\\\", l(&eq.lagrangian));
+    let _ = writeln!(
+        o,
+        "\\mathbf{{A}} &= {} \\\\",
+        latex_matrix(&p, &eq.mass_matrix)
+    );
+    for (a, pa) in eq.p_functions.iter().enumerate() {
+        let _ = writeln!(o, "P_{{{}}} &= {} \\\\", a + 1, l(pa));
+    }
+    let m = spec.m();
+    for a in 0..m {
+        for b in a + 1..m {
+            let _ = writeln!(
+                o,
+                "\\{{P_{{{}}}, P_{{{}}}\\}} &= {}, & \\{{P_{{{}}}, P_{{{}}}\\}}^* &= {} \\\\",
+                a + 1,
+                b + 1,
+                l(&eq.brackets[(a, b)]),
+                a + 1,
+                b + 1,
+                l(&eq.brackets_star[(a, b)])
+            );
+        }
+    }
+    let f: Vec<String> = eq.rhs.iter().map(&l).collect();
+    let _ = writeln!(
+        o,
+        "\\mathbf{{A}}\\dot{{\\nu}} &= \\begin{{pmatrix}} {} \\end{{pmatrix}} \\\\",
+        f.join(" \\\\ ")
+    );
+    let _ = writeln!(o, "h &= {} \\\\", l(&eq.energy));
+    for fi in &eq.first_integrals {
+        if fi.kind == IntegralKind::Linear {
+            let _ = writeln!(o, "I &= {} \\\\", l(&fi.expr));
+        }
+    }
+    let _ = writeln!(o, "\\end{{align*}}");
+    let _ = spec
+        .symbols
+        .iter()
+        .filter(|(_, s)| s.kind == SymbolKind::Parameter)
+        .count();
+    o
+}
