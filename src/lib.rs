@@ -21,12 +21,12 @@
 //! struct Disk {
 //!     #[param(positive)] m: f64,
 //!     #[param(symbol = "J", positive)] inertia: f64,
-//!     #[param(positive)] R: f64,
+//!     #[param(symbol = "R", positive)] radius: f64,
 //! }
 //!
 //! let eqs = Disk::equations();
 //! assert_eq!(eqs.mass_matrix.nrows(), 1);
-//! let d = Disk { m: 2.0, inertia: 0.5, R: 0.5 };
+//! let d = Disk { m: 2.0, inertia: 0.5, radius: 0.5 };
 //! let a = d.mass_matrix(&SVector::from([0.0, 0.0]));
 //! assert!((a[(0, 0)] - 4.0).abs() < 1e-12); // m + J/R²
 //! ```
@@ -64,11 +64,22 @@ pub trait NonholonomicModel {
     /// The model's description, as the compiler saw it; [`Self::equations`] derives from it.
     const SOURCE: &'static str;
     /// A configuration q, `SVector<f64, n>`.
-    type Config;
+    type Config: Clone + std::fmt::Debug + std::ops::Index<usize, Output = f64>;
     /// Pseudovelocities ν, `SVector<f64, m>`.
-    type Velocity;
+    type Velocity: Clone + std::fmt::Debug + std::ops::Index<usize, Output = f64>;
     /// The mass matrix, `SMatrix<f64, m, m>`.
-    type Mass;
+    type Mass: Clone + std::fmt::Debug + std::ops::Index<(usize, usize), Output = f64>;
+
+    /// A configuration from its n values.
+    ///
+    /// # Panics
+    /// If `values` does not have n entries.
+    fn config(values: &[f64]) -> Self::Config;
+    /// Pseudovelocities from their m values.
+    ///
+    /// # Panics
+    /// If `values` does not have m entries.
+    fn velocity(values: &[f64]) -> Self::Velocity;
 
     /// The exact derivation: L*, A, P_α, brackets, F, integrals, constraint structure.
     /// Derived once, on first use, by the same parser and derivation the compiler ran.
@@ -89,6 +100,11 @@ pub trait NonholonomicModel {
     /// The energy integral (not normalized).
     fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64;
 }
+
+/// The README's example, compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
 
 #[doc(hidden)]
 pub mod __private {

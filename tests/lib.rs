@@ -1,1 +1,14 @@
 //! Integration tests of omni, one binary.
+
+mod common;
+mod numeric;
+
+mod cli;
+mod derive;
+mod models;
+mod section1;
+mod ui;
+
+/// The CLI fixture, compiled with the derive so that the two paths can be compared.
+#[path = "fixtures/sleigh.rs"]
+mod sleigh_fixture;

@@ -3,6 +3,7 @@
 
 pub mod gcd;
 pub mod matrix;
+pub mod modp;
 pub mod parse;
 pub mod poly;
 pub mod print;
@@ -10,7 +11,7 @@ pub mod ratfunc;
 pub mod sign;
 pub mod var;
 
-pub use gcd::{div_exact, gcd, lcm};
+pub use gcd::{div_exact, divide, gcd, lcm};
 pub use matrix::Matrix;
 pub use parse::{parse_expr, parse_str, Scope};
 pub use poly::{q, Monomial, Poly, Q};

@@ -50,7 +50,7 @@ fn lit(c: &Q) -> TokenStream {
     let x = c.to_f64().unwrap_or(f64::NAN);
     let l = Literal::f64_unsuffixed(x.abs());
     if x < 0.0 {
-        quote!((-#l))
+        quote!(-#l)
     } else {
         quote!(#l)
     }
@@ -189,7 +189,7 @@ impl<'a> Emitter<'a> {
             let t = match (mono, c.is_one(), (-c).is_one()) {
                 (None, _, _) => lit(c),
                 (Some(id), true, _) => quote!(#id),
-                (Some(id), _, true) => quote!((-#id)),
+                (Some(id), _, true) => quote!(-#id),
                 (Some(id), _, _) => {
                     let l = lit(c);
                     quote!(#l * #id)
@@ -220,7 +220,11 @@ impl<'a> Emitter<'a> {
             n
         } else {
             let r = self.recip(den);
-            quote!((#n) * #r)
+            if num.len() == 1 {
+                quote!(#n * #r)
+            } else {
+                quote!((#n) * #r)
+            }
         };
         let id = self.fresh("k");
         self.push(true, &id, e);
@@ -268,7 +272,7 @@ impl<'a> Emitter<'a> {
             let t = match self.mono(&s) {
                 None => self.coefficient(&coef, &coef_den),
                 Some(id) if unit && coef.is_one() => quote!(#id),
-                Some(id) if unit => quote!((-#id)),
+                Some(id) if unit => quote!(-#id),
                 Some(id) => {
                     let k = self.coefficient(&coef, &coef_den);
                     quote!(#k * #id)
@@ -396,6 +400,16 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
 
+                fn config(values: &[f64]) -> Self::Config {
+                    ::core::assert_eq!(values.len(), #nn, "a configuration has {} coordinates", #nn);
+                    #na::SVector::<f64, #nn>::from_column_slice(values)
+                }
+
+                fn velocity(values: &[f64]) -> Self::Velocity {
+                    ::core::assert_eq!(values.len(), #mm, "there are {} pseudovelocities", #mm);
+                    #na::SVector::<f64, #mm>::from_column_slice(values)
+                }
+
                 fn equations() -> &'static #krate::Equations {
                     static EQUATIONS: ::std::sync::OnceLock<#krate::Equations> =
                         ::std::sync::OnceLock::new();
@@ -454,6 +468,8 @@ fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
                 type Config = #na::SVector<f64, #nn>;
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
+                fn config(values: &[f64]) -> Self::Config #stub
+                fn velocity(values: &[f64]) -> Self::Velocity #stub
                 fn equations() -> &'static #krate::Equations #stub
                 fn parameter_values(&self) -> ::std::vec::Vec<f64> #stub
                 fn mass_matrix(&self, q: &Self::Config) -> Self::Mass #stub

@@ -145,6 +145,35 @@ fn span_of(ts: &TokenStream, fallback: Span) -> Span {
     }
 }
 
+/// An error over a whole run of tokens, first to last. (A proc macro on stable cannot join
+/// spans, so an error at `span_of(ts)` would point at the first token only.)
+fn error_over(ts: &TokenStream, fallback: Span, msg: impl std::fmt::Display) -> syn::Error {
+    if ts.is_empty() {
+        syn::Error::new(fallback, msg)
+    } else {
+        syn::Error::new_spanned(ts, msg)
+    }
+}
+
+/// A type as written, without the token printer's spaces (`Vec<f64>`, not `Vec < f64 >`).
+fn type_text(ty: &syn::Type) -> String {
+    let s = ty.to_token_stream().to_string();
+    let c: Vec<char> = s.chars().collect();
+    let word = |ch: char| ch.is_alphanumeric() || ch == '_';
+    // Keep the spaces that separate words (`&'a mut f64`, `dyn Fn`) and follow `,` or `;`.
+    let keep = |prev: char, next: char| {
+        (word(prev) && (word(next) || next == '\'')) || matches!(prev, ',' | ';')
+    };
+    let mut out = String::new();
+    for (i, &ch) in c.iter().enumerate() {
+        if ch == ' ' && i > 0 && !keep(c[i - 1], c.get(i + 1).copied().unwrap_or(' ')) {
+            continue;
+        }
+        out.push(ch);
+    }
+    out
+}
+
 fn parse_items(input: ParseStream) -> syn::Result<Vec<Item>> {
     let mut items = Vec::new();
     while !input.is_empty() {
@@ -313,18 +342,29 @@ struct FieldParam {
     latex: Option<String>,
 }
 
-fn parse_field(f: &syn::Field, cx: &mut Ctxt) -> Option<FieldParam> {
+/// Whether a token stream mentions one of the given names (a generic parameter of the struct).
+fn mentions(ts: TokenStream, names: &[Ident]) -> bool {
+    ts.into_iter().any(|tt| match tt {
+        TokenTree::Ident(id) => names.contains(&id),
+        TokenTree::Group(g) => mentions(g.stream(), names),
+        _ => false,
+    })
+}
+
+/// Reads one field. A field whose type uses a generic parameter is not reported as a non-f64
+/// field: the generic parameter is the mistake, and it is reported once, on the struct.
+fn parse_field(f: &syn::Field, generics: &[Ident], cx: &mut Ctxt) -> Option<FieldParam> {
     let field = f.ident.clone()?;
     let is_f64 = matches!(&f.ty, syn::Type::Path(p) if p.qself.is_none() && p.path.is_ident("f64"));
-    if !is_f64 {
-        cx.error(
-            f.ty.span(),
+    if !is_f64 && !mentions(f.ty.to_token_stream(), generics) {
+        cx.push(syn::Error::new_spanned(
+            &f.ty,
             format!(
                 "parameter field `{field}` must have type f64, found `{}`: every field of a model \
                  struct is a parameter",
-                f.ty.to_token_stream()
+                type_text(&f.ty)
             ),
-        );
+        ));
     }
     let mut p = FieldParam {
         symbol: field.to_string(),
@@ -426,17 +466,27 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
         Data::Struct(_) => {}
     }
     if !input.generics.params.is_empty() {
-        cx.error(
-            input.generics.span(),
+        cx.push(syn::Error::new_spanned(
+            &input.generics,
             "a model struct cannot be generic: its parameters are f64 fields",
-        );
+        ));
     }
+    let generics: Vec<Ident> = input
+        .generics
+        .params
+        .iter()
+        .map(|g| match g {
+            syn::GenericParam::Type(t) => t.ident.clone(),
+            syn::GenericParam::Lifetime(l) => l.lifetime.ident.clone(),
+            syn::GenericParam::Const(c) => c.ident.clone(),
+        })
+        .collect();
     let mut params = Vec::new();
     if let Data::Struct(s) = &input.data {
         match &s.fields {
             Fields::Named(named) => {
                 for f in &named.named {
-                    if let Some(p) = parse_field(f, &mut cx) {
+                    if let Some(p) = parse_field(f, &generics, &mut cx) {
                         params.push(p);
                     }
                 }
@@ -447,6 +497,11 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
             ),
             Fields::Unit => {}
         }
+    }
+    // Without named fields the parameters are unknown, and every use of one in the description
+    // would be reported as an unknown symbol: the one mistake is the kind of item.
+    if !matches!(&input.data, Data::Struct(s) if !matches!(s.fields, Fields::Unnamed(_))) {
+        return Err(cx.check().expect_err("an error was pushed"));
     }
 
     // Gather #[model(...)] items.
@@ -510,10 +565,11 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
             match syn::parse2::<syn::LitStr>(ts.clone()) {
                 Ok(s) => s.value(),
                 Err(_) => {
-                    cx.error(
+                    cx.push(error_over(
+                        ts,
                         *sp,
                         "the model name is a string literal: `name = \"my-model\"`",
-                    );
+                    ));
                     kebab(&ident.to_string())
                 }
             }
@@ -526,7 +582,11 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
             match syn::parse2::<syn::Path>(ts.clone()) {
                 Ok(p) => p,
                 Err(_) => {
-                    cx.error(*sp, "`crate` takes a path, e.g. `crate = ::omni`");
+                    cx.push(error_over(
+                        ts,
+                        *sp,
+                        "`crate` takes a path, e.g. `crate = ::omni`",
+                    ));
                     syn::parse_quote!(::omni)
                 }
             }
@@ -675,14 +735,15 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
                         match expr(&ts, &mut decl, ExprPlace::Kinematics) {
                             Ok(v) => {
                                 if linear_in(&v, &nu_vars).is_none() {
-                                    cx.error(
+                                    cx.push(error_over(
+                                        &ts,
                                         sp,
                                         format!(
                                             "the row for `{id}` must be linear and homogeneous in the \
                                              pseudovelocities ({}): q̇ = V(q)ν",
                                             ns.join(", ")
                                         ),
-                                    );
+                                    ));
                                 } else {
                                     rows.push((id.to_string(), v));
                                 }
@@ -748,14 +809,16 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
                         cx.error(
                             *vsp,
                             format!(
-                                "Ξ has {} rows but constraint_matrix({}) lists {} coordinates",
+                                "Ξ has {} row{} but constraint_matrix({}) lists {} coordinate{}",
                                 mrows.len(),
+                                if mrows.len() == 1 { "" } else { "s" },
                                 names
                                     .iter()
                                     .map(|n| n.to_string())
                                     .collect::<Vec<_>>()
                                     .join(", "),
-                                names.len()
+                                names.len(),
+                                if names.len() == 1 { "" } else { "s" },
                             ),
                         );
                         ok = false;
@@ -812,21 +875,24 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
         }
     }
 
-    let mut single =
-        |cx: &mut Ctxt, key: &str, place: ExprPlace, example: &str| -> Option<(RatFunc, Span)> {
-            let it = by_key.get(key)?;
-            if !shape(cx, it, false, true, example) {
-                return None;
+    let mut single = |cx: &mut Ctxt,
+                      key: &str,
+                      place: ExprPlace,
+                      example: &str|
+     -> Option<(RatFunc, TokenStream)> {
+        let it = by_key.get(key)?;
+        if !shape(cx, it, false, true, example) {
+            return None;
+        }
+        let (ts, _) = it.value.as_ref().expect("checked");
+        match expr(ts, &mut decl, place) {
+            Ok(v) => Some((v, ts.clone())),
+            Err(e) => {
+                cx.push(e);
+                None
             }
-            let (ts, sp) = it.value.as_ref().expect("checked");
-            match expr(ts, &mut decl, place) {
-                Ok(v) => Some((v, *sp)),
-                Err(e) => {
-                    cx.push(e);
-                    None
-                }
-            }
-        };
+        }
+    };
     let t = single(
         &mut cx,
         KINETIC_ENERGY,
@@ -848,10 +914,14 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
         ExprPlace::Normalization,
         "normalize = M*R^2",
     );
-    let t_span = t.as_ref().map(|x| x.1).unwrap_or(ident.span());
-    if let Some((n, sp)) = &norm {
+    let t_tokens = t.as_ref().map(|x| x.1.clone()).unwrap_or_default();
+    if let Some((n, ts)) = &norm {
         if n.is_zero() {
-            cx.error(*sp, "the normalization factor is zero");
+            cx.push(error_over(
+                ts,
+                ident.span(),
+                "the normalization factor is zero",
+            ));
         }
     }
     if !cx.errors.is_empty() || !map_complete {
@@ -864,13 +934,15 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
     let spec = decl
         .finish(rows, xi, t, u.map(|x| x.0), norm.map(|x| x.0))
         .map_err(|e| {
-            let sp = match e.part.as_str() {
-                KINETIC_ENERGY => t_span,
-                k => by_key.get(k).map(|i| i.key.span()).unwrap_or(ident.span()),
-            };
-            syn::Error::new(sp, e.message)
+            let sp = by_key
+                .get(e.part.as_str())
+                .map(|i| i.key.span())
+                .unwrap_or(ident.span());
+            match e.part.as_str() {
+                KINETIC_ENERGY => error_over(&t_tokens, sp, e.message),
+                _ => syn::Error::new(sp, e.message),
+            }
         })?;
-    let _ = t_span;
     Ok(ParsedModel {
         spec,
         ident,
@@ -883,17 +955,18 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
 /// the kinetic energy, the attribute that introduced it.
 pub fn parse_and_derive(input: &DeriveInput) -> syn::Result<(ParsedModel, Equations)> {
     let parsed = parse_model(input)?;
-    let span = kinetic_energy_span(input).unwrap_or_else(|| input.ident.span());
-    let eq = derive(&parsed.spec).map_err(|e| syn::Error::new(span, e.to_string()))?;
+    let tokens = kinetic_energy_tokens(input).unwrap_or_default();
+    let eq =
+        derive(&parsed.spec).map_err(|e| error_over(&tokens, input.ident.span(), e.to_string()))?;
     Ok((parsed, eq))
 }
 
-fn kinetic_energy_span(input: &DeriveInput) -> Option<Span> {
+fn kinetic_energy_tokens(input: &DeriveInput) -> Option<TokenStream> {
     for attr in &input.attrs {
         if attr.path().is_ident("model") {
             if let Ok(items) = attr.parse_args_with(parse_items) {
                 if let Some(it) = items.iter().find(|i| i.key == KINETIC_ENERGY) {
-                    return it.value.as_ref().map(|v| v.1);
+                    return it.value.as_ref().map(|v| v.0.clone());
                 }
             }
         }

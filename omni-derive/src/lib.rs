@@ -13,5 +13,22 @@ use syn::{parse_macro_input, DeriveInput};
 #[proc_macro_derive(NonholonomicModel, attributes(model, param))]
 pub fn derive_nonholonomic_model(input: TokenStream) -> TokenStream {
     let input = parse_macro_input!(input as DeriveInput);
-    omni_core::codegen::expand(&input).into()
+    // The derivation reports every bad input as a spanned error; a panic would be a bug in
+    // omni, and is still turned into a compile error at the derive rather than a crash.
+    match std::panic::catch_unwind(|| omni_core::codegen::expand(&input)) {
+        Ok(tokens) => tokens.into(),
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown panic".into());
+            syn::Error::new(
+                input.ident.span(),
+                format!("internal error in omni while deriving this model: {what}"),
+            )
+            .to_compile_error()
+            .into()
+        }
+    }
 }

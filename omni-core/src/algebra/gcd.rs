@@ -63,6 +63,27 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
     if a == b {
         return normalize(a.clone());
     }
+    // A monomial operand: the gcd is the monomial of minimal exponents.
+    if a.len() == 1 || b.len() == 1 {
+        let (m, other) = if a.len() == 1 { (a, b) } else { (b, a) };
+        let mono = &m.terms()[0].0;
+        let f: Vec<(Var, i32)> = mono
+            .factors()
+            .iter()
+            .map(|&(v, e)| (v, e.min(other.min_degree(v).unwrap_or(0))))
+            .filter(|x| x.1 > 0)
+            .collect();
+        return Poly::term(Monomial::from_factors(f), Q::one());
+    }
+    // A common factor only involves the shared variables: reduce each operand to the gcd of its
+    // coefficients with respect to the others.
+    let (va, vb) = (a.vars(), b.vars());
+    if va.iter().any(|v| !vb.contains(v)) {
+        return gcd_over(a, &vb, b);
+    }
+    if vb.iter().any(|v| !va.contains(v)) {
+        return gcd_over(b, &va, a);
+    }
     let x = max_var(a, b).expect("nonconstant operands have variables");
     let (ina, inb) = (a.contains(x), b.contains(x));
     if !ina {
@@ -80,6 +101,29 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
     let pb = divide_coeffs(&ub, &cb);
     let g = prs_gcd(pa, pb);
     normalize(&from_univariate(&g, x) * &c)
+}
+
+/// gcd(p, other), where `keep` holds the variables of `other`: a common factor lies in those
+/// variables, so it is the gcd of `other` with every coefficient of `p` viewed as a polynomial
+/// in the remaining variables.
+fn gcd_over(p: &Poly, keep: &std::collections::BTreeSet<Var>, other: &Poly) -> Poly {
+    let mut groups: std::collections::BTreeMap<Monomial, Vec<(Monomial, Q)>> = Default::default();
+    for (m, c) in p.terms() {
+        let (inside, outside) = m.split(|v| keep.contains(&v));
+        groups.entry(outside).or_default().push((inside, c.clone()));
+    }
+    let mut coeffs: Vec<Poly> = groups.into_values().map(Poly::from_terms).collect();
+    // Small coefficients first: they end the search soonest; `other` (often the larger
+    // operand) enters last, unless the coefficients share a factor.
+    coeffs.sort_by_key(|c| c.len());
+    let mut g = Poly::zero();
+    for c in &coeffs {
+        g = gcd(&g, c);
+        if g.is_one() {
+            return g;
+        }
+    }
+    gcd(&g, other)
 }
 
 fn content(c: &[Poly]) -> Poly {
@@ -215,6 +259,53 @@ pub fn div_exact(a: &Poly, b: &Poly) -> Option<Poly> {
         return None;
     }
     Some(from_univariate(&quot, x))
+}
+
+/// Exact quotient `a / b` in the ring of normal forms (Laurent in the `NonZero` variables,
+/// sin² = 1 − cos², (√n)² = n), when `b` divides `a` there; `None` otherwise.
+///
+/// Algebraic atoms are removed from the divisor by multiplying both operands by its
+/// conjugates; the divisor is then atom-free, so the free-ring quotient is the ring quotient.
+///
+/// # Panics
+/// If `b` is zero.
+pub fn divide(a: &Poly, b: &Poly) -> Option<Poly> {
+    assert!(!b.is_zero(), "division by the zero polynomial");
+    if a.is_zero() {
+        return Some(Poly::zero());
+    }
+    if let Some(c) = b.as_constant() {
+        return Some(a.scale(&c.recip()));
+    }
+    // Often the free-ring quotient already is the ring quotient: try it before conjugating.
+    if b.contains_where(|v| v.is_algebraic()) {
+        if let Some(q) = divide_free(a, b) {
+            return Some(q);
+        }
+    }
+    let (mut a, mut b) = (a.clone(), b.clone());
+    while let Some(conj) = b.rationalizing_conjugate() {
+        a = &a * &conj;
+        b = &b * &conj;
+    }
+    divide_free(&a, &b)
+}
+
+/// The free-ring quotient of Laurent polynomials: both are shifted to nonnegative exponents by
+/// units (monomials in invertible variables) and divided exactly.
+fn divide_free(a: &Poly, b: &Poly) -> Option<Poly> {
+    let ma = Poly::monomial_inverse(&a.nonzero_monomial_content());
+    let mb = Poly::monomial_inverse(&b.nonzero_monomial_content());
+    let q = div_exact(&a.mul_monomial(&ma), &b.mul_monomial(&mb))?;
+    let q = q
+        .mul_monomial(&mb)
+        .mul_monomial(&Poly::monomial_inverse(&ma));
+    // The free-ring product must reproduce `a` in normal form (it does unless a reduction
+    // sin² → 1 − cos² was involved, in which case the ring quotient is found by conjugates).
+    if b.contains_where(|v| v.is_algebraic()) && &(&q * b) != a {
+        return None;
+    }
+    Some(q)
 }
 
 /// The least common multiple, normalized as [`gcd`].

@@ -2,6 +2,8 @@
 //! null space. Small sizes (the mechanics of a vehicle has a handful of pseudovelocities), so
 //! plain Gaussian elimination with exact pivots.
 
+use super::gcd::divide;
+use super::poly::Poly;
 use super::ratfunc::RatFunc;
 
 /// A dense matrix of rational functions, row major.
@@ -194,7 +196,8 @@ impl Matrix {
         (pivots, det)
     }
 
-    /// The determinant.
+    /// The determinant, by fraction-free (Bareiss) elimination: every division is exact in the
+    /// polynomial ring, so no GCD is computed until the final quotient.
     ///
     /// # Panics
     /// If the matrix is not square.
@@ -205,25 +208,82 @@ impl Matrix {
             1 => self[(0, 0)].clone(),
             2 => &(&self[(0, 0)] * &self[(1, 1)]) - &(&self[(0, 1)] * &self[(1, 0)]),
             _ => {
-                let mut m = self.clone();
-                let (piv, det) = m.echelon();
-                if piv.len() < self.rows {
-                    RatFunc::zero()
-                } else {
-                    det
+                let (rows, scale) = self.polynomial_rows();
+                let det = poly_det(rows);
+                let mut den = Poly::one();
+                for d in &scale {
+                    den = &den * d;
                 }
+                RatFunc::new(det, den)
             }
         }
     }
 
-    /// The rank over the field of rational functions (the generic rank).
+    /// The rank over the field of rational functions (the generic rank), by fraction-free
+    /// elimination.
     pub fn rank(&self) -> usize {
-        let mut m = self.clone();
-        m.echelon().0.len()
+        if self.rows == 0 || self.cols == 0 {
+            return 0;
+        }
+        // A full rank at a sample point mod p proves full generic rank.
+        let full = self.rows.min(self.cols);
+        if super::modp::rank_lower_bound(&self.to_rows(), 0) == Some(full) {
+            return full;
+        }
+        let (rows, _) = self.polynomial_rows();
+        bareiss(rows, self.cols).1
     }
 
-    /// Solves `self · x = b` for a square nonsingular matrix; `None` when singular.
+    /// Each row multiplied by the product of its distinct denominators, which makes every entry
+    /// a polynomial; returns the rows and the factors.
+    fn polynomial_rows(&self) -> (Vec<Vec<Poly>>, Vec<Poly>) {
+        let mut out = Vec::with_capacity(self.rows);
+        let mut scale = Vec::with_capacity(self.rows);
+        for i in 0..self.rows {
+            let row = self.row(i);
+            let mut dens: Vec<&Poly> = Vec::new();
+            for e in row {
+                if !e.denom().is_one() && !dens.contains(&e.denom()) {
+                    dens.push(e.denom());
+                }
+            }
+            let polys: Vec<Poly> = row
+                .iter()
+                .map(|e| {
+                    let mut p = e.numer().clone();
+                    for &d in &dens {
+                        if d != e.denom() {
+                            p = &p * d;
+                        }
+                    }
+                    p
+                })
+                .collect();
+            let mut f = Poly::one();
+            for d in dens {
+                f = &f * d;
+            }
+            out.push(polys);
+            scale.push(f);
+        }
+        (out, scale)
+    }
+
+    /// Solves `self · x = b` for a square nonsingular matrix by Cramer's rule with
+    /// fraction-free determinants; `None` when singular.
     pub fn solve(&self, b: &[RatFunc]) -> Option<Vec<RatFunc>> {
+        let (nums, den) = self.solve_common(b)?;
+        Some(
+            nums.into_iter()
+                .map(|n| RatFunc::new(n, den.clone()))
+                .collect(),
+        )
+    }
+
+    /// Solves `self · x = b` over a common denominator: `x_k = N_k / D` with polynomials `N_k`
+    /// and `D` (not reduced; `D` is the determinant of the row-scaled system). `None` when
+    /// singular.
+    pub fn solve_common(&self, b: &[RatFunc]) -> Option<(Vec<Poly>, Poly)> {
         assert_eq!(self.rows, self.cols, "solve with a non-square matrix");
         assert_eq!(
             self.rows,
@@ -231,38 +291,53 @@ impl Matrix {
             "solve with a right-hand side of the wrong length"
         );
         let n = self.rows;
-        let mut aug = Matrix::from_fn(n, n + 1, |i, j| {
+        let aug = Matrix::from_fn(n, n + 1, |i, j| {
             if j < n {
                 self[(i, j)].clone()
             } else {
                 b[i].clone()
             }
         });
-        let (piv, _) = aug.echelon();
-        if piv.len() < n || piv.iter().any(|&c| c >= n) {
+        let (rows, _) = aug.polynomial_rows();
+        let a: Vec<Vec<Poly>> = rows.iter().map(|r| r[..n].to_vec()).collect();
+        let den = poly_det(a.clone());
+        if den.is_zero() {
             return None;
         }
-        Some((0..n).map(|i| aug[(i, n)].clone()).collect())
+        let nums = (0..n)
+            .map(|k| {
+                if rows.iter().all(|r| r[n].is_zero()) {
+                    return Poly::zero();
+                }
+                let mut ak = a.clone();
+                for (i, r) in ak.iter_mut().enumerate() {
+                    r[k] = rows[i][n].clone();
+                }
+                poly_det(ak)
+            })
+            .collect();
+        Some((nums, den))
     }
 
-    /// The inverse of a square matrix; `None` when singular.
+    /// The inverse of a square matrix (column by column, [`Matrix::solve`]); `None` when
+    /// singular.
     pub fn inverse(&self) -> Option<Matrix> {
         assert_eq!(self.rows, self.cols, "inverse of a non-square matrix");
         let n = self.rows;
-        let mut aug = Matrix::from_fn(n, 2 * n, |i, j| {
-            if j < n {
-                self[(i, j)].clone()
-            } else if j - n == i {
-                RatFunc::one()
-            } else {
-                RatFunc::zero()
-            }
-        });
-        let (piv, _) = aug.echelon();
-        if piv.len() < n || piv[n - 1] >= n {
-            return None;
+        let mut cols = Vec::with_capacity(n);
+        for j in 0..n {
+            let e: Vec<RatFunc> = (0..n)
+                .map(|i| {
+                    if i == j {
+                        RatFunc::one()
+                    } else {
+                        RatFunc::zero()
+                    }
+                })
+                .collect();
+            cols.push(self.solve(&e)?);
         }
-        Some(Matrix::from_fn(n, n, |i, j| aug[(i, j + n)].clone()))
+        Some(Matrix::from_fn(n, n, |i, j| cols[j][i].clone()))
     }
 
     /// A basis of the right null space {x : self · x = 0}, each vector with its free entry 1.
@@ -286,6 +361,115 @@ impl Matrix {
     pub fn leading_minor(&self, k: usize) -> RatFunc {
         Matrix::from_fn(k, k, |i, j| self[(i, j)].clone()).determinant()
     }
+}
+
+/// The determinant of a square polynomial matrix: cofactor formulas up to 3 × 3 (no division at
+/// all), fraction-free elimination beyond.
+fn poly_det(m: Vec<Vec<Poly>>) -> Poly {
+    let n = m.len();
+    match n {
+        0 => Poly::one(),
+        1 => m[0][0].clone(),
+        2 => &(&m[0][0] * &m[1][1]) - &(&m[0][1] * &m[1][0]),
+        3 => {
+            let minor = |a: &Poly, b: &Poly, c: &Poly, d: &Poly| &(a * d) - &(b * c);
+            let mut acc = Poly::zero();
+            for j in 0..3 {
+                if m[0][j].is_zero() {
+                    continue;
+                }
+                let (k, l) = ((j + 1) % 3, (j + 2) % 3);
+                let cof = minor(&m[1][k], &m[1][l], &m[2][k], &m[2][l]);
+                acc = &acc + &(&m[0][j] * &cof);
+            }
+            acc
+        }
+        _ => bareiss(m, n).0,
+    }
+}
+
+/// How hard a pivot is to divide by: atoms force conjugate multiplications, then size.
+fn pivot_cost(p: &Poly) -> (bool, usize, i32) {
+    let atoms = p.contains_where(|v| v.is_algebraic());
+    let degree = p
+        .terms()
+        .iter()
+        .map(|t| t.0.total_degree())
+        .max()
+        .unwrap_or(0);
+    (atoms, p.len(), degree)
+}
+
+/// Fraction-free (Bareiss) elimination of a polynomial matrix with full pivoting (the simplest
+/// nonzero entry first): returns the determinant of a square matrix (zero when singular, and
+/// for non-square input) and the rank. Every quotient is exact in the ring of normal forms
+/// (Sylvester's identity), so no GCD is taken.
+fn bareiss(mut m: Vec<Vec<Poly>>, cols: usize) -> (Poly, usize) {
+    let rows = m.len();
+    let mut prev = Poly::one();
+    let mut negative = false;
+    let mut rank = 0;
+    for r in 0..rows.min(cols) {
+        let mut best: Option<(usize, usize, (bool, usize, i32))> = None;
+        for (i, row) in m.iter().enumerate().skip(r) {
+            for (j, e) in row.iter().enumerate().skip(r) {
+                if e.is_zero() {
+                    continue;
+                }
+                let c = pivot_cost(e);
+                if best.as_ref().map(|b| c < b.2).unwrap_or(true) {
+                    best = Some((i, j, c));
+                }
+            }
+        }
+        let Some((pi, pj, _)) = best else {
+            break;
+        };
+        if pi != r {
+            m.swap(pi, r);
+            negative = !negative;
+        }
+        if pj != r {
+            for row in m.iter_mut() {
+                row.swap(pj, r);
+            }
+            negative = !negative;
+        }
+        let piv = m[r][r].clone();
+        for i in r + 1..rows {
+            let f = std::mem::take(&mut m[i][r]);
+            if f.is_zero() {
+                // Row i only scales: (piv·m_ij) / prev.
+                for j in r + 1..cols {
+                    if !m[i][j].is_zero() {
+                        let v = &piv * &m[i][j];
+                        m[i][j] = divide(&v, &prev).expect("Bareiss quotients are exact");
+                    }
+                }
+                continue;
+            }
+            for j in r + 1..cols {
+                let v = &(&piv * &m[i][j]) - &(&f * &m[r][j]);
+                m[i][j] = if prev.is_one() || v.is_zero() {
+                    v
+                } else {
+                    divide(&v, &prev).expect("Bareiss quotients are exact")
+                };
+            }
+        }
+        prev = piv;
+        rank = r + 1;
+    }
+    let det = if rank == rows && rows == cols {
+        if negative {
+            -&prev
+        } else {
+            prev
+        }
+    } else {
+        Poly::zero()
+    };
+    (det, rank)
 }
 
 impl std::ops::Index<(usize, usize)> for Matrix {

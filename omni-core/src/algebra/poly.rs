@@ -134,7 +134,8 @@ impl Monomial {
             match v.role {
                 Role::Sin if e != 1 => return true,
                 Role::Sqrt => {
-                    if e != 1 {
+                    // √n is kept only for squarefree n ≥ 2 (√12 = 2√3, √1 = 1).
+                    if e != 1 || v.index < 2 || split_square(v.index as u64).0 != 1 {
                         return true;
                     }
                     sqrts += 1;
@@ -151,7 +152,7 @@ impl Monomial {
 /// Invariant (normal form): terms sorted by monomial in strictly increasing order, no zero
 /// coefficient, every monomial reduced (sin exponents 0/1, one √ atom at most with exponent 1).
 /// Hence two polynomials are equal as functions iff they are equal as structures.
-#[derive(Clone, PartialEq, Eq, Hash, Debug, Default)]
+#[derive(Clone, PartialEq, Eq, Hash, Default)]
 pub struct Poly {
     terms: Vec<(Monomial, Q)>,
 }
@@ -658,6 +659,87 @@ impl Poly {
             })
             .max()
     }
+}
+
+/// Debug output names variables by index (`v3`, `cos(v2)`, `√3`), since a polynomial carries
+/// no symbol table: `Poly(1 + 2*v0^2*v3)`.
+impl std::fmt::Debug for Poly {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Poly(")?;
+        if self.terms.is_empty() {
+            write!(f, "0")?;
+        }
+        for (k, (m, c)) in self.terms.iter().enumerate() {
+            if k > 0 {
+                write!(f, " + ")?;
+            }
+            write!(f, "{c}")?;
+            for &(v, e) in m.factors() {
+                let name = match v.role {
+                    Role::Real | Role::NonZero => format!("v{}", v.index),
+                    Role::Cos => format!("cos(v{})", v.index),
+                    Role::Sin => format!("sin(v{})", v.index),
+                    Role::Sqrt => format!("√{}", v.index),
+                };
+                if e == 1 {
+                    write!(f, "*{name}")?;
+                } else {
+                    write!(f, "*{name}^{e}")?;
+                }
+            }
+        }
+        write!(f, ")")
+    }
+}
+
+impl Poly {
+    /// A conjugate factor that removes one algebraic generator from `self`: for `sin q`, the
+    /// image under sin q ↦ −sin q; for square roots, the image under the automorphism √p ↦ −√p
+    /// of the smallest prime p in a radicand (it flips every √r with p | r). The product
+    /// `self · conjugate` is invariant, so it no longer involves that generator. `None` when
+    /// `self` has no algebraic atom.
+    pub fn rationalizing_conjugate(&self) -> Option<Poly> {
+        let atoms: Vec<Var> = self
+            .vars()
+            .into_iter()
+            .filter(|v| v.is_algebraic())
+            .collect();
+        if let Some(&s) = atoms.iter().find(|v| v.role == Role::Sin) {
+            return Some(self.flip(|m| m.exponent(s) % 2 != 0));
+        }
+        let prime = atoms
+            .iter()
+            .filter(|v| v.role == Role::Sqrt)
+            .map(|v| smallest_prime_factor(v.index as u64))
+            .min()?;
+        Some(self.flip(|m| {
+            m.factors()
+                .iter()
+                .any(|&(v, e)| v.role == Role::Sqrt && e % 2 != 0 && (v.index as u64) % prime == 0)
+        }))
+    }
+
+    /// Negates the terms whose monomial satisfies the predicate.
+    fn flip(&self, f: impl Fn(&Monomial) -> bool) -> Poly {
+        Poly {
+            terms: self
+                .terms
+                .iter()
+                .map(|(m, c)| (m.clone(), if f(m) { -c } else { c.clone() }))
+                .collect(),
+        }
+    }
+}
+
+fn smallest_prime_factor(n: u64) -> u64 {
+    let mut p = 2;
+    while p * p <= n {
+        if n % p == 0 {
+            return p;
+        }
+        p += 1;
+    }
+    n
 }
 
 impl From<Q> for Poly {

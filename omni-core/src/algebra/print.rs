@@ -62,6 +62,19 @@ impl<'a> Printer<'a> {
         if r.denom().is_one() {
             return self.poly(r.numer(), f);
         }
+        // Factor the numerator's monomial content out front: Λ⁻¹ν₂ν₃(1 + λ²ρ²)/(1 + 2λ²).
+        let content = monomial_content(r.numer());
+        if !content.is_one() && r.numer().len() > 1 {
+            let rest = r.numer().mul_monomial(&Poly::monomial_inverse(&content));
+            let head = self.term(&content, &Q::one(), f);
+            let inner = RatFunc::new(rest, r.denom().clone());
+            let body = self.print(&inner, f);
+            return match f {
+                Format::Ascii => format!("{head}*{body}"),
+                Format::Latex => format!("{head} {body}"),
+                Format::Unicode => format!("{head}·{body}"),
+            };
+        }
         let n = self.poly(r.numer(), f);
         let d = self.poly(r.denom(), f);
         match f {
@@ -286,6 +299,20 @@ impl<'a> Printer<'a> {
             }
         }
     }
+}
+
+/// The monomial dividing every term (minimal exponents of the plain variables).
+fn monomial_content(p: &Poly) -> Monomial {
+    let mut f = Vec::new();
+    for v in p.vars() {
+        if matches!(v.role, Role::Real | Role::NonZero) {
+            let e = p.min_degree(v).unwrap_or(0);
+            if e != 0 {
+                f.push((v, e));
+            }
+        }
+    }
+    Monomial::from_factors(f)
 }
 
 /// Prints a rational number in the given form.

@@ -15,10 +15,20 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 ///   coefficient;
 /// - `num` may carry negative exponents on `NonZero` variables only;
 /// - `num` and `den` have no common factor; zero is `0/1`.
-#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+#[derive(Clone, PartialEq, Eq, Hash)]
 pub struct RatFunc {
     num: Poly,
     den: Poly,
+}
+
+impl std::fmt::Debug for RatFunc {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.den.is_one() {
+            write!(f, "{:?}", self.num)
+        } else {
+            write!(f, "{:?} / {:?}", self.num, self.den)
+        }
+    }
 }
 
 impl Default for RatFunc {
@@ -116,11 +126,8 @@ impl RatFunc {
             };
         }
         let (mut num, mut den) = (num, den);
-        // Rationalize: multiply by the conjugate of each algebraic atom in the denominator.
-        while let Some(a) = den.vars().into_iter().find(|v| v.is_algebraic()) {
-            let d1 = den.coefficient(a, 1);
-            let d0 = den.coefficient(a, 0);
-            let conj = &d0 - &d1.mul_monomial(&Monomial::var(a, 1));
+        // Rationalize: multiply by conjugates until the denominator has no algebraic atom.
+        while let Some(conj) = den.rationalizing_conjugate() {
             num = &num * &conj;
             den = &den * &conj;
             assert!(

@@ -64,6 +64,67 @@ pub fn lie_bracket(spec: &ModelSpec, x: &[RatFunc], y: &[RatFunc]) -> Vec<RatFun
         .collect()
 }
 
+/// The Lie closure of a distribution: brackets are added while they raise the rank. A rise
+/// seen at a sample point is proved (the point rank is a lower bound of the generic rank);
+/// when no bracket raises the point rank, one symbolic rank of the set with all its brackets
+/// proves that the span is involutive, else the search continues symbolically.
+pub fn lie_closure(spec: &ModelSpec, mut fields: Vec<Vec<RatFunc>>) -> (Vec<Vec<RatFunc>>, usize) {
+    let n = spec.n();
+    let mut rank = rank_of(&fields);
+    let mut done: Vec<(usize, usize)> = Vec::new();
+    let mut symbolic = false;
+    loop {
+        let count = fields.len();
+        let mut pending: Vec<Vec<RatFunc>> = Vec::new();
+        let mut added = false;
+        for a in 0..count {
+            for b in a + 1..count {
+                if rank == n || done.contains(&(a, b)) {
+                    continue;
+                }
+                done.push((a, b));
+                let br = lie_bracket(spec, &fields[a], &fields[b]);
+                if br.iter().all(|e| e.is_zero()) {
+                    continue;
+                }
+                let mut trial = fields.clone();
+                trial.push(br.clone());
+                let rises = if symbolic {
+                    rank_of(&trial) > rank
+                } else {
+                    crate::algebra::modp::rank_lower_bound(&trial, 0)
+                        .map(|r| r > rank)
+                        .unwrap_or(false)
+                };
+                if rises {
+                    fields = trial;
+                    rank += 1;
+                    added = true;
+                } else {
+                    pending.push(br);
+                }
+            }
+        }
+        if rank == n {
+            break;
+        }
+        if !added {
+            if symbolic || pending.is_empty() {
+                break;
+            }
+            let mut all = fields.clone();
+            all.extend(pending.iter().cloned());
+            if rank_of(&all) == rank {
+                break;
+            }
+            // An unlucky sample point: redo the tests symbolically.
+            symbolic = true;
+            done.clear();
+        }
+    }
+    (fields, rank)
+}
+
 fn rank_of(fields: &[Vec<RatFunc>]) -> usize {
     if fields.is_empty() {
         return 0;
@@ -102,7 +163,11 @@ pub fn analyze(spec: &ModelSpec) -> ConstraintStructure {
     let kinv = block(&independent)
         .inverse()
         .expect("independent rows form an invertible block");
-    let w = block(&dependent).mul(&kinv);
+    let w = if dependent.is_empty() {
+        Matrix::zeros(0, m)
+    } else {
+        block(&dependent).mul(&kinv)
+    };
     let forms: Vec<Vec<RatFunc>> = dependent
         .iter()
         .enumerate()
@@ -182,40 +247,7 @@ pub fn analyze(spec: &ModelSpec) -> ConstraintStructure {
         })
         .collect();
 
-    // Lie closure of the distribution.
-    let mut fields: Vec<Vec<RatFunc>> = (0..m).map(|a| v.column(a)).collect();
-    let mut rank = rank_of(&fields);
-    let mut done: Vec<(usize, usize)> = Vec::new();
-    loop {
-        let mut added = false;
-        let count = fields.len();
-        'outer: for a in 0..count {
-            for b in a + 1..count {
-                if done.contains(&(a, b)) {
-                    continue;
-                }
-                done.push((a, b));
-                if rank == n {
-                    break 'outer;
-                }
-                let br = lie_bracket(spec, &fields[a], &fields[b]);
-                if br.iter().all(|e| e.is_zero()) {
-                    continue;
-                }
-                let mut trial = fields.clone();
-                trial.push(br);
-                let rk = rank_of(&trial);
-                if rk > rank {
-                    fields = trial;
-                    rank = rk;
-                    added = true;
-                }
-            }
-        }
-        if !added || rank == n {
-            break;
-        }
-    }
+    let (_, rank) = lie_closure(spec, (0..m).map(|a| v.column(a)).collect());
     ConstraintStructure {
         independent,
         forms,

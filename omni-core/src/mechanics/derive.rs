@@ -11,7 +11,7 @@
 use super::constraints::{self, ConstraintStructure};
 use super::integrals::{self, FirstIntegral, InvariantMeasure};
 use super::spec::ModelSpec;
-use crate::algebra::{Matrix, RatFunc, Var};
+use crate::algebra::{Matrix, Poly, RatFunc, Var};
 use std::fmt;
 
 /// The exact equations of motion of a model and everything derived on the way.
@@ -37,6 +37,9 @@ pub struct Equations {
     pub rhs: Vec<RatFunc>,
     /// ν̇ = A⁻¹F.
     pub acceleration: Vec<RatFunc>,
+    /// ν̇ over one common denominator, `(N, D)` with ν̇_k = N_k / D (not reduced): the form
+    /// the exact time derivatives use.
+    pub acceleration_common: (Vec<Poly>, Poly),
     /// The energy (Jacobi integral) Σ q̇ ∂L/∂q̇ − L at q̇ = V(q)ν, not normalized.
     pub energy: RatFunc,
     /// First integrals proved along the equations.
@@ -185,9 +188,13 @@ pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
         })
         .collect();
     let rhs: Vec<RatFunc> = rhs_raw.iter().map(|e| e / norm).collect();
-    let acceleration = mass_matrix
-        .solve(&rhs)
+    let (acc_num, acc_den) = mass_matrix
+        .solve_common(&rhs)
         .ok_or(DeriveError::SingularMassMatrix)?;
+    let acceleration: Vec<RatFunc> = acc_num
+        .iter()
+        .map(|n| RatFunc::new(n.clone(), acc_den.clone()))
+        .collect();
 
     let mut energy = RatFunc::zero();
     for i in 0..n {
@@ -206,6 +213,7 @@ pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
         mass_matrix,
         rhs,
         acceleration,
+        acceleration_common: (acc_num, acc_den),
         energy,
         first_integrals: Vec::new(),
         invariant_measure: None,
@@ -236,20 +244,33 @@ fn check_mass_matrix(spec: &ModelSpec, a: &Matrix) -> Result<(), DeriveError> {
 }
 
 impl Equations {
-    /// d/dt of a function of (q, ν) along the equations: ∇_ν f · A⁻¹F + ∇_q f · V(q)ν.
+    /// d/dt of a function of (q, ν) along the equations: ∇_ν f · A⁻¹F + ∇_q f · V(q)ν,
+    /// accumulated over the common denominator of ν̇ and reduced once.
     pub fn time_derivative(&self, f: &RatFunc) -> RatFunc {
         let spec = &self.spec;
-        let mut acc = RatFunc::zero();
-        for a in 0..spec.m() {
-            let d = f.diff_var(spec.nu(a));
-            if !d.is_zero() {
-                acc = &acc + &(&d * &self.acceleration[a]);
-            }
-        }
+        let (nums, den) = &self.acceleration_common;
+        let mut q_part = RatFunc::zero();
         for i in 0..spec.n() {
             let d = f.diff_symbol(spec.coordinates[i]);
             if !d.is_zero() {
-                acc = &acc + &(&d * &spec.velocity_in_nu(i));
+                q_part = &q_part + &(&d * &spec.velocity_in_nu(i));
+            }
+        }
+        let grads: Vec<RatFunc> = (0..spec.m()).map(|a| f.diff_var(spec.nu(a))).collect();
+        if grads.iter().all(|g| g.denom().is_one()) && q_part.denom().is_one() {
+            // Σ_a ∂f/∂ν_a N_a + D (∇_q f · Vν), over D.
+            let mut num = q_part.numer() * den;
+            for (g, n) in grads.iter().zip(nums) {
+                if !g.is_zero() && !n.is_zero() {
+                    num = &num + &(g.numer() * n);
+                }
+            }
+            return RatFunc::new(num, den.clone());
+        }
+        let mut acc = q_part;
+        for (g, a) in grads.iter().zip(&self.acceleration) {
+            if !g.is_zero() {
+                acc = &acc + &(g * a);
             }
         }
         acc

@@ -94,7 +94,23 @@ pub fn first_integrals(eq: &Equations) -> Vec<FirstIntegral> {
     }
     let m = spec.m();
     let momenta: Vec<RatFunc> = (0..m).map(|a| eq.lagrangian.diff_var(spec.nu(a))).collect();
-    let g: Vec<RatFunc> = momenta.iter().map(|p| eq.time_derivative(p)).collect();
+    // d/dt ∂L*/∂ν_k by Tatarinov's identity, A ν̇ = F: norm·F_k + Σ_i (Vν)_i ∂²L*/∂q_i∂ν_k —
+    // polynomial when F is, with no A⁻¹. Each integral found is then proved with the full
+    // time derivative along the equations.
+    let g: Vec<RatFunc> = momenta
+        .iter()
+        .zip(&eq.rhs)
+        .map(|(p, f)| {
+            let mut acc = f * &spec.normalization;
+            for i in 0..spec.n() {
+                let d = p.diff_symbol(spec.coordinates[i]);
+                if !d.is_zero() {
+                    acc = &acc + &(&d * &spec.velocity_in_nu(i));
+                }
+            }
+            acc
+        })
+        .collect();
     let state = |v: Var| !spec.is_parameter_var(v);
     let mat = coefficient_matrix(&g, &state);
     let basis = if mat.nrows() == 0 {
@@ -147,14 +163,30 @@ pub fn invariant_measure(eq: &Equations) -> Option<InvariantMeasure> {
     if eq.acceleration.iter().any(on_q) {
         return None;
     }
-    let f = &eq.acceleration;
-    let mut div = RatFunc::zero();
-    for k in 0..m {
-        div = &div + &f[k].diff_var(spec.nu(k));
+    // With ν̇_k = N_k/D (D free of ν), div(ρf)/ρ = 0 times D·∏ν is the polynomial identity
+    // Σ_k a_k N_k ∏_{j≠k} ν_j + (Σ_k ∂N_k/∂ν_k) ∏_j ν_j = 0, linear in the exponents a.
+    let (nums, den) = &eq.acceleration_common;
+    if den.contains_where(|v| spec.is_pseudovelocity_var(v)) {
+        return None;
     }
-    // Σ_k a_k f_k/ν_k = −div f, linear in a.
-    let mut cols: Vec<RatFunc> = (0..m).map(|k| &f[k] / &RatFunc::var(spec.nu(k))).collect();
-    cols.push(div.clone());
+    let nu: Vec<Poly> = (0..m).map(|k| Poly::var(spec.nu(k))).collect();
+    let prod_except = |skip: Option<usize>| {
+        let mut p = Poly::one();
+        for (j, v) in nu.iter().enumerate() {
+            if Some(j) != skip {
+                p = &p * v;
+            }
+        }
+        p
+    };
+    let mut divergence = Poly::zero();
+    for k in 0..m {
+        divergence = &divergence + &nums[k].diff_var(spec.nu(k));
+    }
+    let mut cols: Vec<RatFunc> = (0..m)
+        .map(|k| RatFunc::from(&nums[k] * &prod_except(Some(k))))
+        .collect();
+    cols.push(RatFunc::from(&divergence * &prod_except(None)));
     let state = |v: Var| !spec.is_parameter_var(v);
     let mat = coefficient_matrix(&cols, &state);
     let basis = mat.null_space();
@@ -162,12 +194,14 @@ pub fn invariant_measure(eq: &Equations) -> Option<InvariantMeasure> {
     let scale = particular[m].recip()?;
     let exponents: Vec<RatFunc> = particular[..m].iter().map(|x| x * &scale).collect();
     let free_directions = basis.len() - 1;
-    let mut check = div;
+    // div(ρf)/ρ = div f + Σ_k a_k f_k/ν_k = (Σ_k a_k C_k + C_m) / (D ∏ν), evaluated exactly.
+    let mut scaled = cols[m].clone();
     for k in 0..m {
         if !exponents[k].is_zero() {
-            check = &check + &(&exponents[k] * &cols[k]);
+            scaled = &scaled + &(&exponents[k] * &cols[k]);
         }
     }
+    let check = &scaled / &RatFunc::from(den * &prod_except(None));
     Some(InvariantMeasure {
         exponents,
         free_directions,

@@ -1,0 +1,103 @@
+//! The `omni` binary end to end: `models`, `derive` of a built-in model and of a user's file,
+//! and errors with file, line and column.
+
+use crate::common::snapshot;
+use std::process::Command;
+
+fn omni(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_omni"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the omni binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).expect("UTF-8 output"),
+        String::from_utf8(out.stderr).expect("UTF-8 output"),
+    )
+}
+
+#[test]
+fn models_lists_the_builtin_models() {
+    let (code, out, _) = omni(&["models"]);
+    assert_eq!(code, 0);
+    assert!(out.starts_with("omniwheel "), "{out}");
+}
+
+#[test]
+fn derive_omniwheel_json() {
+    let (code, out, err) = omni(&["derive", "omniwheel", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    let m = &v["models"][0];
+    let keys: Vec<&str> = m
+        .as_object()
+        .expect("object")
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
+    assert_eq!(
+        &keys[..4],
+        &["name", "parameters", "coordinates", "pseudovelocities"],
+        "documented key order"
+    );
+    assert_eq!(m["rhs"][0], "nu2*nu3/Lambda");
+    snapshot!("cli-derive-omniwheel-json", out);
+}
+
+#[test]
+fn derive_without_arguments_is_the_main_job() {
+    let (code, out, _) = omni(&[]);
+    assert_eq!(code, 0);
+    assert_eq!(
+        out,
+        omni::report::text(<omni::models::OmniVehicle as omni::NonholonomicModel>::equations())
+    );
+}
+
+#[test]
+fn derive_latex_is_deterministic() {
+    let (c1, a, _) = omni(&["derive", "omniwheel", "--format", "latex"]);
+    let (c2, b, _) = omni(&["derive", "omniwheel", "--format", "latex"]);
+    assert_eq!((c1, c2), (0, 0));
+    assert_eq!(a, b);
+    assert!(a.contains("\\begin{align*}"));
+    snapshot!("cli-derive-omniwheel-latex", a);
+}
+
+#[test]
+fn a_user_file_derives_as_the_compiler_does() {
+    // The fixture is compiled into this test binary by the derive; the CLI parses the file.
+    let (code, out, err) = omni(&["derive", "tests/fixtures/sleigh.rs", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let cli: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    let compiled = omni::report::json(&[
+        <crate::sleigh_fixture::Sleigh as omni::NonholonomicModel>::equations(),
+    ]);
+    assert_eq!(cli, compiled);
+    let (code, out, _) = omni(&["derive", "tests/fixtures/sleigh.rs", "--model", "Sleigh"]);
+    assert_eq!(code, 0);
+    assert!(out.starts_with("model sleigh (Sleigh)"));
+}
+
+#[test]
+fn a_bad_file_reports_file_line_and_column() {
+    let (code, out, err) = omni(&["derive", "tests/fixtures/bad.rs"]);
+    assert_eq!(code, 1);
+    assert!(out.is_empty());
+    assert!(
+        err.contains("error: unknown symbol `J` in the kinetic energy"),
+        "{err}"
+    );
+    assert!(err.contains("--> tests/fixtures/bad.rs:8:50"), "{err}");
+}
+
+#[test]
+fn unknown_model_and_missing_selection() {
+    let (code, _, err) = omni(&["derive", "no-such-model"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("neither a built-in model"), "{err}");
+    let (code, _, err) = omni(&["derive", "tests/fixtures/sleigh.rs", "--model", "Other"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no model named `Other`"), "{err}");
+}

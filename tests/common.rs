@@ -1,0 +1,38 @@
+//! Shared helpers: snapshot settings bound to the top-level `snapshots/`, and parsing of
+//! formulas transcribed from the paper.
+
+use omni::core::algebra::{parse_str, Matrix, RatFunc, Scope, Symbols};
+
+/// insta settings with the absolute snapshot path `snapshots/` (insta resolves relative paths
+/// from the test file's folder) and names chosen by the test, not the module path.
+pub fn settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    s.set_prepend_module_to_snapshot(false);
+    s.set_omit_expression(true);
+    s
+}
+
+/// Asserts a text snapshot stored as `snapshots/<name>.snap`.
+macro_rules! snapshot {
+    ($name:expr, $value:expr) => {
+        $crate::common::settings().bind(|| insta::assert_snapshot!($name, $value))
+    };
+}
+pub(crate) use snapshot;
+
+/// A formula in the ASCII form over a model's symbols (printed formulas are transcribed as
+/// printed, then parsed; the derivation is compared with the result).
+pub fn formula(symbols: &Symbols, text: &str) -> RatFunc {
+    parse_str(text, &Scope::everything(symbols))
+        .unwrap_or_else(|e| panic!("transcription `{text}` does not parse: {e}"))
+}
+
+/// A matrix of formulas.
+pub fn matrix(symbols: &Symbols, rows: &[&[&str]]) -> Matrix {
+    Matrix::from_rows(
+        rows.iter()
+            .map(|r| r.iter().map(|t| formula(symbols, t)).collect())
+            .collect(),
+    )
+}

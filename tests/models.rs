@@ -1,0 +1,257 @@
+//! A family of models written with the derive: the two derivations agree exactly on each,
+//! known results are reproduced, and the generated code agrees with exact evaluation.
+
+use crate::common::formula;
+use crate::numeric::check_generated;
+use omni::core::algebra::RatFunc;
+use omni::core::mechanics::{lagrange, IntegralKind};
+use omni::models::OmniVehicle;
+use omni::{Equations, NonholonomicModel};
+
+/// The Chaplygin sleigh: blade at (x, y) along the body axis, centre of mass at distance a.
+#[derive(NonholonomicModel)]
+#[model(
+    name = "chaplygin-sleigh",
+    coordinates(x, y, theta),
+    pseudovelocities(v, omega),
+    kinematics(x = cos(theta)*v, y = sin(theta)*v, theta = omega),
+    kinetic_energy = m/2*((dot(x) - a*sin(theta)*dot(theta))^2
+        + (dot(y) + a*cos(theta)*dot(theta))^2) + I/2*dot(theta)^2,
+)]
+struct Sleigh {
+    #[param(positive)]
+    m: f64,
+    #[param(positive)]
+    a: f64,
+    #[param(symbol = "I", positive)]
+    inertia: f64,
+}
+
+/// A vertical disk rolling on a plane: two pseudovelocities, two nonholonomic constraints.
+#[derive(NonholonomicModel)]
+#[model(
+    coordinates(x, y, phi, theta),
+    pseudovelocities(w1, w2),
+    kinematics(phi = w1, theta = w2),
+    constraint_matrix(x, y) = [[R*cos(theta), 0], [R*sin(theta), 0]],
+    kinetic_energy = (m*(dot(x)^2 + dot(y)^2) + Ia*dot(phi)^2 + Ib*dot(theta)^2)/2,
+)]
+struct RollingDisk {
+    #[param(positive)]
+    m: f64,
+    #[param(symbol = "R", positive)]
+    radius: f64,
+    #[param(symbol = "Ia", positive)]
+    ia: f64,
+    #[param(symbol = "Ib", positive)]
+    ib: f64,
+}
+
+/// The sleigh with its blade velocity measured along the fixed X axis: ẏ = tan θ ẋ. The mass
+/// matrix depends on θ, with cos θ in denominators.
+#[derive(NonholonomicModel)]
+#[model(
+    coordinates(x, y, theta),
+    pseudovelocities(u, w),
+    kinematics(x = u, y = sin(theta)/cos(theta)*u, theta = w),
+    kinetic_energy = m/2*(dot(x)^2 + dot(y)^2) + I/2*dot(theta)^2,
+)]
+struct FixedFrameSleigh {
+    #[param(positive)]
+    m: f64,
+    #[param(symbol = "I", positive)]
+    inertia: f64,
+}
+
+/// The omniwheel vehicle on a plane inclined along y: L* depends on q through U = M g_s y.
+#[derive(NonholonomicModel)]
+#[model(
+    coordinates(x, y, theta, chi1, chi2, chi3),
+    pseudovelocities(nu1, nu2, nu3),
+    kinematics(
+        x = R*cos(theta)*nu1 - R*sin(theta)*nu2,
+        y = R*sin(theta)*nu1 + R*cos(theta)*nu2,
+        theta = nu3/Lambda,
+    ),
+    constraint_matrix(chi1, chi2, chi3) = [[0, 1, sigma], [-1, 0, rho], [0, -1, sigma]],
+    kinetic_energy = M*R^2/2*(dot(x)^2/R^2 + dot(y)^2/R^2 + Lambda^2*dot(theta)^2
+        + lambda^2*(dot(chi1)^2 + dot(chi2)^2 + dot(chi3)^2)),
+    potential_energy = M*g_s*y,
+    normalize = M*R^2,
+)]
+struct InclinedOmni {
+    #[param(positive)]
+    lambda: f64,
+    #[param(symbol = "Lambda", positive)]
+    big_lambda: f64,
+    rho: f64,
+    sigma: f64,
+    #[param(symbol = "M", positive)]
+    mass: f64,
+    #[param(symbol = "R", positive)]
+    radius: f64,
+    #[param(positive)]
+    g_s: f64,
+}
+
+fn oracle_agrees(eq: &Equations) {
+    let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
+    assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
+    assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+}
+
+#[test]
+fn tatarinov_and_lagrange_agree_on_every_model() {
+    oracle_agrees(OmniVehicle::equations());
+    oracle_agrees(Sleigh::equations());
+    oracle_agrees(RollingDisk::equations());
+    oracle_agrees(FixedFrameSleigh::equations());
+    oracle_agrees(InclinedOmni::equations());
+}
+
+#[test]
+fn chaplygin_sleigh_textbook_equations() {
+    // m v̇ = m a ω², (I + m a²) ω̇ = −m a v ω.
+    let eq = Sleigh::equations();
+    let s = &eq.spec.symbols;
+    assert_eq!(eq.mass_matrix[(0, 0)], formula(s, "m"));
+    assert_eq!(eq.mass_matrix[(1, 1)], formula(s, "I + m*a^2"));
+    assert!(eq.mass_matrix[(0, 1)].is_zero());
+    assert_eq!(
+        eq.rhs,
+        vec![formula(s, "m*a*omega^2"), formula(s, "-m*a*v*omega")]
+    );
+    assert!(eq
+        .first_integrals
+        .iter()
+        .any(|i| i.kind == IntegralKind::Energy));
+    // Two constraints removed from three coordinates by one nonholonomic constraint.
+    assert_eq!(
+        (eq.constraints.holonomic, eq.constraints.nonholonomic),
+        (0, 1)
+    );
+}
+
+#[test]
+fn rolling_disk_integrals_and_constraints() {
+    let eq = RollingDisk::equations();
+    let s = &eq.spec.symbols;
+    assert!(eq.rhs.iter().all(RatFunc::is_zero));
+    let linear: Vec<&RatFunc> = eq
+        .first_integrals
+        .iter()
+        .filter(|i| i.kind == IntegralKind::Linear)
+        .map(|i| &i.expr)
+        .collect();
+    assert_eq!(
+        linear,
+        vec![&formula(s, "(m*R^2 + Ia)*w1"), &formula(s, "Ib*w2")]
+    );
+    assert_eq!(
+        (eq.constraints.holonomic, eq.constraints.nonholonomic),
+        (0, 2)
+    );
+}
+
+#[test]
+fn fixed_frame_sleigh_has_a_configuration_dependent_mass_matrix() {
+    let eq = FixedFrameSleigh::equations();
+    let s = &eq.spec.symbols;
+    assert_eq!(eq.mass_matrix[(0, 0)], formula(s, "m/cos(theta)^2"));
+    assert!(
+        eq.invariant_measure.is_none(),
+        "the reduced system is not closed in ν"
+    );
+    assert!(eq
+        .first_integrals
+        .iter()
+        .any(|i| i.kind == IntegralKind::Energy));
+}
+
+#[test]
+fn inclined_plane_energy_includes_the_potential() {
+    let eq = InclinedOmni::equations();
+    let s = &eq.spec.symbols;
+    let a3 = "(1 + (2*sigma^2 + rho^2)*lambda^2)";
+    // The free vehicle's inertia; gravity adds −g_s/R ∂y/∂ν to F (normalized by MR²).
+    assert_eq!(
+        eq.mass_matrix,
+        crate::common::matrix(
+            s,
+            &[
+                &["1 + lambda^2", "0", "-rho*lambda^2"],
+                &["0", "1 + 2*lambda^2", "0"],
+                &["-rho*lambda^2", "0", a3],
+            ]
+        )
+    );
+    assert_eq!(
+        eq.rhs,
+        vec![
+            formula(s, "nu2*nu3/Lambda - g_s*sin(theta)/R"),
+            formula(s, "-nu1*nu3/Lambda - g_s*cos(theta)/R"),
+            RatFunc::zero()
+        ]
+    );
+    let energy = eq
+        .first_integrals
+        .iter()
+        .find(|i| i.kind == IntegralKind::Energy)
+        .expect("energy is conserved");
+    let kinetic = formula(
+        s,
+        &format!("M*R^2/2*((1 + lambda^2)*nu1^2 + (1 + 2*lambda^2)*nu2^2 + {a3}*nu3^2 - 2*rho*lambda^2*nu1*nu3)"),
+    );
+    assert_eq!(energy.expr, &kinetic + &formula(s, "M*g_s*y"));
+    assert!(energy.derivative.is_zero());
+}
+
+#[test]
+fn generated_code_agrees_with_exact_evaluation() {
+    let omni = OmniVehicle {
+        lambda: 0.1,
+        big_lambda: 1.2,
+        rho: 0.5,
+        sigma: 0.8,
+        mass: 2.5,
+        radius: 0.3,
+    };
+    check_generated(&omni, 1, 64);
+    check_generated(
+        &Sleigh {
+            m: 1.5,
+            a: 0.25,
+            inertia: 0.75,
+        },
+        2,
+        64,
+    );
+    check_generated(
+        &RollingDisk {
+            m: 2.0,
+            radius: 0.5,
+            ia: 0.3,
+            ib: 0.15,
+        },
+        3,
+        64,
+    );
+    check_generated(
+        &FixedFrameSleigh {
+            m: 1.25,
+            inertia: 0.5,
+        },
+        4,
+        64,
+    );
+    let inclined = InclinedOmni {
+        lambda: 0.35,
+        big_lambda: 0.9,
+        rho: -0.4,
+        sigma: 0.6,
+        mass: 3.0,
+        radius: 0.2,
+        g_s: 4.9,
+    };
+    check_generated(&inclined, 5, 64);
+}
