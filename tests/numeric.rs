@@ -1,7 +1,7 @@
 //! Generated `f64` code against exact evaluation of the derived expressions.
 
 use num_bigint::BigInt;
-use num_rational::BigRational;
+
 use num_traits::ToPrimitive;
 use omni::core::algebra::{RatFunc, Role, SymbolKind, Var, Q};
 use omni::NonholonomicModel;
@@ -42,7 +42,7 @@ pub fn random_point<M: NonholonomicModel>(model: &M, rng: &mut Lcg) -> Point {
     let params: Vec<Q> = model
         .parameter_values()
         .iter()
-        .map(|&x| BigRational::from_float(x).expect("finite parameter"))
+        .map(|&x| Q::from_float(x).expect("finite parameter"))
         .collect();
     let n = spec.n();
     let ts: Vec<Q> = (0..n).map(|_| rng.dyadic()).collect();
@@ -77,7 +77,7 @@ pub fn random_point<M: NonholonomicModel>(model: &M, rng: &mut Lcg) -> Point {
                 match v.role {
                     Role::Cos => cos[i].clone(),
                     Role::Sin => sin[i].clone(),
-                    _ => BigRational::from_float(angles[i]).expect("finite"),
+                    _ => Q::from_float(angles[i]).expect("finite"),
                 }
             }
             SymbolKind::Pseudovelocity => {

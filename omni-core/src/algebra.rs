@@ -8,6 +8,7 @@ pub mod parse;
 pub mod poly;
 pub mod print;
 pub mod ratfunc;
+pub mod rational;
 pub mod sign;
 pub mod var;
 

@@ -99,6 +99,12 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
     let c = gcd(&ca, &cb);
     let pa = divide_coeffs(&ua, &ca);
     let pb = divide_coeffs(&ub, &cb);
+    // Most gcds are trivial: coprime images mod p at a point where both leading coefficients
+    // survive prove that the gcd has degree 0 in x (the image of the gcd divides both images
+    // and keeps its degree), so it is the gcd of the contents.
+    if coprime_images(&pa, &pb) {
+        return normalize(c);
+    }
     let g = prs_gcd(pa, pb);
     normalize(&from_univariate(&g, x) * &c)
 }
@@ -126,6 +132,27 @@ fn gcd_over(p: &Poly, keep: &std::collections::BTreeSet<Var>, other: &Poly) -> P
     gcd(&g, other)
 }
 
+/// Whether two univariate polynomials (coefficients in the other variables) have coprime images
+/// mod p at a sample point where both leading coefficients are nonzero. `true` proves that
+/// their gcd is free of the main variable; `false` proves nothing.
+fn coprime_images(a: &[Poly], b: &[Poly]) -> bool {
+    use super::modp;
+    for salt in 0..2u64 {
+        let at = |v: Var| modp::sample(v, 101 + salt);
+        let image = |c: &[Poly]| -> Option<Vec<u64>> {
+            c.iter().map(|p| modp::eval_poly(p, &at)).collect()
+        };
+        let (Some(ia), Some(ib)) = (image(a), image(b)) else {
+            return false;
+        };
+        if ia.last() == Some(&0) || ib.last() == Some(&0) {
+            continue;
+        }
+        return modp::univariate_gcd_degree(ia, ib) == 0;
+    }
+    false
+}
+
 fn content(c: &[Poly]) -> Poly {
     let mut g = Poly::zero();
     for p in c {
@@ -146,12 +173,27 @@ fn divide_coeffs(c: &[Poly], d: &Poly) -> Vec<Poly> {
         .collect()
 }
 
+/// The primitive part of a univariate polynomial over the ring of the other variables: divided
+/// by the gcd of its coefficients, and by its numeric content, so that the integers of a
+/// remainder sequence stay small.
 fn primitive(c: Vec<Poly>) -> Vec<Poly> {
     let g = content(&c);
-    if g.is_one() || g.is_zero() {
+    let c = if g.is_one() || g.is_zero() {
+        c
+    } else {
+        divide_coeffs(&c, &g)
+    };
+    // The numeric content: one rational dividing every coefficient of every term.
+    let mut all = Vec::new();
+    for p in &c {
+        all.extend(p.terms().iter().cloned());
+    }
+    let (k, _) = Poly::from_terms(all).primitive_integer();
+    if k.is_zero() || k.is_one() {
         return c;
     }
-    divide_coeffs(&c, &g)
+    let inv = k.recip();
+    c.iter().map(|p| p.scale(&inv)).collect()
 }
 
 /// GCD of two primitive univariate polynomials (coefficients in the ring of the other

@@ -59,8 +59,8 @@ fn small_residue(n: &BigInt) -> u64 {
 
 /// A rational mod p (`None` when p divides the denominator).
 pub fn rational(c: &Q) -> Option<u64> {
-    let d = small_residue(c.denom());
-    let n = small_residue(c.numer());
+    let d = small_residue(&c.denom());
+    let n = small_residue(&c.numer());
     if d == 1 {
         return Some(n);
     }
@@ -142,6 +142,42 @@ pub fn rank(mut m: Vec<Vec<u64>>) -> usize {
         }
     }
     r
+}
+
+/// The degree of the gcd of two univariate polynomials mod p (coefficients by ascending degree).
+pub fn univariate_gcd_degree(mut a: Vec<u64>, mut b: Vec<u64>) -> usize {
+    let trim = |v: &mut Vec<u64>| {
+        while v.len() > 1 && v.last() == Some(&0) {
+            v.pop();
+        }
+    };
+    trim(&mut a);
+    trim(&mut b);
+    loop {
+        if b.len() == 1 && b[0] == 0 {
+            return a.len() - 1;
+        }
+        if a.len() < b.len() {
+            std::mem::swap(&mut a, &mut b);
+            continue;
+        }
+        // a ← a mod b
+        let ib = inv(*b.last().expect("nonempty")).expect("nonzero leading coefficient");
+        while a.len() >= b.len() && !(a.len() == 1 && a[0] == 0) {
+            let shift = a.len() - b.len();
+            let f = mul(*a.last().expect("nonempty"), ib);
+            for (i, &bc) in b.iter().enumerate() {
+                let sub = mul(f, bc);
+                a[i + shift] = add(a[i + shift], P - sub);
+            }
+            a.pop();
+            if a.is_empty() {
+                a.push(0);
+            }
+            trim(&mut a);
+        }
+        std::mem::swap(&mut a, &mut b);
+    }
 }
 
 /// Residues of a matrix of rational functions at a sample point; `None` at a pole or when an

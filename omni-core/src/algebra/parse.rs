@@ -18,7 +18,7 @@ use super::poly::{Monomial, Poly, Q};
 use super::ratfunc::RatFunc;
 use super::var::{Role, SymbolKind, Symbols, Var};
 use num_bigint::BigInt;
-use num_traits::{One, Signed, ToPrimitive};
+use num_traits::{One, ToPrimitive};
 use proc_macro2::Span;
 use syn::parse::{ParseStream, Parser};
 use syn::{Ident, LitFloat, LitInt, Token};

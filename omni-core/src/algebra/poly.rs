@@ -3,20 +3,19 @@
 use super::var::{Role, Var};
 use num_bigint::BigInt;
 use num_integer::Integer;
-use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+
+use num_traits::{One, Zero};
 use std::collections::BTreeSet;
 use std::ops::{Add, Mul, Neg, Sub};
 
-/// Exact rational numbers, the coefficient field.
-pub type Q = BigRational;
+pub use super::rational::Q;
 
 /// The rational number `n/d`.
 ///
 /// # Panics
 /// If `d` is zero.
 pub fn q(n: i64, d: i64) -> Q {
-    Q::new(BigInt::from(n), BigInt::from(d))
+    Q::from_i128(n as i128, d as i128)
 }
 
 /// Variables with their exponents.
@@ -604,7 +603,7 @@ impl Poly {
         }
         let mut den_lcm = BigInt::one();
         for (_, c) in &self.terms {
-            den_lcm = den_lcm.lcm(c.denom());
+            den_lcm = den_lcm.lcm(&c.denom());
         }
         let mut num_gcd = BigInt::zero();
         for (_, c) in &self.terms {

@@ -318,7 +318,7 @@ fn monomial_content(p: &Poly) -> Monomial {
 /// Prints a rational number in the given form.
 pub fn print_rational(c: &Q, f: Format) -> String {
     let (n, d) = (c.numer(), c.denom());
-    if d == &BigInt::one() {
+    if d == BigInt::one() {
         return n.to_string();
     }
     match f {

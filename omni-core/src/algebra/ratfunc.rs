@@ -170,6 +170,41 @@ impl RatFunc {
         }
     }
 
+    /// `num / den` where every common factor of `num` and `den` divides `candidate`, and `den`
+    /// is already atom-free, polynomial and free of monomial factors in invertible variables
+    /// (a product of canonical denominators): only gcd(num, candidate) is computed.
+    fn from_parts_dividing(num: Poly, den: Poly, candidate: Option<&Poly>) -> RatFunc {
+        if num.is_zero() {
+            return RatFunc::zero();
+        }
+        let (mut num, mut den) = (num, den);
+        if let Some(c) = candidate.filter(|c| !c.is_constant()) {
+            let shift = Poly::monomial_inverse(&num.nonzero_monomial_content());
+            let shifted = num.mul_monomial(&shift);
+            let mut g = c.clone();
+            for part in algebraic_parts(&shifted) {
+                g = gcd(&g, &part);
+                if g.is_one() {
+                    break;
+                }
+            }
+            if !g.is_constant() {
+                let reduced = div_exact(&shifted, &g).expect("gcd divides the numerator");
+                num = reduced.mul_monomial(&Poly::monomial_inverse(&shift));
+                den = div_exact(&den, &g).expect("gcd divides the denominator");
+            }
+        }
+        if den.is_constant() {
+            let c = den.as_constant().expect("constant");
+            return RatFunc::from(num.scale(&c.recip()));
+        }
+        let (c, pp) = den.primitive_integer();
+        RatFunc {
+            num: num.scale(&c.recip()),
+            den: pp,
+        }
+    }
+
     /// `self / o`, or `None` when `o` is zero.
     pub fn checked_div(&self, o: &RatFunc) -> Option<RatFunc> {
         if o.is_zero() {
@@ -354,21 +389,46 @@ impl Add for &RatFunc {
         if o.is_zero() {
             return self.clone();
         }
+        // Henrici's sum: with g = gcd(b, d), a/b + c/d = (a·d/g + c·b/g) / (b·d/g), and a common
+        // factor of that numerator and denominator can only divide g.
         if self.den == o.den {
             if self.den.is_one() {
                 return RatFunc::from(&self.num + &o.num);
             }
-            return RatFunc::new(&self.num + &o.num, self.den.clone());
+            return RatFunc::from_parts_dividing(
+                &self.num + &o.num,
+                self.den.clone(),
+                Some(&self.den),
+            );
         }
         if o.den.is_one() {
-            return RatFunc::new(&self.num + &(&o.num * &self.den), self.den.clone());
+            return RatFunc::from_parts_dividing(
+                &self.num + &(&o.num * &self.den),
+                self.den.clone(),
+                None,
+            );
         }
         if self.den.is_one() {
-            return RatFunc::new(&(&self.num * &o.den) + &o.num, o.den.clone());
+            return RatFunc::from_parts_dividing(
+                &(&self.num * &o.den) + &o.num,
+                o.den.clone(),
+                None,
+            );
         }
-        RatFunc::new(
-            &(&self.num * &o.den) + &(&o.num * &self.den),
-            &self.den * &o.den,
+        let g = gcd(&self.den, &o.den);
+        if g.is_one() {
+            return RatFunc::from_parts_dividing(
+                &(&self.num * &o.den) + &(&o.num * &self.den),
+                &self.den * &o.den,
+                None,
+            );
+        }
+        let b1 = div_exact(&self.den, &g).expect("gcd divides");
+        let d1 = div_exact(&o.den, &g).expect("gcd divides");
+        RatFunc::from_parts_dividing(
+            &(&self.num * &d1) + &(&o.num * &b1),
+            &(&b1 * &d1) * &g,
+            Some(&g),
         )
     }
 }
@@ -399,7 +459,21 @@ impl Mul for &RatFunc {
         if self.den.is_one() && o.den.is_one() {
             return RatFunc::from(&self.num * &o.num);
         }
-        RatFunc::new(&self.num * &o.num, &self.den * &o.den)
+        // Products of atoms reduce (sin² = 1 − cos²) and can meet a rationalized denominator:
+        // then only the full normalization is canonical.
+        let atoms = |p: &Poly| p.contains_where(|v| v.is_algebraic());
+        if atoms(&self.num) && atoms(&o.num) {
+            return RatFunc::new(&self.num * &o.num, &self.den * &o.den);
+        }
+        // (a/b)(c/d) with a/b, c/d reduced: a common factor of ac and bd divides gcd(a, d)·gcd(c, b).
+        // Cancel against each denominator separately (smaller gcds than one big one).
+        let (x, y) = (
+            RatFunc::from_parts_dividing(self.num.clone(), o.den.clone(), Some(&o.den)),
+            RatFunc::from_parts_dividing(o.num.clone(), self.den.clone(), Some(&self.den)),
+        );
+        let num = &x.num * &y.num;
+        let den = &x.den * &y.den;
+        RatFunc::from_parts_dividing(num, den, None)
     }
 }
 

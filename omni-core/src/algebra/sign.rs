@@ -6,7 +6,6 @@
 use super::poly::{Monomial, Poly};
 use super::ratfunc::RatFunc;
 use super::var::{Role, Sign, Symbols};
-use num_traits::Signed;
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Factor {
