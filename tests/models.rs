@@ -3,29 +3,11 @@
 
 use crate::common::formula;
 use crate::numeric::check_generated;
+use crate::sleigh_fixture::Sleigh;
 use omni::core::algebra::RatFunc;
 use omni::core::mechanics::{lagrange, IntegralKind};
 use omni::models::OmniVehicle;
 use omni::{Equations, NonholonomicModel};
-
-/// The Chaplygin sleigh: blade at (x, y) along the body axis, centre of mass at distance a.
-#[derive(NonholonomicModel)]
-#[model(
-    name = "chaplygin-sleigh",
-    coordinates(x, y, theta),
-    pseudovelocities(v, omega),
-    kinematics(x = cos(theta)*v, y = sin(theta)*v, theta = omega),
-    kinetic_energy = m/2*((dot(x) - a*sin(theta)*dot(theta))^2
-        + (dot(y) + a*cos(theta)*dot(theta))^2) + I/2*dot(theta)^2,
-)]
-struct Sleigh {
-    #[param(positive)]
-    m: f64,
-    #[param(positive)]
-    a: f64,
-    #[param(symbol = "I", positive)]
-    inertia: f64,
-}
 
 /// A vertical disk rolling on a plane: two pseudovelocities, two nonholonomic constraints.
 #[derive(NonholonomicModel)]

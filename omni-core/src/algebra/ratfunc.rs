@@ -145,34 +145,17 @@ impl RatFunc {
             den = den.mul_monomial(&inv);
             num = num.mul_monomial(&inv);
         }
-        // Cancel the GCD. The numerator is made polynomial by a unit monomial shift and split
-        // by its algebraic-atom pattern, so that only atom-free polynomials enter the GCD.
-        if !den.is_constant() {
-            let shift = Poly::monomial_inverse(&num.nonzero_monomial_content());
-            let shifted = num.mul_monomial(&shift);
-            let mut g = den.clone();
-            for part in algebraic_parts(&shifted) {
-                g = gcd(&g, &part);
-                if g.is_one() {
-                    break;
-                }
-            }
-            if !g.is_constant() {
-                let reduced = div_exact(&shifted, &g).expect("gcd divides the numerator");
-                num = reduced.mul_monomial(&Poly::monomial_inverse(&shift));
-                den = div_exact(&den, &g).expect("gcd divides the denominator");
-            }
-        }
-        let (c, pp) = den.primitive_integer();
-        RatFunc {
-            num: num.scale(&c.recip()),
-            den: pp,
-        }
+        // Cancel the gcd, which may be any factor of the denominator.
+        let candidate = den.clone();
+        RatFunc::from_parts_dividing(num, den, Some(&candidate))
     }
 
     /// `num / den` where every common factor of `num` and `den` divides `candidate`, and `den`
     /// is already atom-free, polynomial and free of monomial factors in invertible variables
     /// (a product of canonical denominators): only gcd(num, candidate) is computed.
+    ///
+    /// The numerator is made polynomial by a unit monomial shift and split by its
+    /// algebraic-atom pattern, so that only atom-free polynomials enter the gcd.
     fn from_parts_dividing(num: Poly, den: Poly, candidate: Option<&Poly>) -> RatFunc {
         if num.is_zero() {
             return RatFunc::zero();
