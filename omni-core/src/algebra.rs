@@ -10,6 +10,7 @@ pub mod print;
 pub mod ratfunc;
 pub mod rational;
 pub mod sign;
+pub mod univariate;
 pub mod var;
 
 pub use gcd::{div_exact, divide, gcd, lcm};
