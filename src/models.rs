@@ -48,6 +48,57 @@ pub struct OmniVehicle {
     pub radius: f64,
 }
 
+/// The omniwheel vehicle of §2 of the paper: the free vehicle with viscous friction
+/// proportional to the velocity of Q along Qξ, v_Qξ = ν₁ + ΔΛ⁻¹ν₃, through the Rayleigh
+/// function Φ = −(c/2)(ν₁ + ΔΛ⁻¹ν₃)² of the equations divided by MR² (so the physical
+/// coefficient is cMR², and c is the paper's c in eq. (4)). c = 0 is the free vehicle; c → ∞
+/// approaches the Chaplygin sleigh.
+#[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
+#[model(
+    name = "omniwheel-friction",
+    coordinates(x, y, theta, chi1, chi2, chi3),
+    pseudovelocities(nu1, nu2, nu3),
+    kinematics(
+        x = R*cos(theta)*nu1 - R*sin(theta)*nu2,
+        y = R*sin(theta)*nu1 + R*cos(theta)*nu2,
+        theta = nu3/Lambda,
+    ),
+    constraint_matrix(chi1, chi2, chi3) = [
+        [0, 1, sigma],
+        [-1, 0, rho],
+        [0, -1, sigma],
+    ],
+    define(I_S = Lambda^2*M*R^2, J = lambda^2*M*R^2),
+    kinetic_energy = (M*(dot(x)^2 + dot(y)^2) + I_S*dot(theta)^2
+        + J*(dot(chi1)^2 + dot(chi2)^2 + dot(chi3)^2))/2,
+    dissipation = -c*M*R^2/2*(nu1 + Delta/Lambda*nu3)^2,
+    normalize = M*R^2,
+)]
+pub struct OmniVehicleFriction {
+    /// λ: J = λ²MR².
+    #[param(positive)]
+    pub lambda: f64,
+    /// Λ: I_S = Λ²MR².
+    #[param(symbol = "Lambda", positive)]
+    pub big_lambda: f64,
+    /// ρ = Λ⁻¹(δ₂ − Δ).
+    pub rho: f64,
+    /// σ = Λ⁻¹δ₁.
+    pub sigma: f64,
+    /// Δ = D/R, the distance from Q to the centre of mass S in wheel radii.
+    #[param(symbol = "Delta", positive)]
+    pub delta: f64,
+    /// c, the friction coefficient of eq. (4).
+    #[param(positive)]
+    pub c: f64,
+    /// M, the total mass.
+    #[param(symbol = "M", positive)]
+    pub mass: f64,
+    /// R, the wheel radius.
+    #[param(symbol = "R", positive)]
+    pub radius: f64,
+}
+
 /// A built-in model: its name, a one-line description and its exact equations.
 pub struct Builtin {
     /// The name used on the command line.
@@ -62,12 +113,20 @@ pub struct Builtin {
 
 /// The built-in models, in a fixed order.
 pub fn builtin() -> Vec<Builtin> {
-    vec![Builtin {
-        name: OmniVehicle::NAME,
-        description: "omniwheel vehicle moving by inertia (paper, section 1)",
-        equations: OmniVehicle::equations,
-        source: OmniVehicle::SOURCE,
-    }]
+    vec![
+        Builtin {
+            name: OmniVehicle::NAME,
+            description: "omniwheel vehicle moving by inertia (paper, section 1)",
+            equations: OmniVehicle::equations,
+            source: OmniVehicle::SOURCE,
+        },
+        Builtin {
+            name: OmniVehicleFriction::NAME,
+            description: "omniwheel vehicle with viscous friction along Qξ (paper, section 2)",
+            equations: OmniVehicleFriction::equations,
+            source: OmniVehicleFriction::SOURCE,
+        },
+    ]
 }
 
 /// A built-in model by name.

@@ -56,15 +56,23 @@ pub fn text(eq: &Equations) -> String {
     let u = |e: &RatFunc| p.print(e, Format::Unicode);
     let mut o = String::new();
     let _ = writeln!(o, "model {} ({})", spec.name, spec.type_name);
-    let params: Vec<String> = spec
-        .parameters
-        .iter()
-        .map(|par| {
-            let s = spec.symbols.get(par.symbol);
-            format!("{}{}", s.unicode, sign_suffix(s.sign))
-        })
-        .collect();
-    let _ = writeln!(o, "parameters: {}", params.join(", "));
+    let of_kind = |k: SymbolKind| -> Vec<String> {
+        spec.parameters
+            .iter()
+            .map(|par| spec.symbols.get(par.symbol))
+            .filter(|s| s.kind == k)
+            .map(|s| format!("{}{}", s.unicode, sign_suffix(s.sign)))
+            .collect()
+    };
+    let _ = writeln!(
+        o,
+        "parameters: {}",
+        of_kind(SymbolKind::Parameter).join(", ")
+    );
+    let inputs = of_kind(SymbolKind::Input);
+    if !inputs.is_empty() {
+        let _ = writeln!(o, "inputs: {}", inputs.join(", "));
+    }
     let _ = writeln!(
         o,
         "coordinates q: {}",
@@ -102,6 +110,15 @@ pub fn text(eq: &Equations) -> String {
     let _ = writeln!(o, "kinetic energy T = {}", u(&spec.kinetic_energy));
     if !spec.potential_energy.is_zero() {
         let _ = writeln!(o, "potential energy U = {}", u(&spec.potential_energy));
+    }
+    if !spec.dissipation.is_zero() {
+        let _ = writeln!(o, "dissipation Φ = {}", u(&spec.dissipation));
+    }
+    for (i, f) in spec.forces.iter().enumerate() {
+        if !f.is_zero() {
+            let q = &spec.symbols.get(spec.coordinates[i]).unicode;
+            let _ = writeln!(o, "force on {q}: {}", u(f));
+        }
     }
     let _ = writeln!(o, "\nL* = {}", u(&eq.lagrangian));
     let _ = writeln!(o, "\nmass matrix A = ∂²L*/∂ν²:");
@@ -147,6 +164,12 @@ pub fn text(eq: &Equations) -> String {
     let _ = writeln!(o, "\n{{P_α, L*}}:");
     for (a, e) in eq.lagrangian_brackets.iter().enumerate() {
         let _ = writeln!(o, "  {{P{}, L*}} = {}", subscript(a + 1), u(e));
+    }
+    if eq.generalized_forces.iter().any(|q| !q.is_zero()) {
+        let _ = writeln!(o, "\ngeneralized forces Q_α = ∂Φ/∂ν_α + Σ F_i V_iα:");
+        for (a, e) in eq.generalized_forces.iter().enumerate() {
+            let _ = writeln!(o, "  Q{} = {}", subscript(a + 1), u(e));
+        }
     }
     let _ = writeln!(o, "\nright-hand side F of A ν̇ = F:");
     for (a, e) in eq.rhs.iter().enumerate() {
@@ -313,11 +336,16 @@ pub fn json_model(eq: &Equations) -> Value {
     let spec = &eq.spec;
     let p = Printer::new(&spec.symbols);
     let a = |e: &RatFunc| Value::String(p.print(e, Format::Ascii));
-    let params: Vec<Value> = spec
-        .parameters
-        .iter()
-        .map(|par| Value::String(spec.symbols.get(par.symbol).name.clone()))
-        .collect();
+    let of_kind = |k: SymbolKind| -> Vec<Value> {
+        spec.parameters
+            .iter()
+            .map(|par| spec.symbols.get(par.symbol))
+            .filter(|s| s.kind == k)
+            .map(|s| Value::String(s.name.clone()))
+            .collect()
+    };
+    let params = of_kind(SymbolKind::Parameter);
+    let inputs = of_kind(SymbolKind::Input);
     let integrals: Vec<Value> = eq
         .first_integrals
         .iter()
@@ -335,7 +363,7 @@ pub fn json_model(eq: &Equations) -> Value {
         }),
         None => Value::Null,
     };
-    json!({
+    let mut model = json!({
         "name": spec.name,
         "parameters": params,
         "coordinates": names(spec, &spec.coordinates, Format::Ascii),
@@ -360,7 +388,20 @@ pub fn json_model(eq: &Equations) -> Value {
                 "integral": ic.integral.as_ref().map(a),
             })).collect::<Vec<_>>(),
         },
-    })
+    });
+    // Keys that only forced models have, so that the free models' JSON keeps its shape.
+    if let Some(obj) = model.as_object_mut() {
+        if !inputs.is_empty() {
+            obj.insert("inputs".into(), Value::Array(inputs));
+        }
+        if eq.generalized_forces.iter().any(|q| !q.is_zero()) {
+            obj.insert(
+                "generalized_forces".into(),
+                Value::Array(eq.generalized_forces.iter().map(a).collect()),
+            );
+        }
+    }
+    model
 }
 
 /// Several models as `{"models": [...]}`.
@@ -429,10 +470,5 @@ pub fn latex(eq: &Equations) -> String {
         }
     }
     let _ = writeln!(o, "\\end{{align*}}");
-    let _ = spec
-        .symbols
-        .iter()
-        .filter(|(_, s)| s.kind == SymbolKind::Parameter)
-        .count();
     o
 }

@@ -7,6 +7,7 @@ mod cli;
 mod derive;
 mod models;
 mod section1;
+mod section2;
 mod ui;
 
 /// The CLI fixture, compiled with the derive so that the two paths can be compared.

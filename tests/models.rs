@@ -237,3 +237,88 @@ fn generated_code_agrees_with_exact_evaluation() {
     };
     check_generated(&inclined, 5, 64);
 }
+
+/// The omniwheel vehicle driven by DC motors on the wheel axes, M_i = bU_i − cχ̇_i (§3 of the
+/// paper, in physical time): inputs U_i are fields like the parameters, kept apart as inputs.
+#[derive(NonholonomicModel)]
+#[model(
+    coordinates(x, y, theta, chi1, chi2, chi3),
+    pseudovelocities(nu1, nu2, nu3),
+    kinematics(
+        x = R*cos(theta)*nu1 - R*sin(theta)*nu2,
+        y = R*sin(theta)*nu1 + R*cos(theta)*nu2,
+        theta = nu3/Lambda,
+    ),
+    constraint_matrix(chi1, chi2, chi3) = [[0, 1, sigma], [-1, 0, rho], [0, -1, sigma]],
+    kinetic_energy = M*R^2/2*(dot(x)^2/R^2 + dot(y)^2/R^2 + Lambda^2*dot(theta)^2
+        + lambda^2*(dot(chi1)^2 + dot(chi2)^2 + dot(chi3)^2)),
+    forces(chi1 = b*U1 - c*dot(chi1), chi2 = b*U2 - c*dot(chi2), chi3 = b*U3 - c*dot(chi3)),
+)]
+struct MotorDriven {
+    #[param(positive)]
+    lambda: f64,
+    #[param(symbol = "Lambda", positive)]
+    big_lambda: f64,
+    rho: f64,
+    sigma: f64,
+    #[param(symbol = "M", positive)]
+    mass: f64,
+    #[param(symbol = "R", positive)]
+    radius: f64,
+    #[param(positive)]
+    b: f64,
+    #[param(positive)]
+    c: f64,
+    #[param(symbol = "U1", input)]
+    u1: f64,
+    #[param(symbol = "U2", input)]
+    u2: f64,
+    #[param(symbol = "U3", input)]
+    u3: f64,
+}
+
+#[test]
+fn motor_torques_map_through_the_constraint_matrix() {
+    // Q = Ξᵀ(bU − cΞν) = bΞᵀU − cΞᵀΞν.
+    let eq = MotorDriven::equations();
+    let s = &eq.spec.symbols;
+    assert_eq!(
+        eq.generalized_forces,
+        vec![
+            formula(s, "-b*U2 - c*(nu1 - rho*nu3)"),
+            formula(s, "b*(U1 - U3) - 2*c*nu2"),
+            formula(
+                s,
+                "b*(sigma*U1 + rho*U2 + sigma*U3) - c*(-rho*nu1 + (2*sigma^2 + rho^2)*nu3)"
+            ),
+        ]
+    );
+    oracle_agrees(eq);
+    let kinds: Vec<_> = eq
+        .spec
+        .parameters
+        .iter()
+        .map(|p| eq.spec.symbols.get(p.symbol).kind)
+        .collect();
+    assert_eq!(
+        kinds
+            .iter()
+            .filter(|k| **k == omni::core::algebra::SymbolKind::Input)
+            .count(),
+        3
+    );
+    let v = MotorDriven {
+        lambda: 0.2,
+        big_lambda: 1.1,
+        rho: 0.4,
+        sigma: 0.9,
+        mass: 2.0,
+        radius: 0.3,
+        b: 0.6,
+        c: 0.8,
+        u1: 1.5,
+        u2: -0.5,
+        u3: 0.25,
+    };
+    check_generated(&v, 6, 32);
+}

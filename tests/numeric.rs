@@ -60,7 +60,7 @@ pub fn random_point<M: NonholonomicModel>(model: &M, rng: &mut Lcg) -> Point {
         }
         let kind = spec.symbols.get(v.index).kind;
         match kind {
-            SymbolKind::Parameter => {
+            SymbolKind::Parameter | SymbolKind::Input => {
                 let k = spec
                     .parameters
                     .iter()

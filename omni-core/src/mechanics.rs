@@ -10,4 +10,4 @@ pub mod spec;
 pub use constraints::{ConstraintStructure, IntegrableCombination};
 pub use derive::{derive, DeriveError, Equations};
 pub use integrals::{FirstIntegral, IntegralKind, InvariantMeasure};
-pub use spec::{Declaration, ExprPlace, ModelSpec, Parameter, SpecBuilder, SpecError};
+pub use spec::{Declaration, ExprPlace, ModelSpec, Parameter, Parts, SpecBuilder, SpecError};

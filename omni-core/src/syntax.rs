@@ -55,7 +55,12 @@ pub const POTENTIAL_ENERGY: &str = "potential_energy";
 /// `normalize = M*R^2`
 pub const NORMALIZE: &str = "normalize";
 
-const KEYS: [&str; 10] = [
+/// `dissipation = -c/2*(nu1 + Delta/Lambda*nu3)^2` (Rayleigh function Φ(q, ν), Q = ∂Φ/∂ν)
+pub const DISSIPATION: &str = "dissipation";
+/// `forces(chi1 = b*U1 - c*dot(chi1), ...)` (generalized forces on coordinates)
+pub const FORCES: &str = "forces";
+
+const KEYS: [&str; 12] = [
     NAME,
     CRATE,
     COORDINATES,
@@ -65,6 +70,8 @@ const KEYS: [&str; 10] = [
     DEFINE,
     KINETIC_ENERGY,
     POTENTIAL_ENERGY,
+    DISSIPATION,
+    FORCES,
     NORMALIZE,
 ];
 
@@ -340,6 +347,7 @@ struct FieldParam {
     sign: Sign,
     display: Option<String>,
     latex: Option<String>,
+    input: bool,
 }
 
 /// Whether a token stream mentions one of the given names (a generic parameter of the struct).
@@ -373,6 +381,7 @@ fn parse_field(f: &syn::Field, generics: &[Ident], cx: &mut Ctxt) -> Option<Fiel
         sign: Sign::Real,
         display: None,
         latex: None,
+        input: false,
     };
     let mut sign_seen = false;
     for attr in &f.attrs {
@@ -403,6 +412,10 @@ fn parse_field(f: &syn::Field, generics: &[Ident], cx: &mut Ctxt) -> Option<Fiel
             // #[param(real)]
             } else if meta.path.is_ident("real") {
                 set_sign(Sign::Real, &mut p, &mut sign_seen)
+            // #[param(input)]: a control, not a parameter
+            } else if meta.path.is_ident("input") {
+                p.input = true;
+                Ok(())
             // #[param(display = "Λ")]
             } else if meta.path.is_ident("display") {
                 let s: syn::LitStr = meta.value()?.parse()?;
@@ -416,7 +429,7 @@ fn parse_field(f: &syn::Field, generics: &[Ident], cx: &mut Ctxt) -> Option<Fiel
             } else {
                 Err(meta.error(format!(
                     "unknown parameter attribute `{}`: expected `symbol = \"...\"`, `positive`, \
-                     `nonzero`, `real`, `display = \"...\"` or `latex = \"...\"`",
+                     `nonzero`, `real`, `input`, `display = \"...\"` or `latex = \"...\"`",
                     meta.path.to_token_stream()
                 )))
             }
@@ -603,12 +616,17 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
                 Some((u.clone().unwrap_or(du), l.clone().unwrap_or(dl)))
             }
         };
-        if let Err(m) = decl.parameter(
-            &p.symbol,
-            &p.field.to_string(),
-            p.sign,
-            disp.as_ref().map(|(u, l)| (u.as_str(), l.as_str())),
-        ) {
+        let declared = if p.input {
+            decl.input(&p.symbol, &p.field.to_string())
+        } else {
+            decl.parameter(
+                &p.symbol,
+                &p.field.to_string(),
+                p.sign,
+                disp.as_ref().map(|(u, l)| (u.as_str(), l.as_str())),
+            )
+        };
+        if let Err(m) = declared {
             cx.error(p.span, m);
         }
     }
@@ -914,6 +932,47 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
         ExprPlace::Normalization,
         "normalize = M*R^2",
     );
+    let phi = single(
+        &mut cx,
+        DISSIPATION,
+        ExprPlace::Dissipation,
+        "dissipation = -c/2*nu1^2",
+    );
+    let mut forces: Vec<(String, RatFunc)> = Vec::new();
+    if let Some(it) = by_key.get(FORCES) {
+        if shape(
+            &mut cx,
+            it,
+            true,
+            false,
+            "forces(chi1 = b*U1 - c*dot(chi1), ...)",
+        ) {
+            match assignments(&it.args.as_ref().expect("checked").0) {
+                Ok(list) => {
+                    for (id, ts, _) in list {
+                        if !coords.contains(&id) {
+                            cx.error(
+                                id.span(),
+                                format!(
+                                    "`{id}` is not a coordinate: forces(...) act on coordinates"
+                                ),
+                            );
+                            continue;
+                        }
+                        if forces.iter().any(|(c, _)| id == c) {
+                            cx.error(id.span(), format!("a second force on coordinate `{id}`"));
+                            continue;
+                        }
+                        match expr(&ts, &mut decl, ExprPlace::Forces) {
+                            Ok(v) => forces.push((id.to_string(), v)),
+                            Err(e) => cx.push(e),
+                        }
+                    }
+                }
+                Err(e) => cx.push(e),
+            }
+        }
+    }
     let t_tokens = t.as_ref().map(|x| x.1.clone()).unwrap_or_default();
     if let Some((n, ts)) = &norm {
         if n.is_zero() {
@@ -932,7 +991,15 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
         return Err(syn::Error::new(ident.span(), "missing kinetic energy"));
     };
     let spec = decl
-        .finish(rows, xi, t, u.map(|x| x.0), norm.map(|x| x.0))
+        .finish(crate::mechanics::Parts {
+            rows,
+            xi,
+            kinetic_energy: t,
+            potential_energy: u.map(|x| x.0),
+            normalization: norm.map(|x| x.0),
+            dissipation: phi.map(|x| x.0),
+            forces,
+        })
         .map_err(|e| {
             let sp = by_key
                 .get(e.part.as_str())

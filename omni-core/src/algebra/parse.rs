@@ -56,6 +56,7 @@ fn kind_name(k: SymbolKind) -> &'static str {
         SymbolKind::Pseudovelocity => "a pseudovelocity",
         SymbolKind::PseudoAcceleration(_) => "a pseudoacceleration",
         SymbolKind::Momentum(_) => "a momentum",
+        SymbolKind::Input => "an input",
         SymbolKind::Other => "a symbol",
     }
 }

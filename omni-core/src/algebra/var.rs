@@ -56,6 +56,9 @@ pub enum SymbolKind {
     PseudoAcceleration(u32),
     /// The formal canonical momentum p_i conjugate to the coordinate with the given index.
     Momentum(u32),
+    /// An input (a control such as a motor voltage): a struct field like a parameter, but kept
+    /// apart from the parameters in analyses (steady motions are families in the inputs).
+    Input,
     /// Any other symbol (a free variable of a formula).
     Other,
 }

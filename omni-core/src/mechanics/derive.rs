@@ -31,6 +31,9 @@ pub struct Equations {
     pub brackets_star: Matrix,
     /// {P_α, L*}.
     pub lagrangian_brackets: Vec<RatFunc>,
+    /// The generalized forces on the pseudovelocities, Q_α = ∂Φ/∂ν_α + Σ_i F_i V_iα (not
+    /// normalized; part of F).
+    pub generalized_forces: Vec<RatFunc>,
     /// The mass matrix A = ∂²L*/∂ν², divided by the normalization.
     pub mass_matrix: Matrix,
     /// The right-hand side F of A ν̇ = F, divided by the normalization.
@@ -166,9 +169,10 @@ pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
         .map(|pa| poisson(spec, pa, &lstar))
         .collect();
 
+    let generalized_forces = generalized_forces(spec, &qdot);
     let rhs_raw: Vec<RatFunc> = (0..m)
         .map(|a| {
-            let mut f = -&lagrangian_brackets[a];
+            let mut f = &generalized_forces[a] - &lagrangian_brackets[a];
             for b in 0..m {
                 let br = &brackets_star[(a, b)];
                 if !br.is_zero() {
@@ -210,6 +214,7 @@ pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
         brackets,
         brackets_star,
         lagrangian_brackets,
+        generalized_forces,
         mass_matrix,
         rhs,
         acceleration,
@@ -223,6 +228,27 @@ pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
     eq.invariant_measure = integrals::invariant_measure(&eq);
     eq.constraints = constraints::analyze(spec);
     Ok(eq)
+}
+
+/// Q_α = ∂Φ/∂ν_α + Σ_i F_i(q, V(q)ν) V_iα, the forces acting on the pseudovelocities.
+pub fn generalized_forces(spec: &ModelSpec, qdot: &[RatFunc]) -> Vec<RatFunc> {
+    let forces: Vec<RatFunc> = spec
+        .forces
+        .iter()
+        .map(|f| on_constraints(spec, f, qdot))
+        .collect();
+    (0..spec.m())
+        .map(|a| {
+            let mut q = spec.dissipation.diff_var(spec.nu(a));
+            for (i, f) in forces.iter().enumerate() {
+                let v = &spec.map[(i, a)];
+                if !f.is_zero() && !v.is_zero() {
+                    q = &q + &(f * v);
+                }
+            }
+            q
+        })
+        .collect()
 }
 
 fn check_mass_matrix(spec: &ModelSpec, a: &Matrix) -> Result<(), DeriveError> {

@@ -66,6 +66,8 @@ pub fn mass_matrix_and_rhs(spec: &ModelSpec) -> (Matrix, Vec<RatFunc>) {
     };
     let e: Vec<RatFunc> = e.iter().map(on).collect();
     let norm = &spec.normalization;
+    // Forces: Φ acts on ν directly; F_i through the admissible velocities.
+    let forces = super::derive::generalized_forces(spec, &qdot);
     let g: Vec<RatFunc> = (0..m)
         .map(|a| {
             let mut acc = RatFunc::zero();
@@ -75,7 +77,7 @@ pub fn mass_matrix_and_rhs(spec: &ModelSpec) -> (Matrix, Vec<RatFunc>) {
                     acc = &acc + &(v * &e[i]);
                 }
             }
-            &acc / norm
+            &(&acc - &forces[a]) / norm
         })
         .collect();
     let a = Matrix::from_fn(m, m, |a, b| g[a].diff_var(spec.nudot(b)));

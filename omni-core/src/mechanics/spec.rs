@@ -49,6 +49,11 @@ pub struct ModelSpec {
     pub kinetic_energy: RatFunc,
     /// Potential energy U(q) (zero when not given).
     pub potential_energy: RatFunc,
+    /// The Rayleigh function Φ(q, ν): generalized forces Q_α = ∂Φ/∂ν_α (zero when not given).
+    pub dissipation: RatFunc,
+    /// Generalized forces F_i(q, q̇) on the coordinates, parallel to `coordinates` (zero when not
+    /// given); they act on the pseudovelocities as Q_α = Σ_i F_i V_iα.
+    pub forces: Vec<RatFunc>,
     /// The factor the equations are divided by (1 when not given).
     pub normalization: RatFunc,
     /// Named abbreviations, for display.
@@ -105,11 +110,15 @@ impl ModelSpec {
     pub fn m(&self) -> usize {
         self.pseudovelocities.len()
     }
-    /// Whether a variable is a parameter (or a trig atom of one, or an algebraic constant).
+    /// Whether a variable is constant along a motion: a parameter or an input (or a trig atom
+    /// of one, or an algebraic constant).
     pub fn is_parameter_var(&self, v: Var) -> bool {
         match v.role {
             crate::algebra::Role::Sqrt => true,
-            _ => self.symbols.get(v.index).kind == SymbolKind::Parameter,
+            _ => matches!(
+                self.symbols.get(v.index).kind,
+                SymbolKind::Parameter | SymbolKind::Input
+            ),
         }
     }
     /// Whether a variable belongs to the configuration (a coordinate or its trig atom).
@@ -166,6 +175,9 @@ pub struct SpecBuilder {
     t: Option<String>,
     u: Option<String>,
     norm: Option<String>,
+    inputs: Vec<String>,
+    phi: Option<String>,
+    forces: Vec<(String, String)>,
 }
 
 impl SpecBuilder {
@@ -231,6 +243,21 @@ impl SpecBuilder {
         self.u = Some(expr.to_string());
         self
     }
+    /// Declares an input symbol (a control).
+    pub fn input(mut self, name: &str) -> Self {
+        self.inputs.push(name.to_string());
+        self
+    }
+    /// The Rayleigh function Φ(q, ν), Q_α = ∂Φ/∂ν_α.
+    pub fn dissipation(mut self, expr: &str) -> Self {
+        self.phi = Some(expr.to_string());
+        self
+    }
+    /// A generalized force F_i(q, q̇) on a coordinate.
+    pub fn force(mut self, coordinate: &str, expr: &str) -> Self {
+        self.forces.push((coordinate.to_string(), expr.to_string()));
+        self
+    }
     /// Divide the equations by this factor.
     pub fn normalize(mut self, expr: &str) -> Self {
         self.norm = Some(expr.to_string());
@@ -253,6 +280,12 @@ impl SpecBuilder {
             )
             .map_err(|m| SpecError {
                 part: "parameters".into(),
+                message: m,
+            })?;
+        }
+        for name in &self.inputs {
+            decl.input(name, name).map_err(|m| SpecError {
+                part: "inputs".into(),
                 message: m,
             })?;
         }
@@ -312,7 +345,27 @@ impl SpecBuilder {
             ),
             None => None,
         };
-        decl.finish(rows, xi, t, u, norm)
+        let phi = match &self.phi {
+            Some(e) => Some(
+                parse_str(e, &decl.scope(ExprPlace::Dissipation))
+                    .map_err(|e| err("dissipation", e))?,
+            ),
+            None => None,
+        };
+        let mut forces = Vec::new();
+        for (c, e) in &self.forces {
+            let v = parse_str(e, &decl.scope(ExprPlace::Forces)).map_err(|e| err("forces", e))?;
+            forces.push((c.clone(), v));
+        }
+        decl.finish(Parts {
+            rows,
+            xi,
+            kinetic_energy: t,
+            potential_energy: u,
+            normalization: norm,
+            dissipation: phi,
+            forces,
+        })
     }
 }
 
@@ -331,6 +384,10 @@ pub enum ExprPlace {
     PotentialEnergy,
     /// The normalization factor: parameters only.
     Normalization,
+    /// Φ(q, ν): parameters, inputs, coordinates, pseudovelocities.
+    Dissipation,
+    /// F_i(q, q̇): parameters, inputs, coordinates, velocities.
+    Forces,
 }
 
 impl ExprPlace {
@@ -343,6 +400,8 @@ impl ExprPlace {
             ExprPlace::KineticEnergy => "the kinetic energy",
             ExprPlace::PotentialEnergy => "the potential energy",
             ExprPlace::Normalization => "the normalization",
+            ExprPlace::Dissipation => "the dissipation function",
+            ExprPlace::Forces => "a generalized force",
         }
     }
 
@@ -356,6 +415,8 @@ impl ExprPlace {
             }
             ExprPlace::KineticEnergy => matches!(k, Parameter | Coordinate | Velocity(_)),
             ExprPlace::Normalization => matches!(k, Parameter),
+            ExprPlace::Dissipation => matches!(k, Parameter | Input | Coordinate | Pseudovelocity),
+            ExprPlace::Forces => matches!(k, Parameter | Input | Coordinate | Velocity(_)),
         }
     }
 }
@@ -423,6 +484,17 @@ impl Declaration {
                 .add_with_display(name, u, l, SymbolKind::Parameter, sign),
             None => self.symbols.add(name, SymbolKind::Parameter, sign),
         };
+        self.parameters.push(Parameter {
+            symbol: i,
+            field: field.to_string(),
+        });
+        Ok(())
+    }
+
+    /// Declares an input: a field-bound symbol like a parameter, of kind [`SymbolKind::Input`].
+    pub fn input(&mut self, name: &str, field: &str) -> Result<(), String> {
+        self.check_name(name)?;
+        let i = self.symbols.add(name, SymbolKind::Input, Sign::Real);
         self.parameters.push(Parameter {
             symbol: i,
             field: field.to_string(),
@@ -534,6 +606,8 @@ impl Declaration {
             ExprPlace::KineticEnergy => &|k| ExprPlace::KineticEnergy.allows(k),
             ExprPlace::PotentialEnergy => &|k| ExprPlace::PotentialEnergy.allows(k),
             ExprPlace::Normalization => &|k| ExprPlace::Normalization.allows(k),
+            ExprPlace::Dissipation => &|k| ExprPlace::Dissipation.allows(k),
+            ExprPlace::Forces => &|k| ExprPlace::Forces.allows(k),
         };
         Scope {
             symbols: &self.symbols,
@@ -557,16 +631,17 @@ impl Declaration {
         }
     }
 
-    /// Assembles and validates the spec from parsed parts. `rows` are the kinematics rows
-    /// (coordinate name, expression linear in ν); `xi` the constraint-matrix block.
-    pub fn finish(
-        mut self,
-        rows: Vec<(String, RatFunc)>,
-        xi: Option<(Vec<String>, Vec<Vec<RatFunc>>)>,
-        t: RatFunc,
-        u: Option<RatFunc>,
-        norm: Option<RatFunc>,
-    ) -> Result<ModelSpec, SpecError> {
+    /// Assembles and validates the spec from parsed parts.
+    pub fn finish(mut self, parts: Parts) -> Result<ModelSpec, SpecError> {
+        let Parts {
+            rows,
+            xi,
+            kinetic_energy: t,
+            potential_energy: u,
+            normalization: norm,
+            dissipation,
+            forces,
+        } = parts;
         self.ensure_derived();
         let fail = |part: &str, message: String| SpecError {
             part: part.to_string(),
@@ -710,6 +785,16 @@ impl Declaration {
         if normalization.is_zero() {
             return Err(fail("normalize", "the normalization factor is zero".into()));
         }
+        let mut force_rows = vec![RatFunc::zero(); n];
+        for (c, e) in forces {
+            let Some(i) = coord_index(&c, &self.symbols, &self.coordinates) else {
+                return Err(fail("forces", format!("`{c}` is not a coordinate")));
+            };
+            if !force_rows[i].is_zero() {
+                return Err(fail("forces", format!("two forces on coordinate `{c}`")));
+            }
+            force_rows[i] = e;
+        }
         Ok(ModelSpec {
             name: self.name,
             type_name: self.type_name,
@@ -725,10 +810,31 @@ impl Declaration {
             constraint_rows,
             kinetic_energy: t,
             potential_energy: u.unwrap_or_default(),
+            dissipation: dissipation.unwrap_or_default(),
+            forces: force_rows,
             normalization,
             definitions: self.definitions,
         })
     }
+}
+
+/// The parsed parts of a model description, before validation.
+#[derive(Clone, Debug, Default)]
+pub struct Parts {
+    /// Kinematics rows: (coordinate name, expression linear in ν).
+    pub rows: Vec<(String, RatFunc)>,
+    /// The constraint-matrix block: its row coordinates and entries.
+    pub xi: Option<(Vec<String>, Vec<Vec<RatFunc>>)>,
+    /// T(q, q̇).
+    pub kinetic_energy: RatFunc,
+    /// U(q).
+    pub potential_energy: Option<RatFunc>,
+    /// The normalization factor.
+    pub normalization: Option<RatFunc>,
+    /// Φ(q, ν).
+    pub dissipation: Option<RatFunc>,
+    /// Generalized forces: (coordinate name, F_i(q, q̇)).
+    pub forces: Vec<(String, RatFunc)>,
 }
 
 /// Coefficients of an expression that is linear and homogeneous in the given variables.
