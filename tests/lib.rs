@@ -3,6 +3,7 @@
 mod common;
 mod numeric;
 
+mod algebra;
 mod cli;
 mod derive;
 mod models;

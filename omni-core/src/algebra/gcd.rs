@@ -75,6 +75,20 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
             .collect();
         return Poly::term(Monomial::from_factors(f), Q::one());
     }
+    // Monomial contents apart: gcd(m·a', n·b') = gcd(m, n)·gcd(a', b') for monomials m, n
+    // dividing every term, which lowers the degrees the recursion sees.
+    let (ca, cb) = (monomial_content(a), monomial_content(b));
+    if !ca.is_one() || !cb.is_one() {
+        let common: Vec<(Var, i32)> = ca
+            .factors()
+            .iter()
+            .map(|&(v, e)| (v, e.min(cb.exponent(v))))
+            .filter(|x| x.1 > 0)
+            .collect();
+        let a1 = a.mul_monomial(&Poly::monomial_inverse(&ca));
+        let b1 = b.mul_monomial(&Poly::monomial_inverse(&cb));
+        return normalize(gcd(&a1, &b1).mul_monomial(&Monomial::from_factors(common)));
+    }
     // A common factor only involves the shared variables: reduce each operand to the gcd of its
     // coefficients with respect to the others.
     let (va, vb) = (a.vars(), b.vars());
@@ -107,6 +121,18 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
     }
     let g = prs_gcd(pa, pb);
     normalize(&from_univariate(&g, x) * &c)
+}
+
+/// The monomial dividing every term (minimal exponent of each variable; exponents ≥ 0).
+fn monomial_content(p: &Poly) -> Monomial {
+    let mut f = Vec::new();
+    for v in p.vars() {
+        let e = p.min_degree(v).unwrap_or(0);
+        if e > 0 {
+            f.push((v, e));
+        }
+    }
+    Monomial::from_factors(f)
 }
 
 /// gcd(p, other), where `keep` holds the variables of `other`: a common factor lies in those

@@ -1,0 +1,1411 @@
+//! Tests of the exact algebra: ring laws, normal forms, derivatives, GCD, printing and parsing,
+//! matrices and sign proofs.
+
+use omni::core::algebra::parse::sqrt_rational;
+use omni::core::algebra::sign::{provably_nonpositive, provably_positive};
+use omni::core::algebra::{
+    div_exact, gcd, lcm, parse_str, q, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role,
+    Scope, Sign, SymbolKind, Symbols, Var, Q,
+};
+use proptest::prelude::*;
+
+// ---------------------------------------------------------------------------------------------
+// Variables of the ring tests (no table needed: the ring works on bare `Var`s).
+// ---------------------------------------------------------------------------------------------
+
+/// Symbol index of the real variable `x`.
+const X: u32 = 0;
+/// Symbol index of the real variable `y`.
+const Y: u32 = 1;
+/// Symbol index of the nonzero variable `Λ` (same index as the atom √2, on purpose).
+const LAMBDA: u32 = 2;
+/// Symbol index of the angle `θ` (same index as the atom √3, on purpose).
+const THETA: u32 = 3;
+/// Symbol index of the real variable `z` of the GCD tests.
+const Z: u32 = 4;
+
+fn real(index: u32) -> Var {
+    Var {
+        index,
+        role: Role::Real,
+    }
+}
+
+fn nonzero(index: u32) -> Var {
+    Var {
+        index,
+        role: Role::NonZero,
+    }
+}
+
+fn cos(index: u32) -> Var {
+    Var {
+        index,
+        role: Role::Cos,
+    }
+}
+
+fn sin(index: u32) -> Var {
+    Var {
+        index,
+        role: Role::Sin,
+    }
+}
+
+fn sqrt(n: u32) -> Var {
+    Var {
+        index: n,
+        role: Role::Sqrt,
+    }
+}
+
+/// The polynomial `v`.
+fn var(v: Var) -> Poly {
+    Poly::var(v)
+}
+
+/// The polynomial `v^e` (any exponent the role allows).
+fn pw(v: Var, e: i32) -> Poly {
+    Poly::term(Monomial::var(v, e), q(1, 1))
+}
+
+/// The constant `n/d`.
+fn rat(n: i64, d: i64) -> Poly {
+    Poly::constant(q(n, d))
+}
+
+fn int(n: i64) -> Poly {
+    Poly::int(n)
+}
+
+fn rf(p: Poly) -> RatFunc {
+    RatFunc::from(p)
+}
+
+fn frac(n: Poly, d: Poly) -> RatFunc {
+    RatFunc::new(n, d)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Strategies.
+// ---------------------------------------------------------------------------------------------
+
+fn coefficient() -> impl Strategy<Value = Q> {
+    (-6i64..=6, 1i64..=4).prop_map(|(n, d)| q(n, d))
+}
+
+/// One raw (unreduced) term over x, y, Λ (negative exponents allowed), cos θ, sin θ (squares
+/// allowed, so that reduction is exercised) and optionally √2 or √3 (squares allowed).
+fn raw_term() -> impl Strategy<Value = (Monomial, Q)> {
+    (
+        coefficient(),
+        [0i32..=2, 0..=2, -2..=2, 0..=2, 0..=2, 0..=2],
+        0usize..3,
+    )
+        .prop_map(|(c, [ex, ey, el, ec, es, er], root)| {
+            let mut f = vec![
+                (real(X), ex),
+                (real(Y), ey),
+                (nonzero(LAMBDA), el),
+                (cos(THETA), ec),
+                (sin(THETA), es),
+            ];
+            if root > 0 {
+                f.push((sqrt([2, 3][root - 1]), er));
+            }
+            (Monomial::from_factors(f), c)
+        })
+}
+
+/// A raw term of low degree (exponents −1..=1 for Λ, 0..=1 otherwise), for the rational-function
+/// tests where sums of fractions multiply denominators together.
+fn small_raw_term() -> impl Strategy<Value = (Monomial, Q)> {
+    (
+        coefficient(),
+        [0i32..=1, 0..=1, -1..=1, 0..=1, 0..=1],
+        0usize..3,
+    )
+        .prop_map(|(c, [ex, ey, el, ec, es], root)| {
+            let mut f = vec![
+                (real(X), ex),
+                (real(Y), ey),
+                (nonzero(LAMBDA), el),
+                (cos(THETA), ec),
+                (sin(THETA), es),
+            ];
+            if root > 0 {
+                f.push((sqrt([2, 3][root - 1]), 1));
+            }
+            (Monomial::from_factors(f), c)
+        })
+}
+
+fn raw_terms(max: usize) -> impl Strategy<Value = Vec<(Monomial, Q)>> {
+    prop::collection::vec(raw_term(), 0..=max)
+}
+
+/// A random polynomial of the ring tests, in normal form.
+fn poly() -> impl Strategy<Value = Poly> {
+    raw_terms(4).prop_map(Poly::from_terms)
+}
+
+/// A random nonzero polynomial of low degree with at most two terms, with any atoms (so that
+/// building a fraction over it rationalizes sin and √).
+fn small_nonzero_poly() -> impl Strategy<Value = Poly> {
+    prop::collection::vec(small_raw_term(), 1..=2)
+        .prop_map(Poly::from_terms)
+        .prop_filter("nonzero", |p| !p.is_zero())
+}
+
+/// A random rational function whose denominator may hold any atom (for tests that only build
+/// fractions).
+fn general_ratfunc() -> impl Strategy<Value = RatFunc> {
+    (
+        prop::collection::vec(small_raw_term(), 0..=3).prop_map(Poly::from_terms),
+        small_nonzero_poly(),
+    )
+        .prop_map(|(n, d)| frac(n, d))
+}
+
+/// A random simple denominator: at most two terms, each of degree ≤ 1 in x, Λ and cos θ.
+///
+/// Denominators are kept this small (no sin, no √, which rationalization would square) so that
+/// the proptest cases stay fast in debug builds; larger ones once took minutes, before the gcd
+/// set monomial contents apart (the regression test is
+/// `gcd_laws::derivative_of_a_product_with_trig_denominators_terminates`).
+fn simple_denominator() -> impl Strategy<Value = Poly> {
+    let term = (coefficient(), [0i32..=1, 0..=1, 0..=1]).prop_map(|(c, [ex, el, ec])| {
+        let f = vec![(real(X), ex), (nonzero(LAMBDA), el), (cos(THETA), ec)];
+        (Monomial::from_factors(f), c)
+    });
+    prop::collection::vec(term, 1..=2)
+        .prop_map(Poly::from_terms)
+        .prop_filter("nonzero", |p| !p.is_zero())
+}
+
+/// A random rational function for arithmetic: numerator with every atom, simple denominator.
+fn ratfunc() -> impl Strategy<Value = RatFunc> {
+    (
+        prop::collection::vec(small_raw_term(), 0..=3).prop_map(Poly::from_terms),
+        simple_denominator(),
+    )
+        .prop_map(|(n, d)| frac(n, d))
+}
+
+/// A random atom-free polynomial in the plain real variables x, y, z (for the GCD).
+fn plain_poly() -> impl Strategy<Value = Poly> {
+    prop::collection::vec((coefficient(), [0i32..=2, 0..=2, 0..=1]), 0..=3).prop_map(|ts| {
+        Poly::from_terms(
+            ts.into_iter()
+                .map(|(c, [a, b, d])| {
+                    let m = Monomial::from_factors(vec![(real(X), a), (real(Y), b), (real(Z), d)]);
+                    (m, c)
+                })
+                .collect(),
+        )
+    })
+}
+
+fn nonzero_plain_poly() -> impl Strategy<Value = Poly> {
+    plain_poly().prop_filter("nonzero", |p| !p.is_zero())
+}
+
+/// Numeric values of the ring variables (θ = 0.7).
+fn value(v: Var) -> f64 {
+    match (v.index, v.role) {
+        (X, Role::Real) => 0.3,
+        (Y, Role::Real) => -1.1,
+        (LAMBDA, Role::NonZero) => 1.7,
+        (THETA, Role::Real) => 0.7,
+        (THETA, Role::Cos) => 0.7f64.cos(),
+        (THETA, Role::Sin) => 0.7f64.sin(),
+        (n, Role::Sqrt) => f64::from(n).sqrt(),
+        _ => panic!("no test value for {v:?}"),
+    }
+}
+
+/// Runs `f` on a helper thread; `None` if it has not finished after `secs` seconds (the thread
+/// is then abandoned, so that a hang fails the test instead of stalling the suite).
+fn within<T: Send + 'static>(secs: u64, f: impl FnOnce() -> T + Send + 'static) -> Option<T> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    rx.recv_timeout(std::time::Duration::from_secs(secs)).ok()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
+}
+
+// ---------------------------------------------------------------------------------------------
+// 1. Ring laws.
+// ---------------------------------------------------------------------------------------------
+
+mod ring {
+    use super::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn addition_is_commutative_and_associative(a in poly(), b in poly(), c in poly()) {
+            prop_assert_eq!(&a + &b, &b + &a);
+            prop_assert_eq!(&(&a + &b) + &c, &a + &(&b + &c));
+        }
+
+        #[test]
+        fn multiplication_is_commutative_and_associative(a in poly(), b in poly(), c in poly()) {
+            prop_assert_eq!(&a * &b, &b * &a);
+            prop_assert_eq!(&(&a * &b) * &c, &a * &(&b * &c));
+        }
+
+        #[test]
+        fn multiplication_distributes(a in poly(), b in poly(), c in poly()) {
+            prop_assert_eq!(&a * &(&b + &c), &(&a * &b) + &(&a * &c));
+            prop_assert_eq!(&(&a - &b) * &c, &(&a * &c) - &(&b * &c));
+        }
+
+        #[test]
+        fn neutral_elements_and_inverse(a in poly()) {
+            prop_assert_eq!(&a + &Poly::zero(), a.clone());
+            prop_assert_eq!(&a * &Poly::one(), a.clone());
+            prop_assert!((&a * &Poly::zero()).is_zero());
+            prop_assert!((&a + &(-&a)).is_zero());
+            prop_assert_eq!(&a - &a, Poly::zero());
+            prop_assert_eq!(-(-a.clone()), a.clone());
+        }
+
+        #[test]
+        fn powers_are_repeated_products(a in poly(), n in 0u32..4) {
+            let mut acc = Poly::one();
+            for _ in 0..n {
+                acc = &acc * &a;
+            }
+            prop_assert_eq!(a.pow(n), acc);
+        }
+
+        #[test]
+        fn reduction_preserves_the_value(raw in raw_terms(4)) {
+            let direct: f64 = raw
+                .iter()
+                .map(|(m, c)| {
+                    let c: f64 = c.numer().to_string().parse::<f64>().unwrap()
+                        / c.denom().to_string().parse::<f64>().unwrap();
+                    m.factors().iter().fold(c, |acc, &(v, e)| acc * value(v).powi(e))
+                })
+                .sum();
+            let p = Poly::from_terms(raw);
+            prop_assert!(close(p.eval_f64(&value), direct), "{} vs {}", p.eval_f64(&value), direct);
+        }
+
+        #[test]
+        fn normal_form_invariants(a in poly(), b in poly()) {
+            let p = &a * &b;
+            let mut last: Option<&Monomial> = None;
+            for (m, c) in p.terms() {
+                prop_assert!(*c != q(0, 1));
+                if let Some(l) = last {
+                    prop_assert!(l < m, "terms not strictly increasing");
+                }
+                last = Some(m);
+                let mut roots = 0;
+                for &(v, e) in m.factors() {
+                    prop_assert!(e != 0);
+                    match v.role {
+                        Role::Sin | Role::Sqrt => prop_assert_eq!(e, 1),
+                        Role::Real | Role::Cos => prop_assert!(e > 0),
+                        Role::NonZero => {}
+                    }
+                    if v.role == Role::Sqrt {
+                        roots += 1;
+                        let n = v.index;
+                        prop_assert!(n >= 2 && (2..n).all(|k| n % (k * k) != 0), "√{} not squarefree", n);
+                    }
+                }
+                prop_assert!(roots <= 1);
+            }
+        }
+
+        #[test]
+        fn product_value_is_product_of_values(a in poly(), b in poly()) {
+            let (va, vb) = (a.eval_f64(&value), b.eval_f64(&value));
+            prop_assert!(close((&a * &b).eval_f64(&value), va * vb));
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        #[test]
+        fn ratfunc_field_laws(a in ratfunc(), b in ratfunc(), c in ratfunc()) {
+            prop_assert_eq!(&a + &b, &b + &a);
+            prop_assert_eq!(&a * &b, &b * &a);
+            prop_assert_eq!(&(&a + &b) + &c, &a + &(&b + &c));
+            prop_assert_eq!(&(&a * &b) * &c, &a * &(&b * &c));
+            prop_assert_eq!(&a * &(&b + &c), &(&a * &b) + &(&a * &c));
+            prop_assert!((&a - &a).is_zero());
+            prop_assert_eq!(&a * &RatFunc::one(), a.clone());
+            prop_assert_eq!(&a + &RatFunc::zero(), a.clone());
+            if !a.is_zero() {
+                prop_assert!((&a / &a).is_one());
+                prop_assert_eq!(a.recip().unwrap().recip().unwrap(), a.clone());
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Normal form: equal values are equal structures.
+// ---------------------------------------------------------------------------------------------
+
+mod normal_form {
+    use super::*;
+
+    #[test]
+    fn pythagoras_is_one() {
+        let (s, c) = (var(sin(THETA)), var(cos(THETA)));
+        assert_eq!(&(&s * &s) + &(&c * &c), Poly::one());
+        assert_eq!(pw(sin(THETA), 2), &int(1) - &(&c * &c));
+        // sin³θ = sinθ − sinθ·cos²θ.
+        assert_eq!(pw(sin(THETA), 3), &s - &(&s * &(&c * &c)));
+    }
+
+    #[test]
+    fn square_roots() {
+        let (r2, r3, r6) = (var(sqrt(2)), var(sqrt(3)), var(sqrt(6)));
+        assert_eq!(&r3 * &r3, int(3));
+        assert_eq!(&r2 * &r3, r6);
+        assert_eq!(&r2 * &r6, &int(2) * &r3);
+        assert_eq!(&r6 * &r6, int(6));
+        // √2⁻¹ = √2/2 (the transient negative exponent is reduced away).
+        assert_eq!(pw(sqrt(2), -1), &rat(1, 2) * &r2);
+        assert_eq!(pw(sqrt(3), 3), &int(3) * &r3);
+    }
+
+    #[test]
+    fn sqrt_of_squarefree_and_rational_radicands() {
+        let symbols = Symbols::new();
+        let scope = Scope::everything(&symbols);
+        let p = |s: &str| parse_str(s, &scope).unwrap();
+        assert_eq!(p("sqrt(3)"), rf(var(sqrt(3))));
+        assert_eq!(p("sqrt(1/2)"), rf(&rat(1, 2) * &var(sqrt(2))));
+        assert_eq!(p("sqrt(2)*sqrt(6)"), rf(&int(2) * &var(sqrt(3))));
+        assert_eq!(p("sqrt(3)^2"), RatFunc::int(3));
+        assert_eq!(p("1/sqrt(2)"), rf(&rat(1, 2) * &var(sqrt(2))));
+        assert_eq!(p("1/(1 + sqrt(2))"), rf(&var(sqrt(2)) - &int(1)));
+    }
+
+    #[test]
+    fn sqrt_of_non_squarefree_radicand_is_reduced() {
+        let symbols = Symbols::new();
+        let scope = Scope::everything(&symbols);
+        let p = |s: &str| parse_str(s, &scope).unwrap();
+        assert_eq!(p("sqrt(12)"), rf(&int(2) * &var(sqrt(3))));
+        assert_eq!(p("sqrt(4)"), RatFunc::int(2));
+        assert_eq!(p("sqrt(1)"), RatFunc::one());
+        assert_eq!(p("sqrt(3/4)"), rf(&rat(1, 2) * &var(sqrt(3))));
+        assert_eq!(sqrt_rational(&q(8, 1)), Some(rf(&int(2) * &var(sqrt(2)))));
+        assert!((&p("sqrt(12)") - &p("2*sqrt(3)")).is_zero());
+    }
+
+    #[test]
+    fn trig_fraction_cancels() {
+        let (s, c) = (var(sin(THETA)), var(cos(THETA)));
+        let one_minus_c2 = &int(1) - &(&c * &c);
+        assert_eq!(frac(one_minus_c2, s.clone()), rf(s.clone()));
+        let lhs = frac(s.clone(), &int(1) - &c);
+        let rhs = frac(&int(1) + &c, s.clone());
+        assert_eq!(lhs, rhs);
+        // The canonical denominator is free of sin and normalized: −1 + cos θ.
+        assert_eq!(lhs.denom(), &(&c - &int(1)));
+        assert_eq!(lhs.numer(), &(-&s));
+        // tan θ · cot θ = 1.
+        assert!((&frac(s.clone(), c.clone()) * &frac(c, s)).is_one());
+    }
+
+    #[test]
+    fn polynomial_fraction_cancels() {
+        let (x, y) = (var(real(X)), var(real(Y)));
+        let n = &(&x * &x) - &(&y * &y);
+        assert_eq!(frac(n, &x - &y), rf(&x + &y));
+        assert_eq!(
+            frac(&(&x * &y) + &x, &(&int(2) * &y) + &int(2)),
+            rf(&rat(1, 2) * &x)
+        );
+        // Denominators are made primitive with a positive leading coefficient.
+        let r = frac(x.clone(), &(&rat(-2, 3) * &y) + &rat(4, 3));
+        assert_eq!(r.denom(), &(&y - &int(2)));
+        assert_eq!(r.numer(), &(&rat(-3, 2) * &x));
+    }
+
+    #[test]
+    fn nonzero_monomials_move_to_the_numerator() {
+        let l = var(nonzero(LAMBDA));
+        assert_eq!(frac(l.clone(), &l * &l), rf(pw(nonzero(LAMBDA), -1)));
+        let x = var(real(X));
+        let r = frac(x.clone(), &(&l * &l) + &(&l * &x));
+        assert_eq!(r.numer(), &(&x * &pw(nonzero(LAMBDA), -1)));
+        assert_eq!(r.denom(), &(&l + &x));
+        // A Real variable is not invertible: x/x² keeps x in the denominator.
+        assert_eq!(frac(x.clone(), &x * &x), frac(int(1), x));
+    }
+
+    #[test]
+    fn radicals_leave_the_denominator() {
+        let x = var(real(X));
+        let r = frac(x.clone(), &x + &var(sqrt(2)));
+        assert_eq!(r.denom(), &(&(&x * &x) - &int(2)));
+        assert_eq!(r.numer(), &(&(&x * &x) - &(&x * &var(sqrt(2)))));
+        assert_eq!(frac(int(1), var(sqrt(3))), rf(&rat(1, 3) * &var(sqrt(3))));
+        // Several radicals: 1/(√2 + √3) = √3 − √2, 1/(1 + √2 + √3) = (2 + √2 − √6)/4.
+        let (r2, r3, r6) = (var(sqrt(2)), var(sqrt(3)), var(sqrt(6)));
+        assert_eq!(frac(int(1), &r2 + &r3), rf(&r3 - &r2));
+        let d = &(&int(1) + &r2) + &r3;
+        let r = frac(int(1), d.clone());
+        assert_eq!(r, rf(&(&(&int(2) + &r2) - &r6) * &rat(1, 4)));
+        assert!((&r * &rf(d)).is_one());
+        // sin and √ together: 1/(sin θ + √2) = (√2 − sin θ)/(1 + cos²θ).
+        let (s, c) = (var(sin(THETA)), var(cos(THETA)));
+        let r = frac(int(1), &s + &r2);
+        assert_eq!(r.denom(), &(&int(1) + &(&c * &c)));
+        assert_eq!(r.numer(), &(&r2 - &s));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        #[test]
+        fn product_over_factor_is_the_polynomial(p in poly(), d in small_nonzero_poly()) {
+            prop_assert_eq!(frac(&p * &d, d), rf(p));
+        }
+
+        #[test]
+        fn ratfunc_canonical_invariants(r in general_ratfunc()) {
+            let d = r.denom();
+            prop_assert!(d.is_polynomial());
+            prop_assert!(!d.contains_where(|v| v.is_algebraic()));
+            prop_assert!(d.nonzero_monomial_content().is_one());
+            prop_assert_eq!(&d.primitive_integer().1, d);
+            if r.numer().is_zero() {
+                prop_assert!(r.denom().is_one());
+            }
+        }
+
+        #[test]
+        fn ratfunc_value_is_preserved(p in poly(), d in small_nonzero_poly()) {
+            let dv = d.eval_f64(&value);
+            prop_assume!(dv.abs() > 1e-3);
+            let r = frac(p.clone(), d);
+            prop_assert!(close(r.eval_f64(&value), p.eval_f64(&value) / dv));
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. Derivatives.
+// ---------------------------------------------------------------------------------------------
+
+mod derivative {
+    use super::*;
+
+    /// d/dθ of the symbol θ (its plain variable and its sin/cos atoms).
+    fn dt(p: &Poly) -> Poly {
+        p.diff_symbol(THETA)
+    }
+
+    /// A polynomial that also contains θ itself next to its trigonometric atoms.
+    fn with_theta() -> impl Strategy<Value = Poly> {
+        (poly(), poly()).prop_map(|(a, b)| &a + &(&b * &var(real(THETA))))
+    }
+
+    #[test]
+    fn trig_rules() {
+        let (s, c) = (var(sin(THETA)), var(cos(THETA)));
+        assert_eq!(dt(&s), c.clone());
+        assert_eq!(dt(&c), -&s);
+        // d/dθ sin²θ = 2 sinθ cosθ, although sin²θ is stored as 1 − cos²θ.
+        assert_eq!(dt(&(&s * &s)), &int(2) * &(&s * &c));
+        // d/dθ (θ sinθ) = sinθ + θ cosθ.
+        let t = var(real(THETA));
+        assert_eq!(dt(&(&t * &s)), &s + &(&t * &c));
+        // Other angles and plain variables are constants.
+        assert!(var(sin(X)).diff_symbol(THETA).is_zero());
+        assert!(var(real(X)).diff_symbol(THETA).is_zero());
+    }
+
+    #[test]
+    fn laurent_and_radical_rules() {
+        let l = nonzero(LAMBDA);
+        assert_eq!(pw(l, -1).diff_var(l), -&pw(l, -2));
+        assert_eq!(pw(l, -1).diff_symbol(LAMBDA), -&pw(l, -2));
+        // √2 shares the index 2 with Λ but is a constant.
+        let p = &var(sqrt(2)) * &var(l);
+        assert_eq!(p.diff_symbol(LAMBDA), var(sqrt(2)));
+        assert_eq!(p.diff_var(l), var(sqrt(2)));
+        // √3 shares the index 3 with θ but is a constant.
+        assert!(var(sqrt(3)).diff_symbol(THETA).is_zero());
+    }
+
+    #[test]
+    fn quotient_rule_examples() {
+        let c = var(cos(THETA));
+        let s = var(sin(THETA));
+        // d/dθ 1/(1 − cosθ) = −sinθ/(1 − cosθ)².
+        let r = frac(int(1), &int(1) - &c);
+        let expected = frac(-&s, (&int(1) - &c).pow(2));
+        assert_eq!(r.diff_symbol(THETA), expected);
+        // d/dθ tanθ = 1/cos²θ.
+        assert_eq!(frac(s, c.clone()).diff_symbol(THETA), frac(int(1), &c * &c));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn linearity(p in with_theta(), r in with_theta(), a in coefficient(), b in coefficient()) {
+            let combo = &p.scale(&a) + &r.scale(&b);
+            prop_assert_eq!(dt(&combo), &dt(&p).scale(&a) + &dt(&r).scale(&b));
+            let x = real(X);
+            prop_assert_eq!(combo.diff_var(x), &p.diff_var(x).scale(&a) + &r.diff_var(x).scale(&b));
+        }
+
+        #[test]
+        fn product_rule(p in with_theta(), r in with_theta()) {
+            prop_assert_eq!(dt(&(&p * &r)), &(&dt(&p) * &r) + &(&p * &dt(&r)));
+            let l = nonzero(LAMBDA);
+            prop_assert_eq!(
+                (&p * &r).diff_var(l),
+                &(&p.diff_var(l) * &r) + &(&p * &r.diff_var(l))
+            );
+        }
+
+        #[test]
+        fn chain_rule_through_powers(p in poly(), n in 1u32..4) {
+            let expected = &(&int(i64::from(n)) * &p.pow(n - 1)) * &dt(&p);
+            prop_assert_eq!(dt(&p.pow(n)), expected);
+        }
+
+        #[test]
+        fn mixed_partials_commute(p in with_theta()) {
+            let (x, l) = (real(X), nonzero(LAMBDA));
+            prop_assert_eq!(dt(&p.diff_var(x)), dt(&p).diff_var(x));
+            prop_assert_eq!(dt(&p.diff_var(l)), dt(&p).diff_var(l));
+            prop_assert_eq!(p.diff_var(x).diff_var(l), p.diff_var(l).diff_var(x));
+            // For a symbol without trigonometric atoms both derivatives agree.
+            prop_assert_eq!(p.diff_symbol(LAMBDA), p.diff_var(l));
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        #[test]
+        fn ratfunc_quotient_rule(p in poly(), d in simple_denominator()) {
+            let (rp, rd) = (rf(p.clone()), rf(d.clone()));
+            let lhs = frac(p.clone(), d.clone()).diff_symbol(THETA);
+            let rhs = &(&(&rf(dt(&p)) * &rd) - &(&rp * &rf(dt(&d)))) / &(&rd * &rd);
+            prop_assert_eq!(lhs, rhs);
+        }
+
+        #[test]
+        fn ratfunc_product_and_power_rules(a in ratfunc(), p in poly(), d in simple_denominator()) {
+            let dt = |r: &RatFunc| r.diff_symbol(THETA);
+            let rp = rf(p.clone());
+            prop_assert_eq!(dt(&(&a * &rp)), &(&dt(&a) * &rp) + &(&a * &dt(&rp)));
+            // d(1/d) = −d′/d².
+            let inv = rf(d.clone()).pow(-1).unwrap();
+            let expected = -&(&rf(d.diff_symbol(THETA)) * &rf(d.clone()).pow(-2).unwrap());
+            prop_assert_eq!(dt(&inv), expected);
+            // d(a²) = 2a·a′ (for a polynomial numerator over a simple denominator).
+            let b = frac(p, d);
+            prop_assert_eq!(dt(&b.pow(2).unwrap()), &(&RatFunc::int(2) * &b) * &dt(&b));
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. GCD and exact division (atom-free polynomials in x, y, z).
+// ---------------------------------------------------------------------------------------------
+
+mod gcd_laws {
+    use super::*;
+
+    fn normalized(p: &Poly) -> Poly {
+        p.primitive_integer().1
+    }
+
+    #[test]
+    fn examples() {
+        let (x, y) = (var(real(X)), var(real(Y)));
+        let a = &(&x * &x) - &(&y * &y);
+        let b = &(&x * &x) + &(&(&int(2) * &x) * &y) + &(&y * &y);
+        assert_eq!(gcd(&a, &b), &x + &y);
+        assert_eq!(gcd(&a.scale(&q(3, 7)), &b.scale(&q(-5, 2))), &x + &y);
+        assert!(gcd(&(&x + &y), &(&x - &y)).is_one());
+        assert_eq!(gcd(&Poly::zero(), &(&rat(-1, 2) * &x)), x.clone());
+        assert!(gcd(&Poly::zero(), &Poly::zero()).is_zero());
+        assert_eq!(div_exact(&a, &(&x - &y)), Some(&x + &y));
+        assert_eq!(div_exact(&(&(&x * &y) + &int(1)), &x), None);
+        assert_eq!(lcm(&a, &b), normalized(&(&a * &(&x + &y))));
+    }
+
+    /// The polynomial Σ cₖ xᵏ.
+    fn dense(coeffs: &[i64]) -> Poly {
+        let x = real(X);
+        let terms = coeffs
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| (Monomial::var(x, k as i32), q(c, 1)))
+            .collect();
+        Poly::from_terms(terms)
+    }
+
+    #[test]
+    fn univariate_gcd_with_a_common_factor() {
+        let g = dense(&[-1, 3, 1]);
+        let a = &g * &dense(&[1, -5, 3, -8, -7, 8, -6, 2, 9, -8, 7, -3, 1]);
+        let b = &g * &dense(&[-7, 4, 4, -7, -2, -7, 8, 4, -8, 9, -6, -2, 1]);
+        assert_eq!(within(20, move || gcd(&a, &b)), Some(g));
+    }
+
+    /// Regression: the PRS once kept the numeric content of its remainders, whose coefficients
+    /// then grew exponentially (this gcd did not finish).
+    #[test]
+    fn bivariate_gcd_terminates() {
+        // a = (53 + c²)(72L² − c² + c⁴), b = (c² − 1)(45c + L²c² − L² + 8L³): coprime.
+        let (l, c) = (real(X), real(Y));
+        let t =
+            |k: i64, el: i32, ec: i32| (Monomial::from_factors(vec![(l, el), (c, ec)]), q(k, 1));
+        let a = Poly::from_terms(vec![
+            t(3816, 2, 0),
+            t(-53, 0, 2),
+            t(72, 2, 2),
+            t(52, 0, 4),
+            t(1, 0, 6),
+        ]);
+        let b = Poly::from_terms(vec![
+            t(-45, 0, 1),
+            t(1, 2, 0),
+            t(-8, 3, 0),
+            t(45, 0, 3),
+            t(-2, 2, 2),
+            t(8, 3, 2),
+            t(1, 2, 4),
+        ]);
+        assert_eq!(within(20, move || gcd(&a, &b)), Some(Poly::one()));
+    }
+
+    /// Regression: this derivative did not finish with the exponential PRS.
+    #[test]
+    fn derivative_of_a_product_of_fractions_terminates() {
+        let (x, y, l, c, s) = (
+            var(real(X)),
+            var(real(Y)),
+            var(nonzero(LAMBDA)),
+            var(cos(THETA)),
+            var(sin(THETA)),
+        );
+        let r3 = var(sqrt(3));
+        // a = (4xΛ²√3 + 6yΛ cosθ sinθ)/(2xΛ² cosθ − 5x)
+        let a = frac(
+            &(&int(4) * &(&x * &(&l * &(&l * &r3)))) + &(&int(6) * &(&y * &(&l * &(&c * &s)))),
+            &(&int(2) * &(&x * &(&l * &(&l * &c)))) - &(&int(5) * &x),
+        );
+        // b = (4y√2 sinθ − 16/3 xΛ√3 sinθ)/(xΛ + 3x cosθ)
+        let b = frac(
+            &(&int(4) * &(&y * &(&var(sqrt(2)) * &s)))
+                - &(&rat(16, 3) * &(&x * &(&l * &(&r3 * &s)))),
+            &(&x * &l) + &(&int(3) * &(&x * &c)),
+        );
+        let ab = &a * &b;
+        assert!(within(20, move || ab.diff_symbol(THETA)).is_some());
+    }
+
+    #[test]
+    fn derivative_of_a_product_with_trig_denominators_terminates() {
+        let mut t = Symbols::new();
+        t.add("x", SymbolKind::Parameter, Sign::Real);
+        t.add("y", SymbolKind::Parameter, Sign::Real);
+        t.add("L", SymbolKind::Parameter, Sign::NonZero);
+        t.add("th", SymbolKind::Coordinate, Sign::Real);
+        let scope = Scope::everything(&t);
+        let p = |s: &str| parse_str(s, &scope).unwrap();
+        let a = p("(3*y*L^2*sin(th) - 3/2*L*sqrt(6)) / (x*cos(th)*(3 - 2*y^2*L^2*sin(th)^2))");
+        let b = p(
+            "(15*x*L*sqrt(2)*cos(th) + 12*x*sin(th) - 10*L*cos(th)^2*sin(th) \
+                   - 4*sqrt(2)*cos(th)*sin(th)^2) / (x*y*(25*L^2*cos(th)^2 - 8*sin(th)^2))",
+        );
+        let ab = &a * &b;
+        assert!(within(20, move || ab.diff_symbol(THETA)).is_some());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn gcd_divides_both(a in plain_poly(), b in plain_poly()) {
+            prop_assume!(!(a.is_zero() && b.is_zero()));
+            let g = gcd(&a, &b);
+            prop_assert!(div_exact(&a, &g).is_some(), "gcd {:?} does not divide {:?}", g, a);
+            prop_assert!(div_exact(&b, &g).is_some(), "gcd {:?} does not divide {:?}", g, b);
+            prop_assert_eq!(normalized(&g), g.clone());
+            prop_assert_eq!(gcd(&b, &a), g);
+        }
+
+        #[test]
+        fn gcd_is_maximal(a in plain_poly(), b in plain_poly(), c in nonzero_plain_poly()) {
+            let g = gcd(&(&a * &c), &(&b * &c));
+            prop_assert_eq!(g, normalized(&(&gcd(&a, &b) * &c)));
+        }
+
+        #[test]
+        fn exact_division_inverts_multiplication(a in plain_poly(), b in nonzero_plain_poly()) {
+            prop_assert_eq!(div_exact(&(&a * &b), &b), Some(a));
+        }
+
+        #[test]
+        fn gcd_times_lcm(a in nonzero_plain_poly(), b in nonzero_plain_poly()) {
+            prop_assert_eq!(normalized(&(&gcd(&a, &b) * &lcm(&a, &b))), normalized(&(&a * &b)));
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 5. Printing and parsing.
+// ---------------------------------------------------------------------------------------------
+
+/// Indices of the model table built by [`table`].
+mod sym {
+    pub const M: u32 = 0;
+    pub const LAMBDA: u32 = 1;
+    pub const K: u32 = 2;
+    pub const THETA: u32 = 3;
+    pub const NU1: u32 = 4;
+    pub const NU2: u32 = 5;
+    pub const NU3: u32 = 6;
+    pub const THETA_DOT: u32 = 7;
+}
+
+/// A model-like table: parameters with each sign, a coordinate θ with its velocity,
+/// pseudovelocities.
+fn table() -> Symbols {
+    let mut s = Symbols::new();
+    let ids = [
+        s.add("m", SymbolKind::Parameter, Sign::Positive),
+        s.add("Lambda", SymbolKind::Parameter, Sign::NonZero),
+        s.add("k", SymbolKind::Parameter, Sign::Real),
+        s.add("theta", SymbolKind::Coordinate, Sign::Real),
+        s.add("nu1", SymbolKind::Pseudovelocity, Sign::Real),
+        s.add("nu2", SymbolKind::Pseudovelocity, Sign::Real),
+        s.add("nu3", SymbolKind::Pseudovelocity, Sign::Real),
+        s.add_with_display(
+            "dot(theta)",
+            "θ\u{307}",
+            "\\dot{\\theta}",
+            SymbolKind::Velocity(sym::THETA),
+            Sign::Real,
+        ),
+        s.add("I_S", SymbolKind::Parameter, Sign::Positive),
+        s.add("R", SymbolKind::Parameter, Sign::Positive),
+    ];
+    assert_eq!(ids, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
+    s
+}
+
+/// The ring variable of a table symbol.
+fn tv(symbols: &Symbols, i: u32) -> Poly {
+    Poly::var(symbols.var(i))
+}
+
+/// A random term over the table: m and Λ with negative exponents, k, θ, cos θ, sin θ, ν₁, θ̇
+/// and optionally √2, √3 or √5.
+fn table_term() -> impl Strategy<Value = (Monomial, Q)> {
+    (
+        coefficient(),
+        [-1i32..=2, -2..=2, 0..=2, 0..=1, 0..=2, 0..=1, 0..=1, 0..=1],
+        0usize..4,
+    )
+        .prop_map(|(c, e, root)| {
+            let s = table();
+            let mut f = vec![
+                (s.var(sym::M), e[0]),
+                (s.var(sym::LAMBDA), e[1]),
+                (s.var(sym::K), e[2]),
+                (s.var(sym::THETA), e[3]),
+                (cos(sym::THETA), e[4]),
+                (sin(sym::THETA), e[5]),
+                (s.var(sym::NU1), e[6]),
+                (s.var(sym::THETA_DOT), e[7]),
+            ];
+            if root > 0 {
+                f.push((sqrt([2, 3, 5][root - 1]), 1));
+            }
+            (Monomial::from_factors(f), c)
+        })
+}
+
+fn table_ratfunc() -> impl Strategy<Value = RatFunc> {
+    (
+        prop::collection::vec(table_term(), 0..=3),
+        prop::collection::vec(table_term(), 1..=2),
+    )
+        .prop_map(|(n, d)| (Poly::from_terms(n), Poly::from_terms(d)))
+        .prop_filter("nonzero denominator", |(_, d)| !d.is_zero())
+        .prop_map(|(n, d)| frac(n, d))
+}
+
+mod printing {
+    use super::*;
+
+    /// The three printed forms of an expression given in ASCII.
+    fn forms(text: &str) -> [String; 3] {
+        let s = table();
+        let r = parse_str(text, &Scope::everything(&s)).unwrap();
+        let p = Printer::new(&s);
+        [
+            p.print(&r, Format::Unicode),
+            p.print(&r, Format::Ascii),
+            p.print(&r, Format::Latex),
+        ]
+    }
+
+    #[test]
+    fn laurent_monomial() {
+        let s = table();
+        let r = rf(&(&tv(&s, sym::NU2) * &tv(&s, sym::NU3)) * &pw(s.var(sym::LAMBDA), -1));
+        let p = Printer::new(&s);
+        assert_eq!(p.print(&r, Format::Unicode), "Λ⁻¹ν₂ν₃");
+        assert_eq!(p.print(&r, Format::Ascii), "nu2*nu3/Lambda");
+        assert_eq!(
+            p.print(&r, Format::Latex),
+            "\\Lambda^{-1} \\nu_{2} \\nu_{3}"
+        );
+        assert_eq!(
+            forms("-nu2*nu3/Lambda^2"),
+            [
+                "−Λ⁻²ν₂ν₃",
+                "-nu2*nu3/Lambda^2",
+                "-\\Lambda^{-2} \\nu_{2} \\nu_{3}"
+            ]
+        );
+    }
+
+    #[test]
+    fn coefficients_and_factor_order() {
+        // Factors follow the declaration order of the table (m, then ν₂, then R), whatever the
+        // order of the input.
+        assert_eq!(
+            forms("3/2*R^2*nu2*m"),
+            ["3mν₂R²/2", "3*m*nu2*R^2/2", "\\frac{3}{2} m \\nu_{2} R^{2}"]
+        );
+        assert_eq!(forms("1/2"), ["1/2", "1/2", "\\frac{1}{2}"]);
+        assert_eq!(
+            forms("-theta/2"),
+            ["−θ/2", "-theta/2", "-\\frac{1}{2} \\theta"]
+        );
+        // Multi-letter names and atoms are separated by a dot in Unicode.
+        assert_eq!(forms("2*m*I_S"), ["2m·I_S", "2*m*I_S", "2 m I_{S}"]);
+        assert_eq!(
+            forms("dot(theta)^2*m"),
+            ["mθ\u{307}²", "m*dot(theta)^2", "m \\dot{\\theta}^{2}"]
+        );
+    }
+
+    #[test]
+    fn trigonometric_and_radical_atoms() {
+        assert_eq!(
+            forms("sin(theta)^2"),
+            ["1 − cos² θ", "1 - cos(theta)^2", "1 - \\cos^{2}{\\theta}"]
+        );
+        assert_eq!(
+            forms("sin(theta)*cos(theta)"),
+            [
+                "cos θ·sin θ",
+                "cos(theta)*sin(theta)",
+                "\\cos{\\theta} \\sin{\\theta}"
+            ]
+        );
+        assert_eq!(
+            forms("sqrt(3)/2*cos(theta)"),
+            [
+                "cos θ·√3/2",
+                "cos(theta)*sqrt(3)/2",
+                "\\frac{1}{2} \\cos{\\theta} \\sqrt{3}"
+            ]
+        );
+        assert_eq!(
+            forms("sqrt(2)*sqrt(6)"),
+            ["2·√3", "2*sqrt(3)", "2 \\sqrt{3}"]
+        );
+        assert_eq!(forms("sqrt(12)"), ["2·√3", "2*sqrt(3)", "2 \\sqrt{3}"]);
+        assert_eq!(
+            forms("1/(1 + sqrt(2))"),
+            ["−1 + √2", "-1 + sqrt(2)", "-1 + \\sqrt{2}"]
+        );
+        assert_eq!(
+            forms("1/(sqrt(2) + sqrt(3))"),
+            ["−√2 + √3", "-sqrt(2) + sqrt(3)", "-\\sqrt{2} + \\sqrt{3}"]
+        );
+    }
+
+    #[test]
+    fn fractions() {
+        // The canonical denominator has a positive leading coefficient on its greatest
+        // monomial (cos θ), so 1 − cos θ is printed as −(−1 + cos θ).
+        assert_eq!(
+            forms("m/(1 - cos(theta))"),
+            [
+                "−m/(−1 + cos θ)",
+                "-m/(-1 + cos(theta))",
+                "\\frac{-m}{-1 + \\cos{\\theta}}"
+            ]
+        );
+        assert_eq!(
+            forms("(1 + cos(theta))/sin(theta)"),
+            [
+                "−sin θ/(−1 + cos θ)",
+                "-sin(theta)/(-1 + cos(theta))",
+                "\\frac{-\\sin{\\theta}}{-1 + \\cos{\\theta}}"
+            ]
+        );
+        assert_eq!(
+            forms("(m*nu2 - R*nu3)/(2*Lambda + m*cos(theta))"),
+            [
+                "(mν₂ − ν₃R)/(2Λ + m·cos θ)",
+                "(m*nu2 - nu3*R)/(2*Lambda + m*cos(theta))",
+                "\\frac{m \\nu_{2} - \\nu_{3} R}{2 \\Lambda + m \\cos{\\theta}}",
+            ]
+        );
+        assert_eq!(
+            forms("nu2/(nu3*theta)"),
+            [
+                "ν₂/(θν₃)",
+                "nu2/(theta*nu3)",
+                "\\frac{\\nu_{2}}{\\theta \\nu_{3}}"
+            ]
+        );
+        assert_eq!(
+            forms("-m*nu2/(1 + k^2)"),
+            [
+                "−mν₂/(1 + k²)",
+                "-m*nu2/(1 + k^2)",
+                "\\frac{-m \\nu_{2}}{1 + k^{2}}"
+            ]
+        );
+        // The rational factor stays in the numerator: read left to right, (ν₂/2)/θ.
+        assert_eq!(
+            forms("nu2/(2*theta)"),
+            [
+                "ν₂/2/θ",
+                "nu2/2/theta",
+                "\\frac{\\frac{1}{2} \\nu_{2}}{\\theta}"
+            ]
+        );
+        assert_eq!(
+            forms("theta^2*cos(theta)^3/(Lambda^3*nu2^2)"),
+            [
+                "Λ⁻³θ²·cos³ θ/ν₂²",
+                "theta^2*cos(theta)^3/Lambda^3/nu2^2",
+                "\\frac{\\Lambda^{-3} \\theta^{2} \\cos^{3}{\\theta}}{\\nu_{2}^{2}}",
+            ]
+        );
+    }
+
+    #[test]
+    fn numerator_content_is_factored_out() {
+        assert_eq!(
+            forms("nu2*nu3*(1 + k^2)/(Lambda*(1 + 2*k^2))"),
+            [
+                "Λ⁻¹ν₂ν₃·(1 + k²)/(1 + 2k²)",
+                "nu2*nu3/Lambda*(1 + k^2)/(1 + 2*k^2)",
+                "\\Lambda^{-1} \\nu_{2} \\nu_{3} \\frac{1 + k^{2}}{1 + 2 k^{2}}",
+            ]
+        );
+        assert_eq!(
+            forms("(m*nu2 - m*nu3)/(1 + k)"),
+            [
+                "m·(ν₂ − ν₃)/(1 + k)",
+                "m*(nu2 - nu3)/(1 + k)",
+                "m \\frac{\\nu_{2} - \\nu_{3}}{1 + k}"
+            ]
+        );
+        assert_eq!(
+            forms("(theta*nu1 - 2*theta*nu2)/(2*k)"),
+            [
+                "θ·(ν₁/2 − ν₂)/k",
+                "theta*(nu1/2 - nu2)/k",
+                "\\theta \\frac{\\frac{1}{2} \\nu_{1} - \\nu_{2}}{k}",
+            ]
+        );
+    }
+
+    #[test]
+    fn collected_form() {
+        let s = table();
+        let scope = Scope::everything(&s);
+        let r = parse_str("k*nu1^2 + 2*nu1*m - nu1 + 3 - k", &scope).unwrap();
+        let p = Printer::new(&s);
+        let v = s.var(sym::NU1);
+        // A single-symbol coefficient keeps its parentheses: (k)ν₁².
+        assert_eq!(
+            p.collected(r.numer(), v, Format::Ascii),
+            "(k)*nu1^2 + (-1 + 2*m)*nu1 + (3 - k)"
+        );
+        assert_eq!(
+            p.collected(r.numer(), v, Format::Unicode),
+            "(k)ν₁² + (−1 + 2m)ν₁ + (3 − k)"
+        );
+        assert_eq!(
+            p.collected(r.numer(), v, Format::Latex),
+            "(k) \\nu_{1}^{2} + (-1 + 2 m) \\nu_{1} + (3 - k)"
+        );
+        assert_eq!(p.collected(&Poly::zero(), v, Format::Unicode), "0");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn ascii_round_trip(r in table_ratfunc()) {
+            let s = table();
+            let text = Printer::new(&s).print(&r, Format::Ascii);
+            let back = parse_str(&text, &Scope::everything(&s));
+            prop_assert!(back.is_ok(), "`{}` does not parse: {:?}", text, back.err());
+            prop_assert_eq!(back.unwrap(), r, "round trip of `{}`", text);
+        }
+
+        #[test]
+        fn collected_ascii_round_trip(r in table_ratfunc(), which in 0usize..3) {
+            let s = table();
+            let v = [s.var(sym::LAMBDA), cos(sym::THETA), s.var(sym::NU1)][which];
+            let text = Printer::new(&s).collected(r.numer(), v, Format::Ascii);
+            let back = parse_str(&text, &Scope::everything(&s));
+            prop_assert!(back.is_ok(), "`{}` does not parse: {:?}", text, back.err());
+            prop_assert_eq!(back.unwrap(), rf(r.numer().clone()), "round trip of `{}`", text);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 6. Parser.
+// ---------------------------------------------------------------------------------------------
+
+mod parser {
+    use super::*;
+
+    /// A small table: x, y real, Λ nonzero, θ a coordinate, ν₂ a pseudovelocity.
+    fn symbols() -> Symbols {
+        let mut s = Symbols::new();
+        s.add("x", SymbolKind::Parameter, Sign::Real);
+        s.add("y", SymbolKind::Parameter, Sign::Real);
+        s.add("Lambda", SymbolKind::Parameter, Sign::NonZero);
+        s.add("theta", SymbolKind::Coordinate, Sign::Real);
+        s.add("nu2", SymbolKind::Pseudovelocity, Sign::Real);
+        s
+    }
+
+    fn parse(text: &str) -> RatFunc {
+        let s = symbols();
+        parse_str(text, &Scope::everything(&s)).unwrap_or_else(|e| panic!("`{text}`: {e}"))
+    }
+
+    /// The error message of a text that must not parse.
+    fn error(text: &str) -> String {
+        let s = symbols();
+        match parse_str(text, &Scope::everything(&s)) {
+            Ok(r) => panic!("`{text}` parsed as {r:?}"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    fn assert_error(text: &str, needle: &str) {
+        let msg = error(text);
+        assert!(
+            msg.contains(needle),
+            "error for `{text}` is `{msg}`, expected `{needle}`"
+        );
+    }
+
+    fn x() -> Poly {
+        var(real(0))
+    }
+
+    fn y() -> Poly {
+        var(real(1))
+    }
+
+    #[test]
+    fn precedence() {
+        assert_eq!(parse("-x^2"), rf(-&(&x() * &x())));
+        assert_eq!(parse("(-x)^2"), rf(&x() * &x()));
+        assert_eq!(parse("x*y^2"), rf(&x() * &(&y() * &y())));
+        assert_eq!(parse("x^-1"), frac(int(1), x()));
+        assert_eq!(parse("x^(-1)"), frac(int(1), x()));
+        assert_eq!(parse("Lambda^(-2)"), rf(pw(nonzero(2), -2)));
+        assert_eq!(parse("2^3"), RatFunc::int(8));
+        assert_eq!(parse("-2^2"), RatFunc::int(-4));
+        assert_eq!(parse("2^-2"), rf(rat(1, 4)));
+        assert_eq!(parse("2*3^2"), RatFunc::int(18));
+        assert_eq!(parse("x - y + x"), rf(&(&int(2) * &x()) - &y()));
+        assert_eq!(parse("x/y/x"), frac(int(1), y()));
+        assert_eq!(parse("x/y*y"), rf(x()));
+        assert_eq!(
+            parse("1 + 2*x^2/4"),
+            rf(&int(1) + &(&rat(1, 2) * &(&x() * &x())))
+        );
+        assert_eq!(parse("--x"), rf(x()));
+        assert_eq!(parse("+x"), rf(x()));
+        assert_eq!(parse("x^0"), RatFunc::one());
+        assert_eq!(parse("cos(theta)^2 + sin(theta)^2"), RatFunc::one());
+    }
+
+    #[test]
+    fn exact_decimals() {
+        assert_eq!(parse("0.15"), rf(rat(3, 20)));
+        assert_eq!(parse("0.1 + 0.2"), rf(rat(3, 10)));
+        assert_eq!(parse("1.25e2"), RatFunc::int(125));
+        assert_eq!(parse("2.5e-1"), rf(rat(1, 4)));
+        assert_eq!(parse("1e3"), RatFunc::int(1000));
+        assert_eq!(parse("1_000"), RatFunc::int(1000));
+        assert_eq!(parse("0.5*x"), rf(&rat(1, 2) * &x()));
+    }
+
+    #[test]
+    fn errors_name_the_problem() {
+        assert_error("x + foo", "unknown symbol `foo`");
+        assert_error("2x", "`2x` is not a number");
+        assert_error("sin(2*theta)", "takes one coordinate or parameter");
+        assert_error("sin(nu2)", "is a pseudovelocity");
+        assert_error("1/(x - x)", "division by zero");
+        assert_error("x/0", "division by zero");
+        assert_error("x^2^3", "chained powers");
+        assert_error("x^y", "an exponent is an integer");
+        assert_error("x^1.5", "an exponent is an integer");
+        assert_error("0^-1", "negative power of zero");
+        assert_error("sqrt(x)", "positive rational constant");
+        assert_error("sqrt(-2)", "positive rational constant");
+        assert_error("tan(theta)", "unknown function `tan`");
+        assert_error("x y", "unexpected token");
+        assert_error("dot(x)", "is not a coordinate");
+        assert_error("2.5f64", "no type suffix");
+        assert_error("", "expected a number");
+    }
+
+    #[test]
+    fn scope_restrictions() {
+        let s = symbols();
+        let scope = Scope {
+            symbols: &s,
+            definitions: &[],
+            allowed: &|k| !matches!(k, SymbolKind::Pseudovelocity),
+            what: "the kinetic energy",
+        };
+        let msg = parse_str("x*nu2", &scope).unwrap_err().to_string();
+        assert!(msg.contains("`nu2` is a pseudovelocity and cannot appear in the kinetic energy"));
+        let defs = [("J".to_string(), parse("x^2*y"))];
+        let scope = Scope {
+            symbols: &s,
+            definitions: &defs,
+            allowed: &|_| true,
+            what: "the expression",
+        };
+        assert_eq!(parse_str("2*J", &scope).unwrap(), parse("2*x^2*y"));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 7. Matrices.
+// ---------------------------------------------------------------------------------------------
+
+mod matrices {
+    use super::*;
+
+    fn x() -> RatFunc {
+        rf(var(real(X)))
+    }
+
+    fn y() -> RatFunc {
+        rf(var(real(Y)))
+    }
+
+    fn c() -> RatFunc {
+        rf(var(cos(THETA)))
+    }
+
+    fn s() -> RatFunc {
+        rf(var(sin(THETA)))
+    }
+
+    fn l() -> RatFunc {
+        rf(var(nonzero(LAMBDA)))
+    }
+
+    fn one() -> RatFunc {
+        RatFunc::one()
+    }
+
+    fn zero() -> RatFunc {
+        RatFunc::zero()
+    }
+
+    /// A symbolic nonsingular 3×3 matrix with a zero in the first pivot position.
+    fn sample() -> Matrix {
+        Matrix::from_rows(vec![
+            vec![zero(), &x() + &one(), c()],
+            vec![l(), y(), &one() / &(&one() + &x())],
+            vec![s(), &x() * &y(), l().recip().unwrap()],
+        ])
+    }
+
+    fn cofactor_det(m: &Matrix) -> RatFunc {
+        let a = |i, j| m[(i, j)].clone();
+        let minor = |r1: usize, r2: usize, c1: usize, c2: usize| {
+            &(&a(r1, c1) * &a(r2, c2)) - &(&a(r1, c2) * &a(r2, c1))
+        };
+        &(&(&a(0, 0) * &minor(1, 2, 1, 2)) - &(&a(0, 1) * &minor(1, 2, 0, 2)))
+            + &(&a(0, 2) * &minor(1, 2, 0, 1))
+    }
+
+    #[test]
+    fn determinant_is_the_cofactor_expansion() {
+        let m = sample();
+        let d = m.determinant();
+        assert!(!d.is_zero());
+        assert_eq!(d, cofactor_det(&m));
+        assert_eq!(m.transpose().determinant(), d);
+        // Swapping two rows changes the sign.
+        let mut rows = m.to_rows();
+        rows.swap(0, 2);
+        assert_eq!(Matrix::from_rows(rows).determinant(), -&d);
+        assert_eq!(m.leading_minor(2), -&(&l() * &(&x() + &one())));
+        assert_eq!(Matrix::identity(0).determinant(), one());
+    }
+
+    #[test]
+    fn inverse_times_matrix_is_identity() {
+        let m = sample();
+        let inv = m.inverse().expect("nonsingular");
+        assert_eq!(inv.mul(&m), Matrix::identity(3));
+        assert_eq!(m.mul(&inv), Matrix::identity(3));
+    }
+
+    #[test]
+    fn solve_satisfies_the_system() {
+        let m = sample();
+        let b = vec![one(), x(), l().pow(-1).unwrap()];
+        let sol = m.solve(&b).expect("nonsingular");
+        assert_eq!(m.mul_vec(&sol), b);
+        assert_eq!(sol, m.inverse().unwrap().mul_vec(&b));
+    }
+
+    #[test]
+    fn rank_deficient_matrix() {
+        let r1 = vec![x(), one(), c()];
+        let r2 = vec![l(), y(), s()];
+        let r3: Vec<RatFunc> = (0..3)
+            .map(|j| &(&x() * &r1[j]) + &(&c() * &r2[j]))
+            .collect();
+        let m = Matrix::from_rows(vec![r1, r2, r3]);
+        assert_eq!(m.rank(), 2);
+        assert!(m.determinant().is_zero());
+        assert!(cofactor_det(&m).is_zero());
+        assert_eq!(m.inverse(), None);
+        assert_eq!(m.solve(&[one(), zero(), zero()]), None);
+        let ns = m.null_space();
+        assert_eq!(ns.len(), 1);
+        for v in &ns {
+            assert!(v.iter().any(|e| !e.is_zero()));
+            assert!(m.mul_vec(v).iter().all(RatFunc::is_zero));
+        }
+    }
+
+    #[test]
+    fn null_space_of_a_wide_matrix() {
+        let m = Matrix::from_rows(vec![
+            vec![one(), x(), c(), zero()],
+            vec![l(), zero(), s(), y()],
+        ]);
+        assert_eq!(m.rank(), 2);
+        let ns = m.null_space();
+        assert_eq!(ns.len(), 2);
+        for v in &ns {
+            assert!(m.mul_vec(v).iter().all(RatFunc::is_zero));
+        }
+        // The basis vectors are independent.
+        assert_eq!(Matrix::from_rows(ns).rank(), 2);
+        assert_eq!(Matrix::zeros(2, 3).rank(), 0);
+        assert_eq!(Matrix::zeros(2, 3).null_space().len(), 3);
+    }
+
+    #[test]
+    fn inverse_of_empty_matrix() {
+        assert_eq!(Matrix::identity(0).inverse(), Some(Matrix::identity(0)));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8. Sign proofs.
+// ---------------------------------------------------------------------------------------------
+
+mod signs {
+    use super::*;
+
+    /// λ and ρ real, μ positive, Λ nonzero, θ a coordinate.
+    fn symbols() -> Symbols {
+        let mut s = Symbols::new();
+        s.add("lambda", SymbolKind::Parameter, Sign::Real);
+        s.add("rho", SymbolKind::Parameter, Sign::Real);
+        s.add("mu", SymbolKind::Parameter, Sign::Positive);
+        s.add("Lambda", SymbolKind::Parameter, Sign::NonZero);
+        s.add("theta", SymbolKind::Coordinate, Sign::Real);
+        s
+    }
+
+    fn parse(s: &Symbols, text: &str) -> RatFunc {
+        parse_str(text, &Scope::everything(s)).unwrap()
+    }
+
+    fn pos(text: &str) -> bool {
+        let s = symbols();
+        provably_positive(&parse(&s, text), &s)
+    }
+
+    fn nonpos(text: &str) -> bool {
+        let s = symbols();
+        provably_nonpositive(&parse(&s, text), &s)
+    }
+
+    #[test]
+    fn positive() {
+        assert!(pos("1 + lambda^2"));
+        assert!(pos("mu"));
+        assert!(pos("mu^-1 + rho^2"));
+        assert!(pos("Lambda^2"));
+        assert!(pos("Lambda^-2"));
+        assert!(pos("sqrt(2)*mu"));
+        assert!(pos("mu/(1 + lambda^2)"));
+        assert!(pos("1 + cos(theta)^2"));
+        assert!(pos("-1/(-1 - rho^2)"));
+        assert!(!pos("rho"));
+        assert!(!pos("Lambda"));
+        assert!(!pos("rho^2"));
+        assert!(!pos("0"));
+        assert!(!pos("1 - lambda^2"));
+        assert!(!pos("cos(theta)"));
+    }
+
+    #[test]
+    fn nonpositive() {
+        assert!(nonpos("-rho^2"));
+        assert!(nonpos("0"));
+        assert!(nonpos("-mu"));
+        assert!(nonpos("-rho^2/(1 + lambda^2)"));
+        assert!(nonpos("-lambda^2*mu - 3"));
+        assert!(!nonpos("rho"));
+        assert!(!nonpos("-rho"));
+        assert!(!nonpos("1"));
+        assert!(!nonpos("rho^2"));
+        assert!(!nonpos("-Lambda"));
+    }
+}
