@@ -102,3 +102,61 @@ fn generated_code_includes_the_friction() {
     };
     crate::numeric::check_generated(&v, 11, 64);
 }
+
+#[test]
+fn linearization_at_rectilinear_motion() {
+    // ν₁ = 0, ν₂ = v, ν₃ = 0 is steady for every c; B and the characteristic polynomial.
+    use omni::core::analysis::linearize;
+    let e = eq();
+    let lin = linearize(e, "nu1 = 0, nu2 = v, nu3 = 0").expect("steady");
+    let s = &lin.symbols;
+    let g = |t: &str| formula(s, t);
+    // Derived B₁₃ = Λ⁻¹v − cΔΛ⁻¹; the paper prints v − cΔΛ⁻¹ (without Λ⁻¹ on v).
+    assert_eq!(
+        lin.jacobian,
+        omni::core::algebra::Matrix::from_rows(vec![
+            vec![g("-c"), g("0"), g("v/Lambda - c*Delta/Lambda")],
+            vec![g("0"), g("0"), g("0")],
+            vec![g("-c*Delta/Lambda"), g("0"), g("-c*Delta^2/Lambda^2")],
+        ])
+    );
+    assert_ne!(lin.jacobian[(0, 2)], g("v - c*Delta/Lambda"));
+    // One zero root always (ν₂ is free); det(μA − B) = μ·(quadratic).
+    assert_eq!(lin.zero_roots, 1);
+    let p = Printer::new(s);
+    let text = format!(
+        "B:\n{}\ncharpoly: {}\nreduced (collected in μ): {}\nzero roots: {}\nHurwitz: {}",
+        (0..3)
+            .map(|i| lin
+                .jacobian
+                .row(i)
+                .iter()
+                .map(|x| p.print(x, Format::Unicode))
+                .collect::<Vec<_>>()
+                .join(", "))
+            .collect::<Vec<_>>()
+            .join("\n"),
+        p.poly(&lin.charpoly, Format::Unicode),
+        p.collected(&lin.reduced, lin.mu, Format::Unicode),
+        lin.zero_roots,
+        lin.hurwitz
+            .iter()
+            .map(|x| p.print(x, Format::Unicode))
+            .collect::<Vec<_>>()
+            .join("; "),
+    );
+    snapshot!("section2-linearization", text);
+}
+
+#[test]
+fn linearizing_off_a_steady_motion_is_an_error() {
+    use omni::core::analysis::{linearize, AnalysisError};
+    match linearize(eq(), "nu1 = 1, nu2 = 0, nu3 = 1") {
+        Err(AnalysisError::NotSteady { residual }) => assert_eq!(residual.len(), 3),
+        other => panic!("expected NotSteady, got {other:?}"),
+    }
+    assert!(matches!(
+        linearize(eq(), "nu1 = 0"),
+        Err(AnalysisError::Point(_))
+    ));
+}

@@ -5,6 +5,7 @@
 #![warn(missing_docs)]
 
 pub mod algebra;
+pub mod analysis;
 pub mod codegen;
 pub mod mechanics;
 pub mod syntax;

@@ -1,0 +1,190 @@
+//! Analysis of steady motions: linearization at a point given exactly, the characteristic
+//! polynomial det(μA − B) by fraction-free elimination, zero roots from manifolds of
+//! equilibria factored out, and the Hurwitz determinants of what remains.
+
+use crate::algebra::{
+    parse_str, Format, Matrix, Poly, Printer, RatFunc, Scope, Sign, SymbolKind, Symbols, Var,
+};
+use crate::mechanics::Equations;
+use std::fmt;
+
+/// Why an analysis failed.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum AnalysisError {
+    /// The point could not be read.
+    Point(String),
+    /// The right-hand side does not vanish at the point.
+    NotSteady {
+        /// F at the point, ASCII.
+        residual: Vec<String>,
+    },
+    /// A or F depend on the configuration: the reduced system in ν is not closed.
+    NotReduced,
+}
+
+impl fmt::Display for AnalysisError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AnalysisError::Point(m) => write!(f, "cannot read the point: {m}"),
+            AnalysisError::NotSteady { residual } => write!(
+                f,
+                "the point is not a steady motion: F = ({}) there, not 0",
+                residual.join(", ")
+            ),
+            AnalysisError::NotReduced => write!(
+                f,
+                "the equations depend on the coordinates; linearization in the pseudovelocities \
+                 needs A and F free of q"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for AnalysisError {}
+
+/// The linearization A δν̇ = B δν at a steady motion and its characteristic polynomial.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Linearization {
+    /// The model's symbols, extended with the point's new symbols and μ.
+    pub symbols: Symbols,
+    /// The steady motion, ν_α as expressions.
+    pub point: Vec<RatFunc>,
+    /// B = ∂F/∂ν at the point.
+    pub jacobian: Matrix,
+    /// The variable μ of the characteristic polynomial.
+    pub mu: Var,
+    /// det(μA − B) (its numerator; the denominator, free of μ, is dropped).
+    pub charpoly: Poly,
+    /// How many zero roots μ = 0 it has.
+    pub zero_roots: usize,
+    /// det(μA − B) / μ^zero_roots.
+    pub reduced: Poly,
+    /// The Hurwitz determinants Δ₁ … Δₙ of the reduced polynomial, leading coefficient made
+    /// the first.
+    pub hurwitz: Vec<RatFunc>,
+}
+
+fn identifiers(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    for ch in text.chars().chain(std::iter::once(' ')) {
+        if ch.is_alphanumeric() || ch == '_' {
+            cur.push(ch);
+        } else {
+            if cur
+                .chars()
+                .next()
+                .map(|c| c.is_alphabetic() || c == '_')
+                .unwrap_or(false)
+            {
+                out.push(cur.clone());
+            }
+            cur.clear();
+        }
+    }
+    out
+}
+
+/// Linearizes the reduced equations at `at`, written `"nu1 = 0, nu2 = v, nu3 = 0"`; names the
+/// model does not know (such as `v`) become new real symbols.
+pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisError> {
+    let spec = &eq.spec;
+    let on_q = |e: &RatFunc| e.contains_where(|v| spec.is_coordinate_var(v));
+    if eq.rhs.iter().any(on_q) || (0..spec.m()).any(|i| eq.mass_matrix.row(i).iter().any(on_q)) {
+        return Err(AnalysisError::NotReduced);
+    }
+    let mut symbols = spec.symbols.clone();
+    for id in identifiers(at) {
+        if symbols.index(&id).is_none() && !["sin", "cos", "sqrt"].contains(&id.as_str()) {
+            symbols.add(&id, SymbolKind::Other, Sign::Real);
+        }
+    }
+    let mu_index = symbols.add("mu", SymbolKind::Other, Sign::Real);
+    let mu = symbols.var(mu_index);
+    let mut point: Vec<Option<RatFunc>> = vec![None; spec.m()];
+    for part in at.split(',').filter(|p| !p.trim().is_empty()) {
+        let (name, value) = part.split_once('=').ok_or_else(|| {
+            AnalysisError::Point(format!("`{}` is not `name = value`", part.trim()))
+        })?;
+        let name = name.trim();
+        let k = spec
+            .pseudovelocities
+            .iter()
+            .position(|&i| spec.symbols.get(i).name == name)
+            .ok_or_else(|| AnalysisError::Point(format!("`{name}` is not a pseudovelocity")))?;
+        let v = parse_str(value.trim(), &Scope::everything(&symbols))
+            .map_err(|e| AnalysisError::Point(e.to_string()))?;
+        point[k] = Some(v);
+    }
+    let point: Vec<RatFunc> = point
+        .into_iter()
+        .enumerate()
+        .map(|(k, p)| {
+            p.ok_or_else(|| {
+                AnalysisError::Point(format!(
+                    "no value for `{}`",
+                    spec.symbols.get(spec.pseudovelocities[k]).name
+                ))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let at_point = |e: &RatFunc| {
+        e.subs(&|v| {
+            (0..spec.m())
+                .find(|&k| spec.nu(k) == v)
+                .map(|k| point[k].clone())
+        })
+        .ok_or_else(|| AnalysisError::Point("division by zero at the point".into()))
+    };
+    let residual: Vec<RatFunc> = eq.rhs.iter().map(at_point).collect::<Result<_, _>>()?;
+    if residual.iter().any(|r| !r.is_zero()) {
+        let p = Printer::new(&symbols);
+        return Err(AnalysisError::NotSteady {
+            residual: residual.iter().map(|r| p.print(r, Format::Ascii)).collect(),
+        });
+    }
+    let m = spec.m();
+    let mut jacobian = Matrix::zeros(m, m);
+    for a in 0..m {
+        for b in 0..m {
+            jacobian[(a, b)] = at_point(&eq.rhs[a].diff_var(spec.nu(b)))?;
+        }
+    }
+    let mu_r = RatFunc::var(mu);
+    let pencil = Matrix::from_fn(m, m, |i, j| {
+        &(&mu_r * &eq.mass_matrix[(i, j)]) - &jacobian[(i, j)]
+    });
+    let det = pencil.determinant();
+    let charpoly = det.numer().clone();
+    let zero_roots = charpoly.min_degree(mu).unwrap_or(0).max(0) as usize;
+    let reduced = charpoly.mul_monomial(&crate::algebra::Monomial::var(mu, -(zero_roots as i32)));
+    let hurwitz = hurwitz_determinants(&reduced, mu);
+    Ok(Linearization {
+        symbols,
+        point,
+        jacobian,
+        mu,
+        charpoly,
+        zero_roots,
+        reduced,
+        hurwitz,
+    })
+}
+
+/// The Hurwitz determinants Δ₁ … Δₙ of p(μ) = c₀μⁿ + c₁μⁿ⁻¹ + … + cₙ: the leading principal
+/// minors of H_ij = c_{2j−i} (1-based, c_k = 0 outside 0..=n).
+pub fn hurwitz_determinants(p: &Poly, mu: Var) -> Vec<RatFunc> {
+    let n = p.degree(mu).unwrap_or(0).max(0) as usize;
+    if n == 0 {
+        return Vec::new();
+    }
+    let c = |k: i64| -> RatFunc {
+        if k < 0 || k > n as i64 {
+            RatFunc::zero()
+        } else {
+            RatFunc::from(p.coefficient(mu, (n as i64 - k) as i32))
+        }
+    };
+    let h = Matrix::from_fn(n, n, |i, j| c(2 * (j as i64 + 1) - (i as i64 + 1)));
+    (1..=n).map(|k| h.leading_minor(k)).collect()
+}
