@@ -253,11 +253,17 @@ pub fn generalized_forces(spec: &ModelSpec, qdot: &[RatFunc]) -> Vec<RatFunc> {
 
 fn check_mass_matrix(spec: &ModelSpec, a: &Matrix) -> Result<(), DeriveError> {
     let m = a.nrows();
-    if a.determinant().is_zero() {
+    let det = a.determinant();
+    if det.is_zero() {
         return Err(DeriveError::SingularMassMatrix);
     }
     for k in 1..=m {
-        let minor = a.leading_minor(k);
+        // The minor of order m is the determinant just computed.
+        let minor = if k == m {
+            det.clone()
+        } else {
+            a.leading_minor(k)
+        };
         if crate::algebra::sign::provably_nonpositive(&minor, &spec.symbols) {
             return Err(DeriveError::NotPositiveDefinite {
                 order: k,
