@@ -121,11 +121,29 @@ fn linearization_at_rectilinear_motion() {
         ])
     );
     assert_ne!(lin.jacobian[(0, 2)], g("v - c*Delta/Lambda"));
-    // One zero root always (ν₂ is free); det(μA − B) = μ·(quadratic).
+    // One zero root always (ν₂ is free); det(μA − B) = A₂·μ·(quadratic), A₂ = 1 + 2λ² > 0.
     assert_eq!(lin.zero_roots, 1);
+    assert_eq!(
+        RatFunc::from(lin.positive_factor.clone()),
+        g("1 + 2*lambda^2")
+    );
+    // The printed cubic's quadratic, μ²[A₁A₃ − κ²A₃²] + μ[c(Δ²Λ⁻²A₁ + A₃ + 2ΔΛ⁻¹κA₃) − κA₃v]
+    // + cΔΛ⁻¹v, with v as printed and with v replaced by Λ⁻¹v (the derived B₁₃).
+    let (a1, a3, ka3) = (
+        "(1 + lambda^2)",
+        "(1 + (2*sigma^2 + rho^2)*lambda^2)",
+        "(rho*lambda^2)",
+    );
+    let quadratic = |v: &str| {
+        g(&format!(
+            "({a1}*{a3} - {ka3}^2)*mu^2 + (c*(Delta^2/Lambda^2*{a1} + {a3} + 2*Delta/Lambda*{ka3})              - {ka3}*{v})*mu + c*Delta/Lambda*{v}"
+        ))
+    };
+    assert_ne!(RatFunc::from(lin.reduced.clone()), quadratic("v"));
+    assert_eq!(RatFunc::from(lin.reduced.clone()), quadratic("(v/Lambda)"));
     let p = Printer::new(s);
     let text = format!(
-        "B:\n{}\ncharpoly: {}\nreduced (collected in μ): {}\nzero roots: {}\nHurwitz: {}",
+        "B:\n{}\ncharpoly: {}\npositive factor: {}\nreduced (collected in μ): {}\nzero roots: {}\nHurwitz: {}",
         (0..3)
             .map(|i| lin
                 .jacobian
@@ -137,6 +155,7 @@ fn linearization_at_rectilinear_motion() {
             .collect::<Vec<_>>()
             .join("\n"),
         p.poly(&lin.charpoly, Format::Unicode),
+        p.poly(&lin.positive_factor, Format::Unicode),
         p.collected(&lin.reduced, lin.mu, Format::Unicode),
         lin.zero_roots,
         lin.hurwitz

@@ -57,8 +57,12 @@ pub struct Linearization {
     pub charpoly: Poly,
     /// How many zero roots μ = 0 it has.
     pub zero_roots: usize,
-    /// det(μA − B) / μ^zero_roots.
+    /// det(μA − B) / (μ^zero_roots · positive_factor): the polynomial whose roots decide
+    /// stability.
     pub reduced: Poly,
+    /// The content of det(μA − B) in μ (a polynomial in the parameters), divided out when it is
+    /// provably positive under the declared signs (1 otherwise).
+    pub positive_factor: Poly,
     /// The Hurwitz determinants Δ₁ … Δₙ of the reduced polynomial, leading coefficient made
     /// the first.
     pub hurwitz: Vec<RatFunc>,
@@ -157,7 +161,25 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
     let det = pencil.determinant();
     let charpoly = det.numer().clone();
     let zero_roots = charpoly.min_degree(mu).unwrap_or(0).max(0) as usize;
-    let reduced = charpoly.mul_monomial(&crate::algebra::Monomial::var(mu, -(zero_roots as i32)));
+    let shifted = charpoly.mul_monomial(&crate::algebra::Monomial::var(mu, -(zero_roots as i32)));
+    // The content in μ (gcd of the coefficients), removed when provably positive: it changes no
+    // root and no sign condition.
+    // (The gcd works on nonnegative exponents: a unit monomial in invertible symbols is set
+    // apart and restored.)
+    let unit = Poly::monomial_inverse(&shifted.nonzero_monomial_content());
+    let polynomial = shifted.mul_monomial(&unit);
+    let content = polynomial
+        .coefficients_in(mu)
+        .iter()
+        .fold(Poly::zero(), |g, (_, c)| crate::algebra::gcd(&g, c));
+    let (positive_factor, reduced) = if !content.is_constant()
+        && crate::algebra::sign::provably_positive(&RatFunc::from(content.clone()), &symbols)
+    {
+        let r = crate::algebra::div_exact(&polynomial, &content).expect("content divides");
+        (content, r.mul_monomial(&Poly::monomial_inverse(&unit)))
+    } else {
+        (Poly::one(), shifted)
+    };
     let hurwitz = hurwitz_determinants(&reduced, mu);
     Ok(Linearization {
         symbols,
@@ -167,6 +189,7 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
         charpoly,
         zero_roots,
         reduced,
+        positive_factor,
         hurwitz,
     })
 }
