@@ -1,5 +1,6 @@
 //! The `omni` command line: `omni models`, `omni derive MODEL [--model NAME] [--format ...]`.
 
+use crate::core::algebra::Format;
 use crate::models;
 use crate::report;
 use crate::Equations;
@@ -114,6 +115,44 @@ pub fn models_command() -> String {
         let _ = writeln!(o, "{:<24} {}", b.name, b.description);
     }
     o
+}
+
+/// `omni linearize MODEL --at "nu1=0, nu2=v, nu3=0"`: B, det(μA − B), zero roots, Hurwitz
+/// determinants.
+pub fn linearize_command(
+    model: &str,
+    select: Option<&str>,
+    at: &str,
+    format: OutputFormat,
+) -> Result<String, CliError> {
+    let eqs = load(model, select)?;
+    let mut out = String::new();
+    let mut json_models = Vec::new();
+    for eq in &eqs {
+        let lin = crate::core::analysis::linearize(eq, at).map_err(|e| CliError {
+            message: format!("error: {}: {e}", eq.spec.name),
+            code: 1,
+        })?;
+        match format {
+            OutputFormat::Json => json_models.push(report::json_linearization(&lin)),
+            OutputFormat::Text => {
+                out.push_str(&report::text_linearization(eq, &lin, Format::Unicode))
+            }
+            OutputFormat::Latex => {
+                out.push_str(&report::text_linearization(eq, &lin, Format::Latex))
+            }
+        }
+    }
+    if format == OutputFormat::Json {
+        let v = if json_models.len() == 1 {
+            json_models.pop().expect("one")
+        } else {
+            serde_json::Value::Array(json_models)
+        };
+        out = serde_json::to_string_pretty(&v).expect("JSON values serialize");
+        out.push('\n');
+    }
+    Ok(out)
 }
 
 /// `omni derive`.

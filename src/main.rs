@@ -1,7 +1,7 @@
 //! The `omni` command line.
 
 use clap::{Parser, Subcommand};
-use omni::cli::{derive_command, models_command, OutputFormat};
+use omni::cli::{derive_command, linearize_command, models_command, OutputFormat};
 
 /// Exact equations of motion for nonholonomic wheeled vehicles.
 #[derive(Parser)]
@@ -26,6 +26,20 @@ enum Command {
         #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
         format: OutputFormat,
     },
+    /// Linearize at a steady motion: B, det(μA − B), zero roots, Hurwitz determinants.
+    Linearize {
+        /// A built-in model name or a `.rs` file.
+        model: String,
+        /// The steady motion, e.g. "nu1=0, nu2=v, nu3=0" (new names become symbols).
+        #[arg(long)]
+        at: String,
+        /// Which model of the file, when it has several.
+        #[arg(long = "model")]
+        select: Option<String>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+        format: OutputFormat,
+    },
 }
 
 fn main() {
@@ -41,6 +55,12 @@ fn main() {
             select,
             format,
         } => derive_command(&model, select.as_deref(), format),
+        Command::Linearize {
+            model,
+            at,
+            select,
+            format,
+        } => linearize_command(&model, select.as_deref(), &at, format),
     };
     match result {
         Ok(out) => print!("{out}"),

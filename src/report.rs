@@ -2,6 +2,7 @@
 //! every expression in the ASCII form, and LaTeX.
 
 use crate::core::algebra::{Format, Matrix, Printer, RatFunc, Sign, SymbolKind};
+use crate::core::analysis::Linearization;
 use crate::core::mechanics::{IntegralKind, ModelSpec};
 use crate::Equations;
 use serde_json::{json, Value};
@@ -407,6 +408,51 @@ pub fn json_model(eq: &Equations) -> Value {
 /// Several models as `{"models": [...]}`.
 pub fn json(eqs: &[&Equations]) -> Value {
     json!({ "models": eqs.iter().map(|e| json_model(e)).collect::<Vec<_>>() })
+}
+
+/// A linearization as JSON: `{"jacobian", "charpoly", "variable", "zero_roots",
+/// "positive_factor", "reduced", "hurwitz"}`, expressions in the ASCII form.
+pub fn json_linearization(lin: &Linearization) -> Value {
+    let p = Printer::new(&lin.symbols);
+    let a = |e: &RatFunc| Value::String(p.print(e, Format::Ascii));
+    json!({
+        "jacobian": ascii_matrix(&p, &lin.jacobian),
+        "charpoly": p.poly(&lin.charpoly, Format::Ascii),
+        "variable": lin.symbols.get(lin.mu.index).name,
+        "zero_roots": lin.zero_roots,
+        "positive_factor": p.poly(&lin.positive_factor, Format::Ascii),
+        "reduced": p.collected(&lin.reduced, lin.mu, Format::Ascii),
+        "hurwitz": lin.hurwitz.iter().map(a).collect::<Vec<_>>(),
+    })
+}
+
+/// A linearization as text (Unicode) or LaTeX.
+pub fn text_linearization(eq: &Equations, lin: &Linearization, f: Format) -> String {
+    let p = Printer::new(&lin.symbols);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "model {}: A δν̇ = B δν at ({})",
+        eq.spec.name,
+        lin.point
+            .iter()
+            .map(|e| p.print(e, f))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(o, "B:");
+    for i in 0..lin.jacobian.nrows() {
+        let row: Vec<String> = lin.jacobian.row(i).iter().map(|e| p.print(e, f)).collect();
+        let _ = writeln!(o, "  [{}]", row.join(", "));
+    }
+    let _ = writeln!(o, "det(μA − B) = {}", p.poly(&lin.charpoly, f));
+    let _ = writeln!(o, "zero roots: {}", lin.zero_roots);
+    let _ = writeln!(o, "positive factor: {}", p.poly(&lin.positive_factor, f));
+    let _ = writeln!(o, "reduced: {}", p.collected(&lin.reduced, lin.mu, f));
+    for (k, h) in lin.hurwitz.iter().enumerate() {
+        let _ = writeln!(o, "Δ{} = {}", k + 1, p.print(h, f));
+    }
+    o
 }
 
 fn latex_matrix(p: &Printer, m: &Matrix) -> String {

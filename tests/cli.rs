@@ -101,3 +101,38 @@ fn unknown_model_and_missing_selection() {
     assert_eq!(code, 1);
     assert!(err.contains("no model named `Other`"), "{err}");
 }
+
+#[test]
+fn linearize_json_and_errors() {
+    let (code, out, err) = omni(&[
+        "linearize",
+        "omniwheel-friction",
+        "--at",
+        "nu1=0, nu2=v, nu3=0",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    let keys: Vec<&str> = v
+        .as_object()
+        .expect("object")
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
+    assert_eq!(
+        &keys[..4],
+        &["jacobian", "charpoly", "variable", "zero_roots"]
+    );
+    assert_eq!(v["zero_roots"], 1);
+    assert_eq!(v["jacobian"][0][2], "v/Lambda - Delta*c/Lambda");
+    snapshot!("cli-linearize-omniwheel-friction-json", out);
+    let (code, _, err) = omni(&[
+        "linearize",
+        "omniwheel-friction",
+        "--at",
+        "nu1=1, nu2=v, nu3=0",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("not a steady motion"), "{err}");
+}
