@@ -423,6 +423,8 @@ pub fn json_linearization(lin: &Linearization) -> Value {
         "positive_factor": p.poly(&lin.positive_factor, Format::Ascii),
         "reduced": p.collected(&lin.reduced, lin.mu, Format::Ascii),
         "hurwitz": lin.hurwitz.iter().map(a).collect::<Vec<_>>(),
+        "conditions": lin.conditions.iter().map(|c| Value::String(format!("{} > 0", p.print(c, Format::Ascii)))).collect::<Vec<_>>(),
+        "violated": lin.violated,
     })
 }
 
@@ -451,6 +453,19 @@ pub fn text_linearization(eq: &Equations, lin: &Linearization, f: Format) -> Str
     let _ = writeln!(o, "reduced: {}", p.collected(&lin.reduced, lin.mu, f));
     for (k, h) in lin.hurwitz.iter().enumerate() {
         let _ = writeln!(o, "Δ{} = {}", k + 1, p.print(h, f));
+    }
+    let _ = writeln!(
+        o,
+        "asymptotic stability of the reduced roots (Liénard–Chipart):"
+    );
+    for c in &lin.conditions {
+        let _ = writeln!(o, "  {} > 0", p.print(c, f));
+    }
+    if lin.violated {
+        let _ = writeln!(
+            o,
+            "  a condition is violated under the declared signs: unstable"
+        );
     }
     o
 }

@@ -141,6 +141,17 @@ fn linearization_at_rectilinear_motion() {
     };
     assert_ne!(RatFunc::from(lin.reduced.clone()), quadratic("v"));
     assert_eq!(RatFunc::from(lin.reduced.clone()), quadratic("(v/Lambda)"));
+    // Conditions (5): v < c(Δ²Λ⁻²A₁ + A₃ + 2ΔΛ⁻¹κA₃)/(κA₃) and cΔΛ⁻¹v > 0. Derived (Liénard–
+    // Chipart, positive factors removed): the μ coefficient > 0, with Λ⁻¹v for v, and v > 0.
+    let mu_coefficient = g(&format!(
+        "c*(Delta^2/Lambda^2*{a1} + {a3} + 2*Delta/Lambda*{ka3}) - {ka3}*v/Lambda"
+    ));
+    let up_to_positive = |e: &RatFunc| omni::core::analysis::without_positive_factors(e, s);
+    assert_eq!(
+        lin.conditions,
+        vec![g("v"), up_to_positive(&mu_coefficient)]
+    );
+    assert!(!lin.violated);
     let p = Printer::new(s);
     let text = format!(
         "B:\n{}\ncharpoly: {}\npositive factor: {}\nreduced (collected in μ): {}\nzero roots: {}\nHurwitz: {}",

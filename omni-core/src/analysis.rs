@@ -66,6 +66,84 @@ pub struct Linearization {
     /// The Hurwitz determinants Δ₁ … Δₙ of the reduced polynomial, leading coefficient made
     /// the first.
     pub hurwitz: Vec<RatFunc>,
+    /// The Liénard–Chipart conditions for the roots of the reduced polynomial to lie in the
+    /// open left half-plane, each `expr > 0`, with provably positive monomial factors removed and
+    /// provably true conditions left out.
+    pub conditions: Vec<RatFunc>,
+    /// Whether a condition is provably violated under the declared signs.
+    pub violated: bool,
+}
+
+/// Removes from `p` the monomial factor that divides every term when it is provably positive,
+/// and makes the numeric content 1 (keeping the sign): `cΔΛ⁻²v` becomes `v` when c, Δ, Λ > 0.
+pub fn without_positive_factors(p: &RatFunc, symbols: &Symbols) -> RatFunc {
+    use crate::algebra::sign::provably_positive;
+    let num = p.numer();
+    // The factors of the common monomial that are positive one by one (Δ, c, Λ⁻² …).
+    let mut mono = Vec::new();
+    for v in num.vars() {
+        let e = num.min_degree(v).unwrap_or(0);
+        if e == 0 {
+            continue;
+        }
+        let one = <crate::algebra::Q as num_traits::One>::one();
+        let f = RatFunc::from(Poly::term(crate::algebra::Monomial::var(v, e), one));
+        if provably_positive(&f, symbols) {
+            mono.push((v, e));
+        }
+    }
+    let m = crate::algebra::Monomial::from_factors(mono);
+    let mut rest = p.clone();
+    if !m.is_one() {
+        rest = RatFunc::new(
+            num.mul_monomial(&Poly::monomial_inverse(&m)),
+            p.denom().clone(),
+        );
+    }
+    if provably_positive(&RatFunc::from(rest.denom().clone()), symbols) {
+        rest = RatFunc::from(rest.numer().clone());
+    }
+    let (c, pp) = rest.numer().primitive_integer();
+    let pp = if c.is_negative() { -&pp } else { pp };
+    RatFunc::new(pp, rest.denom().clone())
+}
+
+/// The Liénard–Chipart conditions of p(μ) = c₀μⁿ + … + cₙ with c₀ > 0: cₙ, cₙ₋₂, … > 0 and
+/// Δₙ₋₁, Δₙ₋₃, … > 0 — here all coefficients and those Hurwitz determinants, simplified.
+fn lienard_chipart(
+    p: &Poly,
+    mu: Var,
+    hurwitz: &[RatFunc],
+    symbols: &Symbols,
+) -> (Vec<RatFunc>, bool) {
+    use crate::algebra::sign::{provably_nonpositive, provably_positive};
+    let n = p.degree(mu).unwrap_or(0).max(0) as usize;
+    let lead = RatFunc::from(p.coefficient(mu, n as i32));
+    let flip = provably_nonpositive(&lead, symbols);
+    let sign = |e: RatFunc| if flip { -e } else { e };
+    let mut raw: Vec<RatFunc> = (0..=n)
+        .map(|k| sign(RatFunc::from(p.coefficient(mu, k as i32))))
+        .collect();
+    let mut k = n as i64 - 1;
+    while k >= 1 {
+        raw.push(sign(hurwitz[k as usize - 1].clone()));
+        k -= 2;
+    }
+    let mut out: Vec<RatFunc> = Vec::new();
+    let mut violated = false;
+    for e in raw {
+        let s = without_positive_factors(&e, symbols);
+        if provably_positive(&s, symbols) {
+            continue;
+        }
+        if provably_nonpositive(&s, symbols) {
+            violated = true;
+        }
+        if !out.contains(&s) {
+            out.push(s);
+        }
+    }
+    (out, violated)
 }
 
 fn identifiers(text: &str) -> Vec<String> {
@@ -181,6 +259,7 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
         (Poly::one(), shifted)
     };
     let hurwitz = hurwitz_determinants(&reduced, mu);
+    let (conditions, violated) = lienard_chipart(&reduced, mu, &hurwitz, &symbols);
     Ok(Linearization {
         symbols,
         point,
@@ -191,6 +270,8 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
         reduced,
         positive_factor,
         hurwitz,
+        conditions,
+        violated,
     })
 }
 
