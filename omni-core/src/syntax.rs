@@ -1048,12 +1048,6 @@ pub fn equations_from_source(source: &str) -> syn::Result<Equations> {
     parse_and_derive(&input).map(|x| x.1)
 }
 
-/// A model struct found in a Rust source file.
-pub struct FoundModel {
-    /// The struct as a derive input.
-    pub input: DeriveInput,
-}
-
 /// Finds the structs of a file that derive `NonholonomicModel` (at any module depth).
 pub fn find_models(file: &syn::File) -> Vec<DeriveInput> {
     fn derives_model(attrs: &[syn::Attribute]) -> bool {

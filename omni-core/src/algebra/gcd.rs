@@ -385,12 +385,6 @@ pub fn lcm(a: &Poly, b: &Poly) -> Poly {
     normalize(&div_exact(a, &g).expect("gcd divides") * b)
 }
 
-/// The constant `1/c` as a polynomial.
-pub fn inverse_constant(c: &Q) -> Poly {
-    assert!(!c.is_zero(), "inverse of zero");
-    Poly::constant(Q::one() / c)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

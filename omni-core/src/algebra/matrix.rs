@@ -147,11 +147,9 @@ impl Matrix {
             && (0..self.rows).all(|i| (0..i).all(|j| self[(i, j)] == self[(j, i)]))
     }
 
-    /// Row echelon form by exact elimination; returns the pivot columns and the determinant
-    /// factor (product of pivots with row-swap signs) for square inputs.
-    fn echelon(&mut self) -> (Vec<usize>, RatFunc) {
+    /// Reduced row echelon form by exact elimination over the field; returns the pivot columns.
+    fn echelon(&mut self) -> Vec<usize> {
         let mut pivots = Vec::new();
-        let mut det = RatFunc::one();
         let mut r = 0;
         for c in 0..self.cols {
             if r == self.rows {
@@ -162,17 +160,14 @@ impl Matrix {
                 .filter(|&i| !self[(i, c)].is_zero())
                 .min_by_key(|&i| self[(i, c)].numer().len() + self[(i, c)].denom().len())
             else {
-                det = RatFunc::zero();
                 continue;
             };
             if p != r {
                 for j in 0..self.cols {
                     self.data.swap(p * self.cols + j, r * self.cols + j);
                 }
-                det = -det;
             }
             let piv = self[(r, c)].clone();
-            det = &det * &piv;
             let inv = piv.recip().expect("pivot is nonzero");
             for i in 0..self.rows {
                 if i == r || self[(i, c)].is_zero() {
@@ -193,7 +188,7 @@ impl Matrix {
             pivots.push(c);
             r += 1;
         }
-        (pivots, det)
+        pivots
     }
 
     /// The determinant, by fraction-free (Bareiss) elimination: every division is exact in the
@@ -343,7 +338,7 @@ impl Matrix {
     /// A basis of the right null space {x : self · x = 0}, each vector with its free entry 1.
     pub fn null_space(&self) -> Vec<Vec<RatFunc>> {
         let mut m = self.clone();
-        let (piv, _) = m.echelon();
+        let piv = m.echelon();
         let free: Vec<usize> = (0..self.cols).filter(|c| !piv.contains(c)).collect();
         free.iter()
             .map(|&f| {

@@ -211,14 +211,6 @@ pub fn rank_lower_bound(rows: &[Vec<RatFunc>], salt: u64) -> Option<usize> {
     residues(rows, salt).map(rank)
 }
 
-/// Whether an expression is provably nonzero by its value at a sample point.
-pub fn provably_nonzero(r: &RatFunc, salt: u64) -> bool {
-    !r.is_zero()
-        && eval(r, &|v| sample(v, salt))
-            .map(|x| x != 0)
-            .unwrap_or(false)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

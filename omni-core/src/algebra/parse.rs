@@ -19,7 +19,6 @@ use super::ratfunc::RatFunc;
 use super::var::{Role, SymbolKind, Symbols, Var};
 use num_bigint::BigInt;
 use num_traits::{One, ToPrimitive};
-use proc_macro2::Span;
 use syn::parse::{ParseStream, Parser};
 use syn::{Ident, LitFloat, LitInt, Token};
 
@@ -389,9 +388,4 @@ pub fn sqrt_rational(c: &Q) -> Option<RatFunc> {
         return Some(RatFunc::zero());
     }
     Some(RatFunc::from(Poly::term(m, scale)))
-}
-
-/// The span used for errors with no better location.
-pub fn call_site() -> Span {
-    Span::call_site()
 }

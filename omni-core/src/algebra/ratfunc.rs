@@ -2,7 +2,7 @@
 
 use super::gcd::{div_exact, gcd};
 use super::poly::{forward_owned, Monomial, Poly, Q};
-use super::var::{Role, Var};
+use super::var::Var;
 use num_traits::{One, Zero};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -481,22 +481,7 @@ impl Neg for RatFunc {
     }
 }
 
-/// Whether a variable is a plain symbol (not a trigonometric or algebraic atom).
-pub fn is_plain(v: Var) -> bool {
-    matches!(v.role, Role::Real | Role::NonZero)
-}
-
 impl RatFunc {
-    /// Whether this is the constant `c`.
-    pub fn is_constant_value(&self, c: &Q) -> bool {
-        self.as_constant().map(|x| &x == c).unwrap_or(false)
-    }
-
-    /// `-1`.
-    pub fn minus_one() -> Self {
-        RatFunc::int(-1)
-    }
-
     /// Whether numerator and denominator are both free of negative exponents and the
     /// denominator is 1.
     pub fn is_polynomial(&self) -> bool {
