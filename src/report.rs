@@ -87,6 +87,21 @@ pub fn text(eq: &Equations) -> String {
     if !spec.normalization.is_one() {
         let _ = writeln!(o, "equations divided by {}", u(&spec.normalization));
     }
+    if !spec.time_scale.is_one() {
+        let _ = writeln!(
+            o,
+            "time τ = s·t with s = {}; pseudovelocities rescaled, ν = s·ν̃ (written ν below)",
+            u(&spec.time_scale)
+        );
+    }
+    for (c, e) in &spec.combinations {
+        let _ = writeln!(
+            o,
+            "input combination {} = {}",
+            spec.symbols.get(*c).unicode,
+            u(e)
+        );
+    }
     for (n, v) in &spec.definitions {
         let (du, _) = crate::core::algebra::var::default_display(n);
         let _ = writeln!(o, "where {du} = {}", u(v));
@@ -395,6 +410,17 @@ pub fn json_model(eq: &Equations) -> Value {
         if !inputs.is_empty() {
             obj.insert("inputs".into(), Value::Array(inputs));
         }
+        if !spec.time_scale.is_one() {
+            obj.insert("time_scale".into(), a(&spec.time_scale));
+        }
+        if !spec.combinations.is_empty() {
+            let combos: serde_json::Map<String, Value> = spec
+                .combinations
+                .iter()
+                .map(|(c, e)| (spec.symbols.get(*c).name.clone(), a(e)))
+                .collect();
+            obj.insert("combinations".into(), Value::Object(combos));
+        }
         if eq.generalized_forces.iter().any(|q| !q.is_zero()) {
             obj.insert(
                 "generalized_forces".into(),
@@ -494,6 +520,12 @@ pub fn latex(eq: &Equations) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "% omni: model {}", spec.name);
     let _ = writeln!(o, "\\begin{{align*}}");
+    if !spec.time_scale.is_one() {
+        let _ = writeln!(o, "\\tau &= {}\\, t \\\\", l(&spec.time_scale));
+    }
+    for (c, e) in &spec.combinations {
+        let _ = writeln!(o, "{} &= {} \\\\", spec.symbols.get(*c).latex, l(e));
+    }
     let _ = writeln!(o, "L^* &= {} \\\\", l(&eq.lagrangian));
     let _ = writeln!(
         o,

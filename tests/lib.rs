@@ -9,6 +9,7 @@ mod derive;
 mod models;
 mod section1;
 mod section2;
+mod section3;
 mod ui;
 
 /// The CLI fixture, compiled with the derive so that the two paths can be compared.

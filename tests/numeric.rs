@@ -52,6 +52,22 @@ pub fn random_point<M: NonholonomicModel>(model: &M, rng: &mut Lcg) -> Point {
     let sin: Vec<Q> = ts.iter().map(|t| &two * t / (&one + t * t)).collect();
     let angles: Vec<f64> = ts.iter().map(|t| 2.0 * to_f64(t).atan()).collect();
     let nus: Vec<Q> = (0..spec.m()).map(|_| rng.dyadic()).collect();
+    // Named input combinations take the values of their definitions in the field inputs.
+    let combos: Vec<(u32, Q)> = spec
+        .combinations
+        .iter()
+        .map(|(c, e)| {
+            let at = |v: Var| -> Q {
+                let k = spec
+                    .parameters
+                    .iter()
+                    .position(|p| p.symbol == v.index)
+                    .expect("a combination uses parameters and inputs only");
+                params[k].clone()
+            };
+            (*c, e.eval_exact(&at).expect("no pole"))
+        })
+        .collect();
     let q: Vec<f64> = angles.clone();
     let nu: Vec<f64> = nus.iter().map(to_f64).collect();
     let exact = move |v: Var| -> Q {
@@ -60,6 +76,11 @@ pub fn random_point<M: NonholonomicModel>(model: &M, rng: &mut Lcg) -> Point {
         }
         let kind = spec.symbols.get(v.index).kind;
         match kind {
+            SymbolKind::Input if combos.iter().any(|(c, _)| *c == v.index) => combos
+                .iter()
+                .find(|(c, _)| *c == v.index)
+                .map(|(_, x)| x.clone())
+                .expect("found"),
             SymbolKind::Parameter | SymbolKind::Input => {
                 let k = spec
                     .parameters

@@ -100,7 +100,10 @@ impl<'a> Emitter<'a> {
             }
             Role::Real | Role::NonZero => {
                 let i = v.index;
-                let e = if let Some(k) = spec.parameters.iter().position(|p| p.symbol == i) {
+                let e = if let Some((_, def)) = spec.combinations.iter().find(|(c, _)| *c == i) {
+                    // A named input combination: computed from the field inputs.
+                    self.expr(def)
+                } else if let Some(k) = spec.parameters.iter().position(|p| p.symbol == i) {
                     (self.b.parameter)(k)
                 } else if let Some(k) = spec.coordinates.iter().position(|&c| c == i) {
                     (self.b.coordinate)(k)

@@ -59,8 +59,12 @@ pub const NORMALIZE: &str = "normalize";
 pub const DISSIPATION: &str = "dissipation";
 /// `forces(chi1 = b*U1 - c*dot(chi1), ...)` (generalized forces on coordinates)
 pub const FORCES: &str = "forces";
+/// `time_scale = c/(M*R^2)` (τ = s·t, pseudovelocities rescaled ν = s·ν̃)
+pub const TIME_SCALE: &str = "time_scale";
+/// `combine(u1 = b*U1/c, ...)` (named input combinations the equations are written in)
+pub const COMBINE: &str = "combine";
 
-const KEYS: [&str; 12] = [
+const KEYS: [&str; 14] = [
     NAME,
     CRATE,
     COORDINATES,
@@ -73,6 +77,8 @@ const KEYS: [&str; 12] = [
     DISSIPATION,
     FORCES,
     NORMALIZE,
+    TIME_SCALE,
+    COMBINE,
 ];
 
 /// A parsed and validated model, with what code generation needs from the Rust side.
@@ -938,6 +944,12 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
         ExprPlace::Dissipation,
         "dissipation = -c/2*nu1^2",
     );
+    let time_scale = single(
+        &mut cx,
+        TIME_SCALE,
+        ExprPlace::TimeScale,
+        "time_scale = c/(M*R^2)",
+    );
     let mut forces: Vec<(String, RatFunc)> = Vec::new();
     if let Some(it) = by_key.get(FORCES) {
         if shape(
@@ -973,6 +985,58 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
             }
         }
     }
+    let mut combinations: Vec<(String, RatFunc)> = Vec::new();
+    if let Some(it) = by_key.get(COMBINE) {
+        if shape(
+            &mut cx,
+            it,
+            true,
+            false,
+            "combine(u1 = M*R^2*b/c^2*U1, ...)",
+        ) {
+            match assignments(&it.args.as_ref().expect("checked").0) {
+                Ok(list) => {
+                    for (id, ts, _) in list {
+                        let n = id.to_string();
+                        if decl.symbols.index(&n).is_some()
+                            || decl.definitions.iter().any(|(d, _)| *d == n)
+                            || combinations.iter().any(|(c, _)| *c == n)
+                        {
+                            cx.error(
+                                id.span(),
+                                format!("`{n}` is already a symbol or definition"),
+                            );
+                            continue;
+                        }
+                        match expr(&ts, &mut decl, ExprPlace::Combination) {
+                            Ok(v) => {
+                                let inputs: Vec<_> = decl
+                                    .symbols
+                                    .iter()
+                                    .filter(|(_, s)| s.kind == crate::algebra::SymbolKind::Input)
+                                    .map(|(i, _)| decl.symbols.var(i))
+                                    .collect();
+                                if linear_in(&v, &inputs).is_none() {
+                                    cx.push(error_over(
+                                        &ts,
+                                        id.span(),
+                                        format!(
+                                            "`{n}` must be linear and homogeneous in the inputs, \
+                                             with parameter coefficients"
+                                        ),
+                                    ));
+                                } else {
+                                    combinations.push((n, v));
+                                }
+                            }
+                            Err(e) => cx.push(e),
+                        }
+                    }
+                }
+                Err(e) => cx.push(e),
+            }
+        }
+    }
     let t_tokens = t.as_ref().map(|x| x.1.clone()).unwrap_or_default();
     if let Some((n, ts)) = &norm {
         if n.is_zero() {
@@ -999,6 +1063,8 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
             normalization: norm.map(|x| x.0),
             dissipation: phi.map(|x| x.0),
             forces,
+            time_scale: time_scale.map(|x| x.0),
+            combinations,
         })
         .map_err(|e| {
             let sp = by_key

@@ -36,14 +36,17 @@ pub struct Equations {
     pub generalized_forces: Vec<RatFunc>,
     /// The mass matrix A = ∂²L*/∂ν², divided by the normalization.
     pub mass_matrix: Matrix,
-    /// The right-hand side F of A ν̇ = F, divided by the normalization.
+    /// The right-hand side F of A ν̇ = F, divided by the normalization, in the declared time
+    /// scale and input combinations (ν̇ then means dν̃/dτ; see [`ModelSpec::time_scale`]).
+    /// The intermediates above (L*, momenta, brackets, forces) stay in physical time.
     pub rhs: Vec<RatFunc>,
     /// ν̇ = A⁻¹F.
     pub acceleration: Vec<RatFunc>,
     /// ν̇ over one common denominator, `(N, D)` with ν̇_k = N_k / D (not reduced): the form
     /// the exact time derivatives use.
     pub acceleration_common: (Vec<Poly>, Poly),
-    /// The energy (Jacobi integral) Σ q̇ ∂L/∂q̇ − L at q̇ = V(q)ν, not normalized.
+    /// The energy (Jacobi integral) Σ q̇ ∂L/∂q̇ − L at q̇ = V(q)ν, not normalized (in the
+    /// rescaled pseudovelocities when a time scale is declared: E(q, sν̃)).
     pub energy: RatFunc,
     /// First integrals proved along the equations.
     pub first_integrals: Vec<FirstIntegral>,
@@ -191,7 +194,12 @@ pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
             f
         })
         .collect();
-    let rhs: Vec<RatFunc> = rhs_raw.iter().map(|e| e / norm).collect();
+    // Divided by the normalization, then stated in the declared time scale and input
+    // combinations.
+    let rhs: Vec<RatFunc> = rhs_raw
+        .iter()
+        .map(|e| spec.rescale_rhs(&(e / norm)))
+        .collect();
     let (acc_num, acc_den) = mass_matrix
         .solve_common(&rhs)
         .ok_or(DeriveError::SingularMassMatrix)?;
@@ -204,7 +212,7 @@ pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
     for i in 0..n {
         energy = &energy + &(&qdot[i] * &momenta[i]);
     }
-    let energy = &energy - &lstar;
+    let energy = spec.rescale(&(&energy - &lstar));
 
     let mut eq = Equations {
         spec: spec.clone(),

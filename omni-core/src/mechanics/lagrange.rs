@@ -91,7 +91,7 @@ pub fn mass_matrix_and_rhs(spec: &ModelSpec) -> (Matrix, Vec<RatFunc>) {
                         .map(|_| RatFunc::zero())
                 })
                 .expect("polynomial substitution");
-            -at_rest
+            spec.rescale_rhs(&-at_rest)
         })
         .collect();
     (a, rhs)

@@ -18,7 +18,9 @@ pub struct Parameter {
 /// Invariant: the symbol table lists parameters, coordinates and pseudovelocities in
 /// declaration order, followed by the derived symbols (velocities `dot(q)`, accelerations
 /// `ddot(q)`, momenta `p_q`, pseudoaccelerations `dot(ν)`), one per coordinate or
-/// pseudovelocity, in the same order; `map` is n × m.
+/// pseudovelocity, in the same order, and last the named input combinations; `map` is n × m.
+/// `combinations` and `input_inverse` are inverse linear maps between the field inputs and the
+/// combinations.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct ModelSpec {
     /// The model's name (`omniwheel`).
@@ -58,6 +60,16 @@ pub struct ModelSpec {
     pub normalization: RatFunc,
     /// Named abbreviations, for display.
     pub definitions: Vec<(String, RatFunc)>,
+    /// The time scale s of τ = s·t (1 when not given): the equations are written in τ with
+    /// the pseudovelocities rescaled, ν = s·ν̃, so that A dν̃/dτ = F(q, sν̃)/s² and
+    /// dq/dτ = V(q)ν̃. Parameters only, provably positive.
+    pub time_scale: RatFunc,
+    /// Named input combinations u_j = Σ K_ji U_i (symbol, expression in the field inputs):
+    /// the equations are written in them.
+    pub combinations: Vec<(u32, RatFunc)>,
+    /// The field inputs in terms of the combinations, U_i = Σ (K⁻¹)_ij u_j (input symbol,
+    /// expression), when combinations are declared.
+    pub input_inverse: Vec<(u32, RatFunc)>,
 }
 
 /// A spec that failed validation, with what is wrong.
@@ -121,6 +133,45 @@ impl ModelSpec {
             ),
         }
     }
+    /// Whether a variable is a named input combination.
+    pub fn is_combination_var(&self, v: Var) -> bool {
+        v.role != crate::algebra::Role::Sqrt && self.combinations.iter().any(|(i, _)| *i == v.index)
+    }
+    /// Rewrites an expression of the physical equations (time t, pseudovelocities ν, field
+    /// inputs U) as one of the equations this spec states: field inputs replaced by the
+    /// combinations, and ν by s·ν̃. Applied to a right-hand side it is then divided by s²
+    /// ([`ModelSpec::rescale_rhs`]).
+    pub fn rescale(&self, e: &RatFunc) -> RatFunc {
+        let s = &self.time_scale;
+        let scaled = s.is_one();
+        if scaled && self.input_inverse.is_empty() {
+            return e.clone();
+        }
+        e.subs(&|v| {
+            if v.role == crate::algebra::Role::Sqrt {
+                return None;
+            }
+            if let Some((_, x)) = self.input_inverse.iter().find(|(i, _)| *i == v.index) {
+                if v.role == crate::algebra::Role::Real || v.role == crate::algebra::Role::NonZero {
+                    return Some(x.clone());
+                }
+            }
+            if !scaled && self.is_pseudovelocity_var(v) {
+                return Some(s * &RatFunc::var(v));
+            }
+            None
+        })
+        .expect("substituting polynomials in a polynomial cannot divide by zero")
+    }
+    /// F(q, sν̃; U(u))/s²: a right-hand side of A ν̇ = F in time t, rewritten for τ = s·t.
+    pub fn rescale_rhs(&self, f: &RatFunc) -> RatFunc {
+        let r = self.rescale(f);
+        if self.time_scale.is_one() {
+            r
+        } else {
+            &r / &(&self.time_scale * &self.time_scale)
+        }
+    }
     /// Whether a variable belongs to the configuration (a coordinate or its trig atom).
     pub fn is_coordinate_var(&self, v: Var) -> bool {
         v.role != crate::algebra::Role::Sqrt
@@ -178,6 +229,8 @@ pub struct SpecBuilder {
     inputs: Vec<String>,
     phi: Option<String>,
     forces: Vec<(String, String)>,
+    time_scale: Option<String>,
+    combinations: Vec<(String, String)>,
 }
 
 impl SpecBuilder {
@@ -261,6 +314,17 @@ impl SpecBuilder {
     /// Divide the equations by this factor.
     pub fn normalize(mut self, expr: &str) -> Self {
         self.norm = Some(expr.to_string());
+        self
+    }
+    /// The time scale s of τ = s·t, with the pseudovelocities rescaled (ν = s·ν̃).
+    pub fn time_scale(mut self, expr: &str) -> Self {
+        self.time_scale = Some(expr.to_string());
+        self
+    }
+    /// A named input combination `name = expr` (linear in the inputs); the equations are
+    /// written in the combinations once they determine every input.
+    pub fn combine(mut self, name: &str, expr: &str) -> Self {
+        self.combinations.push((name.to_string(), expr.to_string()));
         self
     }
 
@@ -357,6 +421,19 @@ impl SpecBuilder {
             let v = parse_str(e, &decl.scope(ExprPlace::Forces)).map_err(|e| err("forces", e))?;
             forces.push((c.clone(), v));
         }
+        let time_scale = match &self.time_scale {
+            Some(e) => Some(
+                parse_str(e, &decl.scope(ExprPlace::TimeScale))
+                    .map_err(|e| err("time_scale", e))?,
+            ),
+            None => None,
+        };
+        let mut combinations = Vec::new();
+        for (c, e) in &self.combinations {
+            let v =
+                parse_str(e, &decl.scope(ExprPlace::Combination)).map_err(|e| err("combine", e))?;
+            combinations.push((c.clone(), v));
+        }
         decl.finish(Parts {
             rows,
             xi,
@@ -365,6 +442,8 @@ impl SpecBuilder {
             normalization: norm,
             dissipation: phi,
             forces,
+            time_scale,
+            combinations,
         })
     }
 }
@@ -388,6 +467,10 @@ pub enum ExprPlace {
     Dissipation,
     /// F_i(q, q̇): parameters, inputs, coordinates, velocities.
     Forces,
+    /// The time scale s of τ = s·t: parameters only.
+    TimeScale,
+    /// A named input combination: parameters and inputs.
+    Combination,
 }
 
 impl ExprPlace {
@@ -402,6 +485,8 @@ impl ExprPlace {
             ExprPlace::Normalization => "the normalization",
             ExprPlace::Dissipation => "the dissipation function",
             ExprPlace::Forces => "a generalized force",
+            ExprPlace::TimeScale => "the time scale",
+            ExprPlace::Combination => "an input combination",
         }
     }
 
@@ -414,7 +499,8 @@ impl ExprPlace {
                 matches!(k, Parameter | Coordinate)
             }
             ExprPlace::KineticEnergy => matches!(k, Parameter | Coordinate | Velocity(_)),
-            ExprPlace::Normalization => matches!(k, Parameter),
+            ExprPlace::Normalization | ExprPlace::TimeScale => matches!(k, Parameter),
+            ExprPlace::Combination => matches!(k, Parameter | Input),
             ExprPlace::Dissipation => matches!(k, Parameter | Input | Coordinate | Pseudovelocity),
             ExprPlace::Forces => matches!(k, Parameter | Input | Coordinate | Velocity(_)),
         }
@@ -608,6 +694,8 @@ impl Declaration {
             ExprPlace::Normalization => &|k| ExprPlace::Normalization.allows(k),
             ExprPlace::Dissipation => &|k| ExprPlace::Dissipation.allows(k),
             ExprPlace::Forces => &|k| ExprPlace::Forces.allows(k),
+            ExprPlace::TimeScale => &|k| ExprPlace::TimeScale.allows(k),
+            ExprPlace::Combination => &|k| ExprPlace::Combination.allows(k),
         };
         Scope {
             symbols: &self.symbols,
@@ -641,6 +729,8 @@ impl Declaration {
             normalization: norm,
             dissipation,
             forces,
+            time_scale,
+            combinations,
         } = parts;
         self.ensure_derived();
         let fail = |part: &str, message: String| SpecError {
@@ -795,6 +885,18 @@ impl Declaration {
             }
             force_rows[i] = e;
         }
+        let time_scale = time_scale.unwrap_or_else(RatFunc::one);
+        if !crate::algebra::sign::provably_positive(&time_scale, &self.symbols) {
+            return Err(fail(
+                "time_scale",
+                "the time scale s of τ = s·t must be positive under the declared signs \
+                 (declare its parameters `positive`)"
+                    .into(),
+            ));
+        }
+        let (combos, input_inverse) = self
+            .combinations(combinations)
+            .map_err(|m| fail("combine", m))?;
         Ok(ModelSpec {
             name: self.name,
             type_name: self.type_name,
@@ -814,7 +916,76 @@ impl Declaration {
             forces: force_rows,
             normalization,
             definitions: self.definitions,
+            time_scale,
+            combinations: combos,
+            input_inverse,
         })
+    }
+
+    /// Declares the combination symbols and inverts the linear map from the field inputs.
+    #[allow(clippy::type_complexity)]
+    fn combinations(
+        &mut self,
+        combinations: Vec<(String, RatFunc)>,
+    ) -> Result<(Vec<(u32, RatFunc)>, Vec<(u32, RatFunc)>), String> {
+        if combinations.is_empty() {
+            return Ok((Vec::new(), Vec::new()));
+        }
+        let inputs: Vec<u32> = self
+            .parameters
+            .iter()
+            .map(|p| p.symbol)
+            .filter(|&i| self.symbols.get(i).kind == SymbolKind::Input)
+            .collect();
+        let input_vars: Vec<Var> = inputs.iter().map(|&i| self.symbols.var(i)).collect();
+        let mut rows = Vec::new();
+        for (name, e) in &combinations {
+            let row = linear_in(e, &input_vars).ok_or_else(|| {
+                format!(
+                    "`{name}` must be a linear combination of the inputs ({}) with parameter \
+                     coefficients",
+                    inputs
+                        .iter()
+                        .map(|&i| self.symbols.get(i).name.clone())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })?;
+            rows.push(row);
+        }
+        if rows.len() != inputs.len() {
+            return Err(format!(
+                "{} combinations for {} inputs: the equations are rewritten in the combinations, \
+                 so they must determine every input",
+                rows.len(),
+                inputs.len()
+            ));
+        }
+        let k = Matrix::from_rows(rows);
+        let mut declared = Vec::new();
+        for (name, e) in &combinations {
+            self.check_name(name)?;
+            if self.definitions.iter().any(|(d, _)| d == name) {
+                return Err(format!("`{name}` is already a definition"));
+            }
+            let i = self.symbols.add(name, SymbolKind::Input, Sign::Real);
+            declared.push((i, e.clone()));
+        }
+        // U = K⁻¹u: column j of K⁻¹ solves K x = e_j; Cramer over a common denominator.
+        let u: Vec<RatFunc> = declared
+            .iter()
+            .map(|(i, _)| RatFunc::var(self.symbols.var(*i)))
+            .collect();
+        let (num, den) = k.solve_common(&u).ok_or_else(|| {
+            "the combinations do not determine the inputs: their coefficient matrix is singular"
+                .to_string()
+        })?;
+        let inverse = inputs
+            .iter()
+            .zip(num)
+            .map(|(&i, n)| (i, &RatFunc::from(n) / &RatFunc::from(den.clone())))
+            .collect();
+        Ok((declared, inverse))
     }
 }
 
@@ -835,6 +1006,10 @@ pub struct Parts {
     pub dissipation: Option<RatFunc>,
     /// Generalized forces: (coordinate name, F_i(q, q̇)).
     pub forces: Vec<(String, RatFunc)>,
+    /// The time scale s of τ = s·t.
+    pub time_scale: Option<RatFunc>,
+    /// Named input combinations: (name, expression linear in the inputs).
+    pub combinations: Vec<(String, RatFunc)>,
 }
 
 /// Coefficients of an expression that is linear and homogeneous in the given variables.
