@@ -155,6 +155,42 @@ pub fn linearize_command(
     Ok(out)
 }
 
+/// `omni steady MODEL [--unknowns "nu3=Lambda*omega"] [--given "u3=-rho*u1"]`: the families
+/// of steady motions with their conditions, curve data and stability.
+pub fn steady_command(
+    model: &str,
+    select: Option<&str>,
+    unknowns: &str,
+    given: &str,
+    format: OutputFormat,
+) -> Result<String, CliError> {
+    let eqs = load(model, select)?;
+    let mut out = String::new();
+    let mut json_models = Vec::new();
+    for eq in &eqs {
+        let st =
+            crate::core::analysis::steady::steady(eq, unknowns, given).map_err(|e| CliError {
+                message: format!("error: {}: {e}", eq.spec.name),
+                code: 1,
+            })?;
+        match format {
+            OutputFormat::Json => json_models.push(report::json_steady(eq, &st)),
+            OutputFormat::Text => out.push_str(&report::text_steady_in(eq, &st, Format::Unicode)),
+            OutputFormat::Latex => out.push_str(&report::text_steady_in(eq, &st, Format::Latex)),
+        }
+    }
+    if format == OutputFormat::Json {
+        let v = if json_models.len() == 1 {
+            json_models.pop().expect("one")
+        } else {
+            serde_json::Value::Array(json_models)
+        };
+        out = serde_json::to_string_pretty(&v).expect("JSON values serialize");
+        out.push('\n');
+    }
+    Ok(out)
+}
+
 /// `omni derive`.
 pub fn derive_command(
     model: &str,

@@ -1,7 +1,7 @@
 //! The `omni` command line.
 
 use clap::{Parser, Subcommand};
-use omni::cli::{derive_command, linearize_command, models_command, OutputFormat};
+use omni::cli::{derive_command, linearize_command, models_command, steady_command, OutputFormat};
 
 /// Exact equations of motion for nonholonomic wheeled vehicles.
 #[derive(Parser)]
@@ -40,6 +40,24 @@ enum Command {
         #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
         format: OutputFormat,
     },
+    /// Solve F(ν) = 0 for the steady motions, in families, with their stability.
+    Steady {
+        /// A built-in model name or a `.rs` file.
+        model: String,
+        /// The pseudovelocities in new unknowns, e.g. "nu1=p, nu2=r, nu3=Lambda*omega"
+        /// (default: the pseudovelocities themselves).
+        #[arg(long, default_value = "")]
+        unknowns: String,
+        /// Relations among parameters and inputs, read in order, e.g. "u3=-rho*u1".
+        #[arg(long, default_value = "")]
+        given: String,
+        /// Which model of the file, when it has several.
+        #[arg(long = "model")]
+        select: Option<String>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+        format: OutputFormat,
+    },
 }
 
 fn main() {
@@ -61,6 +79,13 @@ fn main() {
             select,
             format,
         } => linearize_command(&model, select.as_deref(), &at, format),
+        Command::Steady {
+            model,
+            unknowns,
+            given,
+            select,
+            format,
+        } => steady_command(&model, select.as_deref(), &unknowns, &given, format),
     };
     match result {
         Ok(out) => print!("{out}"),

@@ -1,7 +1,8 @@
 //! Renderings of derived equations: a Unicode review text (what snapshots hold), JSON with
 //! every expression in the ASCII form, and LaTeX.
 
-use crate::core::algebra::{Format, Matrix, Printer, RatFunc, Sign, SymbolKind};
+use crate::core::algebra::{Format, Matrix, Printer, RatFunc, Sign, SymbolKind, Var};
+use crate::core::analysis::steady::{Opening, SteadyMotions};
 use crate::core::analysis::Linearization;
 use crate::core::mechanics::{IntegralKind, ModelSpec};
 use crate::Equations;
@@ -564,4 +565,229 @@ pub fn latex(eq: &Equations) -> String {
     }
     let _ = writeln!(o, "\\end{{align*}}");
     o
+}
+
+fn steady_header(eq: &Equations, st: &SteadyMotions, p: &Printer, f: Format) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "model {}: steady motions, F(ν) = 0", eq.spec.name);
+    let written: Vec<String> = (0..eq.spec.m())
+        .map(|a| {
+            let nu = RatFunc::var(eq.spec.nu(a));
+            if st.point[a] == nu {
+                p.print(&nu, f)
+            } else {
+                format!("{} = {}", p.print(&nu, f), p.print(&st.point[a], f))
+            }
+        })
+        .collect();
+    let _ = writeln!(o, "unknowns: {}", written.join(", "));
+    if !st.given.is_empty() {
+        let given: Vec<String> = st
+            .given
+            .iter()
+            .map(|(v, e)| format!("{} = {}", p.print(&RatFunc::var(*v), f), p.print(e, f)))
+            .collect();
+        let _ = writeln!(o, "given: {}", given.join(", "));
+    }
+    o
+}
+
+/// `e` collected in powers of `x` when it is a polynomial, printed as it is otherwise.
+fn collected_in(p: &Printer, e: &RatFunc, x: Var, f: Format) -> String {
+    if e.denom().is_one() && e.numer().contains(x) {
+        p.collected(e.numer(), x, f)
+    } else {
+        p.print(e, f)
+    }
+}
+
+/// The steady motions as text (`f` chooses Unicode or LaTeX expressions): each family with
+/// its solution, its conditions, its curve data, and the linearization there.
+pub fn text_steady(eq: &Equations, st: &SteadyMotions) -> String {
+    text_steady_in(eq, st, Format::Unicode)
+}
+
+/// [`text_steady`] with expressions in the given format.
+pub fn text_steady_in(eq: &Equations, st: &SteadyMotions, f: Format) -> String {
+    let p = Printer::new(&st.symbols);
+    let sym = |v: Var| p.print(&RatFunc::var(v), f);
+    let mut o = steady_header(eq, st, &p, f);
+    for (k, fam) in st.families.iter().enumerate() {
+        let _ = writeln!(o, "\nfamily {}:", k + 1);
+        for e in &fam.equations {
+            let shown = match fam.free.iter().find(|&&x| e.contains(x)) {
+                Some(&x) => p.collected(e, x, f),
+                None => p.poly(e, f),
+            };
+            let _ = writeln!(o, "  {shown} = 0");
+        }
+        for (v, e) in &fam.relations {
+            let _ = writeln!(o, "  needs {} = {}", sym(*v), p.print(e, f));
+        }
+        for e in &fam.implicit_relations {
+            let _ = writeln!(o, "  needs {} = 0", p.poly(e, f));
+        }
+        for e in &fam.nonzero {
+            let _ = writeln!(o, "  where {} ≠ 0", p.poly(e, f));
+        }
+        for (v, e) in &fam.solved {
+            let _ = writeln!(o, "  {} = {}", sym(*v), p.print(e, f));
+        }
+        if !fam.free.is_empty() {
+            let free: Vec<String> = fam.free.iter().map(|v| sym(*v)).collect();
+            let _ = writeln!(o, "  free: {}", free.join(", "));
+        }
+        if let Some(c) = &fam.curve {
+            let _ = writeln!(
+                o,
+                "  curve in the ({}, {}) plane: {} = {}",
+                sym(c.input),
+                sym(c.parameter),
+                sym(c.input),
+                collected_in(&p, &c.input_value, c.parameter, f)
+            );
+            for (v, e) in &c.solved {
+                let _ = writeln!(
+                    o,
+                    "    on it {} = {}",
+                    sym(*v),
+                    collected_in(&p, e, c.parameter, f)
+                );
+            }
+            let _ = writeln!(o, "    folds where {} = 0", p.poly(&c.fold_equation, f));
+            for fold in &c.folds {
+                let side = match &fold.opens {
+                    Ok(Opening::TowardsLarger) => format!("opens towards larger {}", sym(c.input)),
+                    Ok(Opening::TowardsSmaller) => {
+                        format!("opens towards smaller {}", sym(c.input))
+                    }
+                    Err(e) => format!("side unknown: {e}"),
+                };
+                let _ = writeln!(
+                    o,
+                    "    fold: {} = {}, {} = {}; {side}",
+                    sym(c.parameter),
+                    p.print(&fold.parameter, f),
+                    sym(c.input),
+                    p.print(&fold.input, f)
+                );
+            }
+        }
+        match st.linearize(eq, fam) {
+            Ok(lin) => {
+                let _ = writeln!(
+                    o,
+                    "  det(μA − B) = {}",
+                    p.collected(&lin.charpoly, lin.mu, f)
+                );
+                if lin.zero_roots > 0 {
+                    let _ = writeln!(o, "  zero roots: {}", lin.zero_roots);
+                }
+                for (k, h) in lin.hurwitz.iter().enumerate() {
+                    let _ = writeln!(o, "  Δ{} = {}", k + 1, p.print(h, f));
+                }
+                if lin.conditions.is_empty() {
+                    let _ = writeln!(o, "  asymptotically stable under the declared signs");
+                } else {
+                    let _ = writeln!(o, "  asymptotically stable when:");
+                }
+                for c in &lin.conditions {
+                    let _ = writeln!(o, "    {} > 0", p.print(c, f));
+                }
+                if lin.violated {
+                    let _ = writeln!(o, "  a condition is violated under the declared signs");
+                }
+            }
+            Err(e) => {
+                let _ = writeln!(o, "  no linearization: {e}");
+            }
+        }
+    }
+    o
+}
+
+/// The steady motions as JSON: `{"unknowns", "given", "families": [{"equations", "relations",
+/// "nonzero", "solved", "curve", "charpoly", "hurwitz", "conditions"}]}`, ASCII expressions.
+pub fn json_steady(eq: &Equations, st: &SteadyMotions) -> Value {
+    let p = Printer::new(&st.symbols);
+    let a = |e: &RatFunc| Value::String(p.print(e, Format::Ascii));
+    let name = |v: Var| st.symbols.get(v.index).name.clone();
+    let assignments = |list: &[(Var, RatFunc)]| -> Value {
+        Value::Object(list.iter().map(|(v, e)| (name(*v), a(e))).collect())
+    };
+    let families: Vec<Value> = st
+        .families
+        .iter()
+        .map(|fam| {
+            let mut obj = serde_json::Map::new();
+            obj.insert(
+                "equations".into(),
+                fam.equations
+                    .iter()
+                    .map(|e| Value::String(p.poly(e, Format::Ascii)))
+                    .collect(),
+            );
+            obj.insert("relations".into(), assignments(&fam.relations));
+            obj.insert(
+                "implicit_relations".into(),
+                fam.implicit_relations
+                    .iter()
+                    .map(|e| Value::String(p.poly(e, Format::Ascii)))
+                    .collect(),
+            );
+            obj.insert(
+                "nonzero".into(),
+                fam.nonzero
+                    .iter()
+                    .map(|e| Value::String(p.poly(e, Format::Ascii)))
+                    .collect(),
+            );
+            obj.insert("solved".into(), assignments(&fam.solved));
+            obj.insert("point".into(), fam.point.iter().map(a).collect());
+            let curve = match &fam.curve {
+                None => Value::Null,
+                Some(c) => json!({
+                    "input": name(c.input),
+                    "parameter": name(c.parameter),
+                    "input_value": a(&c.input_value),
+                    "solved": assignments(&c.solved),
+                    "fold_equation": p.poly(&c.fold_equation, Format::Ascii),
+                    "folds": c.folds.iter().map(|fo| json!({
+                        "parameter": a(&fo.parameter),
+                        "input": a(&fo.input),
+                        "curvature": a(&fo.curvature),
+                        "opens": match &fo.opens {
+                            Ok(Opening::TowardsLarger) => json!("larger"),
+                            Ok(Opening::TowardsSmaller) => json!("smaller"),
+                            Err(e) => json!({"error": e.to_string()}),
+                        },
+                    })).collect::<Vec<_>>(),
+                }),
+            };
+            obj.insert("curve".into(), curve);
+            match st.linearize(eq, fam) {
+                Ok(lin) => {
+                    obj.insert(
+                        "charpoly".into(),
+                        Value::String(p.poly(&lin.charpoly, Format::Ascii)),
+                    );
+                    obj.insert("variable".into(), json!("mu"));
+                    obj.insert("zero_roots".into(), json!(lin.zero_roots));
+                    obj.insert("hurwitz".into(), lin.hurwitz.iter().map(a).collect());
+                    obj.insert("conditions".into(), lin.conditions.iter().map(a).collect());
+                    obj.insert("violated".into(), json!(lin.violated));
+                }
+                Err(e) => {
+                    obj.insert("linearization_error".into(), json!(e.to_string()));
+                }
+            }
+            Value::Object(obj)
+        })
+        .collect();
+    json!({
+        "model": eq.spec.name,
+        "unknowns": (0..eq.spec.m()).map(|k| a(&st.point[k])).collect::<Vec<_>>(),
+        "given": assignments(&st.given),
+        "families": families,
+    })
 }

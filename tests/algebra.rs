@@ -993,14 +993,10 @@ mod printing {
                 "\\frac{-m \\nu_{2}}{1 + k^{2}}"
             ]
         );
-        // The rational factor stays in the numerator: read left to right, (ν₂/2)/θ.
+        // Rational coefficients of the numerator are cleared into the denominator.
         assert_eq!(
             forms("nu2/(2*theta)"),
-            [
-                "ν₂/2/θ",
-                "nu2/2/theta",
-                "\\frac{\\frac{1}{2} \\nu_{2}}{\\theta}"
-            ]
+            ["ν₂/(2θ)", "nu2/(2*theta)", "\\frac{\\nu_{2}}{2 \\theta}"]
         );
         assert_eq!(
             forms("theta^2*cos(theta)^3/(Lambda^3*nu2^2)"),
@@ -1033,9 +1029,9 @@ mod printing {
         assert_eq!(
             forms("(theta*nu1 - 2*theta*nu2)/(2*k)"),
             [
-                "θ·(ν₁/2 − ν₂)/k",
-                "theta*(nu1/2 - nu2)/k",
-                "\\theta \\frac{\\frac{1}{2} \\nu_{1} - \\nu_{2}}{k}",
+                "θ·(ν₁ − 2ν₂)/(2k)",
+                "theta*(nu1 - 2*nu2)/(2*k)",
+                "\\theta \\frac{\\nu_{1} - 2 \\nu_{2}}{2 k}",
             ]
         );
     }

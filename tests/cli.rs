@@ -136,3 +136,33 @@ fn linearize_json_and_errors() {
     assert_eq!(code, 1);
     assert!(err.contains("not a steady motion"), "{err}");
 }
+
+#[test]
+fn steady_json_and_errors() {
+    let (code, out, err) = omni(&[
+        "steady",
+        "omniwheel-controlled",
+        "--unknowns",
+        "nu1=p, nu2=r, nu3=Lambda*omega",
+        "--given",
+        "u3=-rho*u1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    let fams = v["families"].as_array().expect("families");
+    assert_eq!(fams.len(), 2);
+    assert_eq!(fams[0]["solved"]["omega"], "0");
+    assert_eq!(fams[0]["conditions"][0], "-rho*u2 + 4*Lambda*sigma^2");
+    assert_eq!(fams[1]["curve"]["input"], "u2");
+    assert_eq!(fams[1]["curve"]["folds"][0]["opens"], "larger");
+    snapshot!("cli-steady-omniwheel-controlled-json", out);
+    // The same on a user's file: the fixture sleigh's steady motions are v = const, ω = 0.
+    let (code, out, err) = omni(&["steady", "tests/fixtures/sleigh.rs"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("family 1"), "{out}");
+    let (code, _, err) = omni(&["steady", "omniwheel-controlled", "--given", "zeta=1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("not a parameter or an input"), "{err}");
+}

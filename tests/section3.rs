@@ -3,7 +3,10 @@
 //! u = MR²bc⁻²UΞ; eq. (6) is compared with the derivation as printed.
 
 use crate::common::{formula, snapshot};
-use omni::core::algebra::{Format, Printer, RatFunc, Sign};
+use omni::core::algebra::sign::provably_positive;
+use omni::core::algebra::{Format, Printer, RatFunc, Sign, Q};
+use omni::core::analysis::steady::{steady, Family, Opening, SteadyMotions};
+use omni::core::analysis::AnalysisError;
 use omni::core::mechanics::{derive, lagrange, SpecBuilder};
 use omni::models::{OmniVehicle, OmniVehicleControlled};
 use omni::{Equations, NonholonomicModel};
@@ -18,12 +21,12 @@ fn f(text: &str) -> RatFunc {
 
 /// The controlled vehicle as the builder states it, optionally without the time scale and
 /// the combinations (to see what they do).
-fn controlled(time_scale: bool, combine: bool) -> Equations {
+fn controlled(time_scale: bool, combine: bool, rho: Sign) -> Equations {
     let mut b = SpecBuilder::new("controlled");
     for (p, s) in [
         ("lambda", Sign::Positive),
         ("Lambda", Sign::Positive),
-        ("rho", Sign::Positive),
+        ("rho", rho),
         ("sigma", Sign::Real),
         ("b", Sign::Positive),
         ("c", Sign::Positive),
@@ -111,7 +114,7 @@ fn equation_6_as_printed() {
 
 #[test]
 fn builder_and_derive_agree() {
-    let b = controlled(true, true);
+    let b = controlled(true, true, Sign::Positive);
     let p = Printer::new(&b.spec.symbols);
     let q = Printer::new(&eq().spec.symbols);
     let show = |pr: &Printer, v: &[RatFunc]| -> Vec<String> {
@@ -126,7 +129,7 @@ fn the_input_scale_needs_c_to_the_minus_two() {
     // Without the combinations, the input term of the rescaled equations is k·UΞ with
     // k = MR²bc⁻²; the paper prints u = MR²bc⁻¹UΞ, which would leave A ν̇ = Λ⁻¹a + c⁻¹u − ΞᵀΞν
     // (and is not dimensionless: c is a torque per angular velocity).
-    let e = controlled(true, false);
+    let e = controlled(true, false, Sign::Positive);
     let s = &e.spec.symbols;
     let at_rest: Vec<RatFunc> = e
         .rhs
@@ -146,7 +149,7 @@ fn the_input_scale_needs_c_to_the_minus_two() {
     assert_eq!(at_rest, u_xi("M*R^2*b/c^2"));
     assert_ne!(at_rest, u_xi("M*R^2*b/c"));
     // In physical time the same term is (b/(MR²))UΞ and the friction is (c/(MR²))ΞᵀΞν.
-    let phys = controlled(false, false);
+    let phys = controlled(false, false, Sign::Positive);
     let s = &phys.spec.symbols;
     assert_eq!(
         phys.rhs[1],
@@ -191,4 +194,251 @@ fn generated_code_uses_the_combinations() {
         u3: 2.0,
     };
     crate::numeric::check_generated(&v, 21, 64);
+}
+
+const UNKNOWNS: &str = "nu1 = p, nu2 = r, nu3 = Lambda*omega";
+
+fn families(given: &str) -> SteadyMotions {
+    steady(eq(), UNKNOWNS, given).expect("the steady system is solved")
+}
+
+#[test]
+fn steady_motions_as_printed() {
+    let st = families("u3 = -rho*u1");
+    let g = |t: &str| formula(&st.symbols, t);
+    assert_eq!(st.families.len(), 2);
+    // The rectilinear motions p = u₁, r = u₂/2, ω = 0.
+    let rect = &st.families[0];
+    let names = |f: &Family| -> Vec<(String, RatFunc)> {
+        f.solved
+            .iter()
+            .map(|(v, e)| (st.symbols.get(v.index).name.clone(), e.clone()))
+            .collect()
+    };
+    assert_eq!(
+        names(rect),
+        vec![
+            ("p".to_string(), g("u1")),
+            ("r".to_string(), g("u2/2")),
+            ("omega".to_string(), g("0")),
+        ]
+    );
+    assert!(rect.equations.is_empty() && rect.curve.is_none());
+    // The rotary motions: Λ(ρ² + 2σ²)ω² + ρu₁ω + (4Λσ² − u₂ρ) = 0, p = u₁ + Λρ⁻¹(ρ² + 2σ²)ω,
+    // r = 2Λρ⁻¹σ² (on the parabola, where u₂ is the function of ω the quadratic gives).
+    let rot = &st.families[1];
+    assert_eq!(
+        rot.equations,
+        vec![
+            g("Lambda*(rho^2 + 2*sigma^2)*omega^2 + rho*u1*omega + (4*Lambda*sigma^2 - u2*rho)")
+                .numer()
+                .clone()
+        ]
+    );
+    assert_eq!(rot.nonzero, vec![g("omega").numer().clone()]);
+    let c = rot
+        .curve
+        .as_ref()
+        .expect("a curve in the (u2, omega) plane");
+    assert_eq!(st.symbols.get(c.input.index).name, "u2");
+    assert_eq!(st.symbols.get(c.parameter.index).name, "omega");
+    let on_curve: Vec<(String, RatFunc)> = c
+        .solved
+        .iter()
+        .map(|(v, e)| (st.symbols.get(v.index).name.clone(), e.clone()))
+        .collect();
+    assert_eq!(
+        on_curve,
+        vec![
+            (
+                "p".to_string(),
+                g("u1 + Lambda/rho*(rho^2 + 2*sigma^2)*omega")
+            ),
+            ("r".to_string(), g("2*Lambda/rho*sigma^2")),
+        ]
+    );
+    // The vertex. Derived: ω₀ = −ρu₁/(2Λ(ρ² + 2σ²)), (u₂)₀ = 4Λσ²/ρ − ρu₁²/(4Λ(ρ² + 2σ²)),
+    // which is the vertex of the printed quadratic too. Printed: ω₀ = −ρu₁/(2(ρ² + 2σ²))
+    // (no Λ) and (u₂)₀ = 4Λσ²/ρ − ρu₁²/(2Λ(ρ² + 2σ²)) (2 for 4).
+    assert_eq!(c.folds.len(), 1);
+    let v = &c.folds[0];
+    assert_eq!(v.parameter, g("-rho*u1/(2*Lambda*(rho^2 + 2*sigma^2))"));
+    assert_eq!(
+        v.input,
+        g("4*Lambda*sigma^2/rho - rho*u1^2/(4*Lambda*(rho^2 + 2*sigma^2))")
+    );
+    assert_ne!(v.parameter, g("-rho*u1/(2*(rho^2 + 2*sigma^2))"));
+    assert_ne!(
+        v.input,
+        g("4*Lambda*sigma^2/rho - rho*u1^2/(2*Lambda*(rho^2 + 2*sigma^2))")
+    );
+    // "The branches of this parabola are directed to the right" (towards larger u₂).
+    assert_eq!(v.opens, Ok(Opening::TowardsLarger));
+    snapshot!("section3-steady", omni::report::text_steady(eq(), &st));
+}
+
+#[test]
+fn rectilinear_motions_stable_iff_printed_condition() {
+    // "The rectilinear motions are asymptotically stable for 4Λσ² − ρu₂ > 0": the derived
+    // Liénard–Chipart conditions reduce to this one (the others follow from it).
+    let st = families("u3 = -rho*u1");
+    let lin = st.linearize(eq(), &st.families[0]).expect("steady");
+    let g = |t: &str| formula(&st.symbols, t);
+    assert_eq!(lin.zero_roots, 0);
+    assert_eq!(lin.conditions, vec![g("4*Lambda*sigma^2 - rho*u2")]);
+}
+
+#[test]
+fn rotary_characteristic_polynomial() {
+    let st = families("u3 = -rho*u1");
+    let e = eq();
+    let lin = st
+        .linearize(e, &st.families[1])
+        .expect("steady on the curve");
+    let g = |t: &str| formula(&st.symbols, t);
+    let m: Vec<RatFunc> = (0..=3)
+        .map(|k| RatFunc::from(lin.charpoly.coefficient(lin.mu, k)))
+        .collect();
+    // M₃ = det A > 0.
+    assert_eq!(m[3], e.mass_matrix.determinant());
+    // M₀ = 2(ρ² + 2σ²)ω² + ρΛ⁻¹u₁ω, as printed.
+    assert_eq!(
+        m[0],
+        g("2*(rho^2 + 2*sigma^2)*omega^2 + rho/Lambda*u1*omega")
+    );
+    // M₂ > 0 holds under the declared signs.
+    assert!(provably_positive(&m[2], &st.symbols));
+    // M₁ > 0 is printed too, but it is not true for every u₁: at λ = Λ = ρ = 1, σ = 0 it is
+    // 4 + 3ω² + u₁ω, which is −3 at u₁ = 10, ω = −1 (a point of the family: u₂ = g(ω) is
+    // real). It holds for u₁ = 0 (the case of eq. (7)).
+    assert!(!provably_positive(&m[1], &st.symbols));
+    let at = |v: omni::core::algebra::Var| -> Q {
+        match st.symbols.get(v.index).name.as_str() {
+            "lambda" | "Lambda" | "rho" => Q::int(1),
+            "sigma" => Q::int(0),
+            "u1" => Q::int(10),
+            "omega" => Q::int(-1),
+            other => panic!("unexpected symbol {other}"),
+        }
+    };
+    assert_eq!(m[1].eval_exact(&at), Some(Q::int(-3)));
+    let at_rest = families("u3 = -rho*u1, u1 = 0");
+    let lin0 = at_rest
+        .linearize(e, &at_rest.families[1])
+        .expect("steady on the curve");
+    let m1 = RatFunc::from(lin0.charpoly.coefficient(lin0.mu, 1));
+    assert!(provably_positive(&m1, &at_rest.symbols));
+    let p = Printer::new(&st.symbols);
+    let text = (0..=3)
+        .rev()
+        .map(|k| format!("M{k} = {}", p.print(&m[k], Format::Unicode)))
+        .collect::<Vec<_>>()
+        .join("\n");
+    snapshot!("section3-rotary-charpoly", text);
+}
+
+#[test]
+fn hurwitz_r_is_f_omega_squared_plus_g() {
+    // For u₃ = −ρu₁ = 0: R = M₁M₂ − M₀M₃ = f(λ, ρ, σ)ω² + g(λ, ρ, σ), f a cubic in λ².
+    let st = families("u3 = -rho*u1, u1 = 0");
+    let e = eq();
+    let lin = st.linearize(e, &st.families[1]).expect("steady");
+    let mk = |k: i32| RatFunc::from(lin.charpoly.coefficient(lin.mu, k));
+    let r = &(&mk(1) * &mk(2)) - &(&mk(0) * &mk(3));
+    // The Hurwitz determinant Δ₂ is R (the charpoly has no positive factor here).
+    assert_eq!(lin.positive_factor, omni::core::algebra::Poly::one());
+    assert_eq!(lin.hurwitz[1], r);
+    let omega = st.symbols.var_named("omega").expect("omega");
+    let lambda = st.symbols.var_named("lambda").expect("lambda");
+    let num = r.numer();
+    assert!(r.denom().is_one());
+    let degrees: Vec<i32> = num.coefficients_in(omega).iter().map(|(k, _)| *k).collect();
+    assert_eq!(degrees, vec![0, 2]);
+    let g_coef = num.coefficient(omega, 0);
+    let f_coef = num.coefficient(omega, 2);
+    // f is a polynomial of degree 3 in λ² (only even powers of λ, up to λ⁶).
+    assert_eq!(f_coef.degree(lambda), Some(6));
+    assert!(f_coef
+        .coefficients_in(lambda)
+        .iter()
+        .all(|(k, _)| k % 2 == 0));
+    // g > 0, and f takes both signs: eq. (7) has roots only where f < 0.
+    assert!(provably_positive(
+        &RatFunc::from(g_coef.clone()),
+        &st.symbols
+    ));
+    let f_at = |l: Q, rho: Q, sigma: Q| {
+        RatFunc::from(f_coef.clone())
+            .eval_exact(&|v| match st.symbols.get(v.index).name.as_str() {
+                "lambda" => l.clone(),
+                "rho" => rho.clone(),
+                "sigma" => sigma.clone(),
+                other => panic!("f depends on {other}"),
+            })
+            .expect("polynomial")
+    };
+    assert!(f_at(Q::new(1.into(), 10.into()), Q::int(2), Q::int(0)).is_negative());
+    assert!(f_at(Q::int(1), Q::int(1), Q::int(1)).is_positive());
+    let p = Printer::new(&st.symbols);
+    let text = format!(
+        "R = M1·M2 − M0·M3 collected in ω:\n{}\nf = {}\ng = {}",
+        p.collected(num, omega, Format::Unicode),
+        p.poly(&f_coef, Format::Unicode),
+        p.poly(&g_coef, Format::Unicode)
+    );
+    snapshot!("section3-r-f-g", text);
+}
+
+#[test]
+fn opening_side_needs_a_declared_sign() {
+    // With ρ declared real, the side the parabola opens to is the sign of Λ(ρ² + 2σ²)/ρ:
+    // a typed error that names ρ.
+    let e = controlled(true, true, Sign::Real);
+    let st = steady(&e, UNKNOWNS, "u3 = -rho*u1").expect("solves");
+    let rot = st
+        .families
+        .iter()
+        .find(|f| f.curve.is_some())
+        .expect("rotary family");
+    match &rot.curve.as_ref().expect("curve").folds[0].opens {
+        Err(AnalysisError::SignUnknown { undeclared, .. }) => {
+            assert_eq!(undeclared, &vec!["rho".to_string()])
+        }
+        other => panic!("expected SignUnknown, got {other:?}"),
+    }
+}
+
+#[test]
+fn systems_beyond_the_solver_and_bad_relations_are_typed_errors() {
+    // ẋ² + ẏ² = ẏ² + ż² = ż² + ẋ² = 1: nothing is linear, no factor splits, and one resultant
+    // leaves a system that is not triangular.
+    let spec = SpecBuilder::new("three")
+        .coordinates(&["x", "y", "z"])
+        .pseudovelocities(&["a", "b", "c"])
+        .kinematics("x", "a")
+        .kinematics("y", "b")
+        .kinematics("z", "c")
+        .kinetic_energy("(dot(x)^2 + dot(y)^2 + dot(z)^2)/2")
+        .force("x", "1 - dot(x)^2 - dot(y)^2")
+        .force("y", "1 - dot(y)^2 - dot(z)^2")
+        .force("z", "1 - dot(z)^2 - dot(x)^2")
+        .build()
+        .expect("spec");
+    let e = derive(&spec).expect("derives");
+    assert!(matches!(
+        steady(&e, "", ""),
+        Err(AnalysisError::TooHard { .. })
+    ));
+    assert!(matches!(
+        steady(eq(), UNKNOWNS, "zeta = 1"),
+        Err(AnalysisError::Given(_))
+    ));
+    assert!(matches!(
+        steady(eq(), UNKNOWNS, "u3 = nu1"),
+        Err(AnalysisError::Given(_))
+    ));
+    assert!(matches!(
+        steady(eq(), "nu4 = p", ""),
+        Err(AnalysisError::Point(_))
+    ));
 }

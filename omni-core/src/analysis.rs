@@ -8,6 +8,8 @@ use crate::algebra::{
 use crate::mechanics::Equations;
 use std::fmt;
 
+pub mod steady;
+
 /// Why an analysis failed.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub enum AnalysisError {
@@ -20,6 +22,22 @@ pub enum AnalysisError {
     },
     /// A or F depend on the configuration: the reduced system in ν is not closed.
     NotReduced,
+    /// A given relation could not be read.
+    Given(String),
+    /// The polynomial system is beyond the solver (what was left, ASCII).
+    TooHard {
+        /// The equations left when the solver stopped.
+        equations: Vec<String>,
+    },
+    /// A sign is needed that the declared signs do not decide.
+    SignUnknown {
+        /// What the sign decides.
+        what: String,
+        /// The expression whose sign is needed, ASCII.
+        expression: String,
+        /// Its symbols that have no declared sign.
+        undeclared: Vec<String>,
+    },
 }
 
 impl fmt::Display for AnalysisError {
@@ -36,6 +54,35 @@ impl fmt::Display for AnalysisError {
                 "the equations depend on the coordinates; linearization in the pseudovelocities \
                  needs A and F free of q"
             ),
+            AnalysisError::Given(m) => write!(f, "cannot read the given relations: {m}"),
+            AnalysisError::TooHard { equations } => write!(
+                f,
+                "the steady-motion system is beyond the solver (elimination by linear solving, \
+                 factor splitting and one resultant); left: {}",
+                equations.join(", ")
+            ),
+            AnalysisError::SignUnknown {
+                what,
+                expression,
+                undeclared,
+            } => {
+                write!(
+                    f,
+                    "{what} needs the sign of {expression}, which the declared signs do not decide"
+                )?;
+                if !undeclared.is_empty() {
+                    write!(
+                        f,
+                        "; declare a sign for {} (#[param(positive)] or `nonzero`)",
+                        undeclared
+                            .iter()
+                            .map(|u| format!("`{u}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )?;
+                }
+                Ok(())
+            }
         }
     }
 }
@@ -67,8 +114,9 @@ pub struct Linearization {
     /// the first.
     pub hurwitz: Vec<RatFunc>,
     /// The Liénard–Chipart conditions for the roots of the reduced polynomial to lie in the
-    /// open left half-plane, each `expr > 0`, with provably positive monomial factors removed and
-    /// provably true conditions left out.
+    /// open left half-plane, each `expr > 0`, with provably positive monomial factors removed,
+    /// provably true conditions left out, and conditions implied by the others
+    /// ([`implied_by`]) left out.
     pub conditions: Vec<RatFunc>,
     /// Whether a condition is provably violated under the declared signs.
     pub violated: bool,
@@ -146,7 +194,7 @@ fn lienard_chipart(
     (out, violated)
 }
 
-fn identifiers(text: &str) -> Vec<String> {
+pub(crate) fn identifiers(text: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut cur = String::new();
     for ch in text.chars().chain(std::iter::once(' ')) {
@@ -171,10 +219,6 @@ fn identifiers(text: &str) -> Vec<String> {
 /// model does not know (such as `v`) become new real symbols.
 pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisError> {
     let spec = &eq.spec;
-    let on_q = |e: &RatFunc| e.contains_where(|v| spec.is_coordinate_var(v));
-    if eq.rhs.iter().any(on_q) || (0..spec.m()).any(|i| eq.mass_matrix.row(i).iter().any(on_q)) {
-        return Err(AnalysisError::NotReduced);
-    }
     let mut symbols = spec.symbols.clone();
     for id in identifiers(at) {
         if symbols.index(&id).is_none() && !["sin", "cos", "sqrt"].contains(&id.as_str()) {
@@ -210,11 +254,31 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
             })
         })
         .collect::<Result<_, _>>()?;
+    linearize_point(eq, symbols, mu, point, &|_| None)
+}
+
+/// Linearizes the reduced equations at an exact point ν = `point` (expressions over
+/// `symbols`, which extends the model's table and holds μ), after substituting `given` for
+/// parameters and inputs (a relation such as u₃ = −ρu₁, or a family's input as a function of
+/// its parameter). The point must be steady under the substitution.
+pub fn linearize_point(
+    eq: &Equations,
+    symbols: Symbols,
+    mu: Var,
+    point: Vec<RatFunc>,
+    given: &dyn Fn(Var) -> Option<RatFunc>,
+) -> Result<Linearization, AnalysisError> {
+    let spec = &eq.spec;
+    let on_q = |e: &RatFunc| e.contains_where(|v| spec.is_coordinate_var(v));
+    if eq.rhs.iter().any(on_q) || (0..spec.m()).any(|i| eq.mass_matrix.row(i).iter().any(on_q)) {
+        return Err(AnalysisError::NotReduced);
+    }
     let at_point = |e: &RatFunc| {
         e.subs(&|v| {
             (0..spec.m())
                 .find(|&k| spec.nu(k) == v)
                 .map(|k| point[k].clone())
+                .or_else(|| given(v))
         })
         .ok_or_else(|| AnalysisError::Point("division by zero at the point".into()))
     };
@@ -232,10 +296,14 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
             jacobian[(a, b)] = at_point(&eq.rhs[a].diff_var(spec.nu(b)))?;
         }
     }
+    let mut mass = Matrix::zeros(m, m);
+    for i in 0..m {
+        for j in 0..m {
+            mass[(i, j)] = at_point(&eq.mass_matrix[(i, j)])?;
+        }
+    }
     let mu_r = RatFunc::var(mu);
-    let pencil = Matrix::from_fn(m, m, |i, j| {
-        &(&mu_r * &eq.mass_matrix[(i, j)]) - &jacobian[(i, j)]
-    });
+    let pencil = Matrix::from_fn(m, m, |i, j| &(&mu_r * &mass[(i, j)]) - &jacobian[(i, j)]);
     let det = pencil.determinant();
     let charpoly = det.numer().clone();
     let zero_roots = charpoly.min_degree(mu).unwrap_or(0).max(0) as usize;
@@ -260,6 +328,7 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
     };
     let hurwitz = hurwitz_determinants(&reduced, mu);
     let (conditions, violated) = lienard_chipart(&reduced, mu, &hurwitz, &symbols);
+    let conditions = without_implied(conditions, &symbols);
     Ok(Linearization {
         symbols,
         point,
@@ -273,6 +342,63 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
         conditions,
         violated,
     })
+}
+
+/// Whether `c > 0` follows from `by > 0` and the declared signs: `by` is solved for a symbol it
+/// is linear in, with a provably nonzero coefficient, as `by = t` with a new positive symbol t,
+/// and `c` at that solution is tested for provable positivity. A sufficient test.
+pub fn implied_by(c: &RatFunc, by: &RatFunc, symbols: &Symbols) -> bool {
+    use crate::algebra::sign::provably_positive;
+    let num = by.numer();
+    if !provably_positive(&RatFunc::from(by.denom().clone()), symbols) {
+        return false;
+    }
+    let mut ext = symbols.clone();
+    let t = ext.add("__slack", SymbolKind::Other, Sign::Positive);
+    let t = RatFunc::var(ext.var(t));
+    for v in num.vars() {
+        if v.role == crate::algebra::Role::Sqrt
+            || num.degree(v) != Some(1)
+            || num.min_degree(v) != Some(0)
+        {
+            continue;
+        }
+        let a = RatFunc::from(num.coefficient(v, 1));
+        if !(provably_positive(&a, symbols) || provably_positive(&-&a, symbols)) {
+            continue;
+        }
+        // by = a·v + b = t  ⇒  v = (t − b)/a.
+        let b = RatFunc::from(num.coefficient(v, 0));
+        let value = &(&t - &b) / &a;
+        let Some(at) = c.subs(&|w| (w == v).then(|| value.clone())) else {
+            continue;
+        };
+        if provably_positive(&at, &ext) {
+            return true;
+        }
+    }
+    false
+}
+
+/// The conditions with those implied by the others removed ([`implied_by`]); the simplest are
+/// kept, so an equivalent pair keeps its shorter member.
+pub fn without_implied(conditions: Vec<RatFunc>, symbols: &Symbols) -> Vec<RatFunc> {
+    let size = |c: &RatFunc| c.numer().len() + c.denom().len();
+    let mut order: Vec<usize> = (0..conditions.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(size(&conditions[i])));
+    let mut kept = vec![true; conditions.len()];
+    for &i in &order {
+        let implied = (0..conditions.len())
+            .any(|j| j != i && kept[j] && implied_by(&conditions[i], &conditions[j], symbols));
+        if implied {
+            kept[i] = false;
+        }
+    }
+    conditions
+        .into_iter()
+        .zip(kept)
+        .filter_map(|(c, k)| k.then_some(c))
+        .collect()
 }
 
 /// The Hurwitz determinants Δ₁ … Δₙ of p(μ) = c₀μⁿ + c₁μⁿ⁻¹ + … + cₙ: the leading principal

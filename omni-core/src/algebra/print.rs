@@ -62,36 +62,73 @@ impl<'a> Printer<'a> {
         if r.denom().is_one() {
             return self.poly(r.numer(), f);
         }
+        // Rational coefficients of the numerator are cleared into the denominator:
+        // −ρu₁/(2(ρ² + 2σ²)), not −ρu₁/2/(ρ² + 2σ²).
+        let mut l = BigInt::from(1);
+        for (_, c) in r.numer().terms() {
+            l = num_integer::Integer::lcm(&l, &c.denom());
+        }
+        let num = if l == BigInt::from(1) {
+            r.numer().clone()
+        } else {
+            r.numer().scale(&Q::from_integer(l.clone()))
+        };
+        self.fraction(&num, r.denom(), &l, f)
+    }
+
+    /// num / (k·den), with the numerator's monomial content in front.
+    fn fraction(&self, num: &Poly, den: &Poly, k: &BigInt, f: Format) -> String {
         // Factor the numerator's monomial content out front: Λ⁻¹ν₂ν₃(1 + λ²ρ²)/(1 + 2λ²).
-        let content = monomial_content(r.numer());
-        if !content.is_one() && r.numer().len() > 1 {
-            let rest = r.numer().mul_monomial(&Poly::monomial_inverse(&content));
+        let content = monomial_content(num);
+        if !content.is_one() && num.len() > 1 {
+            let rest = num.mul_monomial(&Poly::monomial_inverse(&content));
             let head = self.term(&content, &Q::one(), f);
-            let inner = RatFunc::new(rest, r.denom().clone());
-            let body = self.print(&inner, f);
+            let body = self.fraction(&rest, den, k, f);
             return match f {
                 Format::Ascii => format!("{head}*{body}"),
                 Format::Latex => format!("{head} {body}"),
                 Format::Unicode => format!("{head}·{body}"),
             };
         }
-        let n = self.poly(r.numer(), f);
-        let d = self.poly(r.denom(), f);
+        let one = BigInt::from(1);
+        let n = self.poly(num, f);
+        let d = self.poly(den, f);
+        let den_simple =
+            den.len() == 1 && den.terms()[0].0.factors().len() <= 1 && den.terms()[0].1.is_one();
         match f {
-            Format::Latex => format!("\\frac{{{n}}}{{{d}}}"),
-            _ => {
-                let n = if r.numer().len() > 1 {
-                    format!("({n})")
-                } else {
-                    n
-                };
-                let d = if r.denom().len() > 1
-                    || r.denom().terms()[0].0.factors().len() > 1
-                    || !r.denom().terms()[0].1.is_one()
-                {
-                    format!("({d})")
-                } else {
+            Format::Latex => {
+                let d = if *k == one {
                     d
+                } else if den.len() > 1 {
+                    format!("{k} \\left({d}\\right)")
+                } else {
+                    format!("{k} {d}")
+                };
+                format!("\\frac{{{n}}}{{{d}}}")
+            }
+            _ => {
+                let n = if num.len() > 1 { format!("({n})") } else { n };
+                let d = if *k == one {
+                    if den_simple {
+                        d
+                    } else {
+                        format!("({d})")
+                    }
+                } else {
+                    let inner = if den.len() > 1 { format!("({d})") } else { d };
+                    match f {
+                        Format::Ascii => format!("({k}*{inner})"),
+                        _ => {
+                            let glyph = den.len() > 1
+                                || is_single_glyph(&self.poly(den, f))
+                                || den.terms()[0].0.factors().len() > 1;
+                            if glyph {
+                                format!("({k}{inner})")
+                            } else {
+                                format!("({k}·{inner})")
+                            }
+                        }
+                    }
                 };
                 format!("{n}/{d}")
             }

@@ -1,0 +1,851 @@
+//! Steady motions: the exact solution of F(ν) = 0 in families, by elimination with case splits.
+//!
+//! The unknowns are the pseudovelocities, or new symbols they are written in (`nu3 =
+//! Lambda*omega`). Relations among the parameters and inputs may be given (`u3 = -rho*u1`).
+//! The solver keeps a list of branches. In each it
+//!
+//! 1. reduces every equation: numerator, numeric content, factors known to be nonzero (declared
+//!    signs, earlier branch conditions) removed;
+//! 2. turns an equation free of the unknowns into a condition on the parameters, solved for an
+//!    input (or a parameter) when one appears linearly — or drops the branch when the
+//!    condition is provably false;
+//! 3. splits on a monomial factor of the unknowns (ω·Q = 0: ω = 0 or ω ≠ 0, Q = 0) and on a
+//!    common factor of two equations;
+//! 4. solves an equation that is linear in an unknown, x = −rest/c: directly when c is provably
+//!    nonzero, under the generic assumption c ≠ 0 when c involves parameters only (recorded),
+//!    and with a split (c ≠ 0, or c = 0 added) when c involves unknowns;
+//! 5. when nothing is linear, eliminates one unknown between two equations by a resultant,
+//!    once, leaving a triangular family.
+//!
+//! What remains in a branch is a family: unknowns solved as rational functions of the free
+//! ones, and the equations the free ones satisfy. A family given by one equation that is
+//! linear in an input (u₂) is also a curve u₂ = g(ω) of a bifurcation diagram, with its fold
+//! points (the vertex of a parabola) and the side its branches open to.
+
+use super::{linearize_point, AnalysisError, Linearization};
+use crate::algebra::sign::{provably_nonpositive, provably_positive};
+use crate::algebra::{
+    div_exact, gcd, parse_str, Format, Monomial, Poly, Printer, RatFunc, Role, Scope, Sign,
+    SymbolKind, Symbols, Var,
+};
+use crate::mechanics::Equations;
+
+/// How many branch steps the solver takes before it reports the system as beyond it.
+const STEP_LIMIT: usize = 400;
+/// The largest number of terms an equation may reach before the system is beyond the solver.
+const TERM_LIMIT: usize = 2000;
+
+/// The steady motions of a model: the families of solutions of F(ν) = 0.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct SteadyMotions {
+    /// The model's symbols, extended with the unknowns and μ.
+    pub symbols: Symbols,
+    /// The unknowns, in the order they were introduced.
+    pub unknowns: Vec<Var>,
+    /// ν_α in the unknowns.
+    pub point: Vec<RatFunc>,
+    /// The given relations, symbol = expression, substituted before solving.
+    pub given: Vec<(Var, RatFunc)>,
+    /// The families, in a deterministic order (the order of the branches).
+    pub families: Vec<Family>,
+    /// The variable μ for linearizations.
+    pub mu: Var,
+}
+
+/// One family of steady motions.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Family {
+    /// Unknowns solved, as rational functions of the free unknowns, parameters and inputs.
+    pub solved: Vec<(Var, RatFunc)>,
+    /// Unknowns left free (constrained by `equations`).
+    pub free: Vec<Var>,
+    /// Equations the free unknowns satisfy, each `= 0`.
+    pub equations: Vec<Poly>,
+    /// Relations the parameters and inputs must satisfy for the family to exist, solved for a
+    /// symbol (`u3 = -rho*u1`), beyond the given ones.
+    pub relations: Vec<(Var, RatFunc)>,
+    /// Relations that could not be solved for a symbol, each `= 0`.
+    pub implicit_relations: Vec<Poly>,
+    /// What must be nonzero in this family: branch conditions (ω ≠ 0) and generic assumptions
+    /// on the parameters.
+    pub nonzero: Vec<Poly>,
+    /// ν on the family.
+    pub point: Vec<RatFunc>,
+    /// The family as a curve of a bifurcation diagram, when it is one.
+    pub curve: Option<Curve>,
+}
+
+/// A one-parameter family read as a curve u = g(x) in the plane of an input u and a free
+/// unknown x.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Curve {
+    /// The input u.
+    pub input: Var,
+    /// The free unknown x.
+    pub parameter: Var,
+    /// g(x).
+    pub input_value: RatFunc,
+    /// The solved unknowns on the curve, in x alone.
+    pub solved: Vec<(Var, RatFunc)>,
+    /// ν on the curve, in x alone.
+    pub point: Vec<RatFunc>,
+    /// The numerator of dg/dx: its roots are the fold points.
+    pub fold_equation: Poly,
+    /// The fold points found exactly (when dg/dx is linear in x: the vertex of a parabola).
+    pub folds: Vec<Fold>,
+}
+
+/// A fold point of a curve u = g(x).
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Fold {
+    /// x at the fold.
+    pub parameter: RatFunc,
+    /// u = g(x) at the fold.
+    pub input: RatFunc,
+    /// g''(x) at the fold: its sign is the side the branches open to.
+    pub curvature: RatFunc,
+    /// The side, or why it is not known.
+    pub opens: Result<Opening, AnalysisError>,
+}
+
+/// The side a curve u = g(x) opens to at a fold.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Opening {
+    /// Both branches go towards larger u (g'' > 0).
+    TowardsLarger,
+    /// Both branches go towards smaller u (g'' < 0).
+    TowardsSmaller,
+}
+
+#[derive(Clone, Debug)]
+struct Branch {
+    eqs: Vec<Poly>,
+    solved: Vec<(Var, RatFunc)>,
+    nonzero: Vec<Poly>,
+    relations: Vec<(Var, RatFunc)>,
+    implicit: Vec<Poly>,
+    eliminated: bool,
+}
+
+/// Parses `a = expr, b = expr` into (name, expression text) pairs.
+fn pairs(text: &str) -> Result<Vec<(String, String)>, String> {
+    let mut out = Vec::new();
+    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
+        let (l, r) = part
+            .split_once('=')
+            .ok_or_else(|| format!("`{}` is not `name = value`", part.trim()))?;
+        out.push((l.trim().to_string(), r.trim().to_string()));
+    }
+    Ok(out)
+}
+
+/// The steady motions of the reduced equations A ν̇ = F(ν).
+///
+/// `unknowns` writes the pseudovelocities in new symbols (`"nu1 = p, nu2 = r, nu3 =
+/// Lambda*omega"`; empty: the pseudovelocities themselves); `given` substitutes relations for
+/// parameters or inputs (`"u3 = -rho*u1"`; may be empty).
+pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotions, AnalysisError> {
+    let spec = &eq.spec;
+    if eq
+        .rhs
+        .iter()
+        .any(|e| e.contains_where(|v| spec.is_coordinate_var(v)))
+    {
+        return Err(AnalysisError::NotReduced);
+    }
+    // The model's own symbols come first in the extended table; new ones are neither
+    // parameters nor state.
+    let own = spec.symbols.len() as u32;
+    let is_param = |v: Var| v.role == Role::Sqrt || (v.index < own && spec.is_parameter_var(v));
+    let is_state = |v: Var| {
+        v.role != Role::Sqrt
+            && v.index < own
+            && (spec.is_pseudovelocity_var(v) || spec.is_coordinate_var(v))
+    };
+    let mut symbols = spec.symbols.clone();
+    let m = spec.m();
+    let mut point: Vec<RatFunc> = (0..m).map(|a| RatFunc::var(spec.nu(a))).collect();
+    let mut unknown_vars: Vec<Var> = Vec::new();
+    let written = pairs(unknowns).map_err(AnalysisError::Point)?;
+    if written.is_empty() {
+        unknown_vars = (0..m).map(|a| spec.nu(a)).collect();
+    } else {
+        let mut seen = vec![false; m];
+        for (name, value) in &written {
+            let k = spec
+                .pseudovelocities
+                .iter()
+                .position(|&i| spec.symbols.get(i).name == *name)
+                .ok_or_else(|| AnalysisError::Point(format!("`{name}` is not a pseudovelocity")))?;
+            seen[k] = true;
+            for id in super::identifiers(value) {
+                if symbols.index(&id).is_none() && !["sin", "cos", "sqrt"].contains(&id.as_str()) {
+                    let i = symbols.add(&id, SymbolKind::Other, Sign::Real);
+                    unknown_vars.push(symbols.var(i));
+                }
+            }
+            let v = parse_str(value, &Scope::everything(&symbols))
+                .map_err(|e| AnalysisError::Point(e.to_string()))?;
+            if v.contains_where(is_state) {
+                return Err(AnalysisError::Point(format!(
+                    "`{name} = {value}`: write the pseudovelocities in new symbols and parameters"
+                )));
+            }
+            point[k] = v;
+        }
+        // Pseudovelocities not written stay unknowns of their own.
+        for (k, s) in seen.iter().enumerate() {
+            if !s {
+                unknown_vars.push(spec.nu(k));
+            }
+        }
+    }
+    let mu_index = symbols.add("mu", SymbolKind::Other, Sign::Real);
+    let mu = symbols.var(mu_index);
+    let mut given_subs: Vec<(Var, RatFunc)> = Vec::new();
+    for (name, value) in pairs(given).map_err(AnalysisError::Given)? {
+        let v = symbols
+            .var_named(&name)
+            .filter(|&v| is_param(v))
+            .ok_or_else(|| {
+                AnalysisError::Given(format!(
+                    "`{name}` is not a parameter or an input of the model"
+                ))
+            })?;
+        let e = parse_str(&value, &Scope::everything(&symbols))
+            .map_err(|e| AnalysisError::Given(e.to_string()))?;
+        if e.contains_where(|x| !is_param(x)) {
+            return Err(AnalysisError::Given(format!(
+                "`{name} = {value}` must relate parameters and inputs only"
+            )));
+        }
+        // Read in order: earlier relations hold in this one, and this one in the earlier.
+        let earlier = |x: Var| {
+            given_subs
+                .iter()
+                .find(|(g, _)| *g == x)
+                .map(|(_, e): &(Var, RatFunc)| e.clone())
+        };
+        let zero_div = || AnalysisError::Given(format!("`{name} = {value}` divides by zero"));
+        let e = e.subs(&earlier).ok_or_else(zero_div)?;
+        if e.contains(v) || given_subs.iter().any(|(g, _)| *g == v) {
+            return Err(AnalysisError::Given(format!(
+                "`{name}` appears on both sides or twice"
+            )));
+        }
+        for g in given_subs.iter_mut() {
+            g.1 =
+                g.1.subs(&|x| (x == v).then(|| e.clone()))
+                    .ok_or_else(zero_div)?;
+        }
+        given_subs.push((v, e));
+    }
+    let given_fn = |v: Var| -> Option<RatFunc> {
+        given_subs
+            .iter()
+            .find(|(g, _)| g.index == v.index && v.role != Role::Sqrt)
+            .map(|(_, e)| e.clone())
+    };
+    let eqs: Vec<Poly> = eq
+        .rhs
+        .iter()
+        .map(|f| {
+            f.subs(&|v| {
+                (0..m)
+                    .find(|&k| spec.nu(k) == v)
+                    .map(|k| point[k].clone())
+                    .or_else(|| given_fn(v))
+            })
+            .map(|r| r.numer().clone())
+            .ok_or_else(|| AnalysisError::Point("division by zero in F".into()))
+        })
+        .collect::<Result<_, _>>()?;
+    let solver = Solver {
+        symbols: &symbols,
+        unknowns: &unknown_vars,
+        is_input: &is_param,
+    };
+    let branches = solver.solve(Branch {
+        eqs,
+        solved: Vec::new(),
+        nonzero: Vec::new(),
+        relations: Vec::new(),
+        implicit: Vec::new(),
+        eliminated: false,
+    })?;
+    let inputs: Vec<Var> = symbols
+        .iter()
+        .filter(|(_, s)| s.kind == SymbolKind::Input)
+        .map(|(i, _)| symbols.var(i))
+        .filter(|v| given_fn(*v).is_none())
+        .collect();
+    let mut families = Vec::new();
+    for b in branches {
+        let subs_solved = |e: &RatFunc| -> RatFunc {
+            e.subs(&|v| {
+                b.solved
+                    .iter()
+                    .find(|(x, _)| *x == v)
+                    .map(|(_, e)| e.clone())
+                    .or_else(|| {
+                        b.relations
+                            .iter()
+                            .find(|(x, _)| *x == v)
+                            .map(|(_, e)| e.clone())
+                    })
+            })
+            .expect("a solution's denominator is nonzero on its branch")
+        };
+        let fam_point: Vec<RatFunc> = point.iter().map(subs_solved).collect();
+        let free: Vec<Var> = unknown_vars
+            .iter()
+            .copied()
+            .filter(|v| !b.solved.iter().any(|(x, _)| x == v))
+            .collect();
+        let mut fam = Family {
+            solved: order_like(&b.solved, &unknown_vars),
+            free,
+            equations: b
+                .eqs
+                .iter()
+                .map(|e| oriented(e, &unknown_vars, &symbols))
+                .collect(),
+            relations: b.relations,
+            implicit_relations: b.implicit,
+            nonzero: b.nonzero,
+            point: fam_point,
+            curve: None,
+        };
+        fam.curve = curve(&fam, &inputs, &unknown_vars, &symbols);
+        families.push(fam);
+    }
+    Ok(SteadyMotions {
+        symbols,
+        unknowns: unknown_vars,
+        point,
+        given: given_subs,
+        families,
+        mu,
+    })
+}
+
+/// Solutions listed in the order of the unknowns.
+fn order_like(solved: &[(Var, RatFunc)], order: &[Var]) -> Vec<(Var, RatFunc)> {
+    let mut out: Vec<(Var, RatFunc)> = order
+        .iter()
+        .filter_map(|u| solved.iter().find(|(x, _)| x == u).cloned())
+        .collect();
+    for s in solved {
+        if !out.iter().any(|(x, _)| *x == s.0) {
+            out.push(s.clone());
+        }
+    }
+    out
+}
+
+/// An equation with its sign chosen so that the coefficient of the highest power of the first
+/// unknown it contains is provably positive when one sign makes it so.
+fn oriented(e: &Poly, unknowns: &[Var], symbols: &Symbols) -> Poly {
+    let Some(&x) = unknowns.iter().find(|&&u| e.contains(u)) else {
+        return e.clone();
+    };
+    let d = e.degree(x).unwrap_or(0);
+    let lead = RatFunc::from(e.coefficient(x, d));
+    if provably_nonpositive(&lead, symbols) && !lead.is_zero() {
+        -e
+    } else {
+        e.clone()
+    }
+}
+
+struct Solver<'a> {
+    symbols: &'a Symbols,
+    unknowns: &'a [Var],
+    is_input: &'a dyn Fn(Var) -> bool,
+}
+
+enum Coefficient {
+    /// Provably nonzero.
+    Sure,
+    /// Parameters only, not provably nonzero: assumed nonzero (generic), recorded.
+    Generic,
+    /// Involves unknowns: split.
+    Split,
+}
+
+impl Solver<'_> {
+    fn has_unknown(&self, p: &Poly) -> bool {
+        self.unknowns.iter().any(|&u| p.contains(u))
+    }
+
+    fn provably_nonzero(&self, p: &Poly, nonzero: &[Poly]) -> bool {
+        if p.is_zero() {
+            return false;
+        }
+        if p.is_constant() {
+            return true;
+        }
+        let r = RatFunc::from(p.clone());
+        if provably_positive(&r, self.symbols) || provably_positive(&-&r, self.symbols) {
+            return true;
+        }
+        if p.len() == 1 {
+            // A monomial: nonzero when each factor is (invertible symbols, nonzero unknowns).
+            let (m, _) = &p.terms()[0];
+            return m.factors().iter().all(|&(v, _)| {
+                v.role == Role::NonZero
+                    || v.role == Role::Sqrt
+                    || nonzero.iter().any(|n| *n == Poly::var(v))
+            });
+        }
+        nonzero.iter().any(|n| n == p || *n == -p)
+    }
+
+    /// Numerator, numeric content and known-nonzero factors removed; `None` when the equation
+    /// vanishes identically.
+    fn reduce(&self, e: &Poly, nonzero: &[Poly]) -> Option<Poly> {
+        if e.is_zero() {
+            return None;
+        }
+        let unit = Poly::monomial_inverse(&e.nonzero_monomial_content());
+        let mut p = e.mul_monomial(&unit);
+        // Monomial factors in invertible symbols and in unknowns known nonzero.
+        let mut strip = Vec::new();
+        for v in p.vars() {
+            let known = v.role == Role::NonZero || nonzero.iter().any(|n| *n == Poly::var(v));
+            let k = p.min_degree(v).unwrap_or(0);
+            if known && k > 0 {
+                strip.push((v, -k));
+            }
+        }
+        if !strip.is_empty() {
+            p = p.mul_monomial(&Monomial::from_factors(strip));
+        }
+        for n in nonzero {
+            if n.is_constant() {
+                continue;
+            }
+            while let Some(q) = div_exact(&p, n) {
+                p = q;
+            }
+        }
+        let (_, pp) = p.primitive_integer();
+        Some(pp)
+    }
+
+    fn substitute(b: &mut Branch, x: Var, value: &RatFunc) {
+        let sub = |e: &RatFunc| -> RatFunc {
+            e.subs(&|v| (v == x).then(|| value.clone()))
+                .expect("the value's denominator is nonzero on the branch")
+        };
+        b.eqs = b
+            .eqs
+            .iter()
+            .map(|e| sub(&RatFunc::from(e.clone())).numer().clone())
+            .collect();
+        b.implicit = b
+            .implicit
+            .iter()
+            .map(|e| sub(&RatFunc::from(e.clone())).numer().clone())
+            .collect();
+        for s in b.solved.iter_mut() {
+            s.1 = sub(&s.1);
+        }
+        for s in b.relations.iter_mut() {
+            s.1 = sub(&s.1);
+        }
+        b.solved.push((x, value.clone()));
+    }
+
+    fn too_hard(&self, eqs: &[Poly]) -> AnalysisError {
+        let p = Printer::new(self.symbols);
+        AnalysisError::TooHard {
+            equations: eqs.iter().map(|e| p.poly(e, Format::Ascii)).collect(),
+        }
+    }
+
+    fn solve(&self, start: Branch) -> Result<Vec<Branch>, AnalysisError> {
+        let mut stack = vec![start];
+        let mut done = Vec::new();
+        let mut steps = 0;
+        while let Some(mut b) = stack.pop() {
+            steps += 1;
+            if steps > STEP_LIMIT {
+                return Err(self.too_hard(&b.eqs));
+            }
+            // 1. Reduce.
+            let mut eqs = Vec::new();
+            for e in &b.eqs {
+                if let Some(r) = self.reduce(e, &b.nonzero) {
+                    if r.len() > TERM_LIMIT {
+                        return Err(self.too_hard(&b.eqs));
+                    }
+                    if !eqs.contains(&r) {
+                        eqs.push(r);
+                    }
+                }
+            }
+            b.eqs = eqs;
+            // 2. Conditions on the parameters.
+            if let Some(k) = b.eqs.iter().position(|e| !self.has_unknown(e)) {
+                let rel = b.eqs.remove(k);
+                if self.provably_nonzero(&rel, &b.nonzero) {
+                    continue; // inconsistent branch
+                }
+                match self.solve_relation(&rel, &b.nonzero) {
+                    Some((v, value)) => {
+                        Self::substitute(&mut b, v, &value);
+                        let (v, value) = b.solved.pop().expect("just pushed");
+                        b.relations.push((v, value));
+                    }
+                    None => b.implicit.push(rel),
+                }
+                stack.push(b);
+                continue;
+            }
+            if b.eqs.is_empty() {
+                done.push(b);
+                continue;
+            }
+            // 3a. A monomial factor in an unknown: x = 0, or x ≠ 0.
+            if let Some((k, x)) = self.monomial_factor(&b) {
+                let mut zero = b.clone();
+                zero.eqs[k] = Poly::var(x);
+                let mut nonzero = b;
+                nonzero.nonzero.push(Poly::var(x));
+                // The ω ≠ 0 branch first in the output (it is popped last).
+                stack.push(nonzero);
+                stack.push(zero);
+                continue;
+            }
+            // 4. Linear in an unknown.
+            if let Some((k, x, c, kind)) = self.linear_pick(&b) {
+                let e = b.eqs.remove(k);
+                let rest = e.coefficient(x, 0);
+                let value = &RatFunc::from(-&rest) / &RatFunc::from(c.clone());
+                match kind {
+                    Coefficient::Sure => {
+                        Self::substitute(&mut b, x, &value);
+                        stack.push(b);
+                    }
+                    Coefficient::Generic => {
+                        b.nonzero.push(c);
+                        Self::substitute(&mut b, x, &value);
+                        stack.push(b);
+                    }
+                    Coefficient::Split => {
+                        let mut vanishing = b.clone();
+                        vanishing.eqs.push(e.clone());
+                        vanishing.eqs.push(c.clone());
+                        let mut generic = b;
+                        generic.nonzero.push(c);
+                        Self::substitute(&mut generic, x, &value);
+                        stack.push(vanishing);
+                        stack.push(generic);
+                    }
+                }
+                continue;
+            }
+            // 3b. A common factor of two equations.
+            if let Some((i, j, g)) = self.common_factor(&b) {
+                let mut on_g = b.clone();
+                on_g.eqs[i] = g.clone();
+                on_g.eqs.remove(j);
+                let mut off_g = b;
+                off_g.eqs[i] = div_exact(&off_g.eqs[i], &g).expect("g divides");
+                off_g.eqs[j] = div_exact(&off_g.eqs[j], &g).expect("g divides");
+                off_g.nonzero.push(g);
+                stack.push(off_g);
+                stack.push(on_g);
+                continue;
+            }
+            // 5. One elimination by a resultant.
+            if b.eqs.len() >= 2 && !b.eliminated {
+                if let Some((j, r)) = self.eliminate(&b) {
+                    b.eqs[j] = r;
+                    b.eliminated = true;
+                    stack.push(b);
+                    continue;
+                }
+            }
+            if b.eqs.len() >= 2 && self.shares_unknowns(&b) && b.eliminated {
+                // Two or more equations in common unknowns after an elimination: a triangular
+                // set only if each introduces an unknown of its own.
+                if !self.triangular(&b) {
+                    return Err(self.too_hard(&b.eqs));
+                }
+            }
+            done.push(b);
+        }
+        Ok(done)
+    }
+
+    fn shares_unknowns(&self, b: &Branch) -> bool {
+        for (i, e) in b.eqs.iter().enumerate() {
+            for f in &b.eqs[i + 1..] {
+                if self
+                    .unknowns
+                    .iter()
+                    .any(|&u| e.contains(u) && f.contains(u))
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    fn triangular(&self, b: &Branch) -> bool {
+        let mut eqs: Vec<&Poly> = b.eqs.iter().collect();
+        eqs.sort_by_key(|e| self.unknowns.iter().filter(|&&u| e.contains(u)).count());
+        let mut used: Vec<Var> = Vec::new();
+        for e in eqs {
+            let new: Vec<Var> = self
+                .unknowns
+                .iter()
+                .copied()
+                .filter(|&u| e.contains(u) && !used.contains(&u))
+                .collect();
+            if new.is_empty() {
+                return false;
+            }
+            used.extend(new);
+        }
+        true
+    }
+
+    /// A relation among parameters solved for an input (preferred) or a parameter that appears
+    /// linearly with a provably nonzero coefficient.
+    fn solve_relation(&self, rel: &Poly, nonzero: &[Poly]) -> Option<(Var, RatFunc)> {
+        let mut best: Option<(bool, usize, Var, RatFunc)> = None;
+        for v in rel.vars() {
+            if v.role == Role::Sqrt || v.role == Role::Cos || v.role == Role::Sin {
+                continue;
+            }
+            if rel.degree(v) != Some(1)
+                || rel.min_degree(v) != Some(0) && rel.min_degree(v) != Some(1)
+            {
+                continue;
+            }
+            if rel.terms().iter().any(|(m, _)| m.exponent(v) < 0) {
+                continue;
+            }
+            let c = rel.coefficient(v, 1);
+            if !self.provably_nonzero(&c, nonzero) {
+                continue;
+            }
+            let value = &RatFunc::from(-&rel.coefficient(v, 0)) / &RatFunc::from(c.clone());
+            let input = (self.is_input)(v) && self.symbols.get(v.index).kind == SymbolKind::Input;
+            let key = (!input, c.len());
+            if best.as_ref().map(|b| key < (b.0, b.1)).unwrap_or(true) {
+                best = Some((key.0, key.1, v, value));
+            }
+        }
+        best.map(|(_, _, v, e)| (v, e))
+    }
+
+    fn monomial_factor(&self, b: &Branch) -> Option<(usize, Var)> {
+        for (k, e) in b.eqs.iter().enumerate() {
+            if e.len() < 2 {
+                continue;
+            }
+            for &u in self.unknowns {
+                if e.min_degree(u).unwrap_or(0) > 0 && !b.nonzero.contains(&Poly::var(u)) {
+                    return Some((k, u));
+                }
+            }
+        }
+        None
+    }
+
+    fn linear_pick(&self, b: &Branch) -> Option<(usize, Var, Poly, Coefficient)> {
+        // (rank of the coefficient, its size, the equation's size), equation, unknown, c.
+        type Pick = ((u8, usize, usize), usize, Var, Poly);
+        let mut best: Option<Pick> = None;
+        for (k, e) in b.eqs.iter().enumerate() {
+            for &u in self.unknowns {
+                if e.degree(u) != Some(1) {
+                    continue;
+                }
+                let c = e.coefficient(u, 1);
+                let rank = if self.provably_nonzero(&c, &b.nonzero) {
+                    0
+                } else if !self.has_unknown(&c) {
+                    1
+                } else {
+                    2
+                };
+                let key = (rank, c.len(), e.len());
+                if best.as_ref().map(|b| key < b.0).unwrap_or(true) {
+                    best = Some((key, k, u, c));
+                }
+            }
+        }
+        best.map(|((rank, _, _), k, u, c)| {
+            let kind = match rank {
+                0 => Coefficient::Sure,
+                1 => Coefficient::Generic,
+                _ => Coefficient::Split,
+            };
+            (k, u, c, kind)
+        })
+    }
+
+    fn common_factor(&self, b: &Branch) -> Option<(usize, usize, Poly)> {
+        for i in 0..b.eqs.len() {
+            for j in i + 1..b.eqs.len() {
+                let g = gcd(&b.eqs[i], &b.eqs[j]);
+                if !g.is_constant() && self.has_unknown(&g) {
+                    let (_, g) = g.primitive_integer();
+                    return Some((i, j, g));
+                }
+            }
+        }
+        None
+    }
+
+    fn eliminate(&self, b: &Branch) -> Option<(usize, Poly)> {
+        for i in 0..b.eqs.len() {
+            for j in 0..b.eqs.len() {
+                if i == j {
+                    continue;
+                }
+                for &u in self.unknowns {
+                    if b.eqs[i].contains(u) && b.eqs[j].contains(u) {
+                        let r = crate::algebra::univariate::resultant(&b.eqs[i], &b.eqs[j], u)?;
+                        if r.is_zero() {
+                            continue;
+                        }
+                        return Some((j, r.numer().clone()));
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
+/// The family as a curve u = g(x), when it is one equation in one free unknown x that is linear
+/// in an input u with a coefficient free of x.
+fn curve(fam: &Family, inputs: &[Var], unknowns: &[Var], symbols: &Symbols) -> Option<Curve> {
+    if fam.equations.len() != 1 || fam.free.len() != 1 {
+        return None;
+    }
+    let e = &fam.equations[0];
+    let x = fam.free[0];
+    if !e.contains(x) {
+        return None;
+    }
+    let u = inputs.iter().copied().find(|&u| {
+        e.degree(u) == Some(1)
+            && e.min_degree(u) == Some(0)
+            && !unknowns.iter().any(|&w| e.coefficient(u, 1).contains(w))
+    })?;
+    let g = &RatFunc::from(-&e.coefficient(u, 0)) / &RatFunc::from(e.coefficient(u, 1));
+    let on = |r: &RatFunc| -> RatFunc {
+        r.subs(&|v| (v == u).then(|| g.clone()))
+            .expect("substituting a polynomial in u")
+    };
+    let solved: Vec<(Var, RatFunc)> = fam.solved.iter().map(|(v, r)| (*v, on(r))).collect();
+    let point: Vec<RatFunc> = fam.point.iter().map(on).collect();
+    let dg = g.diff_var(x);
+    let fold_equation = {
+        let (_, p) = dg.numer().primitive_integer();
+        p
+    };
+    let mut folds = Vec::new();
+    if fold_equation.degree(x) == Some(1) {
+        let x0 = &RatFunc::from(-&fold_equation.coefficient(x, 0))
+            / &RatFunc::from(fold_equation.coefficient(x, 1));
+        let at = |r: &RatFunc| -> Option<RatFunc> { r.subs(&|v| (v == x).then(|| x0.clone())) };
+        if let (Some(u0), Some(k)) = (at(&g), at(&g.diff_var(x).diff_var(x))) {
+            let opens = if provably_positive(&k, symbols) {
+                Ok(Opening::TowardsLarger)
+            } else if provably_positive(&-&k, symbols) {
+                Ok(Opening::TowardsSmaller)
+            } else {
+                Err(sign_unknown(
+                    &format!(
+                        "the side the curve {} = g({}) opens to",
+                        symbols.get(u.index).name,
+                        symbols.get(x.index).name
+                    ),
+                    &k,
+                    symbols,
+                ))
+            };
+            folds.push(Fold {
+                parameter: x0,
+                input: u0,
+                curvature: k,
+                opens,
+            });
+        }
+    }
+    Some(Curve {
+        input: u,
+        parameter: x,
+        input_value: g,
+        solved,
+        point,
+        fold_equation,
+        folds,
+    })
+}
+
+/// The error for a sign that the declared signs do not decide: names the symbols whose sign
+/// is not declared.
+pub fn sign_unknown(what: &str, e: &RatFunc, symbols: &Symbols) -> AnalysisError {
+    let p = Printer::new(symbols);
+    // Symbols of undeclared sign that appear to an odd power somewhere: their sign matters.
+    let odd = |v: Var| {
+        [e.numer(), e.denom()]
+            .iter()
+            .any(|p| p.terms().iter().any(|(m, _)| m.exponent(v) % 2 != 0))
+    };
+    let undeclared: Vec<String> = e
+        .vars()
+        .into_iter()
+        .filter(|&v| v.role != Role::Sqrt && symbols.get(v.index).sign == Sign::Real && odd(v))
+        .map(|v| symbols.get(v.index).name.clone())
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    AnalysisError::SignUnknown {
+        what: what.to_string(),
+        expression: p.print(e, Format::Ascii),
+        undeclared,
+    }
+}
+
+impl SteadyMotions {
+    /// Linearizes at a family: on its curve when it has one (the input replaced by g(x)),
+    /// otherwise at its point with its relations substituted.
+    pub fn linearize(
+        &self,
+        eq: &Equations,
+        family: &Family,
+    ) -> Result<Linearization, AnalysisError> {
+        let (point, extra): (Vec<RatFunc>, Option<(Var, RatFunc)>) = match &family.curve {
+            Some(c) => (c.point.clone(), Some((c.input, c.input_value.clone()))),
+            None => (family.point.clone(), None),
+        };
+        let given = |v: Var| -> Option<RatFunc> {
+            if v.role == Role::Sqrt {
+                return None;
+            }
+            self.given
+                .iter()
+                .chain(family.relations.iter())
+                .find(|(g, _)| g.index == v.index)
+                .map(|(_, e)| e.clone())
+                .or_else(|| {
+                    extra
+                        .as_ref()
+                        .filter(|(u, _)| u.index == v.index)
+                        .map(|(_, e)| e.clone())
+                })
+        };
+        linearize_point(eq, self.symbols.clone(), self.mu, point, &given)
+    }
+}
