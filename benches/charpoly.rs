@@ -59,7 +59,7 @@ fn entry_text(rng: &mut Lcg, names: &[&str]) -> String {
 }
 
 /// μI − B for a dense n×n matrix B whose entries are small polynomials in `names`, and μ.
-fn dense_pencil(n: usize, names: &[&str], seed: u64) -> (Matrix, Var) {
+fn dense_pencil(n: usize, names: &[&str], seed: u64) -> (Matrix, Matrix, Var) {
     let mut symbols = Symbols::new();
     for x in names {
         symbols.add(x, SymbolKind::Other, Sign::Real);
@@ -80,13 +80,27 @@ fn dense_pencil(n: usize, names: &[&str], seed: u64) -> (Matrix, Var) {
         };
         &diag - &b[(i, j)]
     });
-    (pencil, mu)
+    (pencil, b, mu)
 }
 
-fn bench_dense(c: &mut Criterion, group: &str, names: &[&str], max_n: usize) {
+fn bench_dense(c: &mut Criterion, group: &str, names: &[&str], max_n: usize, max_bareiss: usize) {
     let mut g = c.benchmark_group(group);
     for n in 3..=max_n {
-        let (pencil, mu) = dense_pencil(n, names, 0x5eed + n as u64);
+        let (pencil, b, mu) = dense_pencil(n, names, 0x5eed + n as u64);
+        let start = std::time::Instant::now();
+        let fast = b.charpoly(mu);
+        let once_fast = start.elapsed();
+        g.sample_size(if once_fast.as_millis() >= 20 { 10 } else { 100 });
+        g.bench_with_input(BenchmarkId::new("berkowitz", n), &b, |bch, m| {
+            bch.iter(|| black_box(m).charpoly(mu))
+        });
+        if n > max_bareiss {
+            println!(
+                "{group}/{n}: Berkowitz {} terms, one run {once_fast:.3?}",
+                fast.numer().terms().len()
+            );
+            continue;
+        }
         let start = std::time::Instant::now();
         let det = pencil.determinant();
         let once = start.elapsed();
@@ -98,6 +112,7 @@ fn bench_dense(c: &mut Criterion, group: &str, names: &[&str], max_n: usize) {
         );
         assert_eq!(p.degree(mu), Some(n as i32));
         assert!(p.coefficient(mu, n as i32).is_one());
+        assert_eq!(fast, det, "Berkowitz and Bareiss agree");
         println!(
             "{group}/{n}: det(μI − B) has {} terms ({} coefficients in μ), one run {:.3?}",
             p.terms().len(),
@@ -105,7 +120,7 @@ fn bench_dense(c: &mut Criterion, group: &str, names: &[&str], max_n: usize) {
             once
         );
         g.sample_size(if once.as_millis() >= 20 { 10 } else { 100 });
-        g.bench_with_input(BenchmarkId::from_parameter(n), &pencil, |bch, m| {
+        g.bench_with_input(BenchmarkId::new("bareiss", n), &pencil, |bch, m| {
             bch.iter(|| black_box(m).determinant())
         });
     }
@@ -113,9 +128,10 @@ fn bench_dense(c: &mut Criterion, group: &str, names: &[&str], max_n: usize) {
 }
 
 fn bench(c: &mut Criterion) {
-    bench_dense(c, "charpoly/dense2", &["a", "b"], 8);
-    // n = 8 takes about 2.5–2.8 s per determinant (1417 terms): capped at 7 (docs/benchmarks.md).
-    bench_dense(c, "charpoly/dense3", &["a", "b", "c"], 7);
+    bench_dense(c, "charpoly/dense2", &["a", "b"], 8, 8);
+    // Bareiss at n = 8 takes about 2.5–2.8 s per determinant (1417 terms): capped at 7
+    // (docs/benchmarks.md); Berkowitz runs to 8.
+    bench_dense(c, "charpoly/dense3", &["a", "b", "c"], 8, 7);
 
     let eqs = OmniVehicleFriction::equations();
     let lin = linearize(eqs, POINT).expect("rectilinear motion is steady");
@@ -135,6 +151,23 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("charpoly/paper");
     g.bench_function("det(μA − B)", |bch| {
         bch.iter(|| black_box(&pencil).determinant())
+    });
+    // The alternative for A ≠ I: det A · χ(A⁻¹B) by Berkowitz.
+    let via_inverse = &a.determinant()
+        * &a.inverse()
+            .expect("A > 0")
+            .mul(&lin.jacobian)
+            .charpoly(lin.mu);
+    assert_eq!(via_inverse, det);
+    g.bench_function("det A · χ(A⁻¹B) by Berkowitz", |bch| {
+        bch.iter(|| {
+            let a = black_box(a);
+            &a.determinant()
+                * &a.inverse()
+                    .expect("A > 0")
+                    .mul(&lin.jacobian)
+                    .charpoly(lin.mu)
+        })
     });
     g.bench_function("linearize (the whole §2 analysis)", |bch| {
         bch.iter(|| linearize(black_box(eqs), black_box(POINT)).expect("steady"))

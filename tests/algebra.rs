@@ -1278,6 +1278,63 @@ mod matrices {
         assert_eq!(Matrix::identity(0).determinant(), one());
     }
 
+    /// μ for the characteristic polynomials (an index no other test variable uses).
+    fn mu() -> Var {
+        real(9)
+    }
+
+    fn pencil_by_elimination(a: &Matrix, b: &Matrix) -> RatFunc {
+        let m = RatFunc::var(mu());
+        Matrix::from_fn(a.nrows(), a.ncols(), |i, j| &(&m * &a[(i, j)]) - &b[(i, j)]).determinant()
+    }
+
+    /// A dense n×n matrix of small polynomials in x, y, Λ (deterministic).
+    fn dense(n: usize, seed: u64) -> Matrix {
+        let mut state = seed;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) % 7) as i64 - 3
+        };
+        Matrix::from_fn(n, n, |_, _| {
+            let p = &(&(&rf(int(next())) * &x()) + &(&rf(int(next())) * &y()))
+                + &(&rf(int(next())) * &(&x() * &l()));
+            &p + &rf(int(next()))
+        })
+    }
+
+    #[test]
+    fn berkowitz_agrees_with_elimination() {
+        // det(μI − B) two ways, for sizes 1…5 and with denominators and trig atoms.
+        for n in 1..=5 {
+            let b = dense(n, n as u64);
+            assert_eq!(
+                b.charpoly(mu()),
+                pencil_by_elimination(&Matrix::identity(n), &b),
+                "n = {n}"
+            );
+        }
+        let b = sample();
+        let cp = b.charpoly(mu());
+        assert_eq!(cp, pencil_by_elimination(&Matrix::identity(3), &b));
+        // Cayley–Hamilton's constant term: χ(0) = (−1)ⁿ det B.
+        let at_zero = cp.subs(&|v| (v == mu()).then(RatFunc::zero)).unwrap();
+        assert_eq!(at_zero, -&b.determinant());
+        // The pencil with a nonidentity A goes by elimination and agrees with the identity
+        // route after A⁻¹: det(μA − B) = det A · det(μI − A⁻¹B).
+        let a = Matrix::from_rows(vec![
+            vec![&one() + &(&x() * &x()), zero(), x()],
+            vec![zero(), &one() + &one(), zero()],
+            vec![x(), zero(), &one() + &(&y() * &y())],
+        ]);
+        let b = dense(3, 7);
+        let direct = Matrix::pencil_determinant(&a, &b, mu());
+        let via_inverse = &a.determinant() * &a.inverse().unwrap().mul(&b).charpoly(mu());
+        assert_eq!(direct, via_inverse);
+        assert_eq!(direct, pencil_by_elimination(&a, &b));
+    }
+
     #[test]
     fn inverse_times_matrix_is_identity() {
         let m = sample();
@@ -1389,6 +1446,44 @@ mod signs {
         assert!(!pos("0"));
         assert!(!pos("1 - lambda^2"));
         assert!(!pos("cos(theta)"));
+    }
+
+    #[test]
+    fn positive_by_completing_the_square() {
+        // (λ − ρ)² + 1, and a quadratic form of a positive-definite matrix.
+        assert!(pos("lambda^2 - 2*lambda*rho + rho^2 + 1"));
+        assert!(pos("lambda^2 - 2*lambda*rho + 2*rho^2 + 1"));
+        assert!(pos(
+            "mu^2*Lambda^-2*(1 + lambda^2) + 2*mu*Lambda^-1*rho*lambda^2 + 1 + rho^2*lambda^2"
+        ));
+        // Only ≥ 0 (zero at λ = ρ = 0), or not of one sign: not proved.
+        assert!(!pos("lambda^2 - 2*lambda*rho + 2*rho^2"));
+        assert!(!pos("lambda^2 - 3*lambda*rho + rho^2 + 1"));
+        assert!(!pos("lambda^2 + rho + 1"));
+        assert!(!pos("-(lambda^2 - 2*lambda*rho + rho^2 + 1)/(1 + mu)"));
+        assert!(pos("-(lambda^2 - 2*lambda*rho + rho^2 + 1)/(-1 - mu)"));
+    }
+
+    #[test]
+    fn limits_at_infinity() {
+        use omni::core::analysis::{limit_at_infinity, Limit};
+        let s = symbols();
+        let mu = s.var_named("mu").unwrap();
+        let lim = |t: &str| limit_at_infinity(&parse(&s, t), mu, &s);
+        assert_eq!(
+            lim("(mu^2 + rho)/(2*mu^2 + 1)"),
+            Limit::Finite(parse(&s, "1/2"))
+        );
+        assert_eq!(lim("rho/(mu + 1)"), Limit::Finite(RatFunc::zero()));
+        assert_eq!(lim("mu^3 - 5*mu^2"), Limit::PlusInfinity);
+        assert_eq!(lim("-(1 + lambda^2)*mu"), Limit::MinusInfinity);
+        assert_eq!(
+            lim("rho*mu + 1"),
+            Limit::Infinite {
+                sign_of: parse(&s, "rho")
+            }
+        );
+        assert_eq!(lim("mu^-1 + rho"), Limit::Finite(parse(&s, "rho")));
     }
 
     #[test]

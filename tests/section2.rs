@@ -190,3 +190,32 @@ fn linearizing_off_a_steady_motion_is_an_error() {
         Err(AnalysisError::Point(_))
     ));
 }
+
+#[test]
+fn large_friction_gives_the_sleigh_condition() {
+    // "As c → ∞, the stability conditions (5) become the above stability condition v > 0 for
+    // the Chaplygin sleigh": the leading coefficients in c of the derived conditions, with the
+    // quadratic form Δ²Λ⁻²A₁ + 2ΔΛ⁻¹κA₃ + A₃ of the positive-definite A proved positive.
+    use omni::core::analysis::{conditions_at_infinity, linearize};
+    let lin = linearize(eq(), "nu1 = 0, nu2 = v, nu3 = 0").expect("steady");
+    let s = &lin.symbols;
+    let c = s.var_named("c").expect("c");
+    assert_eq!(
+        conditions_at_infinity(&lin.conditions, c, s),
+        vec![formula(s, "v")]
+    );
+    // The sleigh itself (the fixture model, blade at the origin of its frame): v > 0.
+    let sleigh = crate::sleigh_fixture::Sleigh::equations();
+    let sl = linearize(sleigh, "v = v, omega = 0").expect("steady");
+    assert_eq!(sl.conditions, vec![formula(&sl.symbols, "v")]);
+}
+
+#[test]
+fn free_vehicle_has_two_zero_roots_and_the_printed_condition() {
+    // c = 0: two zero eigenvalues (the manifold ν₃ = 0 of equilibria), and the stability
+    // condition −κA₃v > 0 (derived with Λ⁻¹v, equivalent since Λ > 0; κA₃ = ρλ²).
+    use omni::core::analysis::linearize;
+    let lin = linearize(OmniVehicle::equations(), "nu1 = 0, nu2 = v, nu3 = 0").expect("steady");
+    assert_eq!(lin.zero_roots, 2);
+    assert_eq!(lin.conditions, vec![formula(&lin.symbols, "-rho*v")]);
+}

@@ -302,9 +302,7 @@ pub fn linearize_point(
             mass[(i, j)] = at_point(&eq.mass_matrix[(i, j)])?;
         }
     }
-    let mu_r = RatFunc::var(mu);
-    let pencil = Matrix::from_fn(m, m, |i, j| &(&mu_r * &mass[(i, j)]) - &jacobian[(i, j)]);
-    let det = pencil.determinant();
+    let det = Matrix::pencil_determinant(&mass, &jacobian, mu);
     let charpoly = det.numer().clone();
     let zero_roots = charpoly.min_degree(mu).unwrap_or(0).max(0) as usize;
     let shifted = charpoly.mul_monomial(&crate::algebra::Monomial::var(mu, -(zero_roots as i32)));
@@ -399,6 +397,65 @@ pub fn without_implied(conditions: Vec<RatFunc>, symbols: &Symbols) -> Vec<RatFu
         .zip(kept)
         .filter_map(|(c, k)| k.then_some(c))
         .collect()
+}
+
+/// The limit of a rational function as a symbol tends to +∞.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Limit {
+    /// A finite limit (free of the symbol).
+    Finite(RatFunc),
+    /// +∞.
+    PlusInfinity,
+    /// −∞.
+    MinusInfinity,
+    /// ±∞ with the sign of this expression, which the declared signs do not decide.
+    Infinite {
+        /// The leading ratio whose sign is the sign of the limit.
+        sign_of: RatFunc,
+    },
+}
+
+/// lim_{x→+∞} r: by the degrees in x of numerator and denominator and the ratio of their
+/// leading coefficients (a symbol with negative powers is read as a Laurent polynomial).
+pub fn limit_at_infinity(r: &RatFunc, x: Var, symbols: &Symbols) -> Limit {
+    use crate::algebra::sign::provably_positive;
+    if r.is_zero() {
+        return Limit::Finite(RatFunc::zero());
+    }
+    let (n, d) = (r.numer(), r.denom());
+    let dn = n.degree(x).unwrap_or(0);
+    let dd = d.degree(x).unwrap_or(0);
+    let lead = &RatFunc::from(n.coefficient(x, dn)) / &RatFunc::from(d.coefficient(x, dd));
+    if dn < dd {
+        Limit::Finite(RatFunc::zero())
+    } else if dn == dd {
+        Limit::Finite(lead)
+    } else if provably_positive(&lead, symbols) {
+        Limit::PlusInfinity
+    } else if provably_positive(&-&lead, symbols) {
+        Limit::MinusInfinity
+    } else {
+        Limit::Infinite { sign_of: lead }
+    }
+}
+
+/// The conditions `c > 0` as x → +∞: each holds for all large x exactly when the ratio of the
+/// leading coefficients in x is positive, so that ratio replaces it (positive factors removed,
+/// provably true ones and those implied by the others left out). A condition free of x stays.
+pub fn conditions_at_infinity(conditions: &[RatFunc], x: Var, symbols: &Symbols) -> Vec<RatFunc> {
+    use crate::algebra::sign::provably_positive;
+    let mut out: Vec<RatFunc> = Vec::new();
+    for c in conditions {
+        let (n, d) = (c.numer(), c.denom());
+        let lead = &RatFunc::from(n.coefficient(x, n.degree(x).unwrap_or(0)))
+            / &RatFunc::from(d.coefficient(x, d.degree(x).unwrap_or(0)));
+        let s = without_positive_factors(&lead, symbols);
+        if provably_positive(&s, symbols) || out.contains(&s) {
+            continue;
+        }
+        out.push(s);
+    }
+    without_implied(out, symbols)
 }
 
 /// The Hurwitz determinants Δ₁ … Δₙ of p(μ) = c₀μⁿ + c₁μⁿ⁻¹ + … + cₙ: the leading principal

@@ -3,8 +3,9 @@
 //! plain Gaussian elimination with exact pivots.
 
 use super::gcd::divide;
-use super::poly::Poly;
+use super::poly::{Monomial, Poly};
 use super::ratfunc::RatFunc;
+use super::var::Var;
 
 /// A dense matrix of rational functions, row major.
 ///
@@ -214,6 +215,79 @@ impl Matrix {
         }
     }
 
+    /// The characteristic polynomial det(x·I − M) by Berkowitz's algorithm: division-free,
+    /// O(n⁴) ring operations, and x never enters the arithmetic. Entries with denominators are
+    /// brought over one common denominator D first (χ_M(x) = χ_{DM}(Dx)/Dⁿ).
+    ///
+    /// # Panics
+    /// If the matrix is not square.
+    pub fn charpoly(&self, x: Var) -> RatFunc {
+        assert_eq!(
+            self.rows, self.cols,
+            "characteristic polynomial of a non-square matrix"
+        );
+        let n = self.rows;
+        let mut d = Poly::one();
+        for e in &self.data {
+            if !e.denom().is_one() {
+                d = super::gcd::lcm(&d, e.denom());
+            }
+        }
+        let dr = RatFunc::from(d.clone());
+        let m: Vec<Vec<Poly>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let e = &self[(i, j)];
+                        if d.is_one() {
+                            e.numer().clone()
+                        } else {
+                            (e * &dr).numer().clone()
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let c = berkowitz(&m);
+        // Σ c_k (D x)^{n−k} / Dⁿ = Σ c_k x^{n−k} / D^k.
+        let mut num = Poly::zero();
+        let mut dk = Poly::one();
+        let mut dpow = vec![Poly::one()];
+        for _ in 0..n {
+            dk = &dk * &d;
+            dpow.push(dk.clone());
+        }
+        for (k, ck) in c.iter().enumerate() {
+            if ck.is_zero() {
+                continue;
+            }
+            // Over the common denominator Dⁿ: c_k x^{n−k} D^{n−k}.
+            let term = &ck.mul_monomial(&Monomial::var(x, (n - k) as i32)) * &dpow[n - k];
+            num = &num + &term;
+        }
+        RatFunc::new(num, dpow[n].clone())
+    }
+
+    /// det(μA − B) for square A, B of one size: Berkowitz on B when A is the identity and
+    /// n ≥ 4, otherwise fraction-free elimination of the pencil (see docs/benchmarks.md for the
+    /// measurements behind the choice).
+    ///
+    /// # Panics
+    /// If the sizes differ or the matrices are not square.
+    pub fn pencil_determinant(a: &Matrix, b: &Matrix, mu: Var) -> RatFunc {
+        assert!(
+            a.rows == a.cols && b.rows == b.cols && a.rows == b.rows,
+            "a pencil of square matrices of one size"
+        );
+        // Measured (benches/charpoly.rs): Berkowitz wins from n = 4 on (3.6× at 4, 14× at 8
+        // for dense entries in two symbols); elimination is faster at n ≤ 3.
+        if a.rows >= 4 && *a == Matrix::identity(a.rows) {
+            return b.charpoly(mu);
+        }
+        let mu_r = RatFunc::var(mu);
+        Matrix::from_fn(a.rows, a.cols, |i, j| &(&mu_r * &a[(i, j)]) - &b[(i, j)]).determinant()
+    }
+
     /// The rank over the field of rational functions (the generic rank), by fraction-free
     /// elimination.
     pub fn rank(&self) -> usize {
@@ -360,6 +434,56 @@ impl Matrix {
 
 /// The determinant of a square polynomial matrix: cofactor formulas up to 3 × 3 (no division at
 /// all), fraction-free elimination beyond.
+/// Berkowitz: the coefficients c₀ = 1, c₁, …, cₙ of det(xI − M) = Σ c_k x^{n−k}, built up
+/// over the leading principal submatrices by Toeplitz products.
+fn berkowitz(m: &[Vec<Poly>]) -> Vec<Poly> {
+    let n = m.len();
+    if n == 0 {
+        return vec![Poly::one()];
+    }
+    let mut c = vec![Poly::one(), -&m[0][0]];
+    for r in 1..n {
+        // The step from the leading r×r block A to r+1: row R = m[r][..r], column S = m[..r][r],
+        // corner a = m[r][r]; q = (1, −a, −RS, −RAS, …, −RA^{r−1}S).
+        let mut q = Vec::with_capacity(r + 2);
+        q.push(Poly::one());
+        q.push(-&m[r][r]);
+        let mut v: Vec<Poly> = (0..r).map(|i| m[i][r].clone()).collect();
+        for k in 0..r {
+            let mut rv = Poly::zero();
+            for (j, vj) in v.iter().enumerate() {
+                if !vj.is_zero() && !m[r][j].is_zero() {
+                    rv = &rv + &(&m[r][j] * vj);
+                }
+            }
+            q.push(-&rv);
+            if k + 1 < r {
+                v = (0..r)
+                    .map(|i| {
+                        let mut acc = Poly::zero();
+                        for (j, vj) in v.iter().enumerate() {
+                            if !vj.is_zero() && !m[i][j].is_zero() {
+                                acc = &acc + &(&m[i][j] * vj);
+                            }
+                        }
+                        acc
+                    })
+                    .collect();
+            }
+        }
+        let mut next = vec![Poly::zero(); r + 2];
+        for (i, slot) in next.iter_mut().enumerate() {
+            for (j, cj) in c.iter().enumerate().take(i.min(r) + 1) {
+                if !cj.is_zero() && !q[i - j].is_zero() {
+                    *slot = &*slot + &(&q[i - j] * cj);
+                }
+            }
+        }
+        c = next;
+    }
+    c
+}
+
 fn poly_det(m: Vec<Vec<Poly>>) -> Poly {
     let n = m.len();
     match n {
