@@ -123,6 +123,7 @@ pub fn linearize_command(
     model: &str,
     select: Option<&str>,
     at: &str,
+    collect: Option<&str>,
     format: OutputFormat,
 ) -> Result<String, CliError> {
     let eqs = load(model, select)?;
@@ -135,12 +136,18 @@ pub fn linearize_command(
         })?;
         match format {
             OutputFormat::Json => json_models.push(report::json_linearization(&lin)),
-            OutputFormat::Text => {
-                out.push_str(&report::text_linearization(eq, &lin, Format::Unicode))
-            }
-            OutputFormat::Latex => {
-                out.push_str(&report::text_linearization(eq, &lin, Format::Latex))
-            }
+            OutputFormat::Text => out.push_str(&report::text_linearization(
+                eq,
+                &lin,
+                Format::Unicode,
+                collect,
+            )),
+            OutputFormat::Latex => out.push_str(&report::text_linearization(
+                eq,
+                &lin,
+                Format::Latex,
+                collect,
+            )),
         }
     }
     if format == OutputFormat::Json {
@@ -162,6 +169,7 @@ pub fn steady_command(
     select: Option<&str>,
     unknowns: &str,
     given: &str,
+    collect: Option<&str>,
     format: OutputFormat,
 ) -> Result<String, CliError> {
     let eqs = load(model, select)?;
@@ -175,8 +183,12 @@ pub fn steady_command(
             })?;
         match format {
             OutputFormat::Json => json_models.push(report::json_steady(eq, &st)),
-            OutputFormat::Text => out.push_str(&report::text_steady_in(eq, &st, Format::Unicode)),
-            OutputFormat::Latex => out.push_str(&report::text_steady_in(eq, &st, Format::Latex)),
+            OutputFormat::Text => {
+                out.push_str(&report::text_steady_in(eq, &st, Format::Unicode, collect))
+            }
+            OutputFormat::Latex => {
+                out.push_str(&report::text_steady_in(eq, &st, Format::Latex, collect))
+            }
         }
     }
     if format == OutputFormat::Json {

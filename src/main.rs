@@ -33,6 +33,9 @@ enum Command {
         /// The steady motion, e.g. "nu1=0, nu2=v, nu3=0" (new names become symbols).
         #[arg(long)]
         at: String,
+        /// Print the Hurwitz determinants collected in powers of this symbol (text, latex).
+        #[arg(long)]
+        collect: Option<String>,
         /// Which model of the file, when it has several.
         #[arg(long = "model")]
         select: Option<String>,
@@ -51,6 +54,9 @@ enum Command {
         /// Relations among parameters and inputs, read in order, e.g. "u3=-rho*u1".
         #[arg(long, default_value = "")]
         given: String,
+        /// Print the Hurwitz determinants collected in powers of this symbol, e.g. omega.
+        #[arg(long)]
+        collect: Option<String>,
         /// Which model of the file, when it has several.
         #[arg(long = "model")]
         select: Option<String>,
@@ -76,16 +82,25 @@ fn main() {
         Command::Linearize {
             model,
             at,
+            collect,
             select,
             format,
-        } => linearize_command(&model, select.as_deref(), &at, format),
+        } => linearize_command(&model, select.as_deref(), &at, collect.as_deref(), format),
         Command::Steady {
             model,
             unknowns,
             given,
+            collect,
             select,
             format,
-        } => steady_command(&model, select.as_deref(), &unknowns, &given, format),
+        } => steady_command(
+            &model,
+            select.as_deref(),
+            &unknowns,
+            &given,
+            collect.as_deref(),
+            format,
+        ),
     };
     match result {
         Ok(out) => print!("{out}"),

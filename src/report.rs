@@ -456,8 +456,14 @@ pub fn json_linearization(lin: &Linearization) -> Value {
 }
 
 /// A linearization as text (Unicode) or LaTeX.
-pub fn text_linearization(eq: &Equations, lin: &Linearization, f: Format) -> String {
+pub fn text_linearization(
+    eq: &Equations,
+    lin: &Linearization,
+    f: Format,
+    collect: Option<&str>,
+) -> String {
     let p = Printer::new(&lin.symbols);
+    let by = collect.and_then(|n| lin.symbols.var_named(n));
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -479,7 +485,11 @@ pub fn text_linearization(eq: &Equations, lin: &Linearization, f: Format) -> Str
     let _ = writeln!(o, "positive factor: {}", p.poly(&lin.positive_factor, f));
     let _ = writeln!(o, "reduced: {}", p.collected(&lin.reduced, lin.mu, f));
     for (k, h) in lin.hurwitz.iter().enumerate() {
-        let _ = writeln!(o, "Δ{} = {}", k + 1, p.print(h, f));
+        let shown = match by {
+            Some(x) => collected_in(&p, h, x, f),
+            None => p.print(h, f),
+        };
+        let _ = writeln!(o, "Δ{} = {shown}", k + 1);
     }
     let _ = writeln!(
         o,
@@ -604,12 +614,19 @@ fn collected_in(p: &Printer, e: &RatFunc, x: Var, f: Format) -> String {
 /// The steady motions as text (`f` chooses Unicode or LaTeX expressions): each family with
 /// its solution, its conditions, its curve data, and the linearization there.
 pub fn text_steady(eq: &Equations, st: &SteadyMotions) -> String {
-    text_steady_in(eq, st, Format::Unicode)
+    text_steady_in(eq, st, Format::Unicode, None)
 }
 
-/// [`text_steady`] with expressions in the given format.
-pub fn text_steady_in(eq: &Equations, st: &SteadyMotions, f: Format) -> String {
+/// [`text_steady`] with expressions in the given format, and the Hurwitz determinants collected
+/// in powers of the symbol named `collect` when given (R = fω² + g).
+pub fn text_steady_in(
+    eq: &Equations,
+    st: &SteadyMotions,
+    f: Format,
+    collect: Option<&str>,
+) -> String {
     let p = Printer::new(&st.symbols);
+    let by = collect.and_then(|n| st.symbols.var_named(n));
     let sym = |v: Var| p.print(&RatFunc::var(v), f);
     let mut o = steady_header(eq, st, &p, f);
     for (k, fam) in st.families.iter().enumerate() {
@@ -684,7 +701,11 @@ pub fn text_steady_in(eq: &Equations, st: &SteadyMotions, f: Format) -> String {
                     let _ = writeln!(o, "  zero roots: {}", lin.zero_roots);
                 }
                 for (k, h) in lin.hurwitz.iter().enumerate() {
-                    let _ = writeln!(o, "  Δ{} = {}", k + 1, p.print(h, f));
+                    let shown = match by {
+                        Some(x) => collected_in(&p, h, x, f),
+                        None => p.print(h, f),
+                    };
+                    let _ = writeln!(o, "  Δ{} = {shown}", k + 1);
                 }
                 if lin.conditions.is_empty() {
                     let _ = writeln!(o, "  asymptotically stable under the declared signs");

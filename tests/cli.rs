@@ -162,6 +162,24 @@ fn steady_json_and_errors() {
     let (code, out, err) = omni(&["steady", "tests/fixtures/sleigh.rs"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("family 1"), "{out}");
+    // R = M₁M₂ − M₀M₃ = Δ₂ of the rotary family collected in ω (u₁ = 0): fω² + g.
+    let (code, out, err) = omni(&[
+        "steady",
+        "omniwheel-controlled",
+        "--unknowns",
+        "nu1=p, nu2=r, nu3=Lambda*omega",
+        "--given",
+        "u3=-rho*u1, u1=0",
+        "--collect",
+        "omega",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rotary = out.split("family 2:").nth(1).expect("two families");
+    let r = rotary
+        .lines()
+        .find(|l| l.trim_start().starts_with("Δ2 = "))
+        .expect("Δ2");
+    assert!(r.contains(")ω² + (6 + 8λ²"), "{r}");
     let (code, _, err) = omni(&["steady", "omniwheel-controlled", "--given", "zeta=1"]);
     assert_eq!(code, 1);
     assert!(err.contains("not a parameter or an input"), "{err}");

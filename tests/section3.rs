@@ -442,3 +442,89 @@ fn systems_beyond_the_solver_and_bad_relations_are_typed_errors() {
         Err(AnalysisError::Point(_))
     ));
 }
+
+#[test]
+fn wheel_inertia_bound_on_the_section_sigma_zero() {
+    // "The maximum dimensionless inertia moment of the wheel for which there exists a solution
+    // to Eq. (7) is less than 0.15." Eq. (7) has roots where f < 0. On σ = 0, f = aρ⁴ + bρ² + c
+    // with a = 4λ⁴ > 0 and c > 0, so f < 0 for some ρ iff b < 0 and b² − 4ac > 0. In L = λ²
+    // (J = λ²MR²): b² − 4ac = (4L² − 12L + 1)(2L + 1)², so the bound is L* = 3/2 − √2.
+    use omni::core::algebra::univariate::UPoly;
+    use omni::core::algebra::{Poly, Role};
+    let st = families("u3 = -rho*u1, u1 = 0, sigma = 0");
+    let lin = st.linearize(eq(), &st.families[1]).expect("steady");
+    let omega = st.symbols.var_named("omega").expect("omega");
+    let rho = st.symbols.var_named("rho").expect("rho");
+    let lambda = st.symbols.var_named("lambda").expect("lambda");
+    let f0 = lin.hurwitz[1].numer().coefficient(omega, 2);
+    let (a, b, c) = (
+        f0.coefficient(rho, 4),
+        f0.coefficient(rho, 2),
+        f0.coefficient(rho, 0),
+    );
+    assert_eq!(f0.degree(rho), Some(4));
+    assert!(provably_positive(&RatFunc::from(a.clone()), &st.symbols));
+    assert!(provably_positive(&RatFunc::from(c.clone()), &st.symbols));
+    let disc = &(&b * &b) - &(&a * &c).scale(&Q::int(4));
+    // λ^{2k} ↦ L^k.
+    let in_l = |p: &Poly| -> UPoly {
+        let mut coeffs = vec![Q::int(0); 1 + p.degree(lambda).unwrap_or(0) as usize / 2];
+        for (k, cf) in p.coefficients_in(lambda) {
+            assert!(k % 2 == 0, "only even powers of λ");
+            coeffs[k as usize / 2] = cf.as_constant().expect("a number");
+        }
+        UPoly::new(coeffs)
+    };
+    let d = in_l(&disc);
+    let l = |c: &[i64]| UPoly::new(c.iter().map(|&x| Q::int(x)).collect());
+    let factor = l(&[1, -12, 4]);
+    let square = l(&[1, 2]);
+    let product = {
+        let to = |u: &UPoly| u.to_poly(lambda);
+        UPoly::from_poly(&(&(&to(&factor) * &to(&square)) * &to(&square)), lambda).expect("poly")
+    };
+    assert_eq!(d, product);
+    let roots = factor.real_roots();
+    let bound = roots[0].radical().expect("quadratic");
+    let sqrt2 = RatFunc::var(omni::core::algebra::Var {
+        index: 2,
+        role: Role::Sqrt,
+    });
+    assert_eq!(bound, &RatFunc::from(Q::new(3.into(), 2.into())) - &sqrt2);
+    let (lo, hi) = roots[0].enclosure(10);
+    assert_eq!((lo.as_str(), hi.as_str()), ("0.0857864376", "0.0857864377"));
+    // b < 0 there (b = 4L² + 4L − 1 is increasing on L > 0 and negative at L = 1/10), so the
+    // bound is attained, and it is below 0.15 as printed.
+    let bl = in_l(&b);
+    assert_eq!(bl, l(&[-1, 4, 4]));
+    assert!(bl.eval(&Q::new(1.into(), 10.into())).is_negative());
+    let mut r = roots[0].clone();
+    r.refine(&Q::new(1.into(), 100.into()));
+    assert!(r.hi < Q::new(3.into(), 20.into()));
+}
+
+#[test]
+fn singular_mass_matrix_at_the_point_is_a_typed_error() {
+    // A = diag(m, 1) with m real: steady at ν = 0; with m = 0 given, A is singular there.
+    let spec = SpecBuilder::new("massless")
+        .parameter("m", Sign::Real)
+        .coordinates(&["x", "y"])
+        .pseudovelocities(&["a", "b"])
+        .kinematics("x", "a")
+        .kinematics("y", "b")
+        .kinetic_energy("(m*dot(x)^2 + dot(y)^2)/2")
+        .force("x", "-dot(x)")
+        .force("y", "-dot(y)")
+        .build()
+        .expect("spec");
+    let e = derive(&spec).expect("derives for m ≠ 0");
+    let st = steady(&e, "", "m = 0").expect("solves");
+    assert_eq!(st.families.len(), 1);
+    assert_eq!(
+        st.linearize(&e, &st.families[0]),
+        Err(AnalysisError::SingularMass)
+    );
+    let ok = steady(&e, "", "m = 1/2").expect("solves");
+    let lin = ok.linearize(&e, &ok.families[0]).expect("regular");
+    assert!(lin.conditions.is_empty() && !lin.violated);
+}

@@ -24,6 +24,9 @@ pub enum AnalysisError {
     NotReduced,
     /// A given relation could not be read.
     Given(String),
+    /// The mass matrix is singular at the point (det A = 0 there): A δν̇ = B δν is not an
+    /// ordinary differential equation.
+    SingularMass,
     /// The polynomial system is beyond the solver (what was left, ASCII).
     TooHard {
         /// The equations left when the solver stopped.
@@ -55,6 +58,11 @@ impl fmt::Display for AnalysisError {
                  needs A and F free of q"
             ),
             AnalysisError::Given(m) => write!(f, "cannot read the given relations: {m}"),
+            AnalysisError::SingularMass => write!(
+                f,
+                "the mass matrix A is singular at the point: det A = 0 there, so A δν̇ = B δν \
+                 has no characteristic polynomial of full degree"
+            ),
             AnalysisError::TooHard { equations } => write!(
                 f,
                 "the steady-motion system is beyond the solver (elimination by linear solving, \
@@ -304,6 +312,10 @@ pub fn linearize_point(
     }
     let det = Matrix::pencil_determinant(&mass, &jacobian, mu);
     let charpoly = det.numer().clone();
+    // The coefficient of μᵐ is det A (up to the row scaling of the elimination).
+    if charpoly.degree(mu) != Some(m as i32) {
+        return Err(AnalysisError::SingularMass);
+    }
     let zero_roots = charpoly.min_degree(mu).unwrap_or(0).max(0) as usize;
     let shifted = charpoly.mul_monomial(&crate::algebra::Monomial::var(mu, -(zero_roots as i32)));
     // The content in μ (gcd of the coefficients), removed when provably positive: it changes no
