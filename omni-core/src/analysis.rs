@@ -377,12 +377,42 @@ pub fn implied_by(c: &RatFunc, by: &RatFunc, symbols: &Symbols) -> bool {
         if !(provably_positive(&a, symbols) || provably_positive(&-&a, symbols)) {
             continue;
         }
-        // by = a·v + b = t  ⇒  v = (t − b)/a.
-        let b = RatFunc::from(num.coefficient(v, 0));
-        let value = &(&t - &b) / &a;
-        let Some(at) = c.subs(&|w| (w == v).then(|| value.clone())) else {
+        // by = a·v + b = t  ⇒  v = (t − b)/a; c(v)·a^d = Σ c_k (t − b)^k a^{d−k} in polynomials
+        // (d = deg_v c), whose sign is that of c(v) times sign(a)^d over c's denominator.
+        let a_pos = provably_positive(&a, symbols);
+        let (Some(an), Some(bn)) = (
+            a.as_poly(),
+            RatFunc::from(num.coefficient(v, 0)).as_poly().cloned(),
+        ) else {
             continue;
         };
+        let (cn, cd) = (c.numer(), c.denom());
+        if cd.contains(v) {
+            continue;
+        }
+        let d = cn.degree(v).unwrap_or(0).max(0);
+        if cn.min_degree(v).unwrap_or(0) < 0 {
+            continue;
+        }
+        let t_minus_b = t.numer() - &bn;
+        let mut acc = Poly::zero();
+        let mut tb_pow = Poly::one();
+        let mut a_pows = vec![Poly::one()];
+        for _ in 0..d {
+            let next = a_pows.last().expect("nonempty") * an;
+            a_pows.push(next);
+        }
+        for k in 0..=d {
+            let ck = cn.coefficient(v, k);
+            if !ck.is_zero() {
+                acc = &acc + &(&(&ck * &tb_pow) * &a_pows[(d - k) as usize]);
+            }
+            if k < d {
+                tb_pow = &tb_pow * &t_minus_b;
+            }
+        }
+        let flip = !a_pos && d % 2 == 1;
+        let at = RatFunc::new(if flip { -&acc } else { acc }, cd.clone());
         if provably_positive(&at, &ext) {
             return true;
         }
