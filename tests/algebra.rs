@@ -1043,18 +1043,28 @@ mod printing {
         let r = parse_str("k*nu1^2 + 2*nu1*m - nu1 + 3 - k", &scope).unwrap();
         let p = Printer::new(&s);
         let v = s.var(sym::NU1);
-        // A single-symbol coefficient keeps its parentheses: (k)ν₁².
+        // A one-term coefficient joins its power as one term; others are parenthesized.
         assert_eq!(
             p.collected(r.numer(), v, Format::Ascii),
-            "(k)*nu1^2 + (-1 + 2*m)*nu1 + (3 - k)"
+            "k*nu1^2 + (-1 + 2*m)*nu1 + (3 - k)"
         );
         assert_eq!(
             p.collected(r.numer(), v, Format::Unicode),
-            "(k)ν₁² + (−1 + 2m)ν₁ + (3 − k)"
+            "kν₁² + (−1 + 2m)ν₁ + (3 − k)"
         );
         assert_eq!(
             p.collected(r.numer(), v, Format::Latex),
-            "(k) \\nu_{1}^{2} + (-1 + 2 m) \\nu_{1} + (3 - k)"
+            "k \\nu_{1}^{2} + (-1 + 2 m) \\nu_{1} + (3 - k)"
+        );
+        // Its sign goes to the joint.
+        let n = parse_str("-k*nu1^2 + nu1 - 3*m", &scope).unwrap();
+        assert_eq!(
+            p.collected(n.numer(), v, Format::Unicode),
+            "−kν₁² + ν₁ − 3m"
+        );
+        assert_eq!(
+            p.collected(n.numer(), v, Format::Ascii),
+            "-k*nu1^2 + nu1 - 3*m"
         );
         assert_eq!(p.collected(&Poly::zero(), v, Format::Unicode), "0");
     }

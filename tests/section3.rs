@@ -528,3 +528,19 @@ fn singular_mass_matrix_at_the_point_is_a_typed_error() {
     let lin = ok.linearize(&e, &ok.families[0]).expect("regular");
     assert!(lin.conditions.is_empty() && !lin.violated);
 }
+
+#[test]
+fn without_the_relation_the_steady_motions_are_one_cubic_family() {
+    // Without u₃ = −ρu₁ the steady motions are one family, a cubic in ω whose constant term
+    // −2(u₃ + ρu₁) vanishes exactly when ω = 0 is a root: the rectilinear motions need the
+    // printed relation.
+    let st = families("");
+    assert_eq!(st.families.len(), 1);
+    let e = &st.families[0].equations[0];
+    let omega = st.symbols.var_named("omega").expect("omega");
+    assert_eq!(e.degree(omega), Some(3));
+    assert_eq!(
+        RatFunc::from(e.coefficient(omega, 0)),
+        formula(&st.symbols, "-2*(u3 + rho*u1)")
+    );
+}

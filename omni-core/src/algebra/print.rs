@@ -175,16 +175,19 @@ impl<'a> Printer<'a> {
             return "0".to_string();
         }
         let groups = p.coefficients_in(v);
-        let mut parts = Vec::new();
+        // (negative, body): a one-term coefficient joins its power of v as one term, so its
+        // sign goes to the joint (− u₃ω², not + (−u₃)ω²).
+        let mut parts: Vec<(bool, String)> = Vec::new();
         for (e, c) in groups.iter().rev() {
             let vm = Monomial::var(v, *e);
+            if c.len() == 1 {
+                let (m, k) = &c.terms()[0];
+                parts.push((k.is_negative(), self.term(&m.mul(&vm), &k.abs(), f)));
+                continue;
+            }
             let head = self.poly(c, f);
             if *e == 0 {
-                parts.push(if c.len() > 1 {
-                    format!("({head})")
-                } else {
-                    head
-                });
+                parts.push((false, format!("({head})")));
                 continue;
             }
             let vs = self.term(&vm, &Q::one(), f);
@@ -193,15 +196,30 @@ impl<'a> Printer<'a> {
                 Format::Latex => " ",
                 Format::Unicode => "",
             };
-            if c.is_one() {
-                parts.push(vs);
-            } else if c.len() == 1 && c.terms()[0].0.is_one() {
-                parts.push(format!("{head}{sep}{vs}"));
-            } else {
-                parts.push(format!("({head}){sep}{vs}"));
+            parts.push((false, format!("({head}){sep}{vs}")));
+        }
+        let minus = if f == Format::Unicode { "−" } else { "-" };
+        let mut out = String::new();
+        for (i, (neg, body)) in parts.into_iter().enumerate() {
+            match (i, neg) {
+                (0, false) => out.push_str(&body),
+                (0, true) => {
+                    out.push_str(minus);
+                    out.push_str(&body);
+                }
+                (_, false) => {
+                    out.push_str(" + ");
+                    out.push_str(&body);
+                }
+                (_, true) => {
+                    out.push_str(" ");
+                    out.push_str(minus);
+                    out.push(' ');
+                    out.push_str(&body);
+                }
             }
         }
-        parts.join(" + ")
+        out
     }
 
     fn atom(&self, v: Var, f: Format) -> String {
