@@ -212,7 +212,7 @@ impl<'a> Printer<'a> {
                     out.push_str(&body);
                 }
                 (_, true) => {
-                    out.push_str(" ");
+                    out.push(' ');
                     out.push_str(minus);
                     out.push(' ');
                     out.push_str(&body);
