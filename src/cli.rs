@@ -142,12 +142,7 @@ pub fn linearize_command(
                 Format::Unicode,
                 collect,
             )),
-            OutputFormat::Latex => out.push_str(&report::text_linearization(
-                eq,
-                &lin,
-                Format::Latex,
-                collect,
-            )),
+            OutputFormat::Latex => out.push_str(&report::latex_linearization(eq, &lin, collect)),
         }
     }
     if format == OutputFormat::Json {
@@ -186,9 +181,7 @@ pub fn steady_command(
             OutputFormat::Text => {
                 out.push_str(&report::text_steady_in(eq, &st, Format::Unicode, collect))
             }
-            OutputFormat::Latex => {
-                out.push_str(&report::text_steady_in(eq, &st, Format::Latex, collect))
-            }
+            OutputFormat::Latex => out.push_str(&report::latex_steady(eq, &st, collect)),
         }
     }
     if format == OutputFormat::Json {

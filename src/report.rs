@@ -447,6 +447,7 @@ pub fn json_linearization(lin: &Linearization) -> Value {
         "charpoly": p.poly(&lin.charpoly, Format::Ascii),
         "variable": lin.symbols.get(lin.mu.index).name,
         "zero_roots": lin.zero_roots,
+        "kernel_dimension": lin.kernel_dimension,
         "positive_factor": p.poly(&lin.positive_factor, Format::Ascii),
         "reduced": p.collected(&lin.reduced, lin.mu, Format::Ascii),
         "hurwitz": lin.hurwitz.iter().map(a).collect::<Vec<_>>(),
@@ -481,7 +482,11 @@ pub fn text_linearization(
         let _ = writeln!(o, "  [{}]", row.join(", "));
     }
     let _ = writeln!(o, "det(μA − B) = {}", p.poly(&lin.charpoly, f));
-    let _ = writeln!(o, "zero roots: {}", lin.zero_roots);
+    let _ = writeln!(
+        o,
+        "zero roots: {} ({} from the kernel of B: a manifold of equilibria)",
+        lin.zero_roots, lin.kernel_dimension
+    );
     let _ = writeln!(o, "positive factor: {}", p.poly(&lin.positive_factor, f));
     let _ = writeln!(o, "reduced: {}", p.collected(&lin.reduced, lin.mu, f));
     for (k, h) in lin.hurwitz.iter().enumerate() {
@@ -698,7 +703,11 @@ pub fn text_steady_in(
                     p.collected(&lin.charpoly, lin.mu, f)
                 );
                 if lin.zero_roots > 0 {
-                    let _ = writeln!(o, "  zero roots: {}", lin.zero_roots);
+                    let _ = writeln!(
+                        o,
+                        "  zero roots: {} ({} from the kernel of B: a manifold of equilibria)",
+                        lin.zero_roots, lin.kernel_dimension
+                    );
                 }
                 for (k, h) in lin.hurwitz.iter().enumerate() {
                     let shown = match by {
@@ -794,6 +803,7 @@ pub fn json_steady(eq: &Equations, st: &SteadyMotions) -> Value {
                     );
                     obj.insert("variable".into(), json!("mu"));
                     obj.insert("zero_roots".into(), json!(lin.zero_roots));
+                    obj.insert("kernel_dimension".into(), json!(lin.kernel_dimension));
                     obj.insert("hurwitz".into(), lin.hurwitz.iter().map(a).collect());
                     obj.insert("conditions".into(), lin.conditions.iter().map(a).collect());
                     obj.insert("violated".into(), json!(lin.violated));
@@ -811,4 +821,158 @@ pub fn json_steady(eq: &Equations, st: &SteadyMotions) -> Value {
         "given": assignments(&st.given),
         "families": families,
     })
+}
+
+/// A linearization as a LaTeX `align*` block: B, det(μA − B), the Hurwitz determinants
+/// (collected in the symbol named `collect` when given) and the stability conditions.
+pub fn latex_linearization(eq: &Equations, lin: &Linearization, collect: Option<&str>) -> String {
+    let p = Printer::new(&lin.symbols);
+    let l = |e: &RatFunc| p.print(e, Format::Latex);
+    let by = collect.and_then(|n| lin.symbols.var_named(n));
+    let mut o = String::new();
+    let point: Vec<String> = lin.point.iter().map(l).collect();
+    let _ = writeln!(
+        o,
+        "% omni: linearization of {} at ({})",
+        eq.spec.name,
+        point.join(", ")
+    );
+    let _ = writeln!(o, "\\begin{{align*}}");
+    let _ = writeln!(o, "B &= {} \\\\", latex_matrix(&p, &lin.jacobian));
+    latex_stability(&mut o, &p, lin, by);
+    let _ = writeln!(o, "\\end{{align*}}");
+    o
+}
+
+/// The lines of a stability analysis inside an `align*` block.
+fn latex_stability(o: &mut String, p: &Printer, lin: &Linearization, by: Option<Var>) {
+    let l = |e: &RatFunc| p.print(e, Format::Latex);
+    let _ = writeln!(
+        o,
+        "\\det(\\mu \\mathbf{{A}} - B) &= {} \\\\",
+        p.collected(&lin.charpoly, lin.mu, Format::Latex)
+    );
+    if lin.zero_roots > 0 {
+        let _ = writeln!(
+            o,
+            "&\\text{{zero roots: {} ({} from the kernel of $B$)}} \\\\",
+            lin.zero_roots, lin.kernel_dimension
+        );
+    }
+    for (k, h) in lin.hurwitz.iter().enumerate() {
+        let shown = match by {
+            Some(x) => collected_in(p, h, x, Format::Latex),
+            None => l(h),
+        };
+        let _ = writeln!(o, "\\Delta_{{{}}} &= {shown} \\\\", k + 1);
+    }
+    if lin.conditions.is_empty() {
+        let _ = writeln!(
+            o,
+            "&\\text{{asymptotically stable under the declared signs}} \\\\"
+        );
+    } else {
+        let _ = writeln!(o, "&\\text{{asymptotically stable when}} \\\\");
+    }
+    for c in &lin.conditions {
+        let _ = writeln!(o, "&{} > 0 \\\\", l(c));
+    }
+    if lin.violated {
+        let _ = writeln!(
+            o,
+            "&\\text{{a condition is violated under the declared signs}} \\\\"
+        );
+    }
+}
+
+/// The steady motions as LaTeX: one `align*` block per family.
+pub fn latex_steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> String {
+    let p = Printer::new(&st.symbols);
+    let l = |e: &RatFunc| p.print(e, Format::Latex);
+    let sym = |v: Var| p.print(&RatFunc::var(v), Format::Latex);
+    let by = collect.and_then(|n| st.symbols.var_named(n));
+    let mut o = String::new();
+    let _ = writeln!(o, "% omni: steady motions of {}", eq.spec.name);
+    let unknowns: Vec<String> = (0..eq.spec.m())
+        .map(|a| format!("{} = {}", l(&RatFunc::var(eq.spec.nu(a))), l(&st.point[a])))
+        .collect();
+    let _ = writeln!(o, "% unknowns: {}", unknowns.join(", "));
+    if !st.given.is_empty() {
+        let given: Vec<String> = st
+            .given
+            .iter()
+            .map(|(v, e)| format!("{} = {}", sym(*v), l(e)))
+            .collect();
+        let _ = writeln!(o, "% given: {}", given.join(", "));
+    }
+    for (k, fam) in st.families.iter().enumerate() {
+        let _ = writeln!(o, "% family {}", k + 1);
+        let _ = writeln!(o, "\\begin{{align*}}");
+        for e in &fam.equations {
+            let shown = match fam.free.iter().find(|&&x| e.contains(x)) {
+                Some(&x) => p.collected(e, x, Format::Latex),
+                None => p.poly(e, Format::Latex),
+            };
+            let _ = writeln!(o, "0 &= {shown} \\\\");
+        }
+        for (v, e) in &fam.relations {
+            let _ = writeln!(o, "{} &= {} && \\text{{(needed)}} \\\\", sym(*v), l(e));
+        }
+        for e in &fam.implicit_relations {
+            let _ = writeln!(
+                o,
+                "0 &= {} && \\text{{(needed)}} \\\\",
+                p.poly(e, Format::Latex)
+            );
+        }
+        for e in &fam.nonzero {
+            let _ = writeln!(o, "&{} \\neq 0 \\\\", p.poly(e, Format::Latex));
+        }
+        for (v, e) in &fam.solved {
+            let _ = writeln!(o, "{} &= {} \\\\", sym(*v), l(e));
+        }
+        if let Some(c) = &fam.curve {
+            let _ = writeln!(
+                o,
+                "{} &= {} && \\text{{(the curve)}} \\\\",
+                sym(c.input),
+                collected_in(&p, &c.input_value, c.parameter, Format::Latex)
+            );
+            for (v, e) in &c.solved {
+                let _ = writeln!(
+                    o,
+                    "{} &= {} && \\text{{(on the curve)}} \\\\",
+                    sym(*v),
+                    collected_in(&p, e, c.parameter, Format::Latex)
+                );
+            }
+            for fold in &c.folds {
+                let side = match &fold.opens {
+                    Ok(Opening::TowardsLarger) => {
+                        format!("opens towards larger ${}$", sym(c.input))
+                    }
+                    Ok(Opening::TowardsSmaller) => {
+                        format!("opens towards smaller ${}$", sym(c.input))
+                    }
+                    Err(_) => "side not decided by the declared signs".to_string(),
+                };
+                let _ = writeln!(
+                    o,
+                    "{{{}}}_{{0}} &= {}, & {{{}}}_{{0}} &= {} && \\text{{(fold; {side})}} \\\\",
+                    sym(c.parameter),
+                    l(&fold.parameter),
+                    sym(c.input),
+                    l(&fold.input)
+                );
+            }
+        }
+        match st.linearize(eq, fam) {
+            Ok(lin) => latex_stability(&mut o, &p, &lin, by),
+            Err(e) => {
+                let _ = writeln!(o, "&\\text{{no linearization: {e}}} \\\\");
+            }
+        }
+        let _ = writeln!(o, "\\end{{align*}}");
+    }
+    o
 }

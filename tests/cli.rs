@@ -184,3 +184,38 @@ fn steady_json_and_errors() {
     assert_eq!(code, 1);
     assert!(err.contains("not a parameter or an input"), "{err}");
 }
+
+#[test]
+fn steady_and_linearize_latex() {
+    let (code, out, err) = omni(&[
+        "steady",
+        "omniwheel-controlled",
+        "--unknowns",
+        "nu1=p, nu2=r, nu3=Lambda*omega",
+        "--given",
+        "u3=-rho*u1",
+        "--format",
+        "latex",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.matches("\\begin{align*}").count(), 2);
+    assert_eq!(out.matches("\\end{align*}").count(), 2);
+    let balanced = |s: &str| s.matches('{').count() == s.matches('}').count();
+    assert!(balanced(&out));
+    assert!(
+        out.contains("&-\\rho u_{2} + 4 \\Lambda \\sigma^{2} > 0"),
+        "{out}"
+    );
+    snapshot!("cli-steady-omniwheel-controlled-latex", out);
+    let (code, out, err) = omni(&[
+        "linearize",
+        "omniwheel-friction",
+        "--at",
+        "nu1=0, nu2=v, nu3=0",
+        "--format",
+        "latex",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("B &= \\begin{pmatrix}"), "{out}");
+    assert!(balanced(&out));
+}

@@ -123,6 +123,7 @@ fn linearization_at_rectilinear_motion() {
     assert_ne!(lin.jacobian[(0, 2)], g("v - c*Delta/Lambda"));
     // One zero root always (ν₂ is free); det(μA − B) = A₂·μ·(quadratic), A₂ = 1 + 2λ² > 0.
     assert_eq!(lin.zero_roots, 1);
+    assert_eq!(lin.kernel_dimension, 1);
     assert_eq!(
         RatFunc::from(lin.positive_factor.clone()),
         g("1 + 2*lambda^2")
@@ -217,5 +218,6 @@ fn free_vehicle_has_two_zero_roots_and_the_printed_condition() {
     use omni::core::analysis::linearize;
     let lin = linearize(OmniVehicle::equations(), "nu1 = 0, nu2 = v, nu3 = 0").expect("steady");
     assert_eq!(lin.zero_roots, 2);
+    assert_eq!(lin.kernel_dimension, 2);
     assert_eq!(lin.conditions, vec![formula(&lin.symbols, "-rho*v")]);
 }

@@ -112,6 +112,9 @@ pub struct Linearization {
     pub charpoly: Poly,
     /// How many zero roots μ = 0 it has.
     pub zero_roots: usize,
+    /// dim ker B: the zero roots that the tangent directions of a manifold of equilibria through
+    /// the point account for (equal to `zero_roots` when every zero root comes from one).
+    pub kernel_dimension: usize,
     /// det(μA − B) / (μ^zero_roots · positive_factor): the polynomial whose roots decide
     /// stability.
     pub reduced: Poly,
@@ -337,6 +340,7 @@ pub fn linearize_point(
         (Poly::one(), shifted)
     };
     let hurwitz = hurwitz_determinants(&reduced, mu);
+    let kernel_dimension = m - jacobian.rank();
     let (conditions, violated) = lienard_chipart(&reduced, mu, &hurwitz, &symbols);
     let conditions = without_implied(conditions, &symbols);
     Ok(Linearization {
@@ -346,6 +350,7 @@ pub fn linearize_point(
         mu,
         charpoly,
         zero_roots,
+        kernel_dimension,
         reduced,
         positive_factor,
         hurwitz,

@@ -251,6 +251,22 @@ impl UPoly {
         var(a).saturating_sub(var(b))
     }
 
+    /// The sign of p on the open interval (a, b), a < b, when it is constant there: `Some(1)`,
+    /// `Some(-1)`, or `Some(0)` for the zero polynomial; `None` when p has a root in (a, b).
+    /// Decided exactly by Sturm's theorem and one evaluation.
+    pub fn sign_on(&self, a: &Q, b: &Q) -> Option<i8> {
+        if self.is_zero() {
+            return Some(0);
+        }
+        // Roots in (a, b) = roots in (a, b] minus a root at b.
+        let at_b = usize::from(self.eval(b).is_zero());
+        if self.count_roots(a, b) > at_b {
+            return None;
+        }
+        let mid = (a + b) * Q::from_i128(1, 2);
+        Some(if self.eval(&mid).is_positive() { 1 } else { -1 })
+    }
+
     /// A bound B with every real root in (−B, B) (Cauchy).
     pub fn root_bound(&self) -> Q {
         let lead = self.lead();
@@ -502,6 +518,20 @@ mod tests {
         assert_eq!(small, expected);
         let (lo, hi) = roots[0].enclosure(10);
         assert_eq!((lo.as_str(), hi.as_str()), ("0.0857864376", "0.0857864377"));
+    }
+
+    #[test]
+    fn sign_on_intervals() {
+        // 4x² − 12x + 1 < 0 between its roots 3/2 ± √2, > 0 outside; a root at an end is
+        // outside the open interval.
+        let p = u(&[1, -12, 4]);
+        assert_eq!(p.sign_on(&Q::int(0), &Q::from_i128(1, 20)), Some(1));
+        assert_eq!(p.sign_on(&Q::from_i128(1, 10), &Q::int(2)), Some(-1));
+        assert_eq!(p.sign_on(&Q::int(0), &Q::int(1)), None);
+        let q = u(&[-1, 1]);
+        assert_eq!(q.sign_on(&Q::int(1), &Q::int(2)), Some(1));
+        assert_eq!(q.sign_on(&Q::int(0), &Q::int(1)), Some(-1));
+        assert_eq!(UPoly::new(vec![]).sign_on(&Q::int(0), &Q::int(1)), Some(0));
     }
 
     #[test]
