@@ -10,6 +10,7 @@ mod models;
 mod section1;
 mod section2;
 mod section3;
+mod steady;
 mod ui;
 
 /// The CLI fixture, compiled with the derive so that the two paths can be compared.

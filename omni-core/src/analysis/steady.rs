@@ -14,8 +14,14 @@
 //! 4. solves an equation that is linear in an unknown, x = −rest/c: directly when c is provably
 //!    nonzero, under the generic assumption c ≠ 0 when c involves parameters only (recorded),
 //!    and with a split (c ≠ 0, or c = 0 added) when c involves unknowns;
-//! 5. when nothing is linear, eliminates one unknown between two equations by a resultant,
-//!    once, leaving a triangular family.
+//! 5. when nothing is linear, adds the resultant of two equations with respect to an unknown
+//!    they share (at most three times in a branch), so that what follows can split or solve
+//!    it; a resultant free of the unknowns is a condition on the parameters (a nonzero
+//!    constant drops the branch).
+//!
+//! Steady motions are real: a branch with an equation of one strict sign (1 + ω² = 0) is
+//! dropped. A branch that ends with several equations in common unknowns that are not a
+//! triangular set is reported as beyond the solver rather than returned.
 //!
 //! What remains in a branch is a family: unknowns solved as rational functions of the free
 //! ones, and the equations the free ones satisfy. A family given by one equation that is
@@ -32,6 +38,8 @@ use crate::mechanics::Equations;
 
 /// How many branch steps the solver takes before it reports the system as beyond it.
 const STEP_LIMIT: usize = 400;
+/// How many resultants a branch may add.
+const ELIMINATIONS: u8 = 3;
 /// The largest number of terms an equation may reach before the system is beyond the solver.
 const TERM_LIMIT: usize = 2000;
 
@@ -117,14 +125,40 @@ pub enum Opening {
     TowardsSmaller,
 }
 
-#[derive(Clone, Debug)]
-struct Branch {
-    eqs: Vec<Poly>,
-    solved: Vec<(Var, RatFunc)>,
-    nonzero: Vec<Poly>,
-    relations: Vec<(Var, RatFunc)>,
-    implicit: Vec<Poly>,
-    eliminated: bool,
+/// One branch of the solution of a polynomial system: the unknowns solved, the equations left
+/// (each `= 0`) and the conditions the branch needs.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Branch {
+    /// Equations left, in the unknowns not solved.
+    pub eqs: Vec<Poly>,
+    /// Unknowns solved, in the order they were solved (each expression is in the unknowns left).
+    pub solved: Vec<(Var, RatFunc)>,
+    /// What must be nonzero on the branch.
+    pub nonzero: Vec<Poly>,
+    /// Relations among the other symbols that the branch needs, solved for a symbol.
+    pub relations: Vec<(Var, RatFunc)>,
+    /// Relations among the other symbols that could not be solved for one, each `= 0`.
+    pub implicit: Vec<Poly>,
+    eliminations: u8,
+}
+
+/// Solves the polynomial system `equations = 0` for `unknowns` over the field of rational
+/// functions of the other symbols (parameters, inputs), by the elimination with case splits
+/// described in the module documentation. Every branch returned satisfies the system; together
+/// they cover every solution at which their generic assumptions hold.
+pub fn solve_system(
+    symbols: &Symbols,
+    unknowns: &[Var],
+    equations: Vec<Poly>,
+) -> Result<Vec<Branch>, AnalysisError> {
+    Solver { symbols, unknowns }.solve(Branch {
+        eqs: equations,
+        solved: Vec::new(),
+        nonzero: Vec::new(),
+        relations: Vec::new(),
+        implicit: Vec::new(),
+        eliminations: 0,
+    })
 }
 
 /// Parses `a = expr, b = expr` into (name, expression text) pairs.
@@ -260,19 +294,7 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             .ok_or_else(|| AnalysisError::Point("division by zero in F".into()))
         })
         .collect::<Result<_, _>>()?;
-    let solver = Solver {
-        symbols: &symbols,
-        unknowns: &unknown_vars,
-        is_input: &is_param,
-    };
-    let branches = solver.solve(Branch {
-        eqs,
-        solved: Vec::new(),
-        nonzero: Vec::new(),
-        relations: Vec::new(),
-        implicit: Vec::new(),
-        eliminated: false,
-    })?;
+    let branches = solve_system(&symbols, &unknown_vars, eqs)?;
     let inputs: Vec<Var> = symbols
         .iter()
         .filter(|(_, s)| s.kind == SymbolKind::Input)
@@ -281,7 +303,7 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
         .collect();
     let mut families = Vec::new();
     for b in branches {
-        let subs_solved = |e: &RatFunc| -> RatFunc {
+        let subs_solved = |e: &RatFunc| -> Option<RatFunc> {
             e.subs(&|v| {
                 b.solved
                     .iter()
@@ -294,9 +316,12 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
                             .map(|(_, e)| e.clone())
                     })
             })
-            .expect("a solution's denominator is nonzero on its branch")
         };
-        let fam_point: Vec<RatFunc> = point.iter().map(subs_solved).collect();
+        // A branch where the written pseudovelocities are undefined (nu1 = 1/p at p = 0) is
+        // no steady motion.
+        let Some(fam_point) = point.iter().map(subs_solved).collect::<Option<Vec<_>>>() else {
+            continue;
+        };
         let free: Vec<Var> = unknown_vars
             .iter()
             .copied()
@@ -361,7 +386,6 @@ fn oriented(e: &Poly, unknowns: &[Var], symbols: &Symbols) -> Poly {
 struct Solver<'a> {
     symbols: &'a Symbols,
     unknowns: &'a [Var],
-    is_input: &'a dyn Fn(Var) -> bool,
 }
 
 enum Coefficient {
@@ -433,28 +457,28 @@ impl Solver<'_> {
         Some(pp)
     }
 
-    fn substitute(b: &mut Branch, x: Var, value: &RatFunc) {
-        let sub = |e: &RatFunc| -> RatFunc {
-            e.subs(&|v| (v == x).then(|| value.clone()))
-                .expect("the value's denominator is nonzero on the branch")
+    /// Substitutes x = value everywhere in the branch and records it; `false` when a
+    /// denominator vanishes identically, which makes the branch inconsistent.
+    #[must_use]
+    fn substitute(b: &mut Branch, x: Var, value: &RatFunc) -> bool {
+        let sub = |e: &RatFunc| e.subs(&|v| (v == x).then(|| value.clone()));
+        let poly = |e: &Poly| sub(&RatFunc::from(e.clone())).map(|r| r.numer().clone());
+        let (Some(eqs), Some(implicit)) = (
+            b.eqs.iter().map(poly).collect::<Option<Vec<_>>>(),
+            b.implicit.iter().map(poly).collect::<Option<Vec<_>>>(),
+        ) else {
+            return false;
         };
-        b.eqs = b
-            .eqs
-            .iter()
-            .map(|e| sub(&RatFunc::from(e.clone())).numer().clone())
-            .collect();
-        b.implicit = b
-            .implicit
-            .iter()
-            .map(|e| sub(&RatFunc::from(e.clone())).numer().clone())
-            .collect();
-        for s in b.solved.iter_mut() {
-            s.1 = sub(&s.1);
-        }
-        for s in b.relations.iter_mut() {
-            s.1 = sub(&s.1);
+        b.eqs = eqs;
+        b.implicit = implicit;
+        for s in b.solved.iter_mut().chain(b.relations.iter_mut()) {
+            match sub(&s.1) {
+                Some(r) => s.1 = r,
+                None => return false,
+            }
         }
         b.solved.push((x, value.clone()));
+        true
     }
 
     fn too_hard(&self, eqs: &[Poly]) -> AnalysisError {
@@ -486,6 +510,14 @@ impl Solver<'_> {
                 }
             }
             b.eqs = eqs;
+            // An equation of one strict sign for all real values has no real zero: the branch
+            // holds no (real) steady motion.
+            if b.eqs.iter().any(|e| {
+                let r = RatFunc::from(e.clone());
+                provably_positive(&r, self.symbols) || provably_positive(&-&r, self.symbols)
+            }) {
+                continue;
+            }
             // 2. Conditions on the parameters.
             if let Some(k) = b.eqs.iter().position(|e| !self.has_unknown(e)) {
                 let rel = b.eqs.remove(k);
@@ -494,7 +526,9 @@ impl Solver<'_> {
                 }
                 match self.solve_relation(&rel, &b.nonzero) {
                     Some((v, value)) => {
-                        Self::substitute(&mut b, v, &value);
+                        if !Self::substitute(&mut b, v, &value) {
+                            continue;
+                        }
                         let (v, value) = b.solved.pop().expect("just pushed");
                         b.relations.push((v, value));
                     }
@@ -525,13 +559,15 @@ impl Solver<'_> {
                 let value = &RatFunc::from(-&rest) / &RatFunc::from(c.clone());
                 match kind {
                     Coefficient::Sure => {
-                        Self::substitute(&mut b, x, &value);
-                        stack.push(b);
+                        if Self::substitute(&mut b, x, &value) {
+                            stack.push(b);
+                        }
                     }
                     Coefficient::Generic => {
                         b.nonzero.push(c);
-                        Self::substitute(&mut b, x, &value);
-                        stack.push(b);
+                        if Self::substitute(&mut b, x, &value) {
+                            stack.push(b);
+                        }
                     }
                     Coefficient::Split => {
                         let mut vanishing = b.clone();
@@ -539,9 +575,10 @@ impl Solver<'_> {
                         vanishing.eqs.push(c.clone());
                         let mut generic = b;
                         generic.nonzero.push(c);
-                        Self::substitute(&mut generic, x, &value);
                         stack.push(vanishing);
-                        stack.push(generic);
+                        if Self::substitute(&mut generic, x, &value) {
+                            stack.push(generic);
+                        }
                     }
                 }
                 continue;
@@ -560,15 +597,18 @@ impl Solver<'_> {
                 continue;
             }
             // 5. One elimination by a resultant.
-            if b.eqs.len() >= 2 && !b.eliminated {
-                if let Some((j, r)) = self.eliminate(&b) {
-                    b.eqs[j] = r;
-                    b.eliminated = true;
+            if b.eqs.len() >= 2 && b.eliminations < ELIMINATIONS {
+                if let Some(r) = self.eliminate(&b) {
+                    // The resultant joins the equations; it replaces none of them, since its
+                    // zeros include x where the two share a root in y only over ℂ, or where
+                    // both leading coefficients vanish.
+                    b.eqs.push(r);
+                    b.eliminations += 1;
                     stack.push(b);
                     continue;
                 }
             }
-            if b.eqs.len() >= 2 && self.shares_unknowns(&b) && b.eliminated {
+            if b.eqs.len() >= 2 && self.shares_unknowns(&b) {
                 // Two or more equations in common unknowns after an elimination: a triangular
                 // set only if each introduces an unknown of its own.
                 if !self.triangular(&b) {
@@ -635,7 +675,7 @@ impl Solver<'_> {
                 continue;
             }
             let value = &RatFunc::from(-&rel.coefficient(v, 0)) / &RatFunc::from(c.clone());
-            let input = (self.is_input)(v) && self.symbols.get(v.index).kind == SymbolKind::Input;
+            let input = self.symbols.get(v.index).kind == SymbolKind::Input;
             let key = (!input, c.len());
             if best.as_ref().map(|b| key < (b.0, b.1)).unwrap_or(true) {
                 best = Some((key.0, key.1, v, value));
@@ -704,19 +744,25 @@ impl Solver<'_> {
         None
     }
 
-    fn eliminate(&self, b: &Branch) -> Option<(usize, Poly)> {
+    /// A resultant of two equations with respect to an unknown they share that is not already
+    /// an equation of the branch.
+    fn eliminate(&self, b: &Branch) -> Option<Poly> {
         for i in 0..b.eqs.len() {
-            for j in 0..b.eqs.len() {
-                if i == j {
-                    continue;
-                }
+            for j in i + 1..b.eqs.len() {
                 for &u in self.unknowns {
-                    if b.eqs[i].contains(u) && b.eqs[j].contains(u) {
-                        let r = crate::algebra::univariate::resultant(&b.eqs[i], &b.eqs[j], u)?;
-                        if r.is_zero() {
-                            continue;
-                        }
-                        return Some((j, r.numer().clone()));
+                    if !(b.eqs[i].contains(u) && b.eqs[j].contains(u)) {
+                        continue;
+                    }
+                    let Some(r) = crate::algebra::univariate::resultant(&b.eqs[i], &b.eqs[j], u)
+                    else {
+                        continue;
+                    };
+                    if r.is_zero() {
+                        continue;
+                    }
+                    let r = self.reduce(r.numer(), &b.nonzero)?;
+                    if !b.eqs.contains(&r) {
+                        return Some(r);
                     }
                 }
             }
@@ -742,12 +788,13 @@ fn curve(fam: &Family, inputs: &[Var], unknowns: &[Var], symbols: &Symbols) -> O
             && !unknowns.iter().any(|&w| e.coefficient(u, 1).contains(w))
     })?;
     let g = &RatFunc::from(-&e.coefficient(u, 0)) / &RatFunc::from(e.coefficient(u, 1));
-    let on = |r: &RatFunc| -> RatFunc {
-        r.subs(&|v| (v == u).then(|| g.clone()))
-            .expect("substituting a polynomial in u")
-    };
-    let solved: Vec<(Var, RatFunc)> = fam.solved.iter().map(|(v, r)| (*v, on(r))).collect();
-    let point: Vec<RatFunc> = fam.point.iter().map(on).collect();
+    let on = |r: &RatFunc| -> Option<RatFunc> { r.subs(&|v| (v == u).then(|| g.clone())) };
+    let solved: Vec<(Var, RatFunc)> = fam
+        .solved
+        .iter()
+        .map(|(v, r)| on(r).map(|x| (*v, x)))
+        .collect::<Option<_>>()?;
+    let point: Vec<RatFunc> = fam.point.iter().map(on).collect::<Option<_>>()?;
     let dg = g.diff_var(x);
     let fold_equation = {
         let (_, p) = dg.numer().primitive_integer();
