@@ -108,6 +108,18 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
     Ok(out)
 }
 
+/// One JSON value per model: the value itself for one model, an array for several.
+fn json_output(mut values: Vec<serde_json::Value>) -> String {
+    let v = if values.len() == 1 {
+        values.pop().expect("one")
+    } else {
+        serde_json::Value::Array(values)
+    };
+    let mut out = serde_json::to_string_pretty(&v).expect("JSON values serialize");
+    out.push('\n');
+    out
+}
+
 /// `omni models`.
 pub fn models_command() -> String {
     let mut o = String::new();
@@ -146,13 +158,7 @@ pub fn linearize_command(
         }
     }
     if format == OutputFormat::Json {
-        let v = if json_models.len() == 1 {
-            json_models.pop().expect("one")
-        } else {
-            serde_json::Value::Array(json_models)
-        };
-        out = serde_json::to_string_pretty(&v).expect("JSON values serialize");
-        out.push('\n');
+        out = json_output(json_models);
     }
     Ok(out)
 }
@@ -185,13 +191,7 @@ pub fn steady_command(
         }
     }
     if format == OutputFormat::Json {
-        let v = if json_models.len() == 1 {
-            json_models.pop().expect("one")
-        } else {
-            serde_json::Value::Array(json_models)
-        };
-        out = serde_json::to_string_pretty(&v).expect("JSON values serialize");
-        out.push('\n');
+        out = json_output(json_models);
     }
     Ok(out)
 }

@@ -1,7 +1,8 @@
 //! Shared helpers: snapshot settings bound to the top-level `snapshots/`, and parsing of
 //! formulas transcribed from the paper.
 
-use omni::core::algebra::{parse_str, Matrix, RatFunc, Scope, Symbols};
+use omni::core::algebra::{parse_str, Format, Matrix, Printer, RatFunc, Scope, Symbols};
+use omni::Equations;
 
 /// insta settings with the absolute snapshot path `snapshots/` (insta resolves relative paths
 /// from the test file's folder) and names chosen by the test, not the module path.
@@ -35,4 +36,21 @@ pub fn matrix(symbols: &Symbols, rows: &[&[&str]]) -> Matrix {
             .map(|r| r.iter().map(|t| formula(symbols, t)).collect())
             .collect(),
     )
+}
+
+/// Asserts that two models have the same mass matrix, entry by entry in the ASCII form (their
+/// symbol tables may differ).
+pub fn same_mass_matrix(a: &Equations, b: &Equations) {
+    let (p, q) = (Printer::new(&a.spec.symbols), Printer::new(&b.spec.symbols));
+    let m = a.spec.m();
+    assert_eq!(m, b.spec.m(), "sizes differ");
+    for i in 0..m {
+        for j in 0..m {
+            assert_eq!(
+                p.print(&a.mass_matrix[(i, j)], Format::Ascii),
+                q.print(&b.mass_matrix[(i, j)], Format::Ascii),
+                "A[{i}][{j}]"
+            );
+        }
+    }
 }

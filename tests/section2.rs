@@ -27,17 +27,8 @@ fn equation_4_as_printed() {
     ];
     let got: Vec<RatFunc> = printed.iter().map(|t| f(t)).collect();
     assert_eq!(e.rhs, got);
+    crate::common::same_mass_matrix(e, OmniVehicle::equations());
     let p = Printer::new(&e.spec.symbols);
-    let free = OmniVehicle::equations();
-    let q = Printer::new(&free.spec.symbols);
-    for i in 0..3 {
-        for j in 0..3 {
-            assert_eq!(
-                p.print(&e.mass_matrix[(i, j)], Format::Ascii),
-                q.print(&free.mass_matrix[(i, j)], Format::Ascii)
-            );
-        }
-    }
     let text: Vec<String> = e
         .rhs
         .iter()

@@ -142,30 +142,11 @@ impl<'a> Printer<'a> {
         }
         let mut terms: Vec<&(Monomial, Q)> = p.terms().iter().collect();
         terms.sort_by_key(|t| t.0.total_degree());
-        let mut out = String::new();
-        for (i, (m, c)) in terms.into_iter().enumerate() {
-            let neg = c.is_negative();
-            let body = self.term(m, &c.abs(), f);
-            let minus = if f == Format::Unicode { "−" } else { "-" };
-            match (i, neg) {
-                (0, false) => out.push_str(&body),
-                (0, true) => {
-                    out.push_str(minus);
-                    out.push_str(&body);
-                }
-                (_, false) => {
-                    out.push_str(" + ");
-                    out.push_str(&body);
-                }
-                (_, true) => {
-                    out.push(' ');
-                    out.push_str(minus);
-                    out.push(' ');
-                    out.push_str(&body);
-                }
-            }
-        }
-        out
+        let parts = terms
+            .into_iter()
+            .map(|(m, c)| (c.is_negative(), self.term(m, &c.abs(), f)))
+            .collect();
+        join_signed(parts, f)
     }
 
     /// Prints a polynomial collected in the powers of `v`, highest first:
@@ -198,28 +179,7 @@ impl<'a> Printer<'a> {
             };
             parts.push((false, format!("({head}){sep}{vs}")));
         }
-        let minus = if f == Format::Unicode { "−" } else { "-" };
-        let mut out = String::new();
-        for (i, (neg, body)) in parts.into_iter().enumerate() {
-            match (i, neg) {
-                (0, false) => out.push_str(&body),
-                (0, true) => {
-                    out.push_str(minus);
-                    out.push_str(&body);
-                }
-                (_, false) => {
-                    out.push_str(" + ");
-                    out.push_str(&body);
-                }
-                (_, true) => {
-                    out.push(' ');
-                    out.push_str(minus);
-                    out.push(' ');
-                    out.push_str(&body);
-                }
-            }
-        }
-        out
+        join_signed(parts, f)
     }
 
     fn atom(&self, v: Var, f: Format) -> String {
@@ -386,4 +346,24 @@ pub fn print_rational(c: &Q, f: Format) -> String {
         }
         _ => format!("{n}/{d}"),
     }
+}
+
+/// Terms joined with their signs at the joints: `a − b + c`, a leading minus on the first.
+fn join_signed(parts: Vec<(bool, String)>, f: Format) -> String {
+    let minus = if f == Format::Unicode { "−" } else { "-" };
+    let mut out = String::new();
+    for (i, (neg, body)) in parts.into_iter().enumerate() {
+        match (i, neg) {
+            (0, false) => {}
+            (0, true) => out.push_str(minus),
+            (_, false) => out.push_str(" + "),
+            (_, true) => {
+                out.push(' ');
+                out.push_str(minus);
+                out.push(' ');
+            }
+        }
+        out.push_str(&body);
+    }
+    out
 }
