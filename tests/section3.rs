@@ -535,3 +535,34 @@ fn without_the_relation_the_steady_motions_are_one_cubic_family() {
         formula(&st.symbols, "-2*(u3 + rho*u1)")
     );
 }
+
+#[test]
+fn a_parameter_named_mu_and_given_values_against_declared_signs() {
+    // The variable of the characteristic polynomial is fresh even when the model has a mu.
+    let spec = SpecBuilder::new("damped")
+        .parameter("m", Sign::Positive)
+        .parameter("mu", Sign::Real)
+        .coordinates(&["x"])
+        .pseudovelocities(&["v"])
+        .kinematics("x", "v")
+        .kinetic_energy("m*dot(x)^2/2")
+        .force("x", "-mu*dot(x)")
+        .build()
+        .expect("spec");
+    let e = derive(&spec).expect("derives");
+    let lin = omni::core::analysis::linearize(&e, "v = 0").expect("steady");
+    assert_eq!(lin.symbols.get(lin.mu.index).name, "mu_1");
+    assert_eq!(lin.conditions, vec![formula(&lin.symbols, "mu")]);
+    // ρ > 0 is declared: ρ = −1 is refused, ρ = 2 is taken.
+    assert!(matches!(
+        steady(eq(), UNKNOWNS, "rho = -1"),
+        Err(AnalysisError::Given(m)) if m.contains("declared sign")
+    ));
+    let st = families("u3 = -rho*u1, rho = 2, sigma = 1/2, Lambda = 1");
+    let c = st.families[1].curve.as_ref().expect("curve");
+    // u₂ = g(ω) with ρ = 2, σ = 1/2, Λ = 1: (2Λσ²/ρ + Λρ)ω² + u₁ω + 4Λσ²/ρ = (9/4)ω² + u₁ω + 1/2.
+    assert_eq!(
+        c.input_value,
+        formula(&st.symbols, "9/4*omega^2 + u1*omega + 1/2")
+    );
+}

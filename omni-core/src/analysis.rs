@@ -205,6 +205,18 @@ fn lienard_chipart(
     (out, violated)
 }
 
+/// Adds a new symbol named `base`, or `base_1`, `base_2`, … when the model already has a
+/// symbol of that name (a parameter called mu must not become the variable of a polynomial).
+pub fn fresh_symbol(symbols: &mut Symbols, base: &str, sign: Sign) -> u32 {
+    let mut name = base.to_string();
+    let mut k = 0;
+    while symbols.index(&name).is_some() {
+        k += 1;
+        name = format!("{base}_{k}");
+    }
+    symbols.add(&name, SymbolKind::Other, sign)
+}
+
 pub(crate) fn identifiers(text: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut cur = String::new();
@@ -236,7 +248,7 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
             symbols.add(&id, SymbolKind::Other, Sign::Real);
         }
     }
-    let mu_index = symbols.add("mu", SymbolKind::Other, Sign::Real);
+    let mu_index = fresh_symbol(&mut symbols, "mu", Sign::Real);
     let mu = symbols.var(mu_index);
     let mut point: Vec<Option<RatFunc>> = vec![None; spec.m()];
     for part in at.split(',').filter(|p| !p.trim().is_empty()) {
@@ -369,7 +381,7 @@ pub fn implied_by(c: &RatFunc, by: &RatFunc, symbols: &Symbols) -> bool {
         return false;
     }
     let mut ext = symbols.clone();
-    let t = ext.add("__slack", SymbolKind::Other, Sign::Positive);
+    let t = fresh_symbol(&mut ext, "slack", Sign::Positive);
     let t = RatFunc::var(ext.var(t));
     for v in num.vars() {
         if v.role == crate::algebra::Role::Sqrt

@@ -234,7 +234,7 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             }
         }
     }
-    let mu_index = symbols.add("mu", SymbolKind::Other, Sign::Real);
+    let mu_index = super::fresh_symbol(&mut symbols, "mu", Sign::Real);
     let mu = symbols.var(mu_index);
     let mut given_subs: Vec<(Var, RatFunc)> = Vec::new();
     for (name, value) in pairs(given).map_err(AnalysisError::Given)? {
@@ -262,6 +262,22 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
         };
         let zero_div = || AnalysisError::Given(format!("`{name} = {value}` divides by zero"));
         let e = e.subs(&earlier).ok_or_else(zero_div)?;
+        let declared = symbols.get(v.index).sign;
+        let wrong = match declared {
+            Sign::Positive => crate::algebra::sign::provably_nonpositive(&e, &symbols),
+            Sign::NonZero => e.is_zero(),
+            Sign::Real => false,
+        };
+        if wrong {
+            return Err(AnalysisError::Given(format!(
+                "`{name} = {value}` contradicts the declared sign of `{name}` ({})",
+                if declared == Sign::Positive {
+                    "positive"
+                } else {
+                    "nonzero"
+                }
+            )));
+        }
         if e.contains(v) || given_subs.iter().any(|(g, _)| *g == v) {
             return Err(AnalysisError::Given(format!(
                 "`{name}` appears on both sides or twice"
@@ -280,6 +296,12 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             .find(|(g, _)| g.index == v.index && v.role != Role::Sqrt)
             .map(|(_, e)| e.clone())
     };
+    // The given relations hold in the written pseudovelocities too (nu3 = Lambda*omega).
+    for x in point.iter_mut() {
+        *x = x
+            .subs(&given_fn)
+            .ok_or_else(|| AnalysisError::Given("a given value divides by zero".into()))?;
+    }
     let eqs: Vec<Poly> = eq
         .rhs
         .iter()
