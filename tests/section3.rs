@@ -566,3 +566,79 @@ fn a_parameter_named_mu_and_given_values_against_declared_signs() {
         formula(&st.symbols, "9/4*omega^2 + u1*omega + 1/2")
     );
 }
+
+#[test]
+fn wheel_inertia_bound_for_every_rho_and_sigma() {
+    // The same bound holds over all (ρ, σ). In L = λ², s = ρ², t = σ² ≥ 0, f is a quadratic in
+    // (s, t) whose s², st, t² coefficients are positive (so f → +∞ along the quadrant) and whose
+    // Hessian determinant is −64L⁶ < 0 (no interior minimum): inf f over the quadrant is on an
+    // edge. On t = 0 f < 0 somewhere iff L < 3/2 − √2 (previous test); on s = 0 iff
+    // 16L² + 10L − 2 < 0 and −128L³ − 156L² − 40L + 4 > 0, a smaller bound (≈ 0.0760). So the
+    // largest L with a solution of eq. (7) is 3/2 − √2 ≈ 0.0858 < 0.15, as printed.
+    use omni::core::algebra::univariate::UPoly;
+    use omni::core::algebra::{Monomial, Poly, Symbols};
+    let st = families("u3 = -rho*u1, u1 = 0");
+    let lin = st.linearize(eq(), &st.families[1]).expect("steady");
+    let sym = |n: &str| st.symbols.var_named(n).expect("symbol");
+    let (omega, lambda, rho, sigma) = (sym("omega"), sym("lambda"), sym("rho"), sym("sigma"));
+    let f = lin.hurwitz[1].numer().coefficient(omega, 2);
+    // (λ, ρ, σ) ↦ (L, s, t) on even exponents.
+    let mut table = Symbols::new();
+    let li = table.add("L", omni::core::algebra::SymbolKind::Other, Sign::Positive);
+    let si = table.add("s", omni::core::algebra::SymbolKind::Other, Sign::Real);
+    let ti = table.add("t", omni::core::algebra::SymbolKind::Other, Sign::Real);
+    let (l, s, t) = (table.var(li), table.var(si), table.var(ti));
+    let halved = Poly::from_terms(
+        f.terms()
+            .iter()
+            .map(|(m, c)| {
+                let e = |v| {
+                    let k = m.exponent(v);
+                    assert!(k % 2 == 0, "even powers only");
+                    k / 2
+                };
+                (
+                    Monomial::from_factors(vec![(l, e(lambda)), (s, e(rho)), (t, e(sigma))]),
+                    c.clone(),
+                )
+            })
+            .collect(),
+    );
+    assert_eq!(halved.degree(s), Some(2));
+    assert_eq!(halved.degree(t), Some(2));
+    let coef = |i: i32, j: i32| halved.coefficient(s, i).coefficient(t, j);
+    let positive = |p: &Poly| provably_positive(&RatFunc::from(p.clone()), &table);
+    assert!(positive(&coef(2, 0)) && positive(&coef(1, 1)) && positive(&coef(0, 2)));
+    assert!(coef(2, 1).is_zero() && coef(1, 2).is_zero() && coef(2, 2).is_zero());
+    let hessian_det = &(&coef(2, 0).scale(&Q::int(4)) * &coef(0, 2)) - &(&coef(1, 1) * &coef(1, 1));
+    assert_eq!(
+        hessian_det,
+        Poly::term(Monomial::var(l, 6), Q::int(-64)),
+        "4·f_ss·f_tt − f_st² (the Hessian determinant)"
+    );
+    // The edge s = 0: f = a t² + b t + c with a, c > 0.
+    let (a, b, c) = (coef(0, 2), coef(0, 1), coef(0, 0));
+    assert!(positive(&a) && positive(&c));
+    let in_l = |p: &Poly| UPoly::from_poly(p, l).expect("a polynomial in L");
+    let disc = in_l(&(&(&b * &b) - &(&a * &c).scale(&Q::int(4))));
+    assert_eq!(
+        disc,
+        UPoly::new([4, -40, -156, -128].iter().map(|&k| Q::int(k)).collect())
+    );
+    assert_eq!(
+        in_l(&b),
+        UPoly::new([-2, 10, 16].iter().map(|&k| Q::int(k)).collect())
+    );
+    // Its positive root is below 3/2 − √2 = 0.0857…: the t = 0 edge decides.
+    let roots: Vec<_> = disc
+        .real_roots()
+        .into_iter()
+        .filter(|r| r.hi > Q::int(0))
+        .collect();
+    assert_eq!(roots.len(), 1);
+    let mut r = roots[0].clone();
+    r.refine(&Q::new(1.into(), 1000.into()));
+    assert!(r.hi < Q::new(857.into(), 10000.into()), "{r}");
+    let (lo, _) = r.enclosure(4);
+    assert_eq!(lo, "0.0760");
+}
