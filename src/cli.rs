@@ -129,6 +129,36 @@ pub fn models_command() -> String {
     o
 }
 
+/// Runs an analysis on each model that MODEL names and renders the results: one JSON value per
+/// model (an array for several), or the text or LaTeX renderings one after another. A failed
+/// analysis is an error naming the model.
+fn per_model<T, E: std::fmt::Display>(
+    model: &str,
+    select: Option<&str>,
+    format: OutputFormat,
+    analyse: impl Fn(&Equations) -> Result<T, E>,
+    json: impl Fn(&Equations, &T) -> serde_json::Value,
+    render: impl Fn(&Equations, &T, OutputFormat) -> String,
+) -> Result<String, CliError> {
+    let eqs = load(model, select)?;
+    let mut out = String::new();
+    let mut json_models = Vec::new();
+    for eq in &eqs {
+        let result = analyse(eq).map_err(|e| CliError {
+            message: format!("error: {}: {e}", eq.spec.name),
+            code: 1,
+        })?;
+        match format {
+            OutputFormat::Json => json_models.push(json(eq, &result)),
+            _ => out.push_str(&render(eq, &result, format)),
+        }
+    }
+    if format == OutputFormat::Json {
+        out = json_output(json_models);
+    }
+    Ok(out)
+}
+
 /// `omni linearize MODEL --at "nu1=0, nu2=v, nu3=0"`: B, det(μA − B), zero roots, Hurwitz
 /// determinants.
 pub fn linearize_command(
@@ -138,29 +168,17 @@ pub fn linearize_command(
     collect: Option<&str>,
     format: OutputFormat,
 ) -> Result<String, CliError> {
-    let eqs = load(model, select)?;
-    let mut out = String::new();
-    let mut json_models = Vec::new();
-    for eq in &eqs {
-        let lin = crate::core::analysis::linearize(eq, at).map_err(|e| CliError {
-            message: format!("error: {}: {e}", eq.spec.name),
-            code: 1,
-        })?;
-        match format {
-            OutputFormat::Json => json_models.push(report::json_linearization(&lin)),
-            OutputFormat::Text => out.push_str(&report::text_linearization(
-                eq,
-                &lin,
-                Format::Unicode,
-                collect,
-            )),
-            OutputFormat::Latex => out.push_str(&report::latex_linearization(eq, &lin, collect)),
-        }
-    }
-    if format == OutputFormat::Json {
-        out = json_output(json_models);
-    }
-    Ok(out)
+    per_model(
+        model,
+        select,
+        format,
+        |eq| crate::core::analysis::linearize(eq, at),
+        |_, lin| report::json_linearization(lin),
+        |eq, lin, f| match f {
+            OutputFormat::Latex => report::latex_linearization(eq, lin, collect),
+            _ => report::text_linearization(eq, lin, Format::Unicode, collect),
+        },
+    )
 }
 
 /// `omni steady MODEL [--unknowns "nu3=Lambda*omega"] [--given "u3=-rho*u1"]`: the families
@@ -173,27 +191,17 @@ pub fn steady_command(
     collect: Option<&str>,
     format: OutputFormat,
 ) -> Result<String, CliError> {
-    let eqs = load(model, select)?;
-    let mut out = String::new();
-    let mut json_models = Vec::new();
-    for eq in &eqs {
-        let st =
-            crate::core::analysis::steady::steady(eq, unknowns, given).map_err(|e| CliError {
-                message: format!("error: {}: {e}", eq.spec.name),
-                code: 1,
-            })?;
-        match format {
-            OutputFormat::Json => json_models.push(report::json_steady(eq, &st)),
-            OutputFormat::Text => {
-                out.push_str(&report::text_steady_in(eq, &st, Format::Unicode, collect))
-            }
-            OutputFormat::Latex => out.push_str(&report::latex_steady(eq, &st, collect)),
-        }
-    }
-    if format == OutputFormat::Json {
-        out = json_output(json_models);
-    }
-    Ok(out)
+    per_model(
+        model,
+        select,
+        format,
+        |eq| crate::core::analysis::steady::steady(eq, unknowns, given),
+        report::json_steady,
+        |eq, st, f| match f {
+            OutputFormat::Latex => report::latex_steady(eq, st, collect),
+            _ => report::text_steady_in(eq, st, Format::Unicode, collect),
+        },
+    )
 }
 
 /// `omni derive`.

@@ -490,11 +490,7 @@ pub fn text_linearization(
     let _ = writeln!(o, "positive factor: {}", p.poly(&lin.positive_factor, f));
     let _ = writeln!(o, "reduced: {}", p.collected(&lin.reduced, lin.mu, f));
     for (k, h) in lin.hurwitz.iter().enumerate() {
-        let shown = match by {
-            Some(x) => collected_in(&p, h, x, f),
-            None => p.print(h, f),
-        };
-        let _ = writeln!(o, "Δ{} = {shown}", k + 1);
+        let _ = writeln!(o, "Δ{} = {}", k + 1, collected_in(&p, h, by, f));
     }
     let _ = writeln!(
         o,
@@ -607,12 +603,12 @@ fn steady_header(eq: &Equations, st: &SteadyMotions, p: &Printer, f: Format) -> 
     o
 }
 
-/// `e` collected in powers of `x` when it is a polynomial, printed as it is otherwise.
-fn collected_in(p: &Printer, e: &RatFunc, x: Var, f: Format) -> String {
-    if e.denom().is_one() && e.numer().contains(x) {
-        p.collected(e.numer(), x, f)
-    } else {
-        p.print(e, f)
+/// `e` collected in powers of `x` when it is a polynomial in it, printed as it is otherwise
+/// (and when there is no `x`).
+fn collected_in(p: &Printer, e: &RatFunc, x: Option<Var>, f: Format) -> String {
+    match x {
+        Some(x) if e.denom().is_one() && e.numer().contains(x) => p.collected(e.numer(), x, f),
+        _ => p.print(e, f),
     }
 }
 
@@ -666,14 +662,14 @@ pub fn text_steady_in(
                 sym(c.input),
                 sym(c.parameter),
                 sym(c.input),
-                collected_in(&p, &c.input_value, c.parameter, f)
+                collected_in(&p, &c.input_value, Some(c.parameter), f)
             );
             for (v, e) in &c.solved {
                 let _ = writeln!(
                     o,
                     "    on it {} = {}",
                     sym(*v),
-                    collected_in(&p, e, c.parameter, f)
+                    collected_in(&p, e, Some(c.parameter), f)
                 );
             }
             let _ = writeln!(o, "    folds where {} = 0", p.poly(&c.fold_equation, f));
@@ -710,11 +706,7 @@ pub fn text_steady_in(
                     );
                 }
                 for (k, h) in lin.hurwitz.iter().enumerate() {
-                    let shown = match by {
-                        Some(x) => collected_in(&p, h, x, f),
-                        None => p.print(h, f),
-                    };
-                    let _ = writeln!(o, "  Δ{} = {shown}", k + 1);
+                    let _ = writeln!(o, "  Δ{} = {}", k + 1, collected_in(&p, h, by, f));
                 }
                 if lin.conditions.is_empty() {
                     let _ = writeln!(o, "  asymptotically stable under the declared signs");
@@ -860,11 +852,12 @@ fn latex_stability(o: &mut String, p: &Printer, lin: &Linearization, by: Option<
         );
     }
     for (k, h) in lin.hurwitz.iter().enumerate() {
-        let shown = match by {
-            Some(x) => collected_in(p, h, x, Format::Latex),
-            None => l(h),
-        };
-        let _ = writeln!(o, "\\Delta_{{{}}} &= {shown} \\\\", k + 1);
+        let _ = writeln!(
+            o,
+            "\\Delta_{{{}}} &= {} \\\\",
+            k + 1,
+            collected_in(p, h, by, Format::Latex)
+        );
     }
     if lin.conditions.is_empty() {
         let _ = writeln!(
@@ -936,14 +929,14 @@ pub fn latex_steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -
                 o,
                 "{} &= {} && \\text{{(the curve)}} \\\\",
                 sym(c.input),
-                collected_in(&p, &c.input_value, c.parameter, Format::Latex)
+                collected_in(&p, &c.input_value, Some(c.parameter), Format::Latex)
             );
             for (v, e) in &c.solved {
                 let _ = writeln!(
                     o,
                     "{} &= {} && \\text{{(on the curve)}} \\\\",
                     sym(*v),
-                    collected_in(&p, e, c.parameter, Format::Latex)
+                    collected_in(&p, e, Some(c.parameter), Format::Latex)
                 );
             }
             for fold in &c.folds {

@@ -382,7 +382,7 @@ pub fn implied_by(c: &RatFunc, by: &RatFunc, symbols: &Symbols) -> bool {
     }
     let mut ext = symbols.clone();
     let t = fresh_symbol(&mut ext, "slack", Sign::Positive);
-    let t = RatFunc::var(ext.var(t));
+    let t = Poly::var(ext.var(t));
     for v in num.vars() {
         if v.role == crate::algebra::Role::Sqrt
             || num.degree(v) != Some(1)
@@ -390,19 +390,15 @@ pub fn implied_by(c: &RatFunc, by: &RatFunc, symbols: &Symbols) -> bool {
         {
             continue;
         }
-        let a = RatFunc::from(num.coefficient(v, 1));
-        if !(provably_positive(&a, symbols) || provably_positive(&-&a, symbols)) {
+        let an = num.coefficient(v, 1);
+        let a = RatFunc::from(an.clone());
+        let a_pos = provably_positive(&a, symbols);
+        if !a_pos && !provably_positive(&-&a, symbols) {
             continue;
         }
         // by = a·v + b = t  ⇒  v = (t − b)/a; c(v)·a^d = Σ c_k (t − b)^k a^{d−k} in polynomials
         // (d = deg_v c), whose sign is that of c(v) times sign(a)^d over c's denominator.
-        let a_pos = provably_positive(&a, symbols);
-        let (Some(an), Some(bn)) = (
-            a.as_poly(),
-            RatFunc::from(num.coefficient(v, 0)).as_poly().cloned(),
-        ) else {
-            continue;
-        };
+        let t_minus_b = &t - &num.coefficient(v, 0);
         let (cn, cd) = (c.numer(), c.denom());
         if cd.contains(v) {
             continue;
@@ -411,12 +407,11 @@ pub fn implied_by(c: &RatFunc, by: &RatFunc, symbols: &Symbols) -> bool {
         if cn.min_degree(v).unwrap_or(0) < 0 {
             continue;
         }
-        let t_minus_b = t.numer() - &bn;
         let mut acc = Poly::zero();
         let mut tb_pow = Poly::one();
         let mut a_pows = vec![Poly::one()];
         for _ in 0..d {
-            let next = a_pows.last().expect("nonempty") * an;
+            let next = a_pows.last().expect("nonempty") * &an;
             a_pows.push(next);
         }
         for k in 0..=d {
@@ -474,6 +469,16 @@ pub enum Limit {
     },
 }
 
+/// The degrees in x of r's numerator and denominator and the ratio of their leading
+/// coefficients: r ~ lead·x^(dn − dd) as x → ∞.
+fn leading_ratio(r: &RatFunc, x: Var) -> (i32, i32, RatFunc) {
+    let (n, d) = (r.numer(), r.denom());
+    let dn = n.degree(x).unwrap_or(0);
+    let dd = d.degree(x).unwrap_or(0);
+    let lead = &RatFunc::from(n.coefficient(x, dn)) / &RatFunc::from(d.coefficient(x, dd));
+    (dn, dd, lead)
+}
+
 /// lim_{x→+∞} r: by the degrees in x of numerator and denominator and the ratio of their
 /// leading coefficients (a symbol with negative powers is read as a Laurent polynomial).
 pub fn limit_at_infinity(r: &RatFunc, x: Var, symbols: &Symbols) -> Limit {
@@ -481,10 +486,7 @@ pub fn limit_at_infinity(r: &RatFunc, x: Var, symbols: &Symbols) -> Limit {
     if r.is_zero() {
         return Limit::Finite(RatFunc::zero());
     }
-    let (n, d) = (r.numer(), r.denom());
-    let dn = n.degree(x).unwrap_or(0);
-    let dd = d.degree(x).unwrap_or(0);
-    let lead = &RatFunc::from(n.coefficient(x, dn)) / &RatFunc::from(d.coefficient(x, dd));
+    let (dn, dd, lead) = leading_ratio(r, x);
     if dn < dd {
         Limit::Finite(RatFunc::zero())
     } else if dn == dd {
@@ -505,9 +507,7 @@ pub fn conditions_at_infinity(conditions: &[RatFunc], x: Var, symbols: &Symbols)
     use crate::algebra::sign::provably_positive;
     let mut out: Vec<RatFunc> = Vec::new();
     for c in conditions {
-        let (n, d) = (c.numer(), c.denom());
-        let lead = &RatFunc::from(n.coefficient(x, n.degree(x).unwrap_or(0)))
-            / &RatFunc::from(d.coefficient(x, d.degree(x).unwrap_or(0)));
+        let (_, _, lead) = leading_ratio(c, x);
         let s = without_positive_factors(&lead, symbols);
         if provably_positive(&s, symbols) || out.contains(&s) {
             continue;

@@ -251,11 +251,10 @@ impl Matrix {
         let c = berkowitz(&m);
         // Σ c_k (D x)^{n−k} / Dⁿ = Σ c_k x^{n−k} / D^k.
         let mut num = Poly::zero();
-        let mut dk = Poly::one();
         let mut dpow = vec![Poly::one()];
-        for _ in 0..n {
-            dk = &dk * &d;
-            dpow.push(dk.clone());
+        for k in 0..n {
+            let next = &dpow[k] * &d;
+            dpow.push(next);
         }
         for (k, ck) in c.iter().enumerate() {
             if ck.is_zero() {

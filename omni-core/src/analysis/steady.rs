@@ -424,6 +424,11 @@ impl Solver<'_> {
         self.unknowns.iter().any(|&u| p.contains(u))
     }
 
+    /// A symbol known to be nonzero: declared so, or a branch condition.
+    fn nonzero_var(v: Var, nonzero: &[Poly]) -> bool {
+        v.role == Role::NonZero || v.role == Role::Sqrt || nonzero.contains(&Poly::var(v))
+    }
+
     fn provably_nonzero(&self, p: &Poly, nonzero: &[Poly]) -> bool {
         if p.is_zero() {
             return false;
@@ -438,11 +443,10 @@ impl Solver<'_> {
         if p.len() == 1 {
             // A monomial: nonzero when each factor is (invertible symbols, nonzero unknowns).
             let (m, _) = &p.terms()[0];
-            return m.factors().iter().all(|&(v, _)| {
-                v.role == Role::NonZero
-                    || v.role == Role::Sqrt
-                    || nonzero.iter().any(|n| *n == Poly::var(v))
-            });
+            return m
+                .factors()
+                .iter()
+                .all(|&(v, _)| Self::nonzero_var(v, nonzero));
         }
         nonzero.iter().any(|n| n == p || *n == -p)
     }
@@ -458,9 +462,8 @@ impl Solver<'_> {
         // Monomial factors in invertible symbols and in unknowns known nonzero.
         let mut strip = Vec::new();
         for v in p.vars() {
-            let known = v.role == Role::NonZero || nonzero.iter().any(|n| *n == Poly::var(v));
             let k = p.min_degree(v).unwrap_or(0);
-            if known && k > 0 {
+            if k > 0 && v.role != Role::Sqrt && Self::nonzero_var(v, nonzero) {
                 strip.push((v, -k));
             }
         }

@@ -143,8 +143,8 @@ impl ModelSpec {
     /// ([`ModelSpec::rescale_rhs`]).
     pub fn rescale(&self, e: &RatFunc) -> RatFunc {
         let s = &self.time_scale;
-        let scaled = s.is_one();
-        if scaled && self.input_inverse.is_empty() {
+        let unit_scale = s.is_one();
+        if unit_scale && self.input_inverse.is_empty() {
             return e.clone();
         }
         e.subs(&|v| {
@@ -156,7 +156,7 @@ impl ModelSpec {
                     return Some(x.clone());
                 }
             }
-            if !scaled && self.is_pseudovelocity_var(v) {
+            if !unit_scale && self.is_pseudovelocity_var(v) {
                 return Some(s * &RatFunc::var(v));
             }
             None
