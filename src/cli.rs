@@ -1,5 +1,6 @@
 //! The `omni` command line: `omni models`, `omni derive MODEL [--model NAME] [--format ...]`.
 
+use crate::core::algebra::limits::{MAX_LITERAL_DIGITS, MAX_NESTING, MAX_SOURCE_BYTES};
 use crate::core::algebra::Format;
 use crate::models;
 use crate::report;
@@ -61,10 +62,8 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
             code: 2,
         });
     }
-    let source = std::fs::read_to_string(path).map_err(|e| CliError {
-        message: format!("error: cannot read `{model}`: {e}"),
-        code: 2,
-    })?;
+    let source = read_source(model, path)?;
+    check_nesting(model, &source)?;
     let file = syn::parse_file(&source).map_err(|e| CliError {
         message: render_syn_error(model, &source, &e),
         code: 1,
@@ -106,6 +105,117 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
         });
     }
     Ok(out)
+}
+
+/// Reads a model file of at most [`MAX_SOURCE_BYTES`] bytes (so `/dev/zero` is refused, not
+/// read without end).
+fn read_source(model: &str, path: &Path) -> Result<String, CliError> {
+    use std::io::Read;
+    let cannot = |e: std::io::Error| CliError {
+        message: format!("error: cannot read `{model}`: {e}"),
+        code: 2,
+    };
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SOURCE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() as u64 > MAX_SOURCE_BYTES {
+        return Err(CliError {
+            message: format!(
+                "error: `{model}` is larger than {} MiB, omni's limit for a model file",
+                MAX_SOURCE_BYTES >> 20
+            ),
+            code: 1,
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| CliError {
+        message: format!(
+            "error: `{model}` is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ),
+        code: 1,
+    })
+}
+
+/// Deepest bracket nesting a model file may have before it is handed to the Rust parser: the
+/// expression limit plus room for the item, attribute and call brackets around an expression.
+pub const MAX_FILE_NESTING: usize = MAX_NESTING + 32;
+
+/// Refuses, before the Rust parser sees it, a file nested deeper than [`MAX_FILE_NESTING`]
+/// brackets (the parser recurses on nesting) or with a numeric literal of more than
+/// [`MAX_LITERAL_DIGITS`] digits (it reads literals in quadratic time), at the offending place.
+/// Comments, string and character literals are skipped.
+fn check_nesting(model: &str, source: &str) -> Result<(), CliError> {
+    let b = source.as_bytes();
+    let (mut depth, mut i) = (0usize, 0usize);
+    let at = |i: usize, what: String| {
+        let line = source[..i].matches('\n').count() + 1;
+        let col = i - source[..i].rfind('\n').map(|k| k + 1).unwrap_or(0) + 1;
+        CliError {
+            message: format!("error: {what}\n  --> {model}:{line}:{col}"),
+            code: 1,
+        }
+    };
+    while i < b.len() {
+        match b[i] {
+            c if c.is_ascii_digit()
+                && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_')) =>
+            {
+                let start = i;
+                while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_' || b[i] == b'.')
+                {
+                    i += 1;
+                }
+                if i - start > MAX_LITERAL_DIGITS + 8 {
+                    return Err(at(
+                        start,
+                        format!(
+                            "a numeric literal of {} characters: omni accepts literals of up to \
+                             {MAX_LITERAL_DIGITS} digits",
+                            i - start
+                        ),
+                    ));
+                }
+                continue;
+            }
+            b'/' if b.get(i + 1) == Some(&b'/') => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b'/' if b.get(i + 1) == Some(&b'*') => {
+                i += 2;
+                while i + 1 < b.len() && !(b[i] == b'*' && b[i + 1] == b'/') {
+                    i += 1;
+                }
+                i += 1;
+            }
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' {
+                    i += if b[i] == b'\\' { 2 } else { 1 };
+                }
+            }
+            b'\'' if b.get(i + 2) == Some(&b'\'') => i += 2,
+            b'(' | b'[' | b'{' => {
+                depth += 1;
+                if depth > MAX_FILE_NESTING {
+                    return Err(at(
+                        i,
+                        format!(
+                            "brackets nested more than {MAX_FILE_NESTING} deep: omni limits \
+                             nesting so that parsing is bounded (expressions: {MAX_NESTING} levels)"
+                        ),
+                    ));
+                }
+            }
+            b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        i += 1;
+    }
+    Ok(())
 }
 
 /// One JSON value per model: the value itself for one model, an array for several.

@@ -66,8 +66,43 @@ enum Command {
     },
 }
 
+/// Stack of the thread that runs a command: parsing recurses on nesting (bounded by omni's
+/// limits), and a large stack keeps every bounded input far from the end of it.
+const STACK_BYTES: usize = 256 << 20;
+
+/// Exit code of an internal error (a panic: a bug in omni), as sysexits' EX_SOFTWARE.
+const EXIT_INTERNAL: i32 = 70;
+
 fn main() {
     let args = Args::parse();
+    // A panic is a bug in omni: report it as an internal error with its message and place,
+    // never as a Rust backtrace.
+    let panic_message = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
+    let slot = panic_message.clone();
+    std::panic::set_hook(Box::new(move |info| {
+        if let Ok(mut m) = slot.lock() {
+            *m = info.to_string();
+        }
+    }));
+    let worker = std::thread::Builder::new()
+        .stack_size(STACK_BYTES)
+        .spawn(move || run(args))
+        .map(|h| h.join());
+    match worker {
+        Ok(Ok(())) => {}
+        Ok(Err(_)) => {
+            let what = panic_message.lock().map(|m| m.clone()).unwrap_or_default();
+            eprintln!("error: internal error in omni (please report it): {what}");
+            std::process::exit(EXIT_INTERNAL);
+        }
+        Err(e) => {
+            eprintln!("error: cannot start the worker thread: {e}");
+            std::process::exit(EXIT_INTERNAL);
+        }
+    }
+}
+
+fn run(args: Args) {
     let result = match args.command.unwrap_or(Command::Derive {
         model: "omniwheel".into(),
         select: None,

@@ -52,11 +52,21 @@ fn sin(index: u32) -> Var {
     }
 }
 
-fn sqrt(n: u32) -> Var {
+/// The atom √p of a prime p.
+fn sqrt(p: u32) -> Var {
+    assert!((2..p).all(|d| p % d != 0), "√ atoms are primes");
     Var {
-        index: n,
+        index: p,
         role: Role::Sqrt,
     }
+}
+
+/// √n of any positive integer, in normal form (a rational times prime atoms).
+fn root(n: i64) -> Poly {
+    sqrt_rational(&q(n, 1))
+        .expect("small radicand")
+        .numer()
+        .clone()
 }
 
 /// The polynomial `v`.
@@ -309,7 +319,6 @@ mod ring {
                     prop_assert!(l < m, "terms not strictly increasing");
                 }
                 last = Some(m);
-                let mut roots = 0;
                 for &(v, e) in m.factors() {
                     prop_assert!(e != 0);
                     match v.role {
@@ -318,12 +327,11 @@ mod ring {
                         Role::NonZero => {}
                     }
                     if v.role == Role::Sqrt {
-                        roots += 1;
+                        // Each √ atom is the root of a prime (several may occur: √2·√3).
                         let n = v.index;
-                        prop_assert!(n >= 2 && (2..n).all(|k| n % (k * k) != 0), "√{} not squarefree", n);
+                        prop_assert!(n >= 2 && (2..n).all(|k| n % k != 0), "√{} not prime", n);
                     }
                 }
-                prop_assert!(roots <= 1);
             }
         }
 
@@ -373,7 +381,7 @@ mod normal_form {
 
     #[test]
     fn square_roots() {
-        let (r2, r3, r6) = (var(sqrt(2)), var(sqrt(3)), var(sqrt(6)));
+        let (r2, r3, r6) = (var(sqrt(2)), var(sqrt(3)), root(6));
         assert_eq!(&r3 * &r3, int(3));
         assert_eq!(&r2 * &r3, r6);
         assert_eq!(&r2 * &r6, &int(2) * &r3);
@@ -405,7 +413,7 @@ mod normal_form {
         assert_eq!(p("sqrt(4)"), RatFunc::int(2));
         assert_eq!(p("sqrt(1)"), RatFunc::one());
         assert_eq!(p("sqrt(3/4)"), rf(&rat(1, 2) * &var(sqrt(3))));
-        assert_eq!(sqrt_rational(&q(8, 1)), Some(rf(&int(2) * &var(sqrt(2)))));
+        assert_eq!(sqrt_rational(&q(8, 1)), Ok(rf(&int(2) * &var(sqrt(2)))));
         assert!((&p("sqrt(12)") - &p("2*sqrt(3)")).is_zero());
     }
 
@@ -459,7 +467,7 @@ mod normal_form {
         assert_eq!(r.numer(), &(&(&x * &x) - &(&x * &var(sqrt(2)))));
         assert_eq!(frac(int(1), var(sqrt(3))), rf(&rat(1, 3) * &var(sqrt(3))));
         // Several radicals: 1/(√2 + √3) = √3 − √2, 1/(1 + √2 + √3) = (2 + √2 − √6)/4.
-        let (r2, r3, r6) = (var(sqrt(2)), var(sqrt(3)), var(sqrt(6)));
+        let (r2, r3, r6) = (var(sqrt(2)), var(sqrt(3)), root(6));
         assert_eq!(frac(int(1), &r2 + &r3), rf(&r3 - &r2));
         let d = &(&int(1) + &r2) + &r3;
         let r = frac(int(1), d.clone());

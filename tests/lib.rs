@@ -6,6 +6,7 @@ mod numeric;
 mod algebra;
 mod cli;
 mod derive;
+mod hostile;
 mod models;
 mod section1;
 mod section2;

@@ -2,11 +2,13 @@
 //! algebraic atoms in normal form, canonical rational functions, matrices, printing and parsing.
 
 pub mod gcd;
+pub mod limits;
 pub mod matrix;
 pub mod modp;
 pub mod parse;
 pub mod poly;
 pub mod print;
+pub mod radical;
 pub mod ratfunc;
 pub mod rational;
 pub mod sign;

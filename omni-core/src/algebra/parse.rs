@@ -13,12 +13,19 @@
 //! `^` binds tighter than unary minus (`-x^2 = -(x^2)`), unlike Rust's `^`. Decimal literals are
 //! read exactly (`0.15 = 3/20`). Calls: `sin(q)`, `cos(q)` of a coordinate or parameter,
 //! `sqrt(r)` of a positive rational constant, `dot(q)` (the velocity q̇) and `ddot(q)`.
+//!
+//! Every input is bounded (see `limits.rs`): nesting depth, literal length, exponents, and the
+//! size of every intermediate result, checked before the work it would take is done.
 
-use super::poly::{Monomial, Poly, Q};
+use super::limits::{
+    MAX_COEFFICIENT_BITS, MAX_DECIMAL_EXPONENT, MAX_DEGREE, MAX_EXPONENT, MAX_LITERAL_DIGITS,
+    MAX_NESTING, MAX_PRODUCTS, MAX_TERMS,
+};
+use super::poly::Q;
 use super::ratfunc::RatFunc;
 use super::var::{Role, SymbolKind, Symbols, Var};
 use num_bigint::BigInt;
-use num_traits::{One, ToPrimitive};
+use proc_macro2::Span;
 use syn::parse::{ParseStream, Parser};
 use syn::{Ident, LitFloat, LitInt, Token};
 
@@ -75,52 +82,222 @@ pub fn parse_str(text: &str, scope: &Scope) -> syn::Result<RatFunc> {
 /// Parses one expression from a token stream, stopping before a token that cannot continue it
 /// (such as `,`).
 pub fn parse_expr(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
-    let mut acc = parse_product(input, scope)?;
+    parse_sum(input, scope, 0)
+}
+
+/// One level deeper, or an error when the expression is nested past [`MAX_NESTING`].
+fn deeper(input: ParseStream, depth: usize) -> syn::Result<usize> {
+    if depth >= MAX_NESTING {
+        return Err(input.error(format!(
+            "expression nested more than {MAX_NESTING} levels deep (parentheses, arguments \
+             and signs); omni's limit keeps parsing bounded"
+        )));
+    }
+    Ok(depth + 1)
+}
+
+fn parse_sum(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
+    let start = input.span();
+    let mut acc = parse_product(input, scope, depth)?;
     loop {
-        if input.peek(Token![+]) {
+        let negate = if input.peek(Token![+]) {
             input.parse::<Token![+]>()?;
-            acc = &acc + &parse_product(input, scope)?;
+            false
         } else if input.peek(Token![-]) {
             input.parse::<Token![-]>()?;
-            acc = &acc - &parse_product(input, scope)?;
+            true
         } else {
             return Ok(acc);
-        }
+        };
+        let t = parse_product(input, scope, depth)?;
+        acc = if negate { &acc - &t } else { &acc + &t };
+        check_size(&acc, start, scope)?;
     }
 }
 
-fn parse_product(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
-    let mut acc = parse_unary(input, scope)?;
+fn parse_product(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
+    let start = input.span();
+    let mut acc = parse_unary(input, scope, depth)?;
     loop {
         if input.peek(Token![*]) {
             input.parse::<Token![*]>()?;
-            acc = &acc * &parse_unary(input, scope)?;
+            let b = parse_unary(input, scope, depth)?;
+            acc = checked_mul(&acc, &b, &mut 0, start, scope)?;
         } else if input.peek(Token![/]) {
             let slash = input.parse::<Token![/]>()?;
             let span = input.span();
-            let d = parse_unary(input, scope)?;
+            let d = parse_unary(input, scope, depth)?;
+            // a/b costs what a·(1/b) costs: bound it the same way.
+            check_work(&acc, &d, 0, start, scope)?;
             acc = acc.checked_div(&d).ok_or_else(|| {
                 syn::Error::new(
                     span.join(slash.span).unwrap_or(span),
                     format!("division by zero in {}", scope.what),
                 )
             })?;
+            check_size(&acc, start, scope)?;
         } else {
             return Ok(acc);
         }
     }
 }
 
-fn parse_unary(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
+fn parse_unary(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
     if input.peek(Token![-]) {
         input.parse::<Token![-]>()?;
-        return Ok(-parse_unary(input, scope)?);
+        let depth = deeper(input, depth)?;
+        return Ok(-parse_unary(input, scope, depth)?);
     }
     if input.peek(Token![+]) {
         input.parse::<Token![+]>()?;
-        return parse_unary(input, scope);
+        let depth = deeper(input, depth)?;
+        return parse_unary(input, scope, depth);
     }
-    parse_power(input, scope)
+    parse_power(input, scope, depth)
+}
+
+/// Terms, greatest |exponent| and greatest coefficient size (bits) of a rational function.
+fn size(r: &RatFunc) -> (usize, i64, u64) {
+    let mut degree = 0i64;
+    let mut bits = 0u64;
+    for p in [r.numer(), r.denom()] {
+        for (m, c) in p.terms() {
+            for &(_, e) in m.factors() {
+                degree = degree.max(i64::from(e).abs());
+            }
+            bits = bits.max(c.numer().bits() + c.denom().bits());
+        }
+    }
+    (r.numer().len() + r.denom().len(), degree, bits)
+}
+
+fn too_large(span: Span, scope: &Scope, what: String) -> syn::Error {
+    syn::Error::new(
+        span,
+        format!(
+            "{} is too large: {what}; omni bounds the input's size",
+            scope.what
+        ),
+    )
+}
+
+/// The result of an operation within the limits, or an error at the operation's start.
+fn check_size(r: &RatFunc, span: Span, scope: &Scope) -> syn::Result<()> {
+    let (terms, degree, bits) = size(r);
+    if terms > MAX_TERMS {
+        return Err(too_large(
+            span,
+            scope,
+            format!("more than {MAX_TERMS} terms"),
+        ));
+    }
+    if degree > MAX_DEGREE {
+        return Err(too_large(
+            span,
+            scope,
+            format!("a degree above {MAX_DEGREE}"),
+        ));
+    }
+    if bits > MAX_COEFFICIENT_BITS {
+        return Err(too_large(
+            span,
+            scope,
+            format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a product whose operands would form more than [`MAX_PRODUCTS`] term products
+/// (`spent` of them already used by the operation it belongs to), or whose degree or
+/// coefficients would pass the limits, before it is formed. Returns the products it will form.
+fn check_work(
+    a: &RatFunc,
+    b: &RatFunc,
+    spent: usize,
+    span: Span,
+    scope: &Scope,
+) -> syn::Result<usize> {
+    let (ta, da, ba) = size(a);
+    let (tb, db, bb) = size(b);
+    let products = ta.saturating_mul(tb);
+    if products.saturating_add(spent) > MAX_PRODUCTS {
+        return Err(too_large(
+            span,
+            scope,
+            format!("a product of {ta} by {tb} terms"),
+        ));
+    }
+    if da + db > MAX_DEGREE {
+        return Err(too_large(
+            span,
+            scope,
+            format!("a degree above {MAX_DEGREE}"),
+        ));
+    }
+    if ba + bb > 2 * MAX_COEFFICIENT_BITS {
+        return Err(too_large(
+            span,
+            scope,
+            format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
+        ));
+    }
+    Ok(products)
+}
+
+/// `a·b` within the limits; `spent` counts the term products of the enclosing operation.
+fn checked_mul(
+    a: &RatFunc,
+    b: &RatFunc,
+    spent: &mut usize,
+    span: Span,
+    scope: &Scope,
+) -> syn::Result<RatFunc> {
+    *spent += check_work(a, b, *spent, span, scope)?;
+    let r = a * b;
+    check_size(&r, span, scope)?;
+    Ok(r)
+}
+
+/// `base^e` by repeated squaring, every step within the limits (so `(x+y+a)^100` and
+/// `sin(q)^1000·…` are refused as soon as a step would pass them, not after).
+fn checked_pow(base: &RatFunc, e: i32, span: Span, scope: &Scope) -> syn::Result<RatFunc> {
+    let b = if e >= 0 {
+        base.clone()
+    } else {
+        base.recip().ok_or_else(|| {
+            syn::Error::new(span, format!("negative power of zero in {}", scope.what))
+        })?
+    };
+    let mut n = e.unsigned_abs();
+    let (_, degree, bits) = size(&b);
+    if degree.saturating_mul(i64::from(n)) > MAX_DEGREE {
+        return Err(too_large(
+            span,
+            scope,
+            format!("a degree above {MAX_DEGREE}"),
+        ));
+    }
+    if bits.saturating_mul(u64::from(n)) > 2 * MAX_COEFFICIENT_BITS {
+        return Err(too_large(
+            span,
+            scope,
+            format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
+        ));
+    }
+    let mut acc = RatFunc::one();
+    let mut sq = b;
+    let mut spent = 0;
+    while n > 0 {
+        if n & 1 == 1 {
+            acc = checked_mul(&acc, &sq, &mut spent, span, scope)?;
+        }
+        n >>= 1;
+        if n > 0 {
+            sq = checked_mul(&sq, &sq, &mut spent, span, scope)?;
+        }
+    }
+    Ok(acc)
 }
 
 fn parse_exponent(input: ParseStream) -> syn::Result<i32> {
@@ -149,21 +326,28 @@ fn parse_exponent(input: ParseStream) -> syn::Result<i32> {
             "an exponent has no type suffix",
         ));
     }
-    let v: i32 = lit
-        .base10_parse()
-        .map_err(|_| syn::Error::new(lit.span(), "exponent too large"))?;
+    let too_large = || {
+        syn::Error::new(
+            lit.span(),
+            format!("exponent `{lit}` is too large: omni accepts exponents up to {MAX_EXPONENT}"),
+        )
+    };
+    let v: u32 = lit.base10_parse().map_err(|_| too_large())?;
+    if v > MAX_EXPONENT {
+        return Err(too_large());
+    }
+    // Within MAX_EXPONENT, so the conversion cannot fail.
+    let v = i32::try_from(v).map_err(|_| too_large())?;
     Ok(if neg { -v } else { v })
 }
 
-fn parse_power(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
+fn parse_power(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
     let start = input.span();
-    let base = parse_atom(input, scope)?;
+    let base = parse_atom(input, scope, depth)?;
     if input.peek(Token![^]) {
         input.parse::<Token![^]>()?;
         let e = parse_exponent(input)?;
-        let r = base.pow(e).ok_or_else(|| {
-            syn::Error::new(start, format!("negative power of zero in {}", scope.what))
-        })?;
+        let r = checked_pow(&base, e, start, scope)?;
         if input.peek(Token![^]) {
             return Err(input.error("chained powers are ambiguous: add parentheses, e.g. (x^2)^3"));
         }
@@ -172,10 +356,28 @@ fn parse_power(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
     Ok(base)
 }
 
-/// Reads a decimal literal exactly.
-fn decimal(text: &str) -> Option<Q> {
+/// Reads a decimal literal exactly; the message says what is wrong with it, quoting `shown`.
+fn decimal(text: &str, shown: &str) -> Result<Q, String> {
     let (mant, exp) = match text.find(['e', 'E']) {
-        Some(k) => (&text[..k], text[k + 1..].parse::<i32>().ok()?),
+        Some(k) => {
+            let e = &text[k + 1..];
+            let e = e.strip_prefix('+').unwrap_or(e);
+            let (neg, digits) = match e.strip_prefix('-') {
+                Some(d) => (true, d),
+                None => (false, e),
+            };
+            let v: u32 = digits
+                .parse()
+                .ok()
+                .filter(|v| *v <= MAX_DECIMAL_EXPONENT)
+                .ok_or_else(|| {
+                    format!(
+                        "the exponent of `{shown}` is too large: omni accepts decimal \
+                         exponents up to {MAX_DECIMAL_EXPONENT}"
+                    )
+                })?;
+            (&text[..k], if neg { -i64::from(v) } else { i64::from(v) })
+        }
         None => (text, 0),
     };
     let (int, frac) = match mant.find('.') {
@@ -183,18 +385,36 @@ fn decimal(text: &str) -> Option<Q> {
         None => (mant, ""),
     };
     let digits = format!("{int}{frac}");
-    let n: BigInt = digits.parse().ok()?;
-    let scale = exp - frac.len() as i32;
+    check_digits(digits.len(), shown)?;
+    let n: BigInt = digits
+        .parse()
+        .map_err(|_| format!("decimal literal `{shown}` could not be read"))?;
+    // |exp| ≤ MAX_DECIMAL_EXPONENT and frac.len() ≤ MAX_LITERAL_DIGITS, so this is small.
+    let scale = exp - frac.len() as i64;
     let ten = Q::from_integer(BigInt::from(10));
-    let f = if scale >= 0 {
-        num_traits::pow(ten, scale as usize)
-    } else {
-        num_traits::pow(ten, (-scale) as usize).recip()
-    };
-    Some(Q::from_integer(n) * f)
+    let f = num_traits::pow(ten, scale.unsigned_abs() as usize);
+    Ok(Q::from_integer(n) * if scale >= 0 { f } else { f.recip() })
 }
 
-fn parse_atom(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
+/// Refuses a literal (quoted as `shown`) of more than [`MAX_LITERAL_DIGITS`] digits.
+fn check_digits(digits: usize, shown: &str) -> Result<(), String> {
+    if digits > MAX_LITERAL_DIGITS {
+        return Err(format!(
+            "the literal `{shown}` has {digits} digits: omni accepts literals of up to \
+             {MAX_LITERAL_DIGITS} digits"
+        ));
+    }
+    Ok(())
+}
+
+fn parse_atom(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
+    // syn reads a literal's value when it is peeked, in time quadratic in its length: measure
+    // the raw token first.
+    if let Some((lit, _)) = input.cursor().literal() {
+        let text = lit.to_string();
+        let digits = text.bytes().filter(u8::is_ascii_digit).count();
+        check_digits(digits, &short(&text)).map_err(|e| syn::Error::new(lit.span(), e))?;
+    }
     if input.peek(LitInt) {
         let lit: LitInt = input.parse()?;
         if !lit.suffix().is_empty() {
@@ -205,6 +425,8 @@ fn parse_atom(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
                 ),
             ));
         }
+        check_digits(lit.base10_digits().len(), &short(&lit.to_string()))
+            .map_err(|e| syn::Error::new(lit.span(), e))?;
         let n: BigInt = lit
             .base10_digits()
             .parse()
@@ -216,14 +438,15 @@ fn parse_atom(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
         if !lit.suffix().is_empty() {
             return Err(syn::Error::new(lit.span(), "a decimal has no type suffix"));
         }
-        let v = decimal(lit.base10_digits())
-            .ok_or_else(|| syn::Error::new(lit.span(), "decimal literal could not be read"))?;
+        let v = decimal(lit.base10_digits(), &short(&lit.to_string()))
+            .map_err(|e| syn::Error::new(lit.span(), e))?;
         return Ok(RatFunc::from(v));
     }
     if input.peek(syn::token::Paren) {
+        let depth = deeper(input, depth)?;
         let content;
         syn::parenthesized!(content in input);
-        let e = parse_expr(&content, scope)?;
+        let e = parse_sum(&content, scope, depth)?;
         if !content.is_empty() {
             return Err(content.error("unexpected token in parentheses"));
         }
@@ -232,9 +455,10 @@ fn parse_atom(input: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
     if input.peek(Ident) {
         let id: Ident = input.parse()?;
         if input.peek(syn::token::Paren) {
+            let depth = deeper(input, depth)?;
             let content;
             syn::parenthesized!(content in input);
-            return call(&id, &content, scope);
+            return call(&id, &content, scope, depth);
         }
         return lookup(&id, scope);
     }
@@ -292,7 +516,7 @@ fn single_ident(content: ParseStream, what: &str) -> syn::Result<Ident> {
     Ok(id)
 }
 
-fn call(f: &Ident, content: ParseStream, scope: &Scope) -> syn::Result<RatFunc> {
+fn call(f: &Ident, content: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
     let name = f.to_string();
     match name.as_str() {
         "sin" | "cos" => {
@@ -345,7 +569,7 @@ fn call(f: &Ident, content: ParseStream, scope: &Scope) -> syn::Result<RatFunc> 
         }
         "sqrt" => {
             let span = content.span();
-            let arg = parse_expr(content, scope)?;
+            let arg = parse_sum(content, scope, depth)?;
             if !content.is_empty() {
                 return Err(content.error("`sqrt` takes one argument"));
             }
@@ -358,8 +582,7 @@ fn call(f: &Ident, content: ParseStream, scope: &Scope) -> syn::Result<RatFunc> 
                         "`sqrt` takes a positive rational constant, e.g. sqrt(3)",
                     )
                 })?;
-            sqrt_rational(&c)
-                .ok_or_else(|| syn::Error::new(span, "the radicand of `sqrt` is too large"))
+            sqrt_rational(&c).map_err(|e| syn::Error::new(span, e.to_string()))
         }
         _ => Err(syn::Error::new(
             f.span(),
@@ -368,24 +591,12 @@ fn call(f: &Ident, content: ParseStream, scope: &Scope) -> syn::Result<RatFunc> 
     }
 }
 
-/// `√c` for a positive rational: `√(p/q) = √(pq)/q`, as a rational multiple of an algebraic atom.
-pub fn sqrt_rational(c: &Q) -> Option<RatFunc> {
-    let n = c.numer() * c.denom();
-    let n = n.to_u64()?;
-    if n > u32::MAX as u64 {
-        return None;
+pub use super::radical::sqrt_rational;
+
+/// A literal as quoted in a message: at most 40 characters, the middle elided.
+fn short(text: &str) -> String {
+    if text.len() <= 40 {
+        return text.to_string();
     }
-    let scale = Q::new(BigInt::one(), c.denom().clone());
-    let m = Monomial::var(
-        Var {
-            index: n as u32,
-            role: Role::Sqrt,
-        },
-        1,
-    );
-    // Reduction inside `Poly::term` extracts the square part (√12 = 2√3) and resolves √1 = 1.
-    if n == 0 {
-        return Some(RatFunc::zero());
-    }
-    Some(RatFunc::from(Poly::term(m, scale)))
+    format!("{}…{}", &text[..20], &text[text.len() - 10..])
 }

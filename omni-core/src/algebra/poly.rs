@@ -25,7 +25,11 @@ type Factors = Vec<(Var, i32)>;
 ///
 /// Invariant: sorted by variable, strictly increasing, no zero exponents; negative exponents only
 /// on `NonZero` variables (and transiently on `Sqrt`, removed by reduction); `Sin` and `Sqrt`
-/// exponents in a reduced monomial are 1, and at most one `Sqrt` atom occurs.
+/// exponents in a reduced monomial are 1. A `Sqrt` atom is the square root of a prime (see
+/// `radical.rs`), so a monomial may hold several (√2·√3 is printed √6).
+///
+/// Exponents are `i32` and every sum of exponents is checked: inputs are bounded by the parser's
+/// limits (`limits.rs`), so an overflow is a bug and panics rather than wraps.
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
 pub struct Monomial(Vec<(Var, i32)>);
 
@@ -50,7 +54,7 @@ impl Monomial {
         let mut out: Vec<(Var, i32)> = Vec::with_capacity(f.len());
         for (v, e) in f {
             match out.last_mut() {
-                Some((w, ee)) if *w == v => *ee += e,
+                Some((w, ee)) if *w == v => *ee = add_exponents(*ee, e),
                 _ => out.push((v, e)),
             }
         }
@@ -83,8 +87,11 @@ impl Monomial {
     }
 
     /// Sum of the exponents.
+    ///
+    /// # Panics
+    /// If the sum overflows `i32` (impossible within the parser's limits).
     pub fn total_degree(&self) -> i32 {
-        self.0.iter().map(|x| x.1).sum()
+        self.0.iter().fold(0, |acc, x| add_exponents(acc, x.1))
     }
 
     /// The product of two monomials (not reduced).
@@ -103,7 +110,7 @@ impl Monomial {
                     j += 1;
                 }
                 std::cmp::Ordering::Equal => {
-                    let e = a[i].1 + b[j].1;
+                    let e = add_exponents(a[i].1, b[j].1);
                     if e != 0 {
                         out.push((a[i].0, e));
                     }
@@ -128,22 +135,20 @@ impl Monomial {
     }
 
     fn needs_reduction(&self) -> bool {
-        let mut sqrts = 0;
-        for &(v, e) in &self.0 {
-            match v.role {
-                Role::Sin if e != 1 => return true,
-                Role::Sqrt => {
-                    // √n is kept only for squarefree n ≥ 2 (√12 = 2√3, √1 = 1).
-                    if e != 1 || v.index < 2 || split_square(v.index as u64).0 != 1 {
-                        return true;
-                    }
-                    sqrts += 1;
-                }
-                _ => {}
-            }
-        }
-        sqrts > 1
+        self.0
+            .iter()
+            .any(|&(v, e)| matches!(v.role, Role::Sin | Role::Sqrt) && e != 1)
     }
+}
+
+/// `a + b` for exponents.
+///
+/// # Panics
+/// On overflow: exponents entering the algebra are bounded by the parser's limits, and no
+/// derivation multiplies them past `i32`, so an overflow is a bug in omni, never wrapped.
+pub(crate) fn add_exponents(a: i32, b: i32) -> i32 {
+    a.checked_add(b)
+        .unwrap_or_else(|| panic!("exponent overflow: {a} + {b} does not fit i32"))
 }
 
 /// A polynomial: Σ c_m m over monomials m, coefficients in ℚ.
@@ -156,66 +161,32 @@ pub struct Poly {
     terms: Vec<(Monomial, Q)>,
 }
 
-/// The squarefree part and square root of the square part: n = s² r, r squarefree.
-fn split_square(mut n: u64) -> (u64, u64) {
-    let (mut s, mut r) = (1u64, 1u64);
-    let mut p = 2u64;
-    while p * p <= n {
-        let mut k = 0;
-        while n % p == 0 {
-            n /= p;
-            k += 1;
-        }
-        s *= p.pow(k / 2);
-        if k % 2 == 1 {
-            r *= p;
-        }
-        p += 1;
-    }
-    (s, r * n)
-}
-
 /// Pushes the reduced expansion of `c·m` onto `out`.
 fn reduce_into(m: Monomial, c: Q, out: &mut Vec<(Monomial, Q)>) {
     if !m.needs_reduction() {
         out.push((m, c));
         return;
     }
-    // Algebraic constants first: ∏ √n_i^e_i = (rational) · √r.
+    // Algebraic constants first: (√p)^e = p^(e div 2) · (√p)^(e mod 2) for a prime p.
     let mut c = c;
-    let mut rad: u64 = 1;
     let mut rest: Vec<(Var, i32)> = Vec::with_capacity(m.0.len());
     let mut sin_hit: Option<(Var, i32)> = None;
     for &(v, e) in &m.0 {
         match v.role {
             Role::Sqrt => {
-                let n = BigInt::from(v.index);
                 let half = e.div_euclid(2);
-                let n_q = Q::from_integer(n);
+                let p = Q::from_integer(BigInt::from(v.index));
                 if half >= 0 {
-                    c *= num_traits::pow(n_q, half as usize);
+                    c *= num_traits::pow(p, half.unsigned_abs() as usize);
                 } else {
-                    c /= num_traits::pow(n_q, (-half) as usize);
+                    c /= num_traits::pow(p, half.unsigned_abs() as usize);
                 }
                 if e.rem_euclid(2) == 1 {
-                    rad *= v.index as u64;
+                    rest.push((v, 1));
                 }
             }
             Role::Sin if e >= 2 && sin_hit.is_none() => sin_hit = Some((v, e)),
             _ => rest.push((v, e)),
-        }
-    }
-    if rad > 1 {
-        let (s, r) = split_square(rad);
-        c *= Q::from_integer(BigInt::from(s));
-        if r > 1 {
-            rest.push((
-                Var {
-                    index: r as u32,
-                    role: Role::Sqrt,
-                },
-                1,
-            ));
         }
     }
     match sin_hit {
@@ -474,7 +445,7 @@ impl Poly {
             let e = m.exponent(v);
             if e != 0 {
                 out.push((
-                    m.with_exponent(v, e - 1),
+                    m.with_exponent(v, add_exponents(e, -1)),
                     c * Q::from_integer(BigInt::from(e)),
                 ));
             }
@@ -492,7 +463,7 @@ impl Poly {
                     continue;
                 }
                 let ce = c * Q::from_integer(BigInt::from(e));
-                let lowered = m.with_exponent(v, e - 1);
+                let lowered = m.with_exponent(v, add_exponents(e, -1));
                 match v.role {
                     Role::Real | Role::NonZero => out.push((lowered, ce)),
                     Role::Cos => {
@@ -694,7 +665,7 @@ impl std::fmt::Debug for Poly {
 impl Poly {
     /// A conjugate factor that removes one algebraic generator from `self`: for `sin q`, the
     /// image under sin q ↦ −sin q; for square roots, the image under the automorphism √p ↦ −√p
-    /// of the smallest prime p in a radicand (it flips every √r with p | r). The product
+    /// of the smallest prime atom √p. The product
     /// `self · conjugate` is invariant, so it no longer involves that generator. `None` when
     /// `self` has no algebraic atom.
     pub fn rationalizing_conjugate(&self) -> Option<Poly> {
@@ -706,16 +677,8 @@ impl Poly {
         if let Some(&s) = atoms.iter().find(|v| v.role == Role::Sin) {
             return Some(self.flip(|m| m.exponent(s) % 2 != 0));
         }
-        let prime = atoms
-            .iter()
-            .filter(|v| v.role == Role::Sqrt)
-            .map(|v| smallest_prime_factor(v.index as u64))
-            .min()?;
-        Some(self.flip(|m| {
-            m.factors()
-                .iter()
-                .any(|&(v, e)| v.role == Role::Sqrt && e % 2 != 0 && (v.index as u64) % prime == 0)
-        }))
+        let root = atoms.iter().copied().find(|v| v.role == Role::Sqrt)?;
+        Some(self.flip(|m| m.exponent(root) % 2 != 0))
     }
 
     /// Negates the terms whose monomial satisfies the predicate.
@@ -728,17 +691,6 @@ impl Poly {
                 .collect(),
         }
     }
-}
-
-fn smallest_prime_factor(n: u64) -> u64 {
-    let mut p = 2;
-    while p * p <= n {
-        if n % p == 0 {
-            return p;
-        }
-        p += 1;
-    }
-    n
 }
 
 impl From<Q> for Poly {

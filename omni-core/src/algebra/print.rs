@@ -5,7 +5,7 @@
 use super::poly::{Monomial, Poly, Q};
 use super::ratfunc::RatFunc;
 use super::var::{Role, Symbols, Var};
-use num_bigint::BigInt;
+use num_bigint::{BigInt, BigUint};
 use num_traits::{One, Signed};
 
 /// The three printed forms.
@@ -201,11 +201,22 @@ impl<'a> Printer<'a> {
                     Format::Latex => format!("\\{fun}{{{}}}", s.latex),
                 }
             }
-            Role::Sqrt => match f {
-                Format::Unicode => format!("√{}", v.index),
-                Format::Ascii => format!("sqrt({})", v.index),
-                Format::Latex => format!("\\sqrt{{{}}}", v.index),
-            },
+            Role::Sqrt => root(&BigUint::from(v.index), f),
+        }
+    }
+
+    /// A factor of a printed monomial: a power of a variable, or the product of its √ atoms.
+    fn factor(&self, x: &Factor, f: Format) -> String {
+        match x {
+            Factor::Power(v, e) => self.power(*v, *e, f),
+            Factor::Root(n) => root(n, f),
+        }
+    }
+
+    fn factor_atom(&self, x: &Factor, f: Format) -> String {
+        match x {
+            Factor::Power(v, _) => self.atom(*v, f),
+            Factor::Root(n) => root(n, f),
         }
     }
 
@@ -248,9 +259,9 @@ impl<'a> Printer<'a> {
                 if m.is_one() || !cn.is_one() {
                     pieces.push((cn.to_string(), false));
                 }
-                for &(v, e) in m.factors() {
-                    let multi = !is_single_glyph(&self.atom(v, f));
-                    pieces.push((self.power(v, e, f), multi));
+                for x in factors(m) {
+                    let multi = !is_single_glyph(&self.factor_atom(&x, f));
+                    pieces.push((self.factor(&x, f), multi));
                 }
                 let mut s = String::new();
                 for (i, (p, multi)) in pieces.iter().enumerate() {
@@ -274,11 +285,10 @@ impl<'a> Printer<'a> {
                 if !cd.is_one() {
                     den.push(cd.to_string());
                 }
-                for &(v, e) in m.factors() {
-                    if e > 0 {
-                        num.push(self.power(v, e, f));
-                    } else {
-                        den.push(self.power(v, -e, f));
+                for x in factors(m) {
+                    match x {
+                        Factor::Power(v, e) if e < 0 => den.push(self.power(v, -e, f)),
+                        x => num.push(self.factor(&x, f)),
                     }
                 }
                 let n = if num.is_empty() {
@@ -294,8 +304,8 @@ impl<'a> Printer<'a> {
             }
             Format::Latex => {
                 let mut parts: Vec<String> = Vec::new();
-                for &(v, e) in m.factors() {
-                    parts.push(self.power(v, e, f));
+                for x in factors(m) {
+                    parts.push(self.factor(&x, f));
                 }
                 let body = parts.join(" ");
                 if cd.is_one() {
@@ -313,6 +323,47 @@ impl<'a> Printer<'a> {
                 }
             }
         }
+    }
+}
+
+/// A printed factor of a monomial.
+enum Factor {
+    /// `v^e`.
+    Power(Var, i32),
+    /// The product of the monomial's √ atoms, `√n` with n square-free.
+    Root(BigUint),
+}
+
+/// The factors of a monomial in canonical order, its √ atoms (primes, exponent 1 in normal form)
+/// merged into one `√n` at the place of the first: √2·√3·x prints as √6·x.
+fn factors(m: &Monomial) -> Vec<Factor> {
+    let mut out: Vec<Factor> = Vec::with_capacity(m.factors().len());
+    let mut at: Option<usize> = None;
+    for &(v, e) in m.factors() {
+        if v.role != Role::Sqrt || e != 1 {
+            out.push(Factor::Power(v, e));
+            continue;
+        }
+        match at {
+            Some(k) => {
+                if let Factor::Root(n) = &mut out[k] {
+                    *n *= v.index;
+                }
+            }
+            None => {
+                at = Some(out.len());
+                out.push(Factor::Root(BigUint::from(v.index)));
+            }
+        }
+    }
+    out
+}
+
+fn root(n: &BigUint, f: Format) -> String {
+    match f {
+        Format::Unicode => format!("√{n}"),
+        Format::Ascii => format!("sqrt({n})"),
+        Format::Latex => format!("\\sqrt{{{n}}}"),
     }
 }
 

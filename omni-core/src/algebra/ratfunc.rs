@@ -211,15 +211,13 @@ impl RatFunc {
 
     /// `self^n` for an integer `n` (`None` for a negative power of zero).
     pub fn pow(&self, n: i32) -> Option<RatFunc> {
-        if n >= 0 {
-            // Powers of coprime parts stay coprime, but atoms may need reduction: renormalize.
-            if self.den.is_one() {
-                return Some(RatFunc::from(self.num.pow(n as u32)));
-            }
-            Some(RatFunc::new(self.num.pow(n as u32), self.den.pow(n as u32)))
-        } else {
-            self.recip().and_then(|r| r.pow(-n))
+        let base = if n >= 0 { self.clone() } else { self.recip()? };
+        let k = n.unsigned_abs();
+        // Powers of coprime parts stay coprime, but atoms may need reduction: renormalize.
+        if base.den.is_one() {
+            return Some(RatFunc::from(base.num.pow(k)));
         }
+        Some(RatFunc::new(base.num.pow(k), base.den.pow(k)))
     }
 
     /// Multiplies by a rational constant.

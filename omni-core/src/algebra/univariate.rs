@@ -4,8 +4,8 @@
 //! a threshold such as 3/2 − √2 comes out exact.
 
 use super::matrix::Matrix;
-use super::parse::sqrt_rational;
 use super::poly::{Monomial, Poly, Q};
+use super::radical::sqrt_rational;
 use super::ratfunc::RatFunc;
 use super::var::Var;
 use num_traits::{One, Zero};
@@ -438,7 +438,7 @@ impl RealAlgebraic {
         let disc = &(b * b) - &(&Q::int(4) * &(a * c));
         let two_a = a * &Q::int(2);
         let centre = -&(b / &two_a);
-        let half = sqrt_rational(&(&disc / &(&two_a * &two_a)))?;
+        let half = sqrt_rational(&(&disc / &(&two_a * &two_a))).ok()?;
         // The root lies above the centre unless it is in (lo, centre].
         let below = self.lo < centre && factor.count_roots(&self.lo, &centre) == 1;
         let root = if !below {

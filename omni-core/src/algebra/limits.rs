@@ -1,0 +1,36 @@
+//! Resource limits on the input of the expression parser.
+//!
+//! A model description is small: a few dozen symbols, terms of low degree. These bounds are far
+//! above any real model, and they make every input end quickly: a hostile or mistyped expression
+//! (`x^2147483647`, `1e999999999`, ten thousand nested parentheses, `(x+y+a)^100`) is refused
+//! with an error naming the bound, before any work of the size it asks for. Past the parser,
+//! exponent arithmetic is checked (an overflow panics, it never wraps), which the bounds here
+//! make unreachable.
+
+/// Nesting depth of an expression: parentheses, function arguments and unary signs.
+pub const MAX_NESTING: usize = 128;
+
+/// Digits in one numeric literal (integer or decimal mantissa).
+pub const MAX_LITERAL_DIGITS: usize = 1000;
+
+/// Absolute value of the exponent of a decimal literal (`1e300`).
+pub const MAX_DECIMAL_EXPONENT: u32 = 1000;
+
+/// Absolute value of an integer exponent (`x^n`).
+pub const MAX_EXPONENT: u32 = 100;
+
+/// Degree of any variable in an intermediate result of the parser (`(x^100)^100` is refused).
+pub const MAX_DEGREE: i64 = 1000;
+
+/// Terms in an intermediate result of the parser (numerator and denominator together).
+pub const MAX_TERMS: usize = 10_000;
+
+/// Term products one multiplication, division or power of the parser may form in all.
+pub const MAX_PRODUCTS: usize = 100_000;
+
+/// Bits of the largest coefficient in an intermediate result of the parser (numerator and
+/// denominator together; about 20 000 decimal digits).
+pub const MAX_COEFFICIENT_BITS: u64 = 1 << 16;
+
+/// Bytes of a model file read by the command line, and of an attribute's source text.
+pub const MAX_SOURCE_BYTES: u64 = 4 << 20;

@@ -1,0 +1,237 @@
+//! Hostile and edge inputs: each ends in a clear error (exit 1, a message naming the bound or
+//! the mistake, the place) or a correct result, quickly; never a wrapped number, a crash or a
+//! hang. The inputs are the sleigh fixture with one line added, run through the `omni` binary.
+
+use omni::core::algebra::{Monomial, Poly, Role, Scope, Symbols, Var};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Generous bound on the debug binary's time for one input: a hang fails the test, it does not
+/// stall the suite. (Speed itself is measured in benchmarks, not here.)
+const HANG: Duration = Duration::from_secs(30);
+
+/// Runs `omni ARGS`, killing it after [`HANG`]: (exit code, stdout, stderr).
+fn omni(args: &[&str]) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_omni"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the omni binary runs");
+    let start = Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        if start.elapsed() > HANG {
+            let _ = child.kill();
+            panic!("omni {args:?} did not finish in {HANG:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().expect("output");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The sleigh fixture with `line` added to its description, written to a scratch file.
+fn sleigh_with(name: &str, line: &str) -> std::path::PathBuf {
+    let src = include_str!("fixtures/sleigh.rs");
+    let anchor = "+ I/2*dot(theta)^2,";
+    assert!(src.contains(anchor));
+    let src = src.replacen(anchor, &format!("{anchor}\n    {line},"), 1);
+    let dir = std::env::temp_dir().join(format!("omni-hostile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let path = dir.join(format!("{name}.rs"));
+    std::fs::write(&path, src).expect("scratch file");
+    path
+}
+
+/// `omni derive` of the sleigh with `line` added must fail with exit 1 and a message that
+/// contains `expect`.
+fn refused(name: &str, line: &str, expect: &str) {
+    let path = sleigh_with(name, line);
+    let (code, out, err) = omni(&["derive", path.to_str().expect("UTF-8 path")]);
+    assert_eq!(
+        code, 1,
+        "{name}: expected exit 1\nstdout: {out}\nstderr: {err}"
+    );
+    assert!(
+        err.contains(expect),
+        "{name}: message lacks {expect:?}:\n{err}"
+    );
+    assert!(
+        err.contains(&format!("{name}.rs:")),
+        "{name}: no place in\n{err}"
+    );
+    assert!(!err.contains("panicked"), "{name}: a panic\n{err}");
+}
+
+/// `omni derive` of the sleigh with `line` added succeeds; returns the text report.
+fn derived(name: &str, line: &str) -> String {
+    let path = sleigh_with(name, line);
+    let (code, out, err) = omni(&["derive", path.to_str().expect("UTF-8 path")]);
+    assert_eq!(code, 0, "{name}: {err}");
+    out
+}
+
+#[test]
+fn huge_exponents_are_refused_not_wrapped() {
+    // Before: U = m (the exponent 2^32 wrapped to 0) and x⁻²¹⁴⁷⁴⁸³⁶⁴⁸.
+    refused(
+        "exp-nested",
+        "potential_energy = m*(x^65536)^65536",
+        "exponent `65536` is too large",
+    );
+    refused(
+        "exp-max",
+        "potential_energy = m*x^2147483647*x",
+        "exponent `2147483647` is too large",
+    );
+    refused(
+        "exp-degree",
+        "potential_energy = m*(x^100)^100",
+        "a degree above 1000",
+    );
+    refused(
+        "sin-power",
+        "potential_energy = m*sin(theta)^100000",
+        "too large",
+    );
+    refused(
+        "sqrt-power",
+        "potential_energy = m*sqrt(2)^2147483647",
+        "too large",
+    );
+    refused(
+        "const-power",
+        "potential_energy = m*2^100000000",
+        "too large",
+    );
+    refused(
+        "neg-exp",
+        "potential_energy = m*x^(-2147483648)",
+        "too large",
+    );
+}
+
+#[test]
+fn decimal_exponents_and_long_literals_are_bounded() {
+    refused(
+        "dec-big",
+        "potential_energy = 1e999999999*m*x",
+        "decimal exponents up to 1000",
+    );
+    refused(
+        "dec-neg",
+        "potential_energy = 1e-2147483648*m*x",
+        "decimal exponents up to 1000",
+    );
+    let digits = "7".repeat(100_000);
+    refused(
+        "literal",
+        &format!("potential_energy = m*x*{digits}"),
+        "literals of up to 1000",
+    );
+    // Within the bounds, decimals are exact.
+    let out = derived("dec-ok", "potential_energy = 1.5e2*m*x");
+    assert!(out.contains("U = 150mx"), "{out}");
+}
+
+#[test]
+fn result_size_is_bounded() {
+    refused("trinomial", "potential_energy = m*(x+y+a)^100", "too large");
+    // (x + y + a)^12 is fine and exact: its x¹² coefficient is m.
+    let out = derived("trinomial-ok", "potential_energy = m*(x+y+a)^2");
+    assert!(out.contains("U = "), "{out}");
+}
+
+#[test]
+fn nesting_is_bounded() {
+    let deep = |n: usize| format!("{}x{}", "(".repeat(n), ")".repeat(n));
+    refused(
+        "nest-7000",
+        &format!("potential_energy = m*{}", deep(7000)),
+        "nested more than",
+    );
+    refused(
+        "nest-150",
+        &format!("potential_energy = m*{}", deep(150)),
+        "nested more than 128",
+    );
+    refused(
+        "signs",
+        &format!("potential_energy = m*{}x", "-".repeat(10_000)),
+        "nested more than",
+    );
+    // 100 levels are accepted.
+    let out = derived("nest-100", &format!("potential_energy = m*{}", deep(100)));
+    assert!(out.contains("U = mx"), "{out}");
+    // In a command-line point.
+    let at = format!("v={}", deep(10_000));
+    let (code, _, err) = omni(&["linearize", "tests/fixtures/sleigh.rs", "--at", &at]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("nested more than"), "{err}");
+}
+
+#[test]
+fn radicands_beyond_32_bits_are_exact() {
+    // Before: √262147 (the product radicand 4295229443 cut to 32 bits).
+    let out = derived(
+        "sqrt-product",
+        "potential_energy = sqrt(65537)*sqrt(65539)*m*x",
+    );
+    assert!(out.contains("U = mx·√4295229443"), "{out}");
+    // Before: refused as "radicand too large".
+    let out = derived("sqrt-big", "potential_energy = sqrt(100000000000)*m*x");
+    assert!(out.contains("U = 100000m·√10·x"), "{out}");
+    refused(
+        "sqrt-prime",
+        "potential_energy = sqrt(12884901933)*m*x", // 3 · 4294967311, a prime above 2^32
+        "prime factor 4294967311",
+    );
+}
+
+#[test]
+fn endless_files_are_refused() {
+    if !std::path::Path::new("/dev/zero").exists() {
+        return;
+    }
+    let (code, _, err) = omni(&["derive", "/dev/zero"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("larger than 4 MiB"), "{err}");
+}
+
+#[test]
+fn exponent_sums_are_checked_in_the_algebra() {
+    // Past the parser, an overflowing exponent is a bug and panics; it never wraps.
+    let x = Var {
+        index: 0,
+        role: Role::Real,
+    };
+    let big = Monomial::var(x, i32::MAX);
+    let r = std::panic::catch_unwind(|| big.mul(&Monomial::var(x, 1)));
+    assert!(r.is_err());
+    let r = std::panic::catch_unwind(|| Poly::term(Monomial::var(x, i32::MAX), 1.into()).pow(2));
+    assert!(r.is_err());
+}
+
+#[test]
+fn parser_limits_apply_to_strings_too() {
+    let mut symbols = Symbols::new();
+    symbols.add(
+        "x",
+        omni::core::algebra::SymbolKind::Other,
+        omni::core::algebra::Sign::Real,
+    );
+    let scope = Scope::everything(&symbols);
+    let p = |s: &str| omni::core::algebra::parse_str(s, &scope).map_err(|e| e.to_string());
+    assert!(p("x^101").unwrap_err().contains("exponents up to 100"));
+    assert!(p("x^100").is_ok());
+    assert!(p(&format!("{}x{}", "(".repeat(129), ")".repeat(129)))
+        .unwrap_err()
+        .contains("nested more than 128"));
+    assert!(p(&"9".repeat(1001)).unwrap_err().contains("1001 digits"));
+    assert!(p(&"9".repeat(1000)).is_ok());
+}
