@@ -249,27 +249,24 @@ pub fn text(eq: &Equations) -> String {
     }
     let c = &eq.constraints;
     let _ = writeln!(o, "\nconstraints:");
+    let form = form_letter(spec);
+    let names: Vec<String> = (0..c.forms.len())
+        .map(|j| format!("{form}{}", subscript(j + 1)))
+        .collect();
     for (j, f) in c.forms.iter().enumerate() {
-        let _ = writeln!(o, "  ω{} = {}", subscript(j + 1), form_text(spec, &p, f));
+        let _ = writeln!(o, "  {} = {}", names[j], form_text(spec, &p, f));
     }
     for ic in &c.integrable {
-        let combo: Vec<String> = ic
+        let terms: Vec<(&RatFunc, &str)> = ic
             .coefficients
             .iter()
-            .enumerate()
-            .filter(|(_, x)| !x.is_zero())
-            .map(|(j, x)| {
-                if x.is_one() {
-                    format!("ω{}", subscript(j + 1))
-                } else {
-                    format!("({})ω{}", u(x), subscript(j + 1))
-                }
-            })
+            .zip(&names)
+            .map(|(x, n)| (x, n.as_str()))
             .collect();
         let _ = writeln!(
             o,
             "  integrable: {} = {}",
-            combo.join(" + "),
+            p.combination(&terms, Format::Unicode),
             form_text(spec, &p, &ic.form)
         );
         if let Some(phi) = &ic.integral {
@@ -288,26 +285,24 @@ pub fn text(eq: &Equations) -> String {
     o
 }
 
+/// The letter that names the constraint forms: ω unless a symbol of the model is displayed
+/// with it (a pseudovelocity ω), then the first free one of ϖ, η, ζ.
+fn form_letter(spec: &ModelSpec) -> &'static str {
+    ["ω", "ϖ", "η", "ζ", "κ"]
+        .into_iter()
+        .find(|l| spec.symbols.iter().all(|(_, s)| !s.unicode.starts_with(l)))
+        .unwrap_or("ω")
+}
+
 fn form_text(spec: &ModelSpec, p: &Printer, f: &[RatFunc]) -> String {
-    let parts: Vec<String> = f
+    let names: Vec<String> = spec
+        .coordinates
         .iter()
-        .enumerate()
-        .filter(|(_, e)| !e.is_zero())
-        .map(|(i, e)| {
-            let q = &spec.symbols.get(spec.coordinates[i]).unicode;
-            if e.is_one() {
-                format!("d{q}")
-            } else if (-e).is_one() {
-                format!("−d{q}")
-            } else {
-                format!("({})d{q}", p.print(e, Format::Unicode))
-            }
-        })
+        .map(|&i| format!("d{}", spec.symbols.get(i).unicode))
         .collect();
-    if parts.is_empty() {
-        "0".into()
-    } else {
-        parts.join(" + ")
+    let terms: Vec<(&RatFunc, &str)> = f.iter().zip(&names).map(|(e, n)| (e, n.as_str())).collect();
+    {
+        p.combination(&terms, Format::Unicode)
     }
 }
 

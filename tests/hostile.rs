@@ -235,3 +235,76 @@ fn parser_limits_apply_to_strings_too() {
     assert!(p(&"9".repeat(1001)).unwrap_err().contains("1001 digits"));
     assert!(p(&"9".repeat(1000)).is_ok());
 }
+
+#[test]
+fn errors_point_at_the_mistake() {
+    // A dangling operator: at the `+`, not at 1:1.
+    let path = sleigh_with("dangle", "potential_energy = m*x +");
+    let (code, _, err) = omni(&["derive", path.to_str().expect("UTF-8")]);
+    assert_eq!(code, 1);
+    assert!(err.contains("unexpected end after `+`"), "{err}");
+    assert!(err.contains("dangle.rs:15:"), "{err}");
+    // A pseudovelocity in the potential energy: no hint about the kinetic energy.
+    let path = sleigh_with("potv", "potential_energy = m*v");
+    let (_, _, err) = omni(&["derive", path.to_str().expect("UTF-8")]);
+    assert!(err.contains("`v` is a pseudovelocity and cannot appear in the potential energy"));
+    assert!(!err.contains("kinetic energy"), "{err}");
+}
+
+#[test]
+fn one_mistake_is_one_error() {
+    let src = include_str!("fixtures/sleigh.rs");
+    let dir = std::env::temp_dir().join(format!("omni-hostile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let run = |name: &str, text: String| {
+        let path = dir.join(format!("{name}.rs"));
+        std::fs::write(&path, text).expect("scratch file");
+        omni(&["derive", path.to_str().expect("UTF-8")])
+    };
+    // A missing comma between attributes: one error, at the next attribute.
+    let (code, _, err) = run(
+        "comma",
+        src.replace("name = \"sleigh\",", "name = \"sleigh\""),
+    );
+    assert_eq!(code, 1);
+    assert_eq!(err.matches("error:").count(), 1, "{err}");
+    assert!(
+        err.contains("expected `,` between model attributes"),
+        "{err}"
+    );
+    assert!(err.contains("comma.rs:10:5"), "{err}");
+    // A function name as a coordinate: at the name.
+    let (code, _, err) = run(
+        "sin",
+        src.replace("coordinates(x, y, theta)", "coordinates(sin, y, theta)"),
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("`sin` is a function name"), "{err}");
+    assert!(err.contains("sin.rs:10:17"), "{err}");
+    // A broken model the compiler ignores is ignored by the file reader too.
+    let broken = "\n#[cfg(any())]\n#[derive(NonholonomicModel)]\n\
+                  #[model(coordinates(x), kinetic_energy = )]\npub struct Broken { pub m: f64 }\n";
+    let (code, out, err) = run("cfg", format!("{src}{broken}"));
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("model sleigh"), "{out}");
+}
+
+#[test]
+fn raw_identifiers_and_signs_display_cleanly() {
+    let src = include_str!("fixtures/sleigh.rs")
+        .replace("coordinates(x, y, theta)", "coordinates(r#type, y, theta)")
+        .replace("kinematics(x = ", "kinematics(r#type = ")
+        .replace("dot(x)", "dot(r#type)");
+    let dir = std::env::temp_dir().join(format!("omni-hostile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let path = dir.join("raw.rs");
+    std::fs::write(&path, src).expect("scratch file");
+    let (code, out, err) = omni(&["derive", path.to_str().expect("UTF-8")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("t\u{307}ype = cos θ·v"), "{out}");
+    assert!(!out.contains("r#"), "{out}");
+    // The sleigh's pseudovelocity is ω, so its constraint form takes another letter; signs sit
+    // at the joints.
+    assert!(out.contains("ϖ₁ = −(sin θ/cos θ)dtype + dy"), "{out}");
+    assert!(!out.contains("+ −") && !out.contains("(−sin"), "{out}");
+}

@@ -147,6 +147,32 @@ fn take_until_comma(input: ParseStream) -> syn::Result<TokenStream> {
     })
 }
 
+/// syn reports the end of a sub-stream at the call site (line 1, column 1 in a file; the derive
+/// attribute in the compiler): move such errors to the last token, which is where the
+/// expression stops (the dangling `+` of `T = a +`).
+fn end_at_last_token<T>(ts: &TokenStream, r: syn::Result<T>) -> syn::Result<T> {
+    let Err(err) = r else { return r };
+    let Some(last) = ts.clone().into_iter().last() else {
+        return Err(err);
+    };
+    let mut out: Option<syn::Error> = None;
+    for e in err {
+        let msg = e.to_string();
+        let e = match msg.strip_prefix("unexpected end of input, ") {
+            Some(rest) => syn::Error::new(
+                last.span(),
+                format!("unexpected end after `{last}`: {rest}"),
+            ),
+            None => e,
+        };
+        match &mut out {
+            None => out = Some(e),
+            Some(o) => o.combine(e),
+        }
+    }
+    Err(out.unwrap_or_else(|| syn::Error::new(last.span(), "invalid expression")))
+}
+
 fn span_of(ts: &TokenStream, fallback: Span) -> Span {
     let mut it = ts.clone().into_iter();
     match it.next() {
@@ -187,48 +213,142 @@ fn type_text(ty: &syn::Type) -> String {
     out
 }
 
-fn parse_items(input: ParseStream) -> syn::Result<Vec<Item>> {
-    let mut items = Vec::new();
-    while !input.is_empty() {
-        let key = Ident::parse_any(input).map_err(|e| {
-            syn::Error::new(
-                e.span(),
-                "expected a model attribute such as `kinetic_energy = ...`",
-            )
-        })?;
-        let mut args = None;
-        if input.peek(syn::token::Paren) {
-            let content;
-            let paren = syn::parenthesized!(content in input);
-            args = Some((content.parse::<TokenStream>()?, paren.span.join()));
-        }
-        let mut value = None;
-        if input.peek(Token![=]) {
-            let eq: Token![=] = input.parse()?;
-            let ts = take_until_comma(input)?;
-            if ts.is_empty() {
-                return Err(syn::Error::new(
-                    eq.span,
-                    format!("expected a value after `{key} =`"),
-                ));
+/// The `#[model(...)]` items of one attribute, read with recovery: a broken item is reported
+/// and skipped up to the next comma, so that one mistake shows as one error.
+#[derive(Default)]
+struct Items {
+    items: Vec<Item>,
+    errors: Vec<syn::Error>,
+    /// Keys of items that did not parse (their absence is not a second mistake).
+    broken: Vec<String>,
+    /// Whether some part of the attribute could not be read at all (then no key is reported
+    /// missing: it may be in the part that was not read).
+    incomplete: bool,
+}
+
+/// Whether the cursor is at `key(` or `key =` for a model attribute key: the start of the next
+/// item when a comma is missing.
+fn at_next_key(cursor: syn::buffer::Cursor) -> bool {
+    let Some((id, next)) = cursor.ident() else {
+        return false;
+    };
+    if !KEYS.contains(&id.to_string().as_str()) {
+        return false;
+    }
+    next.group(Delimiter::Parenthesis).is_some()
+        || matches!(next.punct(), Some((p, _)) if p.as_char() == '=')
+}
+
+/// The value of `key = value`: tokens up to a comma, or up to the next item's key when the comma
+/// is missing after a complete operand (`name = "x" coordinates(...)`).
+fn take_value(input: ParseStream) -> syn::Result<TokenStream> {
+    input.step(|cursor| {
+        let mut rest = *cursor;
+        let mut out = TokenStream::new();
+        let mut after_operand = false;
+        while let Some((tt, next)) = rest.token_tree() {
+            if let TokenTree::Punct(p) = &tt {
+                if p.as_char() == ',' {
+                    break;
+                }
             }
-            let sp = span_of(&ts, eq.span);
-            value = Some((ts, sp));
+            if after_operand && at_next_key(rest) {
+                break;
+            }
+            after_operand = !matches!(tt, TokenTree::Punct(_));
+            out.extend(std::iter::once(tt));
+            rest = next;
         }
-        if args.is_none() && value.is_none() {
+        Ok((out, rest))
+    })
+}
+
+/// Skips to just after the next comma (or the end).
+fn skip_item(input: ParseStream) {
+    let _ = take_until_comma(input);
+    let _ = input.parse::<Option<Token![,]>>();
+}
+
+fn parse_item(input: ParseStream, key: Ident) -> syn::Result<Item> {
+    let mut args = None;
+    if input.peek(syn::token::Paren) {
+        let content;
+        let paren = syn::parenthesized!(content in input);
+        args = Some((content.parse::<TokenStream>()?, paren.span.join()));
+    }
+    let mut value = None;
+    if input.peek(Token![=]) {
+        let eq: Token![=] = input.parse()?;
+        let ts = take_value(input)?;
+        if ts.is_empty() {
             return Err(syn::Error::new(
-                key.span(),
-                format!("`{key}` needs a value: `{key} = ...` or `{key}(...)`"),
+                eq.span,
+                format!("expected a value after `{key} =`"),
             ));
         }
-        items.push(Item { key, args, value });
-        if !input.is_empty() {
-            input
-                .parse::<Token![,]>()
-                .map_err(|e| syn::Error::new(e.span(), "expected `,` between model attributes"))?;
+        let sp = span_of(&ts, eq.span);
+        value = Some((ts, sp));
+    }
+    if args.is_none() && value.is_none() {
+        return Err(syn::Error::new(
+            key.span(),
+            format!("`{key}` needs a value: `{key} = ...` or `{key}(...)`"),
+        ));
+    }
+    Ok(Item { key, args, value })
+}
+
+fn parse_items_recovering(input: ParseStream) -> syn::Result<Items> {
+    let mut out = Items::default();
+    while !input.is_empty() {
+        let key = match Ident::parse_any(input) {
+            Ok(k) => k,
+            Err(e) => {
+                out.errors.push(syn::Error::new(
+                    e.span(),
+                    "expected a model attribute such as `kinetic_energy = ...`",
+                ));
+                out.incomplete = true;
+                skip_item(input);
+                continue;
+            }
+        };
+        let name = key.to_string();
+        match parse_item(input, key) {
+            Ok(it) => out.items.push(it),
+            Err(e) => {
+                out.errors.push(e);
+                out.broken.push(name);
+                skip_item(input);
+                continue;
+            }
+        }
+        if input.is_empty() {
+            break;
+        }
+        if input.peek(Token![,]) {
+            input.parse::<Token![,]>()?;
+        } else if at_next_key(input.cursor()) {
+            // A missing comma before the next item: report it and read on.
+            out.errors
+                .push(input.error("expected `,` between model attributes"));
+        } else {
+            out.errors
+                .push(input.error("expected `,` between model attributes"));
+            out.incomplete = true;
+            skip_item(input);
         }
     }
-    Ok(items)
+    Ok(out)
+}
+
+/// The items of an attribute, or the first error (for readers that need no recovery).
+fn parse_items(input: ParseStream) -> syn::Result<Vec<Item>> {
+    let r = parse_items_recovering(input)?;
+    match r.errors.into_iter().next() {
+        Some(e) => Err(e),
+        None => Ok(r.items),
+    }
 }
 
 fn ident_list(ts: &TokenStream) -> syn::Result<Vec<Ident>> {
@@ -236,7 +356,7 @@ fn ident_list(ts: &TokenStream) -> syn::Result<Vec<Ident>> {
         let list = input.parse_terminated(Ident::parse, Token![,])?;
         Ok(list.into_iter().collect::<Vec<_>>())
     };
-    parser.parse2(ts.clone())
+    end_at_last_token(ts, parser.parse2(ts.clone()))
 }
 
 /// `name = expr` pairs separated by commas.
@@ -265,7 +385,7 @@ fn assignments(ts: &TokenStream) -> syn::Result<Vec<(Ident, TokenStream, Span)>>
         }
         Ok(out)
     };
-    parser.parse2(ts.clone())
+    end_at_last_token(ts, parser.parse2(ts.clone()))
 }
 
 fn expr(ts: &TokenStream, decl: &mut Declaration, place: ExprPlace) -> syn::Result<RatFunc> {
@@ -280,7 +400,7 @@ fn expr(ts: &TokenStream, decl: &mut Declaration, place: ExprPlace) -> syn::Resu
         }
         Ok(e)
     };
-    parser.parse2(ts.clone())
+    end_at_last_token(ts, parser.parse2(ts.clone()))
 }
 
 /// Rows of a matrix literal `[[a, b], [c, d]]`, each with its span.
@@ -526,16 +646,36 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
     // Gather #[model(...)] items.
     let mut items: Vec<Item> = Vec::new();
     let mut seen_attr = false;
+    // Keys whose absence is not reported: their item was broken, or part of an attribute could
+    // not be read (`None` then stands for every key).
+    let mut unread: Option<Vec<String>> = Some(Vec::new());
     for attr in &input.attrs {
         if !attr.path().is_ident("model") {
             continue;
         }
         seen_attr = true;
-        match attr.parse_args_with(parse_items) {
-            Ok(mut it) => items.append(&mut it),
-            Err(e) => cx.push(e),
+        match attr.parse_args_with(parse_items_recovering) {
+            Ok(mut r) => {
+                items.append(&mut r.items);
+                for e in r.errors {
+                    cx.push(e);
+                }
+                match (&mut unread, r.incomplete) {
+                    (_, true) => unread = None,
+                    (Some(u), false) => u.extend(r.broken),
+                    (None, false) => {}
+                }
+            }
+            Err(e) => {
+                cx.push(e);
+                unread = None;
+            }
         }
     }
+    let reported_missing = |key: &str| match &unread {
+        None => false,
+        Some(u) => !u.iter().any(|k| k == key),
+    };
     if !seen_attr {
         cx.error(
             ident.span(),
@@ -640,10 +780,12 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
     let list = |cx: &mut Ctxt, key: &str, example: &str| -> Option<Vec<Ident>> {
         match by_key.get(key) {
             None => {
-                cx.error(
-                    ident.span(),
-                    format!("missing `{example}` in #[model(...)]"),
-                );
+                if reported_missing(key) {
+                    cx.error(
+                        ident.span(),
+                        format!("missing `{example}` in #[model(...)]"),
+                    );
+                }
                 None
             }
             Some(it) => {
@@ -672,6 +814,14 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
     };
     let mut names_ok = true;
     for id in coords.iter().chain(&nus) {
+        if crate::mechanics::spec::RESERVED_NAMES.contains(&id.to_string().as_str()) {
+            cx.error(
+                id.span(),
+                format!("`{id}` is a function name and cannot name a symbol"),
+            );
+            names_ok = false;
+            continue;
+        }
         let dup = coords.iter().chain(&nus).filter(|o| *o == id).count() > 1;
         let clash = params.iter().any(|p| *id == p.symbol);
         if dup || clash {
@@ -781,7 +931,10 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
         }
         Some(_) => {}
         None => {
-            if !by_key.contains_key(CONSTRAINT_MATRIX) {
+            if !by_key.contains_key(CONSTRAINT_MATRIX)
+                && reported_missing(KINEMATICS)
+                && reported_missing(CONSTRAINT_MATRIX)
+            {
                 cx.error(
                     ident.span(),
                     "missing `kinematics(...)`: the pseudovelocity map q̇ = V(q)ν",
@@ -923,7 +1076,7 @@ pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
         ExprPlace::KineticEnergy,
         "kinetic_energy = m*dot(x)^2/2",
     );
-    if !by_key.contains_key(KINETIC_ENERGY) {
+    if !by_key.contains_key(KINETIC_ENERGY) && reported_missing(KINETIC_ENERGY) {
         cx.error(ident.span(), "missing `kinetic_energy = ...` in #[model(...)]: T(q, q̇) with velocities written dot(q)");
     }
     let u = single(
@@ -1135,6 +1288,15 @@ pub fn find_models(file: &syn::File) -> Vec<DeriveInput> {
     }
     fn walk(items: &[syn::Item], out: &mut Vec<DeriveInput>) {
         for item in items {
+            let attrs: &[syn::Attribute] = match item {
+                syn::Item::Struct(s) => &s.attrs,
+                syn::Item::Enum(e) => &e.attrs,
+                syn::Item::Mod(m) => &m.attrs,
+                _ => &[],
+            };
+            if cfg_disabled(attrs) {
+                continue;
+            }
             match item {
                 syn::Item::Struct(s) if derives_model(&s.attrs) => {
                     if let Ok(d) = syn::parse2::<DeriveInput>(s.to_token_stream()) {
@@ -1158,6 +1320,52 @@ pub fn find_models(file: &syn::File) -> Vec<DeriveInput> {
     let mut out = Vec::new();
     walk(&file.items, &mut out);
     out
+}
+
+/// Whether a `#[cfg(...)]` among the attributes is false whatever the configuration
+/// (`cfg(any())`, `cfg(not(all()))`, …): the compiler ignores such an item, and so does the
+/// file reader. Predicates that depend on the configuration (`test`, `feature = "..."`) are not
+/// decided, and the item is read.
+fn cfg_disabled(attrs: &[syn::Attribute]) -> bool {
+    /// `Some(value)` for a predicate decided without a configuration.
+    fn eval(m: &syn::Meta) -> Option<bool> {
+        let syn::Meta::List(l) = m else { return None };
+        let args = l
+            .parse_args_with(syn::punctuated::Punctuated::<syn::Meta, Token![,]>::parse_terminated)
+            .ok()?;
+        let vals: Vec<Option<bool>> = args.iter().map(eval).collect();
+        if l.path.is_ident("any") {
+            if vals.contains(&Some(true)) {
+                Some(true)
+            } else if vals.iter().all(|v| *v == Some(false)) {
+                Some(false)
+            } else {
+                None
+            }
+        } else if l.path.is_ident("all") {
+            if vals.contains(&Some(false)) {
+                Some(false)
+            } else if vals.iter().all(|v| *v == Some(true)) {
+                Some(true)
+            } else {
+                None
+            }
+        } else if l.path.is_ident("not") && vals.len() == 1 {
+            vals[0].map(|v| !v)
+        } else {
+            None
+        }
+    }
+    attrs.iter().any(|a| {
+        a.path().is_ident("cfg")
+            && a.parse_args::<syn::Meta>()
+                .map(|m| {
+                    // `cfg(pred)`: wrap the predicate in `all(...)` to evaluate it.
+                    let wrapped: syn::Meta = syn::parse_quote!(all(#m));
+                    eval(&wrapped) == Some(false)
+                })
+                .unwrap_or(false)
+    })
 }
 
 /// The facade path given by `crate = ...`, or `::omni`.

@@ -478,10 +478,9 @@ fn lookup(id: &Ident, scope: &Scope) -> syn::Result<RatFunc> {
             let kind = scope.symbols.get(i).kind;
             if !(scope.allowed)(kind) {
                 let hint = match kind {
-                    SymbolKind::Pseudovelocity => {
+                    SymbolKind::Pseudovelocity if scope.what == "the kinetic energy" => {
                         "; the kinetic energy is written in the velocities, e.g. dot(x)"
                     }
-                    SymbolKind::Coordinate => "",
                     _ => "",
                 };
                 return Err(syn::Error::new(

@@ -135,6 +135,38 @@ impl<'a> Printer<'a> {
         }
     }
 
+    /// Prints a linear combination Σ c_k·name_k, signs at the joints and unit coefficients
+    /// left out: `dφ_R − dφ_L`, `ω₂ − ω₃`, `2dx − (cos θ)dy`. Zero coefficients are skipped; an
+    /// empty combination is `0`.
+    pub fn combination(&self, terms: &[(&RatFunc, &str)], f: Format) -> String {
+        let sep = match f {
+            Format::Ascii => "*",
+            Format::Latex => " ",
+            Format::Unicode => "",
+        };
+        let parts: Vec<(bool, String)> = terms
+            .iter()
+            .filter(|(c, _)| !c.is_zero())
+            .map(|(c, name)| {
+                let single = c.numer().len() == 1;
+                let neg = single && c.numer().leading_coefficient().is_negative();
+                let c = if neg { -*c } else { (*c).clone() };
+                let body = if c.is_one() {
+                    name.to_string()
+                } else if c.numer().is_constant() && c.denom().is_one() {
+                    format!("{}{sep}{name}", self.print(&c, f))
+                } else {
+                    format!("({}){sep}{name}", self.print(&c, f))
+                };
+                (neg, body)
+            })
+            .collect();
+        if parts.is_empty() {
+            return "0".to_string();
+        }
+        join_signed(parts, f)
+    }
+
     /// Prints a polynomial; terms in order of increasing total degree, then canonical order.
     pub fn poly(&self, p: &Poly, f: Format) -> String {
         if p.is_zero() {
@@ -400,7 +432,8 @@ pub fn print_rational(c: &Q, f: Format) -> String {
 }
 
 /// Terms joined with their signs at the joints: `a − b + c`, a leading minus on the first.
-fn join_signed(parts: Vec<(bool, String)>, f: Format) -> String {
+/// Each part is `(negative, body)`, the body printed without its sign.
+pub fn join_signed(parts: Vec<(bool, String)>, f: Format) -> String {
     let minus = if f == Format::Unicode { "−" } else { "-" };
     let mut out = String::new();
     for (i, (neg, body)) in parts.into_iter().enumerate() {

@@ -229,6 +229,8 @@ const SUBSCRIPT_DIGITS: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', 
 /// Unicode and LaTeX displays of an identifier: a Greek letter name becomes the letter, trailing
 /// digits or a `_suffix` become a subscript (`nu1` → ν₁ / `\nu_{1}`, `I_S` → I_S / `I_{S}`).
 pub fn default_display(name: &str) -> (String, String) {
+    // A raw identifier displays without its prefix: `r#type` is shown as type.
+    let name = name.strip_prefix("r#").unwrap_or(name);
     let (stem, sub) = match name.find('_') {
         Some(k) if k > 0 && k + 1 < name.len() => (&name[..k], Some(&name[k + 1..])),
         _ => {

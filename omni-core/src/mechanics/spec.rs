@@ -527,7 +527,8 @@ pub struct Declaration {
     pub definitions: Vec<(String, RatFunc)>,
 }
 
-const RESERVED: [&str; 5] = ["sin", "cos", "sqrt", "dot", "ddot"];
+/// The function names of the expression language, which cannot name a symbol.
+pub const RESERVED_NAMES: [&str; 5] = ["sin", "cos", "sqrt", "dot", "ddot"];
 
 impl Declaration {
     /// A declaration with no symbols yet.
@@ -544,7 +545,7 @@ impl Declaration {
     }
 
     fn check_name(&self, name: &str) -> Result<(), String> {
-        if RESERVED.contains(&name) {
+        if RESERVED_NAMES.contains(&name) {
             return Err(format!(
                 "`{name}` is a function name and cannot name a symbol"
             ));
