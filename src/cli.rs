@@ -49,7 +49,19 @@ pub fn render_syn_error(path: &str, source: &str, err: &syn::Error) -> String {
 /// Resolves MODEL (a built-in name or a `.rs` file) to derived equations.
 pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliError> {
     if let Some(b) = models::find(model) {
-        return Ok(vec![(b.equations)().clone()]);
+        let eq = (b.equations)();
+        if let Some(sel) = select {
+            if sel != b.name && sel != eq.spec.type_name {
+                return Err(CliError {
+                    message: format!(
+                        "error: the built-in model `{model}` is one model; `--model {sel}` \
+                         names none of it (--model selects among the models of a file)"
+                    ),
+                    code: 2,
+                });
+            }
+        }
+        return Ok(vec![eq.clone()]);
     }
     let path = Path::new(model);
     if path.extension().map(|e| e != "rs").unwrap_or(true) && !path.exists() {
@@ -269,6 +281,16 @@ fn per_model<T, E: std::fmt::Display>(
     Ok(out)
 }
 
+/// `--collect NAME` must name a symbol of the result (a parameter, input or new unknown).
+fn known_symbol(symbols: &crate::core::algebra::Symbols, name: Option<&str>) -> Result<(), String> {
+    match name {
+        Some(n) if symbols.index(n).is_none() => Err(format!(
+            "`--collect {n}`: `{n}` is not a symbol of the model or of the point"
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// `omni linearize MODEL --at "nu1=0, nu2=v, nu3=0"`: B, det(μA − B), zero roots, Hurwitz
 /// determinants.
 pub fn linearize_command(
@@ -282,7 +304,11 @@ pub fn linearize_command(
         model,
         select,
         format,
-        |eq| crate::core::analysis::linearize(eq, at),
+        |eq| {
+            let lin = crate::core::analysis::linearize(eq, at).map_err(|e| e.to_string())?;
+            known_symbol(&lin.symbols, collect)?;
+            Ok::<_, String>(lin)
+        },
         |_, lin| report::json_linearization(lin),
         |eq, lin, f| match f {
             OutputFormat::Latex => report::latex_linearization(eq, lin, collect),
@@ -305,7 +331,12 @@ pub fn steady_command(
         model,
         select,
         format,
-        |eq| crate::core::analysis::steady::steady(eq, unknowns, given),
+        |eq| {
+            let st = crate::core::analysis::steady::steady(eq, unknowns, given)
+                .map_err(|e| e.to_string())?;
+            known_symbol(&st.symbols, collect)?;
+            Ok::<_, String>(st)
+        },
         report::json_steady,
         |eq, st, f| match f {
             OutputFormat::Latex => report::latex_steady(eq, st, collect),

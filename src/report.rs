@@ -476,7 +476,9 @@ pub fn text_linearization(
         let row: Vec<String> = lin.jacobian.row(i).iter().map(|e| p.print(e, f)).collect();
         let _ = writeln!(o, "  [{}]", row.join(", "));
     }
-    let _ = writeln!(o, "det(μA − B) = {}", p.poly(&lin.charpoly, f));
+    // The variable's own name: μ, or μ₁ when the model has a symbol μ.
+    let mu = p.print(&RatFunc::var(lin.mu), f);
+    let _ = writeln!(o, "det({mu}A − B) = {}", p.poly(&lin.charpoly, f));
     let _ = writeln!(
         o,
         "zero roots: {} ({} from the kernel of B: a manifold of equilibria)",
@@ -493,6 +495,13 @@ pub fn text_linearization(
     );
     for c in &lin.conditions {
         let _ = writeln!(o, "  {} > 0", p.print(c, f));
+    }
+    if lin.conditions.is_empty() && !lin.violated {
+        if lin.reduced.degree(lin.mu).unwrap_or(0) == 0 {
+            let _ = writeln!(o, "  none: every root is a zero root");
+        } else {
+            let _ = writeln!(o, "  every condition holds under the declared signs");
+        }
     }
     if lin.violated {
         let _ = writeln!(

@@ -308,3 +308,93 @@ fn raw_identifiers_and_signs_display_cleanly() {
     assert!(out.contains("ϖ₁ = −(sin θ/cos θ)dtype + dy"), "{out}");
     assert!(!out.contains("+ −") && !out.contains("(−sin"), "{out}");
 }
+
+#[test]
+fn command_line_values_are_checked() {
+    let sleigh = "tests/fixtures/sleigh.rs";
+    let refused = |args: &[&str], expect: &str| {
+        let (code, out, err) = omni(args);
+        assert_ne!(code, 0, "{args:?} exited 0:\n{out}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    };
+    refused(
+        &["linearize", sleigh, "--at", "v=NaN, omega=0"],
+        "`NaN` is not a value",
+    );
+    refused(
+        &["linearize", sleigh, "--at", "v=inf, omega=0"],
+        "`inf` is not a value",
+    );
+    refused(
+        &["linearize", sleigh, "--at", "v=1, v=2"],
+        "`v` is given twice",
+    );
+    refused(
+        &["steady", "omniwheel", "--unknowns", "nu1=p, nu1=q"],
+        "`nu1` is given twice",
+    );
+    refused(
+        &[
+            "steady",
+            "omniwheel-controlled",
+            "--given",
+            "u3=-rho*u1, u3=u1",
+        ],
+        "`u3` is given twice",
+    );
+    refused(
+        &[
+            "linearize",
+            sleigh,
+            "--at",
+            "v=1, omega=0",
+            "--collect",
+            "zzz",
+        ],
+        "`zzz` is not a symbol",
+    );
+    refused(
+        &["derive", "omniwheel", "--model", "foo"],
+        "`--model foo` names none of it",
+    );
+}
+
+#[test]
+fn the_polynomial_variable_is_named_as_used() {
+    // With v = mu the model's point uses the name mu, so the polynomial's variable is mu_1, and
+    // the heading says so.
+    let (code, out, err) = omni(&[
+        "linearize",
+        "tests/fixtures/sleigh.rs",
+        "--at",
+        "v=mu, omega=0",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("det(μ₁A − B) = "), "{out}");
+    let (_, out, _) = omni(&[
+        "linearize",
+        "tests/fixtures/sleigh.rs",
+        "--at",
+        "v=mu, omega=0",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["variable"], "mu_1");
+}
+
+#[test]
+fn no_empty_condition_heading() {
+    let run = |model: &str| {
+        let (code, out, err) = omni(&["linearize", model, "--at", "nu1=0, nu2=0, nu3=0"]);
+        assert_eq!(code, 0, "{err}");
+        out.lines().last().unwrap_or_default().to_string()
+    };
+    // At rest the free vehicle's B vanishes: every root is zero.
+    assert_eq!(run("omniwheel"), "  none: every root is a zero root");
+    // With friction every Liénard–Chipart condition is proved.
+    assert_eq!(
+        run("omniwheel-friction"),
+        "  every condition holds under the declared signs"
+    );
+}

@@ -217,6 +217,47 @@ pub fn fresh_symbol(symbols: &mut Symbols, base: &str, sign: Sign) -> u32 {
     symbols.add(&name, SymbolKind::Other, sign)
 }
 
+/// Parses `a = expr, b = expr` into (name, expression text) pairs; a name given twice is an
+/// error (not "the last one wins").
+pub(crate) fn pairs(text: &str) -> Result<Vec<(String, String)>, String> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
+        let (l, r) = part
+            .split_once('=')
+            .ok_or_else(|| format!("`{}` is not `name = value`", part.trim()))?;
+        let name = l.trim().to_string();
+        if out.iter().any(|(n, _)| *n == name) {
+            return Err(format!("`{name}` is given twice"));
+        }
+        out.push((name, r.trim().to_string()));
+    }
+    Ok(out)
+}
+
+/// Names that read as floating-point values but are not numbers of the exact language.
+const NOT_NUMBERS: [&str; 6] = ["NaN", "nan", "inf", "Inf", "infinity", "Infinity"];
+
+/// The identifiers of a command-line expression that would become new symbols; `NaN` and
+/// `inf` are refused rather than read as symbols.
+pub(crate) fn new_identifiers(text: &str, symbols: &Symbols) -> Result<Vec<String>, String> {
+    let mut out = Vec::new();
+    for id in identifiers(text) {
+        if NOT_NUMBERS.contains(&id.as_str()) {
+            return Err(format!(
+                "`{id}` is not a value omni can use: values are exact (integers, decimals, \
+                 fractions, sqrt(n)) or symbols"
+            ));
+        }
+        if symbols.index(&id).is_none()
+            && !crate::mechanics::spec::RESERVED_NAMES.contains(&id.as_str())
+            && !out.contains(&id)
+        {
+            out.push(id);
+        }
+    }
+    Ok(out)
+}
+
 pub(crate) fn identifiers(text: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut cur = String::new();
@@ -243,19 +284,14 @@ pub(crate) fn identifiers(text: &str) -> Vec<String> {
 pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisError> {
     let spec = &eq.spec;
     let mut symbols = spec.symbols.clone();
-    for id in identifiers(at) {
-        if symbols.index(&id).is_none() && !["sin", "cos", "sqrt"].contains(&id.as_str()) {
-            symbols.add(&id, SymbolKind::Other, Sign::Real);
-        }
+    for id in new_identifiers(at, &symbols).map_err(AnalysisError::Point)? {
+        symbols.add(&id, SymbolKind::Other, Sign::Real);
     }
     let mu_index = fresh_symbol(&mut symbols, "mu", Sign::Real);
     let mu = symbols.var(mu_index);
     let mut point: Vec<Option<RatFunc>> = vec![None; spec.m()];
-    for part in at.split(',').filter(|p| !p.trim().is_empty()) {
-        let (name, value) = part.split_once('=').ok_or_else(|| {
-            AnalysisError::Point(format!("`{}` is not `name = value`", part.trim()))
-        })?;
-        let name = name.trim();
+    for (name, value) in pairs(at).map_err(AnalysisError::Point)? {
+        let name = name.as_str();
         let k = spec
             .pseudovelocities
             .iter()

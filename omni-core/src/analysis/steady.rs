@@ -161,17 +161,7 @@ pub fn solve_system(
     })
 }
 
-/// Parses `a = expr, b = expr` into (name, expression text) pairs.
-fn pairs(text: &str) -> Result<Vec<(String, String)>, String> {
-    let mut out = Vec::new();
-    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
-        let (l, r) = part
-            .split_once('=')
-            .ok_or_else(|| format!("`{}` is not `name = value`", part.trim()))?;
-        out.push((l.trim().to_string(), r.trim().to_string()));
-    }
-    Ok(out)
-}
+use super::pairs;
 
 /// The steady motions of the reduced equations A ν̇ = F(ν).
 ///
@@ -212,11 +202,9 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
                 .position(|&i| spec.symbols.get(i).name == *name)
                 .ok_or_else(|| AnalysisError::Point(format!("`{name}` is not a pseudovelocity")))?;
             seen[k] = true;
-            for id in super::identifiers(value) {
-                if symbols.index(&id).is_none() && !["sin", "cos", "sqrt"].contains(&id.as_str()) {
-                    let i = symbols.add(&id, SymbolKind::Other, Sign::Real);
-                    unknown_vars.push(symbols.var(i));
-                }
+            for id in super::new_identifiers(value, &symbols).map_err(AnalysisError::Point)? {
+                let i = symbols.add(&id, SymbolKind::Other, Sign::Real);
+                unknown_vars.push(symbols.var(i));
             }
             let v = parse_str(value, &Scope::everything(&symbols))
                 .map_err(|e| AnalysisError::Point(e.to_string()))?;
