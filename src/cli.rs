@@ -19,14 +19,110 @@ pub enum OutputFormat {
     Latex,
 }
 
-/// A failure of a command, with the exit code it maps to.
+/// A failure of a command. The exit code follows from the variant ([`CliError::exit_code`]):
+/// 2 for a command line that names nothing usable (a missing model or file, a selection of a
+/// built-in that is not it), 1 for input that was read and is wrong (a description, a limit, a
+/// file without the selected model, an analysis); 70 is left for internal errors.
 #[derive(Debug)]
-pub struct CliError {
-    /// The message, already formatted (possibly several lines).
-    pub message: String,
-    /// Process exit code.
-    pub code: i32,
+pub enum CliError {
+    /// MODEL is neither a built-in name nor a Rust source file.
+    UnknownModel {
+        /// MODEL as given.
+        model: String,
+    },
+    /// `--model NAME` selects nothing.
+    NoSuchModel {
+        /// MODEL as given.
+        model: String,
+        /// The selection.
+        select: String,
+        /// Whether MODEL is a built-in (one model) rather than a file.
+        builtin: bool,
+    },
+    /// The file has no struct deriving the model.
+    NoModel {
+        /// The file.
+        model: String,
+    },
+    /// The file could not be read.
+    Read {
+        /// The file.
+        model: String,
+        /// The reason.
+        error: std::io::Error,
+    },
+    /// The file is beyond one of omni's input limits or is not text.
+    Input {
+        /// What is wrong, with the place (`--> file:line:col`) when there is one.
+        message: String,
+    },
+    /// The file or a description in it does not parse or derive: every error, rendered as the
+    /// compiler does (file, line, column, the line and a caret).
+    Description {
+        /// The rendered errors.
+        rendered: String,
+    },
+    /// An analysis of a model failed.
+    Analysis {
+        /// The model's name.
+        model: String,
+        /// Why.
+        error: String,
+    },
 }
+
+impl CliError {
+    /// The process exit code of this failure.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::UnknownModel { .. }
+            | CliError::NoSuchModel { builtin: true, .. }
+            | CliError::Read { .. } => 2,
+            CliError::NoSuchModel { builtin: false, .. }
+            | CliError::NoModel { .. }
+            | CliError::Input { .. }
+            | CliError::Description { .. }
+            | CliError::Analysis { .. } => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CliError::UnknownModel { model } => {
+                let names: Vec<&str> = models::builtin().iter().map(|b| b.name).collect();
+                write!(
+                    f,
+                    "error: `{model}` is neither a built-in model ({}) nor a Rust source file",
+                    names.join(", ")
+                )
+            }
+            CliError::NoSuchModel {
+                model,
+                select,
+                builtin: true,
+            } => write!(
+                f,
+                "error: the built-in model `{model}` is one model; `--model {select}` names none \
+                 of it (--model selects among the models of a file)"
+            ),
+            CliError::NoSuchModel { model, select, .. } => {
+                write!(f, "error: `{model}` has no model named `{select}`")
+            }
+            CliError::NoModel { model } => write!(
+                f,
+                "error: `{model}` has no struct with #[derive(NonholonomicModel)]"
+            ),
+            CliError::Read { model, error } => write!(f, "error: cannot read `{model}`: {error}"),
+            CliError::Input { message } => write!(f, "error: {message}"),
+            CliError::Description { rendered } => write!(f, "{}", rendered.trim_end()),
+            CliError::Analysis { model, error } => write!(f, "error: {model}: {error}"),
+        }
+    }
+}
+
+impl std::error::Error for CliError {}
 
 /// Formats a syn error like the compiler does, with file, line and column.
 pub fn render_syn_error(path: &str, source: &str, err: &syn::Error) -> String {
@@ -52,12 +148,10 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
         let eq = (b.equations)();
         if let Some(sel) = select {
             if sel != b.name && sel != eq.spec.type_name {
-                return Err(CliError {
-                    message: format!(
-                        "error: the built-in model `{model}` is one model; `--model {sel}` \
-                         names none of it (--model selects among the models of a file)"
-                    ),
-                    code: 2,
+                return Err(CliError::NoSuchModel {
+                    model: model.into(),
+                    select: sel.into(),
+                    builtin: true,
                 });
             }
         }
@@ -65,20 +159,14 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
     }
     let path = Path::new(model);
     if path.extension().map(|e| e != "rs").unwrap_or(true) && !path.exists() {
-        let names: Vec<&str> = models::builtin().iter().map(|b| b.name).collect();
-        return Err(CliError {
-            message: format!(
-                "error: `{model}` is neither a built-in model ({}) nor a Rust source file",
-                names.join(", ")
-            ),
-            code: 2,
+        return Err(CliError::UnknownModel {
+            model: model.into(),
         });
     }
     let source = read_source(model, path)?;
     check_nesting(model, &source)?;
-    let file = syn::parse_file(&source).map_err(|e| CliError {
-        message: render_syn_error(model, &source, &e),
-        code: 1,
+    let file = syn::parse_file(&source).map_err(|e| CliError::Description {
+        rendered: render_syn_error(model, &source, &e),
     })?;
     let found = crate::core::syntax::find_models(&file);
     let found: Vec<_> = match select {
@@ -94,12 +182,15 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
             .collect(),
     };
     if found.is_empty() {
-        return Err(CliError {
-            message: match select {
-                None => format!("error: `{model}` has no struct with #[derive(NonholonomicModel)]"),
-                Some(s) => format!("error: `{model}` has no model named `{s}`"),
+        return Err(match select {
+            None => CliError::NoModel {
+                model: model.into(),
             },
-            code: 1,
+            Some(s) => CliError::NoSuchModel {
+                model: model.into(),
+                select: s.into(),
+                builtin: false,
+            },
         });
     }
     let mut out = Vec::new();
@@ -111,10 +202,7 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
         }
     }
     if !errors.is_empty() {
-        return Err(CliError {
-            message: errors,
-            code: 1,
-        });
+        return Err(CliError::Description { rendered: errors });
     }
     Ok(out)
 }
@@ -123,9 +211,9 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
 /// read without end).
 fn read_source(model: &str, path: &Path) -> Result<String, CliError> {
     use std::io::Read;
-    let cannot = |e: std::io::Error| CliError {
-        message: format!("error: cannot read `{model}`: {e}"),
-        code: 2,
+    let cannot = |error: std::io::Error| CliError::Read {
+        model: model.into(),
+        error,
     };
     let file = std::fs::File::open(path).map_err(cannot)?;
     let mut bytes = Vec::new();
@@ -133,20 +221,18 @@ fn read_source(model: &str, path: &Path) -> Result<String, CliError> {
         .read_to_end(&mut bytes)
         .map_err(cannot)?;
     if bytes.len() as u64 > MAX_SOURCE_BYTES {
-        return Err(CliError {
+        return Err(CliError::Input {
             message: format!(
-                "error: `{model}` is larger than {} MiB, omni's limit for a model file",
+                "`{model}` is larger than {} MiB, omni's limit for a model file",
                 MAX_SOURCE_BYTES >> 20
             ),
-            code: 1,
         });
     }
-    String::from_utf8(bytes).map_err(|e| CliError {
+    String::from_utf8(bytes).map_err(|e| CliError::Input {
         message: format!(
-            "error: `{model}` is not UTF-8 text (invalid byte at offset {})",
+            "`{model}` is not UTF-8 text (invalid byte at offset {})",
             e.utf8_error().valid_up_to()
         ),
-        code: 1,
     })
 }
 
@@ -164,9 +250,8 @@ fn check_nesting(model: &str, source: &str) -> Result<(), CliError> {
     let at = |i: usize, what: String| {
         let line = source[..i].matches('\n').count() + 1;
         let col = i - source[..i].rfind('\n').map(|k| k + 1).unwrap_or(0) + 1;
-        CliError {
-            message: format!("error: {what}\n  --> {model}:{line}:{col}"),
-            code: 1,
+        CliError::Input {
+            message: format!("{what}\n  --> {model}:{line}:{col}"),
         }
     };
     while i < b.len() {
@@ -266,9 +351,9 @@ fn per_model<T, E: std::fmt::Display>(
     let mut out = String::new();
     let mut json_models = Vec::new();
     for eq in &eqs {
-        let result = analyse(eq).map_err(|e| CliError {
-            message: format!("error: {}: {e}", eq.spec.name),
-            code: 1,
+        let result = analyse(eq).map_err(|e| CliError::Analysis {
+            model: eq.spec.name.clone(),
+            error: e.to_string(),
         })?;
         match format {
             OutputFormat::Json => json_models.push(json(eq, &result)),

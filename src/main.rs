@@ -140,11 +140,8 @@ fn run(args: Args) {
     match result {
         Ok(out) => print!("{out}"),
         Err(e) => {
-            eprint!("{}", e.message);
-            if !e.message.ends_with('\n') {
-                eprintln!();
-            }
-            std::process::exit(e.code);
+            eprintln!("{e}");
+            std::process::exit(e.exit_code());
         }
     }
 }

@@ -556,7 +556,9 @@ fn a_parameter_named_mu_and_given_values_against_declared_signs() {
     // ρ > 0 is declared: ρ = −1 is refused, ρ = 2 is taken.
     assert!(matches!(
         steady(eq(), UNKNOWNS, "rho = -1"),
-        Err(AnalysisError::Given(m)) if m.contains("declared sign")
+        Err(AnalysisError::Given(
+            omni::core::analysis::InputError::ContradictsSign { .. }
+        ))
     ));
     let st = families("u3 = -rho*u1, rho = 2, sigma = 1/2, Lambda = 1");
     let c = st.families[1].curve.as_ref().expect("curve");

@@ -8,13 +8,17 @@ use crate::algebra::{
 use crate::mechanics::Equations;
 use std::fmt;
 
+pub mod input;
 pub mod steady;
+
+pub use input::InputError;
+use input::{new_identifiers, pairs};
 
 /// Why an analysis failed.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub enum AnalysisError {
-    /// The point could not be read.
-    Point(String),
+    /// The point (or the written unknowns) could not be read.
+    Point(InputError),
     /// The right-hand side does not vanish at the point.
     NotSteady {
         /// F at the point, ASCII.
@@ -23,7 +27,7 @@ pub enum AnalysisError {
     /// A or F depend on the configuration: the reduced system in ν is not closed.
     NotReduced,
     /// A given relation could not be read.
-    Given(String),
+    Given(InputError),
     /// The mass matrix is singular at the point (det A = 0 there): A δν̇ = B δν is not an
     /// ordinary differential equation.
     SingularMass,
@@ -217,68 +221,6 @@ pub fn fresh_symbol(symbols: &mut Symbols, base: &str, sign: Sign) -> u32 {
     symbols.add(&name, SymbolKind::Other, sign)
 }
 
-/// Parses `a = expr, b = expr` into (name, expression text) pairs; a name given twice is an
-/// error (not "the last one wins").
-pub(crate) fn pairs(text: &str) -> Result<Vec<(String, String)>, String> {
-    let mut out: Vec<(String, String)> = Vec::new();
-    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
-        let (l, r) = part
-            .split_once('=')
-            .ok_or_else(|| format!("`{}` is not `name = value`", part.trim()))?;
-        let name = l.trim().to_string();
-        if out.iter().any(|(n, _)| *n == name) {
-            return Err(format!("`{name}` is given twice"));
-        }
-        out.push((name, r.trim().to_string()));
-    }
-    Ok(out)
-}
-
-/// Names that read as floating-point values but are not numbers of the exact language.
-const NOT_NUMBERS: [&str; 6] = ["NaN", "nan", "inf", "Inf", "infinity", "Infinity"];
-
-/// The identifiers of a command-line expression that would become new symbols; `NaN` and
-/// `inf` are refused rather than read as symbols.
-pub(crate) fn new_identifiers(text: &str, symbols: &Symbols) -> Result<Vec<String>, String> {
-    let mut out = Vec::new();
-    for id in identifiers(text) {
-        if NOT_NUMBERS.contains(&id.as_str()) {
-            return Err(format!(
-                "`{id}` is not a value omni can use: values are exact (integers, decimals, \
-                 fractions, sqrt(n)) or symbols"
-            ));
-        }
-        if symbols.index(&id).is_none()
-            && !crate::mechanics::spec::RESERVED_NAMES.contains(&id.as_str())
-            && !out.contains(&id)
-        {
-            out.push(id);
-        }
-    }
-    Ok(out)
-}
-
-pub(crate) fn identifiers(text: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut cur = String::new();
-    for ch in text.chars().chain(std::iter::once(' ')) {
-        if ch.is_alphanumeric() || ch == '_' {
-            cur.push(ch);
-        } else {
-            if cur
-                .chars()
-                .next()
-                .map(|c| c.is_alphabetic() || c == '_')
-                .unwrap_or(false)
-            {
-                out.push(cur.clone());
-            }
-            cur.clear();
-        }
-    }
-    out
-}
-
 /// Linearizes the reduced equations at `at`, written `"nu1 = 0, nu2 = v, nu3 = 0"`; names the
 /// model does not know (such as `v`) become new real symbols.
 pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisError> {
@@ -296,9 +238,15 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
             .pseudovelocities
             .iter()
             .position(|&i| spec.symbols.get(i).name == name)
-            .ok_or_else(|| AnalysisError::Point(format!("`{name}` is not a pseudovelocity")))?;
-        let v = parse_str(value.trim(), &Scope::everything(&symbols))
-            .map_err(|e| AnalysisError::Point(e.to_string()))?;
+            .ok_or_else(|| {
+                AnalysisError::Point(InputError::NotAPseudovelocity { name: name.into() })
+            })?;
+        let v = parse_str(value.trim(), &Scope::everything(&symbols)).map_err(|e| {
+            AnalysisError::Point(InputError::Expression {
+                name: name.into(),
+                message: e.to_string(),
+            })
+        })?;
         point[k] = Some(v);
     }
     let point: Vec<RatFunc> = point
@@ -306,10 +254,9 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
         .enumerate()
         .map(|(k, p)| {
             p.ok_or_else(|| {
-                AnalysisError::Point(format!(
-                    "no value for `{}`",
-                    spec.symbols.get(spec.pseudovelocities[k]).name
-                ))
+                AnalysisError::Point(InputError::Missing {
+                    name: spec.symbols.get(spec.pseudovelocities[k]).name.clone(),
+                })
             })
         })
         .collect::<Result<_, _>>()?;
@@ -339,7 +286,11 @@ pub fn linearize_point(
                 .map(|k| point[k].clone())
                 .or_else(|| given(v))
         })
-        .ok_or_else(|| AnalysisError::Point("division by zero at the point".into()))
+        .ok_or_else(|| {
+            AnalysisError::Point(InputError::DividesByZero {
+                what: "the point".into(),
+            })
+        })
     };
     let residual: Vec<RatFunc> = eq.rhs.iter().map(at_point).collect::<Result<_, _>>()?;
     if residual.iter().any(|r| !r.is_zero()) {

@@ -161,7 +161,8 @@ pub fn solve_system(
     })
 }
 
-use super::pairs;
+use super::input::pairs;
+use super::InputError;
 
 /// The steady motions of the reduced equations A ν̇ = F(ν).
 ///
@@ -200,18 +201,27 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
                 .pseudovelocities
                 .iter()
                 .position(|&i| spec.symbols.get(i).name == *name)
-                .ok_or_else(|| AnalysisError::Point(format!("`{name}` is not a pseudovelocity")))?;
+                .ok_or_else(|| {
+                    AnalysisError::Point(InputError::NotAPseudovelocity { name: name.clone() })
+                })?;
             seen[k] = true;
-            for id in super::new_identifiers(value, &symbols).map_err(AnalysisError::Point)? {
+            for id in
+                super::input::new_identifiers(value, &symbols).map_err(AnalysisError::Point)?
+            {
                 let i = symbols.add(&id, SymbolKind::Other, Sign::Real);
                 unknown_vars.push(symbols.var(i));
             }
-            let v = parse_str(value, &Scope::everything(&symbols))
-                .map_err(|e| AnalysisError::Point(e.to_string()))?;
+            let v = parse_str(value, &Scope::everything(&symbols)).map_err(|e| {
+                AnalysisError::Point(InputError::Expression {
+                    name: name.clone(),
+                    message: e.to_string(),
+                })
+            })?;
             if v.contains_where(is_state) {
-                return Err(AnalysisError::Point(format!(
-                    "`{name} = {value}`: write the pseudovelocities in new symbols and parameters"
-                )));
+                return Err(AnalysisError::Point(InputError::StateInUnknown {
+                    name: name.clone(),
+                    value: value.clone(),
+                }));
             }
             point[k] = v;
         }
@@ -230,16 +240,19 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             .var_named(&name)
             .filter(|&v| is_param(v))
             .ok_or_else(|| {
-                AnalysisError::Given(format!(
-                    "`{name}` is not a parameter or an input of the model"
-                ))
+                AnalysisError::Given(InputError::NotAParameter { name: name.clone() })
             })?;
-        let e = parse_str(&value, &Scope::everything(&symbols))
-            .map_err(|e| AnalysisError::Given(e.to_string()))?;
+        let e = parse_str(&value, &Scope::everything(&symbols)).map_err(|e| {
+            AnalysisError::Given(InputError::Expression {
+                name: name.clone(),
+                message: e.to_string(),
+            })
+        })?;
         if e.contains_where(|x| !is_param(x)) {
-            return Err(AnalysisError::Given(format!(
-                "`{name} = {value}` must relate parameters and inputs only"
-            )));
+            return Err(AnalysisError::Given(InputError::NotParametersOnly {
+                name: name.clone(),
+                value: value.clone(),
+            }));
         }
         // Read in order: earlier relations hold in this one, and this one in the earlier.
         let earlier = |x: Var| {
@@ -248,7 +261,11 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
                 .find(|(g, _)| *g == x)
                 .map(|(_, e): &(Var, RatFunc)| e.clone())
         };
-        let zero_div = || AnalysisError::Given(format!("`{name} = {value}` divides by zero"));
+        let zero_div = || {
+            AnalysisError::Given(InputError::DividesByZero {
+                what: format!("`{name} = {value}`"),
+            })
+        };
         let e = e.subs(&earlier).ok_or_else(zero_div)?;
         let declared = symbols.get(v.index).sign;
         let wrong = match declared {
@@ -257,19 +274,16 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             Sign::Real => false,
         };
         if wrong {
-            return Err(AnalysisError::Given(format!(
-                "`{name} = {value}` contradicts the declared sign of `{name}` ({})",
-                if declared == Sign::Positive {
-                    "positive"
-                } else {
-                    "nonzero"
-                }
-            )));
+            return Err(AnalysisError::Given(InputError::ContradictsSign {
+                name: name.clone(),
+                value: value.clone(),
+                sign: declared,
+            }));
         }
         if e.contains(v) || given_subs.iter().any(|(g, _)| *g == v) {
-            return Err(AnalysisError::Given(format!(
-                "`{name}` appears on both sides or twice"
-            )));
+            return Err(AnalysisError::Given(InputError::Circular {
+                name: name.clone(),
+            }));
         }
         for g in given_subs.iter_mut() {
             g.1 =
@@ -286,9 +300,11 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
     };
     // The given relations hold in the written pseudovelocities too (nu3 = Lambda*omega).
     for x in point.iter_mut() {
-        *x = x
-            .subs(&given_fn)
-            .ok_or_else(|| AnalysisError::Given("a given value divides by zero".into()))?;
+        *x = x.subs(&given_fn).ok_or_else(|| {
+            AnalysisError::Given(InputError::DividesByZero {
+                what: "a given value".into(),
+            })
+        })?;
     }
     let eqs: Vec<Poly> = eq
         .rhs
@@ -301,7 +317,11 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
                     .or_else(|| given_fn(v))
             })
             .map(|r| r.numer().clone())
-            .ok_or_else(|| AnalysisError::Point("division by zero in F".into()))
+            .ok_or_else(|| {
+                AnalysisError::Point(InputError::DividesByZero {
+                    what: "F at the point".into(),
+                })
+            })
         })
         .collect::<Result<_, _>>()?;
     let branches = solve_system(&symbols, &unknown_vars, eqs)?;
