@@ -394,7 +394,7 @@ pub fn linearize_command(
             known_symbol(&lin.symbols, collect)?;
             Ok::<_, String>(lin)
         },
-        |_, lin| report::json_linearization(lin),
+        report::json_linearization,
         |eq, lin, f| match f {
             OutputFormat::Latex => report::latex_linearization(eq, lin, collect),
             _ => report::text_linearization(eq, lin, Format::Unicode, collect),

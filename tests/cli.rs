@@ -120,11 +120,11 @@ fn linearize_json_and_errors() {
         .keys()
         .map(|k| k.as_str())
         .collect();
-    assert_eq!(
-        &keys[..4],
-        &["jacobian", "charpoly", "variable", "zero_roots"]
-    );
+    assert_eq!(&keys[..4], &["model", "point", "jacobian", "charpoly"]);
+    assert_eq!(v["point"][1], "v");
+    assert_eq!(v["variable"], "mu");
     assert_eq!(v["zero_roots"], 1);
+    assert_eq!(v["conditions"][0]["text"], "v > 0");
     assert_eq!(v["jacobian"][0][2], "v/Lambda - Delta*c/Lambda");
     snapshot!("cli-linearize-omniwheel-friction-json", out);
     let (code, _, err) = omni(&[
@@ -154,7 +154,13 @@ fn steady_json_and_errors() {
     let fams = v["families"].as_array().expect("families");
     assert_eq!(fams.len(), 2);
     assert_eq!(fams[0]["solved"]["omega"], "0");
-    assert_eq!(fams[0]["conditions"][0], "-rho*u2 + 4*Lambda*sigma^2");
+    assert_eq!(
+        fams[0]["conditions"][0]["text"],
+        "-rho*u2 + 4*Lambda*sigma^2 > 0"
+    );
+    assert_eq!(fams[0]["conditions"][0]["status"], "needed");
+    assert_eq!(v["point"][2], "Lambda*omega");
+    assert_eq!(v["unknowns"][0], "p");
     assert_eq!(fams[1]["curve"]["input"], "u2");
     assert_eq!(fams[1]["curve"]["folds"][0]["opens"], "larger");
     snapshot!("cli-steady-omniwheel-controlled-json", out);
@@ -177,8 +183,8 @@ fn steady_json_and_errors() {
     let rotary = out.split("family 2:").nth(1).expect("two families");
     let r = rotary
         .lines()
-        .find(|l| l.trim_start().starts_with("Δ2 = "))
-        .expect("Δ2");
+        .find(|l| l.trim_start().starts_with("Δ₂ = "))
+        .expect("Δ₂");
     assert!(r.contains(")ω² + (6 + 8λ²"), "{r}");
     let (code, _, err) = omni(&["steady", "omniwheel-controlled", "--given", "zeta=1"]);
     assert_eq!(code, 1);
@@ -198,8 +204,9 @@ fn steady_and_linearize_latex() {
         "latex",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert_eq!(out.matches("\\begin{align*}").count(), 2);
-    assert_eq!(out.matches("\\end{align*}").count(), 2);
+    // The point, the given relation, and one block per family.
+    assert_eq!(out.matches("\\begin{align*}").count(), 4);
+    assert_eq!(out.matches("\\end{align*}").count(), 4);
     let balanced = |s: &str| s.matches('{').count() == s.matches('}').count();
     assert!(balanced(&out));
     assert!(

@@ -2,6 +2,7 @@
 //! formulas transcribed from the paper.
 
 use omni::core::algebra::{parse_str, Format, Matrix, Printer, RatFunc, Scope, Symbols};
+use omni::report::document::{Document, Label, Layout, Section, Shown};
 use omni::Equations;
 
 /// insta settings with the absolute snapshot path `snapshots/` (insta resolves relative paths
@@ -21,6 +22,29 @@ macro_rules! snapshot {
     };
 }
 pub(crate) use snapshot;
+
+/// The section `key` of a model's derivation report, as the report's text renderer shows it.
+pub fn part(eq: &Equations, key: &str) -> String {
+    let doc = omni::report::derivation::document(eq);
+    let s = doc
+        .section(key)
+        .unwrap_or_else(|| panic!("no section `{key}` in the report"));
+    omni::report::text::section(&doc, s)
+}
+
+/// Named formulas computed by a test (`label = value` lines), through the report's renderer.
+pub fn formulas(symbols: &Symbols, items: Vec<(&str, Shown)>) -> String {
+    let mut s = Section::new("formulas", None, Layout::List);
+    for (k, (label, value)) in items.into_iter().enumerate() {
+        s.formula(k.to_string(), Label::new(label, label), value);
+    }
+    let doc = Document {
+        symbols: symbols.clone(),
+        title: Label::plain(""),
+        sections: vec![s],
+    };
+    omni::report::text::section(&doc, &doc.sections[0])
+}
 
 /// A formula in the ASCII form over a model's symbols (printed formulas are transcribed as
 /// printed, then parsed; the derivation is compared with the result).

@@ -2,7 +2,7 @@
 //! and compared exactly with the printed formula, transcribed as printed. Where the print
 //! differs from the derivation, the test asserts both the derived form and the difference.
 
-use crate::common::{formula, matrix, snapshot};
+use crate::common::{formula, matrix, part, snapshot};
 use omni::core::algebra::Sign;
 use omni::core::algebra::{Format, Matrix, Printer, RatFunc};
 use omni::core::mechanics::{lagrange, IntegralKind, SpecBuilder};
@@ -21,40 +21,23 @@ fn f(text: &str) -> RatFunc {
     formula(&eq().spec.symbols, text)
 }
 
-fn matrix_text(m: &Matrix) -> String {
-    (0..m.nrows())
-        .map(|i| {
-            let r: Vec<String> = m.row(i).iter().map(u).collect();
-            format!("[{}]", r.join(", "))
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-fn list_text(name: &str, v: &[RatFunc]) -> String {
-    v.iter()
-        .enumerate()
-        .map(|(k, e)| format!("{name}{} = {}", k + 1, u(e)))
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
 #[test]
 fn snapshots_of_every_derived_object() {
+    // Each object as the report shows it (one renderer for the report and the snapshots).
     let e = eq();
-    snapshot!("section1-lagrangian", u(&e.lagrangian));
-    snapshot!("section1-mass-matrix", matrix_text(&e.mass_matrix));
-    snapshot!("section1-p-functions", list_text("P", &e.p_functions));
-    snapshot!("section1-momenta-star", list_text("p*", &e.momenta));
-    snapshot!("section1-brackets-formal", matrix_text(&e.brackets));
-    snapshot!("section1-brackets-star", matrix_text(&e.brackets_star));
+    snapshot!("section1-lagrangian", part(e, "lagrangian"));
+    snapshot!("section1-mass-matrix", part(e, "mass_matrix"));
+    snapshot!("section1-p-functions", part(e, "p_functions"));
+    snapshot!("section1-momenta-star", part(e, "momenta"));
+    snapshot!("section1-brackets-formal", part(e, "formal_brackets"));
+    snapshot!("section1-brackets-star", part(e, "brackets"));
     snapshot!(
         "section1-lagrangian-brackets",
-        list_text("{P, L*}", &e.lagrangian_brackets)
+        part(e, "lagrangian_brackets")
     );
-    snapshot!("section1-rhs", list_text("F", &e.rhs));
-    snapshot!("section1-acceleration", list_text("ν̇", &e.acceleration));
-    snapshot!("section1-energy", u(&e.energy));
+    snapshot!("section1-rhs", part(e, "rhs"));
+    snapshot!("section1-acceleration", part(e, "acceleration"));
+    snapshot!("section1-energy", part(e, "energy"));
     snapshot!("section1-report", omni::report::text(e));
 }
 

@@ -2,7 +2,7 @@
 //! compared with the derivation as printed; the energy balance is exact.
 
 use crate::common::{formula, snapshot};
-use omni::core::algebra::{Format, Printer, RatFunc};
+use omni::core::algebra::{Format, RatFunc};
 use omni::core::mechanics::{lagrange, IntegralKind};
 use omni::models::{OmniVehicle, OmniVehicleFriction};
 use omni::{Equations, NonholonomicModel};
@@ -28,14 +28,7 @@ fn equation_4_as_printed() {
     let got: Vec<RatFunc> = printed.iter().map(|t| f(t)).collect();
     assert_eq!(e.rhs, got);
     crate::common::same_mass_matrix(e, OmniVehicle::equations());
-    let p = Printer::new(&e.spec.symbols);
-    let text: Vec<String> = e
-        .rhs
-        .iter()
-        .enumerate()
-        .map(|(k, x)| format!("F{} = {}", k + 1, p.print(x, Format::Unicode)))
-        .collect();
-    snapshot!("section2-rhs", text.join("\n"));
+    snapshot!("section2-rhs", crate::common::part(e, "rhs"));
 }
 
 #[test]
@@ -144,29 +137,7 @@ fn linearization_at_rectilinear_motion() {
         vec![g("v"), up_to_positive(&mu_coefficient)]
     );
     assert!(!lin.violated);
-    let p = Printer::new(s);
-    let text = format!(
-        "B:\n{}\ncharpoly: {}\npositive factor: {}\nreduced (collected in μ): {}\nzero roots: {}\nHurwitz: {}",
-        (0..3)
-            .map(|i| lin
-                .jacobian
-                .row(i)
-                .iter()
-                .map(|x| p.print(x, Format::Unicode))
-                .collect::<Vec<_>>()
-                .join(", "))
-            .collect::<Vec<_>>()
-            .join("\n"),
-        p.poly(&lin.charpoly, Format::Unicode),
-        p.poly(&lin.positive_factor, Format::Unicode),
-        p.collected(&lin.reduced, lin.mu, Format::Unicode),
-        lin.zero_roots,
-        lin.hurwitz
-            .iter()
-            .map(|x| p.print(x, Format::Unicode))
-            .collect::<Vec<_>>()
-            .join("; "),
-    );
+    let text = omni::report::text_linearization(e, &lin, Format::Unicode, None);
     snapshot!("section2-linearization", text);
 }
 

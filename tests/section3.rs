@@ -9,6 +9,7 @@ use omni::core::analysis::steady::{steady, Family, Opening, SteadyMotions};
 use omni::core::analysis::AnalysisError;
 use omni::core::mechanics::{derive, lagrange, SpecBuilder};
 use omni::models::{OmniVehicle, OmniVehicleControlled};
+use omni::report::document::Shown;
 use omni::{Equations, NonholonomicModel};
 
 pub fn eq() -> &'static Equations {
@@ -85,22 +86,14 @@ fn equation_6_as_printed() {
     let got: Vec<RatFunc> = printed.iter().map(|t| f(t)).collect();
     assert_eq!(e.rhs, got);
     crate::common::same_mass_matrix(e, OmniVehicle::equations());
-    let p = Printer::new(&e.spec.symbols);
-    let mut text: Vec<String> = vec![format!(
-        "τ = ({})·t",
-        p.print(&e.spec.time_scale, Format::Unicode)
-    )];
-    for (c, x) in &e.spec.combinations {
-        text.push(format!(
-            "{} = {}",
-            e.spec.symbols.get(*c).unicode,
-            p.print(x, Format::Unicode)
-        ));
-    }
-    for (k, x) in e.rhs.iter().enumerate() {
-        text.push(format!("F{} = {}", k + 1, p.print(x, Format::Unicode)));
-    }
-    snapshot!("section3-rhs", text.join("\n"));
+    // The time scale and the input combinations (the report's first sections), then F.
+    let text = format!(
+        "{}\n{}\n{}",
+        crate::common::part(e, "model"),
+        crate::common::part(e, "combinations"),
+        crate::common::part(e, "rhs")
+    );
+    snapshot!("section3-rhs", text);
 }
 
 #[test]
@@ -319,12 +312,13 @@ fn rotary_characteristic_polynomial() {
         .expect("steady on the curve");
     let m1 = RatFunc::from(lin0.charpoly.coefficient(lin0.mu, 1));
     assert!(provably_positive(&m1, &at_rest.symbols));
-    let p = Printer::new(&st.symbols);
-    let text = (0..=3)
-        .rev()
-        .map(|k| format!("M{k} = {}", p.print(&m[k], Format::Unicode)))
-        .collect::<Vec<_>>()
-        .join("\n");
+    let text = crate::common::formulas(
+        &st.symbols,
+        (0..=3)
+            .rev()
+            .map(|k| (["M₀", "M₁", "M₂", "M₃"][k], Shown::Expr(m[k].clone())))
+            .collect(),
+    );
     snapshot!("section3-rotary-charpoly", text);
 }
 
@@ -370,12 +364,13 @@ fn hurwitz_r_is_f_omega_squared_plus_g() {
     };
     assert!(f_at(Q::new(1.into(), 10.into()), Q::int(2), Q::int(0)).is_negative());
     assert!(f_at(Q::int(1), Q::int(1), Q::int(1)).is_positive());
-    let p = Printer::new(&st.symbols);
-    let text = format!(
-        "R = M1·M2 − M0·M3 collected in ω:\n{}\nf = {}\ng = {}",
-        p.collected(num, omega, Format::Unicode),
-        p.poly(&f_coef, Format::Unicode),
-        p.poly(&g_coef, Format::Unicode)
+    let text = crate::common::formulas(
+        &st.symbols,
+        vec![
+            ("R = M₁M₂ − M₀M₃", Shown::Collected(num.clone(), omega)),
+            ("f", Shown::Poly(f_coef.clone())),
+            ("g", Shown::Poly(g_coef.clone())),
+        ],
     );
     snapshot!("section3-r-f-g", text);
 }

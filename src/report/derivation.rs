@@ -1,0 +1,611 @@
+//! The document of a derivation: the description, L*, A, the P_α and their brackets, F, ν̇,
+//! the first integrals, the invariant measure and the constraint structure, in the paper's
+//! order.
+
+use super::document::{Document, Fact, Item, Label, Layout, Section, Shown};
+use crate::core::algebra::{Format, Sign, SymbolKind};
+use crate::core::mechanics::{IntegralKind, ModelSpec};
+use crate::Equations;
+
+/// Subscript digits: 12 → ₁₂.
+pub(crate) fn subscript(k: usize) -> String {
+    const D: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
+    k.to_string()
+        .chars()
+        .map(|c| D[c.to_digit(10).unwrap_or(0) as usize])
+        .collect()
+}
+
+/// The label of symbol `i` of the model's table.
+pub(crate) fn symbol(spec: &ModelSpec, i: u32) -> Label {
+    let s = spec.symbols.get(i);
+    Label::new(s.unicode.clone(), s.latex.clone())
+}
+
+/// A label `X₁` / `X_{1}` (k counted from 1).
+fn indexed(unicode: &str, latex: &str, k: usize) -> Label {
+    Label::new(
+        format!("{unicode}{}", subscript(k)),
+        format!("{latex}_{{{k}}}"),
+    )
+}
+
+/// Names of symbols with their sign assumption in the Unicode display (`M > 0`).
+fn names(spec: &ModelSpec, idx: impl Iterator<Item = u32>, signs: bool) -> Fact {
+    Fact::Names(
+        idx.map(|i| {
+            let s = spec.symbols.get(i);
+            let suffix = match (signs, s.sign) {
+                (true, Sign::Positive) => " > 0",
+                (true, Sign::NonZero) => " ≠ 0",
+                _ => "",
+            };
+            (
+                s.name.clone(),
+                format!("{}{suffix}", s.unicode),
+                s.latex.clone(),
+            )
+        })
+        .collect(),
+    )
+}
+
+fn list(key: &str, heading: Label, items: Vec<Item>) -> Section {
+    Section {
+        key: key.into(),
+        heading: Some(heading),
+        layout: Layout::List,
+        items,
+    }
+}
+
+fn header(eq: &Equations) -> Section {
+    let spec = &eq.spec;
+    let mut s = Section::new("model", None, Layout::Inline);
+    s.data("name", Fact::Words(spec.name.clone()));
+    let of_kind = |k: SymbolKind| {
+        spec.parameters
+            .iter()
+            .map(|p| p.symbol)
+            .filter(move |&i| spec.symbols.get(i).kind == k)
+    };
+    s.fact(
+        "parameters",
+        Label::plain("parameters"),
+        names(spec, of_kind(SymbolKind::Parameter), true),
+    );
+    if of_kind(SymbolKind::Input).next().is_some() {
+        s.fact(
+            "inputs",
+            Label::plain("inputs"),
+            names(spec, of_kind(SymbolKind::Input), true),
+        );
+    }
+    s.fact(
+        "coordinates",
+        Label::new("coordinates q", "q"),
+        names(spec, spec.coordinates.iter().copied(), false),
+    );
+    s.fact(
+        "pseudovelocities",
+        Label::new("pseudovelocities ν", "\\nu"),
+        names(spec, spec.pseudovelocities.iter().copied(), false),
+    );
+    // In JSON always (1 when there is none); in the text only when it is not 1.
+    if spec.normalization.is_one() {
+        s.data("normalization", Fact::Words("1".into()));
+    } else {
+        s.expr(
+            "normalization",
+            Label::new("divisor N of the equations", "N"),
+            &spec.normalization,
+        );
+    }
+    if spec.time_scale.is_one() {
+        s.data("time_scale", Fact::Words("1".into()));
+    } else {
+        s.expr(
+            "time_scale",
+            Label::new("time scale s (τ = s·t; ν = s·ν̃, written ν below)", "s"),
+            &spec.time_scale,
+        );
+    }
+    s
+}
+
+fn description(eq: &Equations) -> Vec<Section> {
+    let spec = &eq.spec;
+    let mut out = Vec::new();
+    let mut combos = Section::new(
+        "combinations",
+        Some(Label::plain("input combinations")),
+        Layout::Object,
+    );
+    for (c, e) in &spec.combinations {
+        combos.expr(spec.symbols.get(*c).name.clone(), symbol(spec, *c), e);
+    }
+    out.push(combos);
+    let mut defs = Section::new("definitions", Some(Label::plain("where")), Layout::Object);
+    for (n, v) in &spec.definitions {
+        let (du, dl) = crate::core::algebra::var::default_display(n);
+        defs.expr(n.clone(), Label::new(du, dl), v);
+    }
+    out.push(defs);
+    let kin = (0..spec.n())
+        .map(|i| Item::Formula {
+            key: i.to_string(),
+            label: symbol(spec, spec.velocities[i]),
+            value: Shown::Expr(spec.velocity_in_nu(i)),
+        })
+        .collect();
+    out.push(list(
+        "kinematics",
+        Label::new("pseudovelocity map q̇ = V(q)ν", "\\dot q = V(q)\\nu"),
+        kin,
+    ));
+    let mut xi = Section::new("constraint_matrix", None, Layout::Inline);
+    if !spec.constraint_rows.is_empty() {
+        let rows: Vec<String> = spec
+            .constraint_rows
+            .iter()
+            .map(|&i| spec.symbols.get(spec.coordinates[i]).unicode.clone())
+            .collect();
+        xi.items.push(Item::Matrix {
+            key: "constraint_matrix".into(),
+            label: Label::new(
+                format!("constraint matrix Ξ (rows {})", rows.join(", ")),
+                "\\Xi",
+            ),
+            rows: spec
+                .constraint_rows
+                .iter()
+                .map(|&i| spec.map.row(i).to_vec())
+                .collect(),
+        });
+    }
+    out.push(xi);
+    let mut energies = Section::new("energies", None, Layout::Inline);
+    energies.expr(
+        "kinetic_energy",
+        Label::new("kinetic energy T", "T"),
+        &spec.kinetic_energy,
+    );
+    if !spec.potential_energy.is_zero() {
+        energies.expr(
+            "potential_energy",
+            Label::new("potential energy U", "U"),
+            &spec.potential_energy,
+        );
+    }
+    if !spec.dissipation.is_zero() {
+        energies.expr(
+            "dissipation",
+            Label::new("dissipation Φ", "\\Phi"),
+            &spec.dissipation,
+        );
+    }
+    out.push(energies);
+    let mut forces = Section::new(
+        "forces",
+        Some(Label::plain("forces on the coordinates")),
+        Layout::Object,
+    );
+    for (i, f) in spec.forces.iter().enumerate() {
+        if !f.is_zero() {
+            let q = symbol(spec, spec.coordinates[i]);
+            forces.expr(
+                spec.symbols.get(spec.coordinates[i]).name.clone(),
+                Label::new(format!("F_{}", q.unicode), format!("F_{{{}}}", q.latex)),
+                f,
+            );
+        }
+    }
+    out.push(forces);
+    out
+}
+
+fn dynamics(eq: &Equations) -> Vec<Section> {
+    let spec = &eq.spec;
+    let mut out = Vec::new();
+    let mut l = Section::new("lagrangian", None, Layout::Inline);
+    l.expr("lagrangian", Label::new("L*", "L^*"), &eq.lagrangian);
+    out.push(l);
+    let matrix = |key: &str, label: Label, mm: &crate::core::algebra::Matrix| {
+        let mut s = Section::new(key, None, Layout::Inline);
+        s.items.push(Item::Matrix {
+            key: key.into(),
+            label,
+            rows: (0..mm.nrows()).map(|i| mm.row(i).to_vec()).collect(),
+        });
+        s
+    };
+    out.push(matrix(
+        "mass_matrix",
+        Label::new("mass matrix A = ∂²L*/∂ν²", "\\mathbf{A}"),
+        &eq.mass_matrix,
+    ));
+    let indexed_list =
+        |key: &str, heading: Label, name: (&str, &str), v: &[crate::core::algebra::RatFunc]| {
+            let items = v
+                .iter()
+                .enumerate()
+                .map(|(a, e)| Item::Formula {
+                    key: a.to_string(),
+                    label: indexed(name.0, name.1, a + 1),
+                    value: Shown::Expr(e.clone()),
+                })
+                .collect();
+            list(key, heading, items)
+        };
+    out.push(indexed_list(
+        "p_functions",
+        Label::new("P_α = Σ p_i V_iα", "P_\\alpha = \\sum_i p_i V_{i\\alpha}"),
+        ("P", "P"),
+        &eq.p_functions,
+    ));
+    let momenta = eq
+        .momenta
+        .iter()
+        .enumerate()
+        .map(|(i, e)| {
+            let p = symbol(spec, spec.momenta[i]);
+            Item::Formula {
+                key: i.to_string(),
+                label: Label::new(format!("{}*", p.unicode), format!("{}^*", p.latex)),
+                value: Shown::Expr(e.clone()),
+            }
+        })
+        .collect();
+    out.push(list(
+        "momenta",
+        Label::new(
+            "momenta p* = ∂L/∂q̇ at q̇ = V(q)ν",
+            "p^* = \\partial L/\\partial \\dot q",
+        ),
+        momenta,
+    ));
+    out.push(matrix(
+        "formal_brackets",
+        Label::new("brackets {P_α, P_β}", "\\{P_\\alpha, P_\\beta\\}"),
+        &eq.brackets,
+    ));
+    out.push(matrix(
+        "brackets",
+        Label::new(
+            "starred brackets {P_α, P_β}*",
+            "\\{P_\\alpha, P_\\beta\\}^*",
+        ),
+        &eq.brackets_star,
+    ));
+    let lb = eq
+        .lagrangian_brackets
+        .iter()
+        .enumerate()
+        .map(|(a, e)| Item::Formula {
+            key: a.to_string(),
+            label: Label::new(
+                format!("{{P{}, L*}}", subscript(a + 1)),
+                format!("\\{{P_{{{}}}, L^*\\}}", a + 1),
+            ),
+            value: Shown::Expr(e.clone()),
+        })
+        .collect();
+    out.push(list(
+        "lagrangian_brackets",
+        Label::new("{P_α, L*}", "\\{P_\\alpha, L^*\\}"),
+        lb,
+    ));
+    if eq.generalized_forces.iter().any(|q| !q.is_zero()) {
+        out.push(indexed_list(
+            "generalized_forces",
+            Label::new("generalized forces Q_α = ∂Φ/∂ν_α + Σ F_i V_iα", "Q_\\alpha"),
+            ("Q", "Q"),
+            &eq.generalized_forces,
+        ));
+    }
+    out.push(indexed_list(
+        "rhs",
+        Label::new("right-hand side F of A ν̇ = F", "\\mathbf{A}\\dot\\nu = F"),
+        ("F", "F"),
+        &eq.rhs,
+    ));
+    let acc = eq
+        .acceleration
+        .iter()
+        .enumerate()
+        .map(|(a, e)| Item::Formula {
+            key: a.to_string(),
+            label: symbol(spec, spec.pseudo_accelerations[a]),
+            value: Shown::Expr(e.clone()),
+        })
+        .collect();
+    out.push(list(
+        "acceleration",
+        Label::new("ν̇ = A⁻¹F", "\\dot\\nu = \\mathbf{A}^{-1}F"),
+        acc,
+    ));
+    let mut h = Section::new("energy", None, Layout::Inline);
+    h.expr(
+        "energy",
+        Label::new("energy h = Σ q̇ ∂L/∂q̇ − L", "h"),
+        &eq.energy,
+    );
+    out.push(h);
+    out
+}
+
+fn integrals(eq: &Equations) -> Vec<Section> {
+    let spec = &eq.spec;
+    let mut out = Vec::new();
+    let items = eq
+        .first_integrals
+        .iter()
+        .map(|fi| {
+            let (kind, name) = match fi.kind {
+                IntegralKind::Energy => ("energy", Label::new("h", "h")),
+                IntegralKind::Linear => ("linear", Label::new("I", "I")),
+            };
+            let mut g = Section::new(kind, Some(Label::plain(kind)), Layout::Object);
+            g.data("kind", Fact::Words(kind.into()));
+            g.expr("expr", name.clone(), &fi.expr);
+            g.expr(
+                "derivative",
+                Label::new(
+                    format!("d{}/dt", name.unicode),
+                    format!("\\dot {{{}}}", name.latex),
+                ),
+                &fi.derivative,
+            );
+            if fi.kind == IntegralKind::Linear {
+                let terms = fi
+                    .coefficients
+                    .iter()
+                    .enumerate()
+                    .map(|(k, c)| {
+                        let nu = symbol(spec, spec.pseudovelocities[k]);
+                        let n = &spec.symbols.get(spec.pseudovelocities[k]).name;
+                        (
+                            c.clone(),
+                            [
+                                format!("∂L*/∂{}", nu.unicode),
+                                format!("\\frac{{\\partial L^*}}{{\\partial {}}}", nu.latex),
+                                format!("dL/d{n}"),
+                            ],
+                        )
+                    })
+                    .collect();
+                g.formula("", name, Shown::Combination(terms));
+                g.data("coefficients", Fact::Exprs(fi.coefficients.clone()));
+            }
+            Item::Group(g)
+        })
+        .collect();
+    out.push(list(
+        "first_integrals",
+        Label::plain("first integrals (derivative along the equations computed exactly)"),
+        items,
+    ));
+    let mut im = Section::new(
+        "invariant_measure",
+        Some(Label::plain("invariant measure ∏|ν_k|^a_k dν")),
+        Layout::Object,
+    );
+    match &eq.invariant_measure {
+        Some(m) => {
+            im.data("found", Fact::Flag(true));
+            im.note(measure(spec, &m.exponents));
+            im.data("exponents", Fact::Exprs(m.exponents.clone()));
+            im.expr(
+                "divergence",
+                Label::new("div(ρf)/ρ", "\\operatorname{div}(\\rho f)/\\rho"),
+                &m.divergence,
+            );
+            if m.free_directions > 0 {
+                im.fact(
+                    "free_directions",
+                    Label::plain("more free exponents"),
+                    Fact::Count(m.free_directions),
+                );
+            } else {
+                im.data("free_directions", Fact::Count(0));
+            }
+        }
+        None => {
+            im.data("found", Fact::Flag(false));
+            im.note(Label::plain("none of this form"));
+        }
+    }
+    out.push(im);
+    out
+}
+
+/// The measure ∏|ν_k|^a_k dν₁∧…∧dν_m, written out: `|ν₃|^(−1) · dν₁∧dν₂∧dν₃`.
+fn measure(spec: &ModelSpec, a: &[crate::core::algebra::RatFunc]) -> Label {
+    let p = crate::core::algebra::Printer::new(&spec.symbols);
+    let nus: Vec<Label> = spec
+        .pseudovelocities
+        .iter()
+        .map(|&i| symbol(spec, i))
+        .collect();
+    let mut dens = (Vec::new(), Vec::new());
+    for (k, e) in a.iter().enumerate() {
+        if !e.is_zero() {
+            dens.0.push(format!(
+                "|{}|^({})",
+                nus[k].unicode,
+                p.print(e, Format::Unicode)
+            ));
+            dens.1.push(format!(
+                "|{}|^{{{}}}",
+                nus[k].latex,
+                p.print(e, Format::Latex)
+            ));
+        }
+    }
+    let wedge_u: Vec<String> = nus.iter().map(|n| format!("d{}", n.unicode)).collect();
+    let wedge_l: Vec<String> = nus.iter().map(|n| format!("d{}", n.latex)).collect();
+    let join = |d: &[String], w: String, sep: &str| {
+        if d.is_empty() {
+            w
+        } else {
+            format!("{}{sep}{w}", d.join(" "))
+        }
+    };
+    Label::new(
+        join(&dens.0, wedge_u.join("∧"), " · "),
+        join(&dens.1, wedge_l.join(" \\wedge "), " \\, "),
+    )
+}
+
+/// The letter that names the constraint forms: ω unless a symbol of the model is displayed
+/// with it (a pseudovelocity ω), then the first free one of ϖ, η, ζ, κ.
+fn form_letter(spec: &ModelSpec) -> (&'static str, &'static str) {
+    [
+        ("ω", "\\omega"),
+        ("ϖ", "\\varpi"),
+        ("η", "\\eta"),
+        ("ζ", "\\zeta"),
+        ("κ", "\\kappa"),
+    ]
+    .into_iter()
+    .find(|(l, _)| spec.symbols.iter().all(|(_, s)| !s.unicode.starts_with(l)))
+    .unwrap_or(("ω", "\\omega"))
+}
+
+/// A Pfaffian form Σ f_i dq_i.
+fn pfaffian(spec: &ModelSpec, f: &[crate::core::algebra::RatFunc]) -> Shown {
+    Shown::Combination(
+        f.iter()
+            .enumerate()
+            .map(|(i, e)| {
+                let q = spec.symbols.get(spec.coordinates[i]);
+                (
+                    e.clone(),
+                    [
+                        format!("d{}", q.unicode),
+                        format!("\\mathrm{{d}}{}", q.latex),
+                        format!("d{}", q.name),
+                    ],
+                )
+            })
+            .collect(),
+    )
+}
+
+fn constraints(eq: &Equations) -> Section {
+    let spec = &eq.spec;
+    let c = &eq.constraints;
+    let (lu, ll) = form_letter(spec);
+    let names: Vec<[String; 3]> = (0..c.forms.len())
+        .map(|j| {
+            [
+                format!("{lu}{}", subscript(j + 1)),
+                format!("{ll}_{{{}}}", j + 1),
+                format!("omega{}", j + 1),
+            ]
+        })
+        .collect();
+    let mut s = Section::new(
+        "constraints",
+        Some(Label::plain("constraints")),
+        Layout::Object,
+    );
+    let forms = c
+        .forms
+        .iter()
+        .enumerate()
+        .map(|(j, f)| Item::Formula {
+            key: j.to_string(),
+            label: Label::new(names[j][0].clone(), names[j][1].clone()),
+            value: pfaffian(spec, f),
+        })
+        .collect();
+    s.items.push(Item::Group(Section {
+        key: "forms".into(),
+        heading: None,
+        layout: Layout::List,
+        items: forms,
+    }));
+    let p = crate::core::algebra::Printer::new(&spec.symbols);
+    let integrable = c
+        .integrable
+        .iter()
+        .map(|ic| {
+            let combo = Shown::Combination(
+                ic.coefficients
+                    .iter()
+                    .cloned()
+                    .zip(names.iter().cloned())
+                    .collect(),
+            );
+            let shown = |f| combo.print(&p, f);
+            let mut g = Section::new(
+                "integrable",
+                Some(Label::plain("integrable")),
+                Layout::Object,
+            );
+            g.formula(
+                "form",
+                Label::new(shown(Format::Unicode), shown(Format::Latex)),
+                pfaffian(spec, &ic.form),
+            );
+            g.data("combination", Fact::Exprs(ic.coefficients.clone()));
+            if let Some(phi) = &ic.integral {
+                g.formula(
+                    "integral",
+                    Label::new("first integral", "\\text{first integral}"),
+                    Shown::Expr(phi.clone()),
+                );
+            }
+            Item::Group(g)
+        })
+        .collect();
+    s.items.push(Item::Group(Section {
+        key: "integrable".into(),
+        heading: None,
+        layout: Layout::List,
+        items: integrable,
+    }));
+    let count = |key: &str, label: &str, n: usize| Item::Fact {
+        key: key.into(),
+        label: Label::plain(label),
+        value: Fact::Count(n),
+    };
+    s.items.push(count(
+        "constraints",
+        "constraints (n − m)",
+        spec.n() - spec.m(),
+    ));
+    s.items.push(count(
+        "distribution_rank",
+        "rank of the distribution",
+        c.distribution_rank,
+    ));
+    s.items.push(count(
+        "closure_rank",
+        "rank of its Lie closure",
+        c.closure_rank,
+    ));
+    s.items.push(count("holonomic", "holonomic", c.holonomic));
+    s.items
+        .push(count("nonholonomic", "nonholonomic", c.nonholonomic));
+    s
+}
+
+/// The document of a derivation.
+pub fn document(eq: &Equations) -> Document {
+    let spec = &eq.spec;
+    let mut sections = vec![header(eq)];
+    sections.extend(description(eq));
+    sections.extend(dynamics(eq));
+    sections.extend(integrals(eq));
+    sections.push(constraints(eq));
+    Document {
+        symbols: spec.symbols.clone(),
+        title: Label::new(
+            format!("model {} ({})", spec.name, spec.type_name),
+            format!("\\text{{model {}}}", spec.name),
+        ),
+        sections,
+    }
+}

@@ -1,0 +1,337 @@
+//! The documents of a linearization at a steady motion and of the families of steady motions,
+//! each family with the linearization along it.
+
+use super::derivation::subscript;
+use super::document::{Document, Fact, Item, Label, Layout, Relation, Section, Shown, Status};
+use crate::core::algebra::{Format, Printer, RatFunc, Symbols, Var};
+use crate::core::analysis::steady::{Opening, SteadyMotions};
+use crate::core::analysis::Linearization;
+use crate::Equations;
+
+fn var_label(symbols: &Symbols, v: Var) -> Label {
+    let p = Printer::new(symbols);
+    let e = RatFunc::var(v);
+    Label::new(p.print(&e, Format::Unicode), p.print(&e, Format::Latex))
+}
+
+fn var_name(symbols: &Symbols, v: Var) -> String {
+    symbols.get(v.index).name.clone()
+}
+
+/// The point ν = (…) as a list `ν_α = value`.
+fn point_section(eq: &Equations, symbols: &Symbols, point: &[RatFunc], heading: &str) -> Section {
+    let mut s = Section::new("point", Some(Label::plain(heading)), Layout::List);
+    for (a, e) in point.iter().enumerate() {
+        s.expr(a.to_string(), var_label(symbols, eq.spec.nu(a)), e);
+    }
+    s
+}
+
+/// The stability part of a linearization: det(μA − B), zero roots, Hurwitz determinants
+/// (collected in `by` when given) and the Liénard–Chipart conditions. `full` adds B, the
+/// positive factor and the reduced polynomial (the report of one point, not of a family).
+fn stability(lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
+    let mu = var_label(&lin.symbols, lin.mu);
+    let mut head = Section::new("linearization", None, Layout::Inline);
+    if full {
+        head.items.push(Item::Matrix {
+            key: "jacobian".into(),
+            label: Label::new("B", "B"),
+            rows: (0..lin.jacobian.nrows())
+                .map(|i| lin.jacobian.row(i).to_vec())
+                .collect(),
+        });
+    }
+    let charpoly = if full {
+        Shown::Poly(lin.charpoly.clone())
+    } else {
+        Shown::Collected(lin.charpoly.clone(), lin.mu)
+    };
+    head.formula(
+        "charpoly",
+        Label::new(
+            format!("det({}A − B)", mu.unicode),
+            format!("\\det({} \\mathbf{{A}} - B)", mu.latex),
+        ),
+        charpoly,
+    );
+    head.data("variable", Fact::Words(var_name(&lin.symbols, lin.mu)));
+    if full || lin.zero_roots > 0 {
+        head.note(Label::plain(format!(
+            "zero roots: {} ({} from the kernel of B: a manifold of equilibria)",
+            lin.zero_roots, lin.kernel_dimension
+        )));
+    }
+    head.data("zero_roots", Fact::Count(lin.zero_roots));
+    head.data("kernel_dimension", Fact::Count(lin.kernel_dimension));
+    if full {
+        head.formula(
+            "positive_factor",
+            Label::plain("positive factor"),
+            Shown::Poly(lin.positive_factor.clone()),
+        );
+        head.formula(
+            "reduced",
+            Label::plain("reduced"),
+            Shown::Collected(lin.reduced.clone(), lin.mu),
+        );
+    }
+    let mut hurwitz = Section::new("hurwitz", None, Layout::List);
+    for (k, h) in lin.hurwitz.iter().enumerate() {
+        hurwitz.formula(
+            k.to_string(),
+            Label::new(
+                format!("Δ{}", subscript(k + 1)),
+                format!("\\Delta_{{{}}}", k + 1),
+            ),
+            Shown::collected_in(h, by),
+        );
+    }
+    let mut conditions = Section::new(
+        "conditions",
+        Some(Label::plain(
+            "asymptotic stability of the reduced roots (Liénard–Chipart)",
+        )),
+        Layout::List,
+    );
+    for c in &lin.conditions {
+        conditions.condition(Shown::Expr(c.clone()), Relation::Positive, Status::Needed);
+    }
+    if lin.conditions.is_empty() && !lin.violated {
+        if lin.reduced.degree(lin.mu).unwrap_or(0) == 0 {
+            conditions.note(Label::plain("none: every root is a zero root"));
+        } else {
+            conditions.note(Label::plain(
+                "every condition holds under the declared signs",
+            ));
+        }
+    }
+    if lin.violated {
+        conditions.note(Label::plain(
+            "a condition is violated under the declared signs: unstable",
+        ));
+    }
+    let mut tail = Section::new("verdict", None, Layout::Inline);
+    tail.data("violated", Fact::Flag(lin.violated));
+    vec![
+        Item::Group(head),
+        Item::Group(hurwitz),
+        Item::Group(conditions),
+        Item::Group(tail),
+    ]
+}
+
+/// The document of a linearization at one point.
+pub fn linearization(eq: &Equations, lin: &Linearization, collect: Option<&str>) -> Document {
+    let by = collect.and_then(|n| lin.symbols.var_named(n));
+    let mut sections = vec![
+        model_name(eq),
+        point_section(eq, &lin.symbols, &lin.point, "at the steady motion"),
+    ];
+    for item in stability(lin, by, true) {
+        if let Item::Group(g) = item {
+            sections.push(g);
+        }
+    }
+    Document {
+        symbols: lin.symbols.clone(),
+        title: Label::new(
+            format!("model {}: A δν̇ = B δν", eq.spec.name),
+            format!("\\text{{model {}}}", eq.spec.name),
+        ),
+        sections,
+    }
+}
+
+/// The model's name, for JSON.
+fn model_name(eq: &Equations) -> Section {
+    let mut s = Section::new("model", None, Layout::Inline);
+    s.data("model", Fact::Words(eq.spec.name.clone()));
+    s
+}
+
+fn assignments(
+    key: &str,
+    heading: Option<&str>,
+    symbols: &Symbols,
+    list: &[(Var, RatFunc)],
+) -> Section {
+    let mut s = Section::new(key, heading.map(Label::plain), Layout::Object);
+    for (v, e) in list {
+        s.expr(var_name(symbols, *v), var_label(symbols, *v), e);
+    }
+    s
+}
+
+fn curve(st: &SteadyMotions, c: &crate::core::analysis::steady::Curve) -> Section {
+    let sy = &st.symbols;
+    let (inp, par) = (var_label(sy, c.input), var_label(sy, c.parameter));
+    let mut s = Section::new(
+        "curve",
+        Some(Label::new(
+            format!("curve in the ({}, {}) plane", inp.unicode, par.unicode),
+            format!(
+                "\\text{{curve in the }}({}, {})\\text{{ plane}}",
+                inp.latex, par.latex
+            ),
+        )),
+        Layout::Object,
+    );
+    s.data("input", Fact::Words(var_name(sy, c.input)));
+    s.data("parameter", Fact::Words(var_name(sy, c.parameter)));
+    s.formula(
+        "input_value",
+        inp.clone(),
+        Shown::collected_in(&c.input_value, Some(c.parameter)),
+    );
+    let mut on = Section::new("solved", Some(Label::plain("on it")), Layout::Object);
+    for (v, e) in &c.solved {
+        on.formula(
+            var_name(sy, *v),
+            var_label(sy, *v),
+            Shown::collected_in(e, Some(c.parameter)),
+        );
+    }
+    s.items.push(Item::Group(on));
+    let mut fold_at = Section::new(
+        "fold_condition",
+        Some(Label::plain("folds where")),
+        Layout::Inline,
+    );
+    fold_at.keyed_condition(
+        "fold_equation",
+        Shown::Poly(c.fold_equation.clone()),
+        Relation::Zero,
+        Status::Needed,
+    );
+    s.items.push(Item::Group(fold_at));
+    let mut folds = Section::new("folds", None, Layout::List);
+    for fold in &c.folds {
+        let mut g = Section::new("fold", Some(Label::plain("fold")), Layout::Object);
+        g.expr("parameter", par.clone(), &fold.parameter);
+        g.expr("input", inp.clone(), &fold.input);
+        g.expr("curvature", Label::plain("curvature"), &fold.curvature);
+        let (word, text) = match &fold.opens {
+            Ok(Opening::TowardsLarger) => {
+                ("larger", format!("opens towards larger {}", inp.unicode))
+            }
+            Ok(Opening::TowardsSmaller) => {
+                ("smaller", format!("opens towards smaller {}", inp.unicode))
+            }
+            Err(e) => ("unknown", format!("side unknown: {e}")),
+        };
+        g.data("opens", Fact::Words(word.into()));
+        g.note(Label::plain(text));
+        folds.items.push(Item::Group(g));
+    }
+    s.items.push(Item::Group(folds));
+    s
+}
+
+/// The document of the steady motions: the unknowns and given relations, then each family with
+/// its equations, conditions, curve data and the linearization along it.
+pub fn steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> Document {
+    let sy = &st.symbols;
+    let by = collect.and_then(|n| sy.var_named(n));
+    let mut sections = vec![
+        model_name(eq),
+        point_section(eq, sy, &st.point, "pseudovelocities in the unknowns"),
+    ];
+    let mut unknowns = Section::new("unknowns", None, Layout::Inline);
+    unknowns.data(
+        "unknowns",
+        Fact::Names(
+            st.unknowns
+                .iter()
+                .map(|&v| {
+                    let l = var_label(sy, v);
+                    (var_name(sy, v), l.unicode, l.latex)
+                })
+                .collect(),
+        ),
+    );
+    sections.push(unknowns);
+    sections.push(assignments("given", Some("given"), sy, &st.given));
+    let mut families = Section::new("families", None, Layout::List);
+    for (k, fam) in st.families.iter().enumerate() {
+        let mut g = Section::new(
+            "family",
+            Some(Label::plain(format!("family {}", k + 1))),
+            Layout::Object,
+        );
+        let mut eqs = Section::new("equations", None, Layout::List);
+        for e in &fam.equations {
+            let shown = match fam.free.iter().find(|&&x| e.contains(x)) {
+                Some(&x) => Shown::Collected(e.clone(), x),
+                None => Shown::Poly(e.clone()),
+            };
+            eqs.condition(shown, Relation::Zero, Status::Needed);
+        }
+        g.items.push(Item::Group(eqs));
+        g.items.push(Item::Group(assignments(
+            "relations",
+            Some("needs"),
+            sy,
+            &fam.relations,
+        )));
+        let mut implicit = Section::new(
+            "implicit_relations",
+            Some(Label::plain("needs")),
+            Layout::List,
+        );
+        for e in &fam.implicit_relations {
+            implicit.condition(Shown::Poly(e.clone()), Relation::Zero, Status::Needed);
+        }
+        g.items.push(Item::Group(implicit));
+        let mut nonzero = Section::new("nonzero", Some(Label::plain("where")), Layout::List);
+        for e in &fam.nonzero {
+            nonzero.condition(Shown::Poly(e.clone()), Relation::NonZero, Status::Assumed);
+        }
+        g.items.push(Item::Group(nonzero));
+        g.items
+            .push(Item::Group(assignments("solved", None, sy, &fam.solved)));
+        if !fam.free.is_empty() {
+            g.fact(
+                "free",
+                Label::plain("free"),
+                Fact::Names(
+                    fam.free
+                        .iter()
+                        .map(|&v| {
+                            let l = var_label(sy, v);
+                            (var_name(sy, v), l.unicode, l.latex)
+                        })
+                        .collect(),
+                ),
+            );
+        }
+        g.data("point", Fact::Exprs(fam.point.clone()));
+        if let Some(c) = &fam.curve {
+            g.items.push(Item::Group(curve(st, c)));
+        }
+        match st.linearize(eq, fam) {
+            Ok(lin) => {
+                let mut l = Section::new("stability", None, Layout::Inline);
+                l.items = stability(&lin, by, false);
+                g.items.push(Item::Group(l));
+            }
+            Err(e) => {
+                g.fact(
+                    "linearization_error",
+                    Label::plain("no linearization"),
+                    Fact::Words(e.to_string()),
+                );
+            }
+        }
+        families.items.push(Item::Group(g));
+    }
+    sections.push(families);
+    Document {
+        symbols: sy.clone(),
+        title: Label::new(
+            format!("model {}: steady motions, F(ν) = 0", eq.spec.name),
+            format!("\\text{{model {}: steady motions}}", eq.spec.name),
+        ),
+        sections,
+    }
+}
