@@ -1,0 +1,127 @@
+//! The algebra on random expression trees: the canonical form is a function of the value, so
+//! ring laws hold as structural equality; gcds divide; derivatives obey the product rule; and
+//! exact evaluation at a rational point commutes with every operation.
+#![no_main]
+
+use arbitrary::Arbitrary;
+use libfuzzer_sys::fuzz_target;
+use omni_core::algebra::parse::sqrt_rational;
+use omni_core::algebra::{divide, gcd, Poly, RatFunc, Role, Var, Q};
+
+/// An expression tree over three plain symbols, a nonzero one, cos/sin of a coordinate and
+/// square roots.
+#[derive(Arbitrary, Debug)]
+enum Tree {
+    Int(i8),
+    Var(u8),
+    Sqrt(u8),
+    Add(Box<Tree>, Box<Tree>),
+    Sub(Box<Tree>, Box<Tree>),
+    Mul(Box<Tree>, Box<Tree>),
+    Pow(Box<Tree>, u8),
+}
+
+const X: u32 = 0;
+const Y: u32 = 1;
+const L: u32 = 2;
+const TH: u32 = 3;
+
+fn var(k: u8) -> Var {
+    match k % 6 {
+        0 => Var { index: X, role: Role::Real },
+        1 => Var { index: Y, role: Role::Real },
+        2 => Var { index: L, role: Role::NonZero },
+        3 => Var { index: TH, role: Role::Real },
+        4 => Var { index: TH, role: Role::Cos },
+        _ => Var { index: TH, role: Role::Sin },
+    }
+}
+
+fn build(t: &Tree, depth: u32, budget: &mut u32) -> Option<Poly> {
+    if depth > 6 || *budget == 0 {
+        return None;
+    }
+    *budget -= 1;
+    Some(match t {
+        Tree::Int(n) => Poly::int(i64::from(*n)),
+        Tree::Var(k) => Poly::var(var(*k)),
+        Tree::Sqrt(n) => sqrt_rational(&Q::from(i64::from(*n % 30) + 1))
+            .ok()?
+            .numer()
+            .clone(),
+        Tree::Add(a, b) => &build(a, depth + 1, budget)? + &build(b, depth + 1, budget)?,
+        Tree::Sub(a, b) => &build(a, depth + 1, budget)? - &build(b, depth + 1, budget)?,
+        Tree::Mul(a, b) => &build(a, depth + 1, budget)? * &build(b, depth + 1, budget)?,
+        Tree::Pow(a, e) => {
+            let p = build(a, depth + 1, budget)?;
+            if p.len() > 8 {
+                return None;
+            }
+            p.pow(u32::from(*e % 4))
+        }
+    })
+}
+
+/// A rational point: x = 3/7, y = −2, Λ = 5/3, θ on the unit circle at t = 1/2
+/// (cos θ = 3/5, sin θ = 4/5), so sin² + cos² = 1 holds exactly.
+fn at(v: Var) -> Q {
+    match (v.index, v.role) {
+        (X, Role::Real) => Q::from_i128(3, 7),
+        (Y, Role::Real) => Q::from(-2),
+        (L, Role::NonZero) => Q::from_i128(5, 3),
+        (TH, Role::Real) => Q::from_i128(1, 2),
+        (TH, Role::Cos) => Q::from_i128(3, 5),
+        (TH, Role::Sin) => Q::from_i128(4, 5),
+        _ => Q::from(0),
+    }
+}
+
+fn value(p: &Poly) -> Option<Q> {
+    if p.contains_where(|v| v.role == Role::Sqrt) {
+        return None;
+    }
+    p.eval_exact(&at)
+}
+
+fuzz_target!(|input: (Tree, Tree, Tree)| {
+    let mut budget = 40;
+    let (Some(a), Some(b), Some(c)) = (
+        build(&input.0, 0, &mut budget),
+        build(&input.1, 0, &mut budget),
+        build(&input.2, 0, &mut budget),
+    ) else {
+        return;
+    };
+    // Ring laws as structural equality.
+    assert_eq!(&a * &b, &b * &a);
+    assert_eq!(&(&a + &b) * &c, &(&a * &c) + &(&b * &c));
+    assert_eq!(&(&a * &b) * &c, &a * &(&b * &c));
+    assert!((&a - &a).is_zero());
+    // Evaluation commutes with the operations.
+    if let (Some(va), Some(vb)) = (value(&a), value(&b)) {
+        assert_eq!(value(&(&a * &b)), Some(va.clone() * vb.clone()));
+        assert_eq!(value(&(&a + &b)), Some(va + vb));
+    }
+    // Product rule in x and in θ (with its trigonometric atoms).
+    let x = var(0);
+    assert_eq!(
+        (&a * &b).diff_var(x),
+        &(&a.diff_var(x) * &b) + &(&a * &b.diff_var(x))
+    );
+    assert_eq!(
+        (&a * &b).diff_symbol(TH),
+        &(&a.diff_symbol(TH) * &b) + &(&a * &b.diff_symbol(TH))
+    );
+    // The gcd divides both, and the cofactors are exact.
+    if a.len() <= 12 && b.len() <= 12 && !a.is_zero() && !b.is_zero() && !c.is_zero() {
+        let g = gcd(&(&a * &c), &(&b * &c));
+        assert!(!g.is_zero());
+        let qa = divide(&(&a * &c), &g).expect("gcd divides the first");
+        let qb = divide(&(&b * &c), &g).expect("gcd divides the second");
+        assert_eq!(&qa * &g, &a * &c);
+        assert_eq!(&qb * &g, &b * &c);
+        // Rational functions: a·c / (b·c) = a / b.
+        let r = RatFunc::new(&a * &c, &b * &c);
+        assert_eq!(r, RatFunc::new(a.clone(), b.clone()));
+    }
+});

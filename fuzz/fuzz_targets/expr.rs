@@ -1,0 +1,27 @@
+//! The expression parser on arbitrary text: never a panic or a hang; every expression it
+//! accepts prints in the ASCII form and parses back to the same canonical value.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use omni_core::algebra::{parse_str, Format, Printer, Scope, Sign, SymbolKind, Symbols};
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    if text.len() > 4096 {
+        return;
+    }
+    let mut symbols = Symbols::new();
+    symbols.add("x", SymbolKind::Parameter, Sign::Real);
+    symbols.add("y", SymbolKind::Parameter, Sign::Positive);
+    symbols.add("L", SymbolKind::Parameter, Sign::NonZero);
+    symbols.add("th", SymbolKind::Coordinate, Sign::Real);
+    let scope = Scope::everything(&symbols);
+    if let Ok(e) = parse_str(text, &scope) {
+        let printed = Printer::new(&symbols).print(&e, Format::Ascii);
+        let back = parse_str(&printed, &scope)
+            .unwrap_or_else(|err| panic!("`{printed}` (printed from `{text}`) does not parse: {err}"));
+        assert_eq!(back, e, "round trip of `{text}` through `{printed}`");
+    }
+});
