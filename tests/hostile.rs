@@ -132,7 +132,14 @@ fn decimal_exponents_and_long_literals_are_bounded() {
     refused(
         "literal",
         &format!("potential_energy = m*x*{digits}"),
-        "literals of up to 1000",
+        "literals of up to 10000",
+    );
+    // A shorter literal is read, but a coefficient of more than 1000 digits is refused.
+    let digits = "7".repeat(2000);
+    refused(
+        "coefficient",
+        &format!("potential_energy = m*x*{digits}"),
+        "3322 bits",
     );
     // Within the bounds, decimals are exact.
     let out = derived("dec-ok", "potential_energy = 1.5e2*m*x");
@@ -232,8 +239,12 @@ fn parser_limits_apply_to_strings_too() {
     assert!(p(&format!("{}x{}", "(".repeat(129), ")".repeat(129)))
         .unwrap_err()
         .contains("nested more than 128"));
-    assert!(p(&"9".repeat(1001)).unwrap_err().contains("1001 digits"));
+    assert!(p(&"9".repeat(10_001)).unwrap_err().contains("10001 digits"));
     assert!(p(&"9".repeat(1000)).is_ok());
+    assert!(p(&"9".repeat(1001)).unwrap_err().contains("3322 bits"));
+    // A value with a 1468-digit numerator (found by the fuzzer: its ASCII form did not parse
+    // back) is refused where it is formed.
+    assert!(p("1E733+1/31E733").unwrap_err().contains("3322 bits"));
 }
 
 #[test]

@@ -10,8 +10,9 @@
 /// Nesting depth of an expression: parentheses, function arguments and unary signs.
 pub const MAX_NESTING: usize = 128;
 
-/// Digits in one numeric literal (integer or decimal mantissa).
-pub const MAX_LITERAL_DIGITS: usize = 1000;
+/// Digits in one numeric literal (integer or decimal mantissa). syn reads a literal's value in
+/// time quadratic in its length (10⁴ digits take milliseconds, 10⁵ seconds).
+pub const MAX_LITERAL_DIGITS: usize = 10_000;
 
 /// Absolute value of the exponent of a decimal literal (`1e300`).
 pub const MAX_DECIMAL_EXPONENT: u32 = 1000;
@@ -28,9 +29,11 @@ pub const MAX_TERMS: usize = 10_000;
 /// Term products one multiplication, division or power of the parser may form in all.
 pub const MAX_PRODUCTS: usize = 100_000;
 
-/// Bits of the largest coefficient in an intermediate result of the parser (numerator and
-/// denominator together; about 20 000 decimal digits).
-pub const MAX_COEFFICIENT_BITS: u64 = 1 << 16;
+/// Bits of the numerator and of the denominator of any coefficient in an intermediate result
+/// of the parser: 3322 bits hold every 1000-digit integer, so a coefficient prints as literals well
+/// within [`MAX_LITERAL_DIGITS`] and the ASCII form of what the parser accepts parses back
+/// (clearing the denominators of many terms into one can still pass it; see docs/fuzzing.md).
+pub const MAX_COEFFICIENT_BITS: u64 = 3322;
 
 /// Bytes of a model file read by the command line, and of an attribute's source text.
 pub const MAX_SOURCE_BYTES: u64 = 4 << 20;

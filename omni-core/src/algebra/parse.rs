@@ -165,7 +165,7 @@ fn size(r: &RatFunc) -> (usize, i64, u64) {
             for &(_, e) in m.factors() {
                 degree = degree.max(i64::from(e).abs());
             }
-            bits = bits.max(c.numer().bits() + c.denom().bits());
+            bits = bits.max(c.numer().bits().max(c.denom().bits()));
         }
     }
     (r.numer().len() + r.denom().len(), degree, bits)
@@ -344,6 +344,8 @@ fn parse_exponent(input: ParseStream) -> syn::Result<i32> {
 fn parse_power(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
     let start = input.span();
     let base = parse_atom(input, scope, depth)?;
+    // A literal is within the coefficient bound like every result.
+    check_size(&base, start, scope)?;
     if input.peek(Token![^]) {
         input.parse::<Token![^]>()?;
         let e = parse_exponent(input)?;
