@@ -38,8 +38,12 @@ extern crate self as omni;
 
 pub mod cli;
 pub mod models;
+pub mod numeric_error;
 pub mod report;
 
+pub use numeric_error::{
+    NumericError, ParamError, SignAssumption, Singularity, StatePart, SINGULARITY_TOLERANCE,
+};
 pub use omni_core as core;
 pub use omni_core::mechanics::Equations;
 pub use omni_derive::NonholonomicModel;
@@ -52,6 +56,15 @@ pub use nalgebra;
 /// Implemented by `#[derive(NonholonomicModel)]`. The state is the configuration q (n
 /// coordinates) and the pseudovelocities ν (m); the equations are A(q) ν̇ = F(q, ν) with
 /// q̇ = V(q) ν.
+///
+/// # Checked and unchecked evaluation
+///
+/// `mass_matrix`, `forces`, `acceleration`, `kinematics` and `energy` are straight-line code
+/// for speed: they check nothing, and at parameters that violate the declared signs, or where
+/// A is singular, they return numbers that mean nothing (the exact simplification of ν̇ = A⁻¹F
+/// may have cancelled the factor that vanishes, so ν̇ can look finite and plausible).
+/// [`Self::validate`] (or [`Self::checked`]) checks the parameters once;
+/// [`Self::try_acceleration`] checks everything on each call and returns typed errors.
 pub trait NonholonomicModel {
     /// The model's name (`omniwheel`).
     const NAME: &'static str;
@@ -63,6 +76,13 @@ pub trait NonholonomicModel {
     const PARAMETERS: usize;
     /// The model's description, as the compiler saw it; [`Self::equations`] derives from it.
     const SOURCE: &'static str;
+    /// The coordinates' names, in order.
+    const COORDINATE_NAMES: &'static [&'static str];
+    /// The pseudovelocities' names, in order.
+    const PSEUDOVELOCITY_NAMES: &'static [&'static str];
+    /// The exact det A of the derived mass matrix, in omni's ASCII syntax; the formula that
+    /// [`Self::mass_determinant`] evaluates.
+    const MASS_DETERMINANT: &'static str;
     /// A configuration q, `SVector<f64, n>`.
     type Config: Clone + std::fmt::Debug + std::ops::Index<usize, Output = f64>;
     /// Pseudovelocities ν, `SVector<f64, m>`.
@@ -90,15 +110,92 @@ pub trait NonholonomicModel {
     /// The parameter values, in declaration order.
     fn parameter_values(&self) -> Vec<f64>;
     /// The mass matrix A(q), normalized as the model declares.
+    ///
+    /// Does not check the parameters or q; see [`Self::validate`].
     fn mass_matrix(&self, q: &Self::Config) -> Self::Mass;
+    /// det A(q), the exact determinant of the derived mass matrix ([`Self::MASS_DETERMINANT`])
+    /// evaluated in f64 (not a floating-point elimination).
+    ///
+    /// Does not check the parameters or q; see [`Self::validate`].
+    fn mass_determinant(&self, q: &Self::Config) -> f64;
     /// The right-hand side F(q, ν) of A ν̇ = F.
+    ///
+    /// Does not check the parameters or the state; use [`Self::try_acceleration`].
     fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity;
     /// ν̇ = A⁻¹F, from the exact solution.
+    ///
+    /// Does not check the parameters, the state, or that A is nonsingular at q, and may
+    /// return finite numbers where A is singular; use [`Self::try_acceleration`].
     fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity;
     /// q̇ = V(q) ν.
     fn kinematics(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Config;
     /// The energy integral (not normalized).
     fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64;
+
+    /// Checks the parameters: every field (parameters and inputs) finite, every declared sign
+    /// (`positive` > 0, `nonzero` ≠ 0), the normalization factor, the time scale and every
+    /// parameter-only denominator of the generated formulas finite and nonzero in f64, and,
+    /// when A does not depend on q, A nonsingular (det A from [`Self::MASS_DETERMINANT`],
+    /// tested as [`SINGULARITY_TOLERANCE`] says). When A depends on q its singularity is a
+    /// property of the state, checked by [`Self::try_acceleration`].
+    ///
+    /// The first failure found is returned, in that order (fields in declaration order).
+    fn validate(&self) -> Result<(), ParamError>;
+
+    /// The checked construction: `Model { .. }.checked()?` is the model, if its parameters
+    /// pass [`Self::validate`].
+    fn checked(self) -> Result<Self, ParamError>
+    where
+        Self: Sized,
+    {
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// ν̇ = A⁻¹F with every check: the parameters ([`Self::validate`]), q and ν finite, A
+    /// nonsingular at q (the exact det A(q) against Hadamard's bound, see
+    /// [`SINGULARITY_TOLERANCE`]), and every component of the result finite. Where it returns
+    /// `Ok`, the value is exactly that of [`Self::acceleration`].
+    fn try_acceleration(
+        &self,
+        q: &Self::Config,
+        nu: &Self::Velocity,
+    ) -> Result<Self::Velocity, NumericError> {
+        self.validate()?;
+        for i in 0..Self::COORDINATES {
+            if !q[i].is_finite() {
+                return Err(NumericError::NotFinite {
+                    part: StatePart::Coordinate,
+                    index: i,
+                    name: Self::COORDINATE_NAMES[i],
+                    value: q[i],
+                });
+            }
+        }
+        for a in 0..Self::PSEUDOVELOCITIES {
+            if !nu[a].is_finite() {
+                return Err(NumericError::NotFinite {
+                    part: StatePart::Pseudovelocity,
+                    index: a,
+                    name: Self::PSEUDOVELOCITY_NAMES[a],
+                    value: nu[a],
+                });
+            }
+        }
+        numeric_error::nonsingular::<Self>(self.mass_determinant(q), &self.mass_matrix(q))
+            .map_err(NumericError::SingularMassMatrix)?;
+        let acc = self.acceleration(q, nu);
+        for a in 0..Self::PSEUDOVELOCITIES {
+            if !acc[a].is_finite() {
+                return Err(NumericError::NotFiniteResult {
+                    index: a,
+                    name: Self::PSEUDOVELOCITY_NAMES[a],
+                    value: acc[a],
+                });
+            }
+        }
+        Ok(acc)
+    }
 }
 
 /// The README's example, compiled and run as a doctest.
@@ -108,6 +205,7 @@ pub struct ReadmeDoctests;
 
 #[doc(hidden)]
 pub mod __private {
+    pub use crate::numeric_error::nonsingular;
     pub use nalgebra;
 
     /// Derives a model from the source the compiler saw.

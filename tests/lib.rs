@@ -4,6 +4,7 @@ mod common;
 mod numeric;
 
 mod algebra;
+mod checked;
 mod cli;
 mod derive;
 mod models;

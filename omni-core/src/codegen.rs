@@ -7,7 +7,7 @@
 //! of each group, a polynomial in the parameters divided by a parameter-only denominator, is
 //! one hoisted `let`.
 
-use crate::algebra::{Monomial, Poly, RatFunc, Role, Var, Q};
+use crate::algebra::{Format, Monomial, Poly, Printer, RatFunc, Role, Sign, Var, Q};
 use crate::mechanics::{Equations, ModelSpec};
 use crate::syntax::{parse_and_derive, ParsedModel};
 use num_traits::{One, ToPrimitive};
@@ -385,20 +385,65 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
         std::slice::from_ref(&eq.energy),
         |e| quote!(#(#e)*),
     );
+    let det = eq.mass_matrix.determinant();
+    let printer = Printer::new(&spec.symbols);
+    let det_text = printer.print(&det, Format::Ascii);
+    let det_body = body(bindings(), std::slice::from_ref(&det), |e| quote!(#(#e)*));
+    let validate_body = validate_body(eq, bindings(), krate, fields);
     let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
     let pcount = Literal::usize_unsuffixed(fields.len());
+    let names = |ids: &[u32]| -> Vec<String> {
+        ids.iter()
+            .map(|&i| spec.symbols.get(i).name.clone())
+            .collect()
+    };
+    let coordinate_names = names(&spec.coordinates);
+    let pseudovelocity_names = names(&spec.pseudovelocities);
+    // A parameter the body does not read is named `_q` / `_nu`, so the impl needs no
+    // `allow(unused_variables)`.
+    let reads =
+        |rs: &[RatFunc], what: &dyn Fn(Var) -> bool| rs.iter().any(|r| r.contains_where(what));
+    let is_q = |v: Var| spec.is_coordinate_var(v);
+    let is_nu = |v: Var| spec.is_pseudovelocity_var(v);
+    let arg = |used: bool, name: &str| {
+        if used {
+            format_ident!("{}", name)
+        } else {
+            format_ident!("_{}", name)
+        }
+    };
+    let q_mass = arg(reads(&mass, &is_q), "q");
+    let q_det = arg(reads(std::slice::from_ref(&det), &is_q), "q");
+    let (q_forces, nu_forces) = (
+        arg(reads(&eq.rhs, &is_q), "q"),
+        arg(reads(&eq.rhs, &is_nu), "nu"),
+    );
+    let (q_acc, nu_acc) = (
+        arg(reads(&eq.acceleration, &is_q), "q"),
+        arg(reads(&eq.acceleration, &is_nu), "nu"),
+    );
+    let (q_kin, nu_kin) = (
+        arg(reads(&qdot, &is_q), "q"),
+        arg(reads(&qdot, &is_nu), "nu"),
+    );
+    let energy = std::slice::from_ref(&eq.energy);
+    let (q_energy, nu_energy) = (
+        arg(reads(energy, &is_q), "q"),
+        arg(reads(energy, &is_nu), "nu"),
+    );
     quote! {
         #[doc(hidden)]
-        #[allow(non_upper_case_globals, unused_qualifications, clippy::all)]
         const _: () = {
             #[automatically_derived]
-            #[allow(unused_variables, clippy::all)]
             impl #krate::NonholonomicModel for #ident {
                 const NAME: &'static str = #name;
                 const COORDINATES: usize = #nn;
                 const PSEUDOVELOCITIES: usize = #mm;
                 const PARAMETERS: usize = #pcount;
                 const SOURCE: &'static str = #source;
+                const COORDINATE_NAMES: &'static [&'static str] = &[#(#coordinate_names),*];
+                const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &[#(#pseudovelocity_names),*];
+                const MASS_DETERMINANT: &'static str = #det_text;
                 type Config = #na::SVector<f64, #nn>;
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
@@ -424,22 +469,133 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
                 }
 
                 #[inline]
-                fn mass_matrix(&self, q: &Self::Config) -> Self::Mass #mass_body
+                fn mass_matrix(&self, #q_mass: &Self::Config) -> Self::Mass #mass_body
 
                 #[inline]
-                fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #forces_body
+                fn mass_determinant(&self, #q_det: &Self::Config) -> f64 #det_body
 
                 #[inline]
-                fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #acc_body
+                fn forces(&self, #q_forces: &Self::Config, #nu_forces: &Self::Velocity) -> Self::Velocity #forces_body
 
                 #[inline]
-                fn kinematics(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Config #kin_body
+                fn acceleration(&self, #q_acc: &Self::Config, #nu_acc: &Self::Velocity) -> Self::Velocity #acc_body
 
                 #[inline]
-                fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64 #energy_body
+                fn kinematics(&self, #q_kin: &Self::Config, #nu_kin: &Self::Velocity) -> Self::Config #kin_body
+
+                #[inline]
+                fn energy(&self, #q_energy: &Self::Config, #nu_energy: &Self::Velocity) -> f64 #energy_body
+
+                fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #validate_body
             }
         };
     }
+}
+
+/// The body of `validate`: finiteness and declared signs of the fields in declaration order,
+/// then every parameter-only quantity the equations divide by (normalization factor, time
+/// scale, denominators of the emitted formulas, in order of first appearance), then, when A is
+/// free of q, the singularity test on the exact det A.
+fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident]) -> TokenStream {
+    let spec = &eq.spec;
+    let printer = Printer::new(&spec.symbols);
+    let mut checks = Vec::new();
+    for (k, p) in spec.parameters.iter().enumerate() {
+        let field = &fields[k];
+        let field_name = field.to_string();
+        let sym = spec.symbols.get(p.symbol);
+        let symbol = &sym.name;
+        checks.push(quote! {
+            if !self.#field.is_finite() {
+                return ::core::result::Result::Err(#krate::ParamError::NotFinite {
+                    parameter: #field_name,
+                    symbol: #symbol,
+                    value: self.#field,
+                });
+            }
+        });
+        let (violated, assumption) = match sym.sign {
+            Sign::Real => continue,
+            Sign::Positive => (quote!(self.#field <= 0.0), quote!(Positive)),
+            Sign::NonZero => (quote!(self.#field == 0.0), quote!(NonZero)),
+        };
+        checks.push(quote! {
+            if #violated {
+                return ::core::result::Result::Err(#krate::ParamError::Sign {
+                    parameter: #field_name,
+                    symbol: #symbol,
+                    value: self.#field,
+                    assumption: #krate::SignAssumption::#assumption,
+                });
+            }
+        });
+    }
+    // Parameter-only divisors, each once.
+    let mut divisors: Vec<(&'static str, RatFunc)> = Vec::new();
+    let mut add = |what: &'static str, r: RatFunc| {
+        if r.as_constant().is_none() && divisors.iter().all(|(_, d)| *d != r) {
+            divisors.push((what, r));
+        }
+    };
+    add("normalization factor", spec.normalization.clone());
+    add("time scale", spec.time_scale.clone());
+    let is_param_only = |r: &RatFunc| r.vars().into_iter().all(|v| spec.is_parameter_var(v));
+    let qdot: Vec<RatFunc> = (0..spec.n()).map(|i| spec.velocity_in_nu(i)).collect();
+    let formulas = eq
+        .mass_matrix
+        .to_rows()
+        .into_iter()
+        .flatten()
+        .chain(eq.rhs.iter().cloned())
+        .chain(eq.acceleration.iter().cloned())
+        .chain(qdot)
+        .chain(std::iter::once(eq.energy.clone()))
+        .chain(spec.combinations.iter().map(|(_, d)| d.clone()));
+    for r in formulas {
+        let d = RatFunc::new(r.denom().clone(), Poly::one());
+        if is_param_only(&d) {
+            add("denominator", d);
+        }
+    }
+    let state_free_mass = !eq
+        .mass_matrix
+        .to_rows()
+        .iter()
+        .flatten()
+        .any(|r| r.contains_where(|v| !spec.is_parameter_var(v)));
+    let outputs: Vec<RatFunc> = divisors.iter().map(|(_, r)| r.clone()).collect();
+    let texts: Vec<String> = outputs
+        .iter()
+        .map(|r| printer.print(r, Format::Ascii))
+        .collect();
+    let whats: Vec<&str> = divisors.iter().map(|(w, _)| *w).collect();
+    let singular = if state_free_mass {
+        let n = Literal::usize_unsuffixed(spec.n());
+        quote! {
+            // A is free of q: any configuration gives the same matrix.
+            let q0 = Self::config(&[0.0; #n]);
+            #krate::__private::nonsingular::<Self>(self.mass_determinant(&q0), &self.mass_matrix(&q0))
+                .map_err(#krate::ParamError::SingularMassMatrix)?;
+        }
+    } else {
+        quote!()
+    };
+    let tail = body(b, &outputs, |e| {
+        quote! {
+            #(
+                if !(#e.is_finite() && #e != 0.0) {
+                    return ::core::result::Result::Err(#krate::ParamError::Vanishes {
+                        quantity: #whats,
+                        formula: #texts,
+                        value: #e,
+                    });
+                }
+            )*
+            #singular
+            ::core::result::Result::Ok(())
+        }
+    });
+    quote!({ #(#checks)* #tail })
 }
 
 /// The compile errors, beside a stub impl so that one mistake shows as one error: uses of the
@@ -461,25 +617,29 @@ fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
         #errors
         const _: () = {
             #[automatically_derived]
-            #[allow(unused_variables, clippy::all)]
             impl #krate::NonholonomicModel for #ident {
                 const NAME: &'static str = "";
                 const COORDINATES: usize = #nn;
                 const PSEUDOVELOCITIES: usize = #mm;
                 const PARAMETERS: usize = 0;
                 const SOURCE: &'static str = "";
+                const COORDINATE_NAMES: &'static [&'static str] = &[];
+                const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &[];
+                const MASS_DETERMINANT: &'static str = "";
                 type Config = #na::SVector<f64, #nn>;
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
-                fn config(values: &[f64]) -> Self::Config #stub
-                fn velocity(values: &[f64]) -> Self::Velocity #stub
+                fn config(_: &[f64]) -> Self::Config #stub
+                fn velocity(_: &[f64]) -> Self::Velocity #stub
                 fn equations() -> &'static #krate::Equations #stub
                 fn parameter_values(&self) -> ::std::vec::Vec<f64> #stub
-                fn mass_matrix(&self, q: &Self::Config) -> Self::Mass #stub
-                fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #stub
-                fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #stub
-                fn kinematics(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Config #stub
-                fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64 #stub
+                fn mass_matrix(&self, _: &Self::Config) -> Self::Mass #stub
+                fn mass_determinant(&self, _: &Self::Config) -> f64 #stub
+                fn forces(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Velocity #stub
+                fn acceleration(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Velocity #stub
+                fn kinematics(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Config #stub
+                fn energy(&self, _: &Self::Config, _: &Self::Velocity) -> f64 #stub
+                fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #stub
             }
         };
     }

@@ -1,0 +1,261 @@
+//! Typed errors of the checked path of generated code: [`ParamError`] from
+//! [`NonholonomicModel::validate`](crate::NonholonomicModel::validate) and [`NumericError`]
+//! from [`NonholonomicModel::try_acceleration`](crate::NonholonomicModel::try_acceleration).
+//!
+//! The unchecked functions (`mass_matrix`, `forces`, `acceleration`, …) evaluate the exact
+//! formulas as they stand. The exact simplification may have cancelled a factor that vanishes
+//! at degenerate parameters (A ν̇ = F with A singular still has a finite-looking ν̇ = A⁻¹F after
+//! cancellation), so only the checked path says whether the numbers mean anything.
+
+use crate::NonholonomicModel;
+use std::fmt;
+
+/// Relative tolerance of the singularity test of the mass matrix.
+///
+/// A is treated as singular when |det A| ≤ `SINGULARITY_TOLERANCE` · ∏ᵢ ‖Aᵢ‖₂, the right-hand
+/// side being Hadamard's bound (the largest |det| of a matrix with the row norms of A) scaled
+/// by the tolerance. The ratio |det A| / ∏ᵢ ‖Aᵢ‖₂ lies in [0, 1], does not change when a row
+/// is scaled (so it does not depend on units), is 1 for orthogonal rows and 0 for dependent
+/// ones; below 10⁻¹² the rows are dependent to within about 10⁴ rounding errors of f64 and a
+/// solve of A ν̇ = F has lost most of its digits. det A is the exact determinant of the derived
+/// A, evaluated in f64, not a floating-point elimination.
+pub const SINGULARITY_TOLERANCE: f64 = 1e-12;
+
+/// A declared sign assumption of a parameter (`#[param(positive)]`, `#[param(nonzero)]`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SignAssumption {
+    /// `positive`: the value must be > 0.
+    Positive,
+    /// `nonzero`: the value must be ≠ 0.
+    NonZero,
+}
+
+impl fmt::Display for SignAssumption {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            SignAssumption::Positive => "positive",
+            SignAssumption::NonZero => "nonzero",
+        })
+    }
+}
+
+/// A singular mass matrix: the exact determinant's formula and its value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Singularity {
+    /// det A as a formula in omni's ASCII syntax over the model's symbols.
+    pub determinant: &'static str,
+    /// Its value in f64 (0, tiny, or not finite).
+    pub value: f64,
+    /// |det A| / ∏ᵢ ‖Aᵢ‖₂, compared with [`SINGULARITY_TOLERANCE`]: 0 when det A is 0 or A
+    /// has a zero row, NaN when det A or an entry of A is not finite.
+    pub relative: f64,
+}
+
+impl fmt::Display for Singularity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "the mass matrix is singular: det A = {} = {:e} (|det A| / Hadamard bound = {:e}, \
+             tolerance {:e})",
+            self.determinant, self.value, self.relative, SINGULARITY_TOLERANCE
+        )
+    }
+}
+
+/// Parameter values the generated code cannot be trusted with.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamError {
+    /// A parameter (or input) is NaN or infinite.
+    NotFinite {
+        /// The struct field.
+        parameter: &'static str,
+        /// The model's symbol for it.
+        symbol: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A parameter violates its declared sign.
+    Sign {
+        /// The struct field.
+        parameter: &'static str,
+        /// The model's symbol for it.
+        symbol: &'static str,
+        /// The value.
+        value: f64,
+        /// The declaration it violates.
+        assumption: SignAssumption,
+    },
+    /// A parameter-only quantity the equations divide by evaluates to 0 or a value that is not
+    /// finite in f64: the normalization factor, the time scale, or a denominator of the
+    /// generated formulas (which may vanish for parameters of no declared sign, or underflow).
+    Vanishes {
+        /// What it is (`normalization factor`, `time scale`, `denominator`).
+        quantity: &'static str,
+        /// Its formula in omni's ASCII syntax.
+        formula: &'static str,
+        /// Its value in f64.
+        value: f64,
+    },
+    /// The mass matrix, free of the configuration, is singular at these parameters.
+    SingularMassMatrix(Singularity),
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamError::NotFinite {
+                parameter,
+                symbol,
+                value,
+            } => write!(
+                f,
+                "parameter `{parameter}` ({symbol}) is not finite: {value}"
+            ),
+            ParamError::Sign {
+                parameter,
+                symbol,
+                value,
+                assumption,
+            } => write!(
+                f,
+                "parameter `{parameter}` ({symbol}) is declared {assumption} but is {value}"
+            ),
+            ParamError::Vanishes {
+                quantity,
+                formula,
+                value,
+            } => write!(
+                f,
+                "the {quantity} {formula} evaluates to {value} at these parameters"
+            ),
+            ParamError::SingularMassMatrix(s) => write!(f, "{s} at these parameters"),
+        }
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Which part of the state a value belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StatePart {
+    /// A coordinate q_i.
+    Coordinate,
+    /// A pseudovelocity ν_α.
+    Pseudovelocity,
+}
+
+impl fmt::Display for StatePart {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            StatePart::Coordinate => "coordinate",
+            StatePart::Pseudovelocity => "pseudovelocity",
+        })
+    }
+}
+
+/// Why a checked evaluation returned no number.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NumericError {
+    /// The parameters are invalid ([`NonholonomicModel::validate`]).
+    Parameter(ParamError),
+    /// A state value is NaN or infinite.
+    NotFinite {
+        /// Coordinate or pseudovelocity.
+        part: StatePart,
+        /// Its index in q or ν.
+        index: usize,
+        /// Its name in the model.
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// The mass matrix is singular (or numerically singular, see [`SINGULARITY_TOLERANCE`]) at
+    /// the given configuration.
+    SingularMassMatrix(Singularity),
+    /// The result has a component that is NaN or infinite (overflow).
+    NotFiniteResult {
+        /// The index α of ν̇_α.
+        index: usize,
+        /// The name of ν_α.
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
+}
+
+impl fmt::Display for NumericError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NumericError::Parameter(e) => write!(f, "invalid parameters: {e}"),
+            NumericError::NotFinite {
+                part,
+                index,
+                name,
+                value,
+            } => write!(f, "{part} {index} ({name}) is not finite: {value}"),
+            NumericError::SingularMassMatrix(s) => write!(f, "{s} at this configuration"),
+            NumericError::NotFiniteResult { index, name, value } => write!(
+                f,
+                "the acceleration d{name}/dt (component {index}) is not finite: {value}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for NumericError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            NumericError::Parameter(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<ParamError> for NumericError {
+    fn from(e: ParamError) -> Self {
+        NumericError::Parameter(e)
+    }
+}
+
+/// ‖row‖₂ without overflow or underflow in the squares.
+fn row_norm(row: impl Iterator<Item = f64> + Clone) -> f64 {
+    let big = row.clone().fold(0.0_f64, |a, x| a.max(x.abs()));
+    if big == 0.0 || !big.is_finite() {
+        return big;
+    }
+    big * row.map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
+}
+
+/// The singularity test of [`SINGULARITY_TOLERANCE`] on the value `det` of the exact
+/// determinant and the matrix `a` it belongs to.
+pub fn nonsingular<M: NonholonomicModel + ?Sized>(
+    det: f64,
+    a: &M::Mass,
+) -> Result<(), Singularity> {
+    let m = M::PSEUDOVELOCITIES;
+    let finite = det.is_finite() && (0..m).all(|i| (0..m).all(|j| a[(i, j)].is_finite()));
+    let norms: Vec<f64> = (0..m)
+        .map(|i| row_norm((0..m).map(|j| a[(i, j)])))
+        .collect();
+    let relative = if !finite {
+        f64::NAN
+    } else if det == 0.0 || norms.contains(&0.0) {
+        // A zero row is a singular matrix whatever the determinant's rounding says.
+        0.0
+    } else {
+        // ln|det| − Σ ln‖Aᵢ‖ rather than the quotient, which could overflow or underflow.
+        norms
+            .iter()
+            .fold(det.abs().ln(), |acc, r| acc - r.ln())
+            .exp()
+    };
+    if relative > SINGULARITY_TOLERANCE {
+        Ok(())
+    } else {
+        Err(Singularity {
+            determinant: M::MASS_DETERMINANT,
+            value: det,
+            relative,
+        })
+    }
+}

@@ -1,0 +1,446 @@
+//! The checked path of generated code: `validate`, `checked` and `try_acceleration` turn
+//! parameters that violate the declared signs, degenerate values that make A singular or a
+//! divisor vanish, and NaN or infinite inputs into typed errors, never numbers; at valid
+//! parameters `try_acceleration` is `acceleration`.
+
+use crate::numeric::Lcg;
+use omni::core::algebra::Sign;
+use omni::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
+use omni::{
+    NonholonomicModel, NumericError, ParamError, SignAssumption, StatePart, SINGULARITY_TOLERANCE,
+};
+
+/// A built-in model, made from its parameter values in declaration order.
+struct Case<M> {
+    make: fn(&[f64]) -> M,
+    valid: Vec<f64>,
+}
+
+fn omniwheel(p: &[f64]) -> OmniVehicle {
+    OmniVehicle {
+        lambda: p[0],
+        big_lambda: p[1],
+        rho: p[2],
+        sigma: p[3],
+        mass: p[4],
+        radius: p[5],
+    }
+}
+
+fn friction(p: &[f64]) -> OmniVehicleFriction {
+    OmniVehicleFriction {
+        lambda: p[0],
+        big_lambda: p[1],
+        rho: p[2],
+        sigma: p[3],
+        delta: p[4],
+        c: p[5],
+        mass: p[6],
+        radius: p[7],
+    }
+}
+
+fn controlled(p: &[f64]) -> OmniVehicleControlled {
+    OmniVehicleControlled {
+        lambda: p[0],
+        big_lambda: p[1],
+        rho: p[2],
+        sigma: p[3],
+        b: p[4],
+        c: p[5],
+        mass: p[6],
+        radius: p[7],
+        u1: p[8],
+        u2: p[9],
+        u3: p[10],
+    }
+}
+
+fn random_state<M: NonholonomicModel>(rng: &mut Lcg) -> (M::Config, M::Velocity) {
+    let mut x = || (rng.next() % 4096) as f64 / 512.0 - 4.0;
+    let q: Vec<f64> = (0..M::COORDINATES).map(|_| x()).collect();
+    let nu: Vec<f64> = (0..M::PSEUDOVELOCITIES).map(|_| x()).collect();
+    (M::config(&q), M::velocity(&nu))
+}
+
+/// Every field gets NaN and ±∞, every declared-positive field 0, −0, a negative value and a
+/// tiny negative one, every nonzero field 0: each is the typed error naming that field, from
+/// `validate`, `checked` and `try_acceleration`, while the unchecked `acceleration` keeps
+/// returning numbers.
+fn degenerate_parameters_are_errors<M: NonholonomicModel + std::fmt::Debug>(case: &Case<M>) {
+    let spec = &M::equations().spec;
+    let valid = (case.make)(&case.valid);
+    assert_eq!(valid.parameter_values(), case.valid, "constructor order");
+    let (q, nu) = random_state::<M>(&mut Lcg(7));
+    let mut declared = 0;
+    for (k, p) in spec.parameters.iter().enumerate() {
+        let symbol = spec.symbols.get(p.symbol);
+        let mut bad: Vec<(f64, Option<SignAssumption>)> = vec![
+            (f64::NAN, None),
+            (f64::INFINITY, None),
+            (f64::NEG_INFINITY, None),
+        ];
+        match symbol.sign {
+            Sign::Positive => {
+                declared += 1;
+                for v in [0.0, -0.0, -1.5, -1e-300] {
+                    bad.push((v, Some(SignAssumption::Positive)));
+                }
+            }
+            Sign::NonZero => {
+                declared += 1;
+                bad.push((0.0, Some(SignAssumption::NonZero)));
+            }
+            Sign::Real => {}
+        }
+        for (value, assumption) in bad {
+            let mut values = case.valid.clone();
+            values[k] = value;
+            let model = (case.make)(&values);
+            let err = model.validate().expect_err("degenerate parameter accepted");
+            let (parameter, sym) = match (&err, assumption) {
+                (
+                    ParamError::NotFinite {
+                        parameter, symbol, ..
+                    },
+                    None,
+                ) => (parameter, symbol),
+                (
+                    ParamError::Sign {
+                        parameter,
+                        symbol,
+                        assumption: got,
+                        value: v,
+                    },
+                    Some(want),
+                ) => {
+                    assert_eq!(*got, want);
+                    assert_eq!(v.to_bits(), value.to_bits());
+                    (parameter, symbol)
+                }
+                _ => panic!("{}: {} = {value}: wrong error {err:?}", M::NAME, p.field),
+            };
+            assert_eq!(*parameter, p.field);
+            assert_eq!(*sym, symbol.name);
+            assert!(err.to_string().contains(&p.field), "{err}");
+            // Debug, not ==: NaN payloads are not equal to themselves.
+            let same = |e: &dyn std::fmt::Debug| format!("{e:?}");
+            let checked = (case.make)(&values).checked().expect_err("checked");
+            assert_eq!(same(&checked), same(&err));
+            let tried = model.try_acceleration(&q, &nu).err();
+            assert_eq!(same(&tried), same(&Some(NumericError::Parameter(err))));
+        }
+    }
+    assert!(declared > 0, "{} declares signs", M::NAME);
+}
+
+fn valid_parameters_pass<M: NonholonomicModel + std::fmt::Debug + PartialEq>(case: &Case<M>) {
+    let model = (case.make)(&case.valid);
+    assert_eq!(model.validate(), Ok(()));
+    let checked = (case.make)(&case.valid).checked().expect("valid");
+    assert_eq!(checked, model);
+    let mut rng = Lcg(11);
+    for _ in 0..20 {
+        let (q, nu) = random_state::<M>(&mut rng);
+        let got = model.try_acceleration(&q, &nu).expect("valid state");
+        let want = model.acceleration(&q, &nu);
+        for a in 0..M::PSEUDOVELOCITIES {
+            assert_eq!(got[a].to_bits(), want[a].to_bits(), "same code, same value");
+        }
+    }
+    // A NaN or infinite state is an error naming the coordinate or pseudovelocity.
+    let (q, nu) = random_state::<M>(&mut rng);
+    for i in 0..M::COORDINATES {
+        let mut bad: Vec<f64> = (0..M::COORDINATES).map(|j| q[j]).collect();
+        bad[i] = f64::NAN;
+        match model.try_acceleration(&M::config(&bad), &nu) {
+            Err(NumericError::NotFinite {
+                part: StatePart::Coordinate,
+                index,
+                name,
+                value,
+            }) => {
+                assert_eq!(index, i);
+                assert_eq!(name, M::COORDINATE_NAMES[i]);
+                assert!(value.is_nan());
+            }
+            other => panic!("NaN in q[{i}]: {other:?}"),
+        }
+    }
+    for a in 0..M::PSEUDOVELOCITIES {
+        let mut bad: Vec<f64> = (0..M::PSEUDOVELOCITIES).map(|j| nu[j]).collect();
+        bad[a] = f64::INFINITY;
+        match model.try_acceleration(&q, &M::velocity(&bad)) {
+            Err(NumericError::NotFinite {
+                part: StatePart::Pseudovelocity,
+                index,
+                name,
+                ..
+            }) => {
+                assert_eq!(index, a);
+                assert_eq!(name, M::PSEUDOVELOCITY_NAMES[a]);
+            }
+            other => panic!("∞ in ν[{a}]: {other:?}"),
+        }
+    }
+}
+
+fn omniwheel_case() -> Case<OmniVehicle> {
+    Case {
+        make: omniwheel,
+        valid: vec![0.3, 0.8, 0.2, 0.5, 2.0, 0.1],
+    }
+}
+
+fn friction_case() -> Case<OmniVehicleFriction> {
+    Case {
+        make: friction,
+        valid: vec![0.3, 0.8, 0.2, 0.5, 0.4, 1.5, 2.0, 0.1],
+    }
+}
+
+fn controlled_case() -> Case<OmniVehicleControlled> {
+    Case {
+        make: controlled,
+        valid: vec![0.3, 0.8, 0.2, 0.5, 0.7, 1.5, 2.0, 0.1, 1.0, -0.5, 0.25],
+    }
+}
+
+#[test]
+fn every_builtin_model_rejects_degenerate_parameters() {
+    // A new built-in model must be added here.
+    assert_eq!(omni::models::builtin().len(), 3);
+    degenerate_parameters_are_errors(&omniwheel_case());
+    degenerate_parameters_are_errors(&friction_case());
+    degenerate_parameters_are_errors(&controlled_case());
+}
+
+#[test]
+fn every_builtin_model_accepts_valid_parameters_and_try_acceleration_is_acceleration() {
+    valid_parameters_pass(&omniwheel_case());
+    valid_parameters_pass(&friction_case());
+    valid_parameters_pass(&controlled_case());
+}
+
+#[test]
+fn a_vanishing_mass_is_an_error_although_acceleration_looks_finite() {
+    // The equations are divided by MR²: at M = 0 the physical A = MR²·A₀ is singular, but the
+    // normalized formulas no longer contain M and still return plausible numbers.
+    let mut p = omniwheel_case().valid;
+    p[4] = 0.0;
+    let v = omniwheel(&p);
+    let (q, nu) = random_state::<OmniVehicle>(&mut Lcg(3));
+    assert!((0..3).all(|a| v.acceleration(&q, &nu)[a].is_finite()));
+    assert!(matches!(
+        v.try_acceleration(&q, &nu),
+        Err(NumericError::Parameter(ParamError::Sign {
+            parameter: "mass",
+            symbol: "M",
+            ..
+        }))
+    ));
+    // Radius 0 likewise.
+    let mut p = omniwheel_case().valid;
+    p[5] = 0.0;
+    assert!(matches!(
+        omniwheel(&p).validate(),
+        Err(ParamError::Sign {
+            parameter: "radius",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn an_underflowing_normalization_factor_is_an_error() {
+    // M = 10⁻²⁰⁰ and R = 10⁻¹⁰⁰ are positive, but MR² = 10⁻⁴⁰⁰ is 0 in f64.
+    let mut p = omniwheel_case().valid;
+    p[4] = 1e-200;
+    p[5] = 1e-100;
+    match omniwheel(&p).validate() {
+        Err(ParamError::Vanishes {
+            quantity,
+            formula,
+            value,
+        }) => {
+            assert_eq!(quantity, "normalization factor");
+            assert_eq!(formula, "M*R^2");
+            assert_eq!(value, 0.0);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+mod degenerate {
+    use omni::NonholonomicModel;
+
+    /// A = diag(m, J) with J of no declared sign: singular at J = 0, free of q.
+    #[derive(NonholonomicModel, Debug)]
+    #[model(
+        coordinates(x, y),
+        pseudovelocities(u, v),
+        kinematics(x = u, y = v),
+        kinetic_energy = (m*dot(x)^2 + J*dot(y)^2)/2,
+    )]
+    pub struct Diagonal {
+        #[param(positive)]
+        pub m: f64,
+        #[param(symbol = "J")]
+        pub j: f64,
+    }
+
+    /// A = [[m, m], [m, m + e]]: det A = me, nearly dependent rows for small e.
+    #[derive(NonholonomicModel, Debug)]
+    #[model(
+        coordinates(x, y),
+        pseudovelocities(u, v),
+        kinematics(x = u, y = v),
+        kinetic_energy = m*(dot(x) + dot(y))^2/2 + e*dot(y)^2/2,
+    )]
+    pub struct Sheared {
+        #[param(positive)]
+        pub m: f64,
+        pub e: f64,
+    }
+
+    /// A(θ) = diag(m, J + m sin²θ) with J of no declared sign: singular at J = 0, θ = 0.
+    #[derive(NonholonomicModel, Debug)]
+    #[model(
+        coordinates(x, theta),
+        pseudovelocities(v, w),
+        kinematics(x = v, theta = w),
+        kinetic_energy = (m*dot(x)^2 + (J + m*sin(theta)^2)*dot(theta)^2)/2,
+    )]
+    pub struct Pendular {
+        #[param(positive)]
+        pub m: f64,
+        #[param(symbol = "J")]
+        pub j: f64,
+    }
+
+    /// A = m + J/(a + b)²: the denominator vanishes at a = −b.
+    #[derive(NonholonomicModel, Debug)]
+    #[model(
+        coordinates(x, phi),
+        pseudovelocities(v),
+        kinematics(x = v, phi = v/(a + b)),
+        kinetic_energy = (m*dot(x)^2 + J*dot(phi)^2)/2,
+    )]
+    pub struct Geared {
+        #[param(positive)]
+        pub m: f64,
+        #[param(symbol = "J", positive)]
+        pub j: f64,
+        pub a: f64,
+        pub b: f64,
+    }
+}
+
+#[test]
+fn a_singular_state_free_mass_matrix_is_a_parameter_error() {
+    use degenerate::Diagonal;
+    let d = Diagonal { m: 2.0, j: 0.0 };
+    match d.validate() {
+        Err(ParamError::SingularMassMatrix(s)) => {
+            assert_eq!(s.determinant, Diagonal::MASS_DETERMINANT);
+            assert_eq!(s.determinant, "m*J");
+            assert_eq!(s.value, 0.0);
+            assert_eq!(s.relative, 0.0);
+        }
+        other => panic!("{other:?}"),
+    }
+    let q = Diagonal::config(&[0.0, 0.0]);
+    let nu = Diagonal::velocity(&[1.0, 1.0]);
+    assert!(matches!(
+        d.try_acceleration(&q, &nu),
+        Err(NumericError::Parameter(ParamError::SingularMassMatrix(_)))
+    ));
+    // J < 0 is allowed (no declared sign) and A is nonsingular.
+    assert_eq!(Diagonal { m: 2.0, j: -1.0 }.validate(), Ok(()));
+    assert_eq!(Diagonal { m: 2.0, j: -1.0 }.mass_determinant(&q), -2.0);
+}
+
+#[test]
+fn a_numerically_singular_mass_matrix_is_an_error_relative_to_hadamards_bound() {
+    use degenerate::Sheared;
+    // Rows (1, 1) and (1, 1 + e): ‖A₁‖‖A₂‖ ≈ 2, so the ratio is about e/2.
+    let q = Sheared::config(&[0.0, 0.0]);
+    for e in [1e-13, -1e-13, 0.0] {
+        match (Sheared { m: 1.0, e }).validate() {
+            Err(ParamError::SingularMassMatrix(s)) => {
+                assert!(s.relative <= SINGULARITY_TOLERANCE, "{s:?}");
+                assert_eq!(s.value, (Sheared { m: 1.0, e }).mass_determinant(&q));
+            }
+            other => panic!("e = {e}: {other:?}"),
+        }
+    }
+    // The test is relative: scaling the whole matrix changes nothing.
+    for m in [1e-150, 1.0, 1e150] {
+        assert_eq!((Sheared { m, e: 1e-3 * m }).validate(), Ok(()), "m = {m}");
+        assert!((Sheared { m, e: 1e-13 * m }).validate().is_err(), "m = {m}");
+    }
+}
+
+#[test]
+fn a_configuration_dependent_singularity_is_found_at_the_state() {
+    use degenerate::Pendular;
+    let p = Pendular { m: 1.0, j: 0.0 };
+    // A depends on θ: the parameters alone are valid.
+    assert_eq!(p.validate(), Ok(()));
+    let nu = Pendular::velocity(&[0.5, 1.0]);
+    let at = |theta: f64| Pendular::config(&[0.0, theta]);
+    match p.try_acceleration(&at(0.0), &nu) {
+        Err(NumericError::SingularMassMatrix(s)) => {
+            assert_eq!(s.value, 0.0);
+            assert_eq!(s.determinant, Pendular::MASS_DETERMINANT);
+            // det A = m(J + m sin²θ), printed in the normal form sin² = 1 − cos².
+            assert_eq!(s.determinant, "m*J + m^2 - m^2*cos(theta)^2");
+        }
+        other => panic!("{other:?}"),
+    }
+    let ok = p.try_acceleration(&at(0.5), &nu).expect("nonsingular");
+    assert_eq!(ok, p.acceleration(&at(0.5), &nu));
+    let err = p.try_acceleration(&at(0.0), &nu).expect_err("singular");
+    assert!(err.to_string().contains("singular"), "{err}");
+}
+
+#[test]
+fn a_vanishing_parameter_denominator_is_an_error() {
+    use degenerate::Geared;
+    let g = Geared {
+        m: 1.0,
+        j: 0.5,
+        a: 0.25,
+        b: -0.25,
+    };
+    match g.validate() {
+        Err(ParamError::Vanishes {
+            quantity, formula, ..
+        }) => {
+            assert_eq!(quantity, "denominator");
+            assert!(formula.contains('a') && formula.contains('b'), "{formula}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let ok = Geared { b: 0.25, ..g };
+    assert_eq!(ok.validate(), Ok(()));
+}
+
+#[test]
+fn errors_are_std_errors_with_a_source() {
+    use std::error::Error;
+    let mut p = omniwheel_case().valid;
+    p[0] = -1.0;
+    let v = omniwheel(&p);
+    let q = OmniVehicle::config(&[0.0; 6]);
+    let nu = OmniVehicle::velocity(&[0.0; 3]);
+    let e: Box<dyn Error> = Box::new(v.try_acceleration(&q, &nu).expect_err("invalid"));
+    assert_eq!(
+        e.to_string(),
+        "invalid parameters: parameter `lambda` (lambda) is declared positive but is -1"
+    );
+    assert_eq!(
+        e.source().map(|s| s.to_string()),
+        Some(v.validate().expect_err("invalid").to_string())
+    );
+}
