@@ -7,6 +7,20 @@ mod algebra;
 mod checked;
 mod cli;
 mod derive;
+/// The emitted code of `derive::EXPANDED_MODELS` as ordinary source, under strict lints (rustc
+/// and clippy skip most lints inside a proc macro's output). Written by prettyplease and compared
+/// byte for byte with the current expansion, so rustfmt leaves it alone.
+#[rustfmt::skip]
+#[deny(
+    warnings,
+    unused_qualifications,
+    unused_results,
+    missing_debug_implementations,
+    missing_docs,
+    clippy::all,
+    clippy::pedantic
+)]
+mod expanded;
 mod models;
 mod section1;
 mod section2;

@@ -94,9 +94,15 @@ impl<'a> Emitter<'a> {
         let param = self.is_param(v);
         let (id, e) = match v.role {
             Role::Sqrt => {
-                let x = (v.index as f64).sqrt();
-                let l = Literal::f64_unsuffixed(x);
-                (self.fresh("r"), quote!(#l))
+                // √2 by its name in core (the same correctly rounded value), since its digits
+                // as a literal are clippy::approx_constant; no other √n is such a constant.
+                let e = if v.index == 2 {
+                    quote!(::core::f64::consts::SQRT_2)
+                } else {
+                    let l = Literal::f64_unsuffixed((v.index as f64).sqrt());
+                    quote!(#l)
+                };
+                (self.fresh("r"), e)
             }
             Role::Real | Role::NonZero => {
                 let i = v.index;
@@ -218,10 +224,19 @@ impl<'a> Emitter<'a> {
         if let Some(id) = self.cache.get(&key) {
             return quote!(#id);
         }
-        let n = self.sum(num);
+        let unit = num.as_constant().filter(|c| c.is_one() || (-c).is_one());
         let e = if den.is_one() {
-            n
+            self.sum(num)
+        } else if let Some(c) = unit {
+            // ±1/den: no multiplication by ±1 (clippy::neg_multiply).
+            let r = self.recip(den);
+            if c.is_one() {
+                quote!(#r)
+            } else {
+                quote!(-#r)
+            }
         } else {
+            let n = self.sum(num);
             let r = self.recip(den);
             if num.len() == 1 {
                 quote!(#n * #r)
@@ -435,6 +450,10 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
         #[doc(hidden)]
         const _: () = {
             #[automatically_derived]
+            // The only lints allowed, both pedantic: straight-line code names its temporaries
+            // p1, p11, p101 … (clippy::similar_names), and a function is as long as its
+            // formulas (clippy::too_many_lines).
+            #[allow(clippy::similar_names, clippy::too_many_lines)]
             impl #krate::NonholonomicModel for #ident {
                 const NAME: &'static str = #name;
                 const COORDINATES: usize = #nn;
