@@ -618,8 +618,8 @@ fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident
 }
 
 /// The compile errors, beside a stub impl so that one mistake shows as one error: uses of the
-/// model elsewhere still type-check.
-fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
+/// model elsewhere still type-check. The derive also uses it for an internal error.
+pub fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
     let errors = err.to_compile_error();
     let is_struct = matches!(input.data, syn::Data::Struct(_)) && input.generics.params.is_empty();
     if !is_struct {

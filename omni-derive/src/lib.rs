@@ -7,28 +7,95 @@
 //! description language.
 
 use proc_macro::TokenStream;
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use syn::{parse_macro_input, DeriveInput};
 
 /// Derives `omni::NonholonomicModel` from a `#[model(...)]` description. See the `omni` crate.
 #[proc_macro_derive(NonholonomicModel, attributes(model, param))]
 pub fn derive_nonholonomic_model(input: TokenStream) -> TokenStream {
     let input = parse_macro_input!(input as DeriveInput);
-    // The derivation reports every bad input as a spanned error; a panic would be a bug in
-    // omni, and is still turned into a compile error at the derive rather than a crash.
-    match std::panic::catch_unwind(|| omni_core::codegen::expand(&input)) {
-        Ok(tokens) => tokens.into(),
-        Err(payload) => {
-            let what = payload
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown panic".into());
-            syn::Error::new(
-                input.ident.span(),
-                format!("internal error in omni while deriving this model: {what}"),
-            )
-            .to_compile_error()
-            .into()
+    guarded(&input, omni_core::codegen::expand).into()
+}
+
+/// Runs `expand`, turning a panic into a compile error at the derive beside the same stub impl
+/// the ordinary error path emits, so that uses of the model do not add errors of their own.
+///
+/// The derivation reports every bad input as a spanned error; a panic is a bug in omni.
+fn guarded(
+    input: &DeriveInput,
+    expand: impl FnOnce(&DeriveInput) -> proc_macro2::TokenStream,
+) -> proc_macro2::TokenStream {
+    let payload = match catch_unwind(AssertUnwindSafe(|| expand(input))) {
+        Ok(tokens) => return tokens,
+        Err(payload) => payload,
+    };
+    let what = payload
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "unknown panic".into());
+    let error = syn::Error::new(
+        input.ident.span(),
+        format!("internal error in omni while deriving this model: {what}"),
+    );
+    // The stub reads only the attributes; should it fail too, the error alone remains.
+    catch_unwind(AssertUnwindSafe(|| {
+        omni_core::codegen::fallback(input, error.clone())
+    }))
+    .unwrap_or_else(|_| error.to_compile_error())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::guarded;
+    use syn::DeriveInput;
+
+    fn input() -> DeriveInput {
+        syn::parse_quote! {
+            #[model(coordinates(x, y), pseudovelocities(v), kinematics(x = v, y = 0*v),
+                kinetic_energy = m*dot(x)^2/2)]
+            struct Cart { #[param(positive)] m: f64 }
         }
+    }
+
+    #[test]
+    fn a_panic_is_a_compile_error_beside_the_stub_impl() {
+        let out = guarded(&input(), |_| panic!("a bug"));
+        let file: syn::File = syn::parse2(out).expect("valid items");
+        let text = quote::quote!(#file).to_string();
+        assert!(
+            text.contains(
+                "compile_error ! { \"internal error in omni while deriving this model: a bug\" }"
+            ),
+            "{text}"
+        );
+        // The stub: an impl of the trait for the struct, with the declared dimensions.
+        let stub = file
+            .items
+            .iter()
+            .find_map(|item| match item {
+                syn::Item::Const(c) => Some(quote::quote!(#c).to_string()),
+                _ => None,
+            })
+            .expect("a stub impl beside the error");
+        assert!(
+            stub.contains("impl :: omni :: NonholonomicModel for Cart"),
+            "{stub}"
+        );
+        assert!(stub.contains("const COORDINATES : usize = 2"), "{stub}");
+        assert!(
+            stub.contains("const PSEUDOVELOCITIES : usize = 1"),
+            "{stub}"
+        );
+    }
+
+    #[test]
+    fn without_a_panic_the_expansion_passes_through() {
+        let out = guarded(&input(), |_| {
+            quote::quote!(
+                struct Marker;
+            )
+        });
+        assert_eq!(out.to_string(), "struct Marker ;");
     }
 }
