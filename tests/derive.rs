@@ -12,25 +12,46 @@ use crate::common::snapshot;
 use omni::models::OmniVehicle;
 use omni::NonholonomicModel;
 
+/// Replaces every string literal equal to `source` by `"…"`, on the token tree (before
+/// pretty-printing, which may wrap a long literal onto lines of its own); returns the count.
+fn redact(
+    tokens: proc_macro2::TokenStream,
+    source: &str,
+    count: &mut usize,
+) -> proc_macro2::TokenStream {
+    use proc_macro2::{Group, Literal, TokenTree};
+    let target = Literal::string(source).to_string();
+    tokens
+        .into_iter()
+        .map(|t| match t {
+            TokenTree::Group(g) => {
+                let mut inner = Group::new(g.delimiter(), redact(g.stream(), source, count));
+                inner.set_span(g.span());
+                TokenTree::Group(inner)
+            }
+            TokenTree::Literal(l) if l.to_string() == target => {
+                *count += 1;
+                TokenTree::Literal(Literal::string("…"))
+            }
+            other => other,
+        })
+        .collect()
+}
+
 #[test]
 fn expansion_of_the_omniwheel_model() {
     let input: syn::DeriveInput = syn::parse_str(OmniVehicle::SOURCE).expect("source parses");
     let tokens = omni::core::codegen::expand(&input);
+    // The embedded source is long and already covered by the model file; elide it.
+    // As the generator embeds it: the input's tokens, printed.
+    let embedded = quote::quote!(#input).to_string();
+    let mut count = 0;
+    let tokens = redact(tokens, &embedded, &mut count);
+    assert_eq!(count, 2, "SOURCE and the argument of equations_from_source");
     let file: syn::File = syn::parse2(tokens).expect("the expansion is valid Rust");
     let pretty = prettyplease::unparse(&file);
-    // The embedded source is long and already covered by the model file; elide it.
-    let pretty = pretty
-        .lines()
-        .map(|l| {
-            if l.contains("const SOURCE") || l.contains("equations_from_source(") {
-                let cut = l.find('"').unwrap_or(l.len());
-                format!("{}\"…\"", &l[..cut])
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
+    assert!(!pretty.contains("kinetic_energy"), "the source is redacted");
+    syn::parse_file(&pretty).expect("the redacted snapshot is valid Rust");
     snapshot!("derive-expansion-omniwheel", pretty);
 }
 
