@@ -74,7 +74,8 @@ pub trait NonholonomicModel {
     const PSEUDOVELOCITIES: usize;
     /// Number of parameters (fields).
     const PARAMETERS: usize;
-    /// The model's description, as the compiler saw it; [`Self::equations`] derives from it.
+    /// The model's description, as the compiler saw it without its doc comments (the
+    /// generated impl's rustdoc describes the model); [`Self::equations`] derives from it.
     const SOURCE: &'static str;
     /// The coordinates' names, in order.
     const COORDINATE_NAMES: &'static [&'static str];

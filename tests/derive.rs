@@ -43,8 +43,7 @@ fn expansion_of_the_omniwheel_model() {
     let input: syn::DeriveInput = syn::parse_str(OmniVehicle::SOURCE).expect("source parses");
     let tokens = omni::core::codegen::expand(&input);
     // The embedded source is long and already covered by the model file; elide it.
-    // As the generator embeds it: the input's tokens, printed.
-    let embedded = quote::quote!(#input).to_string();
+    let embedded = omni::core::codegen::embedded_source(&input);
     let mut count = 0;
     let tokens = redact(tokens, &embedded, &mut count);
     assert_eq!(count, 2, "SOURCE and the argument of equations_from_source");
@@ -230,6 +229,20 @@ fn expansion_is_deterministic() {
 
 #[test]
 fn run_time_equations_match_a_fresh_derivation() {
+    // SOURCE is the description alone: the doc comments stay on the struct.
+    assert!(
+        !OmniVehicle::SOURCE.contains("# [doc"),
+        "{}",
+        OmniVehicle::SOURCE
+    );
+    let first: syn::DeriveInput = syn::parse_str(OmniVehicle::SOURCE).expect("parses");
+    assert!(first.attrs.iter().all(|a| a.path().is_ident("model")));
+    if let syn::Data::Struct(st) = &first.data {
+        assert!(st
+            .fields
+            .iter()
+            .all(|f| f.attrs.iter().all(|a| a.path().is_ident("param"))));
+    }
     let fresh = omni::core::syntax::equations_from_source(OmniVehicle::SOURCE).expect("derives");
     assert_eq!(&fresh, OmniVehicle::equations());
 }

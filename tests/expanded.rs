@@ -32,12 +32,39 @@ pub struct StrictSleigh {
 const _: () = {
     #[automatically_derived]
     #[allow(clippy::similar_names, clippy::too_many_lines)]
+    /** The model `strict-sleigh`, derived by omni: A(q) ν̇ = F(q, ν), q̇ = V(q) ν.
+
+ - coordinates q (4): `x`, `y`, θ (`theta`), φ (`phi`)
+ - pseudovelocities ν (2): `v`, ω (`omega`)
+ - kinematics: dx/dt = cos θ·v, dy/dt = sin θ·v, dθ/dt = k⁻¹ω, dφ/dt = v/(r + d)
+ - the equations are divided by m
+ - time τ = s·t with s = m⁻¹c
+ - written in the input combination `u` = bc⁻¹U
+
+ Fields, in the order of `parameter_values`:
+
+ | field | symbol | kind |
+ |---|---|---|
+ | `m` | `m` | parameter, positive |
+ | `a` | `a` | parameter, positive |
+ | `inertia` | `I` | parameter, positive |
+ | `wheel` | `J` | parameter, positive |
+ | `k` | `k` | parameter, nonzero |
+ | `r` | `r` | parameter |
+ | `d` | `d` | parameter |
+ | `g` | `g` | parameter |
+ | `b` | `b` | parameter, positive |
+ | `c` | `c` | parameter, positive |
+ | `voltage` | `U` | input |
+
+ det A = m⁻²k⁻²·(IJ + m·√2·J + ma²J + 2mIrd + mIr² + mId² − m·√2·J·cos² θ + 2m²·√2·rd + m²·√2·r² + m²·√2·d² + 2m²a²rd + m²a²r² + m²a²d² − 2m²·√2·rd·cos² θ − m²·√2·r²·cos² θ − m²·√2·d²·cos² θ)/(2rd + r² + d²); A depends on q, so `try_acceleration` (at each q) checks that it is nonsingular.
+*/
     impl ::omni::NonholonomicModel for StrictSleigh {
         const NAME: &'static str = "strict-sleigh";
         const COORDINATES: usize = 4;
         const PSEUDOVELOCITIES: usize = 2;
         const PARAMETERS: usize = 11;
-        const SOURCE: &'static str = "# [doc = \" A sleigh whose blade turns a wheel of inertia J, with a control torque: every feature the\"] # [doc = \" code generator has, in one small model.\"] # [derive (NonholonomicModel , Debug)] # [model (name = \"strict-sleigh\" , coordinates (x , y , theta , phi) , pseudovelocities (v , omega) , kinematics (x = cos (theta) * v , y = sin (theta) * v , theta = omega / k , phi = v / (r + d)) , kinetic_energy = m / 2 * ((dot (x) - a * sin (theta) * dot (theta)) ^ 2 + (dot (y) + a * cos (theta) * dot (theta)) ^ 2) + (I + m * sqrt (2) * sin (theta) ^ 2) / 2 * dot (theta) ^ 2 + J / 2 * dot (phi) ^ 2 , potential_energy = g * m * sin (theta) , dissipation = - c / 2 * omega ^ 2 , forces (phi = b * U - c * dot (phi)) , normalize = m , time_scale = c / m , combine (u = b * U / c) ,)] pub struct StrictSleigh { # [doc = \" m, the mass.\"] # [param (positive)] pub m : f64 , # [doc = \" a, the distance from the blade to the centre of mass.\"] # [param (positive)] pub a : f64 , # [doc = \" I, the moment of inertia about the centre of mass.\"] # [param (symbol = \"I\" , positive)] pub inertia : f64 , # [doc = \" J, the wheel's moment of inertia.\"] # [param (symbol = \"J\" , positive)] pub wheel : f64 , # [doc = \" k, a nonzero scale of the angular pseudovelocity.\"] # [param (nonzero)] pub k : f64 , # [doc = \" r and d: the wheel turns at v/(r + d).\"] pub r : f64 , # [doc = \" d.\"] pub d : f64 , # [doc = \" g, gravity along the slope.\"] pub g : f64 , # [doc = \" b, the motor constant.\"] # [param (positive)] pub b : f64 , # [doc = \" c, the damping.\"] # [param (positive)] pub c : f64 , # [doc = \" U, the control voltage.\"] # [param (symbol = \"U\" , input)] pub voltage : f64 , }";
+        const SOURCE: &'static str = "# [derive (NonholonomicModel , Debug)] # [model (name = \"strict-sleigh\" , coordinates (x , y , theta , phi) , pseudovelocities (v , omega) , kinematics (x = cos (theta) * v , y = sin (theta) * v , theta = omega / k , phi = v / (r + d)) , kinetic_energy = m / 2 * ((dot (x) - a * sin (theta) * dot (theta)) ^ 2 + (dot (y) + a * cos (theta) * dot (theta)) ^ 2) + (I + m * sqrt (2) * sin (theta) ^ 2) / 2 * dot (theta) ^ 2 + J / 2 * dot (phi) ^ 2 , potential_energy = g * m * sin (theta) , dissipation = - c / 2 * omega ^ 2 , forces (phi = b * U - c * dot (phi)) , normalize = m , time_scale = c / m , combine (u = b * U / c) ,)] pub struct StrictSleigh { # [param (positive)] pub m : f64 , # [param (positive)] pub a : f64 , # [param (symbol = \"I\" , positive)] pub inertia : f64 , # [param (symbol = \"J\" , positive)] pub wheel : f64 , # [param (nonzero)] pub k : f64 , pub r : f64 , pub d : f64 , pub g : f64 , # [param (positive)] pub b : f64 , # [param (positive)] pub c : f64 , # [param (symbol = \"U\" , input)] pub voltage : f64 , }";
         const COORDINATE_NAMES: &'static [&'static str] = &["x", "y", "theta", "phi"];
         const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &["v", "omega"];
         const MASS_DETERMINANT: &'static str = "1/(m^2*k^2)*(I*J + m*sqrt(2)*J + m*a^2*J + 2*m*I*r*d + m*I*r^2 + m*I*d^2 - m*sqrt(2)*J*cos(theta)^2 + 2*m^2*sqrt(2)*r*d + m^2*sqrt(2)*r^2 + m^2*sqrt(2)*d^2 + 2*m^2*a^2*r*d + m^2*a^2*r^2 + m^2*a^2*d^2 - 2*m^2*sqrt(2)*r*d*cos(theta)^2 - m^2*sqrt(2)*r^2*cos(theta)^2 - m^2*sqrt(2)*d^2*cos(theta)^2)/(2*r*d + r^2 + d^2)";
@@ -56,7 +83,7 @@ const _: () = {
             static EQUATIONS: ::std::sync::OnceLock<::omni::Equations> = ::std::sync::OnceLock::new();
             EQUATIONS
                 .get_or_init(|| ::omni::__private::equations_from_source(
-                    "# [doc = \" A sleigh whose blade turns a wheel of inertia J, with a control torque: every feature the\"] # [doc = \" code generator has, in one small model.\"] # [derive (NonholonomicModel , Debug)] # [model (name = \"strict-sleigh\" , coordinates (x , y , theta , phi) , pseudovelocities (v , omega) , kinematics (x = cos (theta) * v , y = sin (theta) * v , theta = omega / k , phi = v / (r + d)) , kinetic_energy = m / 2 * ((dot (x) - a * sin (theta) * dot (theta)) ^ 2 + (dot (y) + a * cos (theta) * dot (theta)) ^ 2) + (I + m * sqrt (2) * sin (theta) ^ 2) / 2 * dot (theta) ^ 2 + J / 2 * dot (phi) ^ 2 , potential_energy = g * m * sin (theta) , dissipation = - c / 2 * omega ^ 2 , forces (phi = b * U - c * dot (phi)) , normalize = m , time_scale = c / m , combine (u = b * U / c) ,)] pub struct StrictSleigh { # [doc = \" m, the mass.\"] # [param (positive)] pub m : f64 , # [doc = \" a, the distance from the blade to the centre of mass.\"] # [param (positive)] pub a : f64 , # [doc = \" I, the moment of inertia about the centre of mass.\"] # [param (symbol = \"I\" , positive)] pub inertia : f64 , # [doc = \" J, the wheel's moment of inertia.\"] # [param (symbol = \"J\" , positive)] pub wheel : f64 , # [doc = \" k, a nonzero scale of the angular pseudovelocity.\"] # [param (nonzero)] pub k : f64 , # [doc = \" r and d: the wheel turns at v/(r + d).\"] pub r : f64 , # [doc = \" d.\"] pub d : f64 , # [doc = \" g, gravity along the slope.\"] pub g : f64 , # [doc = \" b, the motor constant.\"] # [param (positive)] pub b : f64 , # [doc = \" c, the damping.\"] # [param (positive)] pub c : f64 , # [doc = \" U, the control voltage.\"] # [param (symbol = \"U\" , input)] pub voltage : f64 , }",
+                    "# [derive (NonholonomicModel , Debug)] # [model (name = \"strict-sleigh\" , coordinates (x , y , theta , phi) , pseudovelocities (v , omega) , kinematics (x = cos (theta) * v , y = sin (theta) * v , theta = omega / k , phi = v / (r + d)) , kinetic_energy = m / 2 * ((dot (x) - a * sin (theta) * dot (theta)) ^ 2 + (dot (y) + a * cos (theta) * dot (theta)) ^ 2) + (I + m * sqrt (2) * sin (theta) ^ 2) / 2 * dot (theta) ^ 2 + J / 2 * dot (phi) ^ 2 , potential_energy = g * m * sin (theta) , dissipation = - c / 2 * omega ^ 2 , forces (phi = b * U - c * dot (phi)) , normalize = m , time_scale = c / m , combine (u = b * U / c) ,)] pub struct StrictSleigh { # [param (positive)] pub m : f64 , # [param (positive)] pub a : f64 , # [param (symbol = \"I\" , positive)] pub inertia : f64 , # [param (symbol = \"J\" , positive)] pub wheel : f64 , # [param (nonzero)] pub k : f64 , pub r : f64 , pub d : f64 , pub g : f64 , # [param (positive)] pub b : f64 , # [param (positive)] pub c : f64 , # [param (symbol = \"U\" , input)] pub voltage : f64 , }",
                 ))
         }
         fn parameter_values(&self) -> ::std::vec::Vec<f64> {

@@ -7,7 +7,7 @@
 //! of each group, a polynomial in the parameters divided by a parameter-only denominator, is
 //! one hoisted `let`.
 
-use crate::algebra::{Format, Monomial, Poly, Printer, RatFunc, Role, Sign, Var, Q};
+use crate::algebra::{Format, Monomial, Poly, Printer, RatFunc, Role, Sign, SymbolKind, Var, Q};
 use crate::mechanics::{Equations, ModelSpec};
 use crate::syntax::{parse_and_derive, ParsedModel};
 use num_traits::{One, ToPrimitive};
@@ -354,8 +354,9 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
     let krate = &parsed.krate;
     let (n, m) = (spec.n(), spec.m());
     let name = &spec.name;
-    let source = quote!(#input).to_string();
+    let source = embedded_source(input);
     let fields = &parsed.fields;
+    let model_doc = model_doc(eq, fields);
     let param = |k: usize| {
         let f = &fields[k];
         quote!(self.#f)
@@ -454,6 +455,7 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
             // p1, p11, p101 … (clippy::similar_names), and a function is as long as its
             // formulas (clippy::too_many_lines).
             #[allow(clippy::similar_names, clippy::too_many_lines)]
+            #[doc = #model_doc]
             impl #krate::NonholonomicModel for #ident {
                 const NAME: &'static str = #name;
                 const COORDINATES: usize = #nn;
@@ -509,6 +511,119 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
             }
         };
     }
+}
+
+/// The model's description as the generated code embeds it (`SOURCE`, and the run-time
+/// derivation of `equations()`): the input's tokens without its doc comments, which the
+/// description language does not read and the struct itself keeps.
+pub fn embedded_source(input: &DeriveInput) -> String {
+    let mut input = input.clone();
+    let not_doc = |a: &syn::Attribute| !a.path().is_ident("doc");
+    input.attrs.retain(not_doc);
+    if let syn::Data::Struct(s) = &mut input.data {
+        for f in &mut s.fields {
+            f.attrs.retain(not_doc);
+        }
+    }
+    quote!(#input).to_string()
+}
+
+/// Whether A is free of the state (parameters and inputs only).
+fn mass_is_state_free(eq: &Equations) -> bool {
+    let spec = &eq.spec;
+    !eq.mass_matrix
+        .to_rows()
+        .iter()
+        .flatten()
+        .any(|r| r.contains_where(|v| !spec.is_parameter_var(v)))
+}
+
+/// Rustdoc for the generated impl: the model's variables and parameters in order, with their
+/// symbols and sign assumptions, and what `validate` checks.
+fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
+    let spec = &eq.spec;
+    let printer = Printer::new(&spec.symbols);
+    let show = |i: u32| {
+        let s = spec.symbols.get(i);
+        if s.unicode == s.name {
+            format!("`{}`", s.name)
+        } else {
+            format!("{} (`{}`)", s.unicode, s.name)
+        }
+    };
+    let list = |ids: &[u32]| ids.iter().map(|&i| show(i)).collect::<Vec<_>>().join(", ");
+    let mut doc = format!(
+        " The model `{}`, derived by omni: A(q) ν̇ = F(q, ν), q̇ = V(q) ν.\n\n",
+        spec.name
+    );
+    doc += &format!(
+        " - coordinates q ({}): {}\n",
+        spec.n(),
+        list(&spec.coordinates)
+    );
+    doc += &format!(
+        " - pseudovelocities ν ({}): {}\n",
+        spec.m(),
+        list(&spec.pseudovelocities)
+    );
+    doc += " - kinematics:";
+    for i in 0..spec.n() {
+        let q = spec.symbols.get(spec.coordinates[i]);
+        let sep = if i == 0 { " " } else { ", " };
+        doc += &format!(
+            "{sep}d{}/dt = {}",
+            q.unicode,
+            printer.print(&spec.velocity_in_nu(i), Format::Unicode)
+        );
+    }
+    doc += "\n";
+    if !spec.normalization.is_one() {
+        doc += &format!(
+            " - the equations are divided by {}\n",
+            printer.print(&spec.normalization, Format::Unicode)
+        );
+    }
+    if !spec.time_scale.is_one() {
+        doc += &format!(
+            " - time τ = s·t with s = {}\n",
+            printer.print(&spec.time_scale, Format::Unicode)
+        );
+    }
+    for (c, def) in &spec.combinations {
+        doc += &format!(
+            " - written in the input combination {} = {}\n",
+            show(*c),
+            printer.print(def, Format::Unicode)
+        );
+    }
+    doc += "\n Fields, in the order of `parameter_values`:\n\n";
+    doc += " | field | symbol | kind |\n |---|---|---|\n";
+    for (k, p) in spec.parameters.iter().enumerate() {
+        let sym = spec.symbols.get(p.symbol);
+        let kind = match (sym.kind, sym.sign) {
+            (SymbolKind::Input, _) => "input",
+            (_, Sign::Positive) => "parameter, positive",
+            (_, Sign::NonZero) => "parameter, nonzero",
+            _ => "parameter",
+        };
+        doc += &format!(" | `{}` | {} | {kind} |\n", fields[k], show(p.symbol));
+    }
+    let state_free = mass_is_state_free(eq);
+    doc += &format!(
+        "\n det A = {}; A {}, so {} checks that it is nonsingular.\n",
+        printer.print(&eq.mass_matrix.determinant(), Format::Unicode),
+        if state_free {
+            "does not depend on q"
+        } else {
+            "depends on q"
+        },
+        if state_free {
+            "`validate`"
+        } else {
+            "`try_acceleration` (at each q)"
+        },
+    );
+    doc
 }
 
 /// The body of `validate`: finiteness and declared signs of the fields in declaration order,
@@ -576,12 +691,7 @@ fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident
             add("denominator", d);
         }
     }
-    let state_free_mass = !eq
-        .mass_matrix
-        .to_rows()
-        .iter()
-        .flatten()
-        .any(|r| r.contains_where(|v| !spec.is_parameter_var(v)));
+    let state_free_mass = mass_is_state_free(eq);
     let outputs: Vec<RatFunc> = divisors.iter().map(|(_, r)| r.clone()).collect();
     let texts: Vec<String> = outputs
         .iter()
