@@ -1,6 +1,6 @@
 //! Typed errors of the checked path of generated code: [`ParamError`] from
-//! [`NonholonomicModel::validate`](crate::NonholonomicModel::validate) and [`NumericError`]
-//! from [`NonholonomicModel::try_acceleration`](crate::NonholonomicModel::try_acceleration).
+//! [`NonholonomicModel::validate`] and [`NumericError`] from
+//! [`NonholonomicModel::try_acceleration`].
 //!
 //! The unchecked functions (`mass_matrix`, `forces`, `acceleration`, …) evaluate the exact
 //! formulas as they stand. The exact simplification may have cancelled a factor that vanishes
