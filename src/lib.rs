@@ -129,8 +129,12 @@ pub trait NonholonomicModel {
     /// return finite numbers where A is singular; use [`Self::try_acceleration`].
     fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity;
     /// q̇ = V(q) ν.
+    ///
+    /// Does not check the parameters or the state; see [`Self::validate`].
     fn kinematics(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Config;
     /// The energy integral (not normalized).
+    ///
+    /// Does not check the parameters or the state; see [`Self::validate`].
     fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64;
 
     /// Checks the parameters: every field (parameters and inputs) finite, every declared sign
