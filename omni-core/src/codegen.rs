@@ -7,7 +7,7 @@
 //! of each group, a polynomial in the parameters divided by a parameter-only denominator, is
 //! one hoisted `let`.
 
-use crate::algebra::{Monomial, Poly, RatFunc, Role, Var, Q};
+use crate::algebra::{Format, Monomial, Poly, Printer, RatFunc, Role, Sign, SymbolKind, Var, Q};
 use crate::mechanics::{Equations, ModelSpec};
 use crate::syntax::{parse_and_derive, ParsedModel};
 use num_traits::{One, ToPrimitive};
@@ -94,9 +94,15 @@ impl<'a> Emitter<'a> {
         let param = self.is_param(v);
         let (id, e) = match v.role {
             Role::Sqrt => {
-                let x = (v.index as f64).sqrt();
-                let l = Literal::f64_unsuffixed(x);
-                (self.fresh("r"), quote!(#l))
+                // √2 by its name in core (the same correctly rounded value), since its digits
+                // as a literal are clippy::approx_constant; no other √n is such a constant.
+                let e = if v.index == 2 {
+                    quote!(::core::f64::consts::SQRT_2)
+                } else {
+                    let l = Literal::f64_unsuffixed((v.index as f64).sqrt());
+                    quote!(#l)
+                };
+                (self.fresh("r"), e)
             }
             Role::Real | Role::NonZero => {
                 let i = v.index;
@@ -218,10 +224,19 @@ impl<'a> Emitter<'a> {
         if let Some(id) = self.cache.get(&key) {
             return quote!(#id);
         }
-        let n = self.sum(num);
+        let unit = num.as_constant().filter(|c| c.is_one() || (-c).is_one());
         let e = if den.is_one() {
-            n
+            self.sum(num)
+        } else if let Some(c) = unit {
+            // ±1/den: no multiplication by ±1 (clippy::neg_multiply).
+            let r = self.recip(den);
+            if c.is_one() {
+                quote!(#r)
+            } else {
+                quote!(-#r)
+            }
         } else {
+            let n = self.sum(num);
             let r = self.recip(den);
             if num.len() == 1 {
                 quote!(#n * #r)
@@ -339,8 +354,9 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
     let krate = &parsed.krate;
     let (n, m) = (spec.n(), spec.m());
     let name = &spec.name;
-    let source = quote!(#input).to_string();
+    let source = embedded_source(input);
     let fields = &parsed.fields;
+    let model_doc = model_doc(eq, fields);
     let param = |k: usize| {
         let f = &fields[k];
         quote!(self.#f)
@@ -385,20 +401,70 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
         std::slice::from_ref(&eq.energy),
         |e| quote!(#(#e)*),
     );
+    let det = eq.mass_matrix.determinant();
+    let printer = Printer::new(&spec.symbols);
+    let det_text = printer.print(&det, Format::Ascii);
+    let det_body = body(bindings(), std::slice::from_ref(&det), |e| quote!(#(#e)*));
+    let validate_body = validate_body(eq, bindings(), krate, fields);
     let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
     let pcount = Literal::usize_unsuffixed(fields.len());
+    let names = |ids: &[u32]| -> Vec<String> {
+        ids.iter()
+            .map(|&i| spec.symbols.get(i).name.clone())
+            .collect()
+    };
+    let coordinate_names = names(&spec.coordinates);
+    let pseudovelocity_names = names(&spec.pseudovelocities);
+    // A parameter the body does not read is named `_q` / `_nu`, so the impl needs no
+    // `allow(unused_variables)`.
+    let reads =
+        |rs: &[RatFunc], what: &dyn Fn(Var) -> bool| rs.iter().any(|r| r.contains_where(what));
+    let is_q = |v: Var| spec.is_coordinate_var(v);
+    let is_nu = |v: Var| spec.is_pseudovelocity_var(v);
+    let arg = |used: bool, name: &str| {
+        if used {
+            format_ident!("{}", name)
+        } else {
+            format_ident!("_{}", name)
+        }
+    };
+    let q_mass = arg(reads(&mass, &is_q), "q");
+    let q_det = arg(reads(std::slice::from_ref(&det), &is_q), "q");
+    let (q_forces, nu_forces) = (
+        arg(reads(&eq.rhs, &is_q), "q"),
+        arg(reads(&eq.rhs, &is_nu), "nu"),
+    );
+    let (q_acc, nu_acc) = (
+        arg(reads(&eq.acceleration, &is_q), "q"),
+        arg(reads(&eq.acceleration, &is_nu), "nu"),
+    );
+    let (q_kin, nu_kin) = (
+        arg(reads(&qdot, &is_q), "q"),
+        arg(reads(&qdot, &is_nu), "nu"),
+    );
+    let energy = std::slice::from_ref(&eq.energy);
+    let (q_energy, nu_energy) = (
+        arg(reads(energy, &is_q), "q"),
+        arg(reads(energy, &is_nu), "nu"),
+    );
     quote! {
         #[doc(hidden)]
-        #[allow(non_upper_case_globals, unused_qualifications, clippy::all)]
         const _: () = {
             #[automatically_derived]
-            #[allow(unused_variables, clippy::all)]
+            // The only lints allowed, both pedantic: straight-line code names its temporaries
+            // p1, p11, p101 … (clippy::similar_names), and a function is as long as its
+            // formulas (clippy::too_many_lines).
+            #[allow(clippy::similar_names, clippy::too_many_lines)]
+            #[doc = #model_doc]
             impl #krate::NonholonomicModel for #ident {
                 const NAME: &'static str = #name;
                 const COORDINATES: usize = #nn;
                 const PSEUDOVELOCITIES: usize = #mm;
                 const PARAMETERS: usize = #pcount;
                 const SOURCE: &'static str = #source;
+                const COORDINATE_NAMES: &'static [&'static str] = &[#(#coordinate_names),*];
+                const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &[#(#pseudovelocity_names),*];
+                const MASS_DETERMINANT: &'static str = #det_text;
                 type Config = #na::SVector<f64, #nn>;
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
@@ -424,27 +490,246 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
                 }
 
                 #[inline]
-                fn mass_matrix(&self, q: &Self::Config) -> Self::Mass #mass_body
+                fn mass_matrix(&self, #q_mass: &Self::Config) -> Self::Mass #mass_body
 
                 #[inline]
-                fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #forces_body
+                fn mass_determinant(&self, #q_det: &Self::Config) -> f64 #det_body
 
                 #[inline]
-                fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #acc_body
+                fn forces(&self, #q_forces: &Self::Config, #nu_forces: &Self::Velocity) -> Self::Velocity #forces_body
 
                 #[inline]
-                fn kinematics(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Config #kin_body
+                fn acceleration(&self, #q_acc: &Self::Config, #nu_acc: &Self::Velocity) -> Self::Velocity #acc_body
 
                 #[inline]
-                fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64 #energy_body
+                fn kinematics(&self, #q_kin: &Self::Config, #nu_kin: &Self::Velocity) -> Self::Config #kin_body
+
+                #[inline]
+                fn energy(&self, #q_energy: &Self::Config, #nu_energy: &Self::Velocity) -> f64 #energy_body
+
+                fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #validate_body
             }
         };
     }
 }
 
+/// The model's description as the generated code embeds it (`SOURCE`, and the run-time
+/// derivation of `equations()`): the input's tokens without its doc comments, which the
+/// description language does not read and the struct itself keeps.
+pub fn embedded_source(input: &DeriveInput) -> String {
+    let mut input = input.clone();
+    let not_doc = |a: &syn::Attribute| !a.path().is_ident("doc");
+    input.attrs.retain(not_doc);
+    if let syn::Data::Struct(s) = &mut input.data {
+        for f in &mut s.fields {
+            f.attrs.retain(not_doc);
+        }
+    }
+    quote!(#input).to_string()
+}
+
+/// Whether A is free of the state (parameters and inputs only).
+fn mass_is_state_free(eq: &Equations) -> bool {
+    let spec = &eq.spec;
+    !eq.mass_matrix
+        .to_rows()
+        .iter()
+        .flatten()
+        .any(|r| r.contains_where(|v| !spec.is_parameter_var(v)))
+}
+
+/// Rustdoc for the generated impl: the model's variables and parameters in order, with their
+/// symbols and sign assumptions, and what `validate` checks.
+fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
+    let spec = &eq.spec;
+    let printer = Printer::new(&spec.symbols);
+    let show = |i: u32| {
+        let s = spec.symbols.get(i);
+        if s.unicode == s.name {
+            format!("`{}`", s.name)
+        } else {
+            format!("{} (`{}`)", s.unicode, s.name)
+        }
+    };
+    let list = |ids: &[u32]| ids.iter().map(|&i| show(i)).collect::<Vec<_>>().join(", ");
+    let mut doc = format!(
+        " The model `{}`, derived by omni: A(q) ν̇ = F(q, ν), q̇ = V(q) ν.\n\n",
+        spec.name
+    );
+    doc += &format!(
+        " - coordinates q ({}): {}\n",
+        spec.n(),
+        list(&spec.coordinates)
+    );
+    doc += &format!(
+        " - pseudovelocities ν ({}): {}\n",
+        spec.m(),
+        list(&spec.pseudovelocities)
+    );
+    doc += " - kinematics:";
+    for i in 0..spec.n() {
+        let q = spec.symbols.get(spec.coordinates[i]);
+        let sep = if i == 0 { " " } else { ", " };
+        doc += &format!(
+            "{sep}d{}/dt = {}",
+            q.unicode,
+            printer.print(&spec.velocity_in_nu(i), Format::Unicode)
+        );
+    }
+    doc += "\n";
+    if !spec.normalization.is_one() {
+        doc += &format!(
+            " - the equations are divided by {}\n",
+            printer.print(&spec.normalization, Format::Unicode)
+        );
+    }
+    if !spec.time_scale.is_one() {
+        doc += &format!(
+            " - time τ = s·t with s = {}\n",
+            printer.print(&spec.time_scale, Format::Unicode)
+        );
+    }
+    for (c, def) in &spec.combinations {
+        doc += &format!(
+            " - written in the input combination {} = {}\n",
+            show(*c),
+            printer.print(def, Format::Unicode)
+        );
+    }
+    doc += "\n Fields, in the order of `parameter_values`:\n\n";
+    doc += " | field | symbol | kind |\n |---|---|---|\n";
+    for (k, p) in spec.parameters.iter().enumerate() {
+        let sym = spec.symbols.get(p.symbol);
+        let kind = match (sym.kind, sym.sign) {
+            (SymbolKind::Input, _) => "input",
+            (_, Sign::Positive) => "parameter, positive",
+            (_, Sign::NonZero) => "parameter, nonzero",
+            _ => "parameter",
+        };
+        doc += &format!(" | `{}` | {} | {kind} |\n", fields[k], show(p.symbol));
+    }
+    let state_free = mass_is_state_free(eq);
+    doc += &format!(
+        "\n det A = {}; A {}, so {} checks that it is nonsingular.\n",
+        printer.print(&eq.mass_matrix.determinant(), Format::Unicode),
+        if state_free {
+            "does not depend on q"
+        } else {
+            "depends on q"
+        },
+        if state_free {
+            "`validate`"
+        } else {
+            "`try_acceleration` (at each q)"
+        },
+    );
+    doc
+}
+
+/// The body of `validate`: finiteness and declared signs of the fields in declaration order,
+/// then every parameter-only quantity the equations divide by (normalization factor, time
+/// scale, denominators of the emitted formulas, in order of first appearance), then, when A is
+/// free of q, the singularity test on the exact det A.
+fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident]) -> TokenStream {
+    let spec = &eq.spec;
+    let printer = Printer::new(&spec.symbols);
+    let mut checks = Vec::new();
+    for (k, p) in spec.parameters.iter().enumerate() {
+        let field = &fields[k];
+        let field_name = field.to_string();
+        let sym = spec.symbols.get(p.symbol);
+        let symbol = &sym.name;
+        checks.push(quote! {
+            if !self.#field.is_finite() {
+                return ::core::result::Result::Err(#krate::ParamError::NotFinite {
+                    parameter: #field_name,
+                    symbol: #symbol,
+                    value: self.#field,
+                });
+            }
+        });
+        let (violated, assumption) = match sym.sign {
+            Sign::Real => continue,
+            Sign::Positive => (quote!(self.#field <= 0.0), quote!(Positive)),
+            Sign::NonZero => (quote!(self.#field == 0.0), quote!(NonZero)),
+        };
+        checks.push(quote! {
+            if #violated {
+                return ::core::result::Result::Err(#krate::ParamError::Sign {
+                    parameter: #field_name,
+                    symbol: #symbol,
+                    value: self.#field,
+                    assumption: #krate::SignAssumption::#assumption,
+                });
+            }
+        });
+    }
+    // Parameter-only divisors, each once.
+    let mut divisors: Vec<(&'static str, RatFunc)> = Vec::new();
+    let mut add = |what: &'static str, r: RatFunc| {
+        if r.as_constant().is_none() && divisors.iter().all(|(_, d)| *d != r) {
+            divisors.push((what, r));
+        }
+    };
+    add("normalization factor", spec.normalization.clone());
+    add("time scale", spec.time_scale.clone());
+    let is_param_only = |r: &RatFunc| r.vars().into_iter().all(|v| spec.is_parameter_var(v));
+    let qdot: Vec<RatFunc> = (0..spec.n()).map(|i| spec.velocity_in_nu(i)).collect();
+    let formulas = eq
+        .mass_matrix
+        .to_rows()
+        .into_iter()
+        .flatten()
+        .chain(eq.rhs.iter().cloned())
+        .chain(eq.acceleration.iter().cloned())
+        .chain(qdot)
+        .chain(std::iter::once(eq.energy.clone()))
+        .chain(spec.combinations.iter().map(|(_, d)| d.clone()));
+    for r in formulas {
+        let d = RatFunc::new(r.denom().clone(), Poly::one());
+        if is_param_only(&d) {
+            add("denominator", d);
+        }
+    }
+    let state_free_mass = mass_is_state_free(eq);
+    let outputs: Vec<RatFunc> = divisors.iter().map(|(_, r)| r.clone()).collect();
+    let texts: Vec<String> = outputs
+        .iter()
+        .map(|r| printer.print(r, Format::Ascii))
+        .collect();
+    let whats: Vec<&str> = divisors.iter().map(|(w, _)| *w).collect();
+    let singular = if state_free_mass {
+        let n = Literal::usize_unsuffixed(spec.n());
+        quote! {
+            // A is free of q: any configuration gives the same matrix.
+            let q0 = Self::config(&[0.0; #n]);
+            #krate::__private::nonsingular::<Self>(self.mass_determinant(&q0), &self.mass_matrix(&q0))
+                .map_err(#krate::ParamError::SingularMassMatrix)?;
+        }
+    } else {
+        quote!()
+    };
+    let tail = body(b, &outputs, |e| {
+        quote! {
+            #(
+                if !(#e.is_finite() && #e != 0.0) {
+                    return ::core::result::Result::Err(#krate::ParamError::Vanishes {
+                        quantity: #whats,
+                        formula: #texts,
+                        value: #e,
+                    });
+                }
+            )*
+            #singular
+            ::core::result::Result::Ok(())
+        }
+    });
+    quote!({ #(#checks)* #tail })
+}
+
 /// The compile errors, beside a stub impl so that one mistake shows as one error: uses of the
-/// model elsewhere still type-check.
-fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
+/// model elsewhere still type-check. The derive also uses it for an internal error.
+pub fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
     let errors = err.to_compile_error();
     let is_struct = matches!(input.data, syn::Data::Struct(_)) && input.generics.params.is_empty();
     if !is_struct {
@@ -461,25 +746,29 @@ fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
         #errors
         const _: () = {
             #[automatically_derived]
-            #[allow(unused_variables, clippy::all)]
             impl #krate::NonholonomicModel for #ident {
                 const NAME: &'static str = "";
                 const COORDINATES: usize = #nn;
                 const PSEUDOVELOCITIES: usize = #mm;
                 const PARAMETERS: usize = 0;
                 const SOURCE: &'static str = "";
+                const COORDINATE_NAMES: &'static [&'static str] = &[];
+                const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &[];
+                const MASS_DETERMINANT: &'static str = "";
                 type Config = #na::SVector<f64, #nn>;
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
-                fn config(values: &[f64]) -> Self::Config #stub
-                fn velocity(values: &[f64]) -> Self::Velocity #stub
+                fn config(_: &[f64]) -> Self::Config #stub
+                fn velocity(_: &[f64]) -> Self::Velocity #stub
                 fn equations() -> &'static #krate::Equations #stub
                 fn parameter_values(&self) -> ::std::vec::Vec<f64> #stub
-                fn mass_matrix(&self, q: &Self::Config) -> Self::Mass #stub
-                fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #stub
-                fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity #stub
-                fn kinematics(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Config #stub
-                fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64 #stub
+                fn mass_matrix(&self, _: &Self::Config) -> Self::Mass #stub
+                fn mass_determinant(&self, _: &Self::Config) -> f64 #stub
+                fn forces(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Velocity #stub
+                fn acceleration(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Velocity #stub
+                fn kinematics(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Config #stub
+                fn energy(&self, _: &Self::Config, _: &Self::Velocity) -> f64 #stub
+                fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #stub
             }
         };
     }
