@@ -7,5 +7,6 @@
 pub mod algebra;
 pub mod analysis;
 pub mod codegen;
+pub mod front;
 pub mod mechanics;
 pub mod syntax;

@@ -7,7 +7,8 @@ pub mod integrals;
 pub mod lagrange;
 pub mod spec;
 
+pub use crate::front::{ExprPlace, SpecBuilder, SpecError};
 pub use constraints::{ConstraintStructure, IntegrableCombination};
 pub use derive::{derive, DeriveError, Equations};
 pub use integrals::{FirstIntegral, IntegralKind, InvariantMeasure};
-pub use spec::{Declaration, ExprPlace, ModelSpec, Parameter, Parts, SpecBuilder, SpecError};
+pub use spec::{ModelSpec, Parameter};
