@@ -7,16 +7,18 @@
 //! SpecBuilder strings (run time) ─────┘
 //! ```
 //!
-//! - [`ast`](self::ast): the struct and its `#[model(...)]` attributes, read once into a typed
-//!   description, each part with its span (`items` is the token-level reader under it, with its
-//!   recovery from a broken item). The builder fills the same description from strings.
-//! - [`validate`](self::validate): every rule of the language, once, named after its key.
-//! - [`lower`](self::lower): symbols declared, expressions parsed in their scopes, the rules on
-//!   the algebra applied, the spec assembled.
+//! - `ast` (`front/ast.rs`): the struct and its `#[model(...)]` attributes, read once into a
+//!   typed description, each part with its span; `items` is the token-level reader under it,
+//!   with its recovery from a broken item. The builder (`front/builder.rs`) fills the same
+//!   description from strings.
+//! - `validate` (`front/validate.rs`): every rule of the language, once, named after its key.
+//! - `lower` (`front/lower.rs`): symbols declared, expressions parsed in their scopes, the
+//!   rules on the algebra applied, the spec assembled.
 //!
-//! Every stage reports into one [`Ctxt`]: the derive and the file reader emit every error at its
-//! span ([`syn::Error`], combined), the builder returns the first as a [`SpecError`] naming the
-//! key. The language itself is described in [`crate::syntax`].
+//! Every stage reports into one `Ctxt`, each error with the [`Key`] it is about: the derive and
+//! the file reader emit every error at its span ([`syn::Error`], combined), the builder returns
+//! the first as a [`SpecError`] naming the key. The language itself is described in
+//! [`crate::syntax`].
 
 mod ast;
 mod builder;

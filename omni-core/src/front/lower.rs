@@ -407,7 +407,11 @@ fn assemble(v: &Valid, mut decl: Declaration, p: Parsed, cx: &mut Ctxt) -> Optio
             .collect(),
     );
     if let Err(msg) = validate::pseudovelocity_rank(&map, m) {
-        cx.at(Key::Kinematics, key_span(&a.kinematics, here), msg);
+        let at = [
+            a.kinematics.as_ref().map(|e| e.key),
+            a.constraint_matrix.as_ref().map(|e| e.key),
+        ];
+        cx.at(Key::Kinematics, key_span(&at, here), msg);
     }
     let t = p.kinetic_energy.expect("validated: a kinetic energy");
     if let Err(msg) = validate::kinetic_energy(&t, &decl.symbols) {
@@ -416,12 +420,20 @@ fn assemble(v: &Valid, mut decl: Declaration, p: Parsed, cx: &mut Ctxt) -> Optio
     }
     let time_scale = p.time_scale.unwrap_or_else(RatFunc::one);
     if let Err(msg) = validate::time_scale(&time_scale, &decl.symbols) {
-        cx.at(Key::TimeScale, key_span(&a.time_scale, here), msg);
+        cx.at(
+            Key::TimeScale,
+            key_span(&[a.time_scale.as_ref().map(|e| e.key)], here),
+            msg,
+        );
     }
     let (combinations, input_inverse) = match combinations(&mut decl, p.combinations) {
         Ok(c) => c,
         Err(msg) => {
-            cx.at(Key::Combine, key_span(&a.combine, here), msg);
+            cx.at(
+                Key::Combine,
+                key_span(&[a.combine.as_ref().map(|e| e.key)], here),
+                msg,
+            );
             return None;
         }
     };

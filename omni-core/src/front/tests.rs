@@ -47,6 +47,7 @@ fn builder_and_derive_word_a_second_row_alike() {
     assert_eq!(built.key, Key::Kinematics);
     assert_eq!(built.message, derive);
     assert_eq!(derive, "a second row for coordinate `x` in kinematics(...)");
+    assert_eq!(built.to_string(), format!("kinematics: {derive}"));
 }
 
 #[test]
@@ -137,4 +138,24 @@ fn the_stub_readers_use_the_ast_despite_a_broken_item() {
     // Without a model attribute there is nothing to read.
     let bare: DeriveInput = syn::parse_str("struct Bare { m: f64 }").expect("a struct");
     assert_eq!(dimensions(&bare), None);
+}
+
+#[test]
+fn a_key_that_cannot_be_read_is_one_error() {
+    // The wrong form of `kinematics` is the mistake: its coordinates are not also reported
+    // without a row, nor is a malformed kinetic energy reported missing.
+    let derive = derive_error(
+        "coordinates(x), pseudovelocities(v), kinematics = x, kinetic_energy = m*dot(x)^2/2",
+    );
+    assert_eq!(
+        derive,
+        "`kinematics` is written `kinematics(x = R*cos(theta)*nu1, ...)`"
+    );
+    let derive = derive_error(
+        "coordinates(x), pseudovelocities(v), kinematics(x = v), kinetic_energy(m*dot(x)^2/2)",
+    );
+    assert_eq!(
+        derive,
+        "`kinetic_energy` is written `kinetic_energy = m*dot(x)^2/2`"
+    );
 }

@@ -43,19 +43,8 @@ pub(crate) fn check<'a>(model: &'a Model, cx: &mut Ctxt) -> Option<Valid<'a>> {
     let mut covered = vec![false; coordinates.len()];
     let kinematics = self::kinematics(model, coordinates, &mut covered, cx);
     let xi = constraint_matrix(model, coordinates, pseudovelocities.len(), &mut covered, cx);
-    if a.kinematics.is_none() && a.constraint_matrix.is_none() {
-        if a.missing_reported(Key::Kinematics) && a.missing_reported(Key::ConstraintMatrix) {
-            let msg = "missing `kinematics(...)`: the pseudovelocity map q̇ = V(q)ν";
-            cx.at(Key::Kinematics, model.type_name.span, msg);
-        }
-    } else if !a.unread(Key::Kinematics) && !a.unread(Key::ConstraintMatrix) {
-        pseudovelocity_map(coordinates, &covered, cx);
-    }
-    if a.kinetic_energy.is_none() && a.missing_reported(Key::KineticEnergy) {
-        let msg = "missing `kinetic_energy = ...` in #[model(...)]: T(q, q̇) with velocities \
-                   written dot(q)";
-        cx.at(Key::KineticEnergy, model.type_name.span, msg);
-    }
+    pseudovelocity_map(model, coordinates, &covered, cx);
+    kinetic_energy_given(model, cx);
     let taken = |n: &str| taken(model, n);
     Some(Valid {
         model,
@@ -299,8 +288,21 @@ fn constraint_matrix<'a>(
     ok.then(|| (rows_of, xi.rows.iter().map(|(r, _)| &r[..]).collect()))
 }
 
-/// The pseudovelocity map q̇ = V(q)ν has a row for every coordinate, from kinematics(...) or Ξ.
-fn pseudovelocity_map(coords: &[Name], covered: &[bool], cx: &mut Ctxt) {
+/// The pseudovelocity map q̇ = V(q)ν is given (by `kinematics(...)`, Ξ or both) and has a row
+/// for every coordinate.
+fn pseudovelocity_map(model: &Model, coords: &[Name], covered: &[bool], cx: &mut Ctxt) {
+    let a = &model.attrs;
+    if a.kinematics.is_none() && a.constraint_matrix.is_none() {
+        if a.missing_reported(Key::Kinematics) && a.missing_reported(Key::ConstraintMatrix) {
+            let msg = "missing `kinematics(...)`: the pseudovelocity map q̇ = V(q)ν";
+            cx.at(Key::Kinematics, model.type_name.span, msg);
+        }
+        return;
+    }
+    if a.unread(Key::Kinematics) || a.unread(Key::ConstraintMatrix) {
+        // The rows may be in the part that could not be read.
+        return;
+    }
     for (c, _) in coords.iter().zip(covered).filter(|(_, &done)| !done) {
         let id = &c.text;
         let msg = format!(
@@ -308,6 +310,16 @@ fn pseudovelocity_map(coords: &[Name], covered: &[bool], cx: &mut Ctxt) {
              kinematics(...) or list it in constraint_matrix(...)"
         );
         cx.at(Key::Kinematics, c.span, msg);
+    }
+}
+
+/// `kinetic_energy = ...` is given.
+fn kinetic_energy_given(model: &Model, cx: &mut Ctxt) {
+    let a = &model.attrs;
+    if a.kinetic_energy.is_none() && a.missing_reported(Key::KineticEnergy) {
+        let msg = "missing `kinetic_energy = ...` in #[model(...)]: T(q, q̇) with velocities \
+                   written dot(q)";
+        cx.at(Key::KineticEnergy, model.type_name.span, msg);
     }
 }
 
@@ -434,7 +446,8 @@ pub(crate) fn combinations_invert(
     })
 }
 
-/// Where a rule's message is reported when its attribute is absent (the builder, or a default).
-pub(crate) fn key_span<T>(entry: &Option<super::ast::Entry<T>>, fallback: Span) -> Span {
-    entry.as_ref().map(|e| e.key).unwrap_or(fallback)
+/// Where a rule on a quantity is reported: the key of the first of the attributes that
+/// introduced it that is given, else `fallback` (the struct).
+pub(crate) fn key_span(keys: &[Option<Span>], fallback: Span) -> Span {
+    keys.iter().flatten().next().copied().unwrap_or(fallback)
 }
