@@ -399,41 +399,20 @@ fn parse_combinations(
 fn assemble(v: &Valid, mut decl: Declaration, p: Parsed, cx: &mut Ctxt) -> Option<ModelSpec> {
     let a = &v.model.attrs;
     let here = v.model.type_name.span;
-    let m = decl.pseudovelocities.len();
     let map = Matrix::from_rows(
         p.map
             .into_iter()
             .map(|r| r.expect("validated: a row for each coordinate"))
             .collect(),
     );
-    if let Err(msg) = validate::pseudovelocity_rank(&map, m) {
-        let at = [
-            a.kinematics.as_ref().map(|e| e.key),
-            a.constraint_matrix.as_ref().map(|e| e.key),
-        ];
-        cx.at(Key::Kinematics, key_span(&at, here), msg);
-    }
     let t = p.kinetic_energy.expect("validated: a kinetic energy");
-    if let Err(msg) = validate::kinetic_energy(&t, &decl.symbols) {
-        let e = a.kinetic_energy.as_ref().expect("given");
-        cx.over(Key::KineticEnergy, &e.value.tokens, e.key, msg);
-    }
     let time_scale = p.time_scale.unwrap_or_else(RatFunc::one);
-    if let Err(msg) = validate::time_scale(&time_scale, &decl.symbols) {
-        cx.at(
-            Key::TimeScale,
-            key_span(&[a.time_scale.as_ref().map(|e| e.key)], here),
-            msg,
-        );
-    }
+    check_whole(v, &decl, (&map, &t, &time_scale), cx);
     let (combinations, input_inverse) = match combinations(&mut decl, p.combinations) {
         Ok(c) => c,
         Err(msg) => {
-            cx.at(
-                Key::Combine,
-                key_span(&[a.combine.as_ref().map(|e| e.key)], here),
-                msg,
-            );
+            let at = key_span(&[a.combine.as_ref().map(|e| e.key)], here);
+            cx.at(Key::Combine, at, msg);
             return None;
         }
     };
@@ -473,6 +452,32 @@ fn assemble(v: &Valid, mut decl: Declaration, p: Parsed, cx: &mut Ctxt) -> Optio
         combinations,
         input_inverse,
     })
+}
+
+/// The rules on V(q), T and s, each reported on the attribute that introduced the quantity.
+fn check_whole(
+    v: &Valid,
+    decl: &Declaration,
+    (map, t, s): (&Matrix, &RatFunc, &RatFunc),
+    cx: &mut Ctxt,
+) {
+    let a = &v.model.attrs;
+    let here = v.model.type_name.span;
+    if let Err(msg) = validate::pseudovelocity_rank(map, decl.pseudovelocities.len()) {
+        let keys = [
+            a.kinematics.as_ref().map(|e| e.key),
+            a.constraint_matrix.as_ref().map(|e| e.key),
+        ];
+        cx.at(Key::Kinematics, key_span(&keys, here), msg);
+    }
+    if let Err(msg) = validate::kinetic_energy(t, &decl.symbols) {
+        let e = a.kinetic_energy.as_ref().expect("given");
+        cx.over(Key::KineticEnergy, &e.value.tokens, e.key, msg);
+    }
+    if let Err(msg) = validate::time_scale(s, &decl.symbols) {
+        let at = key_span(&[a.time_scale.as_ref().map(|e| e.key)], here);
+        cx.at(Key::TimeScale, at, msg);
+    }
 }
 
 /// A spec's input combinations (symbol, expression) and the inverse map (input, expression).
