@@ -3,6 +3,8 @@
 
 use omni::core::algebra::{parse_str, Format, Matrix, Printer, RatFunc, Scope, Symbols};
 use omni::Equations;
+use proptest::strategy::Strategy;
+use proptest::test_runner::{Config, TestCaseResult, TestRunner};
 
 /// insta settings with the absolute snapshot path `snapshots/` (insta resolves relative paths
 /// from the test file's folder) and names chosen by the test, not the module path.
@@ -52,5 +54,21 @@ pub fn same_mass_matrix(a: &Equations, b: &Equations) {
                 "A[{i}][{j}]"
             );
         }
+    }
+}
+
+/// Runs `test` on `cases` generated inputs (a failure is shrunk and reported with its minimal
+/// input), for property tests that count what they saw across all cases: unlike `proptest!`,
+/// the caller gets control back after the last case.
+pub fn run<S: Strategy>(cases: u32, strategy: S, test: impl Fn(S::Value) -> TestCaseResult)
+where
+    S::Value: std::fmt::Debug,
+{
+    let mut runner = TestRunner::new(Config {
+        failure_persistence: None,
+        ..Config::with_cases(cases)
+    });
+    if let Err(e) = runner.run(&strategy, test) {
+        panic!("{e}");
     }
 }

@@ -10,6 +10,7 @@ mod models;
 mod section1;
 mod section2;
 mod section3;
+mod soundness;
 mod steady;
 mod ui;
 
