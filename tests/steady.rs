@@ -1,12 +1,19 @@
 //! The steady-motion solver on random polynomial systems with a known solution: every branch it
 //! returns satisfies the system (soundness), and the known solution lies on one of them
 //! (completeness, at a generic parameter value).
+//!
+//! Soundness is checked symbolically where the branch allows it (no equation left: the
+//! residual vanishes; one equation: its resultant with the residual does), and otherwise at the
+//! rational points of the branch on a grid. Systems the solver calls too hard, and branches no
+//! check reached, are counted; their shares must stay below measured ceilings.
 
+use crate::common::run;
 use omni::core::algebra::univariate::resultant;
 use omni::core::algebra::{div_exact, Monomial, Poly, RatFunc, Sign, SymbolKind, Symbols, Var, Q};
 use omni::core::analysis::steady::{solve_system, Branch};
 use omni::core::analysis::AnalysisError;
 use proptest::prelude::*;
+use std::cell::Cell;
 
 struct Setup {
     symbols: Symbols,
@@ -85,62 +92,212 @@ fn contains(b: &Branch, s: &Setup, p: &(Q, Q, Q)) -> bool {
             .all(|(v, e)| at_point(e, s, p) == Some(value(*v)))
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(96))]
+/// How each branch was checked: symbolically, at rational points, or not at all.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Checked {
+    Symbolically,
+    AtPoints,
+    Not,
+}
 
-    #[test]
-    fn branches_are_sound_and_cover_the_known_solution(
-        a11 in small_poly(), a12 in small_poly(), a21 in small_poly(), a22 in small_poly(),
-        x0 in -2i64..=2, y0 in -2i64..=2,
-    ) {
+/// Small rationals for the grid of the free unknowns.
+fn grid() -> Vec<Q> {
+    let mut g: Vec<Q> = (-3..=3).map(Q::int).collect();
+    for (n, d) in [(1, 2), (-1, 2), (3, 2), (-3, 2), (1, 3), (-1, 3)] {
+        g.push(Q::new(n.into(), d.into()));
+    }
+    g
+}
+
+/// Checks a branch at its rational points with x, y on the grid (or solved) and a at a few
+/// values: wherever the branch's equations, relations and conditions hold, F must vanish.
+/// Returns whether some point of the branch was found.
+fn check_at_points(b: &Branch, s: &Setup, fs: &[&Poly]) -> Result<bool, TestCaseError> {
+    let solved = |v: Var| b.solved.iter().any(|(w, _)| *w == v);
+    let free: Vec<Var> = [s.x, s.y].into_iter().filter(|&v| !solved(v)).collect();
+    let g = grid();
+    let mut found = false;
+    let a_values = [
+        Q::new(3.into(), 7.into()),
+        Q::int(-2),
+        Q::new(5.into(), 3.into()),
+    ];
+    let mut values = vec![Q::int(0); free.len()];
+    let combos = g.len().pow(free.len() as u32);
+    for a in &a_values {
+        for k in 0..combos {
+            let mut rest = k;
+            for v in values.iter_mut() {
+                *v = g[rest % g.len()].clone();
+                rest /= g.len();
+            }
+            let mut p = (Q::int(0), Q::int(0), a.clone());
+            for (v, val) in free.iter().zip(&values) {
+                if *v == s.x {
+                    p.0 = val.clone();
+                } else {
+                    p.1 = val.clone();
+                }
+            }
+            // Relations solved for a fix it (they are among the parameters only).
+            let mut ok = true;
+            for (v, e) in &b.relations {
+                match at_point(e, s, &p) {
+                    Some(val) if *v == s.a => p.2 = val,
+                    _ => ok = false,
+                }
+            }
+            // The solved unknowns, from the free ones.
+            for (v, e) in &b.solved {
+                match at_point(e, s, &p) {
+                    Some(val) if *v == s.x => p.0 = val,
+                    Some(val) if *v == s.y => p.1 = val,
+                    _ => ok = false,
+                }
+            }
+            if !ok || !contains(b, s, &p) {
+                continue;
+            }
+            found = true;
+            for f in fs {
+                let r = at_point(&RatFunc::from((*f).clone()), s, &p);
+                prop_assert_eq!(
+                    r,
+                    Some(Q::int(0)),
+                    "{:?} does not vanish at {:?} on the branch {:?}",
+                    f,
+                    p,
+                    b
+                );
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// Checks one branch; the way it was checked.
+fn check_branch(b: &Branch, s: &Setup, fs: &[&Poly]) -> Result<Checked, TestCaseError> {
+    // Zero modulo the branch's relations among the parameters.
+    let vanishes = |p: &Poly| p.is_zero() || b.implicit.iter().any(|i| div_exact(p, i).is_some());
+    let mut symbolic = b.eqs.len() <= 1;
+    for f in fs {
+        let r = RatFunc::from((*f).clone())
+            .subs(&|v| {
+                b.solved
+                    .iter()
+                    .chain(b.relations.iter())
+                    .find(|(w, _)| *w == v)
+                    .map(|(_, e)| e.clone())
+            })
+            .expect("the branch's solution is defined");
+        match b.eqs.len() {
+            0 => prop_assert!(vanishes(r.numer()), "residual {:?} on {:?}", r, b),
+            1 => {
+                let e = &b.eqs[0];
+                let z = [s.x, s.y].into_iter().find(|&u| e.contains(u));
+                if let (Some(z), false) = (z, vanishes(r.numer())) {
+                    match resultant(e, r.numer(), z) {
+                        Some(q) => prop_assert!(
+                            vanishes(q.numer()),
+                            "residual {:?} is not zero on {:?}",
+                            r,
+                            b
+                        ),
+                        None => symbolic = false,
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    // Every branch is also checked at its rational points (the only check with two or more
+    // equations left).
+    let found = check_at_points(b, s, fs)?;
+    Ok(match (symbolic, found) {
+        (true, _) => Checked::Symbolically,
+        (false, true) => Checked::AtPoints,
+        (false, false) => Checked::Not,
+    })
+}
+
+const CASES: u32 = 160;
+
+#[test]
+fn branches_are_sound_and_cover_the_known_solution() {
+    let [cases, too_hard, branches, symbolic, at_points, unchecked, multi] =
+        std::array::from_fn::<_, 7, _>(|_| Cell::new(0usize));
+    let strategy = (
+        small_poly(),
+        small_poly(),
+        small_poly(),
+        small_poly(),
+        -2i64..=2,
+        -2i64..=2,
+    );
+    run(CASES, strategy, |(a11, a12, a21, a22, x0, y0)| {
         let s = setup();
         // F = M(x, y, a)·(x − x₀, y − y₀): (x₀, y₀) solves it for every a.
         let dx = &Poly::var(s.x) - &Poly::int(x0);
         let dy = &Poly::var(s.y) - &Poly::int(y0);
         let f1 = &(&build(&s, &a11) * &dx) + &(&build(&s, &a12) * &dy);
         let f2 = &(&build(&s, &a21) * &dx) + &(&build(&s, &a22) * &dy);
-        prop_assume!(!f1.is_zero() || !f2.is_zero());
-        let branches = match solve_system(&s.symbols, &[s.x, s.y], vec![f1.clone(), f2.clone()]) {
+        if f1.is_zero() && f2.is_zero() {
+            return Ok(());
+        }
+        cases.set(cases.get() + 1);
+        let found = match solve_system(&s.symbols, &[s.x, s.y], vec![f1.clone(), f2.clone()]) {
             Ok(b) => b,
-            Err(AnalysisError::TooHard { .. }) => return Ok(()),
+            Err(AnalysisError::TooHard { .. }) => {
+                too_hard.set(too_hard.get() + 1);
+                return Ok(());
+            }
             Err(e) => panic!("unexpected error {e:?}"),
         };
-        for b in &branches {
-            for f in [&f1, &f2] {
-                let r = RatFunc::from(f.clone())
-                    .subs(&|v| {
-                        b.solved
-                            .iter()
-                            .chain(b.relations.iter())
-                            .find(|(w, _)| *w == v)
-                            .map(|(_, e)| e.clone())
-                    })
-                    .expect("the branch's solution is defined");
-                // Zero modulo the branch's relations among the parameters.
-                let vanishes = |p: &Poly| {
-                    p.is_zero() || b.implicit.iter().any(|i| div_exact(p, i).is_some())
-                };
-                match b.eqs.len() {
-                    0 => prop_assert!(vanishes(r.numer()), "residual {:?} on {:?}", r, b),
-                    1 => {
-                        let e = &b.eqs[0];
-                        let z = [s.x, s.y].into_iter().find(|&u| e.contains(u));
-                        if let (Some(z), false) = (z, vanishes(r.numer())) {
-                            let res = resultant(e, r.numer(), z);
-                            prop_assert!(
-                                res.map(|q| vanishes(q.numer())).unwrap_or(true),
-                                "residual {:?} is not zero on {:?}", r, b
-                            );
-                        }
-                    }
-                    _ => {}
-                }
-            }
+        for b in &found {
+            branches.set(branches.get() + 1);
+            multi.set(multi.get() + (b.eqs.len() >= 2) as usize);
+            let counter = match check_branch(b, &s, &[&f1, &f2])? {
+                Checked::Symbolically => &symbolic,
+                Checked::AtPoints => &at_points,
+                Checked::Not => &unchecked,
+            };
+            counter.set(counter.get() + 1);
         }
         let p = (Q::int(x0), Q::int(y0), Q::new(3.into(), 7.into()));
         prop_assert!(
-            branches.iter().any(|b| contains(b, &s, &p)),
-            "({x0}, {y0}) at a = 3/7 is on no branch of {:?}", branches
+            found.iter().any(|b| contains(b, &s, &p)),
+            "({x0}, {y0}) at a = 3/7 is on no branch of {:?}",
+            found
         );
-    }
+        Ok(())
+    });
+    let (n, nb) = (cases.get(), branches.get());
+    eprintln!(
+        "steady: {n} systems, {} too hard; {nb} branches ({} with two or more equations): \
+         {} checked symbolically, {} at rational points, {} unchecked",
+        too_hard.get(),
+        multi.get(),
+        symbolic.get(),
+        at_points.get(),
+        unchecked.get()
+    );
+    let share = |k: usize, of: usize| k as f64 / of.max(1) as f64;
+    assert!(
+        share(too_hard.get(), n) <= TOO_HARD_CEILING,
+        "{} of {n} systems too hard",
+        too_hard.get()
+    );
+    assert!(
+        share(unchecked.get(), nb) <= UNCHECKED_CEILING,
+        "{} of {nb} branches unchecked",
+        unchecked.get()
+    );
 }
+
+/// Measured: 20–25 % (82 of 400): the solver reports a branch left with several equations that
+/// are not a triangular set as beyond it, rather than returning it. A solver that gives up more
+/// often fails.
+const TOO_HARD_CEILING: f64 = 0.35;
+/// Measured: 0 (of 734 branches, all checked symbolically; none had two or more equations, as
+/// those end as too hard). Branches with no symbolic check and no rational point on the grid.
+const UNCHECKED_CEILING: f64 = 0.1;
