@@ -14,6 +14,7 @@
 //! completing the square use (√n)² = n, so a rational stand-in would not be a faithful check.
 
 use crate::common::{formula, run};
+use num_bigint::BigInt;
 use omni::core::algebra::sign::{provably_nonpositive, provably_positive};
 use omni::core::algebra::{Monomial, Poly, RatFunc, Sign, SymbolKind, Symbols, Var, Q};
 use omni::core::analysis::{
@@ -809,8 +810,8 @@ fn dropped_conditions_hold_wherever_the_kept_ones_do() {
 
 /// The large arguments, 10²⁴ and 10⁴⁸: with the moderate values of the other symbols at the
 /// sample points (|v| ≤ 40, denominators ≤ 12), the leading terms dominate by then.
-fn large() -> [Q; 2] {
-    let ten = Q::int(10);
+fn large() -> [BigInt; 2] {
+    let ten = BigInt::from(10);
     [num_traits::pow(ten.clone(), 24), num_traits::pow(ten, 48)]
 }
 
@@ -837,17 +838,28 @@ impl InX {
         }
     }
 
-    /// The value at the point with x = `big`.
-    fn at(&self, t: &Table, p: &Point, big: &Q) -> Option<Q> {
-        let sum = |cs: &[(i32, Poly)]| {
-            cs.iter().fold(Q::int(0), |acc, (k, c)| {
-                let pw = num_traits::pow(big.clone(), k.unsigned_abs() as usize);
-                let pw = if *k < 0 { Q::int(1) / pw } else { pw };
-                acc + t.eval_poly(c, p) * pw
-            })
+    /// The value at the point with x = `big` (an integer). The coefficients are brought to a
+    /// common denominator and the powers of x shifted to nonnegative ones, so that the sums
+    /// are taken in integers: normalizing rationals of hundreds of digits at every step is what
+    /// made this slow in debug builds.
+    fn at(&self, t: &Table, p: &Point, big: &BigInt) -> Option<Q> {
+        let values = |cs: &[(i32, Poly)]| -> Vec<(i32, Q)> {
+            cs.iter().map(|(k, c)| (*k, t.eval_poly(c, p))).collect()
         };
-        let d = sum(&self.den);
-        (d != Q::int(0)).then(|| sum(&self.num) / d)
+        let (num, den) = (values(&self.num), values(&self.den));
+        let all = || num.iter().chain(&den);
+        let shift = all().map(|(k, _)| *k).min().unwrap_or(0).min(0);
+        let common: BigInt = all().map(|(_, c)| c.denom().clone()).product();
+        let sum = |cs: &[(i32, Q)]| -> BigInt {
+            cs.iter()
+                .map(|(k, c)| {
+                    let scaled = c.numer() * (&common / c.denom());
+                    scaled * num_traits::pow(big.clone(), (k - shift) as usize)
+                })
+                .sum()
+        };
+        let d = sum(&den);
+        (d != BigInt::from(0)).then(|| Q::new(sum(&num), d))
     }
 
     /// Whether the leading coefficient of the denominator vanishes at the point: there r has
@@ -860,7 +872,7 @@ impl InX {
     }
 }
 
-const LIMIT_CASES: u32 = 1000;
+const LIMIT_CASES: u32 = 2000;
 
 #[test]
 fn claimed_limits_match_the_values_at_large_arguments() {
@@ -963,7 +975,7 @@ fn claimed_limits_match_the_values_at_large_arguments() {
     );
 }
 
-const AT_INFINITY_CASES: u32 = 400;
+const AT_INFINITY_CASES: u32 = 1000;
 
 #[test]
 fn conditions_at_infinity_decide_the_conditions_at_large_arguments() {
@@ -996,7 +1008,7 @@ fn conditions_at_infinity_decide_the_conditions_at_large_arguments() {
                 .collect();
             // The conditions at infinity are free of x (but may hold negative powers of it
             // when x is a; these tend to 0 and are evaluated at the large x).
-            p.0[x] = bigger.clone();
+            p.0[x] = Q::from(bigger.clone());
             let at_infinity: Vec<Option<bool>> = out.iter().map(|c| t.holds(c, &p)).collect();
             if at_infinity.iter().all(|h| *h == Some(true)) {
                 held.set(held.get() + 1);
