@@ -784,13 +784,6 @@ mod gcd_laws {
     // ≥ 0); `divide` and the fractions work in the normal-form ring (Laurent in Λ,
     // sin² = 1 − cos², (√n)² = n).
 
-    /// √n as a polynomial.
-    fn root(n: i64) -> Poly {
-        sqrt_rational(&q(n, 1))
-            .and_then(|r| r.as_poly().cloned())
-            .expect("√n is a polynomial")
-    }
-
     /// Which atoms a generated polynomial may hold.
     #[derive(Clone, Copy)]
     struct Atoms {
