@@ -1,10 +1,14 @@
 //! The structure of the constraints: the constraint one-forms, their integrable combinations
 //! (the paper's χ₁ + χ₃ relation after eq. (1)) and the rank of the Lie closure of the
-//! constraint distribution, which counts the genuinely nonholonomic constraints.
+//! constraint distribution, which counts the genuinely nonholonomic constraints. The rank is
+//! certified at a point mod p first (`constraints/pullback.rs`), and brackets are computed
+//! symbolically only when the closure is not the whole tangent space (see [`lie_closure`]).
+
+mod pullback;
 
 use super::integrals::{coefficient_matrix, normalize_vector};
 use super::spec::ModelSpec;
-use crate::algebra::{Matrix, RatFunc, Var};
+use crate::algebra::{modp, Matrix, RatFunc, Var};
 
 /// An integrable combination Σ c_j ω_j of the constraint forms.
 #[derive(Clone, PartialEq, Eq, Debug, Default)]
@@ -32,6 +36,8 @@ pub struct ConstraintStructure {
     pub distribution_rank: usize,
     /// Rank of its Lie closure (generic rank).
     pub closure_rank: usize,
+    /// What proves the closure rank (every variant is a proof).
+    pub closure_proof: ClosureProof,
     /// n − closure rank: constraints that integrate to relations between coordinates.
     pub holonomic: usize,
     /// closure rank − m: constraints that are genuinely nonholonomic.
@@ -64,65 +70,173 @@ pub fn lie_bracket(spec: &ModelSpec, x: &[RatFunc], y: &[RatFunc]) -> Vec<RatFun
         .collect()
 }
 
-/// The Lie closure of a distribution: brackets are added while they raise the rank. A rise
-/// seen at a sample point is proved (the point rank is a lower bound of the generic rank);
-/// when no bracket raises the point rank, one symbolic rank of the set with all its brackets
-/// proves that the span is involutive, else the search continues symbolically.
-pub fn lie_closure(spec: &ModelSpec, mut fields: Vec<Vec<RatFunc>>) -> (Vec<Vec<RatFunc>>, usize) {
-    let n = spec.n();
-    let mut rank = rank_of(&fields);
-    let mut done: Vec<(usize, usize)> = Vec::new();
-    let mut symbolic = false;
-    loop {
-        let count = fields.len();
-        let mut pending: Vec<Vec<RatFunc>> = Vec::new();
-        let mut added = false;
-        for a in 0..count {
-            for b in a + 1..count {
-                if rank == n || done.contains(&(a, b)) {
-                    continue;
-                }
-                done.push((a, b));
-                let br = lie_bracket(spec, &fields[a], &fields[b]);
-                if br.iter().all(|e| e.is_zero()) {
-                    continue;
-                }
-                let mut trial = fields.clone();
-                trial.push(br.clone());
-                let rises = if symbolic {
-                    rank_of(&trial) > rank
-                } else {
-                    crate::algebra::modp::rank_lower_bound(&trial, 0)
-                        .map(|r| r > rank)
-                        .unwrap_or(false)
-                };
-                if rises {
-                    fields = trial;
-                    rank += 1;
-                    added = true;
-                } else {
-                    pending.push(br);
-                }
-            }
+/// How the rank of the Lie closure was established. Each variant is a proof: a sample point
+/// only chooses which brackets to look at, it never decides a reported rank on its own, so
+/// no reported rank is probabilistic.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
+pub enum ClosureProof {
+    /// Rank n: n brackets of the fields whose values at a point mod p have a nonzero n × n
+    /// minor, so their determinant is a nonzero rational function (see
+    /// [`crate::algebra::modp`]: the rank at any point is at most the generic rank).
+    FullAtPoint,
+    /// Rank r < n: r brackets independent at a point mod p (the lower bound), and n − r
+    /// exact one-forms, a basis over the rational functions of the annihilator of those r
+    /// fields, that vanish identically on the fields of the distribution and on every bracket
+    /// [X_i, f] of a field X_i of the distribution with one of the r (the upper bound: the
+    /// span of the r fields is then closed under [X_i, ·], so it contains every bracket).
+    Annihilated,
+    /// Every rank computed over the rational functions (no sample point could be taken, or
+    /// the exact check found the point unlucky).
+    #[default]
+    Symbolic,
+}
+
+/// The rank of a Lie closure and its proof, as [`lie_closure`] computes them.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct LieClosure {
+    /// The generic rank of the closure.
+    pub rank: usize,
+    /// What proves it.
+    pub proof: ClosureProof,
+}
+
+/// The generic rank of the Lie closure of the distribution spanned by `fields`.
+///
+/// 1. A certificate at a point mod p, before any symbolic bracket: the chains ad_X^k Y
+///    (Y a field, X an integer combination of the fields, k ≤ n) are evaluated at the point
+///    from the Taylor series of the pullback of Y along the flow of X (`pullback.rs`), at a
+///    cost polynomial in n. Rank n there proves rank n ([`ClosureProof::FullAtPoint`]): for
+///    the sleigh with 17 trailers (n = 20, brackets of length 19) this takes milliseconds,
+///    where the symbolic brackets grow by about 2.8 times per length.
+/// 2. Otherwise the flag D₁ = span(fields), D_{k+1} = D_k + [D₁, D_k] is grown symbolically
+///    one bracket length at a time. By the Jacobi identity the brackets [X_i, f] of a field
+///    X_i with a frame field f of the previous length span the next length, so only those are
+///    computed, and only those that raise the rank at the point are kept (at a generic point
+///    the kept fields are a local frame of D_k, which makes dropping the others exact there).
+///    The growth stops as soon as the rank is n (again [`ClosureProof::FullAtPoint`]), or
+///    when a whole length raises no rank at the point. The point may be unlucky, so that is
+///    checked exactly: the annihilator of the frame, over the rational functions, must vanish
+///    on every bracket computed and dropped and on the dropped fields
+///    ([`ClosureProof::Annihilated`]). Should the check fail, the flag is grown again with
+///    exact ranks ([`ClosureProof::Symbolic`]), as it is when no point can be taken (poles at
+///    every salt tried, an algebraic constant such as √3).
+///
+/// A closure of rank below n therefore always costs symbolic brackets up to the length where
+/// the flag stabilises, which is the price of proving the upper bound.
+pub fn lie_closure(spec: &ModelSpec, fields: Vec<Vec<RatFunc>>) -> LieClosure {
+    // A point where every field of the distribution has a value (no pole, no algebraic
+    // constant); the salts are tried in order, so the result is reproducible.
+    let salt = (0..8).find(|&s| modp::residues(&fields, s).is_some());
+    if let Some(salt) = salt {
+        if pullback::chain_rank(spec, &fields, salt) == Some(spec.n()) {
+            return LieClosure {
+                rank: spec.n(),
+                proof: ClosureProof::FullAtPoint,
+            };
         }
-        if rank == n {
-            break;
-        }
-        if !added {
-            if symbolic || pending.is_empty() {
-                break;
-            }
-            let mut all = fields.clone();
-            all.extend(pending.iter().cloned());
-            if rank_of(&all) == rank {
-                break;
-            }
-            // An unlucky sample point: redo the tests symbolically.
-            symbolic = true;
-            done.clear();
+        if let Some(closure) = grow(spec, &fields, Some(salt)) {
+            return closure;
         }
     }
-    (fields, rank)
+    grow(spec, &fields, None).expect("exact ranks need no check")
+}
+
+/// The flag grown with rank tests at the point of `salt`, or exact ranks for `None`. `None`
+/// when the exact check of a point result fails.
+fn grow(spec: &ModelSpec, generators: &[Vec<RatFunc>], salt: Option<u64>) -> Option<LieClosure> {
+    let n = spec.n();
+    let mut frame: Vec<Vec<RatFunc>> = Vec::new();
+    // Values of the frame at the point, one row per field.
+    let mut rows: Vec<Vec<u64>> = Vec::new();
+    // Fields computed but not kept, which the exact check must show to lie in span(frame).
+    let mut dropped: Vec<Vec<RatFunc>> = Vec::new();
+    let mut keep = |field: Vec<RatFunc>, frame: &mut Vec<Vec<RatFunc>>| {
+        if field.iter().all(RatFunc::is_zero) {
+            return false;
+        }
+        let rises = match salt {
+            Some(s) => match modp::residues(std::slice::from_ref(&field), s) {
+                Some(mut value) => {
+                    let mut trial = rows.clone();
+                    trial.append(&mut value);
+                    let rises = modp::rank(trial.clone()) > rows.len();
+                    if rises {
+                        rows = trial;
+                    }
+                    rises
+                }
+                // A pole at the point: left for the exact check.
+                None => false,
+            },
+            None => {
+                let mut trial = frame.clone();
+                trial.push(field.clone());
+                rank_of(&trial) > frame.len()
+            }
+        };
+        if rises {
+            frame.push(field);
+        } else {
+            dropped.push(field);
+        }
+        rises
+    };
+    let mut kept_generators: Vec<bool> = Vec::new();
+    for g in generators {
+        kept_generators.push(keep(g.clone(), &mut frame));
+    }
+    // Frame fields of the last bracket length: (index into frame, generator index if any).
+    let mut last: Vec<(usize, Option<usize>)> = (0..generators.len())
+        .filter(|&j| kept_generators[j])
+        .enumerate()
+        .map(|(k, j)| (k, Some(j)))
+        .collect();
+    while frame.len() < n && !last.is_empty() {
+        let mut next = Vec::new();
+        'length: for &(k, generator) in &last {
+            for (i, x) in generators.iter().enumerate() {
+                // [X_i, X_i] = 0, and [X_i, X_j] = −[X_j, X_i] is computed once.
+                if let Some(j) = generator {
+                    if i == j || (kept_generators[i] && i > j) {
+                        continue;
+                    }
+                }
+                let br = lie_bracket(spec, x, &frame[k]);
+                let index = frame.len();
+                if keep(br, &mut frame) {
+                    next.push((index, None));
+                    if frame.len() == n {
+                        break 'length;
+                    }
+                }
+            }
+        }
+        last = next;
+    }
+    let rank = frame.len();
+    let proof = match salt {
+        None => ClosureProof::Symbolic,
+        Some(_) if rank == n => ClosureProof::FullAtPoint,
+        Some(_) => {
+            let annihilator = Matrix::from_rows(frame.clone()).null_space();
+            let inside = |f: &Vec<RatFunc>| {
+                annihilator.iter().all(|w| {
+                    let mut acc = RatFunc::zero();
+                    for (a, b) in w.iter().zip(f) {
+                        if !a.is_zero() && !b.is_zero() {
+                            acc = &acc + &(a * b);
+                        }
+                    }
+                    acc.is_zero()
+                })
+            };
+            if !dropped.iter().all(inside) {
+                return None;
+            }
+            ClosureProof::Annihilated
+        }
+    };
+    Some(LieClosure { rank, proof })
 }
 
 fn rank_of(fields: &[Vec<RatFunc>]) -> usize {
@@ -247,7 +361,8 @@ pub fn analyze(spec: &ModelSpec) -> ConstraintStructure {
         })
         .collect();
 
-    let (_, rank) = lie_closure(spec, (0..m).map(|a| v.column(a)).collect());
+    let closure = lie_closure(spec, (0..m).map(|a| v.column(a)).collect());
+    let rank = closure.rank;
     ConstraintStructure {
         independent,
         forms,
@@ -255,6 +370,7 @@ pub fn analyze(spec: &ModelSpec) -> ConstraintStructure {
         integrable,
         distribution_rank: m,
         closure_rank: rank,
+        closure_proof: closure.proof,
         holonomic: n - rank,
         nonholonomic: rank - m,
     }
