@@ -53,6 +53,58 @@ fn sub(a: u64, b: u64) -> u64 {
     }
 }
 
+/// a^e mod p.
+fn pow(mut a: u64, mut e: u64) -> u64 {
+    let mut r = 1;
+    while e > 0 {
+        if e & 1 == 1 {
+            r = mul(r, a);
+        }
+        a = mul(a, a);
+        e >>= 1;
+    }
+    r
+}
+
+/// 1/a mod p by Fermat, `None` for 0 (the Mersenne product makes it ~20× faster than
+/// [`modp::inv`], which matters in the inner loops).
+fn inv(a: u64) -> Option<u64> {
+    (a % P != 0).then(|| pow(a % P, P - 2))
+}
+
+/// 1/1, 1/2, …, 1/len (index k holds 1/k; index 0 is unused).
+fn reciprocals(len: usize) -> Vec<u64> {
+    (0..=len as u64).map(|k| inv(k).unwrap_or(0)).collect()
+}
+
+/// Rows reduced to echelon form mod p, one row at a time.
+#[derive(Default)]
+struct Echelon {
+    /// (pivot column, row with 1 at the pivot).
+    rows: Vec<(usize, Vec<u64>)>,
+}
+
+impl Echelon {
+    /// Adds a row; whether it raised the rank.
+    fn push(&mut self, mut row: Vec<u64>) -> bool {
+        for (c, basis) in &self.rows {
+            let f = row[*c];
+            if f != 0 {
+                for (x, b) in row.iter_mut().zip(basis) {
+                    *x = sub(*x, mul(f, *b));
+                }
+            }
+        }
+        let Some(c) = row.iter().position(|&x| x != 0) else {
+            return false;
+        };
+        let i = inv(row[c]).expect("nonzero pivot");
+        row.iter_mut().for_each(|x| *x = mul(*x, i));
+        self.rows.push((c, row));
+        true
+    }
+}
+
 fn series_mul(a: &[u64], b: &[u64], len: usize) -> Series {
     let mut out = vec![0; len];
     for (i, &x) in a.iter().enumerate().take(len) {
@@ -68,7 +120,7 @@ fn series_mul(a: &[u64], b: &[u64], len: usize) -> Series {
 
 /// 1/a, `None` when a(0) = 0 (a pole at the point).
 fn series_inv(a: &[u64], len: usize) -> Option<Series> {
-    let i0 = modp::inv(a[0])?;
+    let i0 = inv(a[0])?;
     let mut out = vec![0; len];
     out[0] = i0;
     for k in 1..len {
@@ -124,24 +176,12 @@ struct Atoms {
 impl Atoms {
     /// `q[j]` is the series of coordinate j, of length at least `len`; other symbols take
     /// their sample value. `None` when a value cannot be taken.
-    fn along(
-        spec: &ModelSpec,
-        vars: &BTreeSet<Var>,
-        q: &[Series],
-        len: usize,
-        salt: u64,
-    ) -> Option<Atoms> {
+    fn along(point: &Point, q: &[Series], len: usize) -> Atoms {
         let mut values = BTreeMap::new();
-        for &v in vars {
-            let coordinate = spec.coordinates.iter().position(|&c| c == v.index);
+        for (&v, &(value, coordinate)) in &point.values {
             let series = match (v.role, coordinate) {
-                (Role::Sqrt, _) => {
-                    let mut s = vec![0; len];
-                    s[0] = sqrt_mod(u64::from(v.index))?;
-                    s
-                }
                 (Role::Cos | Role::Sin, Some(j)) => {
-                    let (c, s) = trig(&q[j], v.index, salt, len)?;
+                    let (c, s) = trig(&q[j], point.circle[&v.index], len, &point.reciprocals);
                     if v.role == Role::Cos {
                         c
                     } else {
@@ -151,17 +191,17 @@ impl Atoms {
                 (_, Some(j)) => q[j][..len].to_vec(),
                 (_, None) => {
                     let mut s = vec![0; len];
-                    s[0] = modp::sample(v, salt)?;
+                    s[0] = value;
                     s
                 }
             };
             values.insert(v, series);
         }
-        Some(Atoms {
+        Atoms {
             len,
             values,
             powers: HashMap::new(),
-        })
+        }
     }
 
     fn power(&mut self, v: Var, e: i32) -> Option<Series> {
@@ -211,12 +251,11 @@ impl Atoms {
     }
 }
 
-/// cos q(t), sin q(t) from c' = −s q', s' = c q' and the sample point of the circle.
-fn trig(q: &[u64], index: u32, salt: u64, len: usize) -> Option<(Series, Series)> {
-    let at = |role| modp::sample(Var { index, role }, salt);
+/// cos q(t), sin q(t) from c' = −s q', s' = c q' and the point (c₀, s₀) of the circle.
+fn trig(q: &[u64], (c0, s0): (u64, u64), len: usize, reciprocals: &[u64]) -> (Series, Series) {
     let (mut c, mut s) = (vec![0; len], vec![0; len]);
-    c[0] = at(Role::Cos)?;
-    s[0] = at(Role::Sin)?;
+    c[0] = c0;
+    s[0] = s0;
     for k in 0..len - 1 {
         let (mut dc, mut ds) = (0, 0);
         for i in 0..=k {
@@ -225,11 +264,57 @@ fn trig(q: &[u64], index: u32, salt: u64, len: usize) -> Option<(Series, Series)
             dc = add(dc, mul(s[i], dq));
             ds = add(ds, mul(c[i], dq));
         }
-        let ik = modp::inv((k + 1) as u64)?;
+        let ik = reciprocals[k + 1];
         c[k + 1] = mul(neg(dc), ik);
         s[k + 1] = mul(ds, ik);
     }
-    Some((c, s))
+    (c, s)
+}
+
+/// The sample point: the value of every atom, with the coordinate it belongs to, and the
+/// circle point (cos, sin) of every angle.
+struct Point {
+    values: BTreeMap<Var, (u64, Option<usize>)>,
+    circle: HashMap<u32, (u64, u64)>,
+    reciprocals: Vec<u64>,
+}
+
+impl Point {
+    fn new(spec: &ModelSpec, vars: &BTreeSet<Var>, salt: u64, order: usize) -> Option<Point> {
+        let mut values = BTreeMap::new();
+        let mut circle = HashMap::new();
+        let mut all = vars.clone();
+        // The flow needs every coordinate's value, whether or not it occurs.
+        all.extend(spec.coordinates.iter().map(|&index| Var {
+            index,
+            role: Role::Real,
+        }));
+        for v in all {
+            let coordinate = spec.coordinates.iter().position(|&c| c == v.index);
+            let value = match v.role {
+                Role::Sqrt => sqrt_mod(u64::from(v.index))?,
+                _ => modp::sample(v, salt)?,
+            };
+            if matches!(v.role, Role::Cos | Role::Sin) {
+                let at = |role| {
+                    modp::sample(
+                        Var {
+                            index: v.index,
+                            role,
+                        },
+                        salt,
+                    )
+                };
+                circle.insert(v.index, (at(Role::Cos)?, at(Role::Sin)?));
+            }
+            values.insert(v, (value, coordinate));
+        }
+        Some(Point {
+            values,
+            circle,
+            reciprocals: reciprocals(order + 1),
+        })
+    }
 }
 
 /// The fields of a distribution prepared for evaluation along flows.
@@ -238,13 +323,19 @@ pub struct Fields<'a> {
     fields: &'a [Vec<RatFunc>],
     /// ∂X_i/∂q_j of each field.
     jacobians: Vec<Vec<Vec<RatFunc>>>,
-    vars: BTreeSet<Var>,
-    salt: u64,
+    point: Point,
 }
 
 impl<'a> Fields<'a> {
-    /// The fields and their Jacobians, at the sample point of `salt`.
-    pub fn new(spec: &'a ModelSpec, fields: &'a [Vec<RatFunc>], salt: u64) -> Self {
+    /// The fields and their Jacobians, at the sample point of `salt`, for series up to
+    /// `order`; `None` when the point cannot be taken (an algebraic constant that is not a
+    /// square mod p).
+    pub fn new(
+        spec: &'a ModelSpec,
+        fields: &'a [Vec<RatFunc>],
+        salt: u64,
+        order: usize,
+    ) -> Option<Self> {
         let n = spec.n();
         let jacobians: Vec<Vec<Vec<RatFunc>>> = fields
             .iter()
@@ -265,13 +356,12 @@ impl<'a> Fields<'a> {
         for e in jacobians.iter().flatten().flatten() {
             vars.extend(e.vars());
         }
-        Fields {
+        Some(Fields {
             spec,
             fields,
             jacobians,
-            vars,
-            salt,
-        }
+            point: Point::new(spec, &vars, salt, order)?,
+        })
     }
 
     /// The values at the point of ad_X^k Y for k = 0..=order and each field Y, with X = Σ a_i
@@ -286,29 +376,27 @@ impl<'a> Fields<'a> {
         };
         // The flow q(t), one coefficient at a time: q_{k+1} = [X(q(t))]_k / (k + 1).
         let mut q: Vec<Series> = Vec::with_capacity(n);
-        for &c in &spec.coordinates {
+        for &index in &spec.coordinates {
             let mut s = vec![0; len];
-            s[0] = modp::sample(
-                Var {
-                    index: c,
-                    role: Role::Real,
-                },
-                self.salt,
-            )?;
+            s[0] = self.point.values[&Var {
+                index,
+                role: Role::Real,
+            }]
+                .0;
             q.push(s);
         }
+        let reciprocals = &self.point.reciprocals;
         for k in 0..order {
-            let mut atoms = Atoms::along(spec, &self.vars, &q, k + 1, self.salt)?;
+            let mut atoms = Atoms::along(&self.point, &q, k + 1);
             let mut x = vec![vec![0; k + 1]; n];
             for (field, &ai) in self.fields.iter().zip(a) {
                 combine(&mut x, ai, &vector(&mut atoms, field)?);
             }
-            let ik = modp::inv((k + 1) as u64)?;
             for j in 0..n {
-                q[j][k + 1] = mul(x[j][k], ik);
+                q[j][k + 1] = mul(x[j][k], reciprocals[k + 1]);
             }
         }
-        let mut atoms = Atoms::along(spec, &self.vars, &q, len, self.salt)?;
+        let mut atoms = Atoms::along(&self.point, &q, len);
         // DX(q(t)), row-major.
         let mut jac = vec![vec![0; len]; n * n];
         for (jacobian, &ai) in self.jacobians.iter().zip(a) {
@@ -340,8 +428,11 @@ impl<'a> Fields<'a> {
                     }
                 }
             }
-            let ik = modp::inv((k + 1) as u64)?;
-            m.push(next.into_iter().map(|x| mul(x, ik)).collect());
+            m.push(
+                next.into_iter()
+                    .map(|x| mul(x, reciprocals[k + 1]))
+                    .collect(),
+            );
         }
         let mut rows = Vec::new();
         for y in self.fields {
@@ -370,39 +461,37 @@ impl<'a> Fields<'a> {
 
 /// A lower bound of the rank of the Lie closure of `fields`, and a proof of rank n when it
 /// reaches n: the rank mod p at the point of `salt` of the chains ad_X^k Y (k ≤ n, Y a field)
-/// for X = Σ a_i X_i with pseudorandom integer coefficients a_i, one X after another while a
-/// new X raises the rank (at most 2m + 2 of them). Every vector is the value of a bracket of
-/// the fields with integer coefficients, so the rank at the point is at most the generic rank
-/// of the closure. `None` when the point cannot be taken.
+/// for one X = Σ a_i X_i with pseudorandom integer coefficients a_i. Every vector is the value
+/// of a bracket of the fields with integer coefficients, so the rank at the point is at most
+/// the generic rank of the closure. Brackets that are not in the span of such chains (the
+/// symmetrised brackets, by polarization in the a_i) are left to the symbolic flag. `None`
+/// when the point cannot be taken.
 pub fn chain_rank(spec: &ModelSpec, fields: &[Vec<RatFunc>], salt: u64) -> Option<usize> {
     let (n, m) = (spec.n(), fields.len());
     if m == 0 {
         return Some(0);
     }
-    let prepared = Fields::new(spec, fields, salt);
-    let mut rows: Vec<Vec<u64>> = Vec::new();
-    let mut rank = 0;
-    for chain in 0..2 * m as u64 + 2 {
-        let a: Vec<u64> = (0..m as u64)
-            .map(|i| {
-                modp::sample(
-                    Var {
-                        index: (chain * 64 + i) as u32,
-                        role: Role::Real,
-                    },
-                    salt ^ 0x5EED,
-                )
-                .unwrap_or(1)
-            })
-            .collect();
-        rows.extend(prepared.ad_chains(&a, n)?);
-        let r = modp::rank(rows.clone());
-        if r == n || r == rank {
-            return Some(r);
+    let prepared = Fields::new(spec, fields, salt, n)?;
+    let mut echelon = Echelon::default();
+    let a: Vec<u64> = (0..m as u32)
+        .map(|i| {
+            modp::sample(
+                Var {
+                    index: i,
+                    role: Role::Real,
+                },
+                salt ^ 0x5EED,
+            )
+            .unwrap_or(1)
+        })
+        .collect();
+    for row in prepared.ad_chains(&a, n)? {
+        echelon.push(row);
+        if echelon.rows.len() == n {
+            return Some(n);
         }
-        rank = r;
     }
-    Some(rank)
+    Some(echelon.rows.len())
 }
 
 #[cfg(test)]
@@ -431,7 +520,8 @@ mod tests {
         let fields: Vec<Vec<RatFunc>> = (0..spec.m()).map(|a| spec.map.column(a)).collect();
         let (salt, order) = (3, 4);
         let a = [5u64, 7];
-        let chains = Fields::new(&spec, &fields, salt)
+        let chains = Fields::new(&spec, &fields, salt, order)
+            .expect("the point is regular")
             .ad_chains(&a, order)
             .expect("the point is regular");
         let x: Vec<RatFunc> = (0..spec.n())
