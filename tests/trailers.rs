@@ -44,10 +44,10 @@ fn every_chain_derives_with_a_closure_of_full_rank() {
 #[test]
 fn what_proves_the_closure_ranks_of_the_other_models() {
     // The sleigh: rank 3 = n at a point. The omniwheel: rank 5 of 6, the lower bound at a point
-    // and the upper bound by the exact annihilator of the frame.
+    // and the upper bound by an exact rank of the frame with the brackets that close it.
     let sleigh = crate::sleigh_fixture::Sleigh::equations();
     assert_eq!(sleigh.constraints.closure_proof, ClosureProof::FullAtPoint);
     let omni = omni::models::OmniVehicle::equations();
     assert_eq!(omni.constraints.closure_rank, 5);
-    assert_eq!(omni.constraints.closure_proof, ClosureProof::Annihilated);
+    assert_eq!(omni.constraints.closure_proof, ClosureProof::ExactlyClosed);
 }

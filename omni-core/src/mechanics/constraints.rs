@@ -79,12 +79,12 @@ pub enum ClosureProof {
     /// minor, so their determinant is a nonzero rational function (see
     /// [`crate::algebra::modp`]: the rank at any point is at most the generic rank).
     FullAtPoint,
-    /// Rank r < n: r brackets independent at a point mod p (the lower bound), and n − r
-    /// exact one-forms, a basis over the rational functions of the annihilator of those r
-    /// fields, that vanish identically on the fields of the distribution and on every bracket
-    /// [X_i, f] of a field X_i of the distribution with one of the r (the upper bound: the
-    /// span of the r fields is then closed under [X_i, ·], so it contains every bracket).
-    Annihilated,
+    /// Rank r < n: r brackets independent at a point mod p (the lower bound), and an exact
+    /// rank r over the rational functions of those r fields together with the fields of the
+    /// distribution and every bracket [X_i, f] of a field X_i of the distribution with one of
+    /// the r (the upper bound: the span of the r fields is then closed under [X_i, ·], so it
+    /// contains every bracket).
+    ExactlyClosed,
     /// Every rank computed over the rational functions (no sample point could be taken, or
     /// the exact check found the point unlucky).
     #[default]
@@ -115,9 +115,9 @@ pub struct LieClosure {
 ///    the kept fields are a local frame of D_k, which makes dropping the others exact there).
 ///    The growth stops as soon as the rank is n (again [`ClosureProof::FullAtPoint`]), or
 ///    when a whole length raises no rank at the point. The point may be unlucky, so that is
-///    checked exactly: the annihilator of the frame, over the rational functions, must vanish
-///    on every bracket computed and dropped and on the dropped fields
-///    ([`ClosureProof::Annihilated`]). Should the check fail, the flag is grown again with
+///    checked exactly: the frame with every bracket computed and dropped and the dropped fields
+///    must still have rank r over the rational functions, by one fraction-free elimination
+///    ([`ClosureProof::ExactlyClosed`]). Should the check fail, the flag is grown again with
 ///    exact ranks ([`ClosureProof::Symbolic`]), as it is when no point can be taken (poles at
 ///    every salt tried, an algebraic constant such as √3).
 ///
@@ -218,22 +218,14 @@ fn grow(spec: &ModelSpec, generators: &[Vec<RatFunc>], salt: Option<u64>) -> Opt
         None => ClosureProof::Symbolic,
         Some(_) if rank == n => ClosureProof::FullAtPoint,
         Some(_) => {
-            let annihilator = Matrix::from_rows(frame.clone()).null_space();
-            let inside = |f: &Vec<RatFunc>| {
-                annihilator.iter().all(|w| {
-                    let mut acc = RatFunc::zero();
-                    for (a, b) in w.iter().zip(f) {
-                        if !a.is_zero() && !b.is_zero() {
-                            acc = &acc + &(a * b);
-                        }
-                    }
-                    acc.is_zero()
-                })
-            };
-            if !dropped.iter().all(inside) {
+            // One exact rank (fraction-free elimination) of the frame with everything
+            // dropped: r means every dropped field lies in the span of the frame.
+            let mut all = frame.clone();
+            all.extend(dropped);
+            if rank_of(&all) > rank {
                 return None;
             }
-            ClosureProof::Annihilated
+            ClosureProof::ExactlyClosed
         }
     };
     Some(LieClosure { rank, proof })
@@ -247,6 +239,12 @@ fn rank_of(fields: &[Vec<RatFunc>]) -> usize {
 }
 
 /// Analyses the constraint distribution spanned by the columns of V(q).
+///
+/// [`crate::mechanics::derive`] calls it eagerly rather than on demand: the text, JSON and LaTeX
+/// reports all print its result, the derive macro derives at compile time where a result
+/// should be final, and with the certificate of [`lie_closure`] it costs milliseconds even at
+/// n = 20 when the closure is full. (A closure of rank below n still costs symbolic brackets up
+/// to the length where its flag stabilises.)
 pub fn analyze(spec: &ModelSpec) -> ConstraintStructure {
     let (n, m) = (spec.n(), spec.m());
     let v = &spec.map;
