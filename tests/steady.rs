@@ -177,8 +177,27 @@ fn check_at_points(b: &Branch, s: &Setup, fs: &[&Poly]) -> Result<bool, TestCase
 
 /// Checks one branch; the way it was checked.
 fn check_branch(b: &Branch, s: &Setup, fs: &[&Poly]) -> Result<Checked, TestCaseError> {
-    // Zero modulo the branch's relations among the parameters.
-    let vanishes = |p: &Poly| p.is_zero() || b.implicit.iter().any(|i| div_exact(p, i).is_some());
+    // Zero modulo the branch's relations among the parameters, on the branch: a relation's
+    // factors that the branch declares nonzero are divided out first (v₀² − v₀ = 0 with v₀ ≠ 0
+    // is v₀ = 1, where (1 − v₀)² vanishes).
+    let relations: Vec<Poly> = b
+        .implicit
+        .iter()
+        .map(|i| {
+            let mut i = i.clone();
+            for nz in &b.nonzero {
+                loop {
+                    let g = omni::core::algebra::gcd(&i, nz);
+                    if g.is_constant() {
+                        break;
+                    }
+                    i = div_exact(&i, &g).expect("the gcd divides");
+                }
+            }
+            i
+        })
+        .collect();
+    let vanishes = |p: &Poly| p.is_zero() || relations.iter().any(|i| div_exact(p, i).is_some());
     let mut symbolic = b.eqs.len() <= 1;
     for f in fs {
         let r = RatFunc::from((*f).clone())
@@ -221,6 +240,47 @@ fn check_branch(b: &Branch, s: &Setup, fs: &[&Poly]) -> Result<Checked, TestCase
 }
 
 const CASES: u32 = 160;
+
+/// The systems the random search once failed on (a residual (1 − v₀)²/v₀ on a branch with
+/// v₀² − v₀ = 0, v₀ ≠ 0, which vanishes there): every branch checks, and the known solution is
+/// on one.
+#[test]
+fn systems_found_by_the_search() {
+    type Terms = Vec<(u8, u8, u8, i64)>;
+    let cases: [(Terms, Terms, Terms, Terms, i64, i64); 2] = [
+        (
+            vec![(0, 0, 1, -1)],
+            vec![(1, 1, 0, -1), (0, 0, 0, 1)],
+            vec![(1, 1, 0, 1), (1, 0, 1, 1)],
+            vec![(1, 1, 0, -1)],
+            0,
+            -1,
+        ),
+        (
+            vec![(1, 1, 1, 1), (1, 1, 0, -1)],
+            vec![(1, 0, 1, 1), (1, 0, 0, 1)],
+            vec![(1, 1, 0, -1), (1, 0, 1, 1)],
+            vec![(1, 0, 1, 1)],
+            0,
+            1,
+        ),
+    ];
+    for (a11, a12, a21, a22, x0, y0) in cases {
+        let s = setup();
+        let dx = &Poly::var(s.x) - &Poly::int(x0);
+        let dy = &Poly::var(s.y) - &Poly::int(y0);
+        let f1 = &(&build(&s, &a11) * &dx) + &(&build(&s, &a12) * &dy);
+        let f2 = &(&build(&s, &a21) * &dx) + &(&build(&s, &a22) * &dy);
+        let found =
+            solve_system(&s.symbols, &[s.x, s.y], vec![f1.clone(), f2.clone()]).expect("solvable");
+        for b in &found {
+            let checked = check_branch(b, &s, &[&f1, &f2]).expect("the branch is sound");
+            assert!(!matches!(checked, Checked::Not), "{b:?} unchecked");
+        }
+        let p = (Q::int(x0), Q::int(y0), Q::new(3.into(), 7.into()));
+        assert!(found.iter().any(|b| contains(b, &s, &p)), "{found:?}");
+    }
+}
 
 #[test]
 fn branches_are_sound_and_cover_the_known_solution() {
