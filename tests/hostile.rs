@@ -245,6 +245,10 @@ fn parser_limits_apply_to_strings_too() {
     // A value with a 1468-digit numerator (found by the fuzzer: its ASCII form did not parse
     // back) is refused where it is formed.
     assert!(p("1E733+1/31E733").unwrap_err().contains("3322 bits"));
+    // A long literal with a non-ASCII suffix is quoted by characters (found by the fuzzer: the
+    // message cut a character in two and panicked).
+    let e = p("1XGXGŽΣ1XŽΣ1XGXGŽΣ1XŽΣXGXGŽΣ1XGŽΣ").unwrap_err();
+    assert!(e.contains("no type suffix"), "{e}");
 }
 
 #[test]

@@ -596,8 +596,12 @@ pub use super::radical::sqrt_rational;
 
 /// A literal as quoted in a message: at most 40 characters, the middle elided.
 fn short(text: &str) -> String {
-    if text.len() <= 40 {
+    let chars: Vec<char> = text.chars().collect();
+    if chars.len() <= 40 {
         return text.to_string();
     }
-    format!("{}…{}", &text[..20], &text[text.len() - 10..])
+    // By characters: a literal's suffix may hold any identifier characters (`1XŽΣ…`).
+    let head: String = chars[..20].iter().collect();
+    let tail: String = chars[chars.len() - 10..].iter().collect();
+    format!("{head}…{tail}")
 }
