@@ -29,8 +29,9 @@ pub const MAX_TERMS: usize = 10_000;
 /// Term products one multiplication, division or power of the parser may form in all.
 pub const MAX_PRODUCTS: usize = 100_000;
 
-/// Bits of the numerator and of the denominator of any coefficient in an intermediate result
-/// of the parser: 3322 bits hold every 1000-digit integer, so a coefficient prints as literals well
+/// Bits of the numerator and of the denominator of any coefficient of a literal, a product, a
+/// quotient or a power in the parser (a sum adds at most a bit per term, and only its number of
+/// terms is checked): 3322 bits hold every 1000-digit integer, so a coefficient prints as literals well
 /// within [`MAX_LITERAL_DIGITS`] and the ASCII form of what the parser accepts parses back
 /// (clearing the denominators of many terms into one can still pass it; see docs/fuzzing.md).
 pub const MAX_COEFFICIENT_BITS: u64 = 3322;

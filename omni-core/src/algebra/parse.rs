@@ -111,8 +111,38 @@ fn parse_sum(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<Rat
         };
         let t = parse_product(input, scope, depth)?;
         acc = if negate { &acc - &t } else { &acc + &t };
-        check_size(&acc, start, scope)?;
+        check_sum(&acc, &t, start, scope)?;
     }
+}
+
+/// The limits after `acc = acc ± t`: the number of terms, and the coefficients the sum changed.
+/// A sum of polynomials changes only the coefficients of `t`'s monomials, so only those are
+/// measured (a long sum stays linear); a sum with denominators is measured whole.
+fn check_sum(acc: &RatFunc, t: &RatFunc, span: Span, scope: &Scope) -> syn::Result<()> {
+    if acc.numer().len() + acc.denom().len() > MAX_TERMS {
+        return Err(too_large(
+            span,
+            scope,
+            format!("more than {MAX_TERMS} terms"),
+        ));
+    }
+    if !(acc.denom().is_one() && t.denom().is_one()) {
+        return check_size(acc, span, scope);
+    }
+    let terms = acc.numer().terms();
+    for (m, _) in t.numer().terms() {
+        if let Ok(k) = terms.binary_search_by(|x| x.0.cmp(m)) {
+            let c = &terms[k].1;
+            if c.numer().bits().max(c.denom().bits()) > MAX_COEFFICIENT_BITS {
+                return Err(too_large(
+                    span,
+                    scope,
+                    format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn parse_product(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
