@@ -241,6 +241,10 @@ fn parser_limits_apply_to_strings_too() {
         .contains("nested more than 128"));
     assert!(p(&"9".repeat(10_001)).unwrap_err().contains("10001 digits"));
     assert!(p(&"9".repeat(1000)).is_ok());
+    // Hexadecimal digits count: syn would convert them to decimal in quadratic time.
+    assert!(p(&format!("0x{}", "F".repeat(20_000)))
+        .unwrap_err()
+        .contains("20001 digits"));
     assert!(p(&"9".repeat(1001)).unwrap_err().contains("3322 bits"));
     // A value with a 1468-digit numerator (found by the fuzzer: its ASCII form did not parse
     // back) is refused where it is formed.

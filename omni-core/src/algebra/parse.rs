@@ -120,11 +120,7 @@ fn parse_sum(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<Rat
 /// measured (a long sum stays linear); a sum with denominators is measured whole.
 fn check_sum(acc: &RatFunc, t: &RatFunc, span: Span, scope: &Scope) -> syn::Result<()> {
     if acc.numer().len() + acc.denom().len() > MAX_TERMS {
-        return Err(too_large(
-            span,
-            scope,
-            format!("more than {MAX_TERMS} terms"),
-        ));
+        return Err(too_large(span, scope, Bound::Terms));
     }
     if !(acc.denom().is_one() && t.denom().is_one()) {
         return check_size(acc, span, scope);
@@ -134,11 +130,7 @@ fn check_sum(acc: &RatFunc, t: &RatFunc, span: Span, scope: &Scope) -> syn::Resu
         if let Ok(k) = terms.binary_search_by(|x| x.0.cmp(m)) {
             let c = &terms[k].1;
             if c.numer().bits().max(c.denom().bits()) > MAX_COEFFICIENT_BITS {
-                return Err(too_large(
-                    span,
-                    scope,
-                    format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
-                ));
+                return Err(too_large(span, scope, Bound::Bits));
             }
         }
     }
@@ -201,7 +193,22 @@ fn size(r: &RatFunc) -> (usize, i64, u64) {
     (r.numer().len() + r.denom().len(), degree, bits)
 }
 
-fn too_large(span: Span, scope: &Scope, what: String) -> syn::Error {
+/// Which bound of `limits.rs` an intermediate result would pass.
+enum Bound {
+    Terms,
+    Degree,
+    Bits,
+    /// A product of so many by so many terms.
+    Products(usize, usize),
+}
+
+fn too_large(span: Span, scope: &Scope, bound: Bound) -> syn::Error {
+    let what = match bound {
+        Bound::Terms => format!("more than {MAX_TERMS} terms"),
+        Bound::Degree => format!("a degree above {MAX_DEGREE}"),
+        Bound::Bits => format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
+        Bound::Products(a, b) => format!("a product of {a} by {b} terms"),
+    };
     syn::Error::new(
         span,
         format!(
@@ -215,25 +222,13 @@ fn too_large(span: Span, scope: &Scope, what: String) -> syn::Error {
 fn check_size(r: &RatFunc, span: Span, scope: &Scope) -> syn::Result<()> {
     let (terms, degree, bits) = size(r);
     if terms > MAX_TERMS {
-        return Err(too_large(
-            span,
-            scope,
-            format!("more than {MAX_TERMS} terms"),
-        ));
+        return Err(too_large(span, scope, Bound::Terms));
     }
     if degree > MAX_DEGREE {
-        return Err(too_large(
-            span,
-            scope,
-            format!("a degree above {MAX_DEGREE}"),
-        ));
+        return Err(too_large(span, scope, Bound::Degree));
     }
     if bits > MAX_COEFFICIENT_BITS {
-        return Err(too_large(
-            span,
-            scope,
-            format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
-        ));
+        return Err(too_large(span, scope, Bound::Bits));
     }
     Ok(())
 }
@@ -252,25 +247,13 @@ fn check_work(
     let (tb, db, bb) = size(b);
     let products = ta.saturating_mul(tb);
     if products.saturating_add(spent) > MAX_PRODUCTS {
-        return Err(too_large(
-            span,
-            scope,
-            format!("a product of {ta} by {tb} terms"),
-        ));
+        return Err(too_large(span, scope, Bound::Products(ta, tb)));
     }
     if da + db > MAX_DEGREE {
-        return Err(too_large(
-            span,
-            scope,
-            format!("a degree above {MAX_DEGREE}"),
-        ));
+        return Err(too_large(span, scope, Bound::Degree));
     }
     if ba + bb > 2 * MAX_COEFFICIENT_BITS {
-        return Err(too_large(
-            span,
-            scope,
-            format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
-        ));
+        return Err(too_large(span, scope, Bound::Bits));
     }
     Ok(products)
 }
@@ -302,18 +285,10 @@ fn checked_pow(base: &RatFunc, e: i32, span: Span, scope: &Scope) -> syn::Result
     let mut n = e.unsigned_abs();
     let (_, degree, bits) = size(&b);
     if degree.saturating_mul(i64::from(n)) > MAX_DEGREE {
-        return Err(too_large(
-            span,
-            scope,
-            format!("a degree above {MAX_DEGREE}"),
-        ));
+        return Err(too_large(span, scope, Bound::Degree));
     }
     if bits.saturating_mul(u64::from(n)) > 2 * MAX_COEFFICIENT_BITS {
-        return Err(too_large(
-            span,
-            scope,
-            format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
-        ));
+        return Err(too_large(span, scope, Bound::Bits));
     }
     let mut acc = RatFunc::one();
     let mut sq = b;
@@ -417,11 +392,11 @@ fn decimal(text: &str, shown: &str) -> Result<Q, String> {
         None => (mant, ""),
     };
     let digits = format!("{int}{frac}");
-    check_digits(digits.len(), shown)?;
     let n: BigInt = digits
         .parse()
         .map_err(|_| format!("decimal literal `{shown}` could not be read"))?;
-    // |exp| ≤ MAX_DECIMAL_EXPONENT and frac.len() ≤ MAX_LITERAL_DIGITS, so this is small.
+    // |exp| ≤ MAX_DECIMAL_EXPONENT, and frac.len() ≤ MAX_LITERAL_DIGITS by the check of the raw
+    // token in `parse_atom`, so this is small.
     let scale = exp - frac.len() as i64;
     let ten = Q::from_integer(BigInt::from(10));
     let f = num_traits::pow(ten, scale.unsigned_abs() as usize);
@@ -441,10 +416,11 @@ fn check_digits(digits: usize, shown: &str) -> Result<(), String> {
 
 fn parse_atom(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
     // syn reads a literal's value when it is peeked, in time quadratic in its length: measure
-    // the raw token first.
+    // the raw token first (this bounds the digits of every integer and decimal literal).
     if let Some((lit, _)) = input.cursor().literal() {
         let text = lit.to_string();
-        let digits = text.bytes().filter(u8::is_ascii_digit).count();
+        // Hexadecimal digits count too: syn converts `0xFF…` to decimal digits as well.
+        let digits = text.bytes().filter(u8::is_ascii_hexdigit).count();
         check_digits(digits, &short(&text)).map_err(|e| syn::Error::new(lit.span(), e))?;
     }
     if input.peek(LitInt) {
@@ -457,8 +433,6 @@ fn parse_atom(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<Ra
                 ),
             ));
         }
-        check_digits(lit.base10_digits().len(), &short(&lit.to_string()))
-            .map_err(|e| syn::Error::new(lit.span(), e))?;
         let n: BigInt = lit
             .base10_digits()
             .parse()
