@@ -9,11 +9,7 @@ use crate::Equations;
 
 /// Subscript digits: 12 → ₁₂.
 pub(crate) fn subscript(k: usize) -> String {
-    const D: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
-    k.to_string()
-        .chars()
-        .map(|c| D[c.to_digit(10).unwrap_or(0) as usize])
-        .collect()
+    crate::core::algebra::var::subscript_digits(&k.to_string())
 }
 
 /// The label of symbol `i` of the model's table.

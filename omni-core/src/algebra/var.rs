@@ -226,6 +226,17 @@ const GREEK: [(&str, &str); 40] = [
 
 const SUBSCRIPT_DIGITS: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
 
+/// Decimal digits as Unicode subscripts (`"12"` → `₁₂`); other characters are kept.
+pub fn subscript_digits(digits: &str) -> String {
+    digits
+        .chars()
+        .map(|c| match c.to_digit(10) {
+            Some(d) => SUBSCRIPT_DIGITS[d as usize],
+            None => c,
+        })
+        .collect()
+}
+
 /// Unicode and LaTeX displays of an identifier: a Greek letter name becomes the letter, trailing
 /// digits or a `_suffix` become a subscript (`nu1` → ν₁ / `\nu_{1}`, `I_S` → I_S / `I_{S}`).
 pub fn default_display(name: &str) -> (String, String) {
@@ -251,11 +262,7 @@ pub fn default_display(name: &str) -> (String, String) {
         Some(s) => {
             let (u_sub, l_sub) = default_display(s);
             let unicode = if s.chars().all(|c| c.is_ascii_digit()) {
-                let digits: String = s
-                    .chars()
-                    .map(|c| SUBSCRIPT_DIGITS[c.to_digit(10).unwrap_or(0) as usize])
-                    .collect();
-                format!("{u_stem}{digits}")
+                format!("{u_stem}{}", subscript_digits(s))
             } else {
                 format!("{u_stem}_{u_sub}")
             };
