@@ -748,6 +748,26 @@ mod gcd_laws {
         assert!(within(20, move || ab.diff_symbol(THETA)).is_some());
     }
 
+    /// A case of `ratfunc_product_and_power_rules` that took minutes: d(b²) for b = p/d needs
+    /// gcd(N, d⁴) = d with N of degree 9 in cos θ, where the remainder sequence's coefficients
+    /// grew to thousands of digits. The heuristic gcd finds it in milliseconds.
+    #[test]
+    fn derivative_of_a_square_with_a_nontrivial_gcd_terminates() {
+        let mut t = Symbols::new();
+        t.add("x", SymbolKind::Parameter, Sign::Real);
+        t.add("y", SymbolKind::Parameter, Sign::Real);
+        t.add("L", SymbolKind::Parameter, Sign::NonZero);
+        t.add("th", SymbolKind::Coordinate, Sign::Real);
+        let scope = Scope::everything(&t);
+        let p = |s: &str| parse_str(s, &scope).unwrap();
+        let b = p("(-15*x*y/L + 15*x*y/L*cos(th)^2 - x*L*sin(th)*sqrt(3) \
+                   - x^2*y*cos(th)^2*sin(th) + 3/4*x^2/L^2*sqrt(2)*cos(th)^2 \
+                   - 3/4*x^2/L^2*sqrt(2)*cos(th)^4) / (-3/2*x*L - 5/3*cos(th))");
+        let (b2, b1) = (b.pow(2).unwrap(), b.clone());
+        let got = within(20, move || b2.diff_symbol(THETA)).expect("terminates");
+        assert_eq!(got, &(&RatFunc::int(2) * &b1) * &b1.diff_symbol(THETA));
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -764,6 +784,20 @@ mod gcd_laws {
         #[test]
         fn gcd_is_maximal(a in plain_poly(), b in plain_poly(), c in nonzero_plain_poly()) {
             let g = gcd(&(&a * &c), &(&b * &c));
+            prop_assert_eq!(g, normalized(&(&gcd(&a, &b) * &c)));
+        }
+
+        /// The same law with every atom in the common factor: a and b free of sin and √, so
+        /// that a·c and b·c are free products (no reduction), and the free gcd must find c.
+        #[test]
+        fn gcd_of_multiples_with_roots_and_sin_in_the_common_factor(
+            a in atom_poly(Atoms { sin: false, roots: &[], laurent: true }),
+            b in atom_poly(Atoms { sin: false, roots: &[], laurent: true }),
+            c in nonzero_atom_poly(Atoms { laurent: true, ..ALL }),
+        ) {
+            let (a, b, c) = (shifted(&a), shifted(&b), shifted(&c));
+            let g = gcd(&(&a * &c), &(&b * &c));
+            prop_assert!(div_exact(&g, &c).is_some(), "{:?} is not a multiple of {:?}", g, c);
             prop_assert_eq!(g, normalized(&(&gcd(&a, &b) * &c)));
         }
 
@@ -835,15 +869,12 @@ mod gcd_laws {
         p.mul_monomial(&Poly::monomial_inverse(&p.nonzero_monomial_content()))
     }
 
-    // √ atoms in one operand only: with a common factor holding √2 the gcd is wrong (see
-    // `gcd_of_multiples_with_a_root_divides_both`), and random operands with √ on both sides
-    // would meet that bug by chance.
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
 
         #[test]
         fn gcd_with_atoms_divides_both_with_exact_cofactors(
-            a in atom_poly(ALL), b in atom_poly(Atoms { roots: &[], ..ALL })
+            a in atom_poly(ALL), b in atom_poly(ALL)
         ) {
             prop_assume!(!(a.is_zero() && b.is_zero()));
             let g = gcd(&a, &b);
@@ -852,8 +883,8 @@ mod gcd_laws {
             for p in [&a, &b] {
                 let h = div_exact(p, &g);
                 prop_assert!(h.is_some(), "gcd {:?} does not divide {:?}", g, p);
-                // In the free ring, g·h cannot meet sin² or (√n)² (p has neither), so the
-                // ring product is the free product.
+                // g·h = p in the free ring; the reduction to normal form is linear and fixes
+                // p, so the ring product is p too.
                 prop_assert_eq!(&(&g * &h.unwrap()), p);
             }
         }
@@ -892,16 +923,12 @@ mod gcd_laws {
         }
     }
 
-    /// Known bug, found by widening the gcd proptests to √ atoms: with √2 in the operands, the
-    /// gcd of a·c and b·c divides neither, in the free ring or in the normal-form ring. The PRS
-    /// multiplies coefficients with `Poly`'s product, which reduces (√2)² = 2, so the free-ring
-    /// algorithm it implements does not run in the free ring. Fractions never call `gcd` on
-    /// operands with sin or √ (they rationalize first), so no result of omni is affected; a
-    /// fix needs a non-reducing product (or √ atoms treated as field elements) in the gcd.
-    /// Smaller: gcd((1 − cos θ)·c, (cos θ − x)·c) with c = −1 − √2·x·cos θ is √2 + 2x·cos θ,
-    /// which is √2·(1 + √2·x·cos θ): an associate in the ring, but no divisor in the free ring.
+    /// Found by widening the gcd proptests to √ atoms: `Poly`'s product reduces (√2)² = 2, and
+    /// a remainder sequence run with it over operands with √2 returned a gcd dividing neither.
+    /// The gcd now renames atoms to free variables first. The second case is the smallest:
+    /// gcd((1 − cos θ)·c, (cos θ − x)·c) with c = −1 − √2·x·cos θ came out √2 + 2x·cos θ, an
+    /// associate of c in the ring but no divisor in the free ring; it must be c, normalized.
     #[test]
-    #[ignore = "gcd is not a common divisor when the operands hold √ atoms (see the comment)"]
     fn gcd_of_multiples_with_a_root_divides_both() {
         let mut t = Symbols::new();
         t.add("x", SymbolKind::Parameter, Sign::Real);
@@ -924,6 +951,7 @@ mod gcd_laws {
         let (ac, bc) = (&a * &c, &b * &c);
         let g = gcd(&ac, &bc);
         assert!(div_exact(&ac, &g).is_some() && div_exact(&bc, &g).is_some());
+        assert_eq!(g, normalized(&c));
     }
 }
 

@@ -6,7 +6,7 @@
 use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
 use omni_core::algebra::parse::sqrt_rational;
-use omni_core::algebra::{divide, gcd, Poly, RatFunc, Role, Var, Q};
+use omni_core::algebra::{div_exact, divide, gcd, Poly, RatFunc, Role, Var, Q};
 
 /// An expression tree over three plain symbols, a nonzero one, cos/sin of a coordinate and
 /// square roots.
@@ -112,14 +112,13 @@ fuzz_target!(|input: (Tree, Tree, Tree)| {
         (&a * &b).diff_symbol(TH),
         &(&a.diff_symbol(TH) * &b) + &(&a * &b.diff_symbol(TH))
     );
-    // The gcd divides both, and the cofactors are exact. Operands with square roots are left
-    // out: the gcd mishandles them (a known bug, kept as the ignored test
-    // gcd_laws::gcd_of_multiples_with_a_root_divides_both), and the fuzzer looks for new ones.
-    let rooted = |p: &Poly| p.contains_where(|v| v.role == Role::Sqrt);
-    let plain = !rooted(&a) && !rooted(&b) && !rooted(&c);
-    if plain && a.len() <= 12 && b.len() <= 12 && !a.is_zero() && !b.is_zero() && !c.is_zero() {
+    // The gcd divides both, in the free ring (div_exact) and in the ring (divide), and the
+    // cofactors are exact; square roots and sines included.
+    if a.len() <= 12 && b.len() <= 12 && !a.is_zero() && !b.is_zero() && !c.is_zero() {
         let g = gcd(&(&a * &c), &(&b * &c));
         assert!(!g.is_zero());
+        assert!(div_exact(&(&a * &c), &g).is_some(), "gcd divides the first in the free ring");
+        assert!(div_exact(&(&b * &c), &g).is_some(), "gcd divides the second in the free ring");
         let qa = divide(&(&a * &c), &g).expect("gcd divides the first");
         let qb = divide(&(&b * &c), &g).expect("gcd divides the second");
         assert_eq!(&qa * &g, &a * &c);

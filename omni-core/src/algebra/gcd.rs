@@ -1,12 +1,18 @@
 //! Multivariate polynomial GCD over ℚ (recursive primitive remainder sequences) and exact division.
 //!
 //! These routines work in the free polynomial ring: every variable, atoms included, is an
-//! independent indeterminate, and exponents are nonnegative. The rational-function layer only
-//! calls them on operands free of algebraic atoms (see `ratfunc.rs`), where the free-ring GCD is
-//! the GCD of the normal-form ring.
+//! independent indeterminate, and exponents are nonnegative. The arithmetic of [`Poly`] is that
+//! of the normal-form ring (sin² = 1 − cos², (√p)² = p), whose products would break a remainder
+//! sequence over operands with such atoms; so the public entry points rename every algebraic
+//! atom to a fresh plain variable first and rename back after (see [`FreeAtoms`]). The result
+//! divides both operands in the free ring, hence in the normal-form ring too. The
+//! rational-function layer only calls them on operands free of algebraic atoms (see
+//! `ratfunc.rs`), where the free-ring GCD is the GCD of the normal-form ring.
+
+mod heuristic;
 
 use super::poly::{Monomial, Poly, Q};
-use super::var::Var;
+use super::var::{Role, Var};
 use num_traits::{One, Zero};
 
 /// Coefficients of `p` as a polynomial in `x`, index = exponent (exponents must be ≥ 0).
@@ -50,7 +56,20 @@ fn normalize(p: Poly) -> Poly {
 
 /// The greatest common divisor of two polynomials with nonnegative exponents, normalized to
 /// coprime integer coefficients and a positive leading coefficient; `gcd(0, 0) = 0`.
+///
+/// The gcd of the free ring, where every atom (sin θ, cos θ, √p) is an indeterminate: it
+/// divides both operands (in the free ring and in the normal-form ring) and every common
+/// divisor of the free ring divides it. A factor that exists only through the relations
+/// sin² = 1 − cos² or (√p)² = p is not found (gcd(x² − 2, x − √2) = 1).
 pub fn gcd(a: &Poly, b: &Poly) -> Poly {
+    match FreeAtoms::of(&[a, b]) {
+        None => gcd_free(a, b),
+        // Renamed back, the leading term may be another one: normalize again.
+        Some(atoms) => normalize(atoms.back(&gcd_free(&atoms.out(a), &atoms.out(b)))),
+    }
+}
+
+fn gcd_free(a: &Poly, b: &Poly) -> Poly {
     if a.is_zero() {
         return normalize(b.clone());
     }
@@ -75,7 +94,7 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
             .collect();
         return Poly::term(Monomial::from_factors(f), Q::one());
     }
-    // Monomial contents apart: gcd(m·a', n·b') = gcd(m, n)·gcd(a', b') for monomials m, n
+    // Monomial contents apart: gcd_free(m·a', n·b') = gcd_free(m, n)·gcd_free(a', b') for monomials m, n
     // dividing every term, which lowers the degrees the recursion sees.
     let (ca, cb) = (monomial_content(a), monomial_content(b));
     if !ca.is_one() || !cb.is_one() {
@@ -87,7 +106,7 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
             .collect();
         let a1 = a.mul_monomial(&Poly::monomial_inverse(&ca));
         let b1 = b.mul_monomial(&Poly::monomial_inverse(&cb));
-        return normalize(gcd(&a1, &b1).mul_monomial(&Monomial::from_factors(common)));
+        return normalize(gcd_free(&a1, &b1).mul_monomial(&Monomial::from_factors(common)));
     }
     // A common factor only involves the shared variables: reduce each operand to the gcd of its
     // coefficients with respect to the others.
@@ -101,16 +120,16 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
     let x = max_var(a, b).expect("nonconstant operands have variables");
     let (ina, inb) = (a.contains(x), b.contains(x));
     if !ina {
-        return gcd(a, &content(&univariate(b, x)));
+        return gcd_free(a, &content(&univariate(b, x)));
     }
     if !inb {
-        return gcd(&content(&univariate(a, x)), b);
+        return gcd_free(&content(&univariate(a, x)), b);
     }
     let ua = univariate(a, x);
     let ub = univariate(b, x);
     let ca = content(&ua);
     let cb = content(&ub);
-    let c = gcd(&ca, &cb);
+    let c = gcd_free(&ca, &cb);
     let pa = divide_coeffs(&ua, &ca);
     let pb = divide_coeffs(&ub, &cb);
     // Most gcds are trivial: coprime images mod p at a point where both leading coefficients
@@ -119,8 +138,25 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
     if coprime_images(&pa, &pb) {
         return normalize(c);
     }
+    if let Some(g) = certified_heuristic(&pa, &pb, x) {
+        return normalize(&g * &c);
+    }
     let g = prs_gcd(pa, pb);
     normalize(&from_univariate(&g, x) * &c)
+}
+
+/// gcd(a, b) of two primitive polynomials in x (coefficients in the other variables) by the
+/// heuristic gcd, when its candidate is proved: it divides both, and the cofactors have coprime
+/// images mod p in x (so their gcd is free of x, hence a constant, the operands being
+/// primitive). `None` when the heuristic fails or the proof does not go through.
+fn certified_heuristic(a: &[Poly], b: &[Poly], x: Var) -> Option<Poly> {
+    let (fa, fb) = (
+        from_univariate(a, x).primitive_integer().1,
+        from_univariate(b, x).primitive_integer().1,
+    );
+    let h = heuristic::candidate(&fa, &fb)?;
+    let (ca, cb) = (div_exact_free(&fa, &h)?, div_exact_free(&fb, &h)?);
+    coprime_images(&univariate(&ca, x), &univariate(&cb, x)).then_some(h)
 }
 
 /// The monomial dividing every term (minimal exponent of each variable; exponents ≥ 0).
@@ -135,7 +171,7 @@ fn monomial_content(p: &Poly) -> Monomial {
     Monomial::from_factors(f)
 }
 
-/// gcd(p, other), where `keep` holds the variables of `other`: a common factor lies in those
+/// gcd_free(p, other), where `keep` holds the variables of `other`: a common factor lies in those
 /// variables, so it is the gcd of `other` with every coefficient of `p` viewed as a polynomial
 /// in the remaining variables.
 fn gcd_over(p: &Poly, keep: &std::collections::BTreeSet<Var>, other: &Poly) -> Poly {
@@ -150,12 +186,12 @@ fn gcd_over(p: &Poly, keep: &std::collections::BTreeSet<Var>, other: &Poly) -> P
     coeffs.sort_by_key(|c| c.len());
     let mut g = Poly::zero();
     for c in &coeffs {
-        g = gcd(&g, c);
+        g = gcd_free(&g, c);
         if g.is_one() {
             return g;
         }
     }
-    gcd(&g, other)
+    gcd_free(&g, other)
 }
 
 /// Whether two univariate polynomials (coefficients in the other variables) have coprime images
@@ -185,7 +221,7 @@ fn content(c: &[Poly]) -> Poly {
         if p.is_zero() {
             continue;
         }
-        g = gcd(&g, p);
+        g = gcd_free(&g, p);
         if g.is_one() {
             break;
         }
@@ -195,7 +231,7 @@ fn content(c: &[Poly]) -> Poly {
 
 fn divide_coeffs(c: &[Poly], d: &Poly) -> Vec<Poly> {
     c.iter()
-        .map(|p| div_exact(p, d).expect("content divides every coefficient"))
+        .map(|p| div_exact_free(p, d).expect("content divides every coefficient"))
         .collect()
 }
 
@@ -281,6 +317,17 @@ fn prem(a: &[Poly], b: &[Poly]) -> Vec<Poly> {
 /// If `b` is zero.
 pub fn div_exact(a: &Poly, b: &Poly) -> Option<Poly> {
     assert!(!b.is_zero(), "division by the zero polynomial");
+    // A divisor without algebraic atoms never meets a reduction (a reduced monomial times an
+    // atom-free one is reduced), so only a divisor with atoms needs the free renaming.
+    if !b.contains_where(|v| v.is_algebraic()) {
+        return div_exact_free(a, b);
+    }
+    let atoms = FreeAtoms::of(&[a, b]).expect("the divisor has an atom");
+    div_exact_free(&atoms.out(a), &atoms.out(b)).map(|q| atoms.back(&q))
+}
+
+fn div_exact_free(a: &Poly, b: &Poly) -> Option<Poly> {
+    assert!(!b.is_zero(), "division by the zero polynomial");
     if a.is_zero() {
         return Some(Poly::zero());
     }
@@ -294,7 +341,7 @@ pub fn div_exact(a: &Poly, b: &Poly) -> Option<Poly> {
     if !b.contains(x) {
         let mut acc = Poly::zero();
         for (e, ce) in a.coefficients_in(x) {
-            let qd = div_exact(&ce, b)?;
+            let qd = div_exact_free(&ce, b)?;
             acc = &acc + &qd.mul_monomial(&Monomial::var(x, e));
         }
         return Some(acc);
@@ -315,7 +362,7 @@ pub fn div_exact(a: &Poly, b: &Poly) -> Option<Poly> {
             r.pop();
             continue;
         }
-        let qc = div_exact(&r[dr], &ub[db])?;
+        let qc = div_exact_free(&r[dr], &ub[db])?;
         let shift = dr - db;
         for (i, bc) in ub.iter().enumerate() {
             r[i + shift] = &r[i + shift] - &(&qc * bc);
@@ -385,10 +432,83 @@ pub fn lcm(a: &Poly, b: &Poly) -> Poly {
     normalize(&div_exact(a, &g).expect("gcd divides") * b)
 }
 
+/// The algebraic atoms of some operands, each paired with a fresh plain variable: the free
+/// ring's view of them, in which products never reduce.
+///
+/// The fresh variables are `Real` symbols with the largest indices not used by a `Real`
+/// variable of the operands, so they differ from every variable there. The free images of
+/// reduced polynomials are reduced after renaming back, since a free divisor of a polynomial
+/// has no higher degree in any atom than the polynomial (0 or 1).
+struct FreeAtoms {
+    /// (atom, fresh variable), sorted by atom.
+    pairs: Vec<(Var, Var)>,
+}
+
+impl FreeAtoms {
+    /// `None` when no operand has an algebraic atom.
+    fn of(ps: &[&Poly]) -> Option<FreeAtoms> {
+        let mut vars = std::collections::BTreeSet::new();
+        for p in ps {
+            vars.extend(p.vars());
+        }
+        let atoms: Vec<Var> = vars.iter().copied().filter(|v| v.is_algebraic()).collect();
+        if atoms.is_empty() {
+            return None;
+        }
+        let used: std::collections::BTreeSet<u32> = vars
+            .iter()
+            .filter(|v| v.role == Role::Real)
+            .map(|v| v.index)
+            .collect();
+        let fresh = (0..=u32::MAX).rev().filter(|i| !used.contains(i));
+        let pairs = atoms
+            .into_iter()
+            .zip(fresh)
+            .map(|(a, index)| {
+                (
+                    a,
+                    Var {
+                        index,
+                        role: Role::Real,
+                    },
+                )
+            })
+            .collect();
+        Some(FreeAtoms { pairs })
+    }
+
+    fn rename(p: &Poly, f: impl Fn(Var) -> Var) -> Poly {
+        let terms = p
+            .terms()
+            .iter()
+            .map(|(m, c)| {
+                let f = m.factors().iter().map(|&(v, e)| (f(v), e)).collect();
+                (Monomial::from_factors(f), c.clone())
+            })
+            .collect();
+        Poly::from_terms(terms)
+    }
+
+    /// The free image: atoms replaced by their fresh variables.
+    fn out(&self, p: &Poly) -> Poly {
+        Self::rename(p, |v| {
+            self.pairs
+                .binary_search_by_key(&v, |x| x.0)
+                .map_or(v, |k| self.pairs[k].1)
+        })
+    }
+
+    /// Back from the free ring: fresh variables replaced by their atoms.
+    fn back(&self, p: &Poly) -> Poly {
+        Self::rename(p, |v| {
+            self.pairs.iter().find(|x| x.1 == v).map_or(v, |x| x.0)
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::algebra::var::Role;
 
     fn v(i: u32) -> Poly {
         Poly::var(Var {

@@ -36,6 +36,28 @@ fn gcd_i128(mut a: i128, mut b: i128) -> i128 {
     a
 }
 
+/// gcd(|a|, |b|), with gcd(0, 0) = 0.
+///
+/// The longer operand is first reduced modulo the shorter: num-integer's binary gcd removes
+/// about one bit per round, so alone it takes time quadratic in the longer operand even when
+/// the other is 1 or small, the usual case of a coefficient over its denominator.
+pub(crate) fn gcd_big(a: &BigInt, b: &BigInt) -> BigInt {
+    use num_integer::Integer;
+    let (a, b) = (a.abs(), b.abs());
+    let (long, short) = if a.bits() >= b.bits() { (a, b) } else { (b, a) };
+    if short.is_zero() {
+        return long;
+    }
+    if short.is_one() {
+        return short;
+    }
+    let r = long % &short;
+    if r.is_zero() {
+        return short;
+    }
+    short.gcd(&r)
+}
+
 impl Q {
     /// `n/d` from machine integers.
     ///
@@ -82,8 +104,26 @@ impl Q {
     pub fn new(n: BigInt, d: BigInt) -> Q {
         match (n.to_i64(), d.to_i64()) {
             (Some(a), Some(b)) => Q::from_i128(a as i128, b as i128),
-            _ => Q::from_big(BigRational::new(n, d)),
+            _ => Q::reduced(n, d),
         }
+    }
+
+    /// `n/d` reduced by [`gcd_big`] (not num-rational's reduction, whose binary gcd is slow on
+    /// a long numerator over a short denominator).
+    ///
+    /// # Panics
+    /// If `d` is zero.
+    fn reduced(n: BigInt, d: BigInt) -> Q {
+        assert!(!d.is_zero(), "rational with zero denominator");
+        let (mut n, mut d) = if d.is_negative() { (-n, -d) } else { (n, d) };
+        if !d.is_one() {
+            let g = gcd_big(&n, &d);
+            if !g.is_one() {
+                n /= &g;
+                d /= &g;
+            }
+        }
+        Q::from_big(BigRational::new_raw(n, d))
     }
 
     /// An integer.
@@ -253,7 +293,26 @@ impl Add for &Q {
             }
             return Q::from_i128(a * d + c * b, b * d);
         }
-        Q::from_big(self.to_big() + o.to_big())
+        let (x, y) = (self.to_big(), o.to_big());
+        if x.denom() == y.denom() {
+            if x.is_integer() {
+                return Q::from_big(BigRational::new_raw(
+                    x.numer() + y.numer(),
+                    x.denom().clone(),
+                ));
+            }
+            return Q::reduced(x.numer() + y.numer(), x.denom().clone());
+        }
+        // Henrici: with g = gcd(b, d), a/b + c/d = (a·(d/g) + c·(b/g)) / (b·(d/g)), and only g
+        // can share a factor with that numerator.
+        let g = gcd_big(x.denom(), y.denom());
+        let (b1, d1) = (x.denom() / &g, y.denom() / &g);
+        let num = x.numer() * &d1 + y.numer() * &b1;
+        let den = x.denom() * &d1;
+        if g.is_one() {
+            return Q::from_big(BigRational::new_raw(num, den));
+        }
+        Q::reduced(num, den)
     }
 }
 
@@ -273,7 +332,16 @@ impl Mul for &Q {
             }
             return Q::from_i128(*a as i128 * *c as i128, *b as i128 * *d as i128);
         }
-        Q::from_big(self.to_big() * o.to_big())
+        let (x, y) = (self.to_big(), o.to_big());
+        if x.is_zero() || y.is_zero() {
+            return Q::zero();
+        }
+        // Cross-cancel first (a/b)(c/d) = (a/g₁)(c/g₂) / ((b/g₂)(d/g₁)), g₁ = gcd(a, d),
+        // g₂ = gcd(c, b): the result is then reduced.
+        let (g1, g2) = (gcd_big(x.numer(), y.denom()), gcd_big(y.numer(), x.denom()));
+        let num = (x.numer() / &g1) * (y.numer() / &g2);
+        let den = (x.denom() / &g2) * (y.denom() / &g1);
+        Q::from_big(BigRational::new_raw(num, den))
     }
 }
 
