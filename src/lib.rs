@@ -40,13 +40,16 @@ pub mod cli;
 pub mod models;
 pub mod numeric_error;
 pub mod report;
+pub mod state;
 
 pub use numeric_error::{
-    NumericError, ParamError, SignAssumption, Singularity, StatePart, SINGULARITY_TOLERANCE,
+    NumericError, ParamError, SignAssumption, Singularity, StateBuffer, StatePart,
+    SINGULARITY_TOLERANCE,
 };
 pub use omni_core as core;
 pub use omni_core::mechanics::Equations;
 pub use omni_derive::NonholonomicModel;
+pub use state::StateVector;
 
 /// nalgebra, as the generated code and its users see it.
 pub use nalgebra;
@@ -55,16 +58,58 @@ pub use nalgebra;
 ///
 /// Implemented by `#[derive(NonholonomicModel)]`. The state is the configuration q (n
 /// coordinates) and the pseudovelocities ν (m); the equations are A(q) ν̇ = F(q, ν) with
-/// q̇ = V(q) ν.
+/// q̇ = V(q) ν. The generated impl's documentation lists the model's coordinates,
+/// pseudovelocities and parameters in order, with their symbols and sign assumptions.
 ///
 /// # Checked and unchecked evaluation
 ///
-/// `mass_matrix`, `forces`, `acceleration`, `kinematics` and `energy` are straight-line code
-/// for speed: they check nothing, and at parameters that violate the declared signs, or where
-/// A is singular, they return numbers that mean nothing (the exact simplification of ν̇ = A⁻¹F
-/// may have cancelled the factor that vanishes, so ν̇ can look finite and plausible).
-/// [`Self::validate`] (or [`Self::checked`]) checks the parameters once;
-/// [`Self::try_acceleration`] checks everything on each call and returns typed errors.
+/// `mass_matrix`, `rhs`, `acceleration`, `kinematics`, `energy` and `state_derivative` are
+/// straight-line code for speed: they check nothing, and at parameters that violate the
+/// declared signs, or where A is singular, they return numbers that mean nothing (the exact
+/// simplification of ν̇ = A⁻¹F may have cancelled the factor that vanishes, so ν̇ can look
+/// finite and plausible). [`Self::validate`] (or [`Self::checked`]) checks the parameters once;
+/// [`Self::try_acceleration`] and [`Self::try_state_derivative`] check everything on each call
+/// and return typed errors.
+///
+/// # Generic code
+///
+/// [`Self::Config`] and [`Self::Velocity`] are nalgebra's `SVector<f64, n>` and
+/// `SVector<f64, m>`, bounded by [`StateVector`] (sum, difference, scaling), so an integrator
+/// can be written once for every model; [`Self::state_derivative`] serves one that works on a
+/// flat `&[f64]` state. A classical Runge–Kutta step over any model:
+///
+/// ```
+/// use omni::{NonholonomicModel, StateVector};
+///
+/// fn rk4<M: NonholonomicModel>(
+///     model: &M,
+///     q: M::Config,
+///     nu: M::Velocity,
+///     h: f64,
+/// ) -> (M::Config, M::Velocity) {
+///     let f = |q: M::Config, nu: M::Velocity| (model.kinematics(&q, &nu), model.acceleration(&q, &nu));
+///     let (k1, l1) = f(q, nu);
+///     let (k2, l2) = f(q + k1 * (h / 2.0), nu + l1 * (h / 2.0));
+///     let (k3, l3) = f(q + k2 * (h / 2.0), nu + l2 * (h / 2.0));
+///     let (k4, l4) = f(q + k3 * h, nu + l3 * h);
+///     (
+///         q + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0),
+///         nu + (l1 + l2 * 2.0 + l3 * 2.0 + l4) * (h / 6.0),
+///     )
+/// }
+///
+/// // The free omniwheel vehicle keeps its energy.
+/// let model = omni::models::OmniVehicle {
+///     lambda: 0.3, big_lambda: 0.8, rho: 0.2, sigma: 0.5, mass: 2.0, radius: 0.1,
+/// };
+/// type M = omni::models::OmniVehicle;
+/// let (mut q, mut nu) = (M::config(&[0.0; 6]), M::velocity(&[1.0, -0.5, 0.7]));
+/// let e0 = model.energy(&q, &nu);
+/// for _ in 0..1000 {
+///     (q, nu) = rk4(&model, q, nu, 1e-3);
+/// }
+/// assert!((model.energy(&q, &nu) - e0).abs() < 1e-9 * e0);
+/// ```
 pub trait NonholonomicModel {
     /// The model's name (`omniwheel`).
     const NAME: &'static str;
@@ -72,6 +117,8 @@ pub trait NonholonomicModel {
     const COORDINATES: usize;
     /// Number of pseudovelocities m.
     const PSEUDOVELOCITIES: usize;
+    /// Length n + m of the flat state y = (q, ν) of [`Self::state_derivative`].
+    const STATE_DIMENSION: usize = Self::COORDINATES + Self::PSEUDOVELOCITIES;
     /// Number of parameters (fields).
     const PARAMETERS: usize;
     /// The model's description, as the compiler saw it without its doc comments (the
@@ -84,12 +131,23 @@ pub trait NonholonomicModel {
     /// The exact det A of the derived mass matrix, in omni's ASCII syntax; the formula that
     /// [`Self::mass_determinant`] evaluates.
     const MASS_DETERMINANT: &'static str;
-    /// A configuration q, `SVector<f64, n>`.
-    type Config: Clone + std::fmt::Debug + std::ops::Index<usize, Output = f64>;
-    /// Pseudovelocities ν, `SVector<f64, m>`.
-    type Velocity: Clone + std::fmt::Debug + std::ops::Index<usize, Output = f64>;
-    /// The mass matrix, `SMatrix<f64, m, m>`.
-    type Mass: Clone + std::fmt::Debug + std::ops::Index<(usize, usize), Output = f64>;
+    /// A configuration q: `SVector<f64, n>`.
+    type Config: StateVector;
+    /// Pseudovelocities ν (and their derivatives ν̇, and F): `SVector<f64, m>`.
+    type Velocity: StateVector;
+    /// The mass matrix: `SMatrix<f64, m, m>`, which multiplies [`Self::Velocity`].
+    type Mass: Copy
+        + std::fmt::Debug
+        + PartialEq
+        + std::ops::Index<(usize, usize), Output = f64>
+        + std::ops::Mul<Self::Velocity, Output = Self::Velocity>;
+    /// The parameter values in declaration order: `[f64; PARAMETERS]`.
+    type Parameters: Copy
+        + std::fmt::Debug
+        + PartialEq
+        + AsRef<[f64]>
+        + std::ops::Index<usize, Output = f64>
+        + IntoIterator<Item = f64>;
 
     /// A configuration from its n values.
     ///
@@ -108,8 +166,9 @@ pub trait NonholonomicModel {
     /// # Panics
     /// Never for a model that compiled: the compiler already derived the same source.
     fn equations() -> &'static Equations;
-    /// The parameter values, in declaration order.
-    fn parameter_values(&self) -> Vec<f64>;
+    /// The parameter values, in declaration order (fields, inputs included), without
+    /// allocation.
+    fn parameter_values(&self) -> Self::Parameters;
     /// The mass matrix A(q), normalized as the model declares.
     ///
     /// Does not check the parameters or q; see [`Self::validate`].
@@ -119,10 +178,11 @@ pub trait NonholonomicModel {
     ///
     /// Does not check the parameters or q; see [`Self::validate`].
     fn mass_determinant(&self, q: &Self::Config) -> f64;
-    /// The right-hand side F(q, ν) of A ν̇ = F.
+    /// The right-hand side F(q, ν) of A ν̇ = F (the generalized forces Q are a part of it:
+    /// [`Equations::generalized_forces`]).
     ///
     /// Does not check the parameters or the state; use [`Self::try_acceleration`].
-    fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity;
+    fn rhs(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity;
     /// ν̇ = A⁻¹F, from the exact solution.
     ///
     /// Does not check the parameters, the state, or that A is nonsingular at q, and may
@@ -136,6 +196,17 @@ pub trait NonholonomicModel {
     ///
     /// Does not check the parameters or the state; see [`Self::validate`].
     fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64;
+    /// The whole vector field on the flat state y = (q, ν) (n + m entries,
+    /// [`Self::STATE_DIMENSION`]): writes `out` = (q̇, ν̇), the values of [`Self::kinematics`]
+    /// and [`Self::acceleration`], computed by one straight-line body that shares their common
+    /// subexpressions. It does not allocate, so an ODE solver can call it on its own buffers.
+    ///
+    /// Checks nothing but the lengths, like [`Self::acceleration`]; use
+    /// [`Self::try_state_derivative`] for the checked evaluation.
+    ///
+    /// # Panics
+    /// If `state` or `out` does not have n + m entries.
+    fn state_derivative(&self, state: &[f64], out: &mut [f64]);
 
     /// Checks the parameters: every field (parameters and inputs) finite, every declared sign
     /// (`positive` > 0, `nonzero` ≠ 0), the normalization factor, the time scale and every
@@ -166,40 +237,36 @@ pub trait NonholonomicModel {
         q: &Self::Config,
         nu: &Self::Velocity,
     ) -> Result<Self::Velocity, NumericError> {
-        self.validate()?;
-        for i in 0..Self::COORDINATES {
-            if !q[i].is_finite() {
-                return Err(NumericError::NotFinite {
-                    part: StatePart::Coordinate,
-                    index: i,
-                    name: Self::COORDINATE_NAMES[i],
-                    value: q[i],
-                });
-            }
-        }
-        for a in 0..Self::PSEUDOVELOCITIES {
-            if !nu[a].is_finite() {
-                return Err(NumericError::NotFinite {
-                    part: StatePart::Pseudovelocity,
-                    index: a,
-                    name: Self::PSEUDOVELOCITY_NAMES[a],
-                    value: nu[a],
-                });
-            }
-        }
-        numeric_error::nonsingular::<Self>(self.mass_determinant(q), &self.mass_matrix(q))
-            .map_err(NumericError::SingularMassMatrix)?;
+        numeric_error::check_state(self, q.as_slice(), nu.as_slice())?;
         let acc = self.acceleration(q, nu);
-        for a in 0..Self::PSEUDOVELOCITIES {
-            if !acc[a].is_finite() {
-                return Err(NumericError::NotFiniteResult {
-                    index: a,
-                    name: Self::PSEUDOVELOCITY_NAMES[a],
-                    value: acc[a],
+        numeric_error::check_result::<Self>(&[], acc.as_slice())?;
+        Ok(acc)
+    }
+
+    /// [`Self::state_derivative`] with every check of [`Self::try_acceleration`]: the lengths
+    /// of `state` and `out` (n + m), the parameters, every entry of the state finite, A
+    /// nonsingular at q, and every entry of (q̇, ν̇) finite. Where it returns `Ok`, `out` holds
+    /// exactly what [`Self::state_derivative`] writes; after an error its content means nothing.
+    /// It does not allocate.
+    fn try_state_derivative(&self, state: &[f64], out: &mut [f64]) -> Result<(), NumericError> {
+        let len = Self::STATE_DIMENSION;
+        for (what, found) in [
+            (StateBuffer::State, state.len()),
+            (StateBuffer::Output, out.len()),
+        ] {
+            if found != len {
+                return Err(NumericError::Length {
+                    buffer: what,
+                    expected: len,
+                    found,
                 });
             }
         }
-        Ok(acc)
+        let (q, nu) = state.split_at(Self::COORDINATES);
+        numeric_error::check_state(self, q, nu)?;
+        self.state_derivative(state, out);
+        let (qdot, nudot) = out.split_at(Self::COORDINATES);
+        numeric_error::check_result::<Self>(qdot, nudot)
     }
 }
 
@@ -212,6 +279,13 @@ pub struct ReadmeDoctests;
 pub mod __private {
     pub use crate::numeric_error::nonsingular;
     pub use nalgebra;
+
+    /// The generated `SOURCE`'s initializer: a call, so that rustdoc shows the constant's own
+    /// documentation (the description as a code block) rather than the literal as its value.
+    #[must_use]
+    pub const fn source(text: &'static str) -> &'static str {
+        text
+    }
 
     /// Derives a model from the source the compiler saw.
     ///

@@ -1,8 +1,8 @@
 //! Typed errors of the checked path of generated code: [`ParamError`] from
 //! [`NonholonomicModel::validate`] and [`NumericError`] from
-//! [`NonholonomicModel::try_acceleration`].
+//! [`NonholonomicModel::try_acceleration`] and [`NonholonomicModel::try_state_derivative`].
 //!
-//! The unchecked functions (`mass_matrix`, `forces`, `acceleration`, …) evaluate the exact
+//! The unchecked functions (`mass_matrix`, `rhs`, `acceleration`, …) evaluate the exact
 //! formulas as they stand. The exact simplification may have cancelled a factor that vanishes
 //! at degenerate parameters (A ν̇ = F with A singular still has a finite-looking ν̇ = A⁻¹F after
 //! cancellation), so only the checked path says whether the numbers mean anything.
@@ -153,6 +153,24 @@ impl fmt::Display for StatePart {
     }
 }
 
+/// A buffer of [`NonholonomicModel::try_state_derivative`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateBuffer {
+    /// The state y = (q, ν).
+    State,
+    /// The output (q̇, ν̇).
+    Output,
+}
+
+impl fmt::Display for StateBuffer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            StateBuffer::State => "the state (q, ν)",
+            StateBuffer::Output => "the output (q̇, ν̇)",
+        })
+    }
+}
+
 /// Why a checked evaluation returned no number.
 #[derive(Clone, Debug, PartialEq)]
 pub enum NumericError {
@@ -174,12 +192,24 @@ pub enum NumericError {
     SingularMassMatrix(Singularity),
     /// The result has a component that is NaN or infinite (overflow).
     NotFiniteResult {
-        /// The index α of ν̇_α.
+        /// q̇_i (only from [`NonholonomicModel::try_state_derivative`]) or ν̇_α.
+        part: StatePart,
+        /// The index i of q̇_i or α of ν̇_α.
         index: usize,
-        /// The name of ν_α.
+        /// The name of q_i or ν_α.
         name: &'static str,
         /// The value.
         value: f64,
+    },
+    /// A flat buffer of [`NonholonomicModel::try_state_derivative`] does not have n + m
+    /// entries.
+    Length {
+        /// Which buffer.
+        buffer: StateBuffer,
+        /// n + m.
+        expected: usize,
+        /// Its length.
+        found: usize,
     },
 }
 
@@ -194,10 +224,26 @@ impl fmt::Display for NumericError {
                 value,
             } => write!(f, "{part} {index} ({name}) is not finite: {value}"),
             NumericError::SingularMassMatrix(s) => write!(f, "{s} at this configuration"),
-            NumericError::NotFiniteResult { index, name, value } => write!(
-                f,
-                "the acceleration d{name}/dt (component {index}) is not finite: {value}"
-            ),
+            NumericError::NotFiniteResult {
+                part,
+                index,
+                name,
+                value,
+            } => {
+                let what = match part {
+                    StatePart::Coordinate => "velocity",
+                    StatePart::Pseudovelocity => "acceleration",
+                };
+                write!(
+                    f,
+                    "the {what} d{name}/dt (component {index}) is not finite: {value}"
+                )
+            }
+            NumericError::Length {
+                buffer,
+                expected,
+                found,
+            } => write!(f, "{buffer} has {found} entries, not n + m = {expected}"),
         }
     }
 }
@@ -227,26 +273,23 @@ fn row_norm(row: impl Iterator<Item = f64> + Clone) -> f64 {
 }
 
 /// The singularity test of [`SINGULARITY_TOLERANCE`] on the value `det` of the exact
-/// determinant and the matrix `a` it belongs to.
+/// determinant and the matrix `a` it belongs to. Allocates nothing.
 pub fn nonsingular<M: NonholonomicModel + ?Sized>(
     det: f64,
     a: &M::Mass,
 ) -> Result<(), Singularity> {
     let m = M::PSEUDOVELOCITIES;
     let finite = det.is_finite() && (0..m).all(|i| (0..m).all(|j| a[(i, j)].is_finite()));
-    let norms: Vec<f64> = (0..m)
-        .map(|i| row_norm((0..m).map(|j| a[(i, j)])))
-        .collect();
+    let norm = |i: usize| row_norm((0..m).map(move |j| a[(i, j)]));
     let relative = if !finite {
         f64::NAN
-    } else if det == 0.0 || norms.contains(&0.0) {
+    } else if det == 0.0 || (0..m).any(|i| norm(i) == 0.0) {
         // A zero row is a singular matrix whatever the determinant's rounding says.
         0.0
     } else {
         // ln|det| − Σ ln‖Aᵢ‖ rather than the quotient, which could overflow or underflow.
-        norms
-            .iter()
-            .fold(det.abs().ln(), |acc, r| acc - r.ln())
+        (0..m)
+            .fold(det.abs().ln(), |acc, i| acc - norm(i).ln())
             .exp()
     };
     if relative > SINGULARITY_TOLERANCE {
@@ -258,4 +301,54 @@ pub fn nonsingular<M: NonholonomicModel + ?Sized>(
             relative,
         })
     }
+}
+
+/// The checks before a checked evaluation at (q, ν): the parameters, every entry finite (q
+/// first, in order), and A nonsingular at q.
+pub(crate) fn check_state<M: NonholonomicModel + ?Sized>(
+    model: &M,
+    q: &[f64],
+    nu: &[f64],
+) -> Result<(), NumericError> {
+    model.validate()?;
+    let parts = [
+        (StatePart::Coordinate, q, M::COORDINATE_NAMES),
+        (StatePart::Pseudovelocity, nu, M::PSEUDOVELOCITY_NAMES),
+    ];
+    for (part, values, names) in parts {
+        if let Some((index, &value)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(NumericError::NotFinite {
+                part,
+                index,
+                name: names[index],
+                value,
+            });
+        }
+    }
+    let q = M::config(q);
+    nonsingular::<M>(model.mass_determinant(&q), &model.mass_matrix(&q))
+        .map_err(NumericError::SingularMassMatrix)
+}
+
+/// The check after a checked evaluation: every entry of q̇ (empty when not computed) and ν̇
+/// finite, in that order.
+pub(crate) fn check_result<M: NonholonomicModel + ?Sized>(
+    qdot: &[f64],
+    nudot: &[f64],
+) -> Result<(), NumericError> {
+    let parts = [
+        (StatePart::Coordinate, qdot, M::COORDINATE_NAMES),
+        (StatePart::Pseudovelocity, nudot, M::PSEUDOVELOCITY_NAMES),
+    ];
+    for (part, values, names) in parts {
+        if let Some((index, &value)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(NumericError::NotFiniteResult {
+                part,
+                index,
+                name: names[index],
+                value,
+            });
+        }
+    }
+    Ok(())
 }

@@ -1,13 +1,15 @@
 //! The checked path of generated code: `validate`, `checked` and `try_acceleration` turn
 //! parameters that violate the declared signs, degenerate values that make A singular or a
 //! divisor vanish, and NaN or infinite inputs into typed errors, never numbers; at valid
-//! parameters `try_acceleration` is `acceleration`.
+//! parameters `try_acceleration` is `acceleration` (and `try_state_derivative` is
+//! `state_derivative`).
 
 use crate::numeric::Lcg;
 use omni::core::algebra::Sign;
 use omni::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use omni::{
-    NonholonomicModel, NumericError, ParamError, SignAssumption, StatePart, SINGULARITY_TOLERANCE,
+    NonholonomicModel, NumericError, ParamError, SignAssumption, StateBuffer, StatePart,
+    StateVector, SINGULARITY_TOLERANCE,
 };
 
 /// A built-in model, made from its parameter values in declaration order.
@@ -70,7 +72,11 @@ fn random_state<M: NonholonomicModel>(rng: &mut Lcg) -> (M::Config, M::Velocity)
 fn degenerate_parameters_are_errors<M: NonholonomicModel + std::fmt::Debug>(case: &Case<M>) {
     let spec = &M::equations().spec;
     let valid = (case.make)(&case.valid);
-    assert_eq!(valid.parameter_values(), case.valid, "constructor order");
+    assert_eq!(
+        valid.parameter_values().as_ref(),
+        case.valid,
+        "constructor order"
+    );
     let (q, nu) = random_state::<M>(&mut Lcg(7));
     let mut declared = 0;
     for (k, p) in spec.parameters.iter().enumerate() {
@@ -128,10 +134,62 @@ fn degenerate_parameters_are_errors<M: NonholonomicModel + std::fmt::Debug>(case
             let checked = (case.make)(&values).checked().expect_err("checked");
             assert_eq!(same(&checked), same(&err));
             let tried = model.try_acceleration(&q, &nu).err();
+            let mut out = vec![0.0; M::STATE_DIMENSION];
+            let flat = model
+                .try_state_derivative(&flat::<M>(&q, &nu), &mut out)
+                .err();
+            assert_eq!(same(&flat), same(&tried));
             assert_eq!(same(&tried), same(&Some(NumericError::Parameter(err))));
         }
     }
     assert!(declared > 0, "{} declares signs", M::NAME);
+}
+
+/// The flat state y = (q, ν).
+fn flat<M: NonholonomicModel>(q: &M::Config, nu: &M::Velocity) -> Vec<f64> {
+    q.as_slice().iter().chain(nu.as_slice()).copied().collect()
+}
+
+/// `try_state_derivative` is `state_derivative` where the state is valid, fails exactly as
+/// `try_acceleration` does on a bad state, and rejects buffers of the wrong length.
+fn flat_state_is_checked_like_acceleration<M: NonholonomicModel>(model: &M, rng: &mut Lcg) {
+    let len = M::STATE_DIMENSION;
+    let (q, nu) = random_state::<M>(rng);
+    let y = flat::<M>(&q, &nu);
+    let (mut got, mut want) = (vec![0.0; len], vec![0.0; len]);
+    model
+        .try_state_derivative(&y, &mut got)
+        .expect("valid state");
+    model.state_derivative(&y, &mut want);
+    assert_eq!(
+        got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        want.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
+    for k in 0..len {
+        let mut bad = y.clone();
+        bad[k] = f64::NAN;
+        let (n, m) = (M::COORDINATES, M::PSEUDOVELOCITIES);
+        let (bq, bnu) = (M::config(&bad[..n]), M::velocity(&bad[n..n + m]));
+        let want = model.try_acceleration(&bq, &bnu).err();
+        let got = model.try_state_derivative(&bad, &mut vec![0.0; len]).err();
+        assert!(want.is_some(), "NaN at y[{k}] accepted");
+        assert_eq!(format!("{got:?}"), format!("{want:?}"), "NaN at y[{k}]");
+    }
+    for (state, out, buffer, found) in [
+        (len - 1, len, StateBuffer::State, len - 1),
+        (len + 1, len, StateBuffer::State, len + 1),
+        (len, len - 1, StateBuffer::Output, len - 1),
+    ] {
+        let got = model.try_state_derivative(&vec![0.0; state], &mut vec![0.0; out]);
+        assert_eq!(
+            got,
+            Err(NumericError::Length {
+                buffer,
+                expected: len,
+                found
+            })
+        );
+    }
 }
 
 fn valid_parameters_pass<M: NonholonomicModel + std::fmt::Debug + PartialEq>(case: &Case<M>) {
@@ -140,6 +198,7 @@ fn valid_parameters_pass<M: NonholonomicModel + std::fmt::Debug + PartialEq>(cas
     let checked = (case.make)(&case.valid).checked().expect("valid");
     assert_eq!(checked, model);
     let mut rng = Lcg(11);
+    flat_state_is_checked_like_acceleration(&model, &mut rng);
     for _ in 0..20 {
         let (q, nu) = random_state::<M>(&mut rng);
         let got = model.try_acceleration(&q, &nu).expect("valid state");

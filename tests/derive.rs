@@ -46,10 +46,15 @@ fn expansion_of_the_omniwheel_model() {
     let embedded = omni::core::codegen::embedded_source(&input);
     let mut count = 0;
     let tokens = redact(tokens, &embedded, &mut count);
-    assert_eq!(count, 2, "SOURCE and the argument of equations_from_source");
+    assert_eq!(count, 1, "SOURCE, which equations() reads");
     let file: syn::File = syn::parse2(tokens).expect("the expansion is valid Rust");
     let pretty = prettyplease::unparse(&file);
-    assert!(!pretty.contains("kinetic_energy"), "the source is redacted");
+    // The literal is redacted; SOURCE's rustdoc still shows the description, a line an entry.
+    assert!(
+        !pretty.contains("# [model"),
+        "the source literal is redacted"
+    );
+    assert!(pretty.contains("\n #[model(\n"), "SOURCE's rustdoc");
     syn::parse_file(&pretty).expect("the redacted snapshot is valid Rust");
     snapshot!("derive-expansion-omniwheel", pretty);
 }
@@ -192,7 +197,7 @@ fn the_committed_expansion_runs() {
         let q = StrictSleigh::config(&[x(), x(), x(), x()]);
         let nu = StrictSleigh::velocity(&[x(), x()]);
         let a = s.mass_matrix(&q);
-        let f = s.forces(&q, &nu);
+        let f = s.rhs(&q, &nu);
         let acc = s.acceleration(&q, &nu);
         let residual = a * acc - f;
         assert!(residual.norm() <= 1e-10 * (1.0 + f.norm()), "A ν̇ = F");
@@ -205,6 +210,15 @@ fn the_committed_expansion_runs() {
     let q = StrictSleigh::config(&[0.0, 0.0, 0.4, 0.0]);
     let nu = StrictSleigh::velocity(&[1.0, 0.5]);
     assert_eq!(s.try_acceleration(&q, &nu), Ok(s.acceleration(&q, &nu)));
+    // The flat vector field: (q̇, ν̇) to the bit, checked and unchecked.
+    let y = [0.0, 0.0, 0.4, 0.0, 1.0, 0.5];
+    let (mut out, mut checked) = ([f64::NAN; 6], [f64::NAN; 6]);
+    s.state_derivative(&y, &mut out);
+    assert_eq!(s.try_state_derivative(&y, &mut checked), Ok(()));
+    let (qdot, nudot) = (s.kinematics(&q, &nu), s.acceleration(&q, &nu));
+    let want: Vec<f64> = qdot.iter().chain(nudot.iter()).copied().collect();
+    assert_eq!(out.to_vec(), want);
+    assert_eq!(checked, out);
     // r + d = 0 is a vanishing denominator of the kinematics.
     assert!(matches!(
         StrictSleigh { d: -0.2, ..s }.validate(),
@@ -318,6 +332,6 @@ fn strict_lints_and_crate_override_compile_and_run() {
     let v = shadowing::Particle::velocity(&[2.0]);
     assert!((p.energy(&shadowing::Particle::config(&[0.0]), &v) - 6.0).abs() < 1e-15);
     let o = shadowing::Overridden { m: 3.0 };
-    assert_eq!(o.parameter_values(), vec![3.0]);
+    assert_eq!(o.parameter_values(), [3.0]);
     assert_eq!(shadowing::Overridden::NAME, "overridden");
 }

@@ -37,6 +37,10 @@ const _: () = {
  - coordinates q (4): `x`, `y`, θ (`theta`), φ (`phi`)
  - pseudovelocities ν (2): `v`, ω (`omega`)
  - kinematics: dx/dt = cos θ·v, dy/dt = sin θ·v, dθ/dt = k⁻¹ω, dφ/dt = v/(r + d)
+ - the flat state y of `state_derivative` (6): (x, y, θ, φ, v, ω)
+ - kinetic energy T = mẋ²/2 + mẏ²/2 + Iθ̇²/2 + Jφ̇²/2 + m·√2·θ̇²/2 + ma·cos θ·ẏθ̇ − ma·sin θ·ẋθ̇ + ma²θ̇²/2 − m·√2·cos² θ·θ̇²/2
+ - potential energy U = mg·sin θ
+ - Rayleigh function Φ = −cω²/2
  - the equations are divided by m
  - time τ = s·t with s = m⁻¹c
  - written in the input combination `u` = bc⁻¹U
@@ -64,13 +68,48 @@ const _: () = {
         const COORDINATES: usize = 4;
         const PSEUDOVELOCITIES: usize = 2;
         const PARAMETERS: usize = 11;
-        const SOURCE: &'static str = "# [derive (NonholonomicModel , Debug)] # [model (name = \"strict-sleigh\" , coordinates (x , y , theta , phi) , pseudovelocities (v , omega) , kinematics (x = cos (theta) * v , y = sin (theta) * v , theta = omega / k , phi = v / (r + d)) , kinetic_energy = m / 2 * ((dot (x) - a * sin (theta) * dot (theta)) ^ 2 + (dot (y) + a * cos (theta) * dot (theta)) ^ 2) + (I + m * sqrt (2) * sin (theta) ^ 2) / 2 * dot (theta) ^ 2 + J / 2 * dot (phi) ^ 2 , potential_energy = g * m * sin (theta) , dissipation = - c / 2 * omega ^ 2 , forces (phi = b * U - c * dot (phi)) , normalize = m , time_scale = c / m , combine (u = b * U / c) ,)] pub struct StrictSleigh { # [param (positive)] pub m : f64 , # [param (positive)] pub a : f64 , # [param (symbol = \"I\" , positive)] pub inertia : f64 , # [param (symbol = \"J\" , positive)] pub wheel : f64 , # [param (nonzero)] pub k : f64 , pub r : f64 , pub d : f64 , pub g : f64 , # [param (positive)] pub b : f64 , # [param (positive)] pub c : f64 , # [param (symbol = \"U\" , input)] pub voltage : f64 , }";
+        /** The description the derivation reads (the struct's `#[model]` and `#[param]` attributes, without doc comments); [`equations`](Self::equations) derives it again at run time.
+
+ ```text
+ #[derive(NonholonomicModel, Debug)]
+ #[model(
+     name = "strict-sleigh",
+     coordinates(x, y, theta, phi),
+     pseudovelocities(v, omega),
+     kinematics(x = cos(theta)*v, y = sin(theta)*v, theta = omega/k, phi = v/(r + d)),
+     kinetic_energy = m/2*((dot(x) - a*sin(theta)*dot(theta))^2 + (dot(y) + a*cos(theta)*dot(theta))^2) + (I + m*sqrt(2)*sin(theta)^2)/2*dot(theta)^2 + J/2*dot(phi)^2,
+     potential_energy = g*m*sin(theta),
+     dissipation = -c/2*omega^2,
+     forces(phi = b*U - c*dot(phi)),
+     normalize = m,
+     time_scale = c/m,
+     combine(u = b*U/c),
+ )]
+ struct StrictSleigh {
+     #[param(positive)] m: f64,
+     #[param(positive)] a: f64,
+     #[param(symbol = "I", positive)] inertia: f64,
+     #[param(symbol = "J", positive)] wheel: f64,
+     #[param(nonzero)] k: f64,
+     r: f64,
+     d: f64,
+     g: f64,
+     #[param(positive)] b: f64,
+     #[param(positive)] c: f64,
+     #[param(symbol = "U", input)] voltage: f64,
+ }
+ ```
+*/
+        const SOURCE: &'static str = ::omni::__private::source(
+            "# [derive (NonholonomicModel , Debug)] # [model (name = \"strict-sleigh\" , coordinates (x , y , theta , phi) , pseudovelocities (v , omega) , kinematics (x = cos (theta) * v , y = sin (theta) * v , theta = omega / k , phi = v / (r + d)) , kinetic_energy = m / 2 * ((dot (x) - a * sin (theta) * dot (theta)) ^ 2 + (dot (y) + a * cos (theta) * dot (theta)) ^ 2) + (I + m * sqrt (2) * sin (theta) ^ 2) / 2 * dot (theta) ^ 2 + J / 2 * dot (phi) ^ 2 , potential_energy = g * m * sin (theta) , dissipation = - c / 2 * omega ^ 2 , forces (phi = b * U - c * dot (phi)) , normalize = m , time_scale = c / m , combine (u = b * U / c) ,)] pub struct StrictSleigh { # [param (positive)] pub m : f64 , # [param (positive)] pub a : f64 , # [param (symbol = \"I\" , positive)] pub inertia : f64 , # [param (symbol = \"J\" , positive)] pub wheel : f64 , # [param (nonzero)] pub k : f64 , pub r : f64 , pub d : f64 , pub g : f64 , # [param (positive)] pub b : f64 , # [param (positive)] pub c : f64 , # [param (symbol = \"U\" , input)] pub voltage : f64 , }",
+        );
         const COORDINATE_NAMES: &'static [&'static str] = &["x", "y", "theta", "phi"];
         const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &["v", "omega"];
         const MASS_DETERMINANT: &'static str = "1/(m^2*k^2)*(I*J + m*sqrt(2)*J + m*a^2*J + 2*m*I*r*d + m*I*r^2 + m*I*d^2 - m*sqrt(2)*J*cos(theta)^2 + 2*m^2*sqrt(2)*r*d + m^2*sqrt(2)*r^2 + m^2*sqrt(2)*d^2 + 2*m^2*a^2*r*d + m^2*a^2*r^2 + m^2*a^2*d^2 - 2*m^2*sqrt(2)*r*d*cos(theta)^2 - m^2*sqrt(2)*r^2*cos(theta)^2 - m^2*sqrt(2)*d^2*cos(theta)^2)/(2*r*d + r^2 + d^2)";
         type Config = ::omni::__private::nalgebra::SVector<f64, 4>;
         type Velocity = ::omni::__private::nalgebra::SVector<f64, 2>;
         type Mass = ::omni::__private::nalgebra::SMatrix<f64, 2, 2>;
+        type Parameters = [f64; 11];
         fn config(values: &[f64]) -> Self::Config {
             ::core::assert_eq!(values.len(), 4, "a configuration has {} coordinates", 4);
             ::omni::__private::nalgebra::SVector::<f64, 4>::from_column_slice(values)
@@ -82,14 +121,21 @@ const _: () = {
         fn equations() -> &'static ::omni::Equations {
             static EQUATIONS: ::std::sync::OnceLock<::omni::Equations> = ::std::sync::OnceLock::new();
             EQUATIONS
-                .get_or_init(|| ::omni::__private::equations_from_source(
-                    "# [derive (NonholonomicModel , Debug)] # [model (name = \"strict-sleigh\" , coordinates (x , y , theta , phi) , pseudovelocities (v , omega) , kinematics (x = cos (theta) * v , y = sin (theta) * v , theta = omega / k , phi = v / (r + d)) , kinetic_energy = m / 2 * ((dot (x) - a * sin (theta) * dot (theta)) ^ 2 + (dot (y) + a * cos (theta) * dot (theta)) ^ 2) + (I + m * sqrt (2) * sin (theta) ^ 2) / 2 * dot (theta) ^ 2 + J / 2 * dot (phi) ^ 2 , potential_energy = g * m * sin (theta) , dissipation = - c / 2 * omega ^ 2 , forces (phi = b * U - c * dot (phi)) , normalize = m , time_scale = c / m , combine (u = b * U / c) ,)] pub struct StrictSleigh { # [param (positive)] pub m : f64 , # [param (positive)] pub a : f64 , # [param (symbol = \"I\" , positive)] pub inertia : f64 , # [param (symbol = \"J\" , positive)] pub wheel : f64 , # [param (nonzero)] pub k : f64 , pub r : f64 , pub d : f64 , pub g : f64 , # [param (positive)] pub b : f64 , # [param (positive)] pub c : f64 , # [param (symbol = \"U\" , input)] pub voltage : f64 , }",
-                ))
+                .get_or_init(|| ::omni::__private::equations_from_source(Self::SOURCE))
         }
-        fn parameter_values(&self) -> ::std::vec::Vec<f64> {
-            ::std::vec![
-                self.m, self.a, self.inertia, self.wheel, self.k, self.r, self.d, self.g,
-                self.b, self.c, self.voltage
+        fn parameter_values(&self) -> Self::Parameters {
+            [
+                self.m,
+                self.a,
+                self.inertia,
+                self.wheel,
+                self.k,
+                self.r,
+                self.d,
+                self.g,
+                self.b,
+                self.c,
+                self.voltage,
             ]
         }
         #[inline]
@@ -186,7 +232,7 @@ const _: () = {
             out0
         }
         #[inline]
-        fn forces(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity {
+        fn rhs(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity {
             let p1: f64 = self.m;
             let p2: f64 = self.r;
             let p3: f64 = p1 * p2;
@@ -469,6 +515,139 @@ const _: () = {
             let s68: f64 = s63.sin();
             let out0: f64 = k49 * s2 + k62 * s51 + k67 * s66 + k77 * s68;
             out0
+        }
+        #[inline]
+        fn state_derivative(&self, state: &[f64], out: &mut [f64]) {
+            ::core::assert_eq!(state.len(), 6, "the state (q, ν) has {} entries", 6);
+            ::core::assert_eq!(out.len(), 6, "the output (q̇, ν̇) has {} entries", 6);
+            {
+                let p8: f64 = self.k;
+                let p9: f64 = 1.0 / p8;
+                let p10: f64 = self.r;
+                let p11: f64 = self.d;
+                let k12: f64 = 1.0 / (p10 + p11);
+                let k13: f64 = k12;
+                let p15: f64 = self.m;
+                let p16: f64 = self.a;
+                let p17: f64 = p15 * p16;
+                let p18: f64 = p8 * p8;
+                let p19: f64 = 1.0 / p18;
+                let p20: f64 = p17 * p19;
+                let p21: f64 = p20 * p10;
+                let p22: f64 = p21 * p11;
+                let p23: f64 = p10 * p10;
+                let p24: f64 = p20 * p23;
+                let p25: f64 = p11 * p11;
+                let p26: f64 = p20 * p25;
+                let p27: f64 = p15 * p10;
+                let p28: f64 = p27 * p11;
+                let p29: f64 = p15 * p23;
+                let p30: f64 = p15 * p25;
+                let p31: f64 = self.wheel;
+                let k32: f64 = 1.0 / (2.0 * p28 + p29 + p30 + p31);
+                let k33: f64 = (2.0 * p22 + p24 + p26) * k32;
+                let k34: f64 = -p15 * k32;
+                let p35: f64 = p15 * p15;
+                let p36: f64 = p35 * p10;
+                let p37: f64 = self.c;
+                let p38: f64 = 1.0 / p37;
+                let p39: f64 = p36 * p38;
+                let p40: f64 = self.b;
+                let p41: f64 = p40 * p38;
+                let p42: f64 = self.voltage;
+                let p43: f64 = p41 * p42;
+                let p44: f64 = p43;
+                let p45: f64 = p39 * p44;
+                let p46: f64 = p35 * p11;
+                let p47: f64 = p46 * p38;
+                let p48: f64 = p47 * p44;
+                let k49: f64 = (p45 + p48) * k32;
+                let p51: f64 = self.inertia;
+                let p52: f64 = p17 * p51;
+                let p53: f64 = p35 * p16;
+                let r54: f64 = ::core::f64::consts::SQRT_2;
+                let p55: f64 = p53 * r54;
+                let p56: f64 = p16 * p16;
+                let p57: f64 = p56 * p16;
+                let p58: f64 = p35 * p57;
+                let k59: f64 = -p52 + p55 + -p58;
+                let p62: f64 = p15 * p51;
+                let p63: f64 = p62 * r54;
+                let p64: f64 = p63 * p9;
+                let p65: f64 = p35 * p56;
+                let p66: f64 = p65 * r54;
+                let p67: f64 = p66 * p9;
+                let p68: f64 = p35 * p9;
+                let k69: f64 = -p64 + -p67 + 2.0 * p68;
+                let p70: f64 = p62 * p18;
+                let p71: f64 = p65 * p18;
+                let p72: f64 = p35 * r54;
+                let p73: f64 = p72 * p18;
+                let k74: f64 = -p70 + -p71 + p73;
+                let k78: f64 = -p55;
+                let k80: f64 = -p73;
+                let k84: f64 = -2.0 * p68;
+                let p85: f64 = p35 * p15;
+                let p86: f64 = p85 * p51;
+                let p87: f64 = p86 * p8;
+                let p88: f64 = self.g;
+                let p89: f64 = p87 * p88;
+                let p90: f64 = p37 * p37;
+                let p91: f64 = 1.0 / p90;
+                let p92: f64 = p89 * p91;
+                let p93: f64 = p35 * p35;
+                let p94: f64 = p93 * p56;
+                let p95: f64 = p94 * p8;
+                let p96: f64 = p95 * p88;
+                let p97: f64 = p96 * p91;
+                let p98: f64 = p93 * r54;
+                let p99: f64 = p98 * p8;
+                let p100: f64 = p99 * p88;
+                let p101: f64 = p100 * p91;
+                let k102: f64 = -p92 + -p97 + p101;
+                let k103: f64 = -p101;
+                let p104: f64 = p15 * p56;
+                let p105: f64 = p104 * p51;
+                let p106: f64 = p56 * p56;
+                let p107: f64 = p35 * p106;
+                let p111: f64 = p51 * p51;
+                let s1: f64 = state[2];
+                let s2: f64 = s1.cos();
+                let s3: f64 = state[4];
+                let s4: f64 = s2 * s3;
+                let out0: f64 = s4;
+                let s5: f64 = s1.sin();
+                let s6: f64 = s5 * s3;
+                let out1: f64 = s6;
+                let s7: f64 = state[5];
+                let out2: f64 = p9 * s7;
+                let out3: f64 = k13 * s3;
+                let s14: f64 = s7 * s7;
+                let out4: f64 = k33 * s14 + k34 * s3 + k49;
+                let s50: f64 = s3 * s7;
+                let s60: f64 = s2 * s5;
+                let s61: f64 = s60 * s14;
+                let s75: f64 = s2 * s2;
+                let s76: f64 = s75 * s3;
+                let s77: f64 = s76 * s7;
+                let s79: f64 = s75 * s7;
+                let s81: f64 = s75 * s2;
+                let s82: f64 = s81 * s5;
+                let s83: f64 = s82 * s14;
+                let s108: f64 = p35 * s75;
+                let s109: f64 = s75 * s75;
+                let s110: f64 = p35 * s109;
+                let s112: f64 = 1.0
+                    / (2.0 * p105 + -2.0 * p35 + p107 + 4.0 * s108 + -2.0 * s110 + p111);
+                let out5: f64 = (k59 * s50 + k69 * s61 + k74 * s7 + k78 * s77 + k80 * s79
+                    + k84 * s83 + k102 * s2 + k103 * s81) * s112;
+                out[0] = out0;
+                out[1] = out1;
+                out[2] = out2;
+                out[3] = out3;
+                out[4] = out4;
+                out[5] = out5;
+            }
         }
         fn validate(&self) -> ::core::result::Result<(), ::omni::ParamError> {
             if !self.m.is_finite() {

@@ -41,8 +41,8 @@ pub fn random_point<M: NonholonomicModel>(model: &M, rng: &mut Lcg) -> Point {
     let spec = eq.spec.clone();
     let params: Vec<Q> = model
         .parameter_values()
-        .iter()
-        .map(|&x| Q::from_float(x).expect("finite parameter"))
+        .into_iter()
+        .map(|x| Q::from_float(x).expect("finite parameter"))
         .collect();
     let n = spec.n();
     let ts: Vec<Q> = (0..n).map(|_| rng.dyadic()).collect();
@@ -144,10 +144,10 @@ pub fn check_generated<M: NonholonomicModel>(model: &M, seed: u64, count: usize)
                 close(a[(i, j)], &eq.mass_matrix[(i, j)], at, "mass matrix");
             }
         }
-        let f = model.forces(&q, &nu);
+        let f = model.rhs(&q, &nu);
         let acc = model.acceleration(&q, &nu);
         for k in 0..m {
-            close(f[k], &eq.rhs[k], at, "forces");
+            close(f[k], &eq.rhs[k], at, "rhs");
             close(acc[k], &eq.acceleration[k], at, "acceleration");
         }
         let qd = model.kinematics(&q, &nu);
@@ -155,6 +155,20 @@ pub fn check_generated<M: NonholonomicModel>(model: &M, seed: u64, count: usize)
             close(qd[i], &spec.velocity_in_nu(i), at, "kinematics");
         }
         close(model.energy(&q, &nu), &eq.energy, at, "energy");
+        // The flat vector field is the two halves, to the bit: the same formulas, one body.
+        let state: Vec<f64> = p.q.iter().chain(&p.nu).copied().collect();
+        let mut out = vec![f64::NAN; n + m];
+        model.state_derivative(&state, &mut out);
+        for i in 0..n {
+            assert_eq!(out[i].to_bits(), qd[i].to_bits(), "state_derivative: q̇_{i}");
+        }
+        for k in 0..m {
+            assert_eq!(
+                out[n + k].to_bits(),
+                acc[k].to_bits(),
+                "state_derivative: ν̇_{k}"
+            );
+        }
         // A ν̇ = F holds for the generated values too.
         for i in 0..m {
             let lhs: f64 = (0..m).map(|j| a[(i, j)] * acc[j]).sum();

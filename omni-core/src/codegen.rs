@@ -388,7 +388,7 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
         |e| quote!(#na::SMatrix::<f64, #mm, #mm>::from_row_slice(&[#(#e),*])),
     );
     let vec_m = |e: Vec<TokenStream>| quote!(#na::SVector::<f64, #mm>::from([#(#e),*]));
-    let forces_body = body(bindings(), &eq.rhs, vec_m);
+    let rhs_body = body(bindings(), &eq.rhs, vec_m);
     let acc_body = body(bindings(), &eq.acceleration, vec_m);
     let qdot: Vec<RatFunc> = (0..n).map(|i| spec.velocity_in_nu(i)).collect();
     let kin_body = body(
@@ -406,6 +406,8 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
     let det_text = printer.print(&det, Format::Ascii);
     let det_body = body(bindings(), std::slice::from_ref(&det), |e| quote!(#(#e)*));
     let validate_body = validate_body(eq, bindings(), krate, fields);
+    let state_body = state_derivative_body(eq, &param, &qdot);
+    let source_doc = source_doc(input);
     let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
     let pcount = Literal::usize_unsuffixed(fields.len());
     let names = |ids: &[u32]| -> Vec<String> {
@@ -430,7 +432,7 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
     };
     let q_mass = arg(reads(&mass, &is_q), "q");
     let q_det = arg(reads(std::slice::from_ref(&det), &is_q), "q");
-    let (q_forces, nu_forces) = (
+    let (q_rhs, nu_rhs) = (
         arg(reads(&eq.rhs, &is_q), "q"),
         arg(reads(&eq.rhs, &is_nu), "nu"),
     );
@@ -461,13 +463,15 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
                 const COORDINATES: usize = #nn;
                 const PSEUDOVELOCITIES: usize = #mm;
                 const PARAMETERS: usize = #pcount;
-                const SOURCE: &'static str = #source;
+                #[doc = #source_doc]
+                const SOURCE: &'static str = #krate::__private::source(#source);
                 const COORDINATE_NAMES: &'static [&'static str] = &[#(#coordinate_names),*];
                 const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &[#(#pseudovelocity_names),*];
                 const MASS_DETERMINANT: &'static str = #det_text;
                 type Config = #na::SVector<f64, #nn>;
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
+                type Parameters = [f64; #pcount];
 
                 fn config(values: &[f64]) -> Self::Config {
                     ::core::assert_eq!(values.len(), #nn, "a configuration has {} coordinates", #nn);
@@ -482,11 +486,11 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
                 fn equations() -> &'static #krate::Equations {
                     static EQUATIONS: ::std::sync::OnceLock<#krate::Equations> =
                         ::std::sync::OnceLock::new();
-                    EQUATIONS.get_or_init(|| #krate::__private::equations_from_source(#source))
+                    EQUATIONS.get_or_init(|| #krate::__private::equations_from_source(Self::SOURCE))
                 }
 
-                fn parameter_values(&self) -> ::std::vec::Vec<f64> {
-                    ::std::vec![#(#values),*]
+                fn parameter_values(&self) -> Self::Parameters {
+                    [#(#values),*]
                 }
 
                 #[inline]
@@ -496,7 +500,7 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
                 fn mass_determinant(&self, #q_det: &Self::Config) -> f64 #det_body
 
                 #[inline]
-                fn forces(&self, #q_forces: &Self::Config, #nu_forces: &Self::Velocity) -> Self::Velocity #forces_body
+                fn rhs(&self, #q_rhs: &Self::Config, #nu_rhs: &Self::Velocity) -> Self::Velocity #rhs_body
 
                 #[inline]
                 fn acceleration(&self, #q_acc: &Self::Config, #nu_acc: &Self::Velocity) -> Self::Velocity #acc_body
@@ -507,10 +511,164 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
                 #[inline]
                 fn energy(&self, #q_energy: &Self::Config, #nu_energy: &Self::Velocity) -> f64 #energy_body
 
+                #[inline]
+                fn state_derivative(&self, state: &[f64], out: &mut [f64]) #state_body
+
                 fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #validate_body
             }
         };
     }
+}
+
+/// The body of `state_derivative`: q̇ then ν̇ as one straight-line body over the flat state
+/// (so the two share their subexpressions), written into `out`.
+fn state_derivative_body(
+    eq: &Equations,
+    param: &dyn Fn(usize) -> TokenStream,
+    qdot: &[RatFunc],
+) -> TokenStream {
+    let spec = &eq.spec;
+    let n = spec.n();
+    let len = n
+        .checked_add(spec.m())
+        .expect("n + m is the length of two vectors in memory");
+    let at = |k: usize| {
+        let k = Literal::usize_unsuffixed(k);
+        quote!(state[#k])
+    };
+    let coordinate = |i: usize| at(i);
+    let pseudovelocity = |a: usize| at(n + a);
+    let b = Bindings {
+        spec,
+        parameter: param,
+        coordinate: &coordinate,
+        pseudovelocity: &pseudovelocity,
+    };
+    let outputs: Vec<RatFunc> = qdot.iter().chain(&eq.acceleration).cloned().collect();
+    let slots = (0..len).map(Literal::usize_unsuffixed);
+    let inner = body(b, &outputs, |e| quote!(#(out[#slots] = #e;)*));
+    let len = Literal::usize_unsuffixed(len);
+    quote!({
+        ::core::assert_eq!(state.len(), #len, "the state (q, ν) has {} entries", #len);
+        ::core::assert_eq!(out.len(), #len, "the output (q̇, ν̇) has {} entries", #len);
+        #inner
+    })
+}
+
+/// Rustdoc for the generated `SOURCE`: the description as a code block, an entry of the
+/// `#[model]` attribute and a field a line, rather than the one-line token dump rustdoc would
+/// show as the constant's value.
+fn source_doc(input: &DeriveInput) -> String {
+    let not_doc = |a: &&syn::Attribute| !a.path().is_ident("doc");
+    let mut text = String::new();
+    for a in input.attrs.iter().filter(not_doc) {
+        match (&a.meta, a.path().is_ident("model")) {
+            (syn::Meta::List(list), true) => {
+                text += "#[model(\n";
+                for entry in top_level_entries(list.tokens.clone()) {
+                    text += &format!("    {entry},\n");
+                }
+                text += ")]\n";
+            }
+            _ => text += &format!("{}\n", tokens_text(quote!(#a))),
+        }
+    }
+    text += &format!("struct {} {{\n", input.ident);
+    if let syn::Data::Struct(s) = &input.data {
+        for f in &s.fields {
+            let attrs: Vec<String> = f
+                .attrs
+                .iter()
+                .filter(not_doc)
+                .map(|a| tokens_text(quote!(#a)))
+                .collect();
+            let name = f
+                .ident
+                .as_ref()
+                .map(ToString::to_string)
+                .unwrap_or_default();
+            let ty = &f.ty;
+            let attrs = attrs.iter().map(|a| format!("{a} ")).collect::<String>();
+            text += &format!("    {attrs}{name}: {},\n", tokens_text(quote!(#ty)));
+        }
+    }
+    text += "}\n";
+    // A fence longer than any run of backticks in the text, so no string literal closes it.
+    let longest = text.split(|c| c != '`').map(str::len).max().unwrap_or(0);
+    let fence = "`".repeat(longest.max(2) + 1);
+    let mut doc = String::from(
+        " The description the derivation reads (the struct's `#[model]` and `#[param]` \
+         attributes, without doc comments); [`equations`](Self::equations) derives it again at \
+         run time.\n\n",
+    );
+    doc += &format!(" {fence}text\n");
+    for line in text.lines() {
+        doc += &format!(" {line}\n");
+    }
+    doc += &format!(" {fence}\n");
+    doc
+}
+
+/// The comma-separated entries of an attribute's arguments, each as tokens printed.
+fn top_level_entries(tokens: TokenStream) -> Vec<String> {
+    let mut entries = Vec::new();
+    let mut current = TokenStream::new();
+    for t in tokens {
+        match &t {
+            proc_macro2::TokenTree::Punct(p) if p.as_char() == ',' => {
+                entries.push(std::mem::take(&mut current));
+            }
+            _ => current.extend(std::iter::once(t)),
+        }
+    }
+    if !current.is_empty() {
+        entries.push(current);
+    }
+    entries.into_iter().map(tokens_text).collect()
+}
+
+/// Tokens as a person writes the description: no space inside brackets, before a comma or
+/// around `*`, `/`, `^`, `:`; a call or attribute glued to its arguments; unary minus glued
+/// to its operand. Ours rather than the compiler's printer, whose spacing differs between
+/// proc-macro and fallback tokens (and between compiler versions).
+fn tokens_text(tokens: TokenStream) -> String {
+    use proc_macro2::{Delimiter, Spacing, TokenTree};
+    let tight = |t: &TokenTree| matches!(t, TokenTree::Punct(p) if "*/^:".contains(p.as_char()));
+    let mut out = String::new();
+    let mut prev: Option<TokenTree> = None;
+    let mut unary = false;
+    for t in tokens {
+        if let Some(a) = &prev {
+            let glued = unary
+                || tight(a)
+                || tight(&t)
+                || matches!(&t, TokenTree::Punct(p) if p.as_char() == ',')
+                || matches!(a, TokenTree::Punct(p) if p.as_char() == '#' || p.spacing() == Spacing::Joint)
+                || matches!((a, &t), (TokenTree::Ident(_), TokenTree::Group(g))
+                    if g.delimiter() != Delimiter::Brace);
+            if !glued {
+                out.push(' ');
+            }
+        }
+        unary = matches!(&t, TokenTree::Punct(p) if "-+".contains(p.as_char()))
+            && matches!(prev, None | Some(TokenTree::Punct(_)));
+        match &t {
+            TokenTree::Group(g) => {
+                let (open, close) = match g.delimiter() {
+                    Delimiter::Parenthesis => ("(", ")"),
+                    Delimiter::Bracket => ("[", "]"),
+                    Delimiter::Brace => ("{ ", " }"),
+                    Delimiter::None => ("", ""),
+                };
+                out += open;
+                out += &tokens_text(g.stream());
+                out += close;
+            }
+            other => out += &other.to_string(),
+        }
+        prev = Some(t);
+    }
+    out
 }
 
 /// The model's description as the generated code embeds it (`SOURCE`, and the run-time
@@ -577,6 +735,33 @@ fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
         );
     }
     doc += "\n";
+    let state: Vec<String> = spec
+        .coordinates
+        .iter()
+        .chain(&spec.pseudovelocities)
+        .map(|&i| spec.symbols.get(i).unicode.clone())
+        .collect();
+    doc += &format!(
+        " - the flat state y of `state_derivative` ({}): ({})\n",
+        state.len(),
+        state.join(", ")
+    );
+    doc += &format!(
+        " - kinetic energy T = {}\n",
+        printer.print(&spec.kinetic_energy, Format::Unicode)
+    );
+    if !spec.potential_energy.is_zero() {
+        doc += &format!(
+            " - potential energy U = {}\n",
+            printer.print(&spec.potential_energy, Format::Unicode)
+        );
+    }
+    if !spec.dissipation.is_zero() {
+        doc += &format!(
+            " - Rayleigh function Φ = {}\n",
+            printer.print(&spec.dissipation, Format::Unicode)
+        );
+    }
     if !spec.normalization.is_one() {
         doc += &format!(
             " - the equations are divided by {}\n",
@@ -758,16 +943,18 @@ pub fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
                 type Config = #na::SVector<f64, #nn>;
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
+                type Parameters = [f64; 0];
                 fn config(_: &[f64]) -> Self::Config #stub
                 fn velocity(_: &[f64]) -> Self::Velocity #stub
                 fn equations() -> &'static #krate::Equations #stub
-                fn parameter_values(&self) -> ::std::vec::Vec<f64> #stub
+                fn parameter_values(&self) -> Self::Parameters #stub
                 fn mass_matrix(&self, _: &Self::Config) -> Self::Mass #stub
                 fn mass_determinant(&self, _: &Self::Config) -> f64 #stub
-                fn forces(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Velocity #stub
+                fn rhs(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Velocity #stub
                 fn acceleration(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Velocity #stub
                 fn kinematics(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Config #stub
                 fn energy(&self, _: &Self::Config, _: &Self::Velocity) -> f64 #stub
+                fn state_derivative(&self, _: &[f64], _: &mut [f64]) #stub
                 fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #stub
             }
         };

@@ -25,12 +25,12 @@ fn main() {
     let eqs = Disk::equations();
     assert_eq!(eqs.mass_matrix.nrows(), 1);
     let d = Disk { m: 2.0, inertia: 0.5, R: 0.5 };
-    assert_eq!(d.parameter_values(), vec![2.0, 0.5, 0.5]);
+    assert_eq!(d.parameter_values(), [2.0, 0.5, 0.5]);
     let q = SVector::from([0.0, 0.0]);
     let nu = SVector::from([3.0]);
     let a = d.mass_matrix(&q);
     assert!((a[(0, 0)] - 4.0).abs() < 1e-12); // m + J/R²
-    assert!(d.forces(&q, &nu)[0].abs() < 1e-12);
+    assert!(d.rhs(&q, &nu)[0].abs() < 1e-12);
     assert!(d.acceleration(&q, &nu)[0].abs() < 1e-12);
     let qdot = d.kinematics(&q, &nu);
     assert!((qdot[0] - 3.0).abs() < 1e-12 && (qdot[1] - 6.0).abs() < 1e-12);
