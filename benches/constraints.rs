@@ -3,7 +3,7 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
-use omni::core::mechanics::constraints::analyze;
+use omni_core::mechanics::constraints::analyze;
 
 #[path = "../tests/fixtures/trailers.rs"]
 mod trailers;

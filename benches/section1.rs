@@ -50,7 +50,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| omni::core::syntax::equations_from_source(black_box(source)).expect("derives"))
     });
     c.bench_function("section1/lagrange oracle (spec → A, F)", |b| {
-        b.iter(|| omni::core::mechanics::lagrange::mass_matrix_and_rhs(black_box(&parsed.spec)))
+        b.iter(|| omni_core::mechanics::lagrange::mass_matrix_and_rhs(black_box(&parsed.spec)))
     });
 
     let v = OmniVehicle {

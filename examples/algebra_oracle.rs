@@ -25,10 +25,10 @@
 //! forms of the arguments], "micros": 12}` or `{"ok": false, "error": "..."}`. `micros` times the operation alone, not
 //! the parsing or printing.
 
-use omni::core::algebra::univariate::resultant;
 use omni::core::algebra::{
     gcd, parse_str, Format, Matrix, Printer, RatFunc, Scope, Sign, SymbolKind, Symbols,
 };
+use omni_core::algebra::univariate::resultant;
 use serde_json::{json, Value};
 use std::io::{BufRead, Write};
 use std::time::Instant;

@@ -1,10 +1,10 @@
 //! The `omni` command line: `omni models`, `omni derive MODEL [--model NAME] [--format ...]`.
 
-use crate::core::algebra::limits::{MAX_LITERAL_DIGITS, MAX_NESTING, MAX_SOURCE_BYTES};
-use crate::core::algebra::Format;
 use crate::models;
 use crate::report;
 use crate::Equations;
+use omni_core::algebra::limits::{MAX_LITERAL_DIGITS, MAX_NESTING, MAX_SOURCE_BYTES};
+use omni_core::algebra::Format;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -168,14 +168,14 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
     let file = syn::parse_file(&source).map_err(|e| CliError::Description {
         rendered: render_syn_error(model, &source, &e),
     })?;
-    let found = crate::core::syntax::find_models(&file);
+    let found = omni_core::syntax::find_models(&file);
     let found: Vec<_> = match select {
         None => found,
         Some(sel) => found
             .into_iter()
             .filter(|d| {
                 d.ident == sel
-                    || crate::core::syntax::parse_model(d)
+                    || omni_core::syntax::parse_model(d)
                         .map(|p| p.spec.name == sel)
                         .unwrap_or(false)
             })
@@ -196,7 +196,7 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
     let mut out = Vec::new();
     let mut errors = String::new();
     for d in &found {
-        match crate::core::syntax::parse_and_derive(d) {
+        match omni_core::syntax::parse_and_derive(d) {
             Ok((_, eq)) => out.push(eq),
             Err(e) => errors.push_str(&render_syn_error(model, &source, &e)),
         }
@@ -367,7 +367,7 @@ fn per_model<T, E: std::fmt::Display>(
 }
 
 /// `--collect NAME` must name a symbol of the result (a parameter, input or new unknown).
-fn known_symbol(symbols: &crate::core::algebra::Symbols, name: Option<&str>) -> Result<(), String> {
+fn known_symbol(symbols: &omni_core::algebra::Symbols, name: Option<&str>) -> Result<(), String> {
     match name {
         Some(n) if symbols.index(n).is_none() => Err(format!(
             "`--collect {n}`: `{n}` is not a symbol of the model or of the point"
@@ -390,7 +390,7 @@ pub fn linearize_command(
         select,
         format,
         |eq| {
-            let lin = crate::core::analysis::linearize(eq, at).map_err(|e| e.to_string())?;
+            let lin = omni_core::analysis::linearize(eq, at).map_err(|e| e.to_string())?;
             known_symbol(&lin.symbols, collect)?;
             Ok::<_, String>(lin)
         },
@@ -417,7 +417,7 @@ pub fn steady_command(
         select,
         format,
         |eq| {
-            let st = crate::core::analysis::steady::steady(eq, unknowns, given)
+            let st = omni_core::analysis::steady::steady(eq, unknowns, given)
                 .map_err(|e| e.to_string())?;
             known_symbol(&st.symbols, collect)?;
             Ok::<_, String>(st)

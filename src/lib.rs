@@ -37,6 +37,7 @@
 extern crate self as omni;
 
 pub mod cli;
+pub mod core;
 pub mod models;
 pub mod numeric_error;
 pub mod report;
@@ -46,7 +47,6 @@ pub use numeric_error::{
     NumericError, ParamError, SignAssumption, Singularity, StateBuffer, StatePart,
     SINGULARITY_TOLERANCE,
 };
-pub use omni_core as core;
 pub use omni_core::mechanics::Equations;
 pub use omni_derive::NonholonomicModel;
 pub use state::StateVector;

@@ -11,10 +11,10 @@ pub mod latex;
 pub mod stability;
 pub mod text;
 
-use crate::core::algebra::Format;
-use crate::core::analysis::steady::SteadyMotions;
-use crate::core::analysis::Linearization;
 use crate::Equations;
+use omni_core::algebra::Format;
+use omni_core::analysis::steady::SteadyMotions;
+use omni_core::analysis::Linearization;
 use serde_json::{json, Value};
 
 pub use document::Document;

@@ -1,12 +1,12 @@
 //! Tests of the exact algebra: ring laws, normal forms, derivatives, GCD, printing and parsing,
 //! matrices and sign proofs.
 
-use omni::core::algebra::parse::sqrt_rational;
-use omni::core::algebra::sign::{provably_nonpositive, provably_positive};
 use omni::core::algebra::{
     div_exact, divide, gcd, lcm, parse_str, q, Format, Matrix, Monomial, Poly, Printer, RatFunc,
     Role, Scope, Sign, SymbolKind, Symbols, Var, Q,
 };
+use omni_core::algebra::parse::sqrt_rational;
+use omni_core::algebra::sign::{provably_nonpositive, provably_positive};
 use proptest::prelude::*;
 
 // ---------------------------------------------------------------------------------------------

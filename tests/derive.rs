@@ -41,9 +41,9 @@ fn redact(
 #[test]
 fn expansion_of_the_omniwheel_model() {
     let input: syn::DeriveInput = syn::parse_str(OmniVehicle::SOURCE).expect("source parses");
-    let tokens = omni::core::codegen::expand(&input);
+    let tokens = omni_core::codegen::expand(&input);
     // The embedded source is long and already covered by the model file; elide it.
-    let embedded = omni::core::codegen::embedded_source(&input);
+    let embedded = omni_core::codegen::embedded_source(&input);
     let mut count = 0;
     let tokens = redact(tokens, &embedded, &mut count);
     assert_eq!(count, 1, "SOURCE, which equations() reads");
@@ -126,7 +126,7 @@ fn expanded_source() -> String {
     };
     for source in EXPANDED_MODELS {
         let input: syn::DeriveInput = syn::parse_str(source).expect("source parses");
-        let tokens = omni::core::codegen::expand(&input);
+        let tokens = omni_core::codegen::expand(&input);
         let mut plain = input.clone();
         plain
             .attrs
@@ -236,8 +236,8 @@ fn the_committed_expansion_runs() {
 #[test]
 fn expansion_is_deterministic() {
     let input: syn::DeriveInput = syn::parse_str(OmniVehicle::SOURCE).expect("source parses");
-    let a = omni::core::codegen::expand(&input).to_string();
-    let b = omni::core::codegen::expand(&input).to_string();
+    let a = omni_core::codegen::expand(&input).to_string();
+    let b = omni_core::codegen::expand(&input).to_string();
     assert_eq!(a, b);
 }
 

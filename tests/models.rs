@@ -5,9 +5,9 @@ use crate::common::formula;
 use crate::numeric::check_generated;
 use crate::sleigh_fixture::Sleigh;
 use omni::core::algebra::RatFunc;
-use omni::core::mechanics::{lagrange, IntegralKind};
 use omni::models::OmniVehicle;
 use omni::{Equations, NonholonomicModel};
+use omni_core::mechanics::{lagrange, IntegralKind};
 
 /// A vertical disk rolling on a plane: two pseudovelocities, two nonholonomic constraints.
 #[derive(NonholonomicModel)]

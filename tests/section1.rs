@@ -5,9 +5,9 @@
 use crate::common::{formula, matrix, part, snapshot};
 use omni::core::algebra::Sign;
 use omni::core::algebra::{Format, Matrix, Printer, RatFunc};
-use omni::core::mechanics::{lagrange, IntegralKind, SpecBuilder};
 use omni::models::OmniVehicle;
 use omni::{Equations, NonholonomicModel};
+use omni_core::mechanics::{lagrange, IntegralKind, SpecBuilder};
 
 fn eq() -> &'static Equations {
     OmniVehicle::equations()

@@ -3,9 +3,9 @@
 
 use crate::common::{formula, snapshot};
 use omni::core::algebra::{Format, RatFunc};
-use omni::core::mechanics::{lagrange, IntegralKind};
 use omni::models::{OmniVehicle, OmniVehicleFriction};
 use omni::{Equations, NonholonomicModel};
+use omni_core::mechanics::{lagrange, IntegralKind};
 
 fn eq() -> &'static Equations {
     OmniVehicleFriction::equations()

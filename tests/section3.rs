@@ -3,14 +3,14 @@
 //! u = MR²bc⁻²UΞ; eq. (6) is compared with the derivation as printed.
 
 use crate::common::{formula, snapshot};
-use omni::core::algebra::sign::provably_positive;
 use omni::core::algebra::{Format, Printer, RatFunc, Sign, Q};
 use omni::core::analysis::steady::{steady, Family, Opening, SteadyMotions};
 use omni::core::analysis::AnalysisError;
-use omni::core::mechanics::{derive, lagrange, SpecBuilder};
 use omni::models::{OmniVehicle, OmniVehicleControlled};
 use omni::report::document::Shown;
 use omni::{Equations, NonholonomicModel};
+use omni_core::algebra::sign::provably_positive;
+use omni_core::mechanics::{derive, lagrange, SpecBuilder};
 
 pub fn eq() -> &'static Equations {
     OmniVehicleControlled::equations()
@@ -435,8 +435,8 @@ fn wheel_inertia_bound_on_the_section_sigma_zero() {
     // to Eq. (7) is less than 0.15." Eq. (7) has roots where f < 0. On σ = 0, f = aρ⁴ + bρ² + c
     // with a = 4λ⁴ > 0 and c > 0, so f < 0 for some ρ iff b < 0 and b² − 4ac > 0. In L = λ²
     // (J = λ²MR²): b² − 4ac = (4L² − 12L + 1)(2L + 1)², so the bound is L* = 3/2 − √2.
-    use omni::core::algebra::univariate::UPoly;
     use omni::core::algebra::{Poly, Role};
+    use omni_core::algebra::univariate::UPoly;
     let st = families("u3 = -rho*u1, u1 = 0, sigma = 0");
     let lin = st.linearize(eq(), &st.families[1]).expect("steady");
     let omega = st.symbols.var_named("omega").expect("omega");
@@ -572,8 +572,8 @@ fn wheel_inertia_bound_for_every_rho_and_sigma() {
     // edge. On t = 0 f < 0 somewhere iff L < 3/2 − √2 (previous test); on s = 0 iff
     // 16L² + 10L − 2 < 0 and −128L³ − 156L² − 40L + 4 > 0, a smaller bound (≈ 0.0760). So the
     // largest L with a solution of eq. (7) is 3/2 − √2 ≈ 0.0858 < 0.15, as printed.
-    use omni::core::algebra::univariate::UPoly;
     use omni::core::algebra::{Monomial, Poly, Symbols};
+    use omni_core::algebra::univariate::UPoly;
     let st = families("u3 = -rho*u1, u1 = 0");
     let lin = st.linearize(eq(), &st.families[1]).expect("steady");
     let sym = |n: &str| st.symbols.var_named(n).expect("symbol");

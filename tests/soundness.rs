@@ -15,9 +15,9 @@
 
 use crate::common::{formula, run};
 use num_bigint::BigInt;
-use omni::core::algebra::sign::{provably_nonpositive, provably_positive};
 use omni::core::algebra::{Monomial, Poly, RatFunc, Sign, SymbolKind, Symbols, Var, Q};
-use omni::core::analysis::{
+use omni_core::algebra::sign::{provably_nonpositive, provably_positive};
+use omni_core::analysis::{
     conditions_at_infinity, implied_by, limit_at_infinity, without_implied,
     without_positive_factors, Limit,
 };

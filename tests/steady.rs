@@ -8,10 +8,10 @@
 //! check reached, are counted; their shares must stay below measured ceilings.
 
 use crate::common::run;
-use omni::core::algebra::univariate::resultant;
 use omni::core::algebra::{div_exact, Monomial, Poly, RatFunc, Sign, SymbolKind, Symbols, Var, Q};
-use omni::core::analysis::steady::{solve_system, Branch};
 use omni::core::analysis::AnalysisError;
+use omni_core::algebra::univariate::resultant;
+use omni_core::analysis::steady::{solve_system, Branch};
 use proptest::prelude::*;
 use std::cell::Cell;
 

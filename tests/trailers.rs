@@ -2,9 +2,9 @@
 //! of a 20-coordinate chain, certified at a point mod p, and what proves the other models'.
 
 use crate::trailers_fixture::source;
-use omni::core::mechanics::constraints::{self, ClosureProof};
 use omni::core::mechanics::ModelSpec;
 use omni::NonholonomicModel;
+use omni_core::mechanics::constraints::{self, ClosureProof};
 
 fn spec(trailers: usize) -> ModelSpec {
     let input: syn::DeriveInput = syn::parse_str(&source(trailers)).expect("the model parses");

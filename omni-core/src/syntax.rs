@@ -28,7 +28,14 @@
 //! keeps the names its callers use.
 
 pub use crate::front::{
-    crate_path, dimensions, equations_from_source, find_models, parse_and_derive, parse_model, Key,
-    ParsedModel, COMBINE, CONSTRAINT_MATRIX, COORDINATES, CRATE, DEFINE, DISSIPATION, FORCES,
-    KINEMATICS, KINETIC_ENERGY, NAME, NORMALIZE, POTENTIAL_ENERGY, PSEUDOVELOCITIES, TIME_SCALE,
+    equations_from_source, Key, COMBINE, CONSTRAINT_MATRIX, COORDINATES, CRATE, DEFINE,
+    DISSIPATION, FORCES, KINEMATICS, KINETIC_ENERGY, NAME, NORMALIZE, POTENTIAL_ENERGY,
+    PSEUDOVELOCITIES, TIME_SCALE,
+};
+
+// The derive's and the command line's entry points, on syn's types: reachable, not documented
+// as omni's interface.
+#[doc(hidden)]
+pub use crate::front::{
+    crate_path, dimensions, find_models, parse_and_derive, parse_model, ParsedModel,
 };

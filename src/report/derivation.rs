@@ -3,13 +3,13 @@
 //! order.
 
 use super::document::{Document, Fact, Item, Label, Layout, Section, Shown};
-use crate::core::algebra::{Format, Sign, SymbolKind};
-use crate::core::mechanics::{IntegralKind, ModelSpec};
 use crate::Equations;
+use omni_core::algebra::{Format, Sign, SymbolKind};
+use omni_core::mechanics::{IntegralKind, ModelSpec};
 
 /// Subscript digits: 12 → ₁₂.
 pub(crate) fn subscript(k: usize) -> String {
-    crate::core::algebra::var::subscript_digits(&k.to_string())
+    omni_core::algebra::var::subscript_digits(&k.to_string())
 }
 
 /// The label of symbol `i` of the model's table.
@@ -123,7 +123,7 @@ fn description(eq: &Equations) -> Vec<Section> {
     out.push(combos);
     let mut defs = Section::new("definitions", Some(Label::plain("where")), Layout::Object);
     for (n, v) in &spec.definitions {
-        let (du, dl) = crate::core::algebra::var::default_display(n);
+        let (du, dl) = omni_core::algebra::var::default_display(n);
         defs.expr(n.clone(), Label::new(du, dl), v);
     }
     out.push(defs);
@@ -206,7 +206,7 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
     let mut l = Section::new("lagrangian", None, Layout::Inline);
     l.expr("lagrangian", Label::new("L*", "L^*"), &eq.lagrangian);
     out.push(l);
-    let matrix = |key: &str, label: Label, mm: &crate::core::algebra::Matrix| {
+    let matrix = |key: &str, label: Label, mm: &omni_core::algebra::Matrix| {
         let mut s = Section::new(key, None, Layout::Inline);
         s.items.push(Item::Matrix {
             key: key.into(),
@@ -221,7 +221,7 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
         &eq.mass_matrix,
     ));
     let indexed_list =
-        |key: &str, heading: Label, name: (&str, &str), v: &[crate::core::algebra::RatFunc]| {
+        |key: &str, heading: Label, name: (&str, &str), v: &[omni_core::algebra::RatFunc]| {
             let items = v
                 .iter()
                 .enumerate()
@@ -416,8 +416,8 @@ fn integrals(eq: &Equations) -> Vec<Section> {
 }
 
 /// The measure ∏|ν_k|^a_k dν₁∧…∧dν_m, written out: `|ν₃|^(−1) · dν₁∧dν₂∧dν₃`.
-fn measure(spec: &ModelSpec, a: &[crate::core::algebra::RatFunc]) -> Label {
-    let p = crate::core::algebra::Printer::new(&spec.symbols);
+fn measure(spec: &ModelSpec, a: &[omni_core::algebra::RatFunc]) -> Label {
+    let p = omni_core::algebra::Printer::new(&spec.symbols);
     let nus: Vec<Label> = spec
         .pseudovelocities
         .iter()
@@ -469,7 +469,7 @@ fn form_letter(spec: &ModelSpec) -> (&'static str, &'static str) {
 }
 
 /// A Pfaffian form Σ f_i dq_i.
-fn pfaffian(spec: &ModelSpec, f: &[crate::core::algebra::RatFunc]) -> Shown {
+fn pfaffian(spec: &ModelSpec, f: &[omni_core::algebra::RatFunc]) -> Shown {
     Shown::Combination(
         f.iter()
             .enumerate()
@@ -522,7 +522,7 @@ fn constraints(eq: &Equations) -> Section {
         layout: Layout::List,
         items: forms,
     }));
-    let p = crate::core::algebra::Printer::new(&spec.symbols);
+    let p = omni_core::algebra::Printer::new(&spec.symbols);
     let integrable = c
         .integrable
         .iter()

@@ -3,7 +3,7 @@
 //! status, facts), independent of how it is shown. The renderers (`text`, `json`, `latex`)
 //! walk this one form; a new result type only builds a document.
 
-use crate::core::algebra::{Format, Poly, Printer, RatFunc, Symbols, Var};
+use omni_core::algebra::{Format, Poly, Printer, RatFunc, Symbols, Var};
 
 /// A name as people read it: the Unicode and the LaTeX spelling.
 #[derive(Clone, Debug, PartialEq, Eq)]

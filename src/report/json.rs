@@ -2,7 +2,7 @@
 //! Every key is documented in `docs/json.md`.
 
 use super::document::{Condition, Document, Fact, Item, Layout, Section};
-use crate::core::algebra::{Format, Printer};
+use omni_core::algebra::{Format, Printer};
 use serde_json::{Map, Value};
 
 const F: Format = Format::Ascii;

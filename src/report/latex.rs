@@ -2,7 +2,7 @@
 //! for a section of groups such as the families of steady motions), headings as comments.
 
 use super::document::{Document, Fact, Item, Section};
-use crate::core::algebra::{Format, Printer};
+use omni_core::algebra::{Format, Printer};
 use std::fmt::Write;
 
 const F: Format = Format::Latex;

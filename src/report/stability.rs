@@ -3,10 +3,10 @@
 
 use super::derivation::subscript;
 use super::document::{Document, Fact, Item, Label, Layout, Relation, Section, Shown, Status};
-use crate::core::algebra::{Format, Printer, RatFunc, Symbols, Var};
-use crate::core::analysis::steady::{Opening, SteadyMotions};
-use crate::core::analysis::Linearization;
 use crate::Equations;
+use omni_core::algebra::{Format, Printer, RatFunc, Symbols, Var};
+use omni_core::analysis::steady::{Opening, SteadyMotions};
+use omni_core::analysis::Linearization;
 
 fn var_label(symbols: &Symbols, v: Var) -> Label {
     let p = Printer::new(symbols);
@@ -163,7 +163,7 @@ fn assignments(
     s
 }
 
-fn curve(st: &SteadyMotions, c: &crate::core::analysis::steady::Curve) -> Section {
+fn curve(st: &SteadyMotions, c: &omni_core::analysis::steady::Curve) -> Section {
     let sy = &st.symbols;
     let (inp, par) = (var_label(sy, c.input), var_label(sy, c.parameter));
     let mut s = Section::new(

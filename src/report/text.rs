@@ -1,7 +1,7 @@
 //! The Unicode review text of a report document (what people read and snapshots hold).
 
 use super::document::{Document, Fact, Item, Section};
-use crate::core::algebra::{Format, Printer};
+use omni_core::algebra::{Format, Printer};
 use std::fmt::Write;
 
 const F: Format = Format::Unicode;

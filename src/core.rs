@@ -1,0 +1,67 @@
+//! The exact layer under the derive, as a user reaches it: the algebra (exact polynomials,
+//! rational functions and matrices over ℚ, their printer and parser), the mechanics (a model's
+//! specification, its builder, the derivation and its result [`mechanics::Equations`]), the
+//! analyses of steady motions ([`analysis::linearize`], [`analysis::steady::steady`]) and the
+//! description language ([`syntax`]).
+//!
+//! Everything here is exact: `BigRational` coefficients, checked machine integers, typed
+//! errors. The building blocks behind these items (elimination, sign proofs, the front end,
+//! the code generator) are omni-core's internals and not part of omni's interface.
+//!
+//! ```
+//! use omni::core::algebra::{Format, Printer};
+//! use omni::core::mechanics::{derive, SpecBuilder};
+//! use omni::core::algebra::Sign;
+//!
+//! // A particle on a line, described without the derive.
+//! let spec = SpecBuilder::new("particle")
+//!     .parameter("m", Sign::Positive)
+//!     .coordinates(&["x"])
+//!     .pseudovelocities(&["v"])
+//!     .kinematics("x", "v")
+//!     .kinetic_energy("m*dot(x)^2/2")
+//!     .build()
+//!     .expect("valid");
+//! let eq = derive(&spec).expect("derives");
+//! let p = Printer::new(&eq.spec.symbols);
+//! assert_eq!(p.print(&eq.mass_matrix[(0, 0)], Format::Ascii), "m");
+//! ```
+
+/// Exact algebra over ℚ: polynomials, rational functions, matrices, symbols, the printer and
+/// the ASCII parser.
+pub mod algebra {
+    // The functions of the gcd module, not the module (a path to `gcd` would bring both).
+    pub use omni_core::algebra::gcd::{div_exact, divide, gcd, lcm};
+    pub use omni_core::algebra::limits;
+    pub use omni_core::algebra::{
+        parse_str, q, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, Scope, Sign, Symbol,
+        SymbolKind, Symbols, Var, Q,
+    };
+}
+
+/// A model's specification, its builder, and the derivation of its exact equations.
+pub mod mechanics {
+    pub use omni_core::mechanics::{
+        derive, ConstraintStructure, DeriveError, Equations, ExprPlace, FirstIntegral,
+        IntegrableCombination, IntegralKind, InvariantMeasure, ModelSpec, Parameter, SpecBuilder,
+        SpecError,
+    };
+}
+
+/// Linearization at a steady motion, the Hurwitz and Liénard–Chipart conditions, limits, and
+/// the steady motions in families.
+pub mod analysis {
+    pub use omni_core::analysis::{
+        conditions_at_infinity, hurwitz_determinants, limit_at_infinity, linearize,
+        without_positive_factors, AnalysisError, InputError, Limit, Linearization,
+    };
+
+    /// The steady motions: the exact solution of F(ν) = 0 in families, with their stability.
+    pub mod steady {
+        pub use omni_core::analysis::steady::{
+            steady, Branch, Curve, Family, Fold, Opening, SteadyMotions,
+        };
+    }
+}
+
+pub use omni_core::syntax;
