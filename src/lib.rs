@@ -32,10 +32,19 @@
 //! ```
 //!
 //! The description language is documented in [`core::syntax`].
+//!
+//! # Features
+//!
+//! - `cli` (default): the `omni` command line and `omni::cli` (clap), with `json`.
+//! - `json` (default, through `cli`): the JSON renderer of [`report`] (serde_json).
+//!
+//! A library user who needs neither depends on `omni` with `default-features = false`; the
+//! derive, the generated code, [`core`] and the text and LaTeX reports stay.
 #![warn(missing_docs)]
 
 extern crate self as omni;
 
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod core;
 pub mod models;

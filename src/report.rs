@@ -1,11 +1,13 @@
 //! Reports of omni's results. Each result (a derivation, a linearization, the steady motions)
 //! becomes one typed [`document::Document`]: sections, named formulas, matrices, conditions
-//! with their status, facts. Three small renderers walk it: [`text`] (Unicode, for review and
-//! snapshots), [`json`] (expressions in the ASCII form; every key in `docs/json.md`) and
-//! [`latex`]. A new result type builds a document and gets all three.
+//! with their status, facts. Three small renderers walk it: [`text`](mod@text) (Unicode, for
+//! review and snapshots), `json` (expressions in the ASCII form; every key in `docs/json.md`;
+//! with the `json` feature, a default one, since it needs serde_json) and
+//! [`latex`](mod@latex). A new result type builds a document and gets all three.
 
 pub mod derivation;
 pub mod document;
+#[cfg(feature = "json")]
 pub mod json;
 pub mod latex;
 pub mod stability;
@@ -15,6 +17,7 @@ use crate::Equations;
 use omni_core::algebra::Format;
 use omni_core::analysis::steady::SteadyMotions;
 use omni_core::analysis::Linearization;
+#[cfg(feature = "json")]
 use serde_json::{json, Value};
 
 pub use document::Document;
@@ -24,11 +27,13 @@ pub fn text(eq: &Equations) -> String {
     text::render(&derivation::document(eq))
 }
 
+#[cfg(feature = "json")]
 /// One model as a JSON object, every expression in the ASCII form.
 pub fn json_model(eq: &Equations) -> Value {
     json::render(&derivation::document(eq))
 }
 
+#[cfg(feature = "json")]
 /// Several models as `{"models": [...]}`.
 pub fn json(eqs: &[&Equations]) -> Value {
     json!({ "models": eqs.iter().map(|e| json_model(e)).collect::<Vec<_>>() })
@@ -54,6 +59,7 @@ pub fn text_linearization(
     }
 }
 
+#[cfg(feature = "json")]
 /// A linearization as JSON (see `docs/json.md`).
 pub fn json_linearization(eq: &Equations, lin: &Linearization) -> Value {
     json::render(&stability::linearization(eq, lin, None))
@@ -85,6 +91,7 @@ pub fn text_steady_in(
     }
 }
 
+#[cfg(feature = "json")]
 /// The steady motions as JSON (see `docs/json.md`).
 pub fn json_steady(eq: &Equations, st: &SteadyMotions) -> Value {
     json::render(&stability::steady(eq, st, None))
