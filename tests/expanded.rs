@@ -106,9 +106,13 @@ const _: () = {
         const COORDINATE_NAMES: &'static [&'static str] = &["x", "y", "theta", "phi"];
         const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &["v", "omega"];
         const MASS_DETERMINANT: &'static str = "1/(m^2*k^2)*(I*J + m*sqrt(2)*J + m*a^2*J + 2*m*I*r*d + m*I*r^2 + m*I*d^2 - m*sqrt(2)*J*cos(theta)^2 + 2*m^2*sqrt(2)*r*d + m^2*sqrt(2)*r^2 + m^2*sqrt(2)*d^2 + 2*m^2*a^2*r*d + m^2*a^2*r^2 + m^2*a^2*d^2 - 2*m^2*sqrt(2)*r*d*cos(theta)^2 - m^2*sqrt(2)*r^2*cos(theta)^2 - m^2*sqrt(2)*d^2*cos(theta)^2)/(2*r*d + r^2 + d^2)";
+        /// q = (x, y, θ, φ): `SVector<f64, 4>`.
         type Config = ::omni::__private::nalgebra::SVector<f64, 4>;
+        /// ν = (v, ω) (and ν̇, F): `SVector<f64, 2>`.
         type Velocity = ::omni::__private::nalgebra::SVector<f64, 2>;
+        /// A(q): `SMatrix<f64, 2, 2>`.
         type Mass = ::omni::__private::nalgebra::SMatrix<f64, 2, 2>;
+        /// (m, a, I, J, k, r, d, g, b, c, U), the fields `m`, `a`, `inertia`, `wheel`, `k`, `r`, `d`, `g`, `b`, `c`, `voltage`: `[f64; 11]`.
         type Parameters = [f64; 11];
         fn config(values: &[f64]) -> Self::Config {
             ::core::assert_eq!(values.len(), 4, "a configuration has {} coordinates", 4);

@@ -407,6 +407,7 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
     let det_body = body(bindings(), std::slice::from_ref(&det), |e| quote!(#(#e)*));
     let validate_body = validate_body(eq, bindings(), krate, fields);
     let state_body = state_derivative_body(eq, &param, &qdot);
+    let [config_doc, velocity_doc, mass_doc, parameters_doc] = type_docs(spec, fields);
     let source_doc = source_doc(input);
     let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
     let pcount = Literal::usize_unsuffixed(fields.len());
@@ -468,9 +469,13 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
                 const COORDINATE_NAMES: &'static [&'static str] = &[#(#coordinate_names),*];
                 const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &[#(#pseudovelocity_names),*];
                 const MASS_DETERMINANT: &'static str = #det_text;
+                #[doc = #config_doc]
                 type Config = #na::SVector<f64, #nn>;
+                #[doc = #velocity_doc]
                 type Velocity = #na::SVector<f64, #mm>;
+                #[doc = #mass_doc]
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
+                #[doc = #parameters_doc]
                 type Parameters = [f64; #pcount];
 
                 fn config(values: &[f64]) -> Self::Config {
@@ -553,6 +558,37 @@ fn state_derivative_body(
         ::core::assert_eq!(out.len(), #len, "the output (q̇, ν̇) has {} entries", #len);
         #inner
     })
+}
+
+/// Rustdoc for the generated associated types, which rustdoc would show as nalgebra's
+/// expanded `Matrix<f64, Const<n>, …>`: what the entries are, in order.
+fn type_docs(spec: &ModelSpec, fields: &[Ident]) -> [String; 4] {
+    let shown = |ids: &[u32]| {
+        ids.iter()
+            .map(|&i| spec.symbols.get(i).unicode.clone())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let symbols: Vec<u32> = spec.parameters.iter().map(|p| p.symbol).collect();
+    let names = fields
+        .iter()
+        .map(|f| format!("`{f}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let (n, m) = (spec.n(), spec.m());
+    [
+        format!(" q = ({}): `SVector<f64, {n}>`.", shown(&spec.coordinates)),
+        format!(
+            " ν = ({}) (and ν̇, F): `SVector<f64, {m}>`.",
+            shown(&spec.pseudovelocities)
+        ),
+        format!(" A(q): `SMatrix<f64, {m}, {m}>`."),
+        format!(
+            " ({}), the fields {names}: `[f64; {}]`.",
+            shown(&symbols),
+            fields.len()
+        ),
+    ]
 }
 
 /// Rustdoc for the generated `SOURCE`: the description as a code block, an entry of the
