@@ -1,5 +1,5 @@
-//! Benchmarks of §1: the whole exact derivation, and the generated `acceleration` against
-//! hand-written Rust implementations of the same equations.
+//! Benchmarks of §1: the whole exact derivation, the generated `acceleration` against
+//! hand-written Rust implementations of the same equations, and the flat `state_derivative`.
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -72,6 +72,28 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("hand nalgebra LU", |b| {
         b.iter(|| hand_lu(black_box(&v), black_box(&nu)))
+    });
+    g.finish();
+
+    // The whole vector field (q̇, ν̇): one body on the flat state, the checked one, and the two
+    // separate functions it replaces.
+    let y: Vec<f64> = q.iter().chain(nu.iter()).copied().collect();
+    let mut out = vec![0.0; OmniVehicle::STATE_DIMENSION];
+    let mut g = c.benchmark_group("state_derivative");
+    g.bench_function("flat", |b| {
+        b.iter(|| black_box(&v).state_derivative(black_box(&y), black_box(&mut out)))
+    });
+    g.bench_function("flat checked", |b| {
+        b.iter(|| black_box(&v).try_state_derivative(black_box(&y), black_box(&mut out)))
+    });
+    g.bench_function("try_acceleration", |b| {
+        b.iter(|| black_box(&v).try_acceleration(black_box(&q), black_box(&nu)))
+    });
+    g.bench_function("kinematics + acceleration", |b| {
+        b.iter(|| {
+            let (v, q, nu) = (black_box(&v), black_box(&q), black_box(&nu));
+            (v.kinematics(q, nu), v.acceleration(q, nu))
+        })
     });
     g.finish();
 }
