@@ -298,6 +298,13 @@ pub mod __private {
 
     /// Derives a model from the source the compiler saw.
     ///
+    /// This is why a binary that calls `equations()` carries syn: the run time reads SOURCE
+    /// with the one front end and expression parser the derive uses, which read tokens with
+    /// syn. Embedding the validated description instead (in omni's own syntax, or as emitted
+    /// constructors of the `ModelSpec`) would need either a second, syn-free parser kept in
+    /// agreement with the first, or code generation over every field of `ModelSpec` and the
+    /// symbol table, which are being reshaped (typed symbol handles); not done.
+    ///
     /// # Panics
     /// If the source does not derive, which cannot happen for code that compiled.
     pub fn equations_from_source(source: &str) -> crate::Equations {
