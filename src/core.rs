@@ -34,9 +34,12 @@ pub mod algebra {
     pub use omni_core::algebra::gcd::{div_exact, divide, gcd, lcm};
     pub use omni_core::algebra::limits;
     pub use omni_core::algebra::{
-        parse_str, q, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, Scope, Sign, Symbol,
-        SymbolKind, Symbols, Var, Q,
+        q, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, Sign, Symbol, SymbolKind,
+        Symbols, Var, Q,
     };
+    // The parser reads tokens and lives in omni-core's front end; users find it here, beside
+    // the printer whose ASCII form it reads back.
+    pub use omni_core::front::{parse_str, ExprError, Scope};
 }
 
 /// A model's specification, its builder, and the derivation of its exact equations.

@@ -5,7 +5,7 @@ use omni::core::algebra::{
     div_exact, divide, gcd, lcm, parse_str, q, Format, Matrix, Monomial, Poly, Printer, RatFunc,
     Role, Scope, Sign, SymbolKind, Symbols, Var, Q,
 };
-use omni_core::algebra::parse::sqrt_rational;
+use omni_core::algebra::radical::sqrt_rational;
 use omni_core::algebra::sign::{provably_nonpositive, provably_positive};
 use proptest::prelude::*;
 

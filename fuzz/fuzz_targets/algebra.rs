@@ -5,7 +5,7 @@
 
 use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
-use omni_core::algebra::parse::sqrt_rational;
+use omni_core::algebra::radical::sqrt_rational;
 use omni_core::algebra::{div_exact, divide, gcd, Poly, RatFunc, Role, Var, Q};
 
 /// An expression tree over three plain symbols, a nonzero one, cos/sin of a coordinate and

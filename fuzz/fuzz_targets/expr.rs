@@ -3,7 +3,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use omni_core::algebra::{parse_str, Format, Printer, Scope, Sign, SymbolKind, Symbols};
+use omni_core::algebra::{Format, Printer, Sign, SymbolKind, Symbols};
+use omni_core::front::{parse_str, Scope};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {

@@ -1,11 +1,11 @@
 //! Exact algebra: rational coefficients, sparse (Laurent) polynomials with trigonometric and
-//! algebraic atoms in normal form, canonical rational functions, matrices, printing and parsing.
+//! algebraic atoms in normal form, canonical rational functions, matrices and printing. (The
+//! parser of the ASCII form reads tokens, so it lives in the front end: `front::expr`.)
 
 pub mod gcd;
 pub mod limits;
 pub mod matrix;
 pub mod modp;
-pub mod parse;
 pub mod poly;
 pub mod print;
 pub mod radical;
@@ -17,7 +17,6 @@ pub mod var;
 
 pub use gcd::{div_exact, divide, gcd, lcm};
 pub use matrix::Matrix;
-pub use parse::{parse_expr, parse_str, Scope};
 pub use poly::{q, Monomial, Poly, Q};
 pub use print::{Format, Printer};
 pub use ratfunc::RatFunc;

@@ -2,9 +2,8 @@
 //! polynomial det(μA − B) by fraction-free elimination, zero roots from manifolds of
 //! equilibria factored out, and the Hurwitz determinants of what remains.
 
-use crate::algebra::{
-    parse_str, Format, Matrix, Poly, Printer, RatFunc, Scope, Sign, SymbolKind, Symbols, Var,
-};
+use crate::algebra::{Format, Matrix, Poly, Printer, RatFunc, Sign, SymbolKind, Symbols, Var};
+use crate::front::{parse_str, Scope};
 use crate::mechanics::Equations;
 use std::fmt;
 

@@ -22,6 +22,7 @@
 
 mod ast;
 mod builder;
+pub mod expr;
 mod files;
 mod items;
 mod lower;
@@ -34,6 +35,7 @@ pub use ast::{
     KINETIC_ENERGY, NAME, NORMALIZE, POTENTIAL_ENERGY, PSEUDOVELOCITIES, TIME_SCALE,
 };
 pub use builder::{SpecBuilder, SpecError};
+pub use expr::{parse_expr, parse_str, ExprError, Scope};
 pub use files::find_models;
 pub use lower::ExprPlace;
 

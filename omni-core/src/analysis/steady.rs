@@ -31,9 +31,9 @@
 use super::{linearize_point, AnalysisError, Linearization};
 use crate::algebra::sign::{provably_nonpositive, provably_positive};
 use crate::algebra::{
-    div_exact, gcd, parse_str, Format, Monomial, Poly, Printer, RatFunc, Role, Scope, Sign,
-    SymbolKind, Symbols, Var,
+    div_exact, gcd, Format, Monomial, Poly, Printer, RatFunc, Role, Sign, SymbolKind, Symbols, Var,
 };
+use crate::front::{parse_str, Scope};
 use crate::mechanics::Equations;
 
 /// How many branch steps the solver takes before it reports the system as beyond it.

@@ -4,9 +4,10 @@
 //! their messages reported on the attribute that introduced it.
 
 use super::ast::{Expr, Key};
+use super::expr::{parse_expr, Scope};
 use super::validate::{self, key_span, Valid};
 use super::Ctxt;
-use crate::algebra::{parse_expr, Matrix, RatFunc, Scope, Sign, SymbolKind, Symbols, Var};
+use crate::algebra::{Matrix, RatFunc, Sign, SymbolKind, Symbols, Var};
 use crate::mechanics::{ModelSpec, Parameter};
 use syn::parse::{ParseStream, Parser};
 

@@ -515,8 +515,9 @@ mod tests {
 
     #[test]
     fn pullback_coefficients_are_the_symbolic_brackets_at_the_point() {
-        let input: syn::DeriveInput = syn::parse_str(TRAILERS).expect("parses");
-        let spec = crate::syntax::parse_model(&input).expect("valid").spec;
+        let spec = crate::syntax::equations_from_source(TRAILERS)
+            .expect("derives")
+            .spec;
         let fields: Vec<Vec<RatFunc>> = (0..spec.m()).map(|a| spec.map.column(a)).collect();
         let (salt, order) = (3, 4);
         let a = [5u64, 7];

@@ -17,15 +17,17 @@
 //! Every input is bounded (see `limits.rs`): nesting depth, literal length, exponents, and the
 //! size of every intermediate result, checked before the work it would take is done.
 
-use super::limits::{
+use crate::algebra::limits::{
     MAX_COEFFICIENT_BITS, MAX_DECIMAL_EXPONENT, MAX_DEGREE, MAX_EXPONENT, MAX_LITERAL_DIGITS,
     MAX_NESTING, MAX_PRODUCTS, MAX_TERMS,
 };
-use super::poly::Q;
-use super::ratfunc::RatFunc;
-use super::var::{Role, SymbolKind, Symbols, Var};
+use crate::algebra::poly::Q;
+use crate::algebra::radical::sqrt_rational;
+use crate::algebra::ratfunc::RatFunc;
+use crate::algebra::var::{Role, SymbolKind, Symbols, Var};
 use num_bigint::BigInt;
 use proc_macro2::Span;
+use std::fmt;
 use syn::parse::{ParseStream, Parser};
 use syn::{Ident, LitFloat, LitInt, Token};
 
@@ -67,8 +69,37 @@ fn kind_name(k: SymbolKind) -> &'static str {
     }
 }
 
+/// An expression given as text that does not parse or is refused: the message and where in
+/// the text the offending token is.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct ExprError {
+    /// What is wrong, naming the expression (the [`Scope`]'s `what`).
+    pub message: String,
+    /// The offending token's line (1-based) and column (0-based, in characters) in the text,
+    /// when the tokenizer knows them (not inside a procedural macro).
+    pub location: Option<(usize, usize)>,
+}
+
+impl fmt::Display for ExprError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ExprError {}
+
+impl From<syn::Error> for ExprError {
+    fn from(e: syn::Error) -> Self {
+        let start = e.span().start();
+        ExprError {
+            message: e.to_string(),
+            location: (start.line > 0).then_some((start.line, start.column)),
+        }
+    }
+}
+
 /// Parses a whole string in the ASCII form.
-pub fn parse_str(text: &str, scope: &Scope) -> syn::Result<RatFunc> {
+pub fn parse_str(text: &str, scope: &Scope) -> Result<RatFunc, ExprError> {
     let parser = |input: ParseStream| {
         let e = parse_expr(input, scope)?;
         if !input.is_empty() {
@@ -76,7 +107,7 @@ pub fn parse_str(text: &str, scope: &Scope) -> syn::Result<RatFunc> {
         }
         Ok(e)
     };
-    parser.parse_str(text)
+    parser.parse_str(text).map_err(ExprError::from)
 }
 
 /// Parses one expression from a token stream, stopping before a token that cannot continue it
@@ -595,8 +626,6 @@ fn call(f: &Ident, content: ParseStream, scope: &Scope, depth: usize) -> syn::Re
         )),
     }
 }
-
-pub use super::radical::sqrt_rational;
 
 /// A literal as quoted in a message: at most 40 characters, the middle elided.
 fn short(text: &str) -> String {
