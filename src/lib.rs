@@ -38,6 +38,7 @@ extern crate self as omni;
 
 pub mod cli;
 pub mod models;
+pub mod numeric;
 pub mod numeric_error;
 pub mod report;
 

@@ -21,6 +21,7 @@ mod derive;
     clippy::pedantic
 )]
 mod expanded;
+mod hopf;
 mod hostile;
 mod models;
 mod section1;

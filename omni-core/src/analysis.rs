@@ -8,8 +8,10 @@ use crate::algebra::{
 use crate::mechanics::Equations;
 use std::fmt;
 
+pub mod critical;
 pub mod input;
 pub mod steady;
+pub mod taylor;
 
 pub use input::InputError;
 use input::{new_identifiers, pairs};

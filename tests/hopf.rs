@@ -1,0 +1,212 @@
+//! Eigenvalues, stability along the rotary family of §3, Hopf points and the first Lyapunov
+//! coefficient (issue 9, items 3 and 4).
+
+use omni::core::algebra::Sign;
+use omni::core::analysis::taylor::{TaylorData, TaylorError};
+use omni::core::mechanics::{derive, SpecBuilder};
+use omni::nalgebra::{Complex, DMatrix};
+use omni::numeric::eigen::{
+    bisect_label, eigenvalues, generalized_eigenvalues, stability, EigenError, Stability,
+};
+use omni::numeric::hopf::{first_lyapunov, HopfError};
+use omni::Equations;
+
+/// A first-order system x' = f(x) as a model: unit masses, the field as forces on the
+/// velocities (so ν̇ = f(ν)), with real parameters.
+fn field_model(states: &[&str], field: &[String], params: &[&str]) -> Equations {
+    let coords: Vec<String> = states.iter().map(|s| format!("q_{s}")).collect();
+    let coord_refs: Vec<&str> = coords.iter().map(|s| s.as_str()).collect();
+    let mut b = SpecBuilder::new("field");
+    for p in params {
+        b = b.parameter(p, Sign::Real);
+    }
+    b = b.coordinates(&coord_refs).pseudovelocities(states);
+    let mut energy = Vec::new();
+    for (c, s) in coords.iter().zip(states) {
+        b = b.kinematics(c, s);
+        energy.push(format!("dot({c})^2"));
+    }
+    b = b.kinetic_energy(&format!("({})/2", energy.join(" + ")));
+    for (c, f) in coords.iter().zip(field) {
+        // The field in the velocities: dot(q_x) is x.
+        let mut g = f.clone();
+        for (c2, s2) in coords.iter().zip(states) {
+            g = g.replace(&format!("{{{s2}}}"), &format!("dot({c2})"));
+        }
+        b = b.force(c, &g);
+    }
+    derive(&b.build().expect("valid spec")).expect("derives")
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
+}
+
+#[test]
+fn cyclic_permutation_matrices_do_not_hang() {
+    // nalgebra's unbounded QR iteration never returns on these; with the cap the answer is
+    // the n-th roots of unity or a typed error.
+    for n in [3usize, 4, 5, 6] {
+        let m = DMatrix::from_fn(n, n, |i, j| if (i + 1) % n == j { 1.0 } else { 0.0 });
+        match eigenvalues(&m) {
+            Ok(e) => {
+                assert_eq!(e.len(), n);
+                for z in &e {
+                    assert!(close(z.norm(), 1.0, 1e-12), "{z}");
+                    assert!((z.powu(n as u32) - Complex::new(1.0, 0.0)).norm() < 1e-10);
+                }
+                // Each root of unity once.
+                for k in 0..n {
+                    let w =
+                        Complex::from_polar(1.0, 2.0 * std::f64::consts::PI * k as f64 / n as f64);
+                    assert_eq!(e.iter().filter(|z| (*z - w).norm() < 1e-8).count(), 1);
+                }
+            }
+            Err(err) => assert_eq!(err, EigenError::NoConvergence { iterations: 10_000 }),
+        }
+    }
+}
+
+#[test]
+fn generalized_eigenvalues_and_labels() {
+    // det(μA − B) = 0 with A = diag(2, 1, 4), B = [[−2, 2, 0], [−1, −1, 0], [0, 0, 8]]:
+    // A⁻¹B = [[−1, 1, 0], [−1, −1, 0], [0, 0, 2]], μ = −1 ± i, 2.
+    let a = DMatrix::from_row_slice(3, 3, &[2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 4.0]);
+    let b = DMatrix::from_row_slice(3, 3, &[-2.0, 2.0, 0.0, -1.0, -1.0, 0.0, 0.0, 0.0, 8.0]);
+    let e = generalized_eigenvalues(&a, &b).expect("regular");
+    assert!(close(e[0].re, 2.0, 1e-14) && e[0].im.abs() < 1e-14);
+    assert!((e[1] - Complex::new(-1.0, -1.0)).norm() < 1e-14);
+    assert!((e[2] - Complex::new(-1.0, 1.0)).norm() < 1e-14);
+    assert_eq!(stability(&e), Stability::Unstable);
+    let b2 = DMatrix::from_row_slice(3, 3, &[-2.0, 2.0, 0.0, -1.0, -1.0, 0.0, 0.0, 0.0, -8.0]);
+    let e2 = generalized_eigenvalues(&a, &b2).expect("regular");
+    assert_eq!(stability(&e2), Stability::AsymptoticallyStable);
+    let b3 = DMatrix::from_row_slice(3, 3, &[0.0, 2.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -8.0]);
+    assert_eq!(
+        stability(&generalized_eigenvalues(&a, &b3).expect("regular")),
+        Stability::Critical
+    );
+    // A singular, a NaN, a shape mismatch: typed errors.
+    let singular = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]);
+    assert!(matches!(
+        generalized_eigenvalues(&singular, &DMatrix::identity(2, 2)),
+        Err(EigenError::SingularMass { .. })
+    ));
+    let nan = DMatrix::from_row_slice(2, 2, &[1.0, f64::NAN, 0.0, 1.0]);
+    assert_eq!(
+        generalized_eigenvalues(&DMatrix::identity(2, 2), &nan),
+        Err(EigenError::NotFinite)
+    );
+    assert!(matches!(
+        generalized_eigenvalues(&DMatrix::identity(2, 2), &DMatrix::identity(3, 3)),
+        Err(EigenError::Shape { .. })
+    ));
+    // Bisection on the label finds the sign change of the trace of [[s, 1], [−1, s]] at 0.
+    let label = |s: f64| {
+        let m = DMatrix::from_row_slice(2, 2, &[s, 1.0, -1.0, s]);
+        Ok(stability(&eigenvalues(&m)?))
+    };
+    let (lo, hi) = bisect_label(&label, -1.0, 0.7, 1e-12)
+        .expect("eigenvalues")
+        .expect("a change");
+    // The label is critical within the relative tolerance 1e-9 of the axis.
+    assert!(lo.abs() < 2e-9 && hi.abs() < 2e-9, "{lo} {hi}");
+    assert_eq!(bisect_label(&label, -1.0, -0.5, 1e-12), Ok(None));
+}
+
+/// The textbook normal form x' = βx − ωy + ax(x² + y²), y' = ωx + βy + ay(x² + y²).
+fn normal_form() -> Equations {
+    field_model(
+        &["x", "y"],
+        &[
+            "beta*{x} - w*{y} + a*{x}*({x}^2 + {y}^2)".into(),
+            "w*{x} + beta*{y} + a*{y}*({x}^2 + {y}^2)".into(),
+        ],
+        &["a", "w", "beta"],
+    )
+}
+
+fn l1_at(eq: &Equations, values: &[(&str, f64)], state: &[f64]) -> Result<f64, HopfError> {
+    let t = TaylorData::new(eq).expect("closed in the velocities");
+    let bound = t
+        .bind(&|name| values.iter().find(|(n, _)| *n == name).map(|(_, v)| *v))
+        .expect("all bound");
+    first_lyapunov(&bound.at(state), state).map(|h| h.l1)
+}
+
+#[test]
+fn normal_form_l1_is_two_a_over_omega() {
+    // With ⟨q, q⟩ = 1, q = (1, −i)/√2 and l₁ = 2a/ω (a/ω for q = (1, −i)/2, z = x + iy).
+    let eq = normal_form();
+    for (a, w) in [(1.0, 1.0), (-0.75, 1.0), (0.3, 2.5), (-2.0, 0.4)] {
+        let l1 = l1_at(&eq, &[("a", a), ("w", w), ("beta", 0.0)], &[0.0, 0.0]).expect("Hopf");
+        assert!(close(l1, 2.0 * a / w, 1e-13), "a = {a}, ω = {w}: {l1}");
+    }
+    // β ≠ 0: the pair is off the axis.
+    assert!(matches!(
+        l1_at(&eq, &[("a", 1.0), ("w", 1.0), ("beta", 0.1)], &[0.0, 0.0]),
+        Err(HopfError::NoImaginaryPair { .. })
+    ));
+    // Not an equilibrium.
+    assert!(matches!(
+        l1_at(&eq, &[("a", 1.0), ("w", 1.0), ("beta", 0.0)], &[0.5, 0.0]),
+        Err(HopfError::NotSteady { .. })
+    ));
+}
+
+#[test]
+fn scaled_and_rotated_normal_forms_give_the_scaled_value() {
+    // x = kX: X' = βX − ωY + ak²X(X² + Y²): l₁ = 2ak²/ω.
+    let eq = normal_form();
+    let (a, w, k) = (0.6, 1.5, 3.0);
+    let scaled = l1_at(
+        &eq,
+        &[("a", a * k * k), ("w", w), ("beta", 0.0)],
+        &[0.0, 0.0],
+    )
+    .expect("Hopf");
+    assert!(close(scaled, 2.0 * a * k * k / w, 1e-13));
+    // In three dimensions with a stable direction z' = −z + x² that does not feed back, turned
+    // by the orthogonal u = (3x + 4z)/5, w = (−4x + 3z)/5: J is no longer block diagonal, and
+    // l₁ (invariant under orthogonal maps with ⟨q, q⟩ = 1) stays 2a/ω.
+    let x = "((3*{u} - 4*{v3})/5)";
+    let z = "((4*{u} + 3*{v3})/5)";
+    let y = "{v}";
+    let fx = format!("-w*{y} + a*{x}*({x}^2 + {y}^2)");
+    let fy = format!("w*{x} + a*{y}*({x}^2 + {y}^2)");
+    let fz = format!("-{z} + {x}^2");
+    let eq3 = field_model(
+        &["u", "v", "v3"],
+        &[
+            format!("(3*({fx}) + 4*({fz}))/5"),
+            fy.clone(),
+            format!("(-4*({fx}) + 3*({fz}))/5"),
+        ],
+        &["a", "w"],
+    );
+    let l1 = l1_at(&eq3, &[("a", a), ("w", w)], &[0.0, 0.0, 0.0]).expect("Hopf");
+    assert!(close(l1, 2.0 * a / w, 1e-12), "{l1}");
+}
+
+#[test]
+fn coordinates_in_the_acceleration_are_refused() {
+    // The free vehicle in physical coordinates would be fine; a field that depends on a
+    // coordinate is not closed in ν.
+    let eq = field_model(&["x"], &["-{x} + sin(q_x)".into()], &[]);
+    assert_eq!(
+        TaylorData::new(&eq),
+        Err(TaylorError::DependsOnCoordinates {
+            coordinates: vec!["q_x".into()]
+        })
+    );
+    let eq = normal_form();
+    let t = TaylorData::new(&eq).expect("closed");
+    match t.bind(&|n| (n == "a").then_some(1.0)) {
+        Err(TaylorError::Unbound { name }) => assert!(name == "w" || name == "beta", "{name}"),
+        other => panic!("expected an unbound symbol, got {other:?}"),
+    }
+    assert!(matches!(
+        t.bind(&|n| Some(if n == "w" { f64::INFINITY } else { 1.0 })),
+        Err(TaylorError::NotFinite { .. })
+    ));
+}
