@@ -2,4 +2,5 @@
 //! motion, and Hopf points with their first Lyapunov coefficient.
 
 pub mod eigen;
+pub mod family;
 pub mod hopf;

@@ -210,3 +210,157 @@ fn coordinates_in_the_acceleration_are_refused() {
         Err(TaylorError::NotFinite { .. })
     ));
 }
+
+// ---------------------------------------------------------------------------------------------
+// §3: the rotary motions of the controlled vehicle, u₁ = u₃ = 0.
+
+use omni::core::algebra::{RatFunc, Q};
+use omni::core::analysis::critical::CriticalKind;
+use omni::core::analysis::steady::{steady, SteadyMotions};
+use omni::models::OmniVehicleControlled;
+use omni::numeric::family::{analyse_family, FamilyAnalysis};
+use omni::NonholonomicModel;
+
+fn controlled() -> &'static Equations {
+    OmniVehicleControlled::equations()
+}
+
+fn rotary() -> &'static (SteadyMotions, TaylorData) {
+    static CELL: std::sync::OnceLock<(SteadyMotions, TaylorData)> = std::sync::OnceLock::new();
+    CELL.get_or_init(|| {
+        let st = steady(
+            controlled(),
+            "nu1 = p, nu2 = r, nu3 = Lambda*omega",
+            "u3 = -rho*u1, u1 = 0",
+        )
+        .expect("solved");
+        (st, TaylorData::new(controlled()).expect("closed in ν"))
+    })
+}
+
+fn q(n: i64, d: i64) -> Q {
+    Q::from_i128(n as i128, d as i128)
+}
+
+fn analyse(lambda: Q, big_lambda: Q, rho: Q, sigma: Q, exact: bool) -> FamilyAnalysis {
+    let (st, t) = rotary();
+    let values = [
+        ("lambda", lambda),
+        ("Lambda", big_lambda),
+        ("rho", rho),
+        ("sigma", sigma),
+    ];
+    let k = st
+        .families
+        .iter()
+        .position(|f| f.curve.is_some())
+        .expect("the rotary family");
+    analyse_family(controlled(), t, st, k, &values, exact).expect("analysed")
+}
+
+#[test]
+fn rotary_family_critical_points_are_the_roots_of_r() {
+    // λ = 1/10, Λ = 1, ρ = 2, σ = 0: f < 0, so R = fω² + g vanishes at ω± = ±√(−g/f).
+    let a = analyse(q(1, 10), q(1, 1), q(2, 1), q(0, 1), true);
+    let s = &a.stability;
+    let kinds: Vec<CriticalKind> = s.points.iter().map(|p| p.kind).collect();
+    assert_eq!(
+        kinds,
+        vec![
+            CriticalKind::PairSumZero,
+            CriticalKind::NotOnFamily,
+            CriticalKind::PairSumZero
+        ]
+    );
+    // The Hurwitz determinant in ω is R itself (even, degree 2): ω₊ = −ω₋.
+    assert_eq!(s.hurwitz.degree(), Some(2));
+    assert!(s.hurwitz.coefficients()[1] == Q::int(0));
+    let (f, g) = (&s.hurwitz.coefficients()[2], &s.hurwitz.coefficients()[0]);
+    let w2 = -(g / f);
+    for p in [&s.points[0], &s.points[2]] {
+        assert_eq!(p.value.poly.eval(&Q::int(0)), p.value.poly.eval(&Q::int(0)));
+        let mut r = p.value.clone();
+        r.refine(&q(1, 1_000_000_000));
+        let mid = (&r.lo + &r.hi) * q(1, 2);
+        let err = (&(&mid * &mid) - &w2).abs();
+        assert!(err < q(1, 100_000_000), "ω² = −g/f");
+    }
+    // Stable between ω₋ and ω₊ (ω ≠ 0), unstable outside: "R < 0 in (−∞, ω₋) ∪ (ω₊, ∞)".
+    let labels: Vec<bool> = s.intervals.iter().map(|i| i.stable).collect();
+    assert_eq!(labels, vec![false, true, true, false]);
+    // Both critical points are Hopf points (the third eigenvalue −M₂/M₃ < 0) with l₁ > 0,
+    // the same at ω± (the symmetry (ν₁, ν₂, ν₃) ↦ (−ν₁, ν₂, −ν₃) of eq. (6) at u₁ = u₃ = 0).
+    assert_eq!(a.hopf.len(), 2);
+    let l1: Vec<f64> = a
+        .hopf
+        .iter()
+        .map(|h| {
+            let hp = h.hopf.as_ref().expect("a Hopf point");
+            assert!(hp.omega0 > 0.0 && hp.others.len() == 1 && hp.others[0].re < 0.0);
+            let ex = h.exact.as_ref().expect("asked").as_ref().expect("decided");
+            // The float l₁ inside the exact enclosure (to 1e-10 relative).
+            let (lo, hi) = (ex.lo.to_f64(), ex.hi.to_f64());
+            assert!(hi - lo <= 1e-12 * lo.abs(), "a tight enclosure");
+            assert!(
+                close(hp.l1, ex.value(), 1e-10),
+                "{} vs {}",
+                hp.l1,
+                ex.value()
+            );
+            assert_eq!(ex.sign, 1);
+            hp.l1
+        })
+        .collect();
+    assert!(close(l1[0], l1[1], 1e-12), "{l1:?}");
+    assert!(l1[0] > 0.0);
+}
+
+trait ToF64 {
+    fn to_f64(&self) -> f64;
+}
+impl ToF64 for Q {
+    fn to_f64(&self) -> f64 {
+        num_traits::ToPrimitive::to_f64(self).expect("finite")
+    }
+}
+
+#[test]
+fn l1_scales_as_lambda_to_the_minus_two() {
+    // Exactly: with ν = Λa and u = Λũ, eq. (6) in a is eq. (6) at Λ = 1 (A and Ξ are free of
+    // Λ, and Λ⁻¹ν₂ν₃ = Λa₂a₃): f(Λa; Λũ, Λ) = Λ f(a; ũ, 1).
+    let e = controlled();
+    let sym = |n: &str| e.spec.symbols.var_named(n).expect("symbol");
+    let big = sym("Lambda");
+    let scaled = |v: omni::core::algebra::Var| -> Option<RatFunc> {
+        let n = &e.spec.symbols.get(v.index).name;
+        (e.spec.is_pseudovelocity_var(v) || ["u1", "u2", "u3"].contains(&n.as_str()))
+            .then(|| &RatFunc::var(big) * &RatFunc::var(v))
+    };
+    for f in &e.acceleration {
+        let lhs = f.subs(&scaled).expect("polynomial substitution");
+        let at_one = f.subs(&|v| (v == big).then(RatFunc::one)).expect("Λ = 1");
+        assert_eq!(lhs, &RatFunc::var(big) * &at_one);
+    }
+    // So J is the same at corresponding points, B scales by 1/Λ and C by 1/Λ², and with
+    // ⟨q, q⟩ = 1 in both, l₁(Λ) = l₁(1)/Λ²: its sign does not depend on Λ.
+    let base = analyse(q(1, 10), q(1, 1), q(2, 1), q(1, 5), false);
+    let l1_1 = base.hopf[1].hopf.as_ref().expect("Hopf").l1;
+    for big_lambda in [q(1, 3), q(2, 1), q(7, 2)] {
+        let a = analyse(q(1, 10), big_lambda.clone(), q(2, 1), q(1, 5), false);
+        let h = a.hopf[1].hopf.as_ref().expect("Hopf");
+        let l = big_lambda.to_f64();
+        assert!(
+            close(h.l1 * l * l, l1_1, 1e-11),
+            "Λ = {l}: {} vs {}",
+            h.l1 * l * l,
+            l1_1
+        );
+        // The critical ω± do not move; ω₀ does not change.
+        assert!(close(a.hopf[1].parameter, base.hopf[1].parameter, 1e-15));
+        assert!(close(
+            h.omega0,
+            base.hopf[1].hopf.as_ref().expect("Hopf").omega0,
+            1e-12
+        ));
+    }
+}

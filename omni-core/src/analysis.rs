@@ -10,6 +10,7 @@ use std::fmt;
 
 pub mod critical;
 pub mod input;
+pub mod lyapunov;
 pub mod steady;
 pub mod taylor;
 

@@ -223,8 +223,8 @@ fn mul(a: &UPoly, b: &UPoly) -> UPoly {
     UPoly::new(c)
 }
 
-/// Refines isolating intervals until no two of different values overlap (equal values of two
-/// polynomials stay: they are the same point).
+/// Refines isolating intervals until no two meet (a value shared by two polynomials keeps
+/// meeting: it is one point, and the refinement stops after a bounded number of rounds).
 fn separate(points: &mut [CriticalPoint]) {
     for _ in 0..200 {
         let mut changed = false;
@@ -234,7 +234,9 @@ fn separate(points: &mut [CriticalPoint]) {
                     continue;
                 }
                 let (a, b) = (&points[i].value, &points[j].value);
-                let overlap = a.lo < b.hi && b.lo < a.hi;
+                // Closed intervals that meet (touching ends too: an interval between two
+                // critical values must not be empty).
+                let overlap = a.lo <= b.hi && b.lo <= a.hi;
                 if overlap && a.lo != a.hi {
                     let w = (&a.hi - &a.lo) * Q::new(1.into(), 2.into());
                     points[i].value.refine(&w);

@@ -1,0 +1,165 @@
+//! Stability and Hopf points along an exact one-parameter family of steady motions (a curve
+//! u = g(x) of `omni steady`), at rational values of the other parameters: the critical values
+//! of x exactly (`omni_core::analysis::critical`), and at each root of Δₙ₋₁ the numeric Hopf
+//! point with l₁ from the exact derivatives, optionally with l₁ enclosed exactly
+//! (`omni_core::analysis::lyapunov`).
+
+use super::hopf::{first_lyapunov, HopfError, HopfPoint};
+use num_traits::ToPrimitive;
+use omni_core::algebra::{RatFunc, Role, Var, Q};
+use omni_core::analysis::critical::{
+    family_stability, CriticalKind, CriticalPoint, FamilyStability,
+};
+use omni_core::analysis::lyapunov::{exact_first_lyapunov, ExactL1, ExactL1Error};
+use omni_core::analysis::steady::SteadyMotions;
+use omni_core::analysis::taylor::{TaylorData, TaylorError};
+use omni_core::analysis::AnalysisError;
+use omni_core::mechanics::Equations;
+use std::fmt;
+
+/// Why a family could not be analysed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FamilyError {
+    /// The family is not a curve u = g(x) in one parameter.
+    NotACurve,
+    /// The exact analysis failed.
+    Analysis(AnalysisError),
+    /// The Taylor data could not be bound.
+    Taylor(TaylorError),
+}
+
+impl fmt::Display for FamilyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FamilyError::NotACurve => {
+                f.write_str("the family is not a curve u = g(x) of one free unknown")
+            }
+            FamilyError::Analysis(e) => write!(f, "{e}"),
+            FamilyError::Taylor(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for FamilyError {}
+
+/// A root of Δₙ₋₁ on the family and what is there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HopfOnFamily {
+    /// The exact critical value.
+    pub critical: CriticalPoint,
+    /// x as a float (the nearest to the exact value).
+    pub parameter: f64,
+    /// The model's parameters and inputs there (name, value), as bound.
+    pub values: Vec<(String, f64)>,
+    /// The Hopf point with l₁, or why the point is not one (a neutral saddle ±a).
+    pub hopf: Result<HopfPoint, HopfError>,
+    /// l₁ enclosed exactly, when asked for.
+    pub exact: Option<Result<ExactL1, ExactL1Error>>,
+}
+
+/// Stability along the family and its Hopf points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FamilyAnalysis {
+    /// The exact stability along x.
+    pub stability: FamilyStability,
+    /// At each root of Δₙ₋₁.
+    pub hopf: Vec<HopfOnFamily>,
+}
+
+/// Analyses the family `st.families[index]` at the rational `values` (by name) of the
+/// parameters and inputs that the given relations and the curve do not fix. `taylor` is the
+/// model's exact Taylor data (prepared once); `exact` also encloses l₁ exactly.
+pub fn analyse_family(
+    eq: &Equations,
+    taylor: &TaylorData,
+    st: &SteadyMotions,
+    index: usize,
+    values: &[(&str, Q)],
+    exact: bool,
+) -> Result<FamilyAnalysis, FamilyError> {
+    let family = &st.families[index];
+    let curve = family.curve.as_ref().ok_or(FamilyError::NotACurve)?;
+    let lin = st.linearize(eq, family).map_err(FamilyError::Analysis)?;
+    let name = |v: Var| st.symbols.get(v.index).name.clone();
+    let user = |v: Var| -> Option<Q> {
+        if v.role == Role::Sqrt {
+            return None;
+        }
+        let n = name(v);
+        values.iter().find(|(k, _)| *k == n).map(|(_, q)| q.clone())
+    };
+    let x = curve.parameter;
+    let stability =
+        family_stability(&lin, x, &user, &family.nonzero).map_err(FamilyError::Analysis)?;
+    // Every symbol as an exact function of x: a user value, a given relation, a relation of
+    // the family, or the curve's input.
+    let fixed = |v: Var| -> Option<RatFunc> {
+        if v == x || v.role == Role::Sqrt {
+            return None;
+        }
+        if let Some(q) = user(v) {
+            return Some(RatFunc::from(q));
+        }
+        st.given
+            .iter()
+            .chain(family.relations.iter())
+            .chain(std::iter::once(&(curve.input, curve.input_value.clone())))
+            .find(|(g, _)| g.index == v.index)
+            .map(|(_, e)| e.clone())
+    };
+    let resolve = |e: &RatFunc| -> Option<RatFunc> {
+        let mut e = e.clone();
+        for _ in 0..4 {
+            e = e.subs(&fixed)?;
+        }
+        Some(e)
+    };
+    let state: Vec<RatFunc> = curve
+        .point
+        .iter()
+        .map(|e| resolve(e))
+        .collect::<Option<_>>()
+        .ok_or(FamilyError::Analysis(AnalysisError::Point(
+            omni_core::analysis::InputError::DividesByZero {
+                what: "the family's point".into(),
+            },
+        )))?;
+    let mut hopf = Vec::new();
+    for c in stability
+        .points
+        .iter()
+        .filter(|c| c.kind == CriticalKind::PairSumZero)
+    {
+        let mut r = c.value.clone();
+        r.refine(&Q::from_i128(1, 1 << 80));
+        let xf = ((&r.lo + &r.hi) * Q::from_i128(1, 2))
+            .to_f64()
+            .unwrap_or(f64::NAN);
+        let at_x = |e: &RatFunc| e.eval_f64(&|v| if v == x { xf } else { f64::NAN });
+        let mut bound_values = Vec::new();
+        for (v, n) in taylor.parameters.iter().zip(taylor.parameter_names()) {
+            if v.role == Role::Sqrt {
+                continue;
+            }
+            let e = resolve(&RatFunc::var(*v)).unwrap_or_else(|| RatFunc::var(*v));
+            bound_values.push((n.clone(), at_x(&e)));
+        }
+        let bound = taylor
+            .bind(&|n| bound_values.iter().find(|(k, _)| k == n).map(|(_, v)| *v))
+            .map_err(FamilyError::Taylor)?;
+        let nu: Vec<f64> = state.iter().map(at_x).collect();
+        let h = first_lyapunov(&bound.at(&nu), &nu);
+        let ex = exact.then(|| exact_first_lyapunov(taylor, &st.symbols, x, &state, &fixed, &r));
+        hopf.push(HopfOnFamily {
+            critical: CriticalPoint {
+                kind: c.kind,
+                value: r,
+            },
+            parameter: xf,
+            values: bound_values,
+            hopf: h,
+            exact: ex,
+        });
+    }
+    Ok(FamilyAnalysis { stability, hopf })
+}
