@@ -218,7 +218,7 @@ use omni::core::algebra::{RatFunc, Q};
 use omni::core::analysis::critical::CriticalKind;
 use omni::core::analysis::steady::{steady, SteadyMotions};
 use omni::models::OmniVehicleControlled;
-use omni::numeric::family::{analyse_family, FamilyAnalysis};
+use omni::numeric::family::{FamilyAnalysis, PreparedFamily};
 use omni::NonholonomicModel;
 
 fn controlled() -> &'static Equations {
@@ -242,20 +242,27 @@ fn q(n: i64, d: i64) -> Q {
     Q::from_i128(n as i128, d as i128)
 }
 
+fn prepared() -> &'static PreparedFamily<'static> {
+    static CELL: std::sync::OnceLock<PreparedFamily<'static>> = std::sync::OnceLock::new();
+    CELL.get_or_init(|| {
+        let (st, t) = rotary();
+        let k = st
+            .families
+            .iter()
+            .position(|f| f.curve.is_some())
+            .expect("the rotary family");
+        PreparedFamily::new(controlled(), t, st, k).expect("a curve")
+    })
+}
+
 fn analyse(lambda: Q, big_lambda: Q, rho: Q, sigma: Q, exact: bool) -> FamilyAnalysis {
-    let (st, t) = rotary();
     let values = [
         ("lambda", lambda),
         ("Lambda", big_lambda),
         ("rho", rho),
         ("sigma", sigma),
     ];
-    let k = st
-        .families
-        .iter()
-        .position(|f| f.curve.is_some())
-        .expect("the rotary family");
-    analyse_family(controlled(), t, st, k, &values, exact).expect("analysed")
+    prepared().analyse(&values, exact).expect("analysed")
 }
 
 #[test]
@@ -363,4 +370,225 @@ fn l1_scales_as_lambda_to_the_minus_two() {
             1e-12
         ));
     }
+}
+
+/// The S = diag(−1, 1, −1) symmetry of eq. (6) at u₁ = u₃ = 0, exactly: f(Sν) = S f(ν). S is
+/// orthogonal and maps the Hopf point at ω₊ to the one at ω₋, so l₁ (with ⟨q, q⟩ = 1) is the
+/// same at both.
+#[test]
+fn the_reflection_maps_omega_plus_to_omega_minus() {
+    let e = controlled();
+    let sign = [-1, 1, -1];
+    let reflect = |v: omni::core::algebra::Var| -> Option<RatFunc> {
+        let n = e.spec.symbols.get(v.index).name.as_str();
+        if n == "u1" || n == "u3" {
+            return Some(RatFunc::zero());
+        }
+        (0..3)
+            .find(|&k| e.spec.nu(k) == v)
+            .map(|k| RatFunc::var(v).scale(&Q::int(sign[k])))
+    };
+    let at_zero = |v: omni::core::algebra::Var| -> Option<RatFunc> {
+        let n = e.spec.symbols.get(v.index).name.as_str();
+        (n == "u1" || n == "u3").then(RatFunc::zero)
+    };
+    for k in 0..3 {
+        let lhs = e.acceleration[k].subs(&reflect).expect("substitution");
+        let rhs = e.acceleration[k]
+            .subs(&at_zero)
+            .expect("substitution")
+            .scale(&Q::int(sign[k]));
+        assert_eq!(lhs, rhs);
+    }
+}
+
+/// f(λ, ρ, σ) of eq. (7), exactly, from the Hurwitz determinant on the family.
+fn f_coefficients() -> Vec<(i32, i32, i32, f64)> {
+    let (st, _) = rotary();
+    let fam = st
+        .families
+        .iter()
+        .find(|f| f.curve.is_some())
+        .expect("rotary");
+    let lin = st.linearize(controlled(), fam).expect("steady");
+    let omega = st.symbols.var_named("omega").expect("omega");
+    let f = lin.hurwitz[1].numer().coefficient(omega, 2);
+    let sym = |n: &str| st.symbols.var_named(n).expect("symbol");
+    let (l, r, s) = (sym("lambda"), sym("rho"), sym("sigma"));
+    f.terms()
+        .iter()
+        .map(|(m, c)| {
+            (
+                m.exponent(l),
+                m.exponent(r),
+                m.exponent(s),
+                num_traits::ToPrimitive::to_f64(c).expect("small"),
+            )
+        })
+        .collect()
+}
+
+/// Halton's radical inverse of k in base b.
+fn halton(mut k: u64, b: u64) -> f64 {
+    let (mut x, mut w) = (0.0, 1.0);
+    while k > 0 {
+        w /= b as f64;
+        x += w * (k % b) as f64;
+        k /= b;
+    }
+    x
+}
+
+#[derive(Debug, Default)]
+struct Sweep {
+    points: usize,
+    outside: usize,
+    certified_positive: usize,
+    not_positive: Vec<(f64, f64, f64, f64)>,
+    min: (f64, [f64; 3]),
+    max: (f64, [f64; 3]),
+    worst_disagreement: f64,
+}
+
+/// The domain f(λ, ρ, σ) < 0 (Λ = 1 by the scaling, σ ≥ 0 since only σ² enters), covered
+/// whole by the map (L, θ, τ) ∈ (0, L*) × [0, π/2] × (0, 1) → (λ, ρ, σ): with L = λ²,
+/// (ρ², σ²) = r(cos θ, sin θ), f is a quadratic a₀ + a₁r + a₂r² along the ray, negative
+/// between its roots r₁ < r₂, and r = r₁ + τ(r₂ − r₁). L* = 3/2 − √2 is the largest L with
+/// a point of the domain (tests/section3.rs). Points: Halton (bases 2, 3, 5) from index 1; a
+/// ray with no negative part is counted outside. Each point is rounded to multiples of 1/4096
+/// (a point that rounding takes out of the domain has no critical points and is counted
+/// outside), its Hopf points are found exactly, and l₁'s sign is certified by the exact
+/// enclosure at ω₊ (ω₋ is the same by the reflection).
+fn sweep(n: u64) -> Sweep {
+    let f = f_coefficients();
+    let l_star = 1.5 - 2f64.sqrt();
+    let mut out = Sweep {
+        min: (f64::INFINITY, [0.0; 3]),
+        max: (f64::NEG_INFINITY, [0.0; 3]),
+        ..Sweep::default()
+    };
+    for k in 1..=n {
+        let big_l = l_star * halton(k, 2);
+        let theta = std::f64::consts::FRAC_PI_2 * halton(k, 3);
+        let tau = halton(k, 5);
+        let (c, s) = (theta.cos(), theta.sin());
+        // f along the ray: Σ coef·L^{i/2}·s^{j/2}·t^{k/2} with s = r c, t = r s.
+        let mut a = [0.0f64; 3];
+        for &(i, j, kk, coef) in &f {
+            let deg = ((j + kk) / 2) as usize;
+            a[deg] += coef * big_l.powi(i / 2) * c.powi(j / 2) * s.powi(kk / 2);
+        }
+        let disc = a[1] * a[1] - 4.0 * a[0] * a[2];
+        out.points += 1;
+        if !(disc > 0.0 && a[1] < 0.0) {
+            out.outside += 1;
+            continue;
+        }
+        let (r1, r2) = (
+            (-a[1] - disc.sqrt()) / (2.0 * a[2]),
+            (-a[1] + disc.sqrt()) / (2.0 * a[2]),
+        );
+        let r = r1 + tau * (r2 - r1);
+        let (lambda, rho, sigma) = (big_l.sqrt(), (r * c).sqrt(), (r * s).sqrt());
+        // Rationals with small denominators keep the exact arithmetic small: 1/4096 steps.
+        let exact = |x: f64| Q::from_i128((x * 4096.0).round() as i128, 4096);
+        let an = analyse(exact(lambda), Q::int(1), exact(rho), exact(sigma), false);
+        let hopf: Vec<_> = an.hopf.iter().collect();
+        if hopf.len() != 2 {
+            // Rounding put the point on the boundary side: no critical points.
+            out.outside += 1;
+            continue;
+        }
+        let (st, t) = rotary();
+        let l1_float: Vec<f64> = hopf
+            .iter()
+            .map(|h| h.hopf.as_ref().expect("a Hopf point").l1)
+            .collect();
+        // The exact enclosure at ω₊.
+        let plus = &hopf[1];
+        let fam = st
+            .families
+            .iter()
+            .find(|f| f.curve.is_some())
+            .expect("rotary");
+        let curve = fam.curve.as_ref().expect("curve");
+        let vals = [
+            ("lambda", exact(lambda)),
+            ("Lambda", Q::int(1)),
+            ("rho", exact(rho)),
+            ("sigma", exact(sigma)),
+        ];
+        let fixed = |v: omni::core::algebra::Var| -> Option<RatFunc> {
+            if v == curve.parameter {
+                return None;
+            }
+            let name = st.symbols.get(v.index).name.as_str();
+            if let Some((_, x)) = vals.iter().find(|(n, _)| *n == name) {
+                return Some(RatFunc::from(x.clone()));
+            }
+            st.given
+                .iter()
+                .chain(std::iter::once(&(curve.input, curve.input_value.clone())))
+                .find(|(g, _)| g.index == v.index)
+                .map(|(_, e)| e.clone())
+        };
+        let state: Vec<RatFunc> = curve
+            .point
+            .iter()
+            .map(|e| {
+                let mut e = e.clone();
+                for _ in 0..3 {
+                    e = e.subs(&fixed).expect("no division by zero");
+                }
+                e
+            })
+            .collect();
+        let ex = omni::core::analysis::lyapunov::exact_first_lyapunov(
+            t,
+            &st.symbols,
+            curve.parameter,
+            &state,
+            &fixed,
+            &plus.critical.value,
+        )
+        .expect("decided");
+        let v = ex.value();
+        out.worst_disagreement = out
+            .worst_disagreement
+            .max((l1_float[1] - v).abs() / v.abs())
+            .max((l1_float[0] - v).abs() / v.abs());
+        if ex.sign > 0 {
+            out.certified_positive += 1;
+        } else {
+            out.not_positive.push((lambda, rho, sigma, v));
+        }
+        if v < out.min.0 {
+            out.min = (v, [lambda, rho, sigma]);
+        }
+        if v > out.max.0 {
+            out.max = (v, [lambda, rho, sigma]);
+        }
+    }
+    out
+}
+
+#[test]
+fn l1_is_positive_on_the_domain_f_negative() {
+    // The paper: "L₁ is positive in the entire domain f(λ, ρ, σ) < 0". 40 Halton points of
+    // the map above; each sign certified exactly. The figures are recorded in docs/paper.md
+    // (with the 2 000-point run of `l1_sweep_report`).
+    let s = sweep(40);
+    eprintln!("{s:?}");
+    assert!(s.not_positive.is_empty(), "{:?}", s.not_positive);
+    assert!(s.certified_positive >= 30, "{s:?}");
+    assert!(s.worst_disagreement < 1e-10, "{s:?}");
+}
+
+#[test]
+#[ignore = "the long run recorded in docs/paper.md: cargo test --test lib -- --ignored l1_sweep_report --nocapture"]
+fn l1_sweep_report() {
+    let s = sweep(2000);
+    println!("{s:#?}");
+    assert!(s.not_positive.is_empty());
+    assert!(s.worst_disagreement < 1e-10);
 }

@@ -13,7 +13,7 @@ use omni_core::analysis::critical::{
 use omni_core::analysis::lyapunov::{exact_first_lyapunov, ExactL1, ExactL1Error};
 use omni_core::analysis::steady::SteadyMotions;
 use omni_core::analysis::taylor::{TaylorData, TaylorError};
-use omni_core::analysis::AnalysisError;
+use omni_core::analysis::{AnalysisError, Linearization};
 use omni_core::mechanics::Equations;
 use std::fmt;
 
@@ -66,6 +66,47 @@ pub struct FamilyAnalysis {
     pub hopf: Vec<HopfOnFamily>,
 }
 
+/// A family prepared for analysis at many parameter points: its exact linearization along
+/// the curve (parameter-generic, computed once) and the model's exact Taylor data.
+#[derive(Clone, Debug)]
+pub struct PreparedFamily<'a> {
+    taylor: &'a TaylorData,
+    st: &'a SteadyMotions,
+    index: usize,
+    lin: Linearization,
+}
+
+impl<'a> PreparedFamily<'a> {
+    /// Prepares `st.families[index]`, which must be a curve u = g(x).
+    pub fn new(
+        eq: &'a Equations,
+        taylor: &'a TaylorData,
+        st: &'a SteadyMotions,
+        index: usize,
+    ) -> Result<Self, FamilyError> {
+        let family = &st.families[index];
+        if family.curve.is_none() {
+            return Err(FamilyError::NotACurve);
+        }
+        let lin = st.linearize(eq, family).map_err(FamilyError::Analysis)?;
+        Ok(PreparedFamily {
+            taylor,
+            st,
+            index,
+            lin,
+        })
+    }
+
+    /// The family at the rational `values`: see [`analyse_family`].
+    pub fn analyse(
+        &self,
+        values: &[(&str, Q)],
+        exact: bool,
+    ) -> Result<FamilyAnalysis, FamilyError> {
+        analyse_prepared(self, values, exact)
+    }
+}
+
 /// Analyses the family `st.families[index]` at the rational `values` (by name) of the
 /// parameters and inputs that the given relations and the curve do not fix. `taylor` is the
 /// model's exact Taylor data (prepared once); `exact` also encloses l₁ exactly.
@@ -77,9 +118,17 @@ pub fn analyse_family(
     values: &[(&str, Q)],
     exact: bool,
 ) -> Result<FamilyAnalysis, FamilyError> {
-    let family = &st.families[index];
+    PreparedFamily::new(eq, taylor, st, index)?.analyse(values, exact)
+}
+
+fn analyse_prepared(
+    prep: &PreparedFamily<'_>,
+    values: &[(&str, Q)],
+    exact: bool,
+) -> Result<FamilyAnalysis, FamilyError> {
+    let (st, taylor, lin) = (prep.st, prep.taylor, &prep.lin);
+    let family = &st.families[prep.index];
     let curve = family.curve.as_ref().ok_or(FamilyError::NotACurve)?;
-    let lin = st.linearize(eq, family).map_err(FamilyError::Analysis)?;
     let name = |v: Var| st.symbols.get(v.index).name.clone();
     let user = |v: Var| -> Option<Q> {
         if v.role == Role::Sqrt {
@@ -90,7 +139,7 @@ pub fn analyse_family(
     };
     let x = curve.parameter;
     let stability =
-        family_stability(&lin, x, &user, &family.nonzero).map_err(FamilyError::Analysis)?;
+        family_stability(lin, x, &user, &family.nonzero).map_err(FamilyError::Analysis)?;
     // Every symbol as an exact function of x: a user value, a given relation, a relation of
     // the family, or the curve's input.
     let fixed = |v: Var| -> Option<RatFunc> {

@@ -398,14 +398,27 @@ impl RealAlgebraic {
 
     /// Halves the isolating interval until its width is below `width`.
     pub fn refine(&mut self, width: &Q) {
+        if self.lo == self.hi {
+            return;
+        }
+        // The root is simple (the polynomial is square-free), so p changes sign across it and
+        // one evaluation per halving decides the side (no Sturm sequence needed).
+        let at_hi = self.poly.eval(&self.hi);
+        if at_hi.is_zero() {
+            self.lo = self.hi.clone();
+            return;
+        }
+        let hi_positive = at_hi.is_positive();
         while &self.hi - &self.lo > *width {
             let mid = (&self.lo + &self.hi) * Q::from_i128(1, 2);
-            if self.poly.eval(&mid).is_zero() {
+            let at_mid = self.poly.eval(&mid);
+            if at_mid.is_zero() {
                 self.lo = mid.clone();
                 self.hi = mid;
                 return;
             }
-            if self.poly.count_roots(&self.lo, &mid) == 1 {
+            // Same sign at mid and hi: no root in (mid, hi] (one root in (lo, hi] in all).
+            if at_mid.is_positive() == hi_positive {
                 self.hi = mid;
             } else {
                 self.lo = mid;

@@ -92,6 +92,10 @@ impl ExactL1 {
 
 /// The arithmetic of ℚ[x, Z, I] with Z² = v(x), I² = −1, on `Poly` in three variables.
 struct Ring {
+    x: Var,
+    /// The root's square-free polynomial: x is reduced modulo it (only values at the root
+    /// matter), so products stay of low degree in x.
+    modulus: UPoly,
     z: Var,
     i: Var,
     v: Poly,
@@ -100,6 +104,26 @@ struct Ring {
 impl Ring {
     /// The normal form: Z and I at exponent 0 or 1.
     fn reduce(&self, p: &Poly) -> Poly {
+        self.reduce_x(&self.reduce_zi(p))
+    }
+    fn reduce_x(&self, p: &Poly) -> Poly {
+        let d = self.modulus.degree().unwrap_or(0) as i32;
+        if d == 0 || p.degree(self.x).unwrap_or(0) < d {
+            return p.clone();
+        }
+        let mut acc = Poly::zero();
+        for (k, c) in p.coefficients_in(self.x) {
+            let xk = UPoly::new(
+                (0..=k)
+                    .map(|j| if j == k { Q::one() } else { Q::zero() })
+                    .collect(),
+            );
+            let r = xk.div_rem(&self.modulus).1.to_poly(self.x);
+            acc = &acc + &(&c * &r);
+        }
+        acc
+    }
+    fn reduce_zi(&self, p: &Poly) -> Poly {
         if p.degree(self.z).unwrap_or(0) <= 1 && p.degree(self.i).unwrap_or(0) <= 1 {
             return p.clone();
         }
@@ -282,9 +306,12 @@ pub fn exact_first_lyapunov(
             .ok_or(ExactL1Error::NotPolynomialInX {
                 what: "an entry (division by zero)".into(),
             })?;
-        // Values may themselves contain symbols that `values` knows (u₃ = −ρu₁): twice more.
+        // Values may themselves contain symbols that `values` knows (u₃ = −ρu₁).
         let mut s = s;
-        for _ in 0..2 {
+        for _ in 0..3 {
+            if s.vars().into_iter().all(|v| v == x) {
+                break;
+            }
             s = s.subs(&|v| if v == x { None } else { values(v) }).ok_or(
                 ExactL1Error::NotPolynomialInX {
                     what: "an entry (division by zero)".into(),
@@ -345,7 +372,27 @@ pub fn exact_first_lyapunov(
     } else {
         &(&jac[0][0] * &jac[1][1]) - &(&jac[0][1] * &jac[1][0])
     };
-    let ring = Ring { z, i, v };
+    let modulus = if root.poly.degree().unwrap_or(0) >= 1 {
+        root.poly.clone()
+    } else {
+        UPoly::default()
+    };
+    let ring = Ring {
+        x,
+        modulus: modulus.clone(),
+        z,
+        i,
+        v: UPoly::from_poly(&v, x)
+            .map(|u| {
+                if modulus.is_zero() {
+                    u
+                } else {
+                    u.div_rem(&modulus).1
+                }
+            })
+            .map(|u| u.to_poly(x))
+            .unwrap_or(v),
+    };
     // Float approximations at the root, to choose nonvanishing adjugate columns.
     let xf = ((&root.lo + &root.hi) * Q::from_i128(1, 2))
         .to_f64()
@@ -491,11 +538,23 @@ pub fn exact_first_lyapunov(
         };
         Ok((part(0)?, part(1)?))
     };
+    // Only the values at the root matter: reduce modulo its (square-free) polynomial, which
+    // keeps the interval evaluation short (degree below that of the root's polynomial).
+    let modp = |u: UPoly| {
+        if root.poly.degree().unwrap_or(0) >= 1 {
+            u.div_rem(&root.poly).1
+        } else {
+            u
+        }
+    };
     let (na, nb) = split(&numer)?;
     let (da, db) = split(&denom)?;
-    let v_u = UPoly::from_poly(&ring.v, x).ok_or(ExactL1Error::NotPolynomialInX {
-        what: "ω₀²".into(),
-    })?;
+    let (na, nb, da, db) = (modp(na), modp(nb), modp(da), modp(db));
+    let v_u = modp(
+        UPoly::from_poly(&ring.v, x).ok_or(ExactL1Error::NotPolynomialInX {
+            what: "ω₀²".into(),
+        })?,
+    );
     let mut r = root.clone();
     for bits in [32u32, 64, 128, 256, 512] {
         let w = Q::from_integer(num_bigint::BigInt::one())
