@@ -133,7 +133,7 @@ pub fn generalized_eigenvalues(
     // Hadamard's bound, as the checked path of the generated code measures singularity.
     let bound: f64 = a.row_iter().map(|r| r.norm()).product();
     let relative = if bound > 0.0 { det.abs() / bound } else { 0.0 };
-    if !(relative > crate::SINGULARITY_TOLERANCE) {
+    if relative.is_nan() || relative <= crate::SINGULARITY_TOLERANCE {
         return Err(EigenError::SingularMass { relative });
     }
     let m = lu.solve(b).ok_or(EigenError::SingularMass { relative })?;

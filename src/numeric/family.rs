@@ -166,7 +166,7 @@ fn analyse_prepared(
     let state: Vec<RatFunc> = curve
         .point
         .iter()
-        .map(|e| resolve(e))
+        .map(&resolve)
         .collect::<Option<_>>()
         .ok_or(FamilyError::Analysis(AnalysisError::Point(
             omni_core::analysis::InputError::DividesByZero {

@@ -131,8 +131,9 @@ fn pairs(e: &[C64]) -> Vec<(f64, f64)> {
     e.iter().map(|z| (z.re, z.im)).collect()
 }
 
-/// A vector v with (M) v ≈ 0 for M = J − σI singular: two steps of inverse iteration with
-/// the shift perturbed by a relative 1e-10 (so that the LU does not meet an exact zero pivot).
+/// A vector v with (J − σI)v ≈ 0: two steps of inverse iteration with the shift perturbed by
+/// a relative 1e-10 (so that the LU does not meet an exact zero pivot); each step shrinks the
+/// other components by about 1e-10 relative to the spectral gap.
 fn null_vector(j: &DMatrix<C64>, sigma: C64, scale: f64) -> Option<DVector<C64>> {
     let n = j.nrows();
     let shift = sigma + C64::new(1e-10 * scale, 1e-10 * scale);
@@ -140,7 +141,7 @@ fn null_vector(j: &DMatrix<C64>, sigma: C64, scale: f64) -> Option<DVector<C64>>
     let lu = m.lu();
     // A start with no special structure (all components, incommensurate).
     let mut v = DVector::<C64>::from_fn(n, |i, _| C64::new(1.0 + 0.37 * i as f64, 0.11 * i as f64));
-    for _ in 0..3 {
+    for _ in 0..2 {
         v = lu.solve(&v)?;
         let norm = v.norm();
         if !(norm.is_finite() && norm > 0.0) {
@@ -167,7 +168,10 @@ fn bilinear(t: &TaylorAt, x: &DVector<C64>, y: &DVector<C64>) -> DVector<C64> {
             }
             let mut inner = C64::new(0.0, 0.0);
             for k in 0..n {
-                inner += y[k] * t.second[(i * n + j) * n + k];
+                let b = t.second[(i * n + j) * n + k];
+                if b != 0.0 {
+                    inner += y[k] * b;
+                }
             }
             acc += x[j] * inner;
         }
@@ -208,7 +212,7 @@ pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfErro
     let jr = DMatrix::from_row_slice(n, n, &t.jacobian);
     let scale = jr.iter().fold(1.0f64, |m, x| m.max(x.abs()));
     let residual = t.value.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    if !(residual <= 1e-9 * scale) {
+    if residual.is_nan() || residual > 1e-9 * scale {
         return Err(HopfError::NotSteady { residual });
     }
     let spectrum = eigenvalues(&jr)?;
@@ -261,7 +265,12 @@ pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfErro
     }
     let p = pt / s.conj();
     let qb = q.map(|z| z.conj());
-    let c_term = trilinear(t, &q, &q, &qb);
+    // Quadratic fields (the vehicles' ν-equations) have C = 0: skip the n⁴ contraction.
+    let c_term = if t.third.iter().all(|&c| c == 0.0) {
+        DVector::zeros(n)
+    } else {
+        trilinear(t, &q, &q, &qb)
+    };
     let b_qqb = bilinear(t, &q, &qb);
     let h11 = j.clone().lu().solve(&b_qqb).ok_or(HopfError::Singular)?;
     let b_qq = bilinear(t, &q, &q);

@@ -401,7 +401,7 @@ pub fn exact_first_lyapunov(
         .map(|u| u.eval(&Q::from_float(xf).unwrap_or_else(Q::zero)))
         .and_then(|q| q.to_f64())
         .unwrap_or(f64::NAN);
-    if !(vf > 0.0) {
+    if vf.is_nan() || vf <= 0.0 {
         return Err(ExactL1Error::NoImaginaryPair);
     }
     let zf = vf.sqrt();
