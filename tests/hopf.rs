@@ -731,3 +731,44 @@ fn l1_agrees_with_a_centre_manifold_reduction_from_the_printed_equations() {
     assert!(close(l1, lib_l1, 1e-10), "{l1} vs {lib_l1}");
     assert!(l1 > 0.0);
 }
+
+#[test]
+fn bisection_on_the_numeric_label_finds_the_exact_critical_point() {
+    // Along the rotary family at λ = 1/10, Λ = 1, ρ = 2, σ = 1/5 (u₂ and ν as the paper's
+    // functions of ω), the numeric label changes where the algebra puts ω₊.
+    let (lam, rho, sig) = (0.1f64, 2.0f64, 0.2f64);
+    let an = analyse(q(1, 10), q(1, 1), q(2, 1), q(1, 5), false);
+    let exact_plus = an.hopf[1].parameter;
+    let (_, t) = rotary();
+    let k = rho * rho + 2.0 * sig * sig;
+    let label = |omega: f64| -> Result<Stability, EigenError> {
+        let u2 = (k * omega * omega + 4.0 * sig * sig) / rho;
+        let vals = [
+            ("lambda", lam),
+            ("Lambda", 1.0),
+            ("rho", rho),
+            ("sigma", sig),
+            ("u1", 0.0),
+            ("u2", u2),
+            ("u3", 0.0),
+        ];
+        let bound = t
+            .bind(&|n| vals.iter().find(|(k, _)| *k == n).map(|(_, v)| *v))
+            .expect("bound");
+        let nu = [k * omega / rho, 2.0 * sig * sig / rho, omega];
+        let at = bound.at(&nu);
+        let j = DMatrix::from_row_slice(3, 3, &at.jacobian);
+        Ok(stability(&eigenvalues(&j)?))
+    };
+    assert_eq!(label(0.5 * exact_plus), Ok(Stability::AsymptoticallyStable));
+    assert_eq!(label(2.0 * exact_plus), Ok(Stability::Unstable));
+    let (lo, hi) = bisect_label(&label, 0.5 * exact_plus, 2.0 * exact_plus, 1e-13)
+        .expect("eigenvalues")
+        .expect("a change of label");
+    // The label is "critical" within the axis tolerance, so the change is located to about
+    // that tolerance over the slope of Re μ(ω) (2e-7 here, ω₊ ≈ 9.236).
+    assert!(
+        (lo - exact_plus).abs() < 1e-6 && (hi - exact_plus).abs() < 1e-6,
+        "{lo} {hi} {exact_plus}"
+    );
+}
