@@ -270,6 +270,7 @@ fn rotary_family_critical_points_are_the_roots_of_r() {
     // λ = 1/10, Λ = 1, ρ = 2, σ = 0: f < 0, so R = fω² + g vanishes at ω± = ±√(−g/f).
     let a = analyse(q(1, 10), q(1, 1), q(2, 1), q(0, 1), true);
     let s = &a.stability;
+    assert!(!s.identically_critical);
     let kinds: Vec<CriticalKind> = s.points.iter().map(|p| p.kind).collect();
     assert_eq!(
         kinds,
@@ -771,4 +772,17 @@ fn bisection_on_the_numeric_label_finds_the_exact_critical_point() {
         (lo - exact_plus).abs() < 1e-6 && (hi - exact_plus).abs() < 1e-6,
         "{lo} {hi} {exact_plus}"
     );
+}
+
+#[test]
+fn a_missing_parameter_value_is_a_typed_error() {
+    use omni::core::analysis::{AnalysisError, InputError};
+    use omni::numeric::family::FamilyError;
+    let values = [("lambda", q(1, 10)), ("Lambda", q(1, 1)), ("rho", q(2, 1))];
+    match prepared().analyse(&values, false) {
+        Err(FamilyError::Analysis(AnalysisError::Point(InputError::Missing { name }))) => {
+            assert_eq!(name, "sigma")
+        }
+        other => panic!("expected a missing value, got {other:?}"),
+    }
 }

@@ -49,7 +49,7 @@ pub struct StabilityInterval {
     /// The rational sample where the stability was decided.
     pub sample: Q,
     /// Whether the steady motions of the interval are asymptotically stable (otherwise an
-    /// eigenvalue has a positive real part).
+    /// eigenvalue has a positive real part, unless the family is `identically_critical`).
     pub stable: bool,
 }
 
@@ -66,6 +66,10 @@ pub struct FamilyStability {
     pub points: Vec<CriticalPoint>,
     /// The intervals between them, increasing.
     pub intervals: Vec<StabilityInterval>,
+    /// cₙ or Δₙ₋₁ vanishes identically on the family (a manifold of equilibria, or a pair ±iω₀
+    /// all along it): an eigenvalue stays on the imaginary axis, and an interval's `stable =
+    /// false` then means only "not asymptotically stable".
+    pub identically_critical: bool,
 }
 
 /// The value of a rational function at the rational values, as a polynomial in x (its
@@ -200,7 +204,9 @@ pub fn family_stability(
         }
         from = cuts.get(k).map(|c| c.1.clone());
     }
+    let identically_critical = cn_num.is_zero() || h_num.is_zero();
     Ok(FamilyStability {
+        identically_critical,
         parameter: x,
         constant_term: cn_num,
         hurwitz: h_num,
@@ -260,6 +266,11 @@ fn routh_hurwitz_at(
 ) -> Result<bool, AnalysisError> {
     let value = |v: Var| if v == x { Some(at.clone()) } else { values(v) };
     let eval = |e: &RatFunc| -> Result<Q, AnalysisError> {
+        if let Some(v) = e.vars().into_iter().find(|&v| value(v).is_none()) {
+            return Err(AnalysisError::Point(InputError::Missing {
+                name: lin.symbols.get(v.index).name.clone(),
+            }));
+        }
         e.eval_exact(&|v| value(v).unwrap_or_else(Q::zero))
             .ok_or_else(|| {
                 AnalysisError::Point(InputError::DividesByZero {
