@@ -449,3 +449,95 @@ pub fn derive_command(
         OutputFormat::Latex => eqs.iter().map(report::latex).collect::<Vec<_>>().join("\n"),
     })
 }
+
+/// Reads `--params "lambda=1/10, rho=2"`: each value an exact constant.
+fn parse_params(
+    text: &str,
+    symbols: &crate::core::algebra::Symbols,
+) -> Result<Vec<(String, crate::core::algebra::Q)>, String> {
+    use crate::core::algebra::{parse_str, Scope};
+    let mut out: Vec<(String, crate::core::algebra::Q)> = Vec::new();
+    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let (name, value) = part
+            .split_once('=')
+            .ok_or_else(|| format!("`--params`: `{part}` is not of the form name = value"))?;
+        let name = name.trim();
+        if symbols.index(name).is_none() {
+            return Err(format!("`--params`: `{name}` is not a symbol of the model"));
+        }
+        if out.iter().any(|(n, _)| n == name) {
+            return Err(format!("`--params`: `{name}` is given twice"));
+        }
+        let e = parse_str(value.trim(), &Scope::everything(symbols))
+            .map_err(|e| format!("`--params`: the value of `{name}`: {e}"))?;
+        let q = e
+            .as_constant()
+            .ok_or_else(|| format!("`--params`: the value of `{name}` is not a number"))?;
+        out.push((name.to_string(), q));
+    }
+    Ok(out)
+}
+
+/// `omni hopf MODEL --params "lambda=1/10, Lambda=1, rho=2, sigma=1/5" [--unknowns ...]
+/// [--given ...] [--family K] [--exact]`: along the family K of `omni steady` (default: the
+/// first that is a curve u = g(x)) at the given rational values of the other parameters, the
+/// exact critical values of x, the stability between them, and at each root of Δₙ₋₁ the Hopf
+/// point with l₁ (its normalization stated in the report; `--exact` also encloses l₁ exactly).
+#[allow(clippy::too_many_arguments)]
+pub fn hopf_command(
+    model: &str,
+    select: Option<&str>,
+    unknowns: &str,
+    given: &str,
+    params: &str,
+    family: Option<usize>,
+    exact: bool,
+    format: OutputFormat,
+) -> Result<String, CliError> {
+    use crate::core::analysis::taylor::TaylorData;
+    use crate::numeric::family::PreparedFamily;
+    use crate::report::hopf::HopfReport;
+    per_model(
+        model,
+        select,
+        format,
+        |eq| {
+            let st = crate::core::analysis::steady::steady(eq, unknowns, given)
+                .map_err(|e| e.to_string())?;
+            let parameters = parse_params(params, &st.symbols)?;
+            let index = match family {
+                Some(0) => return Err("`--family` counts from 1".to_string()),
+                Some(k) if k > st.families.len() => {
+                    return Err(format!(
+                        "`--family {k}`: there are {} families",
+                        st.families.len()
+                    ))
+                }
+                Some(k) => k - 1,
+                None => st
+                    .families
+                    .iter()
+                    .position(|f| f.curve.is_some())
+                    .ok_or("no family is a curve u = g(x) of one free unknown")?,
+            };
+            let taylor = TaylorData::new(eq).map_err(|e| e.to_string())?;
+            let prep = PreparedFamily::new(eq, &taylor, &st, index).map_err(|e| e.to_string())?;
+            let refs: Vec<(&str, crate::core::algebra::Q)> = parameters
+                .iter()
+                .map(|(n, q)| (n.as_str(), q.clone()))
+                .collect();
+            let analysis = prep.analyse(&refs, exact).map_err(|e| e.to_string())?;
+            Ok::<_, String>(HopfReport {
+                steady: st.clone(),
+                family: index,
+                parameters,
+                analysis,
+            })
+        },
+        report::json_hopf,
+        |eq, r, f| match f {
+            OutputFormat::Latex => report::text_hopf(eq, r, Format::Latex),
+            _ => report::text_hopf(eq, r, Format::Unicode),
+        },
+    )
+}

@@ -1,7 +1,9 @@
 //! The `omni` command line.
 
 use clap::{Parser, Subcommand};
-use omni::cli::{derive_command, linearize_command, models_command, steady_command, OutputFormat};
+use omni::cli::{
+    derive_command, hopf_command, linearize_command, models_command, steady_command, OutputFormat,
+};
 
 /// Exact equations of motion for nonholonomic wheeled vehicles.
 #[derive(Parser)]
@@ -57,6 +59,34 @@ enum Command {
         /// Print the Hurwitz determinants collected in powers of this symbol, e.g. omega.
         #[arg(long)]
         collect: Option<String>,
+        /// Which model of the file, when it has several.
+        #[arg(long = "model")]
+        select: Option<String>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+        format: OutputFormat,
+    },
+    /// Stability along a family of steady motions, its exact critical values, and the Hopf
+    /// points with the first Lyapunov coefficient l₁ (Kuznetsov's, ⟨q, q⟩ = 1).
+    Hopf {
+        /// A built-in model name or a `.rs` file.
+        model: String,
+        /// Exact values of the parameters and inputs the family does not fix, e.g.
+        /// "lambda=1/10, Lambda=1, rho=2, sigma=1/5".
+        #[arg(long)]
+        params: String,
+        /// The pseudovelocities in new unknowns, as for `steady`.
+        #[arg(long, default_value = "")]
+        unknowns: String,
+        /// Relations among parameters and inputs, as for `steady`, e.g. "u3=-rho*u1, u1=0".
+        #[arg(long, default_value = "")]
+        given: String,
+        /// The family (counting from 1, as `steady` prints them); default: the first curve.
+        #[arg(long)]
+        family: Option<usize>,
+        /// Also enclose l₁ exactly (certified sign).
+        #[arg(long)]
+        exact: bool,
         /// Which model of the file, when it has several.
         #[arg(long = "model")]
         select: Option<String>,
@@ -134,6 +164,25 @@ fn run(args: Args) {
             &unknowns,
             &given,
             collect.as_deref(),
+            format,
+        ),
+        Command::Hopf {
+            model,
+            params,
+            unknowns,
+            given,
+            family,
+            exact,
+            select,
+            format,
+        } => hopf_command(
+            &model,
+            select.as_deref(),
+            &unknowns,
+            &given,
+            &params,
+            family,
+            exact,
             format,
         ),
     };

@@ -6,6 +6,7 @@
 
 pub mod derivation;
 pub mod document;
+pub mod hopf;
 pub mod json;
 pub mod latex;
 pub mod stability;
@@ -93,4 +94,18 @@ pub fn json_steady(eq: &Equations, st: &SteadyMotions) -> Value {
 /// The steady motions as LaTeX.
 pub fn latex_steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> String {
     latex::render(&stability::steady(eq, st, collect))
+}
+
+/// The Hopf report (`omni hopf`) as text, or LaTeX with `Format::Latex`.
+pub fn text_hopf(eq: &Equations, r: &hopf::HopfReport, f: Format) -> String {
+    let doc = hopf::document(eq, r);
+    match f {
+        Format::Latex => latex::render(&doc),
+        _ => text::render(&doc),
+    }
+}
+
+/// The Hopf report as JSON (see `docs/json.md`).
+pub fn json_hopf(eq: &Equations, r: &hopf::HopfReport) -> Value {
+    json::render(&hopf::document(eq, r))
 }

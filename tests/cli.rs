@@ -226,3 +226,66 @@ fn steady_and_linearize_latex() {
     assert!(out.contains("B &= \\begin{pmatrix}"), "{out}");
     assert!(balanced(&out));
 }
+
+#[test]
+fn hopf_json_text_and_errors() {
+    let args = [
+        "hopf",
+        "omniwheel-controlled",
+        "--unknowns",
+        "nu1=p, nu2=r, nu3=Lambda*omega",
+        "--given",
+        "u3=-rho*u1, u1=0",
+        "--params",
+        "lambda=1/10, Lambda=1, rho=2, sigma=1/5",
+        "--exact",
+    ];
+    let mut json_args = args.to_vec();
+    json_args.extend(["--format", "json"]);
+    let (code, out, err) = omni(&json_args);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["family"], 2);
+    assert_eq!(v["parameter"], "omega");
+    let kinds: Vec<&str> = v["critical_points"]
+        .as_array()
+        .expect("critical points")
+        .iter()
+        .map(|c| c["kind"].as_str().expect("kind"))
+        .collect();
+    assert_eq!(kinds, ["pair_sum_zero", "not_on_family", "pair_sum_zero"]);
+    let stable: Vec<bool> = v["intervals"]
+        .as_array()
+        .expect("intervals")
+        .iter()
+        .map(|i| i["asymptotically_stable"].as_bool().expect("flag"))
+        .collect();
+    assert_eq!(stable, [false, true, true, false]);
+    let h = &v["hopf_points"][1];
+    let l1: f64 = h["l1"].as_str().expect("l1").parse().expect("a number");
+    assert!(l1 > 0.0 && h["subcritical"] == true);
+    assert!(h["l1_exact"]
+        .as_str()
+        .expect("enclosure")
+        .starts_with("[3.0583997313"));
+    assert!(v["normalization"]
+        .as_str()
+        .expect("normalization")
+        .contains("<q,q> = 1"));
+    // Text: the same facts for a reader.
+    let (code, text, err) = omni(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("critical values of omega") && text.contains("l₁: 3.058399731366e-5"));
+    // Errors: an unknown parameter, a model without a curve, a family out of range.
+    let (code, _, err) = omni(&["hopf", "omniwheel-controlled", "--params", "bogus=1"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("`bogus` is not a symbol"), "{err}");
+    let (code, _, err) = omni(&["hopf", "omniwheel", "--params", "lambda=1/10"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("no family is a curve"), "{err}");
+    let mut far = args.to_vec();
+    far.extend(["--family", "9"]);
+    let (code, _, err) = omni(&far);
+    assert_ne!(code, 0);
+    assert!(err.contains("there are 2 families"), "{err}");
+}

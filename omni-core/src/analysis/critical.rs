@@ -175,7 +175,11 @@ pub fn family_stability(
             value: r,
         });
     }
-    // Separate the isolating intervals of different polynomials (they may overlap) and sort.
+    // Narrow isolating intervals (2⁻⁴⁰), so that the stability intervals end close to the
+    // critical values; then separate those of different polynomials (they may meet) and sort.
+    for p in points.iter_mut() {
+        p.value.refine(&Q::from_i128(1, 1 << 40));
+    }
     separate(&mut points);
     points.sort_by(|a, b| a.value.hi.cmp(&b.value.hi));
     let cuts: Vec<(Q, Q)> = points
