@@ -276,6 +276,12 @@ fn hopf_json_text_and_errors() {
     let (code, text, err) = omni(&args);
     assert_eq!(code, 0, "{err}");
     assert!(text.contains("critical values of omega") && text.contains("l₁: 3.058399731366e-5"));
+    // LaTeX: the words are escaped (`_` in the kinds).
+    let mut latex_args = args.to_vec();
+    latex_args.extend(["--format", "latex"]);
+    let (code, latex, err) = omni(&latex_args);
+    assert_eq!(code, 0, "{err}");
+    assert!(latex.contains("\\text{pair\\_sum\\_zero}"), "{latex}");
     // Errors: an unknown parameter, a model without a curve, a family out of range.
     let (code, _, err) = omni(&["hopf", "omniwheel-controlled", "--params", "bogus=1"]);
     assert_ne!(code, 0);

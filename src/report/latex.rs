@@ -88,7 +88,7 @@ fn item_into(o: &mut String, p: &Printer, item: &Item) {
                     .map(|n| n.2.clone())
                     .collect::<Vec<_>>()
                     .join(", "),
-                Fact::Words(w) => format!("\\text{{{w}}}"),
+                Fact::Words(w) => format!("\\text{{{}}}", escape(w)),
                 Fact::Exprs(es) => es
                     .iter()
                     .map(|e| p.print(e, F))
@@ -103,4 +103,23 @@ fn item_into(o: &mut String, p: &Printer, item: &Item) {
         Item::Data { .. } => {}
         Item::Group(s) => nested(o, p, s),
     }
+}
+
+/// Words in `\text{…}`: LaTeX's special characters escaped (an error message or a key such
+/// as `pair_sum_zero` may contain them).
+fn escape(w: &str) -> String {
+    let mut o = String::with_capacity(w.len());
+    for c in w.chars() {
+        match c {
+            '\\' => o.push_str("\\textbackslash{}"),
+            '_' | '{' | '}' | '#' | '$' | '%' | '&' => {
+                o.push('\\');
+                o.push(c);
+            }
+            '^' => o.push_str("\\^{}"),
+            '~' => o.push_str("\\~{}"),
+            _ => o.push(c),
+        }
+    }
+    o
 }
