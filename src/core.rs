@@ -52,7 +52,7 @@ pub mod mechanics {
 }
 
 /// Linearization at a steady motion, the Hurwitz and Liénard–Chipart conditions, limits, and
-/// the steady motions in families.
+/// the steady motions in families, their critical points, Hopf points and L₁.
 pub mod analysis {
     pub use omni_core::analysis::{
         conditions_at_infinity, hurwitz_determinants, limit_at_infinity, linearize,
@@ -65,6 +65,13 @@ pub mod analysis {
             steady, Branch, Curve, Family, Fold, Opening, SteadyMotions,
         };
     }
+
+    /// Critical points along a family of steady motions, as real algebraic numbers.
+    pub use omni_core::analysis::critical;
+    /// The exact first Lyapunov coefficient at an algebraic Hopf point.
+    pub use omni_core::analysis::lyapunov;
+    /// Exact second and third derivatives of the reduced vector field (for L₁).
+    pub use omni_core::analysis::taylor;
 }
 
 pub use omni_core::syntax;

@@ -48,6 +48,7 @@ extern crate self as omni;
 pub mod cli;
 pub mod core;
 pub mod models;
+pub mod numeric;
 pub mod numeric_error;
 pub mod report;
 pub mod state;

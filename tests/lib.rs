@@ -22,6 +22,7 @@ mod derive;
 )]
 mod expanded;
 mod features;
+mod hopf;
 mod hostile;
 mod models;
 mod section1;

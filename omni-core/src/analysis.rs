@@ -7,8 +7,11 @@ use crate::front::{parse_str, Scope};
 use crate::mechanics::Equations;
 use std::fmt;
 
+pub mod critical;
 pub mod input;
+pub mod lyapunov;
 pub mod steady;
+pub mod taylor;
 
 pub use input::InputError;
 use input::{new_identifiers, pairs};
