@@ -23,6 +23,7 @@ mod derive;
 mod expanded;
 mod hostile;
 mod models;
+mod ode;
 mod section1;
 mod section2;
 mod section3;
