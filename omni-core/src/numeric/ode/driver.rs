@@ -195,10 +195,7 @@ where
             reason: "the method refused the initial step or the interval",
         });
     }
-    let stats = |run: &mut Run, method: &M| {
-        run.sol.rhs_evaluations = bridge.evaluations.get();
-        let _ = method;
-    };
+    let stats = |run: &mut Run, _: &M| run.sol.rhs_evaluations = bridge.evaluations.get();
     if let Some((t, index, value)) = bridge.bad.get() {
         stats(&mut run, &method);
         return Err(run.fail(FailureKind::NonFiniteRhs { t, index, value }, t0, &y0));
@@ -387,20 +384,15 @@ where
                     && (times[next_time] <= end || same(times[next_time], end))
                 {
                     let tn = times[next_time];
+                    // Stepping onto the times, a time strictly inside the step can only be one
+                    // before a terminal event, and events run on interpolating methods only.
                     if same(tn, tb) {
-                        run.push(tn, &ybuf_work.clone());
-                    } else if interpolating {
+                        run.push(tn, &ybuf_work);
+                    } else {
                         match method.interpolate(tn.clamp(ta, tb)) {
                             Ok(y) => run.push(tn, y.as_ref()),
-                            Err(_) => run.push(tn, &ybuf_work.clone()),
+                            Err(_) => run.push(tn, &ybuf_work),
                         }
-                    } else if tn > end {
-                        break;
-                    } else {
-                        // Stepping onto the times, a time strictly inside a step can only be
-                        // one before a terminal event (end < tb): interpolation is exact enough
-                        // there only for methods with a dense output; others keep the step end.
-                        run.push(tn, &ybuf_work.clone());
                     }
                     next_time += 1;
                 }
