@@ -256,9 +256,19 @@ fn eq3_drift_with_and_without_projection() {
     let (e0, e1) = (free.invariants[0], projected.invariants[0]);
     let (k0, k1) = (free.invariants[1], projected.invariants[1]);
     eprintln!(
-        "energy drift {:.1e} → {:.1e} with projection; linear {:.1e} → {:.1e}",
-        e0.max_relative_drift, e1.max_relative_drift, k0.max_relative_drift, k1.max_relative_drift
+        "energy drift {:.1e} → {:.1e} with projection; linear {:.1e} → {:.1e}; \
+         steps {} → {}, rhs {} → {}",
+        e0.max_relative_drift,
+        e1.max_relative_drift,
+        k0.max_relative_drift,
+        k1.max_relative_drift,
+        free.steps,
+        projected.steps,
+        free.rhs_evaluations,
+        projected.rhs_evaluations
     );
+    // A Runge–Kutta method keeps linear integrals to rounding by itself.
+    assert!(k0.max_relative_drift < 1e-13, "{k0:?}");
     // Without projection the drift is the method's (rtol 1e-10), and real.
     assert!(e0.max_relative_drift < 1e-8 && e0.max_relative_drift > 1e-13);
     // The target: relative energy drift ≤ 1e-12, which takes the projection.
