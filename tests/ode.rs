@@ -672,3 +672,65 @@ fn dop853_steps_onto_output_times_without_interpolating() {
         .fold(0.0, f64::max);
     assert!(err < 1e-8, "DOP853 error {err:e}");
 }
+
+#[test]
+fn dimensions_beyond_the_fixed_arrays_take_the_same_steps() {
+    // Seven uncoupled oscillators ẍ_k = −x_k (dimension 14, a heap state in the driver) and
+    // the first one alone (dimension 2, a fixed array): the same motion and error norms up to
+    // the rounding of their sums, so the same steps and values to rounding.
+    let many = FnSystem::new(14, |_t, y: &[f64], dy: &mut [f64]| {
+        for k in 0..7 {
+            dy[2 * k] = y[2 * k + 1];
+            dy[2 * k + 1] = -y[2 * k];
+        }
+    });
+    let one = FnSystem::new(2, |_t, y: &[f64], dy: &mut [f64]| {
+        dy[0] = y[1];
+        dy[1] = -y[0];
+    });
+    let t1 = 10.0 * std::f64::consts::TAU;
+    let y0: Vec<f64> = (0..7).flat_map(|_| [1.0, 0.0]).collect();
+    let a = Problem::new(many, 0.0, t1, &y0)
+        .solve()
+        .expect("dimension 14");
+    let b = Problem::new(one, 0.0, t1, &[1.0, 0.0])
+        .solve()
+        .expect("dimension 2");
+    assert!(
+        a.steps.abs_diff(b.steps) <= 1,
+        "{} vs {} steps",
+        a.steps,
+        b.steps
+    );
+    for k in 0..7 {
+        let d = max_diff(&a.final_state[2 * k..2 * k + 2], &b.final_state);
+        assert!(d < 1e-12, "oscillator {k}: {d:e}");
+    }
+    assert!((b.final_state[0] - 1.0).abs() < 1e-8 && b.final_state[1].abs() < 1e-8);
+}
+
+#[test]
+fn output_times_stop_at_a_terminal_event() {
+    let all = nu1_crossings(Options::default(), false);
+    let first = all.events[0].t;
+    let times: Vec<f64> = (0..200).map(|k| k as f64 * 0.25).collect();
+    for dense in [true, false] {
+        let sol = Problem::new(eq3_closed_form(), 0.0, 1000.0, &NU0)
+            .options(Options {
+                dense,
+                output: Output::Times(times.clone()),
+                ..Options::default()
+            })
+            .event(Event::new(|_t, y: &[f64]| y[0]).terminal())
+            .solve()
+            .expect("terminal");
+        let kept: Vec<f64> = times.iter().copied().filter(|&t| t <= first).collect();
+        assert_eq!(sol.times, kept, "dense {dense}");
+        let reference = reference(kept.iter().copied().filter(|&t| t > 0.0).collect());
+        for (i, t) in reference.times.iter().enumerate() {
+            let j = sol.times.iter().position(|s| s == t).expect("same times");
+            let d = max_diff(sol.state(j), reference.state(i));
+            assert!(d < 1e-9, "dense {dense}, t = {t}: {d:e}");
+        }
+    }
+}
