@@ -47,11 +47,13 @@ fn closed_form() -> impl OdeSystem {
         rho * l2,
     );
     let det = a1 * a3 - k * k;
+    // The parameter-only coefficients hoisted, as the generated code does.
+    let (c1, c2, c3) = (a3 / (det * bl), -1.0 / (bl * a2), k / (det * bl));
     FnSystem::new(3, move |_t, y: &[f64], dy: &mut [f64]| {
-        let g1 = y[1] * y[2] / bl;
-        dy[0] = a3 / det * g1;
-        dy[1] = -y[0] * y[2] / bl / a2;
-        dy[2] = k / det * g1;
+        let v23 = y[1] * y[2];
+        dy[0] = c1 * v23;
+        dy[1] = c2 * y[0] * y[2];
+        dy[2] = c3 * v23;
     })
 }
 
