@@ -75,3 +75,7 @@ pub mod analysis {
 }
 
 pub use omni_core::syntax;
+
+/// Numerics on the exact equations: adaptive integration with events, first integrals and
+/// projection (`ode`); evaluation without a compiler (`tape`, for models read at run time).
+pub use omni_core::numeric;

@@ -25,6 +25,7 @@ mod features;
 mod hopf;
 mod hostile;
 mod models;
+mod ode;
 mod section1;
 mod section2;
 mod section3;
