@@ -5,15 +5,15 @@
 //! monomial and coefficient (hash-consing), and compute what depends on the parameters alone
 //! first: each polynomial is grouped by its monomials in the state (q, ν), and the coefficient
 //! of each group, a polynomial in the parameters divided by a parameter-only denominator, is
-//! one hoisted `let`.
+//! one hoisted `let`. That strategy is [`crate::numeric::program`]'s, shared with the run-time
+//! tape: the emitter only renders the program's instructions as tokens.
 
-use crate::algebra::{Format, Monomial, Poly, Printer, RatFunc, Role, Sign, SymbolKind, Var, Q};
+use crate::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolKind, Var};
 use crate::mechanics::{Equations, ModelSpec};
+use crate::numeric::program::{Builder, Instr, Name, Op, Slot, Term};
 use crate::syntax::{parse_and_derive, ParsedModel};
-use num_traits::{One, ToPrimitive};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
-use std::collections::HashMap;
 use syn::DeriveInput;
 
 /// How the variables of an expression are read in the emitted code.
@@ -28,26 +28,13 @@ pub struct Bindings<'a> {
     pub pseudovelocity: &'a dyn Fn(usize) -> TokenStream,
 }
 
-/// Straight-line code under construction.
+/// Straight-line code under construction: a [`Builder`]'s program, rendered as `let`s.
 pub struct Emitter<'a> {
     b: Bindings<'a>,
-    params: Vec<TokenStream>,
-    state: Vec<TokenStream>,
-    cache: HashMap<Key, Ident>,
-    next: usize,
+    builder: Builder<'a>,
 }
 
-#[derive(Hash, PartialEq, Eq, Clone)]
-enum Key {
-    Var(Var),
-    Pow(Var, i32),
-    Mono(Monomial),
-    Coeff(Poly, Poly),
-    Recip(Poly),
-}
-
-fn lit(c: &Q) -> TokenStream {
-    let x = c.to_f64().unwrap_or(f64::NAN);
+fn lit(x: f64) -> TokenStream {
     let l = Literal::f64_unsuffixed(x.abs());
     if x < 0.0 {
         quote!(-#l)
@@ -59,259 +46,131 @@ fn lit(c: &Q) -> TokenStream {
 impl<'a> Emitter<'a> {
     /// A new emitter with the given bindings.
     pub fn new(b: Bindings<'a>) -> Self {
-        Emitter {
-            b,
-            params: Vec::new(),
-            state: Vec::new(),
-            cache: HashMap::new(),
-            next: 0,
+        let builder = Builder::new(b.spec);
+        Emitter { b, builder }
+    }
+
+    fn ident(&self, s: Slot) -> Ident {
+        match self.builder.program().names[s.index()] {
+            Name::Temp(prefix, k) => format_ident!("{}{}", prefix.letter(), k),
+            Name::Output(i) => format_ident!("out{}", i),
         }
     }
 
-    fn is_param(&self, v: Var) -> bool {
-        self.b.spec.is_parameter_var(v)
-    }
-
-    fn fresh(&mut self, prefix: &str) -> Ident {
-        self.next += 1;
-        format_ident!("{}{}", prefix, self.next)
-    }
-
-    fn push(&mut self, param: bool, id: &Ident, e: TokenStream) {
-        let stmt = quote!(let #id: f64 = #e;);
-        if param {
-            self.params.push(stmt);
-        } else {
-            self.state.push(stmt);
-        }
-    }
-
-    fn var(&mut self, v: Var) -> Ident {
-        if let Some(id) = self.cache.get(&Key::Var(v)) {
-            return id.clone();
-        }
-        let spec = self.b.spec;
-        let param = self.is_param(v);
-        let (id, e) = match v.role {
-            Role::Sqrt => {
-                // √2 by its name in core (the same correctly rounded value), since its digits
-                // as a literal are clippy::approx_constant; no other √n is such a constant.
-                let e = if v.index == 2 {
-                    quote!(::core::f64::consts::SQRT_2)
-                } else {
-                    let l = Literal::f64_unsuffixed((v.index as f64).sqrt());
-                    quote!(#l)
-                };
-                (self.fresh("r"), e)
+    fn term(&self, t: Term) -> TokenStream {
+        match t {
+            Term::Const(c) => lit(c),
+            Term::Slot(x) => {
+                let x = self.ident(x);
+                quote!(#x)
             }
-            Role::Real | Role::NonZero => {
-                let i = v.index;
-                let e = if let Some((_, def)) = spec.combinations.iter().find(|(c, _)| *c == i) {
-                    // A named input combination: computed from the field inputs.
-                    self.expr(def)
-                } else if let Some(k) = spec.parameters.iter().position(|p| p.symbol == i) {
-                    (self.b.parameter)(k)
-                } else if let Some(k) = spec.coordinates.iter().position(|&c| c == i) {
-                    (self.b.coordinate)(k)
-                } else if let Some(k) = spec.pseudovelocities.iter().position(|&c| c == i) {
-                    (self.b.pseudovelocity)(k)
-                } else {
-                    panic!(
-                        "codegen: variable `{}` has no binding",
-                        spec.symbols.get(i).name
-                    )
-                };
-                (self.fresh(if param { "p" } else { "s" }), e)
+            Term::Neg(x) => {
+                let x = self.ident(x);
+                quote!(-#x)
             }
-            Role::Cos | Role::Sin => {
-                let plain = spec.symbols.var(v.index);
-                let x = self.var(plain);
-                let e = if v.role == Role::Cos {
-                    quote!(#x.cos())
-                } else {
-                    quote!(#x.sin())
-                };
-                (self.fresh(if param { "p" } else { "s" }), e)
+            Term::Scaled(c, x) => {
+                let (c, x) = (lit(c), self.ident(x));
+                quote!(#c * #x)
             }
-        };
-        self.push(param, &id, e);
-        self.cache.insert(Key::Var(v), id.clone());
-        id
-    }
-
-    fn pow(&mut self, v: Var, e: i32) -> Ident {
-        if e == 1 {
-            return self.var(v);
-        }
-        if let Some(id) = self.cache.get(&Key::Pow(v, e)) {
-            return id.clone();
-        }
-        let param = self.is_param(v);
-        let expr = if e < 0 {
-            let p = self.pow(v, -e);
-            quote!(1.0 / #p)
-        } else if e % 2 == 0 {
-            let h = self.pow(v, e / 2);
-            quote!(#h * #h)
-        } else {
-            let h = self.pow(v, e - 1);
-            let x = self.var(v);
-            quote!(#h * #x)
-        };
-        let id = self.fresh(if param { "p" } else { "s" });
-        self.push(param, &id, expr);
-        self.cache.insert(Key::Pow(v, e), id.clone());
-        id
-    }
-
-    /// A product of powers; prefixes are shared.
-    fn mono(&mut self, m: &Monomial) -> Option<Ident> {
-        let f = m.factors();
-        match f.len() {
-            0 => None,
-            1 => Some(self.pow(f[0].0, f[0].1)),
-            _ => {
-                if let Some(id) = self.cache.get(&Key::Mono(m.clone())) {
-                    return Some(id.clone());
-                }
-                let head = Monomial::from_factors(f[..f.len() - 1].to_vec());
-                let h = self.mono(&head).expect("nonempty");
-                let (v, e) = f[f.len() - 1];
-                let t = self.pow(v, e);
-                let param = f.iter().all(|x| self.is_param(x.0));
-                let id = self.fresh(if param { "p" } else { "s" });
-                self.push(param, &id, quote!(#h * #t));
-                self.cache.insert(Key::Mono(m.clone()), id.clone());
-                Some(id)
+            Term::Product(k, x) => {
+                let (k, x) = (self.ident(k), self.ident(x));
+                quote!(#k * #x)
             }
         }
     }
 
-    /// Σ c·m over the terms of a polynomial, as an expression.
-    fn sum(&mut self, p: &Poly) -> TokenStream {
-        if p.is_zero() {
+    fn sum(&self, terms: &[Term]) -> TokenStream {
+        if terms.is_empty() {
             return quote!(0.0);
         }
-        let mut parts: Vec<TokenStream> = Vec::new();
-        for (m, c) in p.terms() {
-            let mono = self.mono(m);
-            let t = match (mono, c.is_one(), (-c).is_one()) {
-                (None, _, _) => lit(c),
-                (Some(id), true, _) => quote!(#id),
-                (Some(id), _, true) => quote!(-#id),
-                (Some(id), _, _) => {
-                    let l = lit(c);
-                    quote!(#l * #id)
-                }
-            };
-            parts.push(t);
-        }
+        let parts = terms.iter().map(|&t| self.term(t));
         quote!(#(#parts)+*)
     }
 
-    /// A hoisted parameter-only value `num / den`.
-    fn coefficient(&mut self, num: &Poly, den: &Poly) -> TokenStream {
-        if den.is_one() {
-            if let Some(c) = num.as_constant() {
-                return lit(&c);
+    fn op(&self, op: &Op) -> TokenStream {
+        match op {
+            // √2 by its name in core (the same correctly rounded value), since its digits as a
+            // literal are clippy::approx_constant; no other √n is such a constant.
+            Op::Sqrt(2) => quote!(::core::f64::consts::SQRT_2),
+            Op::Sqrt(n) => {
+                let l = Literal::f64_unsuffixed(f64::from(*n).sqrt());
+                quote!(#l)
             }
-            if num.len() == 1 && num.terms()[0].1.is_one() {
-                let id = self.mono(&num.terms()[0].0).expect("nonconstant");
-                return quote!(#id);
+            Op::Parameter(k) => (self.b.parameter)(*k),
+            Op::Coordinate(i) => (self.b.coordinate)(*i),
+            Op::Pseudovelocity(a) => (self.b.pseudovelocity)(*a),
+            Op::Cos(x) => {
+                let x = self.ident(*x);
+                quote!(#x.cos())
+            }
+            Op::Sin(x) => {
+                let x = self.ident(*x);
+                quote!(#x.sin())
+            }
+            Op::Mul(x, y) => {
+                let (x, y) = (self.ident(*x), self.ident(*y));
+                quote!(#x * #y)
+            }
+            Op::Recip(x) => {
+                let x = self.ident(*x);
+                quote!(1.0 / #x)
+            }
+            Op::Sum(terms) => self.sum(terms),
+            Op::RecipSum(terms) => {
+                let d = self.sum(terms);
+                quote!(1.0 / (#d))
+            }
+            Op::Quotient {
+                numer,
+                recip,
+                grouped,
+            } => {
+                let (n, r) = (self.sum(numer), self.ident(*recip));
+                if *grouped {
+                    quote!((#n) * #r)
+                } else {
+                    quote!(#n * #r)
+                }
             }
         }
-        let key = Key::Coeff(num.clone(), den.clone());
-        if let Some(id) = self.cache.get(&key) {
-            return quote!(#id);
-        }
-        let unit = num.as_constant().filter(|c| c.is_one() || (-c).is_one());
-        let e = if den.is_one() {
-            self.sum(num)
-        } else if let Some(c) = unit {
-            // ±1/den: no multiplication by ±1 (clippy::neg_multiply).
-            let r = self.recip(den);
-            if c.is_one() {
-                quote!(#r)
-            } else {
-                quote!(-#r)
-            }
-        } else {
-            let n = self.sum(num);
-            let r = self.recip(den);
-            if num.len() == 1 {
-                quote!(#n * #r)
-            } else {
-                quote!((#n) * #r)
-            }
-        };
-        let id = self.fresh("k");
-        self.push(true, &id, e);
-        self.cache.insert(key, id.clone());
-        quote!(#id)
     }
 
-    fn recip(&mut self, den: &Poly) -> Ident {
-        if let Some(id) = self.cache.get(&Key::Recip(den.clone())) {
-            return id.clone();
-        }
-        let d = self.sum(den);
-        let param = den.vars().into_iter().all(|v| self.is_param(v));
-        let id = self.fresh(if param { "k" } else { "s" });
-        self.push(param, &id, quote!(1.0 / (#d)));
-        self.cache.insert(Key::Recip(den.clone()), id.clone());
-        id
+    fn instr(&self, i: &Instr) -> TokenStream {
+        let id = self.ident(i.dest);
+        let e = self.op(&i.op);
+        quote!(let #id: f64 = #e;)
     }
 
     /// Emits an expression for a rational function and returns it.
+    ///
+    /// # Panics
+    /// If the expression reads a variable the spec does not bind (not a parameter, input,
+    /// combination, coordinate or pseudovelocity), or a limit of the program is exceeded: an
+    /// internal error, since the derivation only produces bound variables.
     pub fn expr(&mut self, r: &RatFunc) -> TokenStream {
-        if r.is_zero() {
-            return quote!(0.0);
+        match self.builder.value(r) {
+            Ok(op) => self.op(&op),
+            Err(e) => panic!("codegen: {e}"),
         }
-        let den = r.denom().clone();
-        let den_param = den.vars().into_iter().all(|v| self.is_param(v));
-        let (coef_den, state_den) = if den_param {
-            (den, None)
-        } else {
-            (Poly::one(), Some(den))
-        };
-        // Group the numerator by state monomial.
-        let mut groups: Vec<(Monomial, Vec<(Monomial, Q)>)> = Vec::new();
-        for (m, c) in r.numer().terms() {
-            let (s, p) = m.split(|v| !self.is_param(v));
-            match groups.iter_mut().find(|g| g.0 == s) {
-                Some(g) => g.1.push((p, c.clone())),
-                None => groups.push((s, vec![(p, c.clone())])),
-            }
-        }
-        let mut parts = Vec::new();
-        for (s, terms) in groups {
-            let coef = Poly::from_terms(terms);
-            let unit = coef_den.is_one() && (coef.is_one() || (-&coef).is_one());
-            let t = match self.mono(&s) {
-                None => self.coefficient(&coef, &coef_den),
-                Some(id) if unit && coef.is_one() => quote!(#id),
-                Some(id) if unit => quote!(-#id),
-                Some(id) => {
-                    let k = self.coefficient(&coef, &coef_den);
-                    quote!(#k * #id)
-                }
-            };
-            parts.push(t);
-        }
-        let sum = quote!(#(#parts)+*);
-        match state_den {
-            None => sum,
-            Some(d) => {
-                let r = self.recip(&d);
-                quote!((#sum) * #r)
-            }
+    }
+
+    /// Emits `let outI: f64 = …;` for the next output and returns its name.
+    fn output(&mut self, r: &RatFunc) -> Ident {
+        match self.builder.output(r) {
+            Ok(s) => self.ident(s),
+            Err(e) => panic!("codegen: {e}"),
         }
     }
 
     /// The statements emitted so far: parameter-only first, then state-dependent.
     pub fn statements(&self) -> TokenStream {
-        let p = &self.params;
-        let s = &self.state;
+        let program = self.builder.program();
+        let p = program.parameter.iter().map(|i| self.instr(i));
+        let s = program
+            .functions
+            .iter()
+            .flat_map(|f| &f.state)
+            .map(|i| self.instr(i));
         quote!(#(#p)* #(#s)*)
     }
 }
@@ -326,11 +185,8 @@ pub fn body(
     let mut em = Emitter::new(b);
     let exprs: Vec<TokenStream> = outputs
         .iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let e = em.expr(r);
-            let id = format_ident!("out{}", i);
-            em.state.push(quote!(let #id: f64 = #e;));
+        .map(|r| {
+            let id = em.output(r);
             quote!(#id)
         })
         .collect();

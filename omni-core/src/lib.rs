@@ -9,4 +9,5 @@ pub mod analysis;
 pub mod codegen;
 pub mod front;
 pub mod mechanics;
+pub mod numeric;
 pub mod syntax;
