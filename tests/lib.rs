@@ -28,6 +28,7 @@ mod section2;
 mod section3;
 mod soundness;
 mod steady;
+mod tape;
 mod trailers;
 mod ui;
 

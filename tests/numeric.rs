@@ -37,10 +37,13 @@ pub struct Point {
 }
 
 pub fn random_point<M: NonholonomicModel>(model: &M, rng: &mut Lcg) -> Point {
-    let eq = M::equations();
+    random_state(M::equations(), &model.parameter_values(), rng)
+}
+
+/// A random exact state of any derived model, at the given parameter values.
+pub fn random_state(eq: &omni::Equations, params: &[f64], rng: &mut Lcg) -> Point {
     let spec = eq.spec.clone();
-    let params: Vec<Q> = model
-        .parameter_values()
+    let params: Vec<Q> = params
         .iter()
         .map(|&x| Q::from_float(x).expect("finite parameter"))
         .collect();
