@@ -1,16 +1,18 @@
 //! Lowering of a [`Program`] to flat `f64` steps on a register file.
 //!
 //! The register file holds, in order, the parameters, the state y = (q, ν), the constants,
-//! then one register per computed slot. Loads, √n constants and plain copies (`k = r`,
-//! `out0 = k11`) take no step: their slots alias the register that holds the value. Each sum
-//! becomes two-operand steps accumulated left to right, with the same operations in the same
-//! order as the emitted Rust (so the values agree bit for bit: Rust does not contract a·b + c
-//! into a fused multiply-add).
+//! then one register per computed slot, padded to a power of two. Loads, √n constants and
+//! plain copies (`k = r`, `out0 = k11`) take no step: their slots alias the register that
+//! holds the value. Each sum becomes steps accumulated left to right, the first two terms
+//! fused where an exact identity allows (a·b + x = x + a·b, −a + b = b − a), and the sin and cos
+//! of one angle are one step. The operations and their order are the emitted Rust's, so the
+//! values agree bit for bit (Rust does not contract a·b + c into a fused multiply-add, and
+//! `sin_cos` returns what `sin` and `cos` do).
 
 use super::error::TapeError;
-use super::program::{Instr, Op, Program, Term};
+use super::program::{Instr, Op, Program, Slot, Term};
 use crate::algebra::Poly;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// One step: destination first, then operands (register indices).
 #[derive(Clone, Copy, PartialEq, Debug)]
@@ -31,11 +33,19 @@ pub(super) enum Step {
     Sub(u32, u32, u32),
     /// d = c + a·b (two roundings).
     MulAdd(u32, u32, u32, u32),
+    /// d = a·b − c (two roundings).
+    MulSub(u32, u32, u32, u32),
+    /// (d, e) = (sin a, cos a), one step for the two atoms of one angle.
+    SinCos(u32, u32, u32),
 }
 
-/// A lowered function: its steps and the registers of its outputs.
+/// A lowered function: the state values it reads, its steps and the registers of its outputs.
 #[derive(Clone, Debug)]
 pub(super) struct Lowered {
+    /// Indices into y of the values read, ascending. They are copied into the register file
+    /// one by one: a bulk copy (memmove's wide, overlapping stores) defeats store-to-load
+    /// forwarding for the steps that read them at once, which measured 5× slower.
+    pub loads: Vec<u32>,
     pub steps: Vec<Step>,
     pub outputs: Vec<u32>,
 }
@@ -70,6 +80,10 @@ struct Lowerer {
     params: usize,
     coordinates: usize,
     pseudovelocities: usize,
+    /// Angles of the current segment whose sin and cos are both taken.
+    pairs: HashSet<Slot>,
+    /// The (sin, cos) registers of a pair already computed.
+    sincos: HashMap<Slot, (u32, u32)>,
 }
 
 fn index(i: usize) -> Result<u32, TapeError> {
@@ -92,7 +106,7 @@ impl Lowerer {
         Ok(r)
     }
 
-    fn of(&self, s: super::program::Slot) -> Result<u32, TapeError> {
+    fn of(&self, s: Slot) -> Result<u32, TapeError> {
         match self.map.get(s.index()) {
             Some(&r) if r != u32::MAX => Ok(r),
             _ => Err(TapeError::Internal("a slot is read before it is assigned")),
@@ -110,28 +124,64 @@ impl Lowerer {
     }
 
     /// Σ terms into `d`, left to right. Returns the register holding the sum: `d`, or the
-    /// single plain term's own register (then no step was taken).
+    /// single plain term's own register (then no step was taken). The first two terms are one
+    /// step where an exact identity allows (IEEE addition commutes, and x − y is x + (−y)).
     fn sum(&mut self, terms: &[Term], d: u32, out: &mut Vec<Step>) -> Result<u32, TapeError> {
-        let mut acc: Option<u32> = None;
-        for &t in terms {
-            let step = match (acc, self.operand(t)?) {
-                (None, Operand::Plain(a)) => {
-                    acc = Some(a);
-                    continue;
-                }
-                (None, Operand::Neg(a)) => Step::Neg(d, a),
-                (None, Operand::Prod(a, b)) => Step::Mul(d, a, b),
-                (Some(x), Operand::Plain(a)) => Step::Add(d, x, a),
-                (Some(x), Operand::Neg(a)) => Step::Sub(d, x, a),
-                (Some(x), Operand::Prod(a, b)) => Step::MulAdd(d, x, a, b),
+        let ops = terms
+            .iter()
+            .map(|&t| self.operand(t))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut rest = ops.into_iter();
+        let (first, second) = match (rest.next(), rest.next()) {
+            (None, _) => return self.constant(0.0),
+            (Some(Operand::Plain(a)), None) => return Ok(a),
+            (Some(f), s) => (f, s),
+        };
+        let pair = match (&first, &second) {
+            (Operand::Plain(a), Some(Operand::Plain(b))) => Some(Step::Add(d, *a, *b)),
+            (Operand::Plain(a), Some(Operand::Neg(b))) => Some(Step::Sub(d, *a, *b)),
+            (Operand::Plain(x), Some(Operand::Prod(a, b))) => Some(Step::MulAdd(d, *x, *a, *b)),
+            (Operand::Neg(a), Some(Operand::Plain(b))) => Some(Step::Sub(d, *b, *a)),
+            (Operand::Prod(a, b), Some(Operand::Plain(x))) => Some(Step::MulAdd(d, *x, *a, *b)),
+            (Operand::Prod(a, b), Some(Operand::Neg(x))) => Some(Step::MulSub(d, *a, *b, *x)),
+            _ => None,
+        };
+        let later = match pair {
+            Some(step) => {
+                out.push(step);
+                None
+            }
+            None => {
+                out.push(match first {
+                    Operand::Plain(_) => return Err(TapeError::Internal("an unpaired plain term")),
+                    Operand::Neg(a) => Step::Neg(d, a),
+                    Operand::Prod(a, b) => Step::Mul(d, a, b),
+                });
+                second
+            }
+        };
+        for op in later.into_iter().chain(rest) {
+            out.push(match op {
+                Operand::Plain(a) => Step::Add(d, d, a),
+                Operand::Neg(a) => Step::Sub(d, d, a),
+                Operand::Prod(a, b) => Step::MulAdd(d, d, a, b),
+            });
+        }
+        Ok(d)
+    }
+
+    /// Finds the angles of a segment whose sin and cos are both taken.
+    fn begin_segment(&mut self, instrs: &[Instr]) {
+        let (mut sin, mut cos) = (HashSet::new(), HashSet::new());
+        for i in instrs {
+            match i.op {
+                Op::Sin(x) => sin.insert(x),
+                Op::Cos(x) => cos.insert(x),
+                _ => false,
             };
-            out.push(step);
-            acc = Some(d);
         }
-        match acc {
-            Some(r) => Ok(r),
-            None => self.constant(0.0),
-        }
+        self.pairs = sin.intersection(&cos).copied().collect();
+        self.sincos.clear();
     }
 
     /// Lowers one instruction; `param` says which segment it is in.
@@ -169,6 +219,19 @@ impl Lowerer {
             Ok::<u32, TapeError>(d)
         };
         match op {
+            Op::Cos(x) | Op::Sin(x) if self.pairs.contains(x) => {
+                let (s, c) = match self.sincos.get(x) {
+                    Some(&sc) => sc,
+                    None => {
+                        let a = self.of(*x)?;
+                        let sc = (self.register(f64::NAN)?, self.register(f64::NAN)?);
+                        out.push(Step::SinCos(sc.0, sc.1, a));
+                        self.sincos.insert(*x, sc);
+                        sc
+                    }
+                };
+                Ok(if matches!(op, Op::Sin(_)) { s } else { c })
+            }
             Op::Cos(x) => unary(self, *x, Step::Cos, out),
             Op::Sin(x) => unary(self, *x, Step::Sin, out),
             Op::Recip(x) => unary(self, *x, Step::Recip, out),
@@ -229,29 +292,47 @@ pub(super) fn lower(
         params,
         coordinates: n,
         pseudovelocities: m,
+        pairs: HashSet::new(),
+        sincos: HashMap::new(),
     };
     let mut parameter = Vec::new();
+    l.begin_segment(&program.parameter);
     for i in &program.parameter {
         l.instr(i, true, &mut parameter)?;
     }
     let mut functions = Vec::with_capacity(program.functions.len());
     for f in &program.functions {
         let mut steps = Vec::new();
+        let mut loads = Vec::new();
+        l.begin_segment(&f.state);
         for i in &f.state {
             l.instr(i, false, &mut steps)?;
+            match i.op {
+                Op::Coordinate(k) => loads.push(index(k)?),
+                Op::Pseudovelocity(a) => loads.push(index(n + a)?),
+                _ => {}
+            }
         }
+        loads.sort_unstable();
         let outputs = f
             .outputs
             .iter()
             .map(|&s| l.of(s))
             .collect::<Result<_, _>>()?;
-        functions.push(Lowered { steps, outputs });
+        functions.push(Lowered {
+            loads,
+            steps,
+            outputs,
+        });
     }
     let divisors = program
         .divisors
         .iter()
         .map(|(s, d)| Ok((l.of(*s)?, d.clone())))
         .collect::<Result<_, TapeError>>()?;
+    // A power-of-two register file: see `tape::run`.
+    let size = l.image.len().max(1).checked_next_power_of_two();
+    l.image.resize(size.ok_or(TapeError::TooLarge)?, f64::NAN);
     Ok(Flat {
         image: l.image,
         state_base: params,

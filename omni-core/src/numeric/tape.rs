@@ -228,6 +228,14 @@ impl Tape {
             .ok_or(TapeError::Internal("a quantity without a function"))
     }
 
+    /// The number of steps one evaluation of a quantity runs.
+    ///
+    /// # Errors
+    /// [`TapeError::NoSuchIntegral`] for a first integral the model does not have.
+    pub fn steps_of(&self, q: Quantity) -> Result<usize, TapeError> {
+        Ok(self.function(q)?.steps.len())
+    }
+
     /// The number of values of a quantity.
     ///
     /// # Errors
@@ -308,18 +316,33 @@ impl Tape {
 }
 
 /// Runs steps on a register file.
+///
+/// The register file's length is a power of two and every index is below it, so masking an
+/// index changes nothing; it lets the compiler drop the bounds checks (`i & mask < mask + 1`),
+/// which measured about a third of a step's instructions.
 fn run(steps: &[Step], r: &[Cell<f64>]) {
-    let g = |a: u32| r[a as usize].get();
+    let mask = r.len().saturating_sub(1);
+    let Some(r) = r.get(..=mask) else {
+        return; // an empty register file: no steps either
+    };
+    let at = |i: u32| &r[i as usize & mask];
+    let g = |i: u32| at(i).get();
     for &s in steps {
         match s {
-            Step::Neg(d, a) => r[d as usize].set(-g(a)),
-            Step::Mul(d, a, b) => r[d as usize].set(g(a) * g(b)),
-            Step::Recip(d, a) => r[d as usize].set(1.0 / g(a)),
-            Step::Cos(d, a) => r[d as usize].set(g(a).cos()),
-            Step::Sin(d, a) => r[d as usize].set(g(a).sin()),
-            Step::Add(d, a, b) => r[d as usize].set(g(a) + g(b)),
-            Step::Sub(d, a, b) => r[d as usize].set(g(a) - g(b)),
-            Step::MulAdd(d, c, a, b) => r[d as usize].set(g(c) + g(a) * g(b)),
+            Step::Neg(d, a) => at(d).set(-g(a)),
+            Step::Mul(d, a, b) => at(d).set(g(a) * g(b)),
+            Step::Recip(d, a) => at(d).set(1.0 / g(a)),
+            Step::Cos(d, a) => at(d).set(g(a).cos()),
+            Step::Sin(d, a) => at(d).set(g(a).sin()),
+            Step::Add(d, a, b) => at(d).set(g(a) + g(b)),
+            Step::Sub(d, a, b) => at(d).set(g(a) - g(b)),
+            Step::MulAdd(d, c, a, b) => at(d).set(g(c) + g(a) * g(b)),
+            Step::MulSub(d, a, b, c) => at(d).set(g(a) * g(b) - g(c)),
+            Step::SinCos(d, e, a) => {
+                let (s, c) = g(a).sin_cos();
+                at(d).set(s);
+                at(e).set(c);
+            }
         }
     }
 }
@@ -341,8 +364,9 @@ impl Bound<'_> {
 
     fn run_into(&self, f: &Lowered, y: &[f64], out: &mut [f64]) {
         let base = self.tape.flat.state_base;
-        for (c, &x) in self.regs[base..base + y.len()].iter().zip(y) {
-            c.set(x);
+        for &i in &f.loads {
+            let i = i as usize;
+            self.regs[base + i].set(y[i]);
         }
         run(&f.steps, &self.regs);
         for (o, &r) in out.iter_mut().zip(&f.outputs) {
