@@ -188,6 +188,28 @@ fn tape_of_a_model_file_is_the_derive_of_the_same_source() {
     agrees_with_generated(&models[0], sleigh, 21, 8, 32);
 }
 
+#[test]
+fn tape_of_a_model_built_at_run_time_is_the_derive_of_the_same_model() {
+    use omni::core::mechanics::SpecBuilder;
+    let spec = SpecBuilder::new("sleigh")
+        .parameter("m", Sign::Positive)
+        .parameter("a", Sign::Positive)
+        .parameter("I", Sign::Positive)
+        .coordinates(&["x", "y", "theta"])
+        .pseudovelocities(&["v", "omega"])
+        .kinematics("x", "cos(theta)*v")
+        .kinematics("y", "sin(theta)*v")
+        .kinematics("theta", "omega")
+        .kinetic_energy(
+            "m/2*((dot(x) - a*sin(theta)*dot(theta))^2 + (dot(y) + a*cos(theta)*dot(theta))^2) \
+             + I/2*dot(theta)^2",
+        )
+        .build()
+        .expect("valid spec");
+    let eq = omni::core::mechanics::derive(&spec).expect("derives");
+    agrees_with_generated(&eq, sleigh, 22, 8, 32);
+}
+
 /// The Jacobians (of ẏ, and of each first integral) against the exact rational value of the
 /// symbolic derivative at points where sin and cos are rational.
 fn jacobians_are_exact(eq: &Equations, seed: u64, points: usize) {
