@@ -320,6 +320,7 @@ impl Tape {
 /// The register file's length is a power of two and every index is below it, so masking an
 /// index changes nothing; it lets the compiler drop the bounds checks (`i & mask < mask + 1`),
 /// which measured about a third of a step's instructions.
+#[inline]
 fn run(steps: &[Step], r: &[Cell<f64>]) {
     let mask = r.len().saturating_sub(1);
     let Some(r) = r.get(..=mask) else {
@@ -362,6 +363,7 @@ impl Bound<'_> {
         self.tape
     }
 
+    #[inline]
     fn run_into(&self, f: &Lowered, y: &[f64], out: &mut [f64]) {
         let base = self.tape.flat.state_base;
         for &i in &f.loads {
