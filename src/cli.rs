@@ -494,9 +494,9 @@ pub fn hopf_command(
     exact: bool,
     format: OutputFormat,
 ) -> Result<String, CliError> {
-    use omni_core::analysis::taylor::TaylorData;
     use crate::numeric::family::PreparedFamily;
     use crate::report::hopf::HopfReport;
+    use omni_core::analysis::taylor::TaylorData;
     per_model(
         model,
         select,

@@ -4,10 +4,10 @@
 
 use super::document::{Document, Fact, Item, Label, Layout, Section};
 use crate::core::algebra::{RatFunc, Q};
-use omni_core::analysis::critical::CriticalKind;
 use crate::core::analysis::steady::SteadyMotions;
 use crate::numeric::family::FamilyAnalysis;
 use crate::Equations;
+use omni_core::analysis::critical::CriticalKind;
 
 /// What `omni hopf` reports on one model.
 #[derive(Clone, Debug)]
