@@ -748,6 +748,23 @@ mod gcd_laws {
         assert!(within(20, move || ab.diff_symbol(THETA)).is_some());
     }
 
+    /// Open (the algebra fuzzer's run 4, `docs/fuzzing.md`): a denominator with sin θ, √2, √5
+    /// and √13 is rationalized by 15 conjugates, and the gcd of the result with the numerator
+    /// falls back to a remainder sequence that takes minutes. Needs a modular gcd.
+    #[test]
+    #[ignore = "open: takes minutes (a fraction with four algebraic atoms in the denominator)"]
+    fn fraction_with_four_atoms_in_the_denominator_terminates() {
+        let mut t = Symbols::new();
+        t.add("L", SymbolKind::Parameter, Sign::NonZero);
+        t.add("th", SymbolKind::Coordinate, Sign::Real);
+        let scope = Scope::everything(&t);
+        let p = |s: &str| parse_str(s, &scope).unwrap();
+        let c = "(((sin(th))^3 + ((sqrt(20))^3 + L))^2 * (L - sqrt(26)) + 62)";
+        let (ac, bc) = (p(&format!("125*{c}")), p(&format!("sin(th)^3*{c}")));
+        let q = within(20, move || &ac / &bc).expect("terminates");
+        assert_eq!(q, p("125/sin(th)^3"));
+    }
+
     /// A case of `ratfunc_product_and_power_rules` that took minutes: d(b²) for b = p/d needs
     /// gcd(N, d⁴) = d with N of degree 9 in cos θ, where the remainder sequence's coefficients
     /// grew to thousands of digits. The heuristic gcd finds it in milliseconds.
