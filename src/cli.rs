@@ -62,6 +62,22 @@ pub enum CliError {
         /// The rendered errors.
         rendered: String,
     },
+    /// A simulation could not start or stopped early (`omni simulate`).
+    Simulation {
+        /// The model's name.
+        model: String,
+        /// Why (a stopped run names the time reached).
+        error: crate::simulate::SimulateError,
+        /// The `--csv` file the trajectory computed so far was written to, if any.
+        partial_csv: Option<String>,
+    },
+    /// The `--csv` file could not be written.
+    Write {
+        /// The file.
+        path: String,
+        /// The reason.
+        error: std::io::Error,
+    },
     /// An analysis of a model failed.
     Analysis {
         /// The model's name.
@@ -82,6 +98,8 @@ impl CliError {
             | CliError::NoModel { .. }
             | CliError::Input { .. }
             | CliError::Description { .. }
+            | CliError::Simulation { .. }
+            | CliError::Write { .. }
             | CliError::Analysis { .. } => 1,
         }
     }
@@ -118,6 +136,18 @@ impl std::fmt::Display for CliError {
             CliError::Input { message } => write!(f, "error: {message}"),
             CliError::Description { rendered } => write!(f, "{}", rendered.trim_end()),
             CliError::Analysis { model, error } => write!(f, "error: {model}: {error}"),
+            CliError::Simulation {
+                model,
+                error,
+                partial_csv,
+            } => {
+                write!(f, "error: {model}: {error}")?;
+                match partial_csv {
+                    Some(path) => write!(f, "\n(the trajectory up to there is in `{path}`)"),
+                    None => Ok(()),
+                }
+            }
+            CliError::Write { path, error } => write!(f, "error: cannot write `{path}`: {error}"),
         }
     }
 }
@@ -540,4 +570,73 @@ pub fn hopf_command(
             _ => report::text_hopf(eq, r, Format::Unicode),
         },
     )
+}
+
+/// `omni simulate MODEL --params ... --init ... --t-end T [--csv FILE]`: one trajectory with
+/// the drift of the exact first integrals (see [`crate::simulate`]). A file with several
+/// models needs `--model`. With `--csv`, the accepted steps are written even when the run
+/// stops early (the error says so).
+pub fn simulate_command(
+    model: &str,
+    select: Option<&str>,
+    request: &crate::simulate::SimulateRequest,
+    csv: Option<&str>,
+    format: OutputFormat,
+) -> Result<String, CliError> {
+    use crate::simulate::{simulate, SimulateError};
+    use omni_core::numeric::ode::OdeError;
+    let eqs = load(model, select)?;
+    let eq = match eqs.as_slice() {
+        [eq] => eq,
+        _ => {
+            return Err(CliError::Input {
+                message: format!(
+                    "`{model}` has {} models: choose one with --model",
+                    eqs.len()
+                ),
+            })
+        }
+    };
+    let builtin = models::find(model).map(|b| b.name);
+    let mut request = request.clone();
+    request.keep_steps = csv.is_some();
+    let write = |path: &str, sim_names: &[String], sol: &omni_core::numeric::ode::Solution| {
+        std::fs::write(path, crate::simulate::csv(sim_names, sol)).map_err(|error| {
+            CliError::Write {
+                path: path.into(),
+                error,
+            }
+        })
+    };
+    let state_names: Vec<String> = {
+        let sp = &eq.spec;
+        sp.coordinates
+            .iter()
+            .chain(&sp.pseudovelocities)
+            .map(|&s| sp.symbols.get(s).name.clone())
+            .collect()
+    };
+    let sim = match simulate(eq, builtin, &request) {
+        Ok(sim) => sim,
+        Err(error) => {
+            let mut partial_csv = None;
+            if let (SimulateError::Integration(OdeError::Failed(f)), Some(path)) = (&error, csv) {
+                write(path, &state_names, &f.partial)?;
+                partial_csv = Some(path.to_string());
+            }
+            return Err(CliError::Simulation {
+                model: eq.spec.name.clone(),
+                error,
+                partial_csv,
+            });
+        }
+    };
+    if let Some(path) = csv {
+        write(path, &sim.state_names, &sim.solution)?;
+    }
+    Ok(match format {
+        OutputFormat::Json => json_output(vec![report::json_simulation(eq, &sim, request.t_end)]),
+        OutputFormat::Latex => report::text_simulation(eq, &sim, request.t_end, Format::Latex),
+        OutputFormat::Text => report::text_simulation(eq, &sim, request.t_end, Format::Unicode),
+    })
 }

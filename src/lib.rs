@@ -51,6 +51,7 @@ pub mod models;
 pub mod numeric;
 pub mod numeric_error;
 pub mod report;
+pub mod simulate;
 pub mod state;
 
 pub use numeric_error::{

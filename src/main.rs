@@ -2,8 +2,10 @@
 
 use clap::{Parser, Subcommand};
 use omni::cli::{
-    derive_command, hopf_command, linearize_command, models_command, steady_command, OutputFormat,
+    derive_command, hopf_command, linearize_command, models_command, simulate_command,
+    steady_command, OutputFormat,
 };
+use omni::simulate::{MethodName, SimulateRequest};
 
 /// Exact equations of motion for nonholonomic wheeled vehicles.
 #[derive(Parser)]
@@ -87,6 +89,46 @@ enum Command {
         /// Also enclose l₁ exactly (certified sign).
         #[arg(long)]
         exact: bool,
+        /// Which model of the file, when it has several.
+        #[arg(long = "model")]
+        select: Option<String>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+        format: OutputFormat,
+    },
+    /// Integrate the equations of motion from an initial state, monitoring the exact first
+    /// integrals (energy, linear integrals) along the run.
+    Simulate {
+        /// A built-in model name or a `.rs` file.
+        model: String,
+        /// Values of the parameters, e.g. "lambda=0.1, Lambda=1.2, rho=0.5, sigma=0.8"; those
+        /// the equations of motion do not contain (M, R of the built-ins) default to 1.
+        #[arg(long, default_value = "")]
+        params: String,
+        /// The initial state, e.g. "nu1=0.3, nu2=-0.4, nu3=0.5"; unset components are 0.
+        #[arg(long, default_value = "")]
+        init: String,
+        /// The end time (the run starts at t = 0).
+        #[arg(long, allow_negative_numbers = true)]
+        t_end: f64,
+        /// Relative tolerance.
+        #[arg(long, default_value_t = 1e-10, allow_negative_numbers = true)]
+        rtol: f64,
+        /// Absolute tolerance.
+        #[arg(long, default_value_t = 1e-12, allow_negative_numbers = true)]
+        atol: f64,
+        /// The integration method.
+        #[arg(long, value_enum, default_value_t = MethodName::Verner)]
+        method: MethodName,
+        /// Project the state onto the level set of the first integrals after each step.
+        #[arg(long)]
+        project: bool,
+        /// The most accepted steps before the run stops with an error.
+        #[arg(long, default_value_t = 1_000_000)]
+        max_steps: usize,
+        /// Write t and the state at every accepted step to this CSV file.
+        #[arg(long)]
+        csv: Option<String>,
         /// Which model of the file, when it has several.
         #[arg(long = "model")]
         select: Option<String>,
@@ -183,6 +225,36 @@ fn run(args: Args) {
             &params,
             family,
             exact,
+            format,
+        ),
+        Command::Simulate {
+            model,
+            params,
+            init,
+            t_end,
+            rtol,
+            atol,
+            method,
+            project,
+            max_steps,
+            csv,
+            select,
+            format,
+        } => simulate_command(
+            &model,
+            select.as_deref(),
+            &SimulateRequest {
+                params,
+                init,
+                t_end,
+                rtol,
+                atol,
+                method,
+                project,
+                max_steps,
+                keep_steps: false,
+            },
+            csv.as_deref(),
             format,
         ),
     };

@@ -11,6 +11,7 @@ pub mod hopf;
 #[cfg(feature = "json")]
 pub mod json;
 pub mod latex;
+pub mod simulate;
 pub mod stability;
 pub mod text;
 
@@ -115,4 +116,24 @@ pub fn text_hopf(eq: &Equations, r: &hopf::HopfReport, f: Format) -> String {
 /// The Hopf report as JSON (see `docs/json.md`).
 pub fn json_hopf(eq: &Equations, r: &hopf::HopfReport) -> Value {
     json::render(&hopf::document(eq, r))
+}
+
+/// The simulation report (`omni simulate`) as text, or LaTeX with `Format::Latex`.
+pub fn text_simulation(
+    eq: &Equations,
+    s: &crate::simulate::Simulation,
+    t_end: f64,
+    f: Format,
+) -> String {
+    let doc = simulate::document(eq, s, t_end);
+    match f {
+        Format::Latex => latex::render(&doc),
+        _ => text::render(&doc),
+    }
+}
+
+#[cfg(feature = "json")]
+/// The simulation report as JSON (see `docs/json.md`).
+pub fn json_simulation(eq: &Equations, s: &crate::simulate::Simulation, t_end: f64) -> Value {
+    json::render(&simulate::document(eq, s, t_end))
 }

@@ -143,6 +143,8 @@ pub struct Condition {
 pub enum Fact {
     /// A count.
     Count(usize),
+    /// A finite f64 (a JSON number; in text its shortest round-trip form).
+    Number(f64),
     /// A yes/no fact.
     Flag(bool),
     /// Names of symbols: (ASCII name, Unicode display with any sign suffix, LaTeX display).

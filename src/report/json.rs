@@ -94,6 +94,7 @@ fn value(p: &Printer, item: &Item) -> Option<Value> {
 fn fact(p: &Printer, value: &Fact) -> Value {
     match value {
         Fact::Count(n) => Value::from(*n),
+        Fact::Number(x) => Value::from(*x),
         Fact::Flag(b) => Value::Bool(*b),
         Fact::Names(ns) => Value::Array(ns.iter().map(|n| Value::String(n.0.clone())).collect()),
         Fact::Words(w) => Value::String(w.clone()),

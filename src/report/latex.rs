@@ -82,6 +82,7 @@ fn item_into(o: &mut String, p: &Printer, item: &Item) {
         Item::Fact { label, value, .. } => {
             let v = match value {
                 Fact::Count(n) => n.to_string(),
+                Fact::Number(x) => super::text::number(*x),
                 Fact::Flag(b) => if *b { "yes" } else { "no" }.into(),
                 Fact::Names(ns) => ns
                     .iter()

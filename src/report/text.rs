@@ -81,6 +81,7 @@ fn item_into(o: &mut String, p: &Printer, item: &Item, depth: usize) {
 fn fact(p: &Printer, v: &Fact) -> String {
     match v {
         Fact::Count(n) => n.to_string(),
+        Fact::Number(x) => number(*x),
         Fact::Flag(b) => if *b { "yes" } else { "no" }.to_string(),
         Fact::Names(ns) => ns
             .iter()
@@ -93,5 +94,15 @@ fn fact(p: &Printer, v: &Fact) -> String {
             .map(|e| p.print(e, F))
             .collect::<Vec<_>>()
             .join(", "),
+    }
+}
+
+/// A number in its shortest round-trip form: plain between 10⁻⁴ and 10¹⁵ (and for 0),
+/// in exponent form otherwise.
+pub(crate) fn number(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
