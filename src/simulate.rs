@@ -132,7 +132,11 @@ impl fmt::Display for SimulateError {
                 flag,
                 value,
                 reason,
-            } => write!(f, "`{flag} {value}`: {reason}"),
+            } => write!(
+                f,
+                "`{flag} {}`: {reason}",
+                crate::report::text::number(*value)
+            ),
             SimulateError::Parameters(e) => write!(f, "`--params`: {e}"),
             SimulateError::SingularMass { relative } => write!(
                 f,

@@ -29,6 +29,7 @@ mod ode;
 mod section1;
 mod section2;
 mod section3;
+mod simulate;
 mod soundness;
 mod steady;
 mod tape;
