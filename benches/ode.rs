@@ -94,6 +94,32 @@ fn bench(c: &mut Criterion) {
                 .expect("integrates")
         })
     });
+    // What `omni simulate` runs after parsing its arguments: the checks, the tape for the
+    // integrals, the integration on the generated code with the integrals monitored on the tape
+    // at every step (and projected onto their level set with `--project`).
+    for (name, project) in [("simulate", false), ("simulate --project", true)] {
+        let request = omni::simulate::SimulateRequest {
+            params: "lambda=0.1, Lambda=1.2, rho=0.5, sigma=0.8".into(),
+            init: "nu1=0.3, nu2=-0.4, nu3=0.5".into(),
+            t_end: 1000.0,
+            rtol: 1e-10,
+            atol: 1e-12,
+            method: omni::simulate::MethodName::Verner,
+            project,
+            max_steps: 1_000_000,
+            keep_steps: false,
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                omni::simulate::simulate(
+                    OmniVehicle::equations(),
+                    Some("omniwheel"),
+                    black_box(&request),
+                )
+                .expect("integrates")
+            })
+        });
+    }
     g.finish();
     // The statistics that go with the timings (the same every run).
     for method in [Method::Verner98, Method::Dop853] {
