@@ -7,6 +7,9 @@
 use crate::numeric::Lcg;
 use omni::core::algebra::Sign;
 use omni::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
+use omni::simulate::{
+    builtin_controlled as controlled, builtin_friction as friction, builtin_omniwheel as omniwheel,
+};
 use omni::{
     NonholonomicModel, NumericError, ParamError, SignAssumption, StateBuffer, StatePart,
     StateVector, SINGULARITY_TOLERANCE,
@@ -16,46 +19,6 @@ use omni::{
 struct Case<M> {
     make: fn(&[f64]) -> M,
     valid: Vec<f64>,
-}
-
-fn omniwheel(p: &[f64]) -> OmniVehicle {
-    OmniVehicle {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        mass: p[4],
-        radius: p[5],
-    }
-}
-
-fn friction(p: &[f64]) -> OmniVehicleFriction {
-    OmniVehicleFriction {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        delta: p[4],
-        c: p[5],
-        mass: p[6],
-        radius: p[7],
-    }
-}
-
-fn controlled(p: &[f64]) -> OmniVehicleControlled {
-    OmniVehicleControlled {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        b: p[4],
-        c: p[5],
-        mass: p[6],
-        radius: p[7],
-        u1: p[8],
-        u2: p[9],
-        u3: p[10],
-    }
 }
 
 fn random_state<M: NonholonomicModel>(rng: &mut Lcg) -> (M::Config, M::Velocity) {

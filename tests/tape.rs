@@ -11,6 +11,9 @@ use omni::core::algebra::{RatFunc, Sign, Var, Q};
 use omni::core::numeric::program::{Builder, ProgramError};
 use omni::core::numeric::{Bound, Quantity, Tape, TapeError};
 use omni::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
+use omni::simulate::{
+    builtin_controlled as controlled, builtin_friction as friction, builtin_omniwheel as omniwheel,
+};
 use omni::{Equations, NonholonomicModel};
 
 /// A uniform f64 in [-4, 4) with 31 random bits.
@@ -103,46 +106,6 @@ fn agrees_with_generated<M: NonholonomicModel>(
         checked >= draws * points / 2,
         "too few parameter draws bound"
     );
-}
-
-fn omniwheel(p: &[f64]) -> OmniVehicle {
-    OmniVehicle {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        mass: p[4],
-        radius: p[5],
-    }
-}
-
-fn friction(p: &[f64]) -> OmniVehicleFriction {
-    OmniVehicleFriction {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        delta: p[4],
-        c: p[5],
-        mass: p[6],
-        radius: p[7],
-    }
-}
-
-fn controlled(p: &[f64]) -> OmniVehicleControlled {
-    OmniVehicleControlled {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        b: p[4],
-        c: p[5],
-        mass: p[6],
-        radius: p[7],
-        u1: p[8],
-        u2: p[9],
-        u3: p[10],
-    }
 }
 
 fn sleigh(p: &[f64]) -> Sleigh {
