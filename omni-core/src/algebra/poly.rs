@@ -2,7 +2,6 @@
 
 use super::var::{Role, Var};
 use num_bigint::BigInt;
-use num_integer::Integer;
 
 use num_traits::{One, Zero};
 use std::collections::BTreeSet;
@@ -572,14 +571,23 @@ impl Poly {
         if self.is_zero() {
             return (Q::zero(), Poly::zero());
         }
+        // gcd_big, not num-integer's binary gcd: see rational.rs.
+        use super::rational::gcd_big;
         let mut den_lcm = BigInt::one();
         for (_, c) in &self.terms {
-            den_lcm = den_lcm.lcm(&c.denom());
+            let d = c.denom();
+            if !d.is_one() {
+                let g = gcd_big(&den_lcm, &d);
+                den_lcm = &den_lcm / &g * d;
+            }
         }
         let mut num_gcd = BigInt::zero();
         for (_, c) in &self.terms {
             let n = c.numer() * (&den_lcm / c.denom());
-            num_gcd = num_gcd.gcd(&n);
+            num_gcd = gcd_big(&num_gcd, &n);
+            if num_gcd.is_one() {
+                break;
+            }
         }
         let mut content = Q::new(num_gcd, den_lcm);
         if self.leading_coefficient().is_negative() {

@@ -75,7 +75,9 @@ impl Q {
         if fits(n) && fits(d) {
             Q(Repr::Small(n as i64, d as i64))
         } else {
-            Q(Repr::Big(BigRational::new(
+            // Already reduced with a positive denominator: num-rational's reduction would run
+            // its slow binary gcd again.
+            Q(Repr::Big(BigRational::new_raw(
                 BigInt::from(n),
                 BigInt::from(d),
             )))
