@@ -1407,6 +1407,7 @@ mod parser {
             definitions: &[],
             allowed: &|k| !matches!(k, SymbolKind::Pseudovelocity),
             what: "the kinetic energy",
+            quotient_rule: None,
         };
         let msg = parse_str("x*nu2", &scope).unwrap_err().to_string();
         assert!(msg.contains("`nu2` is a pseudovelocity and cannot appear in the kinetic energy"));
@@ -1416,6 +1417,7 @@ mod parser {
             definitions: &defs,
             allowed: &|_| true,
             what: "the expression",
+            quotient_rule: None,
         };
         assert_eq!(parse_str("2*J", &scope).unwrap(), parse("2*x^2*y"));
     }

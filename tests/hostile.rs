@@ -417,3 +417,44 @@ fn no_empty_condition_heading() {
         "  every condition holds under the declared signs"
     );
 }
+
+/// The sleigh fixture with its kinetic energy replaced, derived from source.
+fn sleigh_with_kinetic_energy(ke: &str) -> Result<omni::Equations, String> {
+    let src = include_str!("fixtures/sleigh.rs");
+    let start = src
+        .find("    kinetic_energy =")
+        .expect("the fixture's kinetic energy");
+    let end = src
+        .find(")]\npub struct")
+        .expect("the end of the attribute");
+    let item = src.find("#[derive").expect("the struct");
+    let src = format!(
+        "{}    kinetic_energy = {ke},\n{}",
+        &src[item..start],
+        &src[end..]
+    );
+    omni_core::syntax::equations_from_source(&src).map_err(|e| e.to_string())
+}
+
+/// The `model` fuzzer's run 3: a velocity in a 57th-power denominator was refused only after
+/// the power's normal form was formed and rationalized (1.8 s). The rule is now checked at the
+/// division; a quotient whose velocities cancel still derives.
+#[test]
+fn a_velocity_in_a_denominator_is_refused_at_the_division() {
+    let velocity_in_denominator = "a velocity appears in a denominator";
+    for ke in [
+        "m/((dot(x) - a*sin(theta))^57) + I/2*dot(theta)^2",
+        "m/dot(x) + I/2*dot(theta)^2",
+        "(m + a)/(2*dot(x)*dot(y)) + I/2*dot(theta)^2",
+    ] {
+        let err = sleigh_with_kinetic_energy(ke).expect_err(ke);
+        assert!(err.contains(velocity_in_denominator), "{ke}: {err}");
+    }
+    let cancelled = "m/2*(dot(x)^3/dot(x) + dot(y)^2) + I/2*dot(theta)^2";
+    let plain = "m/2*(dot(x)^2 + dot(y)^2) + I/2*dot(theta)^2";
+    let (a, b) = (
+        sleigh_with_kinetic_energy(cancelled).expect("the velocity cancels"),
+        sleigh_with_kinetic_energy(plain).expect("derives"),
+    );
+    assert_eq!(a.mass_matrix, b.mass_matrix);
+}

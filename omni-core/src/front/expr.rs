@@ -41,7 +41,14 @@ pub struct Scope<'a> {
     pub allowed: &'a dyn Fn(SymbolKind) -> bool,
     /// What the expression is, for messages ("the kinetic energy").
     pub what: &'a str,
+    /// A rule of the expression's place checked at each division a/d before the quotient's
+    /// normal form is computed (which can cost seconds when the rule will refuse it anyway):
+    /// an error message, or `Ok`.
+    pub quotient_rule: Option<QuotientRule>,
 }
+
+/// A rule on a quotient a/d, given a, d and the symbol table (see [`Scope::quotient_rule`]).
+pub type QuotientRule = fn(&RatFunc, &RatFunc, &Symbols) -> Result<(), String>;
 
 impl<'a> Scope<'a> {
     /// A scope that accepts every symbol of the table (the ASCII round trip).
@@ -51,6 +58,7 @@ impl<'a> Scope<'a> {
             definitions: &[],
             allowed: &|_| true,
             what: "the expression",
+            quotient_rule: None,
         }
     }
 }
@@ -180,6 +188,9 @@ fn parse_product(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result
             let slash = input.parse::<Token![/]>()?;
             let span = input.span();
             let d = parse_unary(input, scope, depth)?;
+            if let Some(rule) = scope.quotient_rule {
+                rule(&acc, &d, scope.symbols).map_err(|m| syn::Error::new(start, m))?;
+            }
             // a/b costs what a·(1/b) costs: bound it the same way.
             check_work(&acc, &d, 0, start, scope)?;
             acc = acc.checked_div(&d).ok_or_else(|| {

@@ -201,6 +201,10 @@ impl Declaration {
             definitions: &self.definitions,
             allowed: place.predicate(),
             what: place.describe(),
+            quotient_rule: match place {
+                ExprPlace::KineticEnergy => Some(super::validate::kinetic_energy_quotient),
+                _ => None,
+            },
         }
     }
 

@@ -375,14 +375,42 @@ pub(crate) fn pseudovelocity_rank(map: &Matrix, m: usize) -> Result<(), String> 
     Ok(())
 }
 
+const QUADRATIC: &str = "the kinetic energy must be quadratic in the velocities dot(q)";
+
+fn is_velocity(v: Var, symbols: &Symbols) -> bool {
+    v.role != Role::Sqrt && matches!(symbols.get(v.index).kind, SymbolKind::Velocity(_))
+}
+
+fn velocity_in_denominator() -> String {
+    format!("{QUADRATIC}; a velocity appears in a denominator")
+}
+
+/// `kinetic_energy`, at each division a/d while it is parsed: when a is free of velocities and
+/// d has one in its numerator but none in its denominator, the normal form of a/d has a
+/// velocity in its denominator (the normal-form ring is an integral domain, so neither a
+/// common factor nor rationalizing by conjugates removes it), and [`kinetic_energy`] would
+/// refuse the result; refusing now spares the normal form, which can take seconds.
+pub(crate) fn kinetic_energy_quotient(
+    a: &RatFunc,
+    d: &RatFunc,
+    symbols: &Symbols,
+) -> Result<(), String> {
+    let is_vel = |v: Var| is_velocity(v, symbols);
+    if !a.contains_where(is_vel)
+        && !d.denom().contains_where(is_vel)
+        && d.numer().contains_where(is_vel)
+    {
+        return Err(velocity_in_denominator());
+    }
+    Ok(())
+}
+
 /// `kinetic_energy`: a polynomial of degree at most 2 in the velocities dot(q).
 pub(crate) fn kinetic_energy(t: &RatFunc, symbols: &Symbols) -> Result<(), String> {
-    let is_vel = |v: Var| {
-        v.role != Role::Sqrt && matches!(symbols.get(v.index).kind, SymbolKind::Velocity(_))
-    };
-    let quadratic = "the kinetic energy must be quadratic in the velocities dot(q)";
+    let is_vel = |v: Var| is_velocity(v, symbols);
+    let quadratic = QUADRATIC;
     if t.denom().contains_where(is_vel) {
-        return Err(format!("{quadratic}; a velocity appears in a denominator"));
+        return Err(velocity_in_denominator());
     }
     let deg = t.numer().degree_where(is_vel).unwrap_or(0);
     if deg > 2 {
