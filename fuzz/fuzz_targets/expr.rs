@@ -21,15 +21,16 @@ fuzz_target!(|data: &[u8]| {
     let scope = Scope::everything(&symbols);
     if let Ok(e) = parse_str(text, &scope) {
         let printed = Printer::new(&symbols).print(&e, Format::Ascii);
-        // Clearing the denominators of several terms into one can make a literal longer than
-        // the parser accepts (each coefficient is bounded, their common denominator is not):
-        // that form is documented as not parseable (docs/fuzzing.md).
+        // Clearing the denominators of several terms into one can make a literal longer, or a
+        // coefficient larger, than the parser accepts (each coefficient is bounded, their common
+        // denominator is not): that form is documented as not parseable (docs/fuzzing.md). A
+        // literal of at most 1000 digits is within both bounds (10^1000 < 2^3322).
         let longest = printed
             .split(|c: char| !c.is_ascii_digit())
             .map(str::len)
             .max()
             .unwrap_or(0);
-        if longest > omni_core::algebra::limits::MAX_LITERAL_DIGITS {
+        if longest > 1000 {
             return;
         }
         let back = parse_str(&printed, &scope)
