@@ -485,27 +485,17 @@ fn parse_params(
     text: &str,
     symbols: &crate::core::algebra::Symbols,
 ) -> Result<Vec<(String, crate::core::algebra::Q)>, String> {
-    use crate::core::algebra::{parse_str, Scope};
-    let mut out: Vec<(String, crate::core::algebra::Q)> = Vec::new();
-    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let (name, value) = part
-            .split_once('=')
-            .ok_or_else(|| format!("`--params`: `{part}` is not of the form name = value"))?;
-        let name = name.trim();
-        if symbols.index(name).is_none() {
-            return Err(format!("`--params`: `{name}` is not a symbol of the model"));
-        }
-        if out.iter().any(|(n, _)| n == name) {
-            return Err(format!("`--params`: `{name}` is given twice"));
-        }
-        let e = parse_str(value.trim(), &Scope::everything(symbols))
-            .map_err(|e| format!("`--params`: the value of `{name}`: {e}"))?;
-        let q = e
-            .as_constant()
-            .ok_or_else(|| format!("`--params`: the value of `{name}` is not a number"))?;
-        out.push((name.to_string(), q));
-    }
-    Ok(out)
+    let known = |name: &str| symbols.index(name).is_some();
+    crate::simulate::parse_exact_values(
+        "--params",
+        text,
+        symbols,
+        known,
+        "a symbol of the model",
+        |_, _| Ok(()),
+    )
+    .map(|values| values.into_iter().map(|(name, _, q)| (name, q)).collect())
+    .map_err(|e| e.to_string())
 }
 
 /// `omni hopf MODEL --params "lambda=1/10, Lambda=1, rho=2, sigma=1/5" [--unknowns ...]

@@ -13,7 +13,7 @@
 //! report lists it under `defaulted`: the motion of ν does not depend on it, and the relative
 //! drifts do not either.
 
-use crate::core::algebra::{parse_str, Scope, Symbols, Var};
+use crate::core::algebra::{parse_str, Scope, Symbols, Var, Q};
 use crate::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use crate::numeric_error::SINGULARITY_TOLERANCE;
 use crate::{Equations, NonholonomicModel};
@@ -24,7 +24,8 @@ use omni_core::numeric::{Bound, Quantity, Tape, TapeError};
 use std::fmt;
 
 /// The integration method as the command line names it.
-#[derive(Clone, Copy, PartialEq, Eq, Debug, Default, clap::ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum MethodName {
     /// Verner's 9(8) pair (the default).
     #[default]
@@ -201,17 +202,21 @@ pub fn integral_names(eq: &Equations) -> Vec<String> {
         .collect()
 }
 
-/// Reads `name = value, …`: each name accepted by `known` (else `unknown` says why), each
-/// value an exact constant of omni's syntax (`0.1`, `-2/3`) that is finite in f64.
-pub fn parse_values(
+/// Reads `name = value, …` exactly: each name accepted by `known` (else `unknown` says why),
+/// given once, each value an exact constant of omni's syntax (`0.1`, `-2/3`); `check` sees each
+/// `(name, value)` as written before it is parsed. Returns (name, value as written, value).
+/// The one reader of the numeric commands' value lists (`--params` of `omni hopf`, `--params`
+/// and `--init` of `omni simulate`).
+pub fn parse_exact_values(
     flag: &'static str,
     text: &str,
     symbols: &Symbols,
     known: impl Fn(&str) -> bool,
     unknown: &str,
-) -> Result<Vec<(String, f64)>, SimulateError> {
+    check: impl Fn(&str, &str) -> Result<(), String>,
+) -> Result<Vec<(String, String, Q)>, SimulateError> {
     let err = |message: String| SimulateError::Value { flag, message };
-    let mut out: Vec<(String, f64)> = Vec::new();
+    let mut out: Vec<(String, String, Q)> = Vec::new();
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let (name, value) = part
             .split_once('=')
@@ -220,26 +225,49 @@ pub fn parse_values(
         if !known(name) {
             return Err(err(format!("`{name}` is not {unknown}")));
         }
-        if out.iter().any(|(n, _)| n == name) {
+        if out.iter().any(|(n, _, _)| n == name) {
             return Err(err(format!("`{name}` is given twice")));
         }
-        let lower = value.to_ascii_lowercase();
-        let bare = lower.trim_start_matches(['+', '-']);
-        if ["nan", "inf", "infinity"].contains(&bare) {
-            return Err(err(format!("`{name} = {value}` is not a finite number")));
-        }
+        check(name, value).map_err(err)?;
         let e = parse_str(value, &Scope::everything(symbols))
             .map_err(|e| err(format!("the value of `{name}`: {e}")))?;
         let q = e
             .as_constant()
             .ok_or_else(|| err(format!("the value of `{name}` is not a number")))?;
-        let x = num_traits::ToPrimitive::to_f64(&q).unwrap_or(f64::NAN);
-        if !x.is_finite() {
-            return Err(err(format!("`{name} = {value}` is not finite in f64")));
-        }
-        out.push((name.to_string(), x));
+        out.push((name.to_string(), value.to_string(), q));
     }
     Ok(out)
+}
+
+/// Reads `name = value, …` as [`parse_exact_values`] does, each value also finite in f64 (and
+/// not written as a floating-point special such as `NaN` or `inf`).
+pub fn parse_values(
+    flag: &'static str,
+    text: &str,
+    symbols: &Symbols,
+    known: impl Fn(&str) -> bool,
+    unknown: &str,
+) -> Result<Vec<(String, f64)>, SimulateError> {
+    let special = |name: &str, value: &str| {
+        let lower = value.to_ascii_lowercase();
+        let bare = lower.trim_start_matches(['+', '-']);
+        if ["nan", "inf", "infinity"].contains(&bare) {
+            return Err(format!("`{name} = {value}` is not a finite number"));
+        }
+        Ok(())
+    };
+    let exact = parse_exact_values(flag, text, symbols, known, unknown, special)?;
+    exact
+        .into_iter()
+        .map(|(name, value, q)| {
+            let x = num_traits::ToPrimitive::to_f64(&q).unwrap_or(f64::NAN);
+            if !x.is_finite() {
+                let message = format!("`{name} = {value}` is not finite in f64");
+                return Err(SimulateError::Value { flag, message });
+            }
+            Ok((name, x))
+        })
+        .collect()
 }
 
 /// Whether ν̇ depends on the parameter with this symbol (directly, or through a named input
