@@ -114,6 +114,7 @@ pub fn text_hopf(eq: &Equations, r: &hopf::HopfReport, f: Format) -> String {
 }
 
 /// The Hopf report as JSON (see `docs/json.md`).
+#[cfg(feature = "json")]
 pub fn json_hopf(eq: &Equations, r: &hopf::HopfReport) -> Value {
     json::render(&hopf::document(eq, r))
 }
