@@ -46,8 +46,8 @@ pub mod algebra {
 pub mod mechanics {
     pub use omni_core::mechanics::{
         derive, ConstraintStructure, DeriveError, Equations, ExprPlace, FirstIntegral,
-        IntegrableCombination, IntegralKind, InvariantMeasure, ModelSpec, Parameter, SpecBuilder,
-        SpecError,
+        IntegrableCombination, IntegralKind, InvariantMeasure, ModelSpec, Omniwheel,
+        OmniwheelLayout, Parameter, SpecBuilder, SpecError,
     };
 }
 

@@ -2,6 +2,8 @@
 
 use crate::{Equations, NonholonomicModel};
 
+pub mod layouts;
+
 /// The omniwheel vehicle of §1 of the paper: wheels 1 and 3 parallel, wheel 2 perpendicular,
 /// centres at the vertices of an isosceles triangle, moving by inertia on a horizontal plane.
 ///
@@ -203,6 +205,25 @@ pub fn builtin() -> Vec<Builtin> {
             description: "omniwheel vehicle under constant motor control (paper, section 3)",
             equations: OmniVehicleControlled::equations,
             source: OmniVehicleControlled::SOURCE,
+        },
+        Builtin {
+            name: "regular-triangle",
+            description: "three omniwheels at the vertices of a regular triangle, free",
+            equations: layouts::regular_triangle,
+            source: layouts::REGULAR_TRIANGLE.0,
+        },
+        Builtin {
+            name: "regular-triangle-friction",
+            description: "the regular triangle with viscous friction on the wheel axles",
+            equations: layouts::regular_triangle_friction,
+            source: layouts::REGULAR_TRIANGLE_FRICTION.0,
+        },
+        Builtin {
+            name: "four-wheel",
+            description:
+                "four omniwheels at 45° at the corners of a rectangle (mecanum idealization)",
+            equations: layouts::four_wheel,
+            source: layouts::FOUR_WHEEL.0,
         },
     ]
 }

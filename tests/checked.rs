@@ -230,8 +230,10 @@ fn controlled_case() -> Case<OmniVehicleControlled> {
 
 #[test]
 fn every_builtin_model_rejects_degenerate_parameters() {
-    // A new built-in model must be added here.
-    assert_eq!(omni::models::builtin().len(), 3);
+    // A new built-in model with generated code must be added here (the layout models are
+    // run-time models: `every_layout_model_rejects_degenerate_parameters_on_the_tape`).
+    let layouts = omni::models::layouts::all();
+    assert_eq!(omni::models::builtin().len(), 3 + layouts.len());
     degenerate_parameters_are_errors(&omniwheel_case());
     degenerate_parameters_are_errors(&friction_case());
     degenerate_parameters_are_errors(&controlled_case());
@@ -465,4 +467,37 @@ fn errors_are_std_errors_with_a_source() {
         e.source().map(|s| s.to_string()),
         Some(v.validate().expect_err("invalid").to_string())
     );
+}
+
+/// The layout models have no generated code: their numeric path is the tape, which checks
+/// every declared sign and finiteness when parameters are bound.
+#[test]
+fn every_layout_model_rejects_degenerate_parameters_on_the_tape() {
+    use omni_core::numeric::{Tape, TapeError};
+    for (name, equations) in omni::models::layouts::all() {
+        let eq = equations();
+        let tape = Tape::new(eq).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let valid: Vec<f64> = (0..tape.parameter_count())
+            .map(|k| 0.5 + 0.1 * k as f64)
+            .collect();
+        assert!(tape.bind(&valid).is_ok(), "{name}: valid parameters");
+        for (k, p) in eq.spec.parameters.iter().enumerate() {
+            let sign = eq.spec.symbols.get(p.symbol).sign;
+            let mut bad = valid.clone();
+            bad[k] = f64::NAN;
+            assert!(
+                matches!(tape.bind(&bad), Err(TapeError::NotFiniteParameter { .. })),
+                "{name}: NaN for parameter {k}"
+            );
+            if sign == Sign::Positive {
+                for v in [0.0, -1.0] {
+                    bad[k] = v;
+                    assert!(
+                        matches!(tape.bind(&bad), Err(TapeError::Sign { .. })),
+                        "{name}: {v} for positive parameter {k}"
+                    );
+                }
+            }
+        }
+    }
 }

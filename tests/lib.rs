@@ -24,6 +24,7 @@ mod expanded;
 mod features;
 mod hopf;
 mod hostile;
+mod layouts;
 mod models;
 mod ode;
 mod section1;

@@ -139,6 +139,22 @@ pub struct Linearization {
     pub violated: bool,
 }
 
+impl Linearization {
+    /// The zero roots that the kernel of B does not account for: the algebraic multiplicity
+    /// of μ = 0 minus its geometric multiplicity dim ker B. When positive, the zero eigenvalue
+    /// has a Jordan block: the linear approximation has solutions growing like a power of t
+    /// (secular terms), so the linearization alone decides nothing — a critical case, never
+    /// "no condition violated".
+    pub fn jordan_zero_roots(&self) -> usize {
+        self.zero_roots.saturating_sub(self.kernel_dimension)
+    }
+
+    /// Whether the linearization leaves stability undecided by a Jordan block at μ = 0.
+    pub fn has_jordan_block(&self) -> bool {
+        self.jordan_zero_roots() > 0
+    }
+}
+
 /// Removes from `p` the monomial factor that divides every term when it is provably positive,
 /// and makes the numeric content 1 (keeping the sign): `cΔΛ⁻²v` becomes `v` when c, Δ, Λ > 0.
 pub fn without_positive_factors(p: &RatFunc, symbols: &Symbols) -> RatFunc {

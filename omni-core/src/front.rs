@@ -26,6 +26,7 @@ pub mod expr;
 mod files;
 mod items;
 mod lower;
+mod omniwheels;
 #[cfg(test)]
 mod tests;
 mod validate;
@@ -38,6 +39,7 @@ pub use builder::{SpecBuilder, SpecError};
 pub use expr::{parse_expr, parse_str, ExprError, Scope};
 pub use files::find_models;
 pub use lower::ExprPlace;
+pub use omniwheels::{Omniwheel, OmniwheelLayout, MAX_WHEELS};
 
 use crate::mechanics::{derive, Equations, ModelSpec};
 use proc_macro2::{Span, TokenStream};

@@ -7,7 +7,7 @@ pub mod integrals;
 pub mod lagrange;
 pub mod spec;
 
-pub use crate::front::{ExprPlace, SpecBuilder, SpecError};
+pub use crate::front::{ExprPlace, Omniwheel, OmniwheelLayout, SpecBuilder, SpecError};
 pub use constraints::{ConstraintStructure, IntegrableCombination};
 pub use derive::{derive, DeriveError, Equations};
 pub use integrals::{FirstIntegral, IntegralKind, InvariantMeasure};

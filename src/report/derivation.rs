@@ -599,7 +599,11 @@ pub fn document(eq: &Equations) -> Document {
     Document {
         symbols: spec.symbols.clone(),
         title: Label::new(
-            format!("model {} ({})", spec.name, spec.type_name),
+            match spec.type_name.as_str() {
+                // Built at run time (the builder, a layout): no Rust type to name.
+                "" => format!("model {}", spec.name),
+                t => format!("model {} ({t})", spec.name),
+            },
             format!("\\text{{model {}}}", spec.name),
         ),
         sections,

@@ -56,7 +56,13 @@ fn stability(lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
         charpoly,
     );
     head.data("variable", Fact::Words(var_name(&lin.symbols, lin.mu)));
-    if full || lin.zero_roots > 0 {
+    if lin.has_jordan_block() {
+        head.note(Label::plain(format!(
+            "zero roots: {}, but the kernel of B has dimension {} only: the zero root has a \
+             Jordan block",
+            lin.zero_roots, lin.kernel_dimension
+        )));
+    } else if full || lin.zero_roots > 0 {
         head.note(Label::plain(format!(
             "zero roots: {} ({} from the kernel of B: a manifold of equilibria)",
             lin.zero_roots, lin.kernel_dimension
@@ -112,7 +118,18 @@ fn stability(lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
         ));
     }
     let mut tail = Section::new("verdict", None, Layout::Inline);
+    if lin.has_jordan_block() {
+        let extra = match lin.jordan_zero_roots() {
+            1 => "1 zero root beyond the kernel of B forms".to_string(),
+            k => format!("{k} zero roots beyond the kernel of B form"),
+        };
+        tail.note(Label::plain(format!(
+            "critical case: {extra} a Jordan block, so the linear approximation grows \
+             secularly (like a power of t); the linearization does not decide stability"
+        )));
+    }
     tail.data("violated", Fact::Flag(lin.violated));
+    tail.data("jordan_block", Fact::Flag(lin.has_jordan_block()));
     vec![
         Item::Group(head),
         Item::Group(hurwitz),

@@ -1,0 +1,186 @@
+//! Vehicles on N ideal omniwheels from the layout of their wheels: the builder against the
+//! written-out description, the built-in symmetric vehicles, and the paper's claim on the
+//! regular triangle.
+
+use crate::common::formula;
+use omni::core::algebra::{Format, Printer, RatFunc, Sign};
+use omni::core::analysis::linearize;
+use omni::core::analysis::steady::steady;
+use omni::core::mechanics::{derive, OmniwheelLayout};
+use omni::models::{layouts, OmniVehicle};
+use omni::{Equations, NonholonomicModel};
+use omni_core::algebra::sign::provably_positive;
+use omni_core::mechanics::lagrange;
+
+/// `e` of model `a` as an expression of model `b` (their symbol tables differ): printed in the
+/// ASCII form and parsed back, exactly.
+fn transfer(a: &Equations, b: &Equations, e: &RatFunc) -> RatFunc {
+    formula(
+        &b.spec.symbols,
+        &Printer::new(&a.spec.symbols).print(e, Format::Ascii),
+    )
+}
+
+/// The paper's vehicle as a layout: wheel 1 at x = Λσ rolling along y, wheel 2 at y = Λρ
+/// rolling along −x, wheel 3 at x = −Λσ rolling along −y.
+fn paper_layout() -> Equations {
+    let spec = OmniwheelLayout::new("paper-layout")
+        .parameter("rho", Sign::Real)
+        .parameter("sigma", Sign::Real)
+        .wheel(["Lambda*sigma", "0"], ["0", "1"])
+        .wheel(["0", "Lambda*rho"], ["-1", "0"])
+        .wheel(["-Lambda*sigma", "0"], ["0", "-1"])
+        .build()
+        .expect("the paper's layout is a valid description");
+    derive(&spec).expect("derives")
+}
+
+#[test]
+fn the_paper_vehicle_from_its_layout_is_the_omniwheel_model() {
+    let from_layout = paper_layout();
+    let written = OmniVehicle::equations();
+    let m = written.spec.m();
+    for i in 0..m {
+        for j in 0..m {
+            assert_eq!(
+                transfer(&from_layout, written, &from_layout.mass_matrix[(i, j)]),
+                written.mass_matrix[(i, j)],
+                "A[{i}][{j}]"
+            );
+        }
+        assert_eq!(
+            transfer(&from_layout, written, &from_layout.rhs[i]),
+            written.rhs[i],
+            "F[{i}]"
+        );
+    }
+    assert_eq!(
+        transfer(&from_layout, written, &from_layout.energy),
+        written.energy
+    );
+    assert_eq!(
+        from_layout.first_integrals.len(),
+        written.first_integrals.len()
+    );
+}
+
+#[test]
+fn regular_triangle_has_sqrt3_over_2_in_xi_and_a_diagonal_mass_matrix() {
+    let eq = layouts::regular_triangle();
+    let s = &eq.spec.symbols;
+    let row = |k: usize| eq.spec.map.row(eq.spec.constraint_rows[k]).to_vec();
+    assert_eq!(row(1)[1], formula(s, "-sqrt(3)/2"));
+    assert_eq!(row(2)[1], formula(s, "sqrt(3)/2"));
+    for k in 0..3 {
+        assert_eq!(row(k)[2], formula(s, "d/Lambda"), "every lever arm is d");
+    }
+    let expected = [
+        ["1 + 3*lambda^2/2", "0", "0"],
+        ["0", "1 + 3*lambda^2/2", "0"],
+        ["0", "0", "1 + 3*lambda^2*d^2/Lambda^2"],
+    ];
+    for (i, r) in expected.iter().enumerate() {
+        for (j, e) in r.iter().enumerate() {
+            assert_eq!(eq.mass_matrix[(i, j)], formula(s, e), "A[{i}][{j}]");
+        }
+    }
+}
+
+#[test]
+fn every_layout_model_agrees_with_the_lagrange_multiplier_derivation() {
+    for eq in [
+        layouts::regular_triangle(),
+        layouts::regular_triangle_friction(),
+        layouts::four_wheel(),
+    ] {
+        let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
+        assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
+        assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+    }
+}
+
+/// Without friction the symmetric vehicles turn their velocity at a constant rate: ν̇₁ = kν₂,
+/// ν̇₂ = −kν₁, ν̇₃ = 0 with k = 2ν₃/(Λ(2 + 3λ²)) for the triangle. So a perturbation ν₃ = ε of
+/// the rectilinear motion (0, v, 0) turns (ν₁, ν₂) through π in the time πΛ(2 + 3λ²)/(2ε): the
+/// motion is not stable, let alone globally asymptotically stable — and the linearization
+/// says so only as a critical case: a zero root of multiplicity 3 with a kernel of B of
+/// dimension 2, a Jordan block.
+#[test]
+fn regular_triangle_rectilinear_motion_is_a_jordan_block_and_not_stable() {
+    let eq = layouts::regular_triangle();
+    let s = &eq.spec.symbols;
+    let k = formula(s, "2*nu3/(Lambda*(2 + 3*lambda^2))");
+    assert_eq!(eq.acceleration[0], &k * &formula(s, "nu2"));
+    assert_eq!(eq.acceleration[1], &k * &formula(s, "-nu1"));
+    assert!(eq.acceleration[2].is_zero());
+    let lin = linearize(eq, "nu1 = 0, nu2 = v, nu3 = 0").expect("a steady motion");
+    assert_eq!((lin.zero_roots, lin.kernel_dimension), (3, 2));
+    assert!(lin.has_jordan_block());
+    assert_eq!(lin.jordan_zero_roots(), 1);
+    assert!(!lin.violated && lin.conditions.is_empty());
+}
+
+#[test]
+fn the_report_of_a_jordan_block_says_critical_case() {
+    let eq = layouts::four_wheel();
+    let lin = linearize(eq, "nu1 = u, nu2 = v, nu3 = 0").expect("a steady motion");
+    assert!(lin.has_jordan_block());
+    let text = omni::report::text_linearization(eq, &lin, Format::Unicode, None);
+    assert!(text.contains("Jordan block"), "{text}");
+    assert!(text.contains("critical case"), "{text}");
+    let json = omni::report::json_linearization(eq, &lin);
+    assert_eq!(
+        json["jordan_block"],
+        serde_json::Value::Bool(true),
+        "{json}"
+    );
+    // The paper's vehicle at its rectilinear motions: two zero roots, both explained.
+    let lin = linearize(OmniVehicle::equations(), "nu1 = 0, nu2 = v, nu3 = 0").expect("steady");
+    assert!(!lin.has_jordan_block());
+    let json = omni::report::json_linearization(OmniVehicle::equations(), &lin);
+    assert_eq!(json["jordan_block"], serde_json::Value::Bool(false));
+}
+
+/// With viscous friction on the axles, dh/dt = 2Φ = −cMR²Σχ̇ᵢ² along the equations, a
+/// negative definite form in ν (ΞᵀΞ = diag(3/2, 3/2, 3d²/Λ²)): the energy is a strict
+/// Lyapunov function, rest is the only steady motion, and it is globally asymptotically
+/// stable. Rectilinear motion itself is no longer a motion.
+#[test]
+fn regular_triangle_with_axle_friction_comes_to_rest() {
+    let eq = layouts::regular_triangle_friction();
+    let s = &eq.spec.symbols;
+    let phi = &eq.spec.dissipation;
+    assert_eq!(eq.time_derivative(&eq.energy), phi + phi, "dh/dt = 2Φ");
+    let nu = |a: usize| eq.spec.nu(a);
+    let hessian = |a: usize, b: usize| phi.diff_var(nu(a)).diff_var(nu(b));
+    for a in 0..3 {
+        for b in 0..3 {
+            if a != b {
+                assert!(hessian(a, b).is_zero(), "∂²Φ/∂ν{a}∂ν{b}");
+            }
+        }
+        let minus = &RatFunc::zero() - &hessian(a, a);
+        assert!(provably_positive(&minus, s), "−∂²Φ/∂ν{a}² > 0");
+    }
+    let st = steady(eq, "", "").expect("steady motions");
+    assert_eq!(st.families.len(), 1);
+    assert!(st.point.iter().all(|p| {
+        st.families[0]
+            .solved
+            .iter()
+            .any(|(v, e)| p == &RatFunc::var(*v) && e.is_zero())
+    }));
+}
+
+#[test]
+fn a_layout_with_a_direction_that_is_not_a_unit_vector_is_refused() {
+    let err = OmniwheelLayout::new("bad")
+        .wheel(["1", "0"], ["0", "1"])
+        .wheel(["0", "1"], ["1", "1"])
+        .build()
+        .unwrap_err();
+    assert!(err.message.contains("wheel 2"), "{err}");
+    assert!(err.message.contains("unit vector"), "{err}");
+    let err = OmniwheelLayout::new("empty").build().unwrap_err();
+    assert!(err.message.contains("between 1 and"), "{err}");
+}
