@@ -53,6 +53,7 @@ pub mod numeric_error;
 pub mod report;
 pub mod simulate;
 pub mod state;
+pub mod verify;
 
 pub use numeric_error::{
     NumericError, ParamError, SignAssumption, Singularity, StateBuffer, StatePart,

@@ -1,0 +1,361 @@
+//! `omni verify`: every claim of a paper, transcribed as printed in a claims file, decided by
+//! derivation at run time. A claim is evaluated on its model ([`select`]), compared exactly
+//! ([`compare`]); when it differs, the smallest edit of the printed formula that makes it agree
+//! is searched for ([`edit`]). The verdicts, derived forms and corrections exist only in the
+//! [`Report`] this builds; [`report`] renders it as a text table, Markdown and JSON.
+
+pub mod claims;
+pub mod compare;
+pub mod edit;
+pub mod report;
+pub mod select;
+
+use crate::report::document::Shown;
+use crate::Equations;
+use claims::{parse_shape, Claim, ClaimFile, Comparison, Shape};
+use omni_core::algebra::{RatFunc, SymbolKind, Symbols};
+
+/// The claims of the reference paper, as printed (the binary carries them).
+pub const PAPER_CLAIMS: &str = include_str!("../claims/omniwheel-paper.claims");
+
+/// The name the paper's claims file is reported under.
+pub const PAPER_CLAIMS_NAME: &str = "claims/omniwheel-paper.claims";
+
+/// A verdict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// The printed formula is what the derivation gives.
+    Agrees,
+    /// It is not.
+    Differs,
+    /// The engine does not decide it (the evidence says why).
+    Unverifiable,
+}
+
+impl Verdict {
+    /// The spelling in the reports.
+    pub fn key(self) -> &'static str {
+        match self {
+            Verdict::Agrees => "agrees",
+            Verdict::Differs => "differs",
+            Verdict::Unverifiable => "unverifiable",
+        }
+    }
+}
+
+/// The smallest edit found that makes a printed formula agree.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Correction {
+    /// The edit, in words.
+    pub edit: String,
+    /// The corrected printed formula in the ASCII syntax (with its changed definitions).
+    pub text: String,
+    /// The corrected formula's value.
+    pub value: Option<Shape<RatFunc>>,
+}
+
+/// One decided claim.
+#[derive(Clone, Debug)]
+pub struct Check {
+    /// The claim as transcribed.
+    pub claim: Claim,
+    /// The symbols of the derived and printed values.
+    pub symbols: Symbols,
+    /// The printed formula, parsed.
+    pub printed: Option<Shape<RatFunc>>,
+    /// The derived quantity as shown.
+    pub derived: Option<Shape<Shown>>,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// A correction, for a claim that differs, when the search finds one.
+    pub correction: Option<Correction>,
+    /// One line of evidence.
+    pub evidence: String,
+}
+
+/// The verification of one claims file.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// The paper's title.
+    pub paper: String,
+    /// Where its text is.
+    pub source: String,
+    /// The checks in file order.
+    pub checks: Vec<Check>,
+}
+
+impl Report {
+    /// (agrees, differs, unverifiable).
+    pub fn summary(&self) -> (usize, usize, usize) {
+        let n = |v: Verdict| self.checks.iter().filter(|c| c.verdict == v).count();
+        (
+            n(Verdict::Agrees),
+            n(Verdict::Differs),
+            n(Verdict::Unverifiable),
+        )
+    }
+}
+
+/// Resolves a claim's model name.
+pub type ModelLookup<'a> = &'a dyn Fn(&str) -> Option<&'static Equations>;
+
+/// The built-in models by name.
+pub fn builtin_model(name: &str) -> Option<&'static Equations> {
+    crate::models::find(name).map(|b| (b.equations)())
+}
+
+/// Verifies the paper's claims on the built-in models.
+pub fn verify_paper() -> Result<Report, claims::ClaimError> {
+    let file = claims::parse(PAPER_CLAIMS_NAME, PAPER_CLAIMS)?;
+    Ok(verify(&file, &builtin_model))
+}
+
+/// Verifies every claim of a parsed file; `models` resolves the model names.
+pub fn verify(file: &ClaimFile, models: ModelLookup) -> Report {
+    Report {
+        paper: file.paper.clone(),
+        source: file.source.clone(),
+        checks: file.claims.iter().map(|c| check(file, c, models)).collect(),
+    }
+}
+
+fn unverifiable(c: &Claim, symbols: Symbols, why: String) -> Check {
+    Check {
+        claim: c.clone(),
+        symbols,
+        printed: None,
+        derived: None,
+        verdict: Verdict::Unverifiable,
+        correction: None,
+        evidence: why,
+    }
+}
+
+/// An edit that makes the claim agree: the entries, the claim's definitions, the parsed
+/// entries.
+type Edited = (Vec<String>, Vec<(String, String)>, Vec<RatFunc>);
+
+/// Names of the functions of the ASCII syntax (never factors).
+const FUNCTIONS: [&str; 5] = ["dot", "ddot", "cos", "sin", "sqrt"];
+
+/// Decides one claim.
+pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
+    if c.compare == Comparison::Unverifiable {
+        let why = c.reason.clone().unwrap_or_default();
+        return unverifiable(c, Symbols::new(), why);
+    }
+    let (Some(model), Some(selector)) = (&c.model, &c.select) else {
+        return unverifiable(c, Symbols::new(), "no model or selector".into());
+    };
+    let Some(eq) = models(model) else {
+        return unverifiable(c, Symbols::new(), format!("no model named `{model}`"));
+    };
+    let mut base = eq.spec.symbols.clone();
+    for (n, s) in &c.symbols {
+        base.add(n, SymbolKind::Other, *s);
+    }
+    let sel = match select::select(eq, &base, selector) {
+        Ok(s) => s,
+        Err(e) => return unverifiable(c, base, format!("the selector `{selector}` fails: {e}")),
+    };
+    // Expressions are parsed in the selector's table; the assumptions only change the signs
+    // the sign machinery reads (a variable's role must not change between the two sides).
+    let symbols = sel.symbols.clone();
+    let signs = match compare::with_signs(&sel.symbols, &c.assume) {
+        Ok(s) => s,
+        Err(e) => return unverifiable(c, sel.symbols, e),
+    };
+    let collect_in = match &c.compare {
+        Comparison::Roots(x) | Comparison::Exponents(x) => symbols.var_named(x),
+        _ => None,
+    };
+    let derived = sel
+        .value
+        .try_map(|e| Ok::<_, ()>(Shown::collected_in(e, collect_in)))
+        .ok();
+    let defs: Vec<(String, String)> = file
+        .defines
+        .iter()
+        .chain(&c.definitions)
+        .map(|d| (d.name.clone(), d.value.clone()))
+        .collect();
+    let own_defs = c.definitions.len();
+    let shape = match c.printed.as_deref().map(parse_shape) {
+        Some(Ok(s)) => Some(s),
+        Some(Err(e)) => return unverifiable(c, symbols, format!("the printed value: {e}")),
+        None => None,
+    };
+    let entries: Vec<String> = shape
+        .as_ref()
+        .map(|s| s.entries().into_iter().cloned().collect())
+        .unwrap_or_default();
+    let printed = match &shape {
+        Some(_) => match compare::parse_entries(&symbols, &defs, &entries) {
+            Ok(p) => Some(p),
+            Err(e) => {
+                return unverifiable(
+                    c,
+                    symbols,
+                    format!("the printed formula does not parse: {e}"),
+                )
+            }
+        },
+        None => None,
+    };
+    let judge = |p: Option<&[RatFunc]>| {
+        compare::judge(
+            &c.compare,
+            &sel.value,
+            p,
+            &symbols,
+            &signs,
+            sel.motions.as_ref(),
+        )
+    };
+    let j = match judge(printed.as_deref()) {
+        Ok(j) => j,
+        Err(why) => {
+            let mut k = unverifiable(c, symbols.clone(), why);
+            k.derived = derived;
+            k.printed = shape
+                .as_ref()
+                .zip(printed.as_ref())
+                .map(|(s, p)| s.rebuild(p));
+            return k;
+        }
+    };
+    let printed_shape = shape
+        .as_ref()
+        .zip(printed.as_ref())
+        .map(|(s, p)| s.rebuild(p));
+    if j.holds {
+        return Check {
+            claim: c.clone(),
+            symbols,
+            printed: printed_shape,
+            derived,
+            verdict: Verdict::Agrees,
+            correction: None,
+            evidence: j.evidence,
+        };
+    }
+    // The search over single edits of the printed entries and the claim's own definitions.
+    let correction = shape.as_ref().and_then(|shape| {
+        let mut factor_names: Vec<String> = eq
+            .spec
+            .symbols
+            .iter()
+            .filter(|(_, s)| s.kind == SymbolKind::Parameter)
+            .map(|(_, s)| s.name.clone())
+            .collect();
+        factor_names.extend(file.defines.iter().map(|d| d.name.clone()));
+        let factors = edit::factor_forms(&factor_names);
+        let coordinates: Vec<String> = eq
+            .spec
+            .coordinates
+            .iter()
+            .map(|&i| eq.spec.symbols.get(i).name.clone())
+            .collect();
+        let own: Vec<(String, String)> = defs[defs.len() - own_defs..].to_vec();
+        let global: Vec<(String, String)> = defs[..defs.len() - own_defs].to_vec();
+        // Targets: the entries, then the claim's own definitions.
+        let mut targets: Vec<String> = entries.clone();
+        targets.extend(own.iter().map(|(_, v)| v.clone()));
+        let n = entries.len();
+        let try_edit = |e: &edit::Edit| -> Option<Edited> {
+            let mut t = targets.clone();
+            for (i, s) in &e.texts {
+                t[*i] = s.clone();
+            }
+            let mut d = global.clone();
+            d.extend(
+                own.iter()
+                    .zip(&t[n..])
+                    .map(|((k, _), v)| (k.clone(), v.clone())),
+            );
+            let p = compare::parse_entries(&symbols, &d, &t[..n]).ok()?;
+            let ok = judge(Some(&p)).ok()?.holds;
+            ok.then(|| (t[..n].to_vec(), d[global.len()..].to_vec(), p))
+        };
+        let mut candidates: Vec<edit::Edit> = Vec::new();
+        for (i, t) in targets.iter().enumerate() {
+            candidates.extend(edit::edits_of(i, t, &factors, &coordinates, &FUNCTIONS));
+        }
+        candidates.extend(edit::rescalings(
+            &targets,
+            &factor_names_for_rescale(&targets, &symbols),
+            &factors,
+        ));
+        if n > 1 {
+            candidates.extend(edit::swaps(&entries));
+        }
+        candidates.iter().find_map(|e| {
+            try_edit(e).map(|(ents, ds, p)| {
+                let mut text = shape_text(&shape.rebuild(&ents));
+                let changed: Vec<String> = ds
+                    .iter()
+                    .zip(&own)
+                    .filter(|(a, b)| a.1 != b.1)
+                    .map(|(a, _)| format!("{} = {}", a.0, a.1))
+                    .collect();
+                if !changed.is_empty() {
+                    text = format!("{text} where {}", changed.join(", "));
+                }
+                Correction {
+                    edit: e.description.clone(),
+                    text,
+                    value: Some(shape.rebuild(&p)),
+                }
+            })
+        })
+    });
+    Check {
+        claim: c.clone(),
+        symbols,
+        printed: printed_shape,
+        derived,
+        verdict: Verdict::Differs,
+        correction,
+        evidence: j.evidence,
+    }
+}
+
+/// The symbols of the printed targets that a consistent rescaling may apply to: those that
+/// are not functions.
+fn factor_names_for_rescale(targets: &[String], symbols: &Symbols) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for (_, s) in symbols.iter() {
+        let is_state_or_param = matches!(
+            s.kind,
+            SymbolKind::Parameter
+                | SymbolKind::Pseudovelocity
+                | SymbolKind::Input
+                | SymbolKind::Other
+        );
+        if is_state_or_param
+            && !FUNCTIONS.contains(&s.name.as_str())
+            && targets.iter().any(|t| {
+                t.split(|ch: char| !(ch.is_ascii_alphanumeric() || ch == '_'))
+                    .any(|w| w == s.name)
+            })
+        {
+            out.push(s.name.clone());
+        }
+    }
+    out
+}
+
+/// A shape of ASCII entries in the claims syntax: `a`, `[a, b]`, `[[a, b], [c, d]]`.
+pub fn shape_text(s: &Shape<String>) -> String {
+    match s {
+        Shape::Scalar(x) => x.clone(),
+        Shape::Vector(v) => format!("[{}]", v.join(", ")),
+        Shape::Matrix(m) => format!(
+            "[{}]",
+            m.iter()
+                .map(|r| format!("[{}]", r.join(", ")))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}

@@ -1,0 +1,200 @@
+//! The verification report: a text table for the terminal, Markdown with LaTeX math for a
+//! code host, and JSON (`{"paper", "checks": [{"id", "section", "claim", "printed", "derived",
+//! "verdict", "correction", "evidence"}], "summary"}`).
+
+use super::claims::Shape;
+use super::{shape_text, Check, Report, Verdict};
+use crate::report::document::Shown;
+use omni_core::algebra::{Format, Printer, RatFunc};
+use std::fmt::Write;
+
+fn shown_text(s: &Shape<Shown>, p: &Printer, f: Format) -> String {
+    let flat: Vec<String> = s.entries().iter().map(|x| x.print(p, f)).collect();
+    shape_text(&s.rebuild(&flat))
+}
+
+fn latex_shape(s: &Shape<String>) -> String {
+    match s {
+        Shape::Scalar(x) => x.clone(),
+        Shape::Vector(v) => format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", v.join(" \\\\ ")),
+        Shape::Matrix(m) => format!(
+            "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
+            m.iter()
+                .map(|r| r.join(" & "))
+                .collect::<Vec<_>>()
+                .join(" \\\\ ")
+        ),
+    }
+}
+
+fn latex_of_shown(s: &Shape<Shown>, p: &Printer) -> String {
+    let flat: Vec<String> = s
+        .entries()
+        .iter()
+        .map(|x| x.print(p, Format::Latex))
+        .collect();
+    latex_shape(&s.rebuild(&flat))
+}
+
+fn latex_of(s: &Shape<RatFunc>, p: &Printer) -> String {
+    let flat: Vec<String> = s
+        .entries()
+        .iter()
+        .map(|x| p.print(x, Format::Latex))
+        .collect();
+    latex_shape(&s.rebuild(&flat))
+}
+
+/// The derived value in the ASCII syntax.
+pub fn derived_ascii(c: &Check) -> Option<String> {
+    let p = Printer::new(&c.symbols);
+    c.derived.as_ref().map(|d| shown_text(d, &p, Format::Ascii))
+}
+
+/// The table: id, section, verdict, one line of evidence.
+pub fn text(r: &Report) -> String {
+    let w = r
+        .checks
+        .iter()
+        .map(|c| c.claim.id.len())
+        .max()
+        .unwrap_or(2)
+        .max(5);
+    let mut out = String::new();
+    let _ = writeln!(out, "{}", r.paper);
+    let _ = writeln!(out);
+    let _ = writeln!(out, "{:w$}  §    {:12}  evidence", "claim", "verdict");
+    for c in &r.checks {
+        let mut ev = c.evidence.clone();
+        if let Some(k) = &c.correction {
+            ev = format!("{ev}; fix: {}", k.edit);
+        }
+        let _ = writeln!(
+            out,
+            "{:w$}  {:3}  {:12}  {}",
+            c.claim.id,
+            c.claim.section,
+            c.verdict.key(),
+            ev
+        );
+    }
+    let (a, d, u) = r.summary();
+    let _ = writeln!(out);
+    let _ = writeln!(out, "{a} agree, {d} differ, {u} unverifiable");
+    out
+}
+
+/// Markdown: each claim with the printed formula as printed, the derived one in LaTeX math
+/// (`$$…$$`), the verdict, the correction and the evidence.
+pub fn markdown(r: &Report) -> String {
+    let mut out = String::new();
+    let (a, d, u) = r.summary();
+    let _ = writeln!(out, "# {}: the claims checked by derivation\n", r.paper);
+    let _ = writeln!(
+        out,
+        "Source text: `{}`. Every verdict, derived formula and correction below was computed by \
+         `omni verify` when this file was written; none is transcribed.\n",
+        r.source
+    );
+    let _ = writeln!(out, "**{a} agree, {d} differ, {u} unverifiable.**\n");
+    let _ = writeln!(out, "| claim | § | verdict |\n|---|---|---|");
+    for c in &r.checks {
+        let _ = writeln!(
+            out,
+            "| [{}](#{}) | {} | {} |",
+            c.claim.id,
+            anchor(&c.claim.id),
+            c.claim.section,
+            bold(c.verdict)
+        );
+    }
+    for c in &r.checks {
+        let p = Printer::new(&c.symbols);
+        let _ = writeln!(out, "\n## {}\n", c.claim.id);
+        let _ = writeln!(out, "§{}: {}\n", c.claim.section, c.claim.words);
+        if !c.claim.printed_text.is_empty() {
+            let _ = writeln!(
+                out,
+                "Printed (as in the source text):\n\n```text\n{}\n```\n",
+                c.claim.printed_text
+            );
+        }
+        if let Some(t) = &c.claim.printed {
+            let _ = writeln!(out, "Transcribed: `{t}`\n");
+        }
+        if let Some(v) = &c.printed {
+            let _ = writeln!(out, "Read as:\n\n$$\n{}\n$$\n", latex_of(v, &p));
+        }
+        if let Some(d) = &c.derived {
+            let _ = writeln!(
+                out,
+                "Derived (`{}`):\n\n$$\n{}\n$$\n",
+                c.claim.select.as_deref().unwrap_or(""),
+                latex_of_shown(d, &p)
+            );
+        }
+        let _ = writeln!(out, "Verdict: {}\n", bold(c.verdict));
+        if let Some(k) = &c.correction {
+            let _ = writeln!(
+                out,
+                "Correction (found by search, checked exactly): {}: `{}`\n",
+                k.edit, k.text
+            );
+            if let Some(v) = &k.value {
+                let _ = writeln!(out, "$$\n{}\n$$\n", latex_of(v, &p));
+            }
+        } else if c.verdict == Verdict::Differs {
+            let _ = writeln!(
+                out,
+                "Correction: no single edit of the printed formula makes it agree.\n"
+            );
+        }
+        let _ = writeln!(out, "Evidence: {}", c.evidence);
+    }
+    out
+}
+
+fn bold(v: Verdict) -> String {
+    match v {
+        Verdict::Agrees => "agrees".into(),
+        v => format!("**{}**", v.key()),
+    }
+}
+
+fn anchor(id: &str) -> String {
+    id.to_lowercase()
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || *c == '-')
+        .collect()
+}
+
+#[cfg(feature = "json")]
+/// The JSON report.
+pub fn json(r: &Report) -> serde_json::Value {
+    use serde_json::json;
+    let (a, d, u) = r.summary();
+    let checks: Vec<serde_json::Value> = r
+        .checks
+        .iter()
+        .map(|c| {
+            json!({
+                "id": c.claim.id,
+                "section": c.claim.section,
+                "claim": c.claim.words,
+                "printed": c.claim.printed,
+                "derived": derived_ascii(c),
+                "verdict": c.verdict.key(),
+                "correction": c.correction.as_ref().map(|k| k.text.clone()),
+                "evidence": match &c.correction {
+                    Some(k) => format!("{}; correction: {}", c.evidence, k.edit),
+                    None => c.evidence.clone(),
+                },
+            })
+        })
+        .collect();
+    json!({
+        "paper": r.paper,
+        "checks": checks,
+        "summary": {"agrees": a, "differs": d, "unverifiable": u},
+    })
+}
