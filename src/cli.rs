@@ -630,3 +630,72 @@ pub fn simulate_command(
         OutputFormat::Text => report::text_simulation(eq, &sim, request.t_end, Format::Unicode),
     })
 }
+
+/// `omni verify [--claims FILE] [--out DIR] [--format text|json]`: decides every claim of the
+/// claims file (default: the paper's, built in) on its models (built-in names or `.rs` files),
+/// writes `report.md` and `report.json` under `out`, and returns the table (text) or the JSON.
+pub fn verify_command(
+    claims: Option<&str>,
+    out: &str,
+    format: OutputFormat,
+) -> Result<String, CliError> {
+    use crate::verify;
+    let (name, text) = match claims {
+        None => (
+            verify::PAPER_CLAIMS_NAME.to_string(),
+            verify::PAPER_CLAIMS.to_string(),
+        ),
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|error| CliError::Read {
+                model: path.to_string(),
+                error,
+            })?;
+            (path.to_string(), text)
+        }
+    };
+    let file = verify::claims::parse(&name, &text).map_err(|e| CliError::Input {
+        message: e.to_string(),
+    })?;
+    // Models named by file are derived once and kept for the run.
+    let mut loaded: Vec<(String, &'static Equations)> = Vec::new();
+    for c in &file.claims {
+        if let Some(m) = &c.model {
+            if verify::builtin_model(m).is_none() && !loaded.iter().any(|(n, _)| n == m) {
+                let mut eqs = load(m, None)?;
+                if eqs.len() != 1 {
+                    return Err(CliError::Input {
+                        message: format!(
+                            "`{m}` has {} models; a claims file names a file with one",
+                            eqs.len()
+                        ),
+                    });
+                }
+                let eq: &'static Equations = Box::leak(Box::new(eqs.remove(0)));
+                loaded.push((m.clone(), eq));
+            }
+        }
+    }
+    let lookup = |m: &str| {
+        verify::builtin_model(m).or_else(|| loaded.iter().find(|(n, _)| n == m).map(|(_, e)| *e))
+    };
+    let report = verify::verify(&file, &lookup);
+    let json = serde_json::to_string_pretty(&verify::report::json(&report))
+        .expect("a JSON value serializes")
+        + "\n";
+    let dir = Path::new(out);
+    let write = |file: &str, body: &str| {
+        let path = dir.join(file);
+        std::fs::create_dir_all(dir)
+            .and_then(|_| std::fs::write(&path, body))
+            .map_err(|error| CliError::Write {
+                path: path.display().to_string(),
+                error,
+            })
+    };
+    write("report.md", &verify::report::markdown(&report))?;
+    write("report.json", &json)?;
+    Ok(match format {
+        OutputFormat::Json => json,
+        _ => verify::report::text(&report),
+    })
+}

@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use omni::cli::{
     derive_command, hopf_command, linearize_command, models_command, simulate_command,
-    steady_command, OutputFormat,
+    steady_command, verify_command, OutputFormat,
 };
 use omni::simulate::{MethodName, SimulateRequest};
 
@@ -17,6 +17,19 @@ struct Args {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Decide every claim of the paper (or of a claims file) by derivation: a table of
+    /// verdicts, and report.md, report.json under --out. The default command.
+    Verify {
+        /// A claims file (default: the paper's, built in).
+        #[arg(long)]
+        claims: Option<String>,
+        /// Where report.md and report.json are written.
+        #[arg(long, default_value = "target/omni-verify")]
+        out: String,
+        /// Output format on standard output (text: the table; json: report.json).
+        #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
+        format: OutputFormat,
+    },
     /// List the built-in models.
     Models,
     /// Derive the exact equations of a model: a built-in name or a Rust source file.
@@ -175,11 +188,16 @@ fn main() {
 }
 
 fn run(args: Args) {
-    let result = match args.command.unwrap_or(Command::Derive {
-        model: "omniwheel".into(),
-        select: None,
+    let result = match args.command.unwrap_or(Command::Verify {
+        claims: None,
+        out: "target/omni-verify".into(),
         format: OutputFormat::Text,
     }) {
+        Command::Verify {
+            claims,
+            out,
+            format,
+        } => verify_command(claims.as_deref(), &out, format),
         Command::Models => Ok(models_command()),
         Command::Derive {
             model,

@@ -46,13 +46,12 @@ fn derive_omniwheel_json() {
 }
 
 #[test]
-fn derive_without_arguments_is_the_main_job() {
-    let (code, out, _) = omni(&[]);
-    assert_eq!(code, 0);
-    assert_eq!(
-        out,
-        omni::report::text(<omni::models::OmniVehicle as omni::NonholonomicModel>::equations())
-    );
+fn no_arguments_run_the_verifier() {
+    // The main job: `omni` alone is `omni verify` on the paper's claims.
+    let (code, out, err) = omni(&[]);
+    assert_eq!(code, 0, "{err}");
+    let report = omni::verify::verify_paper().expect("the paper's claims parse");
+    assert_eq!(out, omni::verify::report::text(&report));
 }
 
 #[test]
