@@ -35,6 +35,7 @@ mod steady;
 mod tape;
 mod trailers;
 mod ui;
+mod verify;
 
 /// The CLI fixture, compiled with the derive so that the two paths can be compared.
 #[path = "fixtures/sleigh.rs"]

@@ -1,0 +1,436 @@
+//! `omni verify`: the claims format and its located errors, the comparison logic (each kind,
+//! and each kind of difference the edit search must find), the paper's report pinned by a
+//! snapshot, and the command line.
+
+use crate::common::snapshot;
+use omni::verify::claims::{parse, Comparison};
+use omni::verify::{builtin_model, verify, Check, Report, Verdict};
+use std::process::Command;
+
+/// A claims file of one claim on a built-in model.
+fn one(model: &str, select: &str, printed: &str, compare: &str, extra: &str) -> Check {
+    let text = format!(
+        "paper: test\nsource: none\ndefine: A3 = 1 + (2*sigma^2 + rho^2)*lambda^2\n\n\
+         claim T.1\nsection: 1\nwords: a test\nmodel: {model}\nselect: {select}\n\
+         printed: {printed}\ncompare: {compare}\n{extra}"
+    );
+    let file = parse("test.claims", &text).unwrap_or_else(|e| panic!("{e}"));
+    let mut r: Report = verify(&file, &builtin_model);
+    r.checks.remove(0)
+}
+
+#[test]
+fn equal_agrees_and_a_flipped_sign_is_found() {
+    let c = one(
+        "omniwheel",
+        "rhs",
+        "[nu2*nu3/Lambda, -nu1*nu3/Lambda, 0]",
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    let c = one(
+        "omniwheel",
+        "rhs",
+        "[nu2*nu3/Lambda, nu1*nu3/Lambda, 0]",
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    let k = c.correction.expect("a sign edit");
+    assert_eq!(k.text, "[nu2*nu3/Lambda, -nu1*nu3/Lambda, 0]", "{}", k.edit);
+}
+
+#[test]
+fn a_missing_factor_is_found() {
+    // Λ⁻¹ dropped from the first entry.
+    let c = one(
+        "omniwheel",
+        "rhs",
+        "[nu2*nu3, -nu1*nu3/Lambda, 0]",
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    let k = c.correction.expect("a factor edit");
+    assert!(k.edit.contains("Lambda^(-1)"), "{}", k.edit);
+    // An extra factor: M in the second entry.
+    let c = one(
+        "omniwheel",
+        "rhs",
+        "[nu2*nu3/Lambda, -M*nu1*nu3/Lambda, 0]",
+        "equal",
+        "",
+    );
+    let k = c.correction.expect("a removal");
+    assert!(k.edit.contains("extra factor `M`"), "{}", k.edit);
+}
+
+#[test]
+fn a_wrong_exponent_is_found() {
+    let c = one(
+        "omniwheel",
+        "mass_matrix",
+        "[[1 + lambda^2, 0, -rho*lambda^2], [0, 1 + 2*lambda^3, 0], [-rho*lambda^2, 0, A3]]",
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    let k = c.correction.expect("an exponent edit");
+    assert!(k.edit.contains("exponent 3 → 2"), "{}", k.edit);
+}
+
+#[test]
+fn swapped_entries_are_found() {
+    let c = one(
+        "omniwheel",
+        "rhs",
+        "[-nu1*nu3/Lambda, nu2*nu3/Lambda, 0]",
+        "equal",
+        "",
+    );
+    let k = c.correction.expect("a swap");
+    assert_eq!(k.edit, "entries 1 and 2 swapped");
+}
+
+#[test]
+fn equal_up_to_a_positive_factor() {
+    // 2MR² times the mass-matrix minor is the minor up to a positive factor; −1 times it is not.
+    let minor = "(1 + lambda^2)*A3 - rho^2*lambda^4";
+    let c = one(
+        "omniwheel",
+        "mass_matrix.minor(1, 3)",
+        &format!("2*M*R^2*({minor})"),
+        "equal up to a positive factor",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    let c = one(
+        "omniwheel",
+        "mass_matrix.minor(1, 3)",
+        &format!("2*M*R^2*({minor})"),
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    let c = one(
+        "omniwheel",
+        "mass_matrix.minor(1, 3)",
+        &format!("-({minor})"),
+        "equal up to a positive factor",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    // A factor of unknown sign (ρ is real in this model) is not accepted …
+    let c = one(
+        "omniwheel",
+        "mass_matrix.minor(1, 3)",
+        &format!("rho*({minor})"),
+        "equal up to a positive factor",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    // … unless the claim assumes it.
+    let c = one(
+        "omniwheel",
+        "mass_matrix.minor(1, 3)",
+        &format!("rho*({minor})"),
+        "equal up to a positive factor",
+        "assume: rho positive\n",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+}
+
+#[test]
+fn equal_after_a_substitution() {
+    let c = one(
+        "omniwheel",
+        "xi_nu",
+        "[nu2 + sigma*Lambda*dot(theta), -nu1 + rho*Lambda*dot(theta), -nu2 + sigma*Lambda*dot(theta)]",
+        "equal after substitution (dot(theta) = nu3/Lambda)",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    // Without the substitution the same entries differ.
+    let c = one(
+        "omniwheel",
+        "xi_nu",
+        "[nu2 + sigma*Lambda*dot(theta), -nu1 + rho*Lambda*dot(theta), -nu2 + sigma*Lambda*dot(theta)]",
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+}
+
+#[test]
+fn signs_are_proved_or_refuted() {
+    let c = one(
+        "omniwheel",
+        "mass_matrix.minor(1, 3)",
+        "(1 + lambda^2)*A3 - rho^2*lambda^4",
+        "positive",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    // The (1, 3) entry −ρλ² takes both signs: a counterexample at an exact point.
+    let c = one(
+        "omniwheel",
+        "mass_matrix.entries(3)",
+        "[-rho*lambda^2]",
+        "positive",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+    assert!(c.evidence.contains("at the exact point"), "{}", c.evidence);
+}
+
+#[test]
+fn the_claims_format_reports_file_and_line() {
+    let cases = [
+        ("paper: x\nclaim A\nsection: 1\nwords: w\nmodel: omniwheel\nselect: rhs\nprinted: [a, b\ncompare: equal\n", 7, "brackets"),
+        ("paper: x\nclaim A\nsection: 1\nwords: w\ncolour: red\n", 5, "unknown key `colour`"),
+        ("paper: x\nclaim A\nsection: 1\nwords: w\nmodel: omniwheel\nselect: rhs\nprinted: 1\ncompare: roughly\n", 8, "unknown comparison"),
+        ("paper: x\nclaim A\nsection: 1\nwords: w\nmodel: omniwheel\nprinted: 1\ncompare: equal\n", 2, "has no `select`"),
+        ("paper: x\nclaim A\nsection: 1\nsection: 2\n", 4, "given twice"),
+        ("paper: x\nclaim A\nsection: 1\nwords: w\nsymbols: k maybe\n", 5, "not a sign"),
+        ("just text\n", 1, "neither"),
+    ];
+    for (text, line, what) in cases {
+        let e = parse("bad.claims", text).expect_err(text);
+        assert_eq!(e.line, line, "{e}");
+        assert!(
+            e.to_string().starts_with(&format!("bad.claims:{line}: ")),
+            "{e}"
+        );
+        assert!(e.message.contains(what), "{e}");
+    }
+}
+
+#[test]
+fn continuation_lines_join() {
+    let f = parse(
+        "c",
+        "paper: p\nclaim A\nsection: 1\nwords: one\n  two\nmodel: omniwheel\nselect: rhs\nprinted: 0\ncompare: equal\n",
+    )
+    .expect("parses");
+    assert_eq!(f.claims[0].words, "one two");
+    assert_eq!(f.claims[0].compare, Comparison::Equal);
+}
+
+fn paper() -> &'static Report {
+    static R: std::sync::OnceLock<Report> = std::sync::OnceLock::new();
+    R.get_or_init(|| omni::verify::verify_paper().expect("the paper's claims parse"))
+}
+
+fn verdict(id: &str) -> &'static Check {
+    paper()
+        .checks
+        .iter()
+        .find(|c| c.claim.id == id)
+        .unwrap_or_else(|| panic!("no claim {id}"))
+}
+
+#[test]
+fn every_issue_id_is_listed_and_every_printed_formula_parses() {
+    let ids = [
+        "S1.constraints-eq1",
+        "S1.holonomic-sum",
+        "S1.kinetic-energy",
+        "S1.nu3-definition",
+        "S1.Xi",
+        "S1.P",
+        "S1.brackets",
+        "S1.bracket-L",
+        "S1.A",
+        "S1.eq3",
+        "S1.integrals",
+        "S1.measure",
+        "S1.projection",
+        "S1.ellipses",
+        "S1.free-stability",
+        "S1.regular-triangle",
+        "S2.v-Qxi",
+        "S2.eq4",
+        "S2.steady",
+        "S2.B",
+        "S2.cubic",
+        "S2.leading-positive",
+        "S2.c0",
+        "S2.eq5",
+        "S2.small-friction",
+        "S2.c-infinity",
+        "S3.eq6",
+        "S3.rectilinear",
+        "S3.rotary",
+        "S3.rectilinear-stability",
+        "S3.parabola-opens",
+        "S3.vertex-omega0",
+        "S3.vertex-u2",
+        "S3.M3-positive",
+        "S3.M2-positive",
+        "S3.M1-positive",
+        "S3.M0",
+        "S3.sign-change",
+        "S3.R-domain",
+        "S3.eq7",
+        "S3.lambda-max",
+        "S3.L1-Lambda",
+        "S3.L1-positive",
+        "S3.domains",
+        "Fig2",
+        "Fig3",
+        "Fig4",
+    ];
+    for id in ids {
+        verdict(id);
+    }
+    // An unverifiable verdict is only ever the one the file declares (never a selector or a
+    // transcription that fails).
+    for c in &paper().checks {
+        if c.verdict == Verdict::Unverifiable {
+            assert_eq!(
+                c.claim.compare,
+                Comparison::Unverifiable,
+                "{}: {}",
+                c.claim.id,
+                c.evidence
+            );
+        }
+    }
+}
+
+#[test]
+fn the_known_slips_are_found_with_their_corrections() {
+    // Each differs, and the search finds the edit that makes the print agree (checked exactly
+    // by the engine; here only its kind is asserted).
+    let cases = [
+        ("S1.constraints-eq1", "minus"),
+        ("S1.kinetic-energy", "exponent 2 added to `dot(chi3)`"),
+        ("S1.nu3-definition", "lost dot"),
+        ("S1.projection", "minus"),
+        ("S2.B", "Lambda^(-1)"),
+        ("S2.cubic", "`v` read as `v*Lambda^(-1)`"),
+        ("S2.eq5", "Lambda"),
+        ("S3.eq6", "exponent -1 → -2"),
+        ("S3.vertex-omega0", "Lambda^(-1)"),
+        ("S3.vertex-u2", "number 2 → 4"),
+        ("S3.sign-change", "Lambda^(-1)"),
+    ];
+    for (id, edit) in cases {
+        let c = verdict(id);
+        assert_eq!(c.verdict, Verdict::Differs, "{id}: {}", c.evidence);
+        let k = c
+            .correction
+            .as_ref()
+            .unwrap_or_else(|| panic!("{id}: no correction"));
+        assert!(k.edit.contains(edit), "{id}: {}", k.edit);
+    }
+    // M₁ > 0 is refuted at an exact point of the family.
+    assert_eq!(verdict("S3.M1-positive").verdict, Verdict::Differs);
+    for id in [
+        "S1.A",
+        "S1.eq3",
+        "S1.integrals",
+        "S1.measure",
+        "S2.eq4",
+        "S2.leading-positive",
+        "S2.c0",
+        "S2.small-friction",
+        "S2.c-infinity",
+        "S3.M3-positive",
+        "S3.M2-positive",
+        "S3.M0",
+        "S3.eq7",
+        "S3.f-cubic",
+        "S3.rotary",
+        "S3.parabola-opens",
+    ] {
+        assert_eq!(
+            verdict(id).verdict,
+            Verdict::Agrees,
+            "{id}: {}",
+            verdict(id).evidence
+        );
+    }
+}
+
+#[test]
+fn the_paper_report_json() {
+    let v = omni::verify::report::json(paper());
+    let text = serde_json::to_string_pretty(&v).expect("serializes");
+    let keys: Vec<&str> = v["checks"][0]
+        .as_object()
+        .expect("object")
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
+    assert_eq!(
+        keys,
+        [
+            "id",
+            "section",
+            "claim",
+            "printed",
+            "derived",
+            "verdict",
+            "correction",
+            "evidence"
+        ]
+    );
+    snapshot!("verify-report-json", text);
+}
+
+fn omni(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_omni"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the omni binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).expect("UTF-8"),
+        String::from_utf8(out.stderr).expect("UTF-8"),
+    )
+}
+
+#[test]
+fn cli_verify_json_is_the_report() {
+    let dir = std::env::temp_dir().join(format!("omni-verify-cli-{}", std::process::id()));
+    let d = dir.to_str().expect("UTF-8 path");
+    let (code, out, err) = omni(&["verify", "--format", "json", "--out", d]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v, omni::verify::report::json(paper()));
+    let written = std::fs::read_to_string(dir.join("report.json")).expect("report.json");
+    assert_eq!(written, out);
+    let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    assert_eq!(md, omni::verify::report::markdown(paper()));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cli_verify_reports_a_malformed_claims_file_with_its_line() {
+    let dir = std::env::temp_dir().join(format!("omni-verify-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("bad.claims");
+    std::fs::write(
+        &file,
+        "paper: p\nclaim A\nsection: 1\nwords: w\nmodel: omniwheel\nselect: rhs\nprinted: [1, 2\n",
+    )
+    .expect("write");
+    let f = file.to_str().expect("UTF-8");
+    let (code, out, err) = omni(&[
+        "verify",
+        "--claims",
+        f,
+        "--out",
+        dir.to_str().expect("UTF-8"),
+    ]);
+    assert_eq!(code, 1);
+    assert!(out.is_empty());
+    assert_eq!(
+        err.trim_end(),
+        format!("error: {f}:7: the brackets of the printed value do not balance")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
