@@ -325,6 +325,14 @@ fn the_known_slips_are_found_with_their_corrections() {
             .unwrap_or_else(|| panic!("{id}: no correction"));
         assert!(k.edit.contains(edit), "{id}: {}", k.edit);
     }
+    // On the plane ν₁ = 0 the first printed equation holds and the second does not.
+    assert!(
+        verdict("S1.projection")
+            .evidence
+            .starts_with("equations 2 are not identities"),
+        "{}",
+        verdict("S1.projection").evidence
+    );
     // M₁ > 0 is refuted at an exact point of the family.
     assert_eq!(verdict("S3.M1-positive").verdict, Verdict::Differs);
     for id in [
@@ -432,5 +440,45 @@ fn cli_verify_reports_a_malformed_claims_file_with_its_line() {
         err.trim_end(),
         format!("error: {f}:7: the brackets of the printed value do not balance")
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn cli_verify_a_users_claims_file_on_their_own_model() {
+    // The README's worked example: the sleigh's A agrees, its F has a deliberate slip that the
+    // search corrects, and the straight motion is stable for v > 0.
+    let dir = std::env::temp_dir().join(format!("omni-verify-sleigh-{}", std::process::id()));
+    let d = dir.to_str().expect("UTF-8 path");
+    let (code, out, err) = omni(&[
+        "verify",
+        "--claims",
+        "claims/sleigh-example.claims",
+        "--format",
+        "json",
+        "--out",
+        d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let verdicts: Vec<(&str, &str)> = v["checks"]
+        .as_array()
+        .expect("checks")
+        .iter()
+        .map(|c| {
+            (
+                c["id"].as_str().expect("id"),
+                c["verdict"].as_str().expect("verdict"),
+            )
+        })
+        .collect();
+    assert_eq!(
+        verdicts,
+        [
+            ("Sleigh.A", "agrees"),
+            ("Sleigh.F", "differs"),
+            ("Sleigh.stability", "agrees")
+        ]
+    );
+    assert_eq!(v["checks"][1]["correction"], "[m*a*omega^2, -m*a*v*omega]");
     let _ = std::fs::remove_dir_all(&dir);
 }

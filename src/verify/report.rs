@@ -2,7 +2,7 @@
 //! code host, and JSON (`{"paper", "checks": [{"id", "section", "claim", "printed", "derived",
 //! "verdict", "correction", "evidence"}], "summary"}`).
 
-use super::claims::Shape;
+use super::claims::{Comparison, Shape};
 use super::{shape_text, Check, Report, Verdict};
 use crate::report::document::Shown;
 use omni_core::algebra::{Format, Printer, RatFunc};
@@ -122,13 +122,25 @@ pub fn markdown(r: &Report) -> String {
         if let Some(t) = &c.claim.printed {
             let _ = writeln!(out, "Transcribed: `{t}`\n");
         }
+        // Equations are read as lhs − rhs and checked against the accelerations on the motions.
+        let equations = c.claim.compare == Comparison::Holds;
         if let Some(v) = &c.printed {
-            let _ = writeln!(out, "Read as:\n\n$$\n{}\n$$\n", latex_of(v, &p));
+            let what = if equations {
+                "Read as (lhs − rhs of each equation)"
+            } else {
+                "Read as"
+            };
+            let _ = writeln!(out, "{what}:\n\n$$\n{}\n$$\n", latex_of(v, &p));
         }
         if let Some(d) = &c.derived {
+            let what = if equations {
+                ", the remaining ν̇ on the motions"
+            } else {
+                ""
+            };
             let _ = writeln!(
                 out,
-                "Derived (`{}`):\n\n$$\n{}\n$$\n",
+                "Derived (`{}`{what}):\n\n$$\n{}\n$$\n",
                 c.claim.select.as_deref().unwrap_or(""),
                 latex_of_shown(d, &p)
             );
