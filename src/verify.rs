@@ -169,10 +169,14 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
         Comparison::Roots(x) | Comparison::Exponents(x) => symbols.var_named(x),
         _ => None,
     };
-    let derived = sel
-        .value
-        .try_map(|e| Ok::<_, ()>(Shown::collected_in(e, collect_in)))
-        .ok();
+    // A stability class is four counts, not a formula: the evidence says it in words.
+    let derived = match c.compare {
+        Comparison::AsymptoticallyStable { .. } => None,
+        _ => sel
+            .value
+            .try_map(|e| Ok::<_, ()>(Shown::collected_in(e, collect_in)))
+            .ok(),
+    };
     let defs: Vec<(String, String)> = file
         .defines
         .iter()

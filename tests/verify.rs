@@ -184,6 +184,53 @@ fn signs_are_proved_or_refuted() {
     assert!(c.evidence.contains("at the exact point"), "{}", c.evidence);
 }
 
+/// A stability claim (no printed formula) on a built-in model.
+fn stability(model: &str, at: &str, compare: &str) -> Check {
+    let text = format!(
+        "paper: test\nsource: none\n\nclaim T.1\nsection: 1\nwords: a test\nmodel: {model}\n\
+         select: linearization({at}).stability\ncompare: {compare}\n"
+    );
+    let file = parse("test.claims", &text).unwrap_or_else(|e| panic!("{e}"));
+    verify(&file, &builtin_model).checks.remove(0)
+}
+
+#[test]
+fn asymptotic_stability_is_decided_from_the_linearization() {
+    let c = stability(
+        "regular-triangle",
+        "nu1 = 0, nu2 = v, nu3 = 0",
+        "globally asymptotically stable",
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+    assert!(c.evidence.contains("Jordan block"), "{}", c.evidence);
+    // Two zero roots from the plane of rectilinear motions: never asymptotically stable.
+    let c = stability(
+        "omniwheel",
+        "nu1 = 0, nu2 = v, nu3 = 0",
+        "asymptotically stable",
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+    assert!(c.evidence.contains("manifold"), "{}", c.evidence);
+    // Rest with friction on the axles: every root proved in the left half-plane.
+    let rest = "nu1 = 0, nu2 = 0, nu3 = 0";
+    let c = stability("regular-triangle-friction", rest, "asymptotically stable");
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    // ... which the linearization cannot lift to a global claim.
+    let c = stability(
+        "regular-triangle-friction",
+        rest,
+        "globally asymptotically stable",
+    );
+    assert_eq!(c.verdict, Verdict::Unverifiable, "{}", c.evidence);
+    // A condition the signs leave open (the sign of v) decides nothing.
+    let c = stability(
+        "omniwheel-friction",
+        "nu1 = 0, nu2 = v, nu3 = 0",
+        "asymptotically stable",
+    );
+    assert_ne!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+}
+
 #[test]
 fn the_claims_format_reports_file_and_line() {
     let cases = [

@@ -72,6 +72,14 @@ pub enum Comparison {
     Exponents(String),
     /// Each printed equation `lhs = rhs` holds on the motions the selector describes.
     Holds,
+    /// The linearization is asymptotically stable: every root of det(μA − B) in the open left
+    /// half-plane, proved under the declared signs (the selector is
+    /// `linearization(…).stability`). With `global`, the claim is of global asymptotic
+    /// stability: the linearization can refute it (global implies local) but not prove it.
+    AsymptoticallyStable {
+        /// Whether the claim is of global asymptotic stability.
+        global: bool,
+    },
     /// Not decided by the engine; the claim's `reason` says why.
     Unverifiable,
 }
@@ -324,6 +332,8 @@ fn comparison(text: &str) -> Result<Comparison, String> {
         "positive" => Comparison::Positive,
         "conditions" => Comparison::Conditions,
         "holds" => Comparison::Holds,
+        "asymptotically stable" => Comparison::AsymptoticallyStable { global: false },
+        "globally asymptotically stable" => Comparison::AsymptoticallyStable { global: true },
         "unverifiable" => Comparison::Unverifiable,
         _ => {
             if let Some(a) = with("equal after substitution") {
@@ -435,8 +445,12 @@ pub fn parse(file: &str, text: &str) -> Result<ClaimFile, ClaimError> {
         } else {
             need(c.model.is_some(), "model")?;
             need(c.select.is_some(), "select")?;
-            let printed_optional =
-                matches!(c.compare, Comparison::Positive | Comparison::Violated(_));
+            let printed_optional = matches!(
+                c.compare,
+                Comparison::Positive
+                    | Comparison::Violated(_)
+                    | Comparison::AsymptoticallyStable { .. }
+            );
             need(printed_optional || c.printed.is_some(), "printed")?;
         }
         if out.claims.iter().any(|d| d.id == c.id) {

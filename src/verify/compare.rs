@@ -340,8 +340,70 @@ pub fn judge(
             }
             ok(true, evidence.join("; "))
         }
+        Comparison::AsymptoticallyStable { global } => stability_class(&d, *global),
         Comparison::Unverifiable => Err("unverifiable".into()),
     }
+}
+
+/// Decides an asymptotic-stability claim from the four counts of `linearization(…).stability`.
+fn stability_class(d: &[&RatFunc], global: bool) -> Result<Judgement, String> {
+    let counts: Option<Vec<usize>> = d
+        .iter()
+        .map(|e| {
+            e.as_constant()
+                .filter(|q| q.is_integer())
+                .and_then(|q| q.to_string().parse().ok())
+        })
+        .collect();
+    let [zero, kernel, violated, open] = counts.as_deref().unwrap_or(&[]) else {
+        return Err(
+            "`asymptotically stable` needs the selector `linearization(…).stability`".into(),
+        );
+    };
+    if *violated == 1 {
+        return ok(
+            false,
+            "a stability condition of the linearization is violated under the declared signs: unstable",
+        );
+    }
+    if zero > kernel {
+        return ok(
+            false,
+            format!(
+                "not asymptotically stable: a critical case, the zero root has multiplicity \
+                 {zero} but dim ker B = {kernel} (a Jordan block: the linear approximation grows \
+                 secularly)"
+            ),
+        );
+    }
+    if *zero > 0 {
+        return ok(
+            false,
+            format!(
+                "not asymptotically stable: {zero} zero root(s), from a manifold of steady \
+                 motions of dimension {kernel} through the point (nearby steady motions do not \
+                 approach it)"
+            ),
+        );
+    }
+    if *open > 0 {
+        return Err(format!(
+            "asymptotically stable only under {open} condition(s) the sign machinery does not \
+             decide"
+        ));
+    }
+    if global {
+        return Err(
+            "locally asymptotically stable (every root of det(μA − B) proved in the open left \
+             half-plane); the linearization does not decide global stability"
+                .into(),
+        );
+    }
+    ok(
+        true,
+        "every root of det(μA − B) lies in the open left half-plane (Liénard–Chipart, proved \
+         under the declared signs)",
+    )
 }
 
 fn entries(n: usize) -> String {

@@ -309,6 +309,19 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                     "reduced" => Shape::Scalar(RatFunc::from(lin.reduced.clone())),
                     "conditions" => Shape::Vector(lin.conditions.clone()),
                     "zero_roots" => Shape::Scalar(RatFunc::int(lin.zero_roots as i64)),
+                    // The stability class as four counts, read by `compare: asymptotically
+                    // stable`: the zero roots, dim ker B, whether a condition is violated
+                    // (0 or 1), and the conditions left that the sign machinery did not decide.
+                    "stability" => Shape::Vector(
+                        [
+                            lin.zero_roots,
+                            lin.kernel_dimension,
+                            usize::from(lin.violated),
+                            lin.conditions.len(),
+                        ]
+                        .map(|k| RatFunc::int(i64::try_from(k).unwrap_or(i64::MAX)))
+                        .to_vec(),
+                    ),
                     "hurwitz" => {
                         let k = index_list(s.args.as_deref().unwrap_or(""), lin.hurwitz.len())?;
                         Shape::Scalar(lin.hurwitz[k[0]].clone())
