@@ -198,17 +198,26 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
     let file = syn::parse_file(&source).map_err(|e| CliError::Description {
         rendered: render_syn_error(model, &source, &e),
     })?;
-    let found = omni_core::syntax::find_models(&file);
+    let all = omni_core::syntax::find_models(&file);
+    // A variant's chain: its bases in the file or among the built-ins, by the struct's name.
+    let builtin = |p: &syn::Path| {
+        let segments: Vec<String> = p.segments.iter().map(|s| s.ident.to_string()).collect();
+        let written = segments.join("::");
+        crate::models::find_type(&written).map(|b| b.source.to_string())
+    };
+    let chain = |d: &syn::DeriveInput| omni_core::syntax::resolve_chain(&all, d, &builtin);
     let found: Vec<_> = match select {
-        None => found,
-        Some(sel) => found
-            .into_iter()
+        None => all.clone(),
+        Some(sel) => all
+            .iter()
             .filter(|d| {
                 d.ident == sel
-                    || omni_core::syntax::parse_model(d)
+                    || chain(d)
+                        .and_then(|c| omni_core::syntax::parse_model_chain(&c))
                         .map(|p| p.spec.name == sel)
                         .unwrap_or(false)
             })
+            .cloned()
             .collect(),
     };
     if found.is_empty() {
@@ -226,7 +235,7 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
     let mut out = Vec::new();
     let mut errors = String::new();
     for d in &found {
-        match omni_core::syntax::parse_and_derive(d) {
+        match chain(d).and_then(|c| omni_core::syntax::parse_and_derive_chain(&c)) {
             Ok((_, eq)) => out.push(eq),
             Err(e) => errors.push_str(&render_syn_error(model, &source, &e)),
         }

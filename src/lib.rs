@@ -290,6 +290,8 @@ pub struct ReadmeDoctests;
 pub mod __private {
     pub use crate::numeric_error::nonsingular;
     pub use nalgebra;
+    /// The second half of a variant's derive, called by its base's callback macro.
+    pub use omni_derive::__extend as extend;
 
     /// The generated `SOURCE`'s initializer: a call, so that rustdoc shows the constant's own
     /// documentation (the description as a code block) rather than the literal as its value.

@@ -155,12 +155,19 @@ fn committed_expansion_is_current() {
     if std::env::var_os("OMNI_UPDATE_EXPANDED").is_some() {
         std::fs::write(path, &fresh).expect("write tests/expanded.rs");
     }
-    // No blanket allows: only the two pedantic lints of straight-line code.
+    // No blanket allows: only the two pedantic lints of straight-line code, and on the
+    // model's callback macro and its re-export the two lints a model in a function body or an
+    // unused private module would raise (a `#[macro_export]` macro there is "non-local"; its
+    // re-export is unused when nothing extends the model).
     for line in fresh.lines().filter(|l| l.contains("allow(")) {
-        assert_eq!(
-            line.trim(),
-            "#[allow(clippy::similar_names, clippy::too_many_lines)]",
-            "an allow in the emitted code"
+        assert!(
+            [
+                "#[allow(clippy::similar_names, clippy::too_many_lines)]",
+                "#[allow(non_local_definitions)]",
+                "#[allow(unused_imports)]",
+            ]
+            .contains(&line.trim()),
+            "an allow in the emitted code: {line}"
         );
     }
     let committed = std::fs::read_to_string(path).unwrap_or_default();

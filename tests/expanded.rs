@@ -850,3 +850,36 @@ const _: () = {
         }
     }
 };
+#[doc(hidden)]
+#[macro_export]
+#[allow(non_local_definitions)]
+macro_rules! __omni_model_StrictSleigh_978149c6b423b861 {
+    ($($variant:tt)*) => {
+        ::omni::__private::extend! { [#[doc =
+        " A sleigh whose blade turns a wheel of inertia J, with a control torque: every feature the"]
+        #[doc = " code generator has, in one small model."] #[derive(NonholonomicModel,
+        Debug)] #[model(name = "strict-sleigh", coordinates(x, y, theta, phi),
+        pseudovelocities(v, omega), kinematics(x = cos(theta) * v, y = sin(theta) * v,
+        theta = omega / k, phi = v / (r + d)), kinetic_energy = m / 2 * ((dot(x) - a *
+        sin(theta) * dot(theta)) ^ 2 + (dot(y) + a * cos(theta) * dot(theta)) ^ 2) + (I +
+        m * sqrt(2) * sin(theta) ^ 2) / 2 * dot(theta) ^ 2 + J / 2 * dot(phi) ^ 2,
+        potential_energy = g * m * sin(theta), dissipation = - c / 2 * omega ^ 2,
+        forces(phi = b * U - c * dot(phi)), normalize = m, time_scale = c / m, combine(u
+        = b * U / c),)] pub struct StrictSleigh { #[doc = " m, the mass."]
+        #[param(positive)] pub m : f64, #[doc =
+        " a, the distance from the blade to the centre of mass."] #[param(positive)] pub
+        a : f64, #[doc = " I, the moment of inertia about the centre of mass."]
+        #[param(symbol = "I", positive)] pub inertia : f64, #[doc =
+        " J, the wheel's moment of inertia."] #[param(symbol = "J", positive)] pub wheel
+        : f64, #[doc = " k, a nonzero scale of the angular pseudovelocity."]
+        #[param(nonzero)] pub k : f64, #[doc = " r and d: the wheel turns at v/(r + d)."]
+        pub r : f64, #[doc = " d."] pub d : f64, #[doc = " g, gravity along the slope."]
+        pub g : f64, #[doc = " b, the motor constant."] #[param(positive)] pub b : f64,
+        #[doc = " c, the damping."] #[param(positive)] pub c : f64, #[doc =
+        " U, the control voltage."] #[param(symbol = "U", input)] pub voltage : f64, }]
+        $($variant)* }
+    };
+}
+#[doc(hidden)]
+#[allow(unused_imports)]
+pub use __omni_model_StrictSleigh_978149c6b423b861 as StrictSleigh;

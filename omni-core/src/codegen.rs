@@ -11,7 +11,7 @@
 use crate::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolKind, Var};
 use crate::mechanics::{Equations, ModelSpec};
 use crate::numeric::program::{Builder, Instr, Name, Op, Slot, Term};
-use crate::syntax::{parse_and_derive, ParsedModel};
+use crate::syntax::{parse_and_derive_chain, ParsedModel};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use syn::DeriveInput;
@@ -195,22 +195,78 @@ pub fn body(
     quote!({ #stmts #ret })
 }
 
-/// The expansion of `#[derive(NonholonomicModel)]`: the impl of the facade trait, or the
-/// compile errors beside a stub impl.
+/// The expansion of `#[derive(NonholonomicModel)]`: the impl of the facade trait and the
+/// model's callback macro (see [`expand_chain`]), or the compile errors beside a stub impl.
+///
+/// A variant (`extends(Base)`) cannot see its base's attribute from here: it expands to a call
+/// of the base's callback macro, which carries the base's description and passes both to
+/// [`expand_chain`] (the facade's `__private::extend!`).
 pub fn expand(input: &DeriveInput) -> TokenStream {
-    match parse_and_derive(input) {
-        Ok((parsed, eq)) => emit_impl(input, &parsed, &eq),
-        Err(e) => fallback(input, e),
+    if let Some(base) = crate::syntax::extends_of(input) {
+        return quote!(#base ! { [#input] });
+    }
+    expand_chain(std::slice::from_ref(input))
+}
+
+/// The expansion for a chain of descriptions, the root first and the model last (a model
+/// that extends nothing is a chain of one): the impl for the last struct, and its callback, a
+/// hidden `#[macro_export]` macro re-exported beside the struct under the struct's name, so
+/// that a path to the struct is a path to the macro in any module or crate. It carries the
+/// chain and, called by a variant's derive with the variant's description, calls back
+/// `__private::extend!` with the chain extended by it.
+pub fn expand_chain(inputs: &[DeriveInput]) -> TokenStream {
+    let last = inputs.last().expect("a chain holds at least its model");
+    match parse_and_derive_chain(inputs) {
+        Ok((parsed, eq)) => {
+            let mut out = emit_impl(inputs, &parsed, &eq);
+            out.extend(callback(inputs, &parsed));
+            out
+        }
+        Err(e) => fallback_in(last, &inputs[0], e),
     }
 }
 
-fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> TokenStream {
+/// The model's callback macro; see [`expand_chain`]. Its name is unique in the crate (the
+/// `#[macro_export]` namespace is the crate root): the struct's name, then a hash of the
+/// chain's source and of the place of the struct's name.
+fn callback(inputs: &[DeriveInput], parsed: &ParsedModel) -> TokenStream {
+    let ident = &parsed.ident;
+    let krate = &parsed.krate;
+    let at = ident.span().start();
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let key = format!("{}@{}:{}", chain_source(inputs), at.line, at.column);
+    for b in key.bytes() {
+        hash = (hash ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    let name = format_ident!("__omni_model_{}_{:016x}", ident, hash);
+    quote! {
+        #[doc(hidden)]
+        #[macro_export]
+        #[allow(non_local_definitions)]
+        macro_rules! #name {
+            ($($variant:tt)*) => {
+                #krate::__private::extend! { #([#inputs])* $($variant)* }
+            };
+        }
+        #[doc(hidden)]
+        #[allow(unused_imports)]
+        pub use #name as #ident;
+    }
+}
+
+/// The source the generated code embeds: each description of the chain, root first.
+fn chain_source(inputs: &[DeriveInput]) -> String {
+    let parts: Vec<String> = inputs.iter().map(embedded_source).collect();
+    parts.join("\n")
+}
+
+fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> TokenStream {
     let spec = &eq.spec;
     let ident = &parsed.ident;
     let krate = &parsed.krate;
     let (n, m) = (spec.n(), spec.m());
     let name = &spec.name;
-    let source = embedded_source(input);
+    let source = chain_source(inputs);
     let fields = &parsed.fields;
     let model_doc = model_doc(eq, fields);
     let param = |k: usize| {
@@ -264,7 +320,7 @@ fn emit_impl(input: &DeriveInput, parsed: &ParsedModel, eq: &Equations) -> Token
     let validate_body = validate_body(eq, bindings(), krate, fields);
     let state_body = state_derivative_body(eq, &param, &qdot);
     let [config_doc, velocity_doc, mass_doc, parameters_doc] = type_docs(spec, fields);
-    let source_doc = source_doc(input);
+    let source_doc = source_doc(inputs);
     let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
     let pcount = Literal::usize_unsuffixed(fields.len());
     let names = |ids: &[u32]| -> Vec<String> {
@@ -450,22 +506,49 @@ fn type_docs(spec: &ModelSpec, fields: &[Ident]) -> [String; 4] {
 /// Rustdoc for the generated `SOURCE`: the description as a code block, an entry of the
 /// `#[model]` attribute and a field a line, rather than the one-line token dump rustdoc would
 /// show as the constant's value.
-fn source_doc(input: &DeriveInput) -> String {
-    let not_doc = |a: &&syn::Attribute| !a.path().is_ident("doc");
+fn source_doc(inputs: &[DeriveInput]) -> String {
     let mut text = String::new();
+    for (k, input) in inputs.iter().enumerate() {
+        if k > 0 {
+            text += "\n";
+        }
+        description_text(input, &mut text);
+    }
+    // A fence longer than any run of backticks in the text, so no string literal closes it.
+    let longest = text.split(|c| c != '`').map(str::len).max().unwrap_or(0);
+    let fence = "`".repeat(longest.max(2) + 1);
+    let mut doc = String::from(
+        " The description the derivation reads (the struct's `#[model]` and `#[param]` \
+         attributes, without doc comments); [`equations`](Self::equations) derives it again at \
+         run time.\n\n",
+    );
+    if inputs.len() > 1 {
+        doc += " A variant: its base's description comes first.\n\n";
+    }
+    doc += &format!(" {fence}text\n");
+    for line in text.lines() {
+        doc += &format!(" {line}\n");
+    }
+    doc += &format!(" {fence}\n");
+    doc
+}
+
+/// One struct and its attributes as text, an entry of `#[model]` and a field a line.
+fn description_text(input: &DeriveInput, text: &mut String) {
+    let not_doc = |a: &&syn::Attribute| !a.path().is_ident("doc");
     for a in input.attrs.iter().filter(not_doc) {
         match (&a.meta, a.path().is_ident("model")) {
             (syn::Meta::List(list), true) => {
-                text += "#[model(\n";
+                *text += "#[model(\n";
                 for entry in top_level_entries(list.tokens.clone()) {
-                    text += &format!("    {entry},\n");
+                    *text += &format!("    {entry},\n");
                 }
-                text += ")]\n";
+                *text += ")]\n";
             }
-            _ => text += &format!("{}\n", tokens_text(quote!(#a))),
+            _ => *text += &format!("{}\n", tokens_text(quote!(#a))),
         }
     }
-    text += &format!("struct {} {{\n", input.ident);
+    *text += &format!("struct {} {{\n", input.ident);
     if let syn::Data::Struct(s) = &input.data {
         for f in &s.fields {
             let attrs: Vec<String> = f
@@ -481,24 +564,10 @@ fn source_doc(input: &DeriveInput) -> String {
                 .unwrap_or_default();
             let ty = &f.ty;
             let attrs = attrs.iter().map(|a| format!("{a} ")).collect::<String>();
-            text += &format!("    {attrs}{name}: {},\n", tokens_text(quote!(#ty)));
+            *text += &format!("    {attrs}{name}: {},\n", tokens_text(quote!(#ty)));
         }
     }
-    text += "}\n";
-    // A fence longer than any run of backticks in the text, so no string literal closes it.
-    let longest = text.split(|c| c != '`').map(str::len).max().unwrap_or(0);
-    let fence = "`".repeat(longest.max(2) + 1);
-    let mut doc = String::from(
-        " The description the derivation reads (the struct's `#[model]` and `#[param]` \
-         attributes, without doc comments); [`equations`](Self::equations) derives it again at \
-         run time.\n\n",
-    );
-    doc += &format!(" {fence}text\n");
-    for line in text.lines() {
-        doc += &format!(" {line}\n");
-    }
-    doc += &format!(" {fence}\n");
-    doc
+    *text += "}\n";
 }
 
 /// The comma-separated entries of an attribute's arguments, each as tokens printed.
@@ -807,6 +876,11 @@ fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident
 /// The compile errors, beside a stub impl so that one mistake shows as one error: uses of the
 /// model elsewhere still type-check. The derive also uses it for an internal error.
 pub fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
+    fallback_in(input, input, err)
+}
+
+/// [`fallback`] for the last model of a chain, whose dimensions are its root's.
+fn fallback_in(input: &DeriveInput, root: &DeriveInput, err: syn::Error) -> TokenStream {
     let errors = err.to_compile_error();
     let is_struct = matches!(input.data, syn::Data::Struct(_)) && input.generics.params.is_empty();
     if !is_struct {
@@ -814,7 +888,7 @@ pub fn fallback(input: &DeriveInput, err: syn::Error) -> TokenStream {
     }
     let ident = &input.ident;
     let krate = crate::syntax::crate_path(input);
-    let (n, m) = crate::syntax::dimensions(input).unwrap_or((1, 1));
+    let (n, m) = crate::syntax::dimensions(root).unwrap_or((1, 1));
     let na = quote!(#krate::__private::nalgebra);
     let nn = Literal::usize_unsuffixed(n);
     let mm = Literal::usize_unsuffixed(m);

@@ -22,6 +22,7 @@
 
 mod ast;
 mod builder;
+mod compose;
 pub mod expr;
 mod files;
 mod items;
@@ -31,12 +32,13 @@ mod tests;
 mod validate;
 
 pub use ast::{
-    Key, COMBINE, CONSTRAINT_MATRIX, COORDINATES, CRATE, DEFINE, DISSIPATION, FORCES, KINEMATICS,
-    KINETIC_ENERGY, NAME, NORMALIZE, POTENTIAL_ENERGY, PSEUDOVELOCITIES, TIME_SCALE,
+    Key, COMBINE, CONSTRAINT_MATRIX, COORDINATES, CRATE, DEFINE, DISSIPATION, EXTENDS, FORCES,
+    KINEMATICS, KINETIC_ENERGY, NAME, NORMALIZE, POTENTIAL_ENERGY, PSEUDOVELOCITIES, REPLACE,
+    SUBSTITUTE, TIME_SCALE, WITH,
 };
 pub use builder::{SpecBuilder, SpecError};
 pub use expr::{parse_expr, parse_str, ExprError, Scope};
-pub use files::find_models;
+pub use files::{find_models, resolve_chain};
 pub use lower::ExprPlace;
 
 use crate::mechanics::{derive, Equations, ModelSpec};
@@ -124,10 +126,50 @@ fn spec(model: &ast::Model, cx: &mut Ctxt) -> Option<ModelSpec> {
     lower::lower(&valid, cx)
 }
 
-/// Reads, validates and lowers a struct; also its ast, for what the caller reports later.
-fn parse(input: &DeriveInput) -> syn::Result<(ParsedModel, ast::Model)> {
+/// Reads a chain of descriptions, a root and then variants each extending the one before it
+/// (a single model is a chain of one), into the one description it stands for.
+fn read_chain(inputs: &[DeriveInput], cx: &mut Ctxt) -> Option<ast::Model> {
+    let (first, rest) = inputs.split_first()?;
+    let mut model = ast::Model::from_derive(first, cx)?;
+    let a = &model.attrs;
+    if let Some(e) = &a.extends {
+        let base = quote::ToTokens::to_token_stream(&e.value);
+        let msg = format!(
+            "unknown model `{}` to extend: no struct of that name derives NonholonomicModel \
+             here, and no built-in has that name",
+            tokens_plain(&base)
+        );
+        cx.over(Key::Extends, &base, e.key, msg);
+        return None;
+    }
+    for (key, at) in [
+        (Key::With, a.with.as_ref().map(|e| e.key)),
+        (Key::Replace, a.replace.as_ref().map(|e| e.key)),
+        (Key::Substitute, a.substitute.as_ref().map(|e| e.key)),
+    ] {
+        if let Some(at) = at {
+            let msg = format!("`{key}` changes a base model: it needs `extends(Base)` beside it");
+            cx.at(key, at, msg);
+        }
+    }
+    for input in rest {
+        let variant = ast::Model::from_derive(input, cx)?;
+        model = compose::compose(&model, &variant, cx);
+    }
+    Some(model)
+}
+
+/// A path as written, without the token printer's spaces (`omni::models::OmniVehicle`).
+fn tokens_plain(ts: &TokenStream) -> String {
+    ts.to_string().replace(' ', "")
+}
+
+/// Reads, validates and lowers a chain (see [`read_chain`]); also its ast, for what the caller
+/// reports later.
+fn parse(inputs: &[DeriveInput]) -> syn::Result<(ParsedModel, ast::Model)> {
+    let last = inputs.last().expect("a chain holds at least its model");
     let mut cx = Ctxt::default();
-    let model = ast::Model::from_derive(input, &mut cx);
+    let model = read_chain(inputs, &mut cx);
     let spec = model.as_ref().and_then(|m| spec(m, &mut cx));
     cx.check()?;
     let (model, spec) = model
@@ -135,7 +177,7 @@ fn parse(input: &DeriveInput) -> syn::Result<(ParsedModel, ast::Model)> {
         .expect("no error was reported, so the spec was built");
     let parsed = ParsedModel {
         spec,
-        ident: input.ident.clone(),
+        ident: last.ident.clone(),
         krate: krate(&model),
         fields: model
             .params
@@ -156,27 +198,57 @@ fn krate(model: &ast::Model) -> syn::Path {
 /// Parses and validates a model description. Every error of the input is reported, each at the
 /// token it is about.
 pub fn parse_model(input: &DeriveInput) -> syn::Result<ParsedModel> {
-    parse(input).map(|(parsed, _)| parsed)
+    parse_model_chain(std::slice::from_ref(input))
+}
+
+/// [`parse_model`] for a variant: its chain, the root first and the variant last.
+pub fn parse_model_chain(inputs: &[DeriveInput]) -> syn::Result<ParsedModel> {
+    parse(inputs).map(|(parsed, _)| parsed)
 }
 
 /// Parses, validates and derives. A derivation error (a singular mass matrix) is reported on
 /// the kinetic energy, the attribute that introduced it.
 pub fn parse_and_derive(input: &DeriveInput) -> syn::Result<(ParsedModel, Equations)> {
-    let (parsed, model) = parse(input)?;
+    parse_and_derive_chain(std::slice::from_ref(input))
+}
+
+/// [`parse_and_derive`] for a variant: its chain, the root first and the variant last.
+pub fn parse_and_derive_chain(inputs: &[DeriveInput]) -> syn::Result<(ParsedModel, Equations)> {
+    let (parsed, model) = parse(inputs)?;
     let eq = derive(&parsed.spec).map_err(|e| {
         let mut cx = Ctxt::default();
         let t = model.attrs.kinetic_energy.as_ref().expect("validated");
-        cx.over(Key::KineticEnergy, &t.value.tokens, input.ident.span(), e);
+        let at = inputs.last().expect("nonempty").ident.span();
+        cx.over(Key::KineticEnergy, &t.value.tokens, at, e);
         cx.check().expect_err("an error was reported")
     })?;
     Ok((parsed, eq))
 }
 
 /// Derives a model from the source text of its struct (what the derive macro embeds, so that
-/// `equations()` at run time goes through the same parser as the compiler).
+/// `equations()` at run time goes through the same parser as the compiler). A variant's source
+/// is its chain: the root's struct, then each variant's, the model derived last.
 pub fn equations_from_source(source: &str) -> syn::Result<Equations> {
-    let input: DeriveInput = syn::parse_str(source)?;
-    parse_and_derive(&input).map(|x| x.1)
+    let inputs = syn::parse::Parser::parse_str(parse_many, source)?;
+    if inputs.is_empty() {
+        return Err(syn::Error::new(Span::call_site(), "no model in the source"));
+    }
+    parse_and_derive_chain(&inputs).map(|x| x.1)
+}
+
+/// Structs one after another.
+pub(crate) fn parse_many(input: syn::parse::ParseStream) -> syn::Result<Vec<DeriveInput>> {
+    let mut out = Vec::new();
+    while !input.is_empty() {
+        out.push(input.parse()?);
+    }
+    Ok(out)
+}
+
+/// The base a variant names in `extends(...)`, when the struct is a variant.
+pub fn extends_of(input: &DeriveInput) -> Option<syn::Path> {
+    let model = ast::Model::from_derive(input, &mut Ctxt::default())?;
+    model.attrs.extends.map(|e| e.value)
 }
 
 /// The facade path given by `crate = ...`, or `::omni` (for the stub impl of a model that

@@ -21,6 +21,23 @@
 //! )]
 //! ```
 //!
+//! A variant starts from another model and says what it changes, nothing else:
+//!
+//! ```text
+//! #[model(
+//!     extends(OmniVehicle),                                // the base, by its Rust path
+//!     name = "omniwheel-friction",
+//!     with(dissipation = -c*M*R^2/2*(nu1 + Delta/Lambda*nu3)^2),   // parts the base lacks
+//!     replace(normalize = M),                              // parts the base has, anew
+//!     substitute(sigma = 0),                               // base parameters as expressions
+//! )]
+//! ```
+//!
+//! `with` and `replace` take the attributes above (not `name`, `crate`); for the keyed lists
+//! `kinematics`, `define`, `forces` and `combine` they work entry by entry. A variant's field
+//! named as a base field is that parameter, with the base's `#[param]`; other fields are new
+//! parameters (with their own `#[param]`); a substituted parameter has no field.
+//!
 //! Field attribute: `#[param(symbol = "Lambda", positive)]` (`positive`, `nonzero` or `real`,
 //! the default; `display = "Λ"` and `latex = "\\Lambda"` override the derived displays).
 //!
@@ -29,13 +46,14 @@
 
 pub use crate::front::{
     equations_from_source, Key, COMBINE, CONSTRAINT_MATRIX, COORDINATES, CRATE, DEFINE,
-    DISSIPATION, FORCES, KINEMATICS, KINETIC_ENERGY, NAME, NORMALIZE, POTENTIAL_ENERGY,
-    PSEUDOVELOCITIES, TIME_SCALE,
+    DISSIPATION, EXTENDS, FORCES, KINEMATICS, KINETIC_ENERGY, NAME, NORMALIZE, POTENTIAL_ENERGY,
+    PSEUDOVELOCITIES, REPLACE, SUBSTITUTE, TIME_SCALE, WITH,
 };
 
 // The derive's and the command line's entry points, on syn's types: reachable, not documented
 // as omni's interface.
 #[doc(hidden)]
 pub use crate::front::{
-    crate_path, dimensions, find_models, parse_and_derive, parse_model, ParsedModel,
+    crate_path, dimensions, extends_of, find_models, parse_and_derive, parse_and_derive_chain,
+    parse_model, parse_model_chain, resolve_chain, ParsedModel,
 };

@@ -17,6 +17,39 @@ pub fn derive_nonholonomic_model(input: TokenStream) -> TokenStream {
     guarded(&input, omni_core::codegen::expand).into()
 }
 
+/// The second half of a variant's derive: `[Base] ... [Variant]`, the bracketed descriptions of
+/// a chain, root first, as the base's callback macro passes them. Not for direct use: the facade
+/// re-exports it as `omni::__private::extend!` for the generated callbacks.
+#[doc(hidden)]
+#[proc_macro]
+pub fn __extend(input: TokenStream) -> TokenStream {
+    let chain = match syn::parse::Parser::parse(chain, input) {
+        Ok(c) => c,
+        Err(e) => return e.to_compile_error().into(),
+    };
+    let (last, rest) = chain.split_last().expect("the parser reads at least one");
+    let expand = |_: &DeriveInput| {
+        let mut all = rest.to_vec();
+        all.push(last.clone());
+        omni_core::codegen::expand_chain(&all)
+    };
+    guarded(last, expand).into()
+}
+
+/// Bracketed descriptions, at least one.
+fn chain(input: syn::parse::ParseStream) -> syn::Result<Vec<DeriveInput>> {
+    let mut out = Vec::new();
+    while !input.is_empty() {
+        let content;
+        syn::bracketed!(content in input);
+        out.push(content.parse()?);
+    }
+    if out.is_empty() {
+        return Err(input.error("expected the bracketed descriptions of a chain of models"));
+    }
+    Ok(out)
+}
+
 /// Runs `expand`, turning a panic into a compile error at the derive beside the same stub impl
 /// the ordinary error path emits, so that uses of the model do not add errors of their own.
 ///

@@ -39,6 +39,15 @@ pub const NORMALIZE: &str = "normalize";
 pub const TIME_SCALE: &str = "time_scale";
 /// `combine(u1 = M*R^2*b/c^2*U1, ...)` (named input combinations the equations are written in)
 pub const COMBINE: &str = "combine";
+/// `extends(OmniVehicle)` (a variant: the base's description, changed by `with`, `replace` and
+/// `substitute`)
+pub const EXTENDS: &str = "extends";
+/// `with(dissipation = -c/2*nu1^2, ...)` (parts the base does not have)
+pub const WITH: &str = "with";
+/// `replace(normalize = m, ...)` (parts of the base, given anew)
+pub const REPLACE: &str = "replace";
+/// `substitute(rho = sigma/2, ...)` (parameters of the base replaced by expressions)
+pub const SUBSTITUTE: &str = "substitute";
 
 /// A part of a model description: an attribute key, a parameter, or the struct itself. Every
 /// error of the front end is about one of them.
@@ -72,6 +81,14 @@ pub enum Key {
     TimeScale,
     /// [`COMBINE`]
     Combine,
+    /// [`EXTENDS`]
+    Extends,
+    /// [`WITH`]
+    With,
+    /// [`REPLACE`]
+    Replace,
+    /// [`SUBSTITUTE`]
+    Substitute,
     /// A parameter or input: a field with its `#[param(...)]` (`SpecBuilder::parameter`).
     Param,
     /// The model as a whole: the struct, or the `#[model(...)]` attribute.
@@ -97,6 +114,9 @@ impl Key {
         Key::Combine,
     ];
 
+    /// The keys of a variant, which say how it changes its base.
+    pub const COMPOSITION: [Key; 4] = [Key::Extends, Key::With, Key::Replace, Key::Substitute];
+
     /// The key as written (`kinetic_energy`); `param` and `model` for the other parts.
     pub fn name(self) -> &'static str {
         match self {
@@ -114,14 +134,27 @@ impl Key {
             Key::Normalize => NORMALIZE,
             Key::TimeScale => TIME_SCALE,
             Key::Combine => COMBINE,
+            Key::Extends => EXTENDS,
+            Key::With => WITH,
+            Key::Replace => REPLACE,
+            Key::Substitute => SUBSTITUTE,
             Key::Param => "param",
             Key::Model => "model",
         }
     }
 
-    /// The attribute key written `name`, if there is one.
+    /// The attribute key written `name`, if there is one (a description or a composition key).
     pub fn attribute(name: &str) -> Option<Key> {
-        Key::ATTRIBUTES.into_iter().find(|k| k.name() == name)
+        Key::ATTRIBUTES
+            .into_iter()
+            .chain(Key::COMPOSITION)
+            .find(|k| k.name() == name)
+    }
+
+    /// Whether a variant may give the key inside `with(...)` or `replace(...)`: the parts of a
+    /// description, not its name, facade path or composition.
+    pub fn is_part(self) -> bool {
+        Key::ATTRIBUTES.contains(&self) && !matches!(self, Key::Name | Key::Crate)
     }
 
     /// How the key is written, for messages.
@@ -141,6 +174,10 @@ impl Key {
             Key::Normalize => "normalize = M*R^2",
             Key::TimeScale => "time_scale = c/(M*R^2)",
             Key::Combine => "combine(u1 = M*R^2*b/c^2*U1, ...)",
+            Key::Extends => "extends(OmniVehicle)",
+            Key::With => "with(dissipation = -c/2*nu1^2, ...)",
+            Key::Replace => "replace(normalize = m, ...)",
+            Key::Substitute => "substitute(rho = sigma/2, ...)",
             Key::Param => "#[param(symbol = \"Lambda\", positive)]",
             Key::Model => "#[model(...)]",
         }
@@ -225,6 +262,9 @@ pub(crate) struct Param {
     pub display: Option<String>,
     pub latex: Option<String>,
     pub input: bool,
+    /// Whether the field carries `#[param(...)]` (a variant's field of a base parameter
+    /// inherits the base's and must not).
+    pub attributed: bool,
 }
 
 /// The `#[model(...)]` attributes, one field per key.
@@ -244,6 +284,16 @@ pub(crate) struct Attrs {
     pub normalize: Option<Entry<Expr>>,
     pub time_scale: Option<Entry<Expr>>,
     pub combine: Option<Entry<Vec<Assign>>>,
+    /// `extends(Base)`: the base, by its Rust path.
+    pub extends: Option<Entry<syn::Path>>,
+    /// `with(...)`: parts the base does not have.
+    pub with: Option<Entry<Box<Attrs>>>,
+    /// `replace(...)`: parts of the base, given anew.
+    pub replace: Option<Entry<Box<Attrs>>>,
+    /// `substitute(p = expr, ...)`: base parameters replaced by expressions.
+    pub substitute: Option<Entry<Vec<Assign>>>,
+    /// Inside `with(...)` or `replace(...)`: only the parts of a description may be given.
+    nested: bool,
     /// Keys given, read or not (a second one is a duplicate).
     given: Vec<Key>,
     /// Keys given but not read, whose absence is therefore not a second mistake; `None` when
@@ -280,6 +330,16 @@ impl Attrs {
         !self.missing_reported(key)
     }
 
+    /// The keys given but not read; `None` when part of an attribute could not be read.
+    pub fn unread_keys(&self) -> Option<Vec<Key>> {
+        self.unread.clone()
+    }
+
+    /// Part of the description could not be read: no key is reported missing.
+    pub fn set_unread_all(&mut self) {
+        self.unread = None;
+    }
+
     pub fn mark_unread(&mut self, key: Key) {
         if let Some(u) = &mut self.unread {
             u.push(key);
@@ -308,6 +368,13 @@ impl Attrs {
         let Some(key) = Key::attribute(&written) else {
             return cx.at(Key::Model, it.key.span(), unknown_key(&written));
         };
+        if self.nested && !key.is_part() {
+            let msg = format!(
+                "`{written}` cannot be given inside `with(...)` or `replace(...)`: they hold the \
+                 parts of a description (`dissipation = ...`, `forces(...)`, ...)"
+            );
+            return cx.at(key, it.key.span(), msg);
+        }
         if self.given.contains(&key) {
             let msg = format!("duplicate model attribute `{written}`");
             return cx.at(key, it.key.span(), msg);
@@ -359,6 +426,18 @@ impl Attrs {
             Key::TimeScale => put(&mut self.time_scale, at, single(it, key, cx)),
             // combine(u1 = M*R^2*b/c^2*(-U2), u2 = M*R^2*b/c^2*U1)
             Key::Combine => put(&mut self.combine, at, pairs(it, key, cx)),
+            // extends(OmniVehicle)
+            Key::Extends => put(
+                &mut self.extends,
+                at,
+                args(it, key, cx).and_then(|v| path_of(v, key, cx)),
+            ),
+            // with(dissipation = -c/2*nu1^2, forces(chi1 = b*U1))
+            Key::With => put(&mut self.with, at, parts(it, key, cx)),
+            // replace(normalize = m, kinetic_energy = m*dot(x)^2/2)
+            Key::Replace => put(&mut self.replace, at, parts(it, key, cx)),
+            // substitute(rho = sigma/2)
+            Key::Substitute => put(&mut self.substitute, at, pairs(it, key, cx)),
             Key::Param | Key::Model => unreachable!("not an attribute key"),
         }
     }
@@ -367,6 +446,22 @@ impl Attrs {
 /// `key(a, b, c)`: a list of names.
 fn names(it: &Item, key: Key, cx: &mut Ctxt) -> Option<List> {
     args(it, key, cx).and_then(|a| list(a, key, cx))
+}
+
+/// `with(...)` or `replace(...)`: the items inside, read as the parts of a description.
+fn parts(it: &Item, key: Key, cx: &mut Ctxt) -> Option<Box<Attrs>> {
+    let (ts, _) = args(it, key, cx)?;
+    let items = syn::parse::Parser::parse2(items::parse_items_recovering, ts.clone());
+    let mut attrs = Attrs::new();
+    attrs.nested = true;
+    match items {
+        Ok(items) => attrs.read(items, cx),
+        Err(e) => {
+            cx.push(key, e);
+            return None;
+        }
+    }
+    Some(Box::new(attrs))
 }
 
 /// `key(a = expr, b = expr)`: assignments.
@@ -391,9 +486,14 @@ fn unknown_key(written: &str) -> String {
         .iter()
         .map(|k| format!("`{}`", k.name()))
         .collect();
+    let variant: Vec<String> = Key::COMPOSITION
+        .iter()
+        .map(|k| format!("`{}`", k.name()))
+        .collect();
     format!(
-        "unknown model attribute `{written}`; the attributes are {}",
-        keys.join(", ")
+        "unknown model attribute `{written}`; the attributes are {}, and for a variant {}",
+        keys.join(", "),
+        variant.join(", ")
     )
 }
 
@@ -443,6 +543,17 @@ fn path((ts, sp): &(TokenStream, Span), cx: &mut Ctxt) -> Option<syn::Path> {
         Err(_) => {
             let msg = format!("`crate` takes a path, e.g. `{}`", Key::Crate.example());
             cx.over(Key::Crate, ts, *sp, msg);
+            None
+        }
+    }
+}
+
+fn path_of((ts, sp): &(TokenStream, Span), key: Key, cx: &mut Ctxt) -> Option<syn::Path> {
+    match syn::parse2::<syn::Path>(ts.clone()) {
+        Ok(p) => Some(p),
+        Err(_) => {
+            let msg = format!("`{key}` names the base model's struct: `{}`", key.example());
+            cx.over(key, ts, *sp, msg);
             None
         }
     }
@@ -651,9 +762,11 @@ fn field(f: &syn::Field, generics: &[Ident], cx: &mut Ctxt) -> Option<Param> {
         display: None,
         latex: None,
         input: false,
+        attributed: false,
     };
     let mut sign_seen = false;
     for attr in f.attrs.iter().filter(|a| a.path().is_ident("param")) {
+        p.attributed = true;
         if let Err(e) = attr.parse_nested_meta(|meta| param_key(&meta, &mut p, &mut sign_seen)) {
             cx.push(Key::Param, e);
         }

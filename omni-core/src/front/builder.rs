@@ -62,6 +62,11 @@ pub struct SpecBuilder {
     forces: Vec<(String, String)>,
     time_scale: Option<String>,
     combinations: Vec<(String, String)>,
+    /// A variant's base, and what it adds, replaces and substitutes.
+    base: Option<Box<SpecBuilder>>,
+    with: Option<Box<SpecBuilder>>,
+    replace: Option<Box<SpecBuilder>>,
+    substitutions: Vec<(String, String)>,
 }
 
 impl SpecBuilder {
@@ -159,6 +164,58 @@ impl SpecBuilder {
         self
     }
 
+    /// Starts a variant of `base` (`extends(Base)` of the derive): the base's description,
+    /// changed by [`with`](Self::with), [`replace`](Self::replace) and
+    /// [`substitute`](Self::substitute) and nothing else. Its parameters are the base's (less
+    /// the substituted ones), then those the `with` part declares.
+    ///
+    /// ```
+    /// use omni_core::mechanics::SpecBuilder;
+    /// use omni_core::algebra::Sign;
+    /// let free = SpecBuilder::new("particle")
+    ///     .parameter("m", Sign::Positive)
+    ///     .coordinates(&["x"])
+    ///     .pseudovelocities(&["v"])
+    ///     .kinematics("x", "v")
+    ///     .kinetic_energy("m*dot(x)^2/2");
+    /// let damped = SpecBuilder::variant("damped-particle", &free)
+    ///     .with(|p| p.parameter("c", Sign::Positive).dissipation("-c*v^2/2"))
+    ///     .build()
+    ///     .unwrap();
+    /// assert_eq!(damped.parameters.len(), 2);
+    /// // Adding what the base has is refused, and so is replacing what it lacks.
+    /// let twice = SpecBuilder::variant("x", &free).with(|p| p.kinetic_energy("dot(x)^2"));
+    /// assert!(twice.build().is_err());
+    /// ```
+    pub fn variant(name: &str, base: &SpecBuilder) -> Self {
+        SpecBuilder {
+            name: name.to_string(),
+            base: Some(Box::new(base.clone())),
+            ..Default::default()
+        }
+    }
+    /// A variant's additions (`with(...)` of the derive): parts the base lacks, entries of
+    /// `kinematics`, `define`, `forces` and `combine` it lacks, and new parameters and inputs.
+    pub fn with(mut self, part: impl FnOnce(SpecBuilder) -> SpecBuilder) -> Self {
+        let prev = self.with.take().map(|b| *b).unwrap_or_default();
+        self.with = Some(Box::new(part(prev)));
+        self
+    }
+    /// A variant's replacements (`replace(...)` of the derive): parts, or keyed entries, the
+    /// base has, given anew.
+    pub fn replace(mut self, part: impl FnOnce(SpecBuilder) -> SpecBuilder) -> Self {
+        let prev = self.replace.take().map(|b| *b).unwrap_or_default();
+        self.replace = Some(Box::new(part(prev)));
+        self
+    }
+    /// A variant's substitution of a base parameter by an expression (`substitute(p = e)`):
+    /// the parameter is no longer one, and every part of the base reads `e` for it.
+    pub fn substitute(mut self, parameter: &str, expr: &str) -> Self {
+        self.substitutions
+            .push((parameter.to_string(), expr.to_string()));
+        self
+    }
+
     /// Validates and builds the spec: the first mistake, worded as the derive words it.
     pub fn build(self) -> Result<ModelSpec, SpecError> {
         let mut cx = Ctxt::default();
@@ -168,9 +225,52 @@ impl SpecBuilder {
         Ok(spec.expect("no error was reported, so the spec was built"))
     }
 
-    /// The ast of the description. The builder has no source to point into: every place is
-    /// the call site.
+    /// The ast of the description, a variant's composed on its base's. The builder has no
+    /// source to point into: every place is the call site.
     fn model(&self, cx: &mut Ctxt) -> Model {
+        let Some(base) = &self.base else {
+            return self.own(cx);
+        };
+        let base = base.model(cx);
+        let at = Span::call_site();
+        let mut attrs = Attrs::new();
+        attrs.name = entry(Some(self.name.clone()));
+        let mut params: Vec<Param> = Vec::new();
+        let gone = |p: &Param| self.substitutions.iter().any(|(n, _)| *n == p.symbol.text);
+        params.extend(base.params.iter().filter(|p| !gone(p)).cloned());
+        if let Some(w) = &self.with {
+            let part = w.own(cx);
+            params.extend(part.params);
+            attrs.with = entry(Some(Box::new(part.attrs)));
+        }
+        if let Some(r) = &self.replace {
+            let part = r.own(cx);
+            if !part.params.is_empty() {
+                cx.at(
+                    Key::Param,
+                    at,
+                    "new parameters and inputs of a variant are declared in its `with` part",
+                );
+            }
+            attrs.replace = entry(Some(Box::new(part.attrs)));
+        }
+        attrs.substitute = entry(assigns(&self.substitutions, Key::Substitute, cx));
+        let variant = Model {
+            type_name: Name::new("", at),
+            params,
+            attrs,
+        };
+        // Messages name the base by its model name: the builder has no type.
+        let base_name = base.attrs.name.as_ref().map(|n| n.value.clone());
+        let base = Model {
+            type_name: Name::new(&base_name.unwrap_or_default(), at),
+            ..base
+        };
+        super::compose::compose(&base, &variant, cx)
+    }
+
+    /// The ast of this builder's own description (for a variant's part: only what it sets).
+    fn own(&self, cx: &mut Ctxt) -> Model {
         let at = Span::call_site();
         let names = |v: &[String]| -> Vec<Name> { v.iter().map(|n| Name::new(n, at)).collect() };
         let list = |v: &[String]| {
@@ -230,6 +330,7 @@ impl SpecBuilder {
             display: None,
             latex: None,
             input,
+            attributed: false,
         };
         let params = self.params.iter().map(|(name, sign, display)| Param {
             display: display.as_ref().map(|d| d.0.clone()),

@@ -11,6 +11,47 @@ pub fn find_models(file: &syn::File) -> Vec<DeriveInput> {
     out
 }
 
+/// The chain of a model of a file: its base, the base's base and so on, root first and the model
+/// last, for [`super::parse_and_derive_chain`]. `extends(Base)` names a struct of the same file
+/// (by its last path segment), or else a built-in, whose source (itself a chain) `builtin`
+/// gives for the path as written. An unknown base is an error at the path.
+pub fn resolve_chain(
+    models: &[DeriveInput],
+    model: &DeriveInput,
+    builtin: &dyn Fn(&syn::Path) -> Option<String>,
+) -> syn::Result<Vec<DeriveInput>> {
+    let mut chain = vec![model.clone()];
+    while let Some(path) = super::extends_of(&chain[0]) {
+        // A chain longer than the file's models has met one of them twice.
+        if chain.len() > models.len() {
+            return Err(syn::Error::new_spanned(
+                &path,
+                "models of this file extend one another in a cycle",
+            ));
+        }
+        let last = path.segments.last().map(|s| &s.ident);
+        let here = models.iter().find(|d| Some(&d.ident) == last);
+        if let Some(base) = here {
+            chain.insert(0, base.clone());
+            continue;
+        }
+        let Some(source) = builtin(&path) else {
+            let written = path.to_token_stream().to_string().replace(' ', "");
+            return Err(syn::Error::new_spanned(
+                &path,
+                format!(
+                    "unknown model `{written}` to extend: no struct of that name derives \
+                     NonholonomicModel in this file, and no built-in has that name"
+                ),
+            ));
+        };
+        let prefix = syn::parse::Parser::parse_str(super::parse_many, &source)?;
+        chain.splice(0..0, prefix);
+        break;
+    }
+    Ok(chain)
+}
+
 fn derives_model(attrs: &[syn::Attribute]) -> bool {
     attrs.iter().any(|a| {
         a.path().is_ident("derive")
