@@ -156,14 +156,15 @@ fn committed_expansion_is_current() {
         std::fs::write(path, &fresh).expect("write tests/expanded.rs");
     }
     // No blanket allows: only the two pedantic lints of straight-line code, and on the
-    // model's callback macro and its re-export the two lints a model in a function body or an
+    // model's callback macro and its re-export the lints a model in a function body or an
     // unused private module would raise (a `#[macro_export]` macro there is "non-local"; its
-    // re-export is unused when nothing extends the model).
+    // re-export is unused when nothing extends the model), and clippy's reading of a variant's
+    // `extends(crate::...)`, data the macro carries, as the macro's own `crate`.
     for line in fresh.lines().filter(|l| l.contains("allow(")) {
         assert!(
             [
                 "#[allow(clippy::similar_names, clippy::too_many_lines)]",
-                "#[allow(non_local_definitions)]",
+                "#[allow(non_local_definitions, clippy::crate_in_macro_def)]",
                 "#[allow(unused_imports)]",
             ]
             .contains(&line.trim()),

@@ -852,7 +852,7 @@ const _: () = {
 };
 #[doc(hidden)]
 #[macro_export]
-#[allow(non_local_definitions)]
+#[allow(non_local_definitions, clippy::crate_in_macro_def)]
 macro_rules! __omni_model_StrictSleigh_978149c6b423b861 {
     ($($variant:tt)*) => {
         ::omni::__private::extend! { [#[doc =

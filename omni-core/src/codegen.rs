@@ -228,7 +228,9 @@ pub fn expand_chain(inputs: &[DeriveInput]) -> TokenStream {
 
 /// The model's callback macro; see [`expand_chain`]. Its name is unique in the crate (the
 /// `#[macro_export]` namespace is the crate root): the struct's name, then a hash of the
-/// chain's source and of the place of the struct's name.
+/// chain's source and of the place of the struct's name. The macro carries descriptions as
+/// data: a `crate::` path in a variant's `extends(...)` is not the macro's own reference to a
+/// crate (clippy's `crate_in_macro_def`), and a model in a function body is allowed one.
 fn callback(inputs: &[DeriveInput], parsed: &ParsedModel) -> TokenStream {
     let ident = &parsed.ident;
     let krate = &parsed.krate;
@@ -242,7 +244,7 @@ fn callback(inputs: &[DeriveInput], parsed: &ParsedModel) -> TokenStream {
     quote! {
         #[doc(hidden)]
         #[macro_export]
-        #[allow(non_local_definitions)]
+        #[allow(non_local_definitions, clippy::crate_in_macro_def)]
         macro_rules! #name {
             ($($variant:tt)*) => {
                 #krate::__private::extend! { #([#inputs])* $($variant)* }
