@@ -6,7 +6,10 @@
 
 use crate::numeric::Lcg;
 use omni::core::algebra::Sign;
-use omni::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
+use omni::models::{
+    ChaplyginSleigh, OmniVehicle, OmniVehicleControlled, OmniVehicleFriction, Section2Sleigh,
+    SleighIncline, SleighViscous,
+};
 use omni::simulate::{
     builtin_controlled as controlled, builtin_friction as friction, builtin_omniwheel as omniwheel,
 };
@@ -228,13 +231,66 @@ fn controlled_case() -> Case<OmniVehicleControlled> {
     }
 }
 
+/// The sleigh family, each made from its fields in declaration order.
+fn sleigh_cases() -> (
+    Case<ChaplyginSleigh>,
+    Case<Section2Sleigh>,
+    Case<SleighIncline>,
+    Case<SleighViscous>,
+) {
+    (
+        Case {
+            make: |v| ChaplyginSleigh {
+                m: v[0],
+                a: v[1],
+                inertia: v[2],
+            },
+            valid: vec![2.0, -0.3, 0.7],
+        },
+        Case {
+            make: |v| Section2Sleigh {
+                lambda: v[0],
+                big_lambda: v[1],
+                sigma: v[2],
+                delta: v[3],
+                mass: v[4],
+                radius: v[5],
+            },
+            valid: vec![0.3, 0.8, 0.5, 0.4, 2.0, 0.1],
+        },
+        Case {
+            make: |v| SleighIncline {
+                m: v[0],
+                a: v[1],
+                inertia: v[2],
+                g: v[3],
+            },
+            valid: vec![2.0, 0.3, 0.7, 9.0],
+        },
+        Case {
+            make: |v| SleighViscous {
+                m: v[0],
+                a: v[1],
+                inertia: v[2],
+                k: v[3],
+            },
+            valid: vec![2.0, 0.3, 0.7, 0.2],
+        },
+    )
+}
+
 #[test]
 fn every_builtin_model_rejects_degenerate_parameters() {
     // A new built-in model must be added here.
-    assert_eq!(omni::models::builtin().len(), 3);
+    assert_eq!(omni::models::builtin().len(), 7);
     degenerate_parameters_are_errors(&omniwheel_case());
     degenerate_parameters_are_errors(&friction_case());
     degenerate_parameters_are_errors(&controlled_case());
+    let (sleigh, section2, incline, viscous) = sleigh_cases();
+    degenerate_parameters_are_errors(&sleigh);
+    degenerate_parameters_are_errors(&section2);
+    degenerate_parameters_are_errors(&incline);
+    degenerate_parameters_are_errors(&viscous);
 }
 
 #[test]

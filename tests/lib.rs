@@ -21,6 +21,7 @@ mod derive;
     clippy::pedantic
 )]
 mod expanded;
+mod families;
 mod features;
 mod hopf;
 mod hostile;
@@ -43,3 +44,7 @@ mod sleigh_fixture;
 /// The generator of the sleigh with a chain of trailers, shared with `benches/constraints.rs`.
 #[path = "fixtures/trailers.rs"]
 mod trailers_fixture;
+
+/// The CLI fixture of variants, compiled with the derive.
+#[path = "fixtures/variants.rs"]
+mod variants_fixture;
