@@ -630,3 +630,20 @@ pub fn simulate_command(
         OutputFormat::Text => report::text_simulation(eq, &sim, request.t_end, Format::Unicode),
     })
 }
+
+/// `omni figures [--out DIR] [--draft]`: the paper's Figs. 2–4 as SVG and PNG in DIR (see
+/// [`crate::figures`]); prints the files written. `--draft` computes them coarsely.
+pub fn figures_command(out: &str, draft: bool) -> Result<String, CliError> {
+    use crate::figures::Detail;
+    let detail = if draft { Detail::Draft } else { Detail::Full };
+    let files =
+        crate::figures::write_figures(Path::new(out), detail).map_err(|e| CliError::Analysis {
+            model: "figures".into(),
+            error: e.to_string(),
+        })?;
+    let mut s = String::new();
+    for f in files {
+        let _ = writeln!(s, "{}", f.display());
+    }
+    Ok(s)
+}

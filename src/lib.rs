@@ -37,6 +37,8 @@
 //!
 //! - `cli` (default): the `omni` command line and `omni::cli` (clap), with `json`.
 //! - `json` (default, through `cli`): the JSON renderer of [`report`] (serde_json).
+//! - `figures` (default, through `cli`): parameter sweeps (`numeric::sweep`, rayon, indicatif)
+//!   and the paper's figures (`figures`, plotters).
 //!
 //! A library user who needs neither depends on `omni` with `default-features = false`; the
 //! derive, the generated code, [`core`] and the text and LaTeX reports stay.
@@ -47,6 +49,8 @@ extern crate self as omni;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod core;
+#[cfg(feature = "figures")]
+pub mod figures;
 pub mod models;
 pub mod numeric;
 pub mod numeric_error;

@@ -2,8 +2,8 @@
 
 use clap::{Parser, Subcommand};
 use omni::cli::{
-    derive_command, hopf_command, linearize_command, models_command, simulate_command,
-    steady_command, OutputFormat,
+    derive_command, figures_command, hopf_command, linearize_command, models_command,
+    simulate_command, steady_command, OutputFormat,
 };
 use omni::simulate::{MethodName, SimulateRequest};
 
@@ -96,6 +96,15 @@ enum Command {
         #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
         format: OutputFormat,
     },
+    /// Write the paper's Figs. 2, 3 and 4 (SVG and PNG), computed by omni.
+    Figures {
+        /// The directory to write fig2.svg, fig2.png, ... into (created if missing).
+        #[arg(long, default_value = ".")]
+        out: String,
+        /// Coarse figures (fewer curves, a coarser sweep), for quick checks.
+        #[arg(long)]
+        draft: bool,
+    },
     /// Integrate the equations of motion from an initial state, monitoring the exact first
     /// integrals (energy, linear integrals) along the run.
     Simulate {
@@ -181,6 +190,7 @@ fn run(args: Args) {
         format: OutputFormat::Text,
     }) {
         Command::Models => Ok(models_command()),
+        Command::Figures { out, draft } => figures_command(&out, draft),
         Command::Derive {
             model,
             select,

@@ -1,6 +1,8 @@
 //! Numbers from the exact derivation: eigenvalues and stability labels at a numeric steady
-//! motion, and Hopf points with their first Lyapunov coefficient.
+//! motion, Hopf points with their first Lyapunov coefficient, and parameter sweeps.
 
 pub mod eigen;
 pub mod family;
 pub mod hopf;
+#[cfg(feature = "figures")]
+pub mod sweep;

@@ -22,6 +22,7 @@ mod derive;
 )]
 mod expanded;
 mod features;
+mod figures;
 mod hopf;
 mod hostile;
 mod models;
