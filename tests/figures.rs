@@ -1,14 +1,19 @@
-//! Sweeps (domains I and II of Fig. 4), the paper's figures and `omni figures`.
+//! Sweeps (domains I and II of Fig. 4), the paper's figures, `omni figures`, and the
+//! amplitude law of the unstable cycles near the subcritical Hopf points of §3.
 
+use nalgebra::DMatrix;
 use omni::core::algebra::Q;
 use omni::core::analysis::steady::steady;
 use omni::core::analysis::taylor::TaylorData;
 use omni::figures::{bifurcation_diagram, domains, phase_curves, write_figures, Detail};
 use omni::models::OmniVehicleControlled;
+use omni::numeric::cycle::{find_cycle, power_fit, CycleSetup};
+use omni::numeric::eigen::eigenvalues;
 use omni::numeric::family::PreparedFamily;
 use omni::numeric::sweep::{
     boundary_r, sweep, Certificate, Domain, DomainConditions, Progress, Section, SweepError,
 };
+use omni::simulate::builtin_controlled;
 use omni::NonholonomicModel;
 
 fn q(n: i64, d: i64) -> Q {
@@ -294,4 +299,111 @@ fn omni_figures_command() {
         .expect("runs");
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/proc/omni-cannot-write-here"));
+}
+
+#[test]
+fn unstable_cycle_amplitude_follows_the_square_root_law() {
+    // λ = 1/10, Λ = 1, ρ = 2, σ = 0, u₁ = u₃ = 0 (docs/paper.md, L₁): ω₊ is a subcritical Hopf
+    // point. At ω = ω₊(1 − δ) (stable side, u₂ = g(ω) below its critical value) the unstable
+    // cycle is located on the section Im z = 0; its amplitude √⟨|z|²⟩ must follow
+    // r = √(−β/(ω₀l₁)) (β the real part of the critical pair there, module `numeric::cycle`),
+    // and r ∝ ε^(1/2) with ε = |u₂ − u₂(ω₊)|.
+    let a = hopf_points(&[
+        ("lambda", q(1, 10)),
+        ("Lambda", q(1, 1)),
+        ("rho", q(2, 1)),
+        ("sigma", q(0, 1)),
+    ]);
+    let h = a.hopf.iter().find(|h| h.parameter > 0.0).expect("ω₊");
+    let hp = h.hopf.as_ref().expect("a Hopf point");
+    assert!(hp.l1 > 0.0);
+    eprintln!("ω₊ = {}, ω₀ = {}, l₁ = {:e}", h.parameter, hp.omega0, hp.l1);
+    let (big_l, rho) = (1.0, 2.0);
+    let value = |n: &str| h.values.iter().find(|(k, _)| k == n).map(|(_, v)| *v);
+    let taylor = TaylorData::new(OmniVehicleControlled::equations()).expect("closed");
+    let w_plus = h.parameter;
+    // On the family (σ = 0, u₁ = 0; tests/section3.rs `steady_motions_as_printed`):
+    // ν = (Λρω, 0, Λω), u₂ = Λρω².
+    let u2_of = |w: f64| big_l * rho * w * w;
+    assert!((value("u2").expect("u2") - u2_of(w_plus)).abs() < 1e-9 * u2_of(w_plus));
+    let mut points = Vec::new();
+    let mut ratios = Vec::new();
+    for delta in [0.000625, 0.00125, 0.0025, 0.005] {
+        let w = w_plus * (1.0 - delta);
+        let u2 = u2_of(w);
+        let state = [big_l * rho * w, 0.0, big_l * w];
+        // The model's inputs are the voltages: with M = R = b = c = 1, u = (−U₂, U₁ − U₃,
+        // σU₁ + ρU₂ + σU₃), so u₁ = u₃ = 0 and u₂ come from U = (u₂/2, 0, −u₂/2).
+        let model = builtin_controlled(&[
+            0.1,
+            big_l,
+            rho,
+            0.0,
+            1.0,
+            1.0,
+            1.0,
+            1.0,
+            u2 / 2.0,
+            0.0,
+            -u2 / 2.0,
+        ]);
+        let rhs = |nu: &[f64], out: &mut [f64]| {
+            let mut y = [0.0; 9];
+            y[6..].copy_from_slice(nu);
+            let mut dy = [0.0; 9];
+            model.state_derivative(&y, &mut dy);
+            out.copy_from_slice(&dy[6..]);
+        };
+        let mut f0 = [0.0; 3];
+        rhs(&state, &mut f0);
+        assert!(f0.iter().all(|v| v.abs() < 1e-9), "steady: {f0:?}");
+        let bound = taylor
+            .bind(&|n| if n == "u2" { Some(u2) } else { value(n) })
+            .expect("bound");
+        let j = DMatrix::from_row_slice(3, 3, &bound.at(&state).jacobian);
+        let beta = eigenvalues(&j)
+            .expect("eigenvalues")
+            .iter()
+            .filter(|z| z.im > 0.0)
+            .map(|z| z.re)
+            .next()
+            .expect("the pair");
+        assert!(beta < 0.0, "stable side");
+        let predicted = (-beta / (hp.omega0 * hp.l1)).sqrt();
+        let cycle = find_cycle(
+            rhs,
+            &CycleSetup {
+                equilibrium: state.to_vec(),
+                q: hp.q.clone(),
+                p: hp.p.clone(),
+                guess: predicted,
+                period: std::f64::consts::TAU / hp.omega0,
+                max_period: 4.0 * std::f64::consts::TAU / hp.omega0,
+            },
+        )
+        .expect("a cycle");
+        let eps = u2_of(w_plus) - u2;
+        eprintln!(
+            "δ = {delta}: ε = {eps:.6e}, β = {beta:.6e}, r = {:.6e}, predicted {predicted:.6e}, \
+             ratio {:.6}, period {:.6}, Newton {}, residual {:.1e}",
+            cycle.amplitude,
+            cycle.amplitude / predicted,
+            cycle.period,
+            cycle.iterations,
+            cycle.residual
+        );
+        points.push((eps, cycle.amplitude));
+        ratios.push(cycle.amplitude / predicted);
+    }
+    let (p, c) = power_fit(&points);
+    eprintln!("fit: amplitude = {c:.6e}·ε^{p:.6}");
+    assert!((p - 0.5).abs() < 0.005, "exponent {p}");
+    // The prefactor: measured/predicted = 1 + O(r²) = 1 + O(ε), within 1% here, and its
+    // extrapolation to ε = 0 (2·ratio(δ) − ratio(2δ)) is 1 to 1e-3.
+    for r in &ratios {
+        assert!((r - 1.0).abs() < 0.01, "measured/predicted {r}");
+    }
+    let extrapolated = 2.0 * ratios[0] - ratios[1];
+    eprintln!("ratio extrapolated to ε = 0: {extrapolated:.6}");
+    assert!((extrapolated - 1.0).abs() < 1e-3, "{extrapolated}");
 }
