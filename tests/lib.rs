@@ -23,6 +23,7 @@ mod derive;
 mod expanded;
 mod families;
 mod features;
+mod figures;
 mod hopf;
 mod hostile;
 mod layouts;
