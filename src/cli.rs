@@ -17,6 +17,8 @@ pub enum OutputFormat {
     Json,
     /// LaTeX.
     Latex,
+    /// A self-contained HTML page, formulas in MathML.
+    Html,
 }
 
 /// A failure of a command. The exit code follows from the variant ([`CliError::exit_code`]):
@@ -427,6 +429,7 @@ pub fn linearize_command(
         report::json_linearization,
         |eq, lin, f| match f {
             OutputFormat::Latex => report::latex_linearization(eq, lin, collect),
+            OutputFormat::Html => report::html_linearization(eq, lin, collect),
             _ => report::text_linearization(eq, lin, Format::Unicode, collect),
         },
     )
@@ -455,6 +458,7 @@ pub fn steady_command(
         report::json_steady,
         |eq, st, f| match f {
             OutputFormat::Latex => report::latex_steady(eq, st, collect),
+            OutputFormat::Html => report::html_steady(eq, st, collect),
             _ => report::text_steady_in(eq, st, Format::Unicode, collect),
         },
     )
@@ -477,6 +481,7 @@ pub fn derive_command(
             s
         }
         OutputFormat::Latex => eqs.iter().map(report::latex).collect::<Vec<_>>().join("\n"),
+        OutputFormat::Html => eqs.iter().map(report::html).collect::<Vec<_>>().join("\n"),
     })
 }
 
@@ -557,6 +562,7 @@ pub fn hopf_command(
         report::json_hopf,
         |eq, r, f| match f {
             OutputFormat::Latex => report::text_hopf(eq, r, Format::Latex),
+            OutputFormat::Html => report::html::render(&report::hopf::document(eq, r)),
             _ => report::text_hopf(eq, r, Format::Unicode),
         },
     )
@@ -627,6 +633,9 @@ pub fn simulate_command(
     Ok(match format {
         OutputFormat::Json => json_output(vec![report::json_simulation(eq, &sim, request.t_end)]),
         OutputFormat::Latex => report::text_simulation(eq, &sim, request.t_end, Format::Latex),
+        OutputFormat::Html => {
+            report::html::render(&report::simulate::document(eq, &sim, request.t_end))
+        }
         OutputFormat::Text => report::text_simulation(eq, &sim, request.t_end, Format::Unicode),
     })
 }

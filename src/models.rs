@@ -24,7 +24,14 @@ use crate::{Equations, NonholonomicModel};
         [-1, 0, rho],
         [0, -1, sigma],
     ],
-    define(I_S = Lambda^2*M*R^2, J = lambda^2*M*R^2),
+    define(
+        I_S = Lambda^2*M*R^2,
+        J = lambda^2*M*R^2,
+        A1 = 1 + lambda^2,
+        A2 = 1 + 2*lambda^2,
+        A3 = 1 + (2*sigma^2 + rho^2)*lambda^2,
+        kappa = rho*lambda^2/A3,
+    ),
     kinetic_energy = (M*(dot(x)^2 + dot(y)^2) + I_S*dot(theta)^2
         + J*(dot(chi1)^2 + dot(chi2)^2 + dot(chi3)^2))/2,
     normalize = M*R^2,
@@ -68,7 +75,14 @@ pub struct OmniVehicle {
         [-1, 0, rho],
         [0, -1, sigma],
     ],
-    define(I_S = Lambda^2*M*R^2, J = lambda^2*M*R^2),
+    define(
+        I_S = Lambda^2*M*R^2,
+        J = lambda^2*M*R^2,
+        A1 = 1 + lambda^2,
+        A2 = 1 + 2*lambda^2,
+        A3 = 1 + (2*sigma^2 + rho^2)*lambda^2,
+        kappa = rho*lambda^2/A3,
+    ),
     kinetic_energy = (M*(dot(x)^2 + dot(y)^2) + I_S*dot(theta)^2
         + J*(dot(chi1)^2 + dot(chi2)^2 + dot(chi3)^2))/2,
     dissipation = -c*M*R^2/2*(nu1 + Delta/Lambda*nu3)^2,
@@ -120,7 +134,14 @@ pub struct OmniVehicleFriction {
         [-1, 0, rho],
         [0, -1, sigma],
     ],
-    define(I_S = Lambda^2*M*R^2, J = lambda^2*M*R^2),
+    define(
+        I_S = Lambda^2*M*R^2,
+        J = lambda^2*M*R^2,
+        A1 = 1 + lambda^2,
+        A2 = 1 + 2*lambda^2,
+        A3 = 1 + (2*sigma^2 + rho^2)*lambda^2,
+        kappa = rho*lambda^2/A3,
+    ),
     kinetic_energy = (M*(dot(x)^2 + dot(y)^2) + I_S*dot(theta)^2
         + J*(dot(chi1)^2 + dot(chi2)^2 + dot(chi3)^2))/2,
     forces(

@@ -3,14 +3,19 @@
 //! with their status, facts. Three small renderers walk it: [`text`](mod@text) (Unicode, for
 //! review and snapshots), `json` (expressions in the ASCII form; every key in `docs/json.md`;
 //! with the `json` feature, a default one, since it needs serde_json) and
-//! [`latex`](mod@latex). A new result type builds a document and gets all three.
+//! [`latex`](mod@latex), and [`html`](mod@html) (a page with MathML). A new result type builds
+//! a document and gets them all. Formulas are shown through [`display`] (common factors out,
+//! the model's abbreviations, quadratic forms).
 
 pub mod derivation;
+pub mod display;
 pub mod document;
 pub mod hopf;
+pub mod html;
 #[cfg(feature = "json")]
 pub mod json;
 pub mod latex;
+pub mod mathml;
 pub mod simulate;
 pub mod stability;
 pub mod text;
@@ -39,6 +44,21 @@ pub fn json_model(eq: &Equations) -> Value {
 /// Several models as `{"models": [...]}`.
 pub fn json(eqs: &[&Equations]) -> Value {
     json!({ "models": eqs.iter().map(|e| json_model(e)).collect::<Vec<_>>() })
+}
+
+/// The derivation as a self-contained HTML page (formulas in MathML).
+pub fn html(eq: &Equations) -> String {
+    html::render(&derivation::document(eq))
+}
+
+/// A linearization as an HTML page.
+pub fn html_linearization(eq: &Equations, lin: &Linearization, collect: Option<&str>) -> String {
+    html::render(&stability::linearization(eq, lin, collect))
+}
+
+/// The steady motions as an HTML page.
+pub fn html_steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> String {
+    html::render(&stability::steady(eq, st, collect))
 }
 
 /// The derivation as LaTeX (an `align*` block per section).

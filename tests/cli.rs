@@ -185,7 +185,8 @@ fn steady_json_and_errors() {
         .lines()
         .find(|l| l.trim_start().starts_with("Δ₂ = "))
         .expect("Δ₂");
-    assert!(r.contains(")ω² + (6 + 8λ²"), "{r}");
+    // Collected in ω, each coefficient with its common factor out.
+    assert!(r.contains(")ω² + 2(3 + ρ²(4 + ρ² + 4σ²)"), "{r}");
     let (code, _, err) = omni(&["steady", "omniwheel-controlled", "--given", "zeta=1"]);
     assert_eq!(code, 1);
     assert!(err.contains("not a parameter or an input"), "{err}");

@@ -2,6 +2,7 @@
 //! the first integrals, the invariant measure and the constraint structure, in the paper's
 //! order.
 
+use super::display::{Abbreviation, Display, Name};
 use super::document::{Document, Fact, Item, Label, Layout, Section, Shown};
 use crate::Equations;
 use omni_core::algebra::{Format, Sign, SymbolKind};
@@ -44,6 +45,44 @@ fn names(spec: &ModelSpec, idx: impl Iterator<Item = u32>, signs: bool) -> Fact 
         })
         .collect(),
     )
+}
+
+/// The model's definitions as display abbreviations (`define(A1 = 1 + lambda^2)` shows A₁).
+pub fn abbreviations(spec: &ModelSpec) -> Vec<Abbreviation> {
+    spec.definitions
+        .iter()
+        .map(|(n, v)| Abbreviation {
+            name: Name::of_identifier(n),
+            value: v.clone(),
+        })
+        .collect()
+}
+
+/// `e` displayed in the model's abbreviations; a quadratic form in the pseudovelocities with
+/// Hessian c·A as ½c·νᵀAν.
+fn shown(eq: &Equations, d: &Display, e: &omni_core::algebra::RatFunc) -> Shown {
+    let spec = &eq.spec;
+    let nu: Vec<_> = spec
+        .pseudovelocities
+        .iter()
+        .map(|&i| spec.symbols.var(i))
+        .collect();
+    let vector = Name {
+        unicode: "ν".into(),
+        latex: "\\nu".into(),
+        ascii: "nu".into(),
+    };
+    let matrix = Name {
+        unicode: "A".into(),
+        latex: "\\mathbf{A}".into(),
+        ascii: "A".into(),
+    };
+    if !e.is_zero() {
+        if let Some(n) = d.quadratic(e, &nu, &eq.mass_matrix, vector, matrix) {
+            return Shown::Display(n);
+        }
+    }
+    Shown::Display(d.expr(e))
 }
 
 fn list(key: &str, heading: Label, items: Vec<Item>) -> Section {
@@ -160,11 +199,13 @@ fn description(eq: &Equations) -> Vec<Section> {
         });
     }
     out.push(xi);
+    let abbr = abbreviations(spec);
+    let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let mut energies = Section::new("energies", None, Layout::Inline);
-    energies.expr(
+    energies.formula(
         "kinetic_energy",
         Label::new("kinetic energy T", "T"),
-        &spec.kinetic_energy,
+        Shown::Display(d.expr(&spec.kinetic_energy)),
     );
     if !spec.potential_energy.is_zero() {
         energies.expr(
@@ -203,8 +244,14 @@ fn description(eq: &Equations) -> Vec<Section> {
 fn dynamics(eq: &Equations) -> Vec<Section> {
     let spec = &eq.spec;
     let mut out = Vec::new();
+    let abbr = abbreviations(spec);
+    let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let mut l = Section::new("lagrangian", None, Layout::Inline);
-    l.expr("lagrangian", Label::new("L*", "L^*"), &eq.lagrangian);
+    l.formula(
+        "lagrangian",
+        Label::new("L*", "L^*"),
+        shown(eq, &d, &eq.lagrangian),
+    );
     out.push(l);
     let matrix = |key: &str, label: Label, mm: &omni_core::algebra::Matrix| {
         let mut s = Section::new(key, None, Layout::Inline);
@@ -215,11 +262,20 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
         });
         s
     };
-    out.push(matrix(
+    let mut mass = matrix(
         "mass_matrix",
         Label::new("mass matrix A = ∂²L*/∂ν²", "\\mathbf{A}"),
         &eq.mass_matrix,
-    ));
+    );
+    // The same matrix in the model's abbreviations, for people, when they change it.
+    let rows = eq.mass_matrix.to_rows();
+    let abbreviated = Shown::Matrix(d.matrix(&rows));
+    let plain = Shown::Matrix(Display::plain(&spec.symbols).matrix(&rows));
+    let p = omni_core::algebra::Printer::new(&spec.symbols);
+    if abbreviated.print(&p, Format::Unicode) != plain.print(&p, Format::Unicode) {
+        mass.formula("", Label::new("A", "\\mathbf{A}"), abbreviated);
+    }
+    out.push(mass);
     let indexed_list =
         |key: &str, heading: Label, name: (&str, &str), v: &[omni_core::algebra::RatFunc]| {
             let items = v
@@ -228,7 +284,7 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
                 .map(|(a, e)| Item::Formula {
                     key: a.to_string(),
                     label: indexed(name.0, name.1, a + 1),
-                    value: Shown::Expr(e.clone()),
+                    value: Shown::Display(d.expr(e)),
                 })
                 .collect();
             list(key, heading, items)
@@ -312,7 +368,7 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
         .map(|(a, e)| Item::Formula {
             key: a.to_string(),
             label: symbol(spec, spec.pseudo_accelerations[a]),
-            value: Shown::Expr(e.clone()),
+            value: Shown::Display(d.expr(e)),
         })
         .collect();
     out.push(list(
@@ -321,10 +377,10 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
         acc,
     ));
     let mut h = Section::new("energy", None, Layout::Inline);
-    h.expr(
+    h.formula(
         "energy",
         Label::new("energy h = Σ q̇ ∂L/∂q̇ − L", "h"),
-        &eq.energy,
+        shown(eq, &d, &eq.energy),
     );
     out.push(h);
     out
@@ -332,6 +388,8 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
 
 fn integrals(eq: &Equations) -> Vec<Section> {
     let spec = &eq.spec;
+    let abbr = abbreviations(spec);
+    let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let mut out = Vec::new();
     let items = eq
         .first_integrals
@@ -343,7 +401,7 @@ fn integrals(eq: &Equations) -> Vec<Section> {
             };
             let mut g = Section::new(kind, Some(Label::plain(kind)), Layout::Object);
             g.data("kind", Fact::Words(kind.into()));
-            g.expr("expr", name.clone(), &fi.expr);
+            g.formula("expr", name.clone(), shown(eq, &d, &fi.expr));
             g.expr(
                 "derivative",
                 Label::new(

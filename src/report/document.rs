@@ -3,6 +3,7 @@
 //! status, facts), independent of how it is shown. The renderers (`text`, `json`, `latex`)
 //! walk this one form; a new result type only builds a document.
 
+use super::display::{Display, Node};
 use omni_core::algebra::{Format, Poly, Printer, RatFunc, Symbols, Var};
 
 /// A name as people read it: the Unicode and the LaTeX spelling.
@@ -36,15 +37,20 @@ impl Label {
 /// An expression with the way it is shown.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Shown {
-    /// A rational function, printed canonically.
+    /// A rational function, displayed with its common factors taken out (see `display.rs`).
     Expr(RatFunc),
-    /// A polynomial, printed by increasing degree.
+    /// A polynomial, displayed as [`Shown::Expr`].
     Poly(Poly),
     /// A polynomial collected in the powers of a variable, highest first.
     Collected(Poly, Var),
     /// A linear combination Σ c_k·n_k of named objects (a Pfaffian form in the dq_i, a
     /// combination of constraint forms): coefficient and (Unicode, LaTeX, ASCII) name.
     Combination(Vec<(RatFunc, [String; 3])>),
+    /// A display tree built with the model's abbreviations or a quadratic form (ASCII writes
+    /// its value without them, so that it parses back with the symbol table alone).
+    Display(Node),
+    /// A matrix of display trees (the mass matrix in the model's abbreviations).
+    Matrix(Vec<Vec<Node>>),
 }
 
 impl Shown {
@@ -59,12 +65,21 @@ impl Shown {
         }
     }
 
+    /// The display tree of the expression (`None` for a combination or a matrix).
+    pub fn node(&self, symbols: &Symbols) -> Option<Node> {
+        let d = Display::plain(symbols);
+        match self {
+            Shown::Expr(e) => Some(d.expr(e)),
+            Shown::Poly(e) => Some(d.expr(&RatFunc::from(e.clone()))),
+            Shown::Collected(e, x) => Some(d.collected(e, *x)),
+            Shown::Display(n) => Some(n.clone()),
+            Shown::Combination(_) | Shown::Matrix(_) => None,
+        }
+    }
+
     /// The expression in a printed form.
     pub fn print(&self, p: &Printer, f: Format) -> String {
         match self {
-            Shown::Expr(e) => p.print(e, f),
-            Shown::Poly(e) => p.poly(e, f),
-            Shown::Collected(e, x) => p.collected(e, *x, f),
             Shown::Combination(terms) => {
                 let k = match f {
                     Format::Unicode => 0,
@@ -75,6 +90,39 @@ impl Shown {
                     terms.iter().map(|(c, n)| (c, n[k].as_str())).collect();
                 p.combination(&t, f)
             }
+            Shown::Matrix(rows) => {
+                let cell = |n: &Node| match (f, n.value()) {
+                    (Format::Ascii, Some(v)) => Display::plain(p.symbols()).expr(&v).render(p, f),
+                    _ => n.render(p, f),
+                };
+                let rows: Vec<String> = rows
+                    .iter()
+                    .map(|r| {
+                        r.iter().map(cell).collect::<Vec<_>>().join(match f {
+                            Format::Latex => " & ",
+                            _ => ", ",
+                        })
+                    })
+                    .collect();
+                match f {
+                    Format::Latex => {
+                        format!(
+                            "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
+                            rows.join(" \\\\ ")
+                        )
+                    }
+                    Format::Unicode => format!("({})", rows.join("; ")),
+                    Format::Ascii => format!("[[{}]]", rows.join("], [")),
+                }
+            }
+            Shown::Display(n) if f == Format::Ascii => match n.value() {
+                Some(v) => Display::plain(p.symbols()).expr(&v).render(p, f),
+                None => n.render(p, f),
+            },
+            other => match other.node(p.symbols()) {
+                Some(n) => n.render(p, f),
+                None => String::new(),
+            },
         }
     }
 }

@@ -2,6 +2,7 @@
 //! each family with the linearization along it.
 
 use super::derivation::subscript;
+use super::display::Display;
 use super::document::{Document, Fact, Item, Label, Layout, Relation, Section, Shown, Status};
 use crate::Equations;
 use omni_core::algebra::{Format, Printer, RatFunc, Symbols, Var};
@@ -27,11 +28,57 @@ fn point_section(eq: &Equations, symbols: &Symbols, point: &[RatFunc], heading: 
     s
 }
 
+/// det(μA − B) as μ^k · (positive factor) · (reduced polynomial collected in μ), when that
+/// product is it (checked exactly): the form the paper writes, μ(…μ² + …μ + …).
+fn factored_charpoly(d: &Display, lin: &Linearization) -> Option<Shown> {
+    use omni_core::algebra::{Monomial, Poly};
+    let k = i32::try_from(lin.zero_roots).ok()?;
+    let mu_k = Poly::term(
+        Monomial::var(lin.mu, k),
+        omni_core::algebra::Q::from_integer(1.into()),
+    );
+    let product = &(&mu_k * &lin.positive_factor) * &lin.reduced;
+    if product != lin.charpoly || lin.reduced.is_constant() {
+        return None;
+    }
+    let mut factors = Vec::new();
+    if k > 0 {
+        factors.push(d.expr(&RatFunc::from(mu_k)));
+    }
+    if !lin.positive_factor.is_one() {
+        factors.push(d.expr(&RatFunc::from(lin.positive_factor.clone())));
+    }
+    factors.push(d.collected(&lin.reduced, lin.mu));
+    // A product's factors carry no sign and are not numbers (display.rs's invariant).
+    if factors.iter().any(|f| {
+        matches!(
+            f,
+            super::display::Node::Neg(_) | super::display::Node::Number(_)
+        )
+    }) {
+        return None;
+    }
+    Some(Shown::Display(super::display::Node::Product {
+        coeff: omni_core::algebra::Q::from_integer(1.into()),
+        factors,
+        denominator: Vec::new(),
+    }))
+}
+
 /// The stability part of a linearization: det(μA − B), zero roots, Hurwitz determinants
 /// (collected in `by` when given) and the Liénard–Chipart conditions. `full` adds B, the
 /// positive factor and the reduced polynomial (the report of one point, not of a family).
-fn stability(lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
+fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
     let mu = var_label(&lin.symbols, lin.mu);
+    // The model's abbreviations (A₁A₃ − κ²A₃²): the point's table extends the model's.
+    let abbr = super::derivation::abbreviations(&eq.spec);
+    let d = Display::with_abbreviations(&lin.symbols, &abbr);
+    let collected = |e: &RatFunc, x: Option<Var>| match x {
+        Some(x) if e.denom().is_one() && e.numer().contains(x) => {
+            Shown::Display(d.collected(e.numer(), x))
+        }
+        _ => Shown::Display(d.expr(e)),
+    };
     let mut head = Section::new("linearization", None, Layout::Inline);
     if full {
         head.items.push(Item::Matrix {
@@ -43,7 +90,7 @@ fn stability(lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
         });
     }
     let charpoly = if full {
-        Shown::Poly(lin.charpoly.clone())
+        factored_charpoly(&d, lin).unwrap_or_else(|| Shown::Poly(lin.charpoly.clone()))
     } else {
         Shown::Collected(lin.charpoly.clone(), lin.mu)
     };
@@ -73,7 +120,7 @@ fn stability(lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
         head.formula(
             "reduced",
             Label::plain("reduced"),
-            Shown::Collected(lin.reduced.clone(), lin.mu),
+            collected(&RatFunc::from(lin.reduced.clone()), Some(lin.mu)),
         );
     }
     let mut hurwitz = Section::new("hurwitz", None, Layout::List);
@@ -84,7 +131,7 @@ fn stability(lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
                 format!("Δ{}", subscript(k + 1)),
                 format!("\\Delta_{{{}}}", k + 1),
             ),
-            Shown::collected_in(h, by),
+            collected(h, by),
         );
     }
     let mut conditions = Section::new(
@@ -95,7 +142,7 @@ fn stability(lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
         Layout::List,
     );
     for c in &lin.conditions {
-        conditions.condition(Shown::Expr(c.clone()), Relation::Positive, Status::Needed);
+        conditions.condition(collected(c, None), Relation::Positive, Status::Needed);
     }
     if lin.conditions.is_empty() && !lin.violated {
         if lin.reduced.degree(lin.mu).unwrap_or(0) == 0 {
@@ -128,7 +175,7 @@ pub fn linearization(eq: &Equations, lin: &Linearization, collect: Option<&str>)
         model_name(eq),
         point_section(eq, &lin.symbols, &lin.point, "at the steady motion"),
     ];
-    for item in stability(lin, by, true) {
+    for item in stability(eq, lin, by, true) {
         if let Item::Group(g) = item {
             sections.push(g);
         }
@@ -312,7 +359,7 @@ pub fn steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> Docu
         match st.linearize(eq, fam) {
             Ok(lin) => {
                 let mut l = Section::new("stability", None, Layout::Inline);
-                l.items = stability(&lin, by, false);
+                l.items = stability(eq, &lin, by, false);
                 g.items.push(Item::Group(l));
             }
             Err(e) => {
