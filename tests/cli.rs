@@ -125,7 +125,7 @@ fn linearize_json_and_errors() {
     assert_eq!(v["variable"], "mu");
     assert_eq!(v["zero_roots"], 1);
     assert_eq!(v["conditions"][0]["text"], "v > 0");
-    assert_eq!(v["jacobian"][0][2], "v/Lambda - Delta*c/Lambda");
+    assert_eq!(v["jacobian"][0][2], "(v - Delta*c)/Lambda");
     snapshot!("cli-linearize-omniwheel-friction-json", out);
     let (code, _, err) = omni(&[
         "linearize",

@@ -134,6 +134,7 @@ fn exprs(s: &Section, out: &mut Vec<RatFunc>, trees: &mut Vec<Node>) {
         match item {
             Item::Formula { value, .. } => one(value, out, trees),
             Item::Condition(c) => one(&c.expr, out, trees),
+            Item::Matrix { rows, .. } => out.extend(rows.iter().flatten().cloned()),
             Item::Group(g) => exprs(g, out, trees),
             _ => {}
         }

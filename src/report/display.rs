@@ -301,6 +301,37 @@ fn join(f: Format, parts: &[String]) -> String {
 }
 
 fn product(p: &Printer, f: Format, coeff: &Q, factors: &[Node], den: &[Node]) -> String {
+    // ASCII has no negative exponents in a product: Λ⁻¹(v − Δc) is (v - Delta*c)/Lambda.
+    if f == Format::Ascii {
+        let negative = |m: &Monomial| m.factors().iter().any(|x| x.1 < 0);
+        if factors
+            .iter()
+            .any(|n| matches!(n, Node::Monomial(m) if negative(m)))
+        {
+            let mut num = Vec::new();
+            let mut under = Vec::new();
+            for n in factors {
+                match n {
+                    Node::Monomial(m) if negative(m) => {
+                        let pos: Vec<_> = m.factors().iter().filter(|x| x.1 > 0).copied().collect();
+                        let neg: Vec<_> = m
+                            .factors()
+                            .iter()
+                            .filter(|x| x.1 < 0)
+                            .map(|x| (x.0, -x.1))
+                            .collect();
+                        if !pos.is_empty() {
+                            num.push(Node::Monomial(Monomial::from_factors(pos)));
+                        }
+                        under.push(Node::Monomial(Monomial::from_factors(neg)));
+                    }
+                    n => num.push(n.clone()),
+                }
+            }
+            under.extend(den.iter().cloned());
+            return product(p, f, coeff, &num, &under);
+        }
+    }
     let num = pieces(p, f, &Q::from_integer(coeff.numer().clone()), factors);
     let has_den = !den.is_empty() || !coeff.denom().is_one();
     if !has_den {
@@ -369,6 +400,12 @@ fn product(p: &Printer, f: Format, coeff: &Q, factors: &[Node], den: &[Node]) ->
             }
         }
     }
+}
+
+/// A rational function printed in its displayed form (no abbreviations): what every renderer
+/// writes for a formula, a matrix entry or a list of expressions.
+pub fn print(p: &Printer, e: &RatFunc, f: Format) -> String {
+    Display::plain(p.symbols()).expr(e).render(p, f)
 }
 
 /// Terms of a polynomial: (monomial, coefficient).

@@ -81,7 +81,13 @@ fn value(p: &Printer, item: &Item) -> Option<Value> {
         Item::Formula { value, .. } => Value::String(value.print(p, F)),
         Item::Matrix { rows, .. } => Value::Array(
             rows.iter()
-                .map(|r| Value::Array(r.iter().map(|e| Value::String(p.print(e, F))).collect()))
+                .map(|r| {
+                    Value::Array(
+                        r.iter()
+                            .map(|e| Value::String(super::display::print(p, e, F)))
+                            .collect(),
+                    )
+                })
                 .collect(),
         ),
         Item::Condition(c) => condition(p, c),
@@ -98,7 +104,11 @@ fn fact(p: &Printer, value: &Fact) -> Value {
         Fact::Flag(b) => Value::Bool(*b),
         Fact::Names(ns) => Value::Array(ns.iter().map(|n| Value::String(n.0.clone())).collect()),
         Fact::Words(w) => Value::String(w.clone()),
-        Fact::Exprs(es) => Value::Array(es.iter().map(|e| Value::String(p.print(e, F))).collect()),
+        Fact::Exprs(es) => Value::Array(
+            es.iter()
+                .map(|e| Value::String(super::display::print(p, e, F)))
+                .collect(),
+        ),
     }
 }
 

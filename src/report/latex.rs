@@ -64,7 +64,7 @@ fn item_into(o: &mut String, p: &Printer, item: &Item) {
                 .iter()
                 .map(|r| {
                     r.iter()
-                        .map(|e| p.print(e, F))
+                        .map(|e| super::display::print(p, e, F))
                         .collect::<Vec<_>>()
                         .join(" & ")
                 })
@@ -92,7 +92,7 @@ fn item_into(o: &mut String, p: &Printer, item: &Item) {
                 Fact::Words(w) => format!("\\text{{{}}}", escape(w)),
                 Fact::Exprs(es) => es
                     .iter()
-                    .map(|e| p.print(e, F))
+                    .map(|e| super::display::print(p, e, F))
                     .collect::<Vec<_>>()
                     .join(", "),
             };

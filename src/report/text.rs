@@ -60,7 +60,7 @@ fn item_into(o: &mut String, p: &Printer, item: &Item, depth: usize) {
         Item::Matrix { label, rows, .. } => {
             let _ = writeln!(o, "{pad}{}:", label.unicode);
             for r in rows {
-                let r: Vec<String> = r.iter().map(|e| p.print(e, F)).collect();
+                let r: Vec<String> = r.iter().map(|e| super::display::print(p, e, F)).collect();
                 let _ = writeln!(o, "{pad}  [{}]", r.join(", "));
             }
         }
@@ -91,7 +91,7 @@ fn fact(p: &Printer, v: &Fact) -> String {
         Fact::Words(w) => w.clone(),
         Fact::Exprs(es) => es
             .iter()
-            .map(|e| p.print(e, F))
+            .map(|e| super::display::print(p, e, F))
             .collect::<Vec<_>>()
             .join(", "),
     }
