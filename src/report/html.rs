@@ -17,7 +17,7 @@ section section{margin-left:1.2rem}\
 math{font-size:1.1em;math-style:normal}math[display=block]{margin:.3rem 0 .3rem 1.5rem}\
 mtable.matrix{border-left:1.5px solid #222;border-right:1.5px solid #222;border-radius:.7em;\
 padding:.1em .35em}mtable.matrix mtd{padding:.15em .6em}\
-.item{overflow-wrap:anywhere}.wide{overflow-x:auto}\
+.item{overflow-x:auto}\
 .status{font-size:.85em;color:#555;margin-left:.6rem}.violated{color:#a00}\
 .note{color:#333}";
 
@@ -85,7 +85,7 @@ fn item(o: &mut String, p: &Printer, item: &Item, level: usize) {
                 o,
                 "<div class=\"item\"><span class=\"label\">{}</span> {}</div>",
                 text(label),
-                mathml::math(&format!("<mo>=</mo>{}", mathml::shown_inner(value, p)))
+                wrapped(&mathml::pieces(value, p, "<mo>=</mo>"))
             );
         }
         Item::Matrix { label, rows, .. } => {
@@ -113,6 +113,15 @@ fn item(o: &mut String, p: &Printer, item: &Item, level: usize) {
     }
 }
 
+/// Pieces of one formula as inline `<math>` elements the line may break between.
+fn wrapped(pieces: &[String]) -> String {
+    pieces
+        .iter()
+        .map(|x| mathml::math(x))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 fn condition(o: &mut String, p: &Printer, c: &Condition) {
     let rel = match c.relation.suffix(Format::Unicode).trim() {
         "> 0" => "<mo>&gt;</mo><mn>0</mn>",
@@ -127,7 +136,13 @@ fn condition(o: &mut String, p: &Printer, c: &Condition) {
     let _ = writeln!(
         o,
         "<div class=\"item\">{}<span class=\"{class}\">{status}</span></div>",
-        mathml::math(&format!("{}{rel}", mathml::shown_inner(&c.expr, p)))
+        {
+            let mut pieces = mathml::pieces(&c.expr, p, "");
+            if let Some(last) = pieces.last_mut() {
+                last.push_str(rel);
+            }
+            wrapped(&pieces)
+        }
     );
 }
 

@@ -30,6 +30,37 @@ pub fn shown_inner(shown: &Shown, p: &Printer) -> String {
     }
 }
 
+/// The content of a shown expression cut at the signs of its top-level sum, each piece
+/// beginning with its operator (the first with `lead`): separate inline `<math>` elements let
+/// the page wrap a long formula, which MathML itself does not.
+pub fn pieces(shown: &Shown, p: &Printer, lead: &str) -> Vec<String> {
+    let tree = match shown {
+        Shown::Combination(_) | Shown::Matrix(_) => None,
+        other => other.node(p.symbols()),
+    };
+    let Some(Node::Sum(ts)) = tree else {
+        return vec![format!("{lead}{}", shown_inner(shown, p))];
+    };
+    // A sign opening an element is a binary operator of the formula: infix spacing.
+    ts.iter()
+        .enumerate()
+        .map(|(i, t)| match (i, t) {
+            (0, _) => format!("{lead}{}", node(t, p)),
+            (_, Node::Neg(b)) => {
+                let body = node(b, p);
+                let body = if matches!(**b, Node::Sum(_)) {
+                    fenced(&body)
+                } else {
+                    body
+                };
+                format!("<mo form=\"infix\">−</mo>{body}")
+            }
+            (_, Node::Sum(_)) => format!("<mo form=\"infix\">+</mo>{}", fenced(&node(t, p))),
+            _ => format!("<mo form=\"infix\">+</mo>{}", node(t, p)),
+        })
+        .collect()
+}
+
 /// A matrix; its parentheses are drawn by the page's style (`mtable.matrix`), which does
 /// not depend on a stretchy math font being installed.
 pub fn matrix(rows: &[Vec<Node>], p: &Printer) -> String {
