@@ -124,7 +124,7 @@ fn linearize_json_and_errors() {
     assert_eq!(v["variable"], "mu");
     assert_eq!(v["zero_roots"], 1);
     assert_eq!(v["conditions"][0]["text"], "v > 0");
-    assert_eq!(v["jacobian"][0][2], "v/Lambda - Delta*c/Lambda");
+    assert_eq!(v["jacobian"][0][2], "(v - Delta*c)/Lambda");
     snapshot!("cli-linearize-omniwheel-friction-json", out);
     let (code, _, err) = omni(&[
         "linearize",
@@ -184,7 +184,8 @@ fn steady_json_and_errors() {
         .lines()
         .find(|l| l.trim_start().starts_with("Δ₂ = "))
         .expect("Δ₂");
-    assert!(r.contains(")ω² + (6 + 8λ²"), "{r}");
+    // Collected in ω, each coefficient with its common factor out.
+    assert!(r.contains(")ω² + 2(3 + ρ²(4 + ρ² + 4σ²)"), "{r}");
     let (code, _, err) = omni(&["steady", "omniwheel-controlled", "--given", "zeta=1"]);
     assert_eq!(code, 1);
     assert!(err.contains("not a parameter or an input"), "{err}");
