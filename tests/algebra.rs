@@ -5,6 +5,7 @@ use omni::core::algebra::{
     div_exact, divide, gcd, lcm, parse_str, q, Format, Matrix, Monomial, Poly, Printer, RatFunc,
     Role, Scope, Sign, SymbolKind, Symbols, Var, Q,
 };
+use omni_core::algebra::gcd::{gcd_by, Method};
 use omni_core::algebra::radical::sqrt_rational;
 use omni_core::algebra::sign::{provably_nonpositive, provably_positive};
 use proptest::prelude::*;
@@ -748,11 +749,11 @@ mod gcd_laws {
         assert!(within(20, move || ab.diff_symbol(THETA)).is_some());
     }
 
-    /// Open (the algebra fuzzer's run 4, `docs/fuzzing.md`): a denominator with sin θ, √2, √5
-    /// and √13 is rationalized by 15 conjugates, and the gcd of the result with the numerator
-    /// falls back to a remainder sequence that takes minutes. Needs a modular gcd.
+    /// The algebra fuzzer's run 4 (`docs/fuzzing.md`): a denominator with sin θ, √2, √5 and √13
+    /// is rationalized by 15 conjugates, and the gcd of the result (degree 24 in Λ, 72 in cos θ,
+    /// 40-digit coefficients) with the numerator took minutes in the remainder sequence. Brown's
+    /// modular gcd finds it in milliseconds.
     #[test]
-    #[ignore = "open: takes minutes (a fraction with four algebraic atoms in the denominator)"]
     fn fraction_with_four_atoms_in_the_denominator_terminates() {
         let mut t = Symbols::new();
         t.add("L", SymbolKind::Parameter, Sign::NonZero);
@@ -937,6 +938,56 @@ mod gcd_laws {
             c in nonzero_atom_poly(Atoms { sin: false, roots: &[], laurent: true }),
         ) {
             prop_assert_eq!(frac(&a * &c, &b * &c), frac(a, b));
+        }
+    }
+
+    // Brown's modular gcd against the primitive remainder sequence, two independent
+    // algorithms (`gcd_by` keeps the heuristic out of the way). Both results are normalized
+    // (coprime integer coefficients, positive leading coefficient), so "equal up to a unit" is
+    // exact equality.
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn modular_gcd_equals_the_remainder_sequence(
+            a in plain_poly(), b in plain_poly(), c in nonzero_plain_poly()
+        ) {
+            let (ac, bc) = (&a * &c, &b * &c);
+            let m = gcd_by(&ac, &bc, Method::Modular);
+            prop_assert!(m.is_some(), "the modular gcd refused");
+            prop_assert_eq!(m, gcd_by(&ac, &bc, Method::RemainderSequence));
+        }
+
+        /// With atoms: a, b with sin θ and √2, √3 (and cos θ, Λ ≥ 0), c free of sin and √ so
+        /// that a·c and b·c are free products.
+        #[test]
+        fn modular_gcd_with_atoms_equals_the_remainder_sequence(
+            a in atom_poly(ALL),
+            b in atom_poly(ALL),
+            c in nonzero_atom_poly(Atoms { sin: false, roots: &[], laurent: false }),
+        ) {
+            let (ac, bc) = (&a * &c, &b * &c);
+            let m = gcd_by(&ac, &bc, Method::Modular);
+            prop_assert!(m.is_some(), "the modular gcd refused");
+            prop_assert_eq!(m, gcd_by(&ac, &bc, Method::RemainderSequence));
+        }
+
+        /// The modular gcd divides both operands, and it is maximal: a multiple of every
+        /// common factor c, and gcd(a·c, b·c) = gcd(a, b)·c.
+        #[test]
+        fn modular_gcd_divides_and_is_maximal(
+            a in atom_poly(Atoms { sin: false, roots: &[], laurent: false }),
+            b in atom_poly(Atoms { sin: false, roots: &[], laurent: false }),
+            c in nonzero_atom_poly(ALL),
+        ) {
+            let (ac, bc) = (&a * &c, &b * &c);
+            prop_assume!(!(ac.is_zero() && bc.is_zero()));
+            let g = gcd_by(&ac, &bc, Method::Modular).expect("the modular gcd refused");
+            prop_assert!(div_exact(&ac, &g).is_some(), "{:?} does not divide {:?}", g, ac);
+            prop_assert!(div_exact(&bc, &g).is_some(), "{:?} does not divide {:?}", g, bc);
+            prop_assert!(div_exact(&g, &c).is_some(), "{:?} is not a multiple of {:?}", g, c);
+            let gab = gcd_by(&a, &b, Method::Modular).expect("the modular gcd refused");
+            prop_assert_eq!(g, normalized(&(&gab * &c)));
         }
     }
 

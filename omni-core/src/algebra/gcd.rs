@@ -1,4 +1,11 @@
-//! Multivariate polynomial GCD over ℚ (recursive primitive remainder sequences) and exact division.
+//! Multivariate polynomial GCD over ℚ and exact division.
+//!
+//! A gcd goes down a ladder: cheap proofs first (a monomial operand, contents, coprime images
+//! mod p), then the heuristic gcd (`heuristic.rs`, accepted with a proof), then Brown's dense
+//! modular gcd (`modular.rs`: images mod word-size primes, evaluation and interpolation,
+//! Chinese remaindering, accepted when it divides both operands), and the primitive remainder
+//! sequence only when the modular path refuses (past its bounds on primes and work, see
+//! [`MAX_PRIMES`] and [`MAX_WORK`]).
 //!
 //! These routines work in the free polynomial ring: every variable, atoms included, is an
 //! independent indeterminate, and exponents are nonnegative. The arithmetic of [`Poly`] is that
@@ -10,6 +17,9 @@
 //! `ratfunc.rs`), where the free-ring GCD is the GCD of the normal-form ring.
 
 mod heuristic;
+mod modular;
+
+pub use modular::{MAX_PRIMES, MAX_WORK};
 
 use super::poly::{Monomial, Poly, Q};
 use super::var::{Role, Var};
@@ -62,25 +72,49 @@ fn normalize(p: Poly) -> Poly {
 /// divisor of the free ring divides it. A factor that exists only through the relations
 /// sin² = 1 − cos² or (√p)² = p is not found (gcd(x² − 2, x − √2) = 1).
 pub fn gcd(a: &Poly, b: &Poly) -> Poly {
+    gcd_by(a, b, Method::Auto).expect("the automatic ladder ends in the remainder sequence")
+}
+
+/// How [`gcd_by`] computes the gcds that the cheap proofs (a monomial operand, contents,
+/// coprime images mod p) leave open.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Method {
+    /// What [`gcd`] does: the heuristic gcd (accepted with a proof), else Brown's modular gcd,
+    /// else (when the modular path refuses, see [`MAX_PRIMES`] and [`MAX_WORK`]) the primitive
+    /// remainder sequence.
+    Auto,
+    /// Brown's modular gcd alone: `None` when it refuses.
+    Modular,
+    /// The primitive remainder sequence alone (slow: its coefficients can grow exponentially).
+    RemainderSequence,
+}
+
+/// [`gcd`] by a chosen method, to compare the methods; `None` only when [`Method::Modular`]
+/// refuses. Every method gives the same normalized gcd.
+pub fn gcd_by(a: &Poly, b: &Poly, method: Method) -> Option<Poly> {
     match FreeAtoms::of(&[a, b]) {
-        None => gcd_free(a, b),
+        None => gcd_free(a, b, method),
         // Renamed back, the leading term may be another one: normalize again.
-        Some(atoms) => normalize(atoms.back(&gcd_free(&atoms.out(a), &atoms.out(b)))),
+        Some(atoms) => Some(normalize(atoms.back(&gcd_free(
+            &atoms.out(a),
+            &atoms.out(b),
+            method,
+        )?))),
     }
 }
 
-fn gcd_free(a: &Poly, b: &Poly) -> Poly {
+fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
     if a.is_zero() {
-        return normalize(b.clone());
+        return Some(normalize(b.clone()));
     }
     if b.is_zero() {
-        return normalize(a.clone());
+        return Some(normalize(a.clone()));
     }
     if a.is_constant() || b.is_constant() {
-        return Poly::one();
+        return Some(Poly::one());
     }
     if a == b {
-        return normalize(a.clone());
+        return Some(normalize(a.clone()));
     }
     // A monomial operand: the gcd is the monomial of minimal exponents.
     if a.len() == 1 || b.len() == 1 {
@@ -92,7 +126,7 @@ fn gcd_free(a: &Poly, b: &Poly) -> Poly {
             .map(|&(v, e)| (v, e.min(other.min_degree(v).unwrap_or(0))))
             .filter(|x| x.1 > 0)
             .collect();
-        return Poly::term(Monomial::from_factors(f), Q::one());
+        return Some(Poly::term(Monomial::from_factors(f), Q::one()));
     }
     // Monomial contents apart: gcd_free(m·a', n·b') = gcd_free(m, n)·gcd_free(a', b') for monomials m, n
     // dividing every term, which lowers the degrees the recursion sees.
@@ -106,43 +140,57 @@ fn gcd_free(a: &Poly, b: &Poly) -> Poly {
             .collect();
         let a1 = a.mul_monomial(&Poly::monomial_inverse(&ca));
         let b1 = b.mul_monomial(&Poly::monomial_inverse(&cb));
-        return normalize(gcd_free(&a1, &b1).mul_monomial(&Monomial::from_factors(common)));
+        return Some(normalize(
+            gcd_free(&a1, &b1, m)?.mul_monomial(&Monomial::from_factors(common)),
+        ));
     }
     // A common factor only involves the shared variables: reduce each operand to the gcd of its
     // coefficients with respect to the others.
     let (va, vb) = (a.vars(), b.vars());
     if va.iter().any(|v| !vb.contains(v)) {
-        return gcd_over(a, &vb, b);
+        return gcd_over(a, &vb, b, m);
     }
     if vb.iter().any(|v| !va.contains(v)) {
-        return gcd_over(b, &va, a);
+        return gcd_over(b, &va, a, m);
     }
     let x = max_var(a, b).expect("nonconstant operands have variables");
     let (ina, inb) = (a.contains(x), b.contains(x));
     if !ina {
-        return gcd_free(a, &content(&univariate(b, x)));
+        return gcd_free(a, &content(&univariate(b, x), m)?, m);
     }
     if !inb {
-        return gcd_free(&content(&univariate(a, x)), b);
+        return gcd_free(&content(&univariate(a, x), m)?, b, m);
     }
     let ua = univariate(a, x);
     let ub = univariate(b, x);
-    let ca = content(&ua);
-    let cb = content(&ub);
-    let c = gcd_free(&ca, &cb);
+    let ca = content(&ua, m)?;
+    let cb = content(&ub, m)?;
+    let c = gcd_free(&ca, &cb, m)?;
     let pa = divide_coeffs(&ua, &ca);
     let pb = divide_coeffs(&ub, &cb);
     // Most gcds are trivial: coprime images mod p at a point where both leading coefficients
     // survive prove that the gcd has degree 0 in x (the image of the gcd divides both images
     // and keeps its degree), so it is the gcd of the contents.
     if coprime_images(&pa, &pb) {
-        return normalize(c);
+        return Some(normalize(c));
     }
-    if let Some(g) = certified_heuristic(&pa, &pb, x) {
-        return normalize(&g * &c);
+    if m == Method::Auto {
+        if let Some(g) = certified_heuristic(&pa, &pb, x) {
+            return Some(normalize(&g * &c));
+        }
     }
-    let g = prs_gcd(pa, pb);
-    normalize(&from_univariate(&g, x) * &c)
+    if m != Method::RemainderSequence {
+        let (fa, fb) = (from_univariate(&pa, x), from_univariate(&pb, x));
+        match modular::gcd(&fa, &fb) {
+            Some(g) => return Some(normalize(&g * &c)),
+            None if m == Method::Modular => return None,
+            // Refused (past the bounds on primes and work): the remainder sequence, which
+            // always ends, however slowly.
+            None => {}
+        }
+    }
+    let g = prs_gcd(pa, pb, m)?;
+    Some(normalize(&from_univariate(&g, x) * &c))
 }
 
 /// gcd(a, b) of two primitive polynomials in x (coefficients in the other variables) by the
@@ -174,7 +222,12 @@ fn monomial_content(p: &Poly) -> Monomial {
 /// gcd_free(p, other), where `keep` holds the variables of `other`: a common factor lies in those
 /// variables, so it is the gcd of `other` with every coefficient of `p` viewed as a polynomial
 /// in the remaining variables.
-fn gcd_over(p: &Poly, keep: &std::collections::BTreeSet<Var>, other: &Poly) -> Poly {
+fn gcd_over(
+    p: &Poly,
+    keep: &std::collections::BTreeSet<Var>,
+    other: &Poly,
+    m: Method,
+) -> Option<Poly> {
     let mut groups: std::collections::BTreeMap<Monomial, Vec<(Monomial, Q)>> = Default::default();
     for (m, c) in p.terms() {
         let (inside, outside) = m.split(|v| keep.contains(&v));
@@ -186,12 +239,12 @@ fn gcd_over(p: &Poly, keep: &std::collections::BTreeSet<Var>, other: &Poly) -> P
     coeffs.sort_by_key(|c| c.len());
     let mut g = Poly::zero();
     for c in &coeffs {
-        g = gcd_free(&g, c);
+        g = gcd_free(&g, c, m)?;
         if g.is_one() {
-            return g;
+            return Some(g);
         }
     }
-    gcd_free(&g, other)
+    gcd_free(&g, other, m)
 }
 
 /// Whether two univariate polynomials (coefficients in the other variables) have coprime images
@@ -215,18 +268,18 @@ fn coprime_images(a: &[Poly], b: &[Poly]) -> bool {
     false
 }
 
-fn content(c: &[Poly]) -> Poly {
+fn content(c: &[Poly], m: Method) -> Option<Poly> {
     let mut g = Poly::zero();
     for p in c {
         if p.is_zero() {
             continue;
         }
-        g = gcd_free(&g, p);
+        g = gcd_free(&g, p, m)?;
         if g.is_one() {
             break;
         }
     }
-    g
+    Some(g)
 }
 
 fn divide_coeffs(c: &[Poly], d: &Poly) -> Vec<Poly> {
@@ -238,8 +291,8 @@ fn divide_coeffs(c: &[Poly], d: &Poly) -> Vec<Poly> {
 /// The primitive part of a univariate polynomial over the ring of the other variables: divided
 /// by the gcd of its coefficients, and by its numeric content, so that the integers of a
 /// remainder sequence stay small.
-fn primitive(c: Vec<Poly>) -> Vec<Poly> {
-    let g = content(&c);
+fn primitive(c: Vec<Poly>, m: Method) -> Option<Vec<Poly>> {
+    let g = content(&c, m)?;
     let c = if g.is_one() || g.is_zero() {
         c
     } else {
@@ -252,15 +305,15 @@ fn primitive(c: Vec<Poly>) -> Vec<Poly> {
     }
     let (k, _) = Poly::from_terms(all).primitive_integer();
     if k.is_zero() || k.is_one() {
-        return c;
+        return Some(c);
     }
     let inv = k.recip();
-    c.iter().map(|p| p.scale(&inv)).collect()
+    Some(c.iter().map(|p| p.scale(&inv)).collect())
 }
 
 /// GCD of two primitive univariate polynomials (coefficients in the ring of the other
 /// variables) by the primitive PRS.
-fn prs_gcd(mut a: Vec<Poly>, mut b: Vec<Poly>) -> Vec<Poly> {
+fn prs_gcd(mut a: Vec<Poly>, mut b: Vec<Poly>, m: Method) -> Option<Vec<Poly>> {
     trim(&mut a);
     trim(&mut b);
     if a.len() < b.len() {
@@ -268,17 +321,17 @@ fn prs_gcd(mut a: Vec<Poly>, mut b: Vec<Poly>) -> Vec<Poly> {
     }
     loop {
         if b.len() == 1 {
-            return if b[0].is_zero() { a } else { vec![Poly::one()] };
+            return Some(if b[0].is_zero() { a } else { vec![Poly::one()] });
         }
         let r = prem(&a, &b);
         if r.len() == 1 && r[0].is_zero() {
-            return b;
+            return Some(b);
         }
         if r.len() == 1 {
-            return vec![Poly::one()];
+            return Some(vec![Poly::one()]);
         }
         a = b;
-        b = primitive(r);
+        b = primitive(r, m)?;
     }
 }
 
