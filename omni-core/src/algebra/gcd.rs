@@ -5,7 +5,7 @@
 //! modular gcd (`modular.rs`: images mod word-size primes, evaluation and interpolation,
 //! Chinese remaindering, accepted when it divides both operands), and the primitive remainder
 //! sequence only when the modular path refuses (past its bounds on primes and work, see
-//! [`MAX_PRIMES`] and [`MAX_WORK`]).
+//! [`MAX_DEGREE`], [`MAX_PRIMES`] and [`MAX_WORK`]).
 //!
 //! These routines work in the free polynomial ring: every variable, atoms included, is an
 //! independent indeterminate, and exponents are nonnegative. The arithmetic of [`Poly`] is that
@@ -19,7 +19,7 @@
 mod heuristic;
 mod modular;
 
-pub use modular::{MAX_PRIMES, MAX_WORK};
+pub use modular::{MAX_DEGREE, MAX_PRIMES, MAX_WORK};
 
 use super::poly::{Monomial, Poly, Q};
 use super::var::{Role, Var};
@@ -80,8 +80,8 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Method {
     /// What [`gcd`] does: the heuristic gcd (accepted with a proof), else Brown's modular gcd,
-    /// else (when the modular path refuses, see [`MAX_PRIMES`] and [`MAX_WORK`]) the primitive
-    /// remainder sequence.
+    /// else (when the modular path refuses, see [`MAX_DEGREE`], [`MAX_PRIMES`], [`MAX_WORK`])
+    /// the primitive remainder sequence.
     Auto,
     /// Brown's modular gcd alone: `None` when it refuses.
     Modular,

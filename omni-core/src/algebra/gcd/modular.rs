@@ -19,7 +19,7 @@
 //! a common divisor whose leading monomial is at least that of the gcd).
 //!
 //! The path refuses (`None`, the caller falls back to the remainder sequence) when an operand
-//! has a negative exponent, when more than [`MAX_PRIMES`] primes or more than [`MAX_WORK`]
+//! has a negative exponent or a degree above [`MAX_DEGREE`], when more than [`MAX_PRIMES`] primes or more than [`MAX_WORK`]
 //! units of work (terms evaluated) would be needed — dense interpolation costs the product of
 //! the degrees, so many variables of high degree are refused rather than left to run.
 
@@ -36,6 +36,10 @@ pub const MAX_PRIMES: usize = 256;
 /// The most work (terms evaluated or interpolated, summed over all levels) one gcd may do
 /// before the modular path refuses.
 pub const MAX_WORK: u64 = 200_000_000;
+
+/// The largest degree in one variable the dense representation accepts (a univariate image
+/// is a vector of that length).
+pub const MAX_DEGREE: i32 = 1 << 16;
 
 /// Primes are taken downwards from here: p < 2⁶², so a sum of two residues fits a `u64`.
 const PRIME_START: u64 = 1 << 62;
@@ -623,10 +627,9 @@ fn combine(z: Zp, h: &mut Zpoly, m: &mut BigInt, g: &Mp) -> bool {
         }
         stable = false;
         let mut v = old + &*m * delta;
+        // v = old + m·δ lies in (−m/2, m·p): one subtraction brings it to (−m·p/2, m·p/2].
         if v > half {
             v -= &new_m;
-        } else if v <= -&half {
-            v += &new_m;
         }
         if !v.is_zero() {
             out.push((e.clone(), v));
@@ -692,6 +695,9 @@ fn variable_order(a: &Poly, b: &Poly) -> Option<Vec<Var>> {
             }
         }
         let d = a.degree(v).unwrap_or(0).max(b.degree(v).unwrap_or(0));
+        if d > MAX_DEGREE {
+            return None;
+        }
         vars.push((d, v));
     }
     // Highest degree first, ties by the variable: a deterministic order.
