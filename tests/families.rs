@@ -492,8 +492,12 @@ fn the_family_is_listed_among_the_builtins() {
     ] {
         assert!(names.contains(&name), "{name} in {names:?}");
     }
-    // Every built-in re-derives from its SOURCE (a variant's: its chain) to the same equations.
-    for b in omni::models::builtin() {
+    // Every derive built-in re-derives from its SOURCE (a variant's: its chain) to the same
+    // equations. (A layout model's source is its builder code: `tests/layouts.rs`.)
+    for b in omni::models::builtin()
+        .into_iter()
+        .filter(|b| !b.type_name.is_empty())
+    {
         let again = omni_core::syntax::equations_from_source(b.source).expect("derives");
         same_equations(&again, (b.equations)());
     }
