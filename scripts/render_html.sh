@@ -43,8 +43,11 @@ for page in "$@"; do
     "$browser" $flags --dump-dom "file://$abs" 2>/dev/null > "$out/$name.dom.html"
     maths=$(grep -o '<math' "$out/$name.dom.html" | wc -l)
     merrors=$(grep -c '<merror' "$out/$name.dom.html" || true)
-    latex=$(grep -cE '\\(frac|left|right|mathbf|nu|lambda|Lambda|sqrt|cos|sin|dot|begin|text)' \
-        "$out/$name.dom.html" || true)
+    # A quotation of the source text as printed (the verifier's <pre class="source">) is
+    # LaTeX on purpose: it is the claim's text, not a formula omni renders.
+    latex=$(grep -v 'class="source"' "$out/$name.dom.html" |
+        grep -cE '\\(frac|left|right|mathbf|nu|lambda|Lambda|sqrt|cos|sin|dot|begin|text)' ||
+        true)
     echo "$page: $maths formulas, $merrors <merror>, $latex lines with raw LaTeX -> $out/$name.png"
     if [ "$maths" -eq 0 ] || [ "$merrors" -ne 0 ] || [ "$latex" -ne 0 ]; then
         status=1

@@ -651,7 +651,9 @@ pub fn simulate_command(
 
 /// `omni verify [--claims FILE] [--out DIR] [--format text|json]`: decides every claim of the
 /// claims file (default: the paper's, built in) on its models (built-in names or `.rs` files),
-/// writes `report.md` and `report.json` under `out`, and returns the table (text) or the JSON.
+/// writes `report.md`, `report.json` and `report.html` under `out` (with the paper's
+/// figures, `fig2`–`fig4` as SVG and PNG, for the paper's claims), and returns the table
+/// (text), the JSON or the page.
 pub fn verify_command(
     claims: Option<&str>,
     out: &str,
@@ -712,8 +714,38 @@ pub fn verify_command(
     };
     write("report.md", &verify::report::markdown(&report))?;
     write("report.json", &json)?;
+    // The paper's report carries its figures: written beside it and put inline in the page.
+    let mut figures = Vec::new();
+    if claims.is_none() {
+        let files =
+            crate::figures::write_figures(dir, crate::figures::Detail::Full).map_err(|e| {
+                CliError::Analysis {
+                    model: "figures".into(),
+                    error: e.to_string(),
+                }
+            })?;
+        for f in files
+            .iter()
+            .filter(|f| f.extension().is_some_and(|e| e == "svg"))
+        {
+            let svg = std::fs::read_to_string(f).map_err(|error| CliError::Read {
+                model: f.display().to_string(),
+                error,
+            })?;
+            let caption = match f.file_stem().and_then(|s| s.to_str()) {
+                Some("fig2") => "Fig. 2: phase curves of the free vehicle on the plane ν₁ = 0",
+                Some("fig3") => "Fig. 3: the steady rotary motions (u₂, ω) and their stability",
+                Some("fig4") => "Fig. 4: domains I and II in a section σ/ρ = const",
+                _ => "figure",
+            };
+            figures.push((caption.to_string(), svg));
+        }
+    }
+    let page = verify::report::html(&report, &figures);
+    write("report.html", &page)?;
     Ok(match format {
         OutputFormat::Json => json,
+        OutputFormat::Html => page,
         _ => verify::report::text(&report),
     })
 }

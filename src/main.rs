@@ -23,10 +23,11 @@ enum Command {
         /// A claims file (default: the paper's, built in).
         #[arg(long)]
         claims: Option<String>,
-        /// Where report.md and report.json are written.
+        /// Where report.md, report.json, report.html and the figures are written.
         #[arg(long, default_value = "target/omni-verify")]
         out: String,
-        /// Output format on standard output (text: the table; json: report.json).
+        /// Output format on standard output (text: the table; json: report.json; html:
+        /// report.html; latex prints the table).
         #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
         format: OutputFormat,
     },

@@ -460,6 +460,34 @@ fn cli_verify_json_is_the_report() {
     assert_eq!(written, out);
     let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
     assert_eq!(md, omni::verify::report::markdown(paper()));
+    // The page: every claim as a section, formulas as MathML (balanced, no <merror>), no
+    // LaTeX outside the quotations of the source text, no script, nothing fetched, and the
+    // three figures inline (their files written beside it).
+    let html = std::fs::read_to_string(dir.join("report.html")).expect("report.html");
+    assert_eq!(
+        html.matches("<section id=\"").count(),
+        paper().checks.len() + 1,
+        "one section per claim and one for the figures"
+    );
+    assert!(html.matches("<math").count() > 50);
+    assert_eq!(
+        html.matches("<math").count(),
+        html.matches("</math>").count()
+    );
+    assert!(!html.contains("<merror") && !html.contains("<script"));
+    assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
+    for line in html.lines().filter(|l| !l.contains("class=\"source\"")) {
+        for cmd in ["\\frac", "\\nu", "\\lambda", "\\begin", "$$"] {
+            assert!(!line.contains(cmd), "raw LaTeX `{cmd}` in {line}");
+        }
+    }
+    assert_eq!(html.matches("<svg").count(), 3, "fig2, fig3, fig4 inline");
+    assert!(!html.contains("<?xml"));
+    for f in [
+        "fig2.svg", "fig2.png", "fig3.svg", "fig3.png", "fig4.svg", "fig4.png",
+    ] {
+        assert!(dir.join(f).exists(), "{f} written beside the report");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -19,7 +19,9 @@ mtable.matrix{border-left:1.5px solid #222;border-right:1.5px solid #222;border-
 padding:.1em .35em}mtable.matrix mtd{padding:.15em .6em}\
 .item{overflow-x:auto}\
 .status{font-size:.85em;color:#555;margin-left:.6rem}.violated{color:#a00}\
-.note{color:#333}";
+.note{color:#333}\
+table td,table th{padding:.15rem .5rem;vertical-align:top}\
+figure svg{max-width:100%;height:auto}";
 
 /// A whole page: the title in `<title>` and `<h1>`, then `body` (HTML) as given.
 pub fn page(title: &str, body: &str) -> String {

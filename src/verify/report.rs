@@ -5,6 +5,7 @@
 use super::claims::{Comparison, Shape};
 use super::{shape_text, Check, Report, Verdict};
 use crate::report::document::Shown;
+use crate::report::{html as page, mathml};
 use omni_core::algebra::{Format, Printer, RatFunc};
 use std::fmt::Write;
 
@@ -209,4 +210,160 @@ pub fn json(r: &Report) -> serde_json::Value {
         "checks": checks,
         "summary": {"agrees": a, "differs": d, "unverifiable": u},
     })
+}
+
+/// A shape of MathML contents: a scalar as it is, a vector as a column, a matrix as a table
+/// (parentheses drawn by the page's style, `mtable.matrix`).
+fn mathml_shape<T>(s: &Shape<T>, inner: impl Fn(&T) -> String) -> String {
+    let table = |rows: Vec<Vec<&T>>| {
+        let mut o = String::from("<mtable class=\"matrix\">");
+        for r in rows {
+            o.push_str("<mtr>");
+            for e in r {
+                let _ = write!(o, "<mtd>{}</mtd>", inner(e));
+            }
+            o.push_str("</mtr>");
+        }
+        o.push_str("</mtable>");
+        o
+    };
+    let body = match s {
+        Shape::Scalar(x) => inner(x),
+        Shape::Vector(v) => table(v.iter().map(|e| vec![e]).collect()),
+        Shape::Matrix(m) => table(m.iter().map(|r| r.iter().collect()).collect()),
+    };
+    format!("<math display=\"block\"><mrow>{body}</mrow></math>")
+}
+
+fn verdict_html(v: Verdict) -> String {
+    let colour = match v {
+        Verdict::Agrees => "#1a6b2a",
+        Verdict::Differs => "#a00",
+        Verdict::Unverifiable => "#7a5a00",
+    };
+    format!(
+        "<strong style=\"color:{colour}\">{}</strong>",
+        mathml::escape(v.key())
+    )
+}
+
+/// One self-contained HTML page: the summary table, then each claim with the printed text,
+/// the formula as read, the derived one and the correction as MathML, the verdict and the
+/// evidence; `figures` (caption, SVG text) are put inline at the end. No script, nothing
+/// fetched.
+pub fn html(r: &Report, figures: &[(String, String)]) -> String {
+    let esc = mathml::escape;
+    let mut b = String::new();
+    let (a, d, u) = r.summary();
+    let _ = writeln!(
+        b,
+        "<p>Source text: <code>{}</code>. Every verdict, derived formula and correction below \
+         was computed by <code>omni verify</code> when this page was written; none is \
+         transcribed.</p>\n<p><strong>{a} agree, {d} differ, {u} unverifiable.</strong></p>",
+        esc(&r.source)
+    );
+    b.push_str("<table style=\"border-collapse:collapse\">\n<tr><th>claim</th><th>§</th><th>verdict</th><th style=\"text-align:left\">evidence</th></tr>\n");
+    for c in &r.checks {
+        let _ = writeln!(
+            b,
+            "<tr style=\"border-top:1px solid #ccc\"><td><a href=\"#{}\">{}</a></td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            anchor(&c.claim.id),
+            esc(&c.claim.id),
+            esc(&c.claim.section),
+            verdict_html(c.verdict),
+            esc(&c.evidence)
+        );
+    }
+    b.push_str("</table>\n");
+    for c in &r.checks {
+        let p = Printer::new(&c.symbols);
+        let _ = writeln!(
+            b,
+            "<section id=\"{}\">\n<h2>{}</h2>\n<p>§{}: {}</p>",
+            anchor(&c.claim.id),
+            esc(&c.claim.id),
+            esc(&c.claim.section),
+            esc(&c.claim.words)
+        );
+        if !c.claim.printed_text.is_empty() {
+            let _ = writeln!(
+                b,
+                "<p>Printed (as in the source text):</p>\n<pre class=\"source\" style=\"white-space:pre-wrap\">{}</pre>",
+                esc(&c.claim.printed_text)
+            );
+        }
+        if let Some(t) = &c.claim.printed {
+            let _ = writeln!(b, "<p>Transcribed: <code>{}</code></p>", esc(t));
+        }
+        let equations = c.claim.compare == Comparison::Holds;
+        if let Some(v) = &c.printed {
+            let what = if equations {
+                "Read as (lhs − rhs of each equation)"
+            } else {
+                "Read as"
+            };
+            let _ = writeln!(
+                b,
+                "<div class=\"item\">{what}: {}</div>",
+                mathml_shape(v, |e| mathml::expr(e, &p))
+            );
+        }
+        if let Some(dv) = &c.derived {
+            let what = if equations {
+                ", the remaining ν̇ on the motions"
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                b,
+                "<div class=\"item\">Derived (<code>{}</code>{what}): {}</div>",
+                esc(c.claim.select.as_deref().unwrap_or("")),
+                mathml_shape(dv, |e| mathml::shown_inner(e, &p))
+            );
+        }
+        let _ = writeln!(b, "<p>Verdict: {}</p>", verdict_html(c.verdict));
+        if let Some(k) = &c.correction {
+            let _ = writeln!(
+                b,
+                "<p>Correction (found by search, checked exactly): {}: <code>{}</code></p>",
+                esc(&k.edit),
+                esc(&k.text)
+            );
+            if let Some(v) = &k.value {
+                let _ = writeln!(
+                    b,
+                    "<div class=\"item\">{}</div>",
+                    mathml_shape(v, |e| mathml::expr(e, &p))
+                );
+            }
+        } else if c.verdict == Verdict::Differs {
+            b.push_str(
+                "<p>Correction: no single edit of the printed formula makes it agree.</p>\n",
+            );
+        }
+        let _ = writeln!(b, "<p>Evidence: {}</p>\n</section>", esc(&c.evidence));
+    }
+    if !figures.is_empty() {
+        b.push_str("<section id=\"figures\">\n<h2>Figures</h2>\n");
+        for (k, (caption, svg)) in figures.iter().enumerate() {
+            // The SVG's own XML declaration is not allowed inside HTML.
+            let svg = svg
+                .trim_start()
+                .strip_prefix("<?xml")
+                .and_then(|s| s.split_once("?>").map(|(_, rest)| rest))
+                .unwrap_or(svg);
+            let _ = writeln!(
+                b,
+                "<figure id=\"figure-{}\">\n{}\n<figcaption>{}</figcaption>\n</figure>",
+                k + 1,
+                svg.trim(),
+                esc(caption)
+            );
+        }
+        b.push_str("</section>\n");
+    }
+    page::page(
+        &format!("{}: the claims checked by derivation", r.paper),
+        &b,
+    )
 }
