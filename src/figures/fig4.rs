@@ -125,15 +125,28 @@ impl Drawable for DomainFigure {
         let edge = ShapeStyle::from(&BLACK).stroke_width(2);
         let mut boundary: Vec<(f64, f64)> = self.lower.clone();
         boundary.extend(self.upper.iter().rev().copied());
-        let visible: Vec<(f64, f64)> = boundary
-            .into_iter()
-            .map(|(l, r)| (l, r.min(s.r.1 * 1.5)))
-            .collect();
-        chart
-            .draw_series(LineSeries::new(visible, edge))
-            .map_err(draw_err)?
-            .label("f = 0 (exact, along each ray)")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], edge));
+        // The runs of the boundary inside the plotted range: where the curve leaves through
+        // the top of the plot it is cut there, not drawn along the plot's edge (which is no
+        // part of f = 0).
+        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for (l, r) in boundary {
+            if r <= s.r.1 {
+                runs.last_mut().expect("one run at least").push((l, r));
+            } else if runs.last().is_some_and(|run| !run.is_empty()) {
+                runs.push(Vec::new());
+            }
+        }
+        runs.retain(|run| run.len() > 1);
+        for (k, run) in runs.into_iter().enumerate() {
+            let series = chart
+                .draw_series(LineSeries::new(run, edge))
+                .map_err(draw_err)?;
+            if k == 0 {
+                series
+                    .label("f = 0 (exact, along each ray)")
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], edge));
+            }
+        }
         // The region labels, at a point of each domain.
         let mut label_ii = None;
         let mut best = 0usize;
