@@ -1,21 +1,8 @@
 //! The `omni` binary end to end: `models`, `derive` of a built-in model and of a user's file,
 //! and errors with file, line and column.
 
+use crate::common::omni;
 use crate::common::snapshot;
-use std::process::Command;
-
-fn omni(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_omni"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the omni binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).expect("UTF-8 output"),
-        String::from_utf8(out.stderr).expect("UTF-8 output"),
-    )
-}
 
 #[test]
 fn models_lists_the_builtin_models() {

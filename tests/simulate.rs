@@ -2,27 +2,14 @@
 //! of the same problem, the drift of the exact integrals with and without projection, a file
 //! model on the tape against its compiled derive, the CSV, and every bad input with its message.
 
+use crate::common::omni;
 use omni::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use omni::NonholonomicModel;
 use omni_core::numeric::ode::{FnSystem, Options, Output, Problem};
 use serde_json::Value;
-use std::process::Command;
 
 const PARAMS: &str = "lambda=0.1, Lambda=1.2, rho=0.5, sigma=0.8";
 const INIT: &str = "nu1=0.3, nu2=-0.4, nu3=0.5";
-
-fn omni(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_omni"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the omni binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).expect("UTF-8 output"),
-        String::from_utf8(out.stderr).expect("UTF-8 output"),
-    )
-}
 
 fn simulate_json(args: &[&str]) -> Value {
     let mut all = vec!["simulate"];

@@ -2,10 +2,10 @@
 //! and each kind of difference the edit search must find), the paper's report pinned by a
 //! snapshot, and the command line.
 
+use crate::common::omni;
 use crate::common::snapshot;
 use omni::verify::claims::{parse, Comparison};
 use omni::verify::{builtin_model, verify, Check, Report, Verdict};
-use std::process::Command;
 
 /// A claims file of one claim on a built-in model.
 fn one(model: &str, select: &str, printed: &str, compare: &str, extra: &str) -> Check {
@@ -433,19 +433,6 @@ fn the_paper_report_json() {
         ]
     );
     snapshot!("verify-report-json", text);
-}
-
-fn omni(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_omni"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the omni binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).expect("UTF-8"),
-        String::from_utf8(out.stderr).expect("UTF-8"),
-    )
 }
 
 #[test]
