@@ -34,8 +34,8 @@ pub mod algebra {
     pub use omni_core::algebra::gcd::{div_exact, divide, gcd, lcm};
     pub use omni_core::algebra::limits;
     pub use omni_core::algebra::{
-        q, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, Sign, Symbol, SymbolKind,
-        Symbols, Var, Q,
+        q, Budget, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, Sign, Symbol,
+        SymbolKind, Symbols, TooLarge, Var, Q,
     };
     // The parser reads tokens and lives in omni-core's front end; users find it here, beside
     // the printer whose ASCII form it reads back.

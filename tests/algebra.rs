@@ -766,6 +766,62 @@ mod gcd_laws {
         assert_eq!(q, p("125/sin(th)^3"));
     }
 
+    /// The bounded normal form (`RatFunc::new_within`, what the parser uses) equals the
+    /// unbounded one within its budget and refuses before the work when past it: the algebra
+    /// fuzzer's session-6 timeout, a·c/(b·c) with six square roots and a sine in c, took 5 s
+    /// of CPU unbounded.
+    #[test]
+    fn bounded_normal_form_agrees_or_refuses() {
+        use omni::core::algebra::{Budget, TooLarge};
+        let mut t = Symbols::new();
+        t.add("L", SymbolKind::Parameter, Sign::NonZero);
+        t.add("y", SymbolKind::Parameter, Sign::Real);
+        t.add("th", SymbolKind::Coordinate, Sign::Real);
+        let scope = Scope::everything(&t);
+        let p = |s: &str| parse_str(s, &scope).unwrap();
+        let poly = |s: &str| p(s).as_poly().expect("a polynomial").clone();
+        let budget = Budget {
+            products: 100_000,
+            terms: 10_000,
+        };
+        let (n, d) = (poly("y + L"), poly("sqrt(2) + sqrt(3) + sin(th) + L"));
+        let bounded = RatFunc::new_within(n.clone(), d.clone(), budget).expect("within");
+        assert_eq!(bounded, RatFunc::new(n, d));
+        let c = "(4 + L + sqrt(570) + sqrt(22) + sqrt(26) + sin(th))";
+        let (ac, bc) = (
+            poly(&format!("y*{c}")),
+            poly(&format!("(1 + 2*th*sin(th) + th^2 - cos(th)^2)*{c}")),
+        );
+        let refused = within(20, move || RatFunc::new_within(ac, bc, budget)).expect("terminates");
+        assert!(
+            matches!(refused, Err(TooLarge::Products(_) | TooLarge::Terms(_))),
+            "{refused:?}"
+        );
+        assert_eq!(RatFunc::int(3).recip_within(budget), Ok(p("1/3")));
+        assert_eq!(RatFunc::zero().recip_within(budget), Err(TooLarge::Zero));
+    }
+
+    /// The SymPy differential run's slow derivative (query 78 of seed 8, minimal form): its
+    /// normal form took 36 ms, its derivative did not finish in 15 s before the modular gcd; now
+    /// milliseconds. Checked against the quotient rule written out.
+    #[test]
+    fn derivative_with_a_root_and_a_large_denominator_terminates() {
+        let mut t = Symbols::new();
+        t.add("c", SymbolKind::Parameter, Sign::Real);
+        t.add("z", SymbolKind::Coordinate, Sign::Real);
+        t.add("psi", SymbolKind::Coordinate, Sign::Real);
+        let scope = Scope::everything(&t);
+        let p = |s: &str| parse_str(s, &scope).unwrap();
+        let z = t.index("z").expect("z");
+        let num = p("sqrt(3)*sin(z)");
+        let den = p("c^2 + sqrt(6)*z*psi*cos(z)^2*sin(z)^2 + sin(z)^3");
+        let f = &num / &den;
+        let got = within(20, move || f.diff_symbol(z)).expect("terminates");
+        let quotient_rule =
+            &(&(&num.diff_symbol(z) * &den) - &(&num * &den.diff_symbol(z))) / &(&den * &den);
+        assert_eq!(got, quotient_rule);
+    }
+
     /// A case of `ratfunc_product_and_power_rules` that took minutes: d(b²) for b = p/d needs
     /// gcd(N, d⁴) = d with N of degree 9 in cos θ, where the remainder sequence's coefficients
     /// grew to thousands of digits. The heuristic gcd finds it in milliseconds.

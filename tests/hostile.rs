@@ -154,6 +154,36 @@ fn result_size_is_bounded() {
     assert!(out.contains("U = "), "{out}");
 }
 
+/// Session 6: a denominator with k square roots and sines is rationalized by 2ᵏ − 1 conjugates;
+/// with eight of them, or fewer under a power, `omni derive` ran for minutes or aborted on a
+/// 41 GB allocation. The parser now bounds the rationalization's work before each step.
+#[test]
+fn rationalizing_a_denominator_is_bounded() {
+    for (name, line) in [
+        (
+            "roots8",
+            "potential_energy = m/(sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7)+sqrt(11)+sqrt(13)+sqrt(17)+sin(theta))",
+        ),
+        (
+            "roots5-squared",
+            "potential_energy = m/(sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7)+sqrt(11)+sin(theta)+x+y)^2",
+        ),
+        (
+            "roots3-fifth",
+            "potential_energy = m/(sqrt(2)+sqrt(3)+sqrt(5)+sin(theta)+x+y+a)^5",
+        ),
+    ] {
+        refused(name, line, "rationalizing a denominator with");
+    }
+    // Two roots and a sine derive, exactly: the denominator is the norm
+    // ((s² − 5)² − 24 with s² = 1 − cos² θ) = cos⁴ θ + 8 cos² θ − 8, free of roots and sines.
+    let out = derived(
+        "roots2",
+        "potential_energy = m/(sqrt(2)+sqrt(3)+sin(theta))",
+    );
+    assert!(out.contains("/(8(−1 + cos² θ) + cos⁴ θ)"), "{out}");
+}
+
 #[test]
 fn nesting_is_bounded() {
     let deep = |n: usize| format!("{}x{}", "(".repeat(n), ")".repeat(n));
@@ -446,6 +476,12 @@ fn a_velocity_in_a_denominator_is_refused_at_the_division() {
         "m/((dot(x) - a*sin(theta))^57) + I/2*dot(theta)^2",
         "m/dot(x) + I/2*dot(theta)^2",
         "(m + a)/(2*dot(x)*dot(y)) + I/2*dot(theta)^2",
+        // The `model` fuzzer, session 6: the divisor has velocities above and below; this took
+        // 50 s (the denominator (…)^44 rationalized against its sin-conjugate) before the
+        // valuation rule refused it at the division.
+        "m/((dot(x) - a*sin(theta)*dot(theta))^44/+ (dot(y) + a*cos(theta)*dot(theta))^3) \
+         + I/2*dot(theta)^2",
+        "m/(1/dot(x)^2 + dot(y)) + I/2*dot(theta)^2",
     ] {
         let err = sleigh_with_kinetic_energy(ke).expect_err(ke);
         assert!(err.contains(velocity_in_denominator), "{ke}: {err}");

@@ -5,8 +5,9 @@
 
 use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
+use omni_core::algebra::limits::{MAX_PRODUCTS, MAX_TERMS};
 use omni_core::algebra::radical::sqrt_rational;
-use omni_core::algebra::{div_exact, divide, gcd, Poly, RatFunc, Role, Var, Q};
+use omni_core::algebra::{div_exact, divide, gcd, Budget, Poly, RatFunc, Role, Var, Q};
 
 /// An expression tree over three plain symbols, a nonzero one, cos/sin of a coordinate and
 /// square roots.
@@ -28,12 +29,30 @@ const TH: u32 = 3;
 
 fn var(k: u8) -> Var {
     match k % 6 {
-        0 => Var { index: X, role: Role::Real },
-        1 => Var { index: Y, role: Role::Real },
-        2 => Var { index: L, role: Role::NonZero },
-        3 => Var { index: TH, role: Role::Real },
-        4 => Var { index: TH, role: Role::Cos },
-        _ => Var { index: TH, role: Role::Sin },
+        0 => Var {
+            index: X,
+            role: Role::Real,
+        },
+        1 => Var {
+            index: Y,
+            role: Role::Real,
+        },
+        2 => Var {
+            index: L,
+            role: Role::NonZero,
+        },
+        3 => Var {
+            index: TH,
+            role: Role::Real,
+        },
+        4 => Var {
+            index: TH,
+            role: Role::Cos,
+        },
+        _ => Var {
+            index: TH,
+            role: Role::Sin,
+        },
     }
 }
 
@@ -92,6 +111,10 @@ fuzz_target!(|input: (Tree, Tree, Tree)| {
     ) else {
         return;
     };
+    // `OMNI_FUZZ_PRINT=1 …/algebra ARTIFACT` shows the operands of a finding (docs/fuzzing.md).
+    if std::env::var_os("OMNI_FUZZ_PRINT").is_some() {
+        eprintln!("a = {a:?}\nb = {b:?}\nc = {c:?}");
+    }
     // Ring laws as structural equality.
     assert_eq!(&a * &b, &b * &a);
     assert_eq!(&(&a + &b) * &c, &(&a * &c) + &(&b * &c));
@@ -117,14 +140,28 @@ fuzz_target!(|input: (Tree, Tree, Tree)| {
     if a.len() <= 12 && b.len() <= 12 && !a.is_zero() && !b.is_zero() && !c.is_zero() {
         let g = gcd(&(&a * &c), &(&b * &c));
         assert!(!g.is_zero());
-        assert!(div_exact(&(&a * &c), &g).is_some(), "gcd divides the first in the free ring");
-        assert!(div_exact(&(&b * &c), &g).is_some(), "gcd divides the second in the free ring");
+        assert!(
+            div_exact(&(&a * &c), &g).is_some(),
+            "gcd divides the first in the free ring"
+        );
+        assert!(
+            div_exact(&(&b * &c), &g).is_some(),
+            "gcd divides the second in the free ring"
+        );
         let qa = divide(&(&a * &c), &g).expect("gcd divides the first");
         let qb = divide(&(&b * &c), &g).expect("gcd divides the second");
         assert_eq!(&qa * &g, &a * &c);
         assert_eq!(&qb * &g, &b * &c);
         // Rational functions: a·c / (b·c) = a / b.
-        let r = RatFunc::new(&a * &c, &b * &c);
-        assert_eq!(r, RatFunc::new(a.clone(), b.clone()));
+        // Within the parser's budget (`RatFunc::new_within`): rationalizing b·c's square roots
+        // and sines costs 2ᵏ − 1 conjugates, and the unbounded form took seconds on operands with
+        // six roots (docs/fuzzing.md); a refusal is the bound working, not a finding.
+        let budget = Budget {
+            products: MAX_PRODUCTS,
+            terms: MAX_TERMS,
+        };
+        if let Ok(r) = RatFunc::new_within(&a * &c, &b * &c, budget) {
+            assert_eq!(r, RatFunc::new(a.clone(), b.clone()));
+        }
     }
 });

@@ -33,8 +33,9 @@ fuzz_target!(|data: &[u8]| {
         if longest > 1000 {
             return;
         }
-        let back = parse_str(&printed, &scope)
-            .unwrap_or_else(|err| panic!("`{printed}` (printed from `{text}`) does not parse: {err}"));
+        let back = parse_str(&printed, &scope).unwrap_or_else(|err| {
+            panic!("`{printed}` (printed from `{text}`) does not parse: {err}")
+        });
         assert_eq!(back, e, "round trip of `{text}` through `{printed}`");
     }
 });

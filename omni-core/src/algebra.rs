@@ -19,5 +19,5 @@ pub use gcd::{div_exact, divide, gcd, lcm};
 pub use matrix::Matrix;
 pub use poly::{q, Monomial, Poly, Q};
 pub use print::{Format, Printer};
-pub use ratfunc::RatFunc;
+pub use ratfunc::{Budget, RatFunc, TooLarge};
 pub use var::{Role, Sign, Symbol, SymbolKind, Symbols, Var};

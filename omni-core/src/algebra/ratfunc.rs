@@ -6,6 +6,34 @@ use super::var::Var;
 use num_traits::{One, Zero};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+/// Bounds on the work of a normal form ([`RatFunc::new_within`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// Term products all rationalization steps may form together.
+    pub products: usize,
+    /// Terms of the numerator and the denominator together after each step.
+    pub terms: usize,
+}
+
+impl Budget {
+    /// No bound: what [`RatFunc::new`] uses.
+    pub const UNBOUNDED: Budget = Budget {
+        products: usize::MAX,
+        terms: usize::MAX,
+    };
+}
+
+/// Why a bounded normal form refused ([`RatFunc::new_within`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TooLarge {
+    /// Rationalizing would form this many term products (counted up to the step refused).
+    Products(usize),
+    /// A rationalization step would leave this many terms.
+    Terms(usize),
+    /// The reciprocal of zero.
+    Zero,
+}
+
 /// A rational function `num / den`.
 ///
 /// Invariant (canonical form, so that equal functions are equal structures):
@@ -112,31 +140,58 @@ impl RatFunc {
 
     /// `num / den` brought to canonical form.
     ///
+    /// The cost grows with the algebraic atoms of `den`: rationalizing by conjugates doubles the
+    /// denominator once per distinct square root and sine in it, so a denominator with k of them
+    /// is multiplied by 2ᵏ − 1 conjugates. [`RatFunc::new_within`] bounds that work.
+    ///
     /// # Panics
     /// If `den` is zero (use [`RatFunc::checked_div`] for a fallible division).
     pub fn new(num: Poly, den: Poly) -> Self {
+        match Self::new_within(num, den, Budget::UNBOUNDED) {
+            Ok(r) => r,
+            Err(e) => unreachable!("an unbounded normal form refused: {e:?}"),
+        }
+    }
+
+    /// [`RatFunc::new`] within a budget: refuses, before forming it, a rationalization step
+    /// that would pass `budget.products` term products in all or leave more than
+    /// `budget.terms` terms (numerator and denominator together).
+    ///
+    /// # Panics
+    /// If `den` is zero.
+    pub fn new_within(num: Poly, den: Poly, budget: Budget) -> Result<Self, TooLarge> {
         assert!(!den.is_zero(), "rational function with zero denominator");
         if num.is_zero() {
-            return Self::zero();
+            return Ok(Self::zero());
         }
         if let Some(c) = den.as_constant() {
-            return RatFunc {
+            return Ok(RatFunc {
                 num: num.scale(&c.recip()),
                 den: Poly::one(),
-            };
+            });
         }
         let (mut num, mut den) = (num, den);
         // Rationalize: multiply by conjugates until the denominator has no algebraic atom.
+        let mut spent = 0usize;
         while let Some(conj) = den.rationalizing_conjugate() {
+            let products = (num.len().saturating_add(den.len())).saturating_mul(conj.len());
+            spent = spent.saturating_add(products);
+            if spent > budget.products {
+                return Err(TooLarge::Products(spent));
+            }
             num = &num * &conj;
             den = &den * &conj;
             assert!(
                 !den.is_zero(),
                 "conjugate of a nonzero denominator vanished"
             );
+            let terms = num.len().saturating_add(den.len());
+            if terms > budget.terms {
+                return Err(TooLarge::Terms(terms));
+            }
         }
         if num.is_zero() {
-            return Self::zero();
+            return Ok(Self::zero());
         }
         // Move monomial factors in invertible variables to the numerator.
         let mc = den.nonzero_monomial_content();
@@ -147,7 +202,7 @@ impl RatFunc {
         }
         // Cancel the gcd, which may be any factor of the denominator.
         let candidate = den.clone();
-        RatFunc::from_parts_dividing(num, den, Some(&candidate))
+        Ok(RatFunc::from_parts_dividing(num, den, Some(&candidate)))
     }
 
     /// `num / den` where every common factor of `num` and `den` divides `candidate`, and `den`
@@ -194,6 +249,14 @@ impl RatFunc {
             return None;
         }
         Some(self * &o.recip_unchecked())
+    }
+
+    /// `1 / self` within a budget (see [`RatFunc::new_within`]); `Err(TooLarge::Zero)` for zero.
+    pub fn recip_within(&self, budget: Budget) -> Result<RatFunc, TooLarge> {
+        if self.is_zero() {
+            return Err(TooLarge::Zero);
+        }
+        RatFunc::new_within(self.den.clone(), self.num.clone(), budget)
     }
 
     fn recip_unchecked(&self) -> RatFunc {

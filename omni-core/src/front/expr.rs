@@ -23,7 +23,7 @@ use crate::algebra::limits::{
 };
 use crate::algebra::poly::Q;
 use crate::algebra::radical::sqrt_rational;
-use crate::algebra::ratfunc::RatFunc;
+use crate::algebra::ratfunc::{Budget, RatFunc, TooLarge};
 use crate::algebra::var::{Role, SymbolKind, Symbols, Var};
 use num_bigint::BigInt;
 use proc_macro2::Span;
@@ -191,15 +191,12 @@ fn parse_product(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result
             if let Some(rule) = scope.quotient_rule {
                 rule(&acc, &d, scope.symbols).map_err(|m| syn::Error::new(start, m))?;
             }
-            // a/b costs what a·(1/b) costs: bound it the same way.
-            check_work(&acc, &d, 0, start, scope)?;
-            acc = acc.checked_div(&d).ok_or_else(|| {
-                syn::Error::new(
-                    span.join(slash.span).unwrap_or(span),
-                    format!("division by zero in {}", scope.what),
-                )
+            // a/d = a·(1/d): the reciprocal's rationalization and the product are bounded.
+            let zero = span.join(slash.span).unwrap_or(span);
+            let r = reciprocal(&d, start, scope, || {
+                syn::Error::new(zero, format!("division by zero in {}", scope.what))
             })?;
-            check_size(&acc, start, scope)?;
+            acc = checked_mul(&acc, &r, &mut 0, start, scope)?;
         } else {
             return Ok(acc);
         }
@@ -242,6 +239,8 @@ enum Bound {
     Bits,
     /// A product of so many by so many terms.
     Products(usize, usize),
+    /// Rationalizing a denominator with so many square roots and sines.
+    Rationalize(usize),
 }
 
 fn too_large(span: Span, scope: &Scope, bound: Bound) -> syn::Error {
@@ -250,6 +249,10 @@ fn too_large(span: Span, scope: &Scope, bound: Bound) -> syn::Error {
         Bound::Degree => format!("a degree above {MAX_DEGREE}"),
         Bound::Bits => format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
         Bound::Products(a, b) => format!("a product of {a} by {b} terms"),
+        Bound::Rationalize(k) => format!(
+            "rationalizing a denominator with {k} square roots and sines takes more than \
+             {MAX_PRODUCTS} term products"
+        ),
     };
     syn::Error::new(
         span,
@@ -273,6 +276,28 @@ fn check_size(r: &RatFunc, span: Span, scope: &Scope) -> syn::Result<()> {
         return Err(too_large(span, scope, Bound::Bits));
     }
     Ok(())
+}
+
+/// `1/d` within the limits: the normal form rationalizes d's numerator by conjugates, doubling
+/// it once per distinct square root and sine (2ᵏ − 1 conjugates for k of them), so the work is
+/// bounded by [`MAX_PRODUCTS`] and the result by [`MAX_TERMS`] before each step is formed.
+fn reciprocal(
+    d: &RatFunc,
+    span: Span,
+    scope: &Scope,
+    zero: impl FnOnce() -> syn::Error,
+) -> syn::Result<RatFunc> {
+    let budget = Budget {
+        products: MAX_PRODUCTS,
+        terms: MAX_TERMS,
+    };
+    d.recip_within(budget).map_err(|e| match e {
+        TooLarge::Zero => zero(),
+        TooLarge::Products(_) | TooLarge::Terms(_) => {
+            let atoms = d.numer().vars().into_iter().filter(|v| v.is_algebraic());
+            too_large(span, scope, Bound::Rationalize(atoms.count()))
+        }
+    })
 }
 
 /// Refuses a product whose operands would form more than [`MAX_PRODUCTS`] term products
@@ -320,7 +345,7 @@ fn checked_pow(base: &RatFunc, e: i32, span: Span, scope: &Scope) -> syn::Result
     let b = if e >= 0 {
         base.clone()
     } else {
-        base.recip().ok_or_else(|| {
+        reciprocal(base, span, scope, || {
             syn::Error::new(span, format!("negative power of zero in {}", scope.what))
         })?
     };

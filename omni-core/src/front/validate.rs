@@ -385,21 +385,51 @@ fn velocity_in_denominator() -> String {
     format!("{QUADRATIC}; a velocity appears in a denominator")
 }
 
-/// `kinetic_energy`, at each division a/d while it is parsed: when a is free of velocities and
-/// d has one in its numerator but none in its denominator, the normal form of a/d has a
-/// velocity in its denominator (the normal-form ring is an integral domain, so neither a
-/// common factor nor rationalizing by conjugates removes it), and [`kinetic_energy`] would
-/// refuse the result; refusing now spares the normal form, which can take seconds.
+/// The lowest and the highest total degree in the velocities over the terms of a nonzero
+/// polynomial (exponents may be negative), in i64 so that no sum of exponents can wrap.
+fn velocity_orders(p: &crate::algebra::Poly, symbols: &Symbols) -> Option<(i64, i64)> {
+    let degrees = p.terms().iter().map(|(m, _)| {
+        m.factors()
+            .iter()
+            .filter(|x| is_velocity(x.0, symbols))
+            .map(|x| i64::from(x.1))
+            .sum::<i64>()
+    });
+    degrees.fold(None, |acc, d| match acc {
+        None => Some((d, d)),
+        Some((lo, hi)) => Some((lo.min(d), hi.max(d))),
+    })
+}
+
+/// `kinetic_energy`, at each division a/d while it is parsed: refuses a quotient whose
+/// normal form must have a velocity in its denominator, before the normal form is formed (it
+/// can take a minute: the denominator is rationalized against its conjugates).
+///
+/// The coefficients (parameters, coordinates and their sin, cos and √ atoms) form an integral
+/// domain R, so over R[velocities] the lowest and the highest total degree in the velocities
+/// are valuations: ord(xy) = ord x + ord y and deg(xy) = deg x + deg y, and for a quotient
+/// ord(a/d) = ord a − ord d, deg(a/d) = deg a − deg d, whatever cancels. A quotient whose
+/// denominator is free of velocities is a polynomial in them, with 0 ≤ ord ≤ deg; so
+/// ord(a/d) < 0 or deg(a/d) < 0 means a velocity stays in the denominator, and
+/// [`kinetic_energy`] would refuse the result. (`dot(x)^3/dot(x)` passes: ord = deg = 2.)
 pub(crate) fn kinetic_energy_quotient(
     a: &RatFunc,
     d: &RatFunc,
     symbols: &Symbols,
 ) -> Result<(), String> {
-    let is_vel = |v: Var| is_velocity(v, symbols);
-    if !a.contains_where(is_vel)
-        && !d.denom().contains_where(is_vel)
-        && d.numer().contains_where(is_vel)
-    {
+    let orders = |p| velocity_orders(p, symbols);
+    let (Some(an), Some(ad), Some(dn), Some(dd)) = (
+        orders(a.numer()),
+        orders(a.denom()),
+        orders(d.numer()),
+        orders(d.denom()),
+    ) else {
+        // a = 0 or d = 0: nothing to cancel, or the division by zero is reported by the caller.
+        return Ok(());
+    };
+    let ord = an.0 - ad.0 - dn.0 + dd.0;
+    let deg = an.1 - ad.1 - dn.1 + dd.1;
+    if ord < 0 || deg < 0 {
         return Err(velocity_in_denominator());
     }
     Ok(())
