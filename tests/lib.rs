@@ -30,6 +30,7 @@ mod hostile;
 mod layouts;
 mod models;
 mod ode;
+mod oracle;
 mod section1;
 mod section2;
 mod section3;

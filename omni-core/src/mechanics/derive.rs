@@ -120,8 +120,21 @@ pub fn on_constraints(spec: &ModelSpec, e: &RatFunc, qdot: &[RatFunc]) -> RatFun
         .expect("substituting polynomials cannot divide by zero")
 }
 
+/// The forces on the pseudovelocities Q_α(q, ν) from a spec and q̇ = V(q)ν, in physical time.
+pub type PseudovelocityForces = fn(&ModelSpec, &[RatFunc]) -> Vec<RatFunc>;
+
 /// Derives the equations of motion by Tatarinov's method.
 pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
+    derive_with_forces(spec, generalized_forces)
+}
+
+/// [`derive`] with the generalized forces computed by `forces` instead of
+/// [`generalized_forces`]: the hook by which a test shows that the cross-check with the
+/// multiplier method ([`super::lagrange`]) sees a wrong force.
+pub fn derive_with_forces(
+    spec: &ModelSpec,
+    forces: PseudovelocityForces,
+) -> Result<Equations, DeriveError> {
     let (n, m) = (spec.n(), spec.m());
     let qdot: Vec<RatFunc> = (0..n).map(|i| spec.velocity_in_nu(i)).collect();
     let lag = &spec.kinetic_energy - &spec.potential_energy;
@@ -172,7 +185,7 @@ pub fn derive(spec: &ModelSpec) -> Result<Equations, DeriveError> {
         .map(|pa| poisson(spec, pa, &lstar))
         .collect();
 
-    let generalized_forces = generalized_forces(spec, &qdot);
+    let generalized_forces = forces(spec, &qdot);
     let rhs_raw: Vec<RatFunc> = (0..m)
         .map(|a| {
             let mut f = &generalized_forces[a] - &lagrangian_brackets[a];
