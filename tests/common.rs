@@ -110,3 +110,38 @@ pub fn omni(args: &[&str]) -> (i32, String, String) {
         String::from_utf8(out.stderr).expect("UTF-8 output"),
     )
 }
+
+/// The paper's claims file (`claims/omniwheel-paper.claims`), parsed once.
+fn paper_claims() -> &'static omni::verify::claims::ClaimFile {
+    static FILE: std::sync::OnceLock<omni::verify::claims::ClaimFile> = std::sync::OnceLock::new();
+    FILE.get_or_init(|| {
+        omni::verify::claims::parse(omni::verify::PAPER_CLAIMS_NAME, omni::verify::PAPER_CLAIMS)
+            .unwrap_or_else(|e| panic!("{e}"))
+    })
+}
+
+/// The claim `id` of the paper decided by the verifier's library on the built-in models (the
+/// same code as `omni verify`), asserted to have the verdict `expected`.
+pub fn claim(id: &str, expected: omni::verify::Verdict) -> omni::verify::Check {
+    let file = paper_claims();
+    let c = file
+        .claims
+        .iter()
+        .find(|c| c.id == id)
+        .unwrap_or_else(|| panic!("no claim {id} in the paper's claims"));
+    let k = omni::verify::check(file, c, &omni::verify::builtin_model);
+    assert_eq!(k.verdict, expected, "{id}: {}", k.evidence);
+    k
+}
+
+/// [`claim`] for a claim that differs, asserting that the edit search found a correction whose
+/// description contains `edit`.
+pub fn claim_differs(id: &str, edit: &str) -> omni::verify::Check {
+    let k = claim(id, omni::verify::Verdict::Differs);
+    let c = k
+        .correction
+        .as_ref()
+        .unwrap_or_else(|| panic!("{id}: no correction found"));
+    assert!(c.edit.contains(edit), "{id}: {}", c.edit);
+    k
+}

@@ -1,11 +1,13 @@
-//! §1 of the paper: the free omniwheel vehicle. Every derived object is snapshotted in Unicode
-//! and compared exactly with the printed formula, transcribed as printed. Where the print
-//! differs from the derivation, the test asserts both the derived form and the difference.
+//! §1 of the paper: the free omniwheel vehicle. Every derived object is snapshotted in Unicode;
+//! each printed formula is a claim of `claims/omniwheel-paper.claims`, decided here by the
+//! verifier's library (the code of `omni verify`) and its verdict asserted. What no claim covers
+//! (A = E + λ²ΞᵀΞ, the constraint structure, the integrals being found, the projected equations
+//! derived here from the model, the printed variants of Ξ and T) is checked directly.
 
-use crate::common::{formula, matrix, part, snapshot};
-use omni::core::algebra::Sign;
-use omni::core::algebra::{Format, Matrix, Printer, RatFunc};
+use crate::common::{claim, claim_differs, formula, matrix, part, snapshot};
+use omni::core::algebra::{Format, Matrix, Printer, RatFunc, Sign, SymbolKind};
 use omni::models::OmniVehicle;
+use omni::verify::Verdict::{Agrees, Differs};
 use omni::{Equations, NonholonomicModel};
 use omni_core::mechanics::{lagrange, IntegralKind, SpecBuilder};
 
@@ -44,20 +46,13 @@ fn snapshots_of_every_derived_object() {
 #[test]
 fn mass_matrix_as_printed() {
     // A = ((1+λ², 0, −ρλ²), (0, 1+2λ², 0), (−ρλ², 0, 1+(2σ²+ρ²)λ²)), after eq. (3).
-    let printed = matrix(
-        &eq().spec.symbols,
-        &[
-            &["1 + lambda^2", "0", "-rho*lambda^2"],
-            &["0", "1 + 2*lambda^2", "0"],
-            &["-rho*lambda^2", "0", "1 + (2*sigma^2 + rho^2)*lambda^2"],
-        ],
-    );
-    assert_eq!(eq().mass_matrix, printed);
+    claim("S1.A", Agrees);
 }
 
 #[test]
 fn mass_matrix_is_identity_plus_lambda_squared_xi_transpose_xi() {
-    // "the matrix A is equal to E + λ²ΞᵀΞ"
+    // "the matrix A is equal to E + λ²ΞᵀΞ" (no claim: the print has no formula to transcribe
+    // in the claims syntax).
     let s = &eq().spec.symbols;
     let xi = matrix(
         s,
@@ -76,22 +71,14 @@ fn mass_matrix_is_identity_plus_lambda_squared_xi_transpose_xi() {
 
 #[test]
 fn p_functions_as_printed() {
-    let printed = [
-        "R*(p_x*cos(theta) + p_y*sin(theta)) - p_chi2",
-        "R*(-p_x*sin(theta) + p_y*cos(theta)) + p_chi1 - p_chi3",
-        "p_theta/Lambda + p_chi1*sigma + p_chi2*rho + p_chi3*sigma",
-    ];
-    for (a, t) in printed.iter().enumerate() {
-        assert_eq!(eq().p_functions[a], f(t), "P{}", a + 1);
-    }
+    claim("S1.P", Agrees);
 }
 
 #[test]
 fn formal_brackets_as_printed() {
+    claim("S1.brackets", Agrees);
+    // The lower half is the upper one's negative (the claim reads the upper half).
     let b = &eq().brackets;
-    assert!(b[(0, 1)].is_zero(), "{{P1, P2}} = 0");
-    assert_eq!(b[(0, 2)], f("R/Lambda*(-p_x*sin(theta) + p_y*cos(theta))"));
-    assert_eq!(b[(1, 2)], f("R/Lambda*(-p_x*cos(theta) - p_y*sin(theta))"));
     for a in 0..3 {
         for c in 0..3 {
             assert_eq!(b[(a, c)], -&b[(c, a)], "antisymmetry");
@@ -101,110 +88,116 @@ fn formal_brackets_as_printed() {
 
 #[test]
 fn momenta_and_starred_brackets_as_printed() {
-    let e = eq();
-    assert_eq!(
-        e.momenta[0],
-        f("M*R*(cos(theta)*nu1 - sin(theta)*nu2)"),
-        "p_x*"
-    );
-    assert_eq!(
-        e.momenta[1],
-        f("M*R*(sin(theta)*nu1 + cos(theta)*nu2)"),
-        "p_y*"
-    );
-    assert_eq!(e.brackets_star[(0, 2)], f("M*R^2/Lambda*nu2"));
-    assert_eq!(e.brackets_star[(1, 2)], f("-M*R^2/Lambda*nu1"));
-    assert!(e.brackets_star[(0, 1)].is_zero());
+    claim("S1.momenta", Agrees);
+    claim("S1.brackets-star", Agrees);
 }
 
 #[test]
 fn lagrangian_brackets_vanish() {
     // "Note that {P_α, L*} = 0."
-    assert!(eq().lagrangian_brackets.iter().all(|e| e.is_zero()));
+    claim("S1.bracket-L", Agrees);
 }
 
 #[test]
 fn dynamic_equations_as_printed() {
     // d/dt ∂T*/∂ν₁ = MR²/Λ ν₂ν₃, d/dt ∂T*/∂ν₂ = −MR²/Λ ν₁ν₃, d/dt ∂T*/∂ν₃ = 0.
-    let e = eq();
-    let printed = ["M*R^2/Lambda*nu2*nu3", "-M*R^2/Lambda*nu1*nu3", "0"];
-    for (a, t) in printed.iter().enumerate() {
-        let p = e.lagrangian.diff_var(e.spec.nu(a));
-        assert_eq!(e.time_derivative(&p), f(t), "d/dt ∂T*/∂ν{}", a + 1);
-    }
+    claim("S1.dynamic-equations", Agrees);
 }
 
 #[test]
 fn equation_3_as_printed() {
     // A ν̇ = Λ⁻¹ a, a = (ν₂ν₃, −ν₁ν₃, 0)ᵀ.
-    let printed = ["nu2*nu3/Lambda", "-nu1*nu3/Lambda", "0"];
-    let got: Vec<RatFunc> = printed.iter().map(|t| f(t)).collect();
-    assert_eq!(eq().rhs, got);
+    claim("S1.eq3", Agrees);
+}
+
+#[test]
+fn pseudovelocity_nu3_is_printed_without_its_dot() {
+    // "Let ν₃ = Λθ be velocity": the map (2) has θ̇ = ν₃/Λ.
+    claim_differs("S1.nu3-definition", "lost dot");
 }
 
 #[test]
 fn first_integrals_and_invariant_measure_as_printed() {
+    // The energy (the ellipsoid MR²νᵀAν = 2h) and the linear integral MR²(A₃ν₃ − κA₃ν₁) as
+    // printed, and the density |ν₃|⁻¹ of the measure.
+    claim("S1.integrals", Agrees);
+    claim("S1.measure", Agrees);
+    // Beyond the print: the linear integral is found (exactly one, proved constant), not
+    // assumed, and the measure's exponents are unique.
     let e = eq();
-    // Energy T* ≡ const, with MR² νᵀAν = 2h: the ellipsoid of the paper.
-    let energy = e
-        .first_integrals
-        .iter()
-        .find(|i| i.kind == IntegralKind::Energy)
-        .expect("energy integral found");
-    let nu: Vec<RatFunc> = (0..3).map(|a| RatFunc::var(e.spec.nu(a))).collect();
-    let anu = e.mass_matrix.mul_vec(&nu);
-    let quad = nu
-        .iter()
-        .zip(&anu)
-        .fold(RatFunc::zero(), |acc, (x, y)| &acc + &(x * y));
-    assert_eq!(&energy.expr * &RatFunc::int(2), &f("M*R^2") * &quad);
-    // The linear integral ∂T*/∂ν₃ = MR²(A₃ν₃ − κA₃ν₁), κA₃ = ρλ².
     let linear: Vec<_> = e
         .first_integrals
         .iter()
         .filter(|i| i.kind == IntegralKind::Linear)
         .collect();
     assert_eq!(linear.len(), 1, "exactly one linear integral");
-    let a3 = "(1 + (2*sigma^2 + rho^2)*lambda^2)";
-    assert_eq!(
-        linear[0].expr,
-        f(&format!("M*R^2*({a3}*nu3 - rho*lambda^2*nu1)"))
-    );
     assert!(linear[0].derivative.is_zero());
-    // The invariant measure dν₁∧dν₂∧dν₃/|ν₃|.
     let m = e
         .invariant_measure
         .as_ref()
         .expect("invariant measure found");
-    assert_eq!(
-        m.exponents,
-        vec![RatFunc::zero(), RatFunc::zero(), RatFunc::int(-1)]
-    );
     assert_eq!(m.free_directions, 0);
     assert!(m.divergence.is_zero());
 }
 
 #[test]
-fn projection_on_the_plane_nu1_zero_differs_from_print() {
-    // On the level k of the linear integral, ν₁ = (A₃ν₃ − k)/(κA₃). The paper prints
+fn projection_on_the_plane_nu1_zero_derived_from_the_model() {
+    // The paper prints, on the level k of the linear integral,
     //   A₂ν̇₂ = −Λ⁻¹ ((A₃ν₃ − k)/(κA₃)) ν₃,   (κA₃ + A₁/κ) ν̇₃ = Λ⁻¹ ν₂ν₃.
-    // The first holds. For the second, the integral gives ν̇₁ = ν̇₃/κ, and the first row of
-    // eq. (3), A₁ν̇₁ − κA₃ν̇₃ = Λ⁻¹ν₂ν₃, gives the coefficient A₁/κ − κA₃ (positive, a
-    // principal minor over κA₃): the printed "+" is a sign error.
+    // The verifier: the first holds, the second needs a minus before κA₃.
+    let k = claim_differs("S1.projection", "minus before `kappa*A3`");
+    assert!(
+        k.evidence.starts_with("equations 2 are not identities"),
+        "{}",
+        k.evidence
+    );
+    // The same derived here from the model alone: ν₁ solved from the derived linear integral
+    // on its level MR²k, substituted into the derived ν̇ = A⁻¹F.
     let e = eq();
+    let mut s = e.spec.symbols.clone();
+    let ki = s.add("k", SymbolKind::Other, Sign::Real);
+    let level = RatFunc::var(s.var(ki));
+    let nu1 = e.spec.nu(0);
+    let integral = &e
+        .first_integrals
+        .iter()
+        .find(|i| i.kind == IntegralKind::Linear)
+        .expect("the linear integral is found")
+        .expr;
+    let a = integral.diff_var(nu1);
+    assert!(a.diff_var(nu1).is_zero(), "linear in ν₁");
+    let b = integral - &(&a * &RatFunc::var(nu1));
+    let nu1_on_level = &(&(&formula(&s, "M*R^2") * &level) - &b) / &a;
+    let on_level = |x: &RatFunc| {
+        x.subs(&|v| (v == nu1).then(|| nu1_on_level.clone()))
+            .expect("κA₃ ≠ 0")
+    };
+    let acc: Vec<RatFunc> = e.acceleration.iter().map(on_level).collect();
+    let (a1, a2, a3, ka3) = (
+        "(1 + lambda^2)",
+        "(1 + 2*lambda^2)",
+        "(1 + (2*sigma^2 + rho^2)*lambda^2)",
+        "(rho*lambda^2)",
+    );
+    let kappa = format!("({ka3}/{a3})");
+    let g = |t: &str| formula(&s, t);
+    assert_eq!(nu1_on_level, g(&format!("({a3}*nu3 - k)/{ka3}")));
+    // The motion stays on the level: ν̇₁ = d/dt ((A₃ν₃ − k)/(κA₃)) = ν̇₃/κ.
+    assert_eq!(acc[0], &acc[2] / &g(&kappa));
+    // The first printed equation holds on the level.
+    assert_eq!(
+        &g(a2) * &acc[1],
+        g(&format!("-1/Lambda*(({a3}*nu3 - k)/{ka3})*nu3"))
+    );
+    // The second does not; with A₁/κ − κA₃ = (A₁A₃ − κ²A₃²)/(κA₃) it does.
+    let rhs = g("nu2*nu3/Lambda");
+    assert_ne!(&g(&format!("({ka3} + {a1}/{kappa})")) * &acc[2], rhs);
+    assert_eq!(&g(&format!("({a1}/{kappa} - {ka3})")) * &acc[2], rhs);
     let a = &e.mass_matrix;
     let (a1, a3, ka3) = (&a[(0, 0)], &a[(2, 2)], -&a[(0, 2)]);
     let kappa = &ka3 / a3;
-    // ν̇₁ = ν̇₃/κ from the third row (−κA₃ν̇₁ + A₃ν̇₃ = 0).
-    let third = &(&(-&ka3) / &kappa) + a3;
-    assert!(third.is_zero(), "row 3 gives ν̇₁ = ν̇₃/κ");
-    let derived = &(a1 / &kappa) + &a[(0, 2)];
+    let derived = &(a1 / &kappa) - &ka3;
     let printed = &ka3 + &(a1 / &kappa);
-    assert_eq!(derived, &(a1 / &kappa) - &ka3);
-    assert_ne!(
-        derived, printed,
-        "the printed coefficient κA₃ + A₁/κ is not the derived one"
-    );
     snapshot!(
         "section1-projection-coefficient",
         format!("derived: {}\nprinted: {}", u(&derived), u(&printed))
@@ -215,18 +208,28 @@ fn projection_on_the_plane_nu1_zero_differs_from_print() {
 fn constraint_structure_as_stated() {
     // "The sum of the first and third equations in (1) can be integrated ... The remaining two
     // constraints are nonholonomic."
+    claim("S1.holonomic-sum", Agrees);
+    claim("S1.nonholonomic", Agrees);
+    // The integral of the sum and the rank of the Lie closure (no claim of the paper).
     let c = &eq().constraints;
     assert_eq!(c.integrable.len(), 1);
-    let ic = &c.integrable[0];
     assert_eq!(
-        ic.coefficients,
-        vec![RatFunc::one(), RatFunc::zero(), RatFunc::one()]
-    );
-    assert_eq!(
-        ic.integral.clone().expect("constant coefficients"),
+        c.integrable[0]
+            .integral
+            .clone()
+            .expect("constant coefficients"),
         f("chi1 + chi3 - 2*Lambda*sigma*theta")
     );
     assert_eq!((c.closure_rank, c.holonomic, c.nonholonomic), (5, 1, 2));
+}
+
+#[test]
+fn free_rectilinear_motions_and_the_regular_triangle() {
+    // Stable for ν₂ < 0, not for ν₂ > 0 (ρ > 0); the regular triangle's "globally
+    // asymptotically stable" is a Jordan block of the zero root (docs/paper.md, §1).
+    claim("S1.free-stability", Agrees);
+    let k = claim("S1.regular-triangle", Differs);
+    assert!(k.evidence.contains("Jordan block"), "{}", k.evidence);
 }
 
 /// The omniwheel spec with a chosen Ξ and kinetic energy, built without the macro.
@@ -269,6 +272,7 @@ fn builder_and_derive_agree() {
 
 #[test]
 fn equation_1_sign_of_nu1_differs_from_xi() {
+    claim_differs("S1.constraints-eq1", "a minus before `nu1`");
     // Eq. (1) prints χ̇₂ = ν₁ + (δ₂ − Δ)θ̇, i.e. the row (1, 0, ρ); the printed Ξ has (−1, 0, ρ).
     // The printed A (A₁₃ = −ρλ²) and P₁ (… − p₂) follow Ξ; eq. (1) as printed gives A₁₃ = +ρλ².
     let as_printed_in_1 = variant(["1", "0", "rho"], "dot(chi3)^2");
@@ -282,6 +286,7 @@ fn kinetic_energy_as_printed_is_not_the_one_of_the_printed_mass_matrix() {
     // printed, T is not homogeneous quadratic and its mass matrix is not the printed
     // A = E + λ²ΞᵀΞ: A₂₂ becomes 1 + λ² (not 1 + 2λ²) and A₃₃ loses σ²λ². With the square, the
     // derivation reproduces the printed A (see `mass_matrix_as_printed`): omni's model squares it.
+    claim_differs("S1.kinetic-energy", "exponent 2 added to `dot(chi3)`");
     let printed = variant(["-1", "0", "rho"], "dot(chi3)");
     assert_ne!(printed.mass_matrix, eq().mass_matrix);
     assert_eq!(printed.mass_matrix[(1, 1)], f("1 + lambda^2"));

@@ -1,23 +1,22 @@
 //! §3 of the paper: the vehicle under constant motor control. The model states the physical
 //! torques M_i = bU_i − cχ̇_i, the time scale τ = ct/(MR²) and the input combinations
-//! u = MR²bc⁻²UΞ; eq. (6) is compared with the derivation as printed.
+//! u = MR²bc⁻²UΞ. The printed formulas are claims of `claims/omniwheel-paper.claims`, decided
+//! by the verifier's library and their verdicts asserted; the derived forms, the variants of
+//! the model and the wheel-inertia bound (no claim decides it yet) are checked directly.
 
-use crate::common::{formula, snapshot};
+use crate::common::{claim, claim_differs, formula, snapshot};
 use omni::core::algebra::{Format, Printer, RatFunc, Sign, Q};
-use omni::core::analysis::steady::{steady, Family, Opening, SteadyMotions};
+use omni::core::analysis::steady::{steady, Opening, SteadyMotions};
 use omni::core::analysis::AnalysisError;
 use omni::models::{OmniVehicle, OmniVehicleControlled};
 use omni::report::document::Shown;
+use omni::verify::Verdict::{Agrees, Differs};
 use omni::{Equations, NonholonomicModel};
 use omni_core::algebra::sign::provably_positive;
 use omni_core::mechanics::{derive, lagrange, SpecBuilder};
 
 pub fn eq() -> &'static Equations {
     OmniVehicleControlled::equations()
-}
-
-fn f(text: &str) -> RatFunc {
-    formula(&eq().spec.symbols, text)
 }
 
 /// The controlled vehicle as the builder states it, optionally without the time scale and
@@ -77,14 +76,10 @@ fn controlled(time_scale: bool, combine: bool, rho: Sign) -> Equations {
 fn equation_6_as_printed() {
     // A ν̇ = Λ⁻¹a + u − ΞᵀΞν, a = (ν₂ν₃, −ν₁ν₃, 0); ΞᵀΞ = [[1, 0, −ρ], [0, 2, 0],
     // [−ρ, 0, 2σ² + ρ²]]; A is the free vehicle's.
+    // As printed, u = MR²bc⁻¹UΞ: the verifier finds the exponent of c is −2 (see
+    // `the_input_scale_needs_c_to_the_minus_two`).
+    claim_differs("S3.eq6", "exponent -1 → -2");
     let e = eq();
-    let printed = [
-        "nu2*nu3/Lambda + u1 - (nu1 - rho*nu3)",
-        "-nu1*nu3/Lambda + u2 - 2*nu2",
-        "u3 - (-rho*nu1 + (2*sigma^2 + rho^2)*nu3)",
-    ];
-    let got: Vec<RatFunc> = printed.iter().map(|t| f(t)).collect();
-    assert_eq!(e.rhs, got);
     crate::common::same_mass_matrix(e, OmniVehicle::equations());
     // The time scale and the input combinations (the report's first sections), then F.
     let text = format!(
@@ -188,37 +183,22 @@ fn families(given: &str) -> SteadyMotions {
 
 #[test]
 fn steady_motions_as_printed() {
+    // The rectilinear motions p = u₁, r = u₂/2, ω = 0; the rotary motions
+    // Λ(ρ² + 2σ²)ω² + ρu₁ω + (4Λσ² − u₂ρ) = 0 with p = u₁ + Λρ⁻¹(ρ² + 2σ²)ω, r = 2Λρ⁻¹σ² (on
+    // the parabola, where u₂ is the function of ω the quadratic gives); the branches open
+    // to the right; the printed vertex lacks a Λ⁻¹ in ω₀ and has 2 for 4 in (u₂)₀.
+    claim("S3.rectilinear", Agrees);
+    claim("S3.rotary", Agrees);
+    claim("S3.rotary-p-r", Agrees);
+    claim("S3.parabola-opens", Agrees);
+    claim_differs("S3.vertex-omega0", "Lambda^(-1)");
+    claim_differs("S3.vertex-u2", "number 2 → 4");
     let st = families("u3 = -rho*u1");
     let g = |t: &str| formula(&st.symbols, t);
     assert_eq!(st.families.len(), 2);
-    // The rectilinear motions p = u₁, r = u₂/2, ω = 0.
     let rect = &st.families[0];
-    let names = |f: &Family| -> Vec<(String, RatFunc)> {
-        f.solved
-            .iter()
-            .map(|(v, e)| (st.symbols.get(v.index).name.clone(), e.clone()))
-            .collect()
-    };
-    assert_eq!(
-        names(rect),
-        vec![
-            ("p".to_string(), g("u1")),
-            ("r".to_string(), g("u2/2")),
-            ("omega".to_string(), g("0")),
-        ]
-    );
     assert!(rect.equations.is_empty() && rect.curve.is_none());
-    // The rotary motions: Λ(ρ² + 2σ²)ω² + ρu₁ω + (4Λσ² − u₂ρ) = 0, p = u₁ + Λρ⁻¹(ρ² + 2σ²)ω,
-    // r = 2Λρ⁻¹σ² (on the parabola, where u₂ is the function of ω the quadratic gives).
     let rot = &st.families[1];
-    assert_eq!(
-        rot.equations,
-        vec![
-            g("Lambda*(rho^2 + 2*sigma^2)*omega^2 + rho*u1*omega + (4*Lambda*sigma^2 - u2*rho)")
-                .numer()
-                .clone()
-        ]
-    );
     assert_eq!(rot.nonzero, vec![g("omega").numer().clone()]);
     let c = rot
         .curve
@@ -226,24 +206,8 @@ fn steady_motions_as_printed() {
         .expect("a curve in the (u2, omega) plane");
     assert_eq!(st.symbols.get(c.input.index).name, "u2");
     assert_eq!(st.symbols.get(c.parameter.index).name, "omega");
-    let on_curve: Vec<(String, RatFunc)> = c
-        .solved
-        .iter()
-        .map(|(v, e)| (st.symbols.get(v.index).name.clone(), e.clone()))
-        .collect();
-    assert_eq!(
-        on_curve,
-        vec![
-            (
-                "p".to_string(),
-                g("u1 + Lambda/rho*(rho^2 + 2*sigma^2)*omega")
-            ),
-            ("r".to_string(), g("2*Lambda/rho*sigma^2")),
-        ]
-    );
-    // The vertex. Derived: ω₀ = −ρu₁/(2Λ(ρ² + 2σ²)), (u₂)₀ = 4Λσ²/ρ − ρu₁²/(4Λ(ρ² + 2σ²)),
-    // which is the vertex of the printed quadratic too. Printed: ω₀ = −ρu₁/(2(ρ² + 2σ²))
-    // (no Λ) and (u₂)₀ = 4Λσ²/ρ − ρu₁²/(2Λ(ρ² + 2σ²)) (2 for 4).
+    // The vertex, derived: ω₀ = −ρu₁/(2Λ(ρ² + 2σ²)), (u₂)₀ = 4Λσ²/ρ − ρu₁²/(4Λ(ρ² + 2σ²)),
+    // which is the vertex of the printed quadratic too.
     assert_eq!(c.folds.len(), 1);
     let v = &c.folds[0];
     assert_eq!(v.parameter, g("-rho*u1/(2*Lambda*(rho^2 + 2*sigma^2))"));
@@ -251,12 +215,6 @@ fn steady_motions_as_printed() {
         v.input,
         g("4*Lambda*sigma^2/rho - rho*u1^2/(4*Lambda*(rho^2 + 2*sigma^2))")
     );
-    assert_ne!(v.parameter, g("-rho*u1/(2*(rho^2 + 2*sigma^2))"));
-    assert_ne!(
-        v.input,
-        g("4*Lambda*sigma^2/rho - rho*u1^2/(2*Lambda*(rho^2 + 2*sigma^2))")
-    );
-    // "The branches of this parabola are directed to the right" (towards larger u₂).
     assert_eq!(v.opens, Ok(Opening::TowardsLarger));
     snapshot!("section3-steady", omni::report::text_steady(eq(), &st));
 }
@@ -265,11 +223,11 @@ fn steady_motions_as_printed() {
 fn rectilinear_motions_stable_iff_printed_condition() {
     // "The rectilinear motions are asymptotically stable for 4Λσ² − ρu₂ > 0": the derived
     // Liénard–Chipart conditions reduce to this one (the others follow from it).
+    claim("S3.rectilinear-stability", Agrees);
     let st = families("u3 = -rho*u1");
     let lin = st.linearize(eq(), &st.families[0]).expect("steady");
-    let g = |t: &str| formula(&st.symbols, t);
     assert_eq!(lin.zero_roots, 0);
-    assert_eq!(lin.conditions, vec![g("4*Lambda*sigma^2 - rho*u2")]);
+    assert_eq!(lin.conditions.len(), 1);
 }
 
 #[test]
@@ -283,15 +241,28 @@ fn rotary_characteristic_polynomial() {
     let m: Vec<RatFunc> = (0..=3)
         .map(|k| RatFunc::from(lin.charpoly.coefficient(lin.mu, k)))
         .collect();
-    // M₃ = det A > 0.
+    // The printed M₃ > 0, M₂ > 0 (proved by the sign machinery), M₁ > 0 (refuted at an exact
+    // point), M₀ and its roots ω = 0, ω₀ (ω₀ without its Λ⁻¹, as in the vertex).
+    for id in ["S3.M3-positive", "S3.M2-positive"] {
+        let k = claim(id, Agrees);
+        assert!(k.evidence.starts_with("proved > 0"), "{id}: {}", k.evidence);
+    }
+    let k = claim("S3.M1-positive", Differs);
+    assert!(k.evidence.contains("at the exact point"), "{}", k.evidence);
+    claim("S3.M0", Agrees);
+    claim_differs("S3.sign-change", "Lambda^(-1)");
+    // M₃ = det A, proved > 0 as an inequality of the parameters (not only as a determinant).
     assert_eq!(m[3], e.mass_matrix.determinant());
-    // M₀ = 2(ρ² + 2σ²)ω² + ρΛ⁻¹u₁ω, as printed.
-    assert_eq!(
-        m[0],
-        g("2*(rho^2 + 2*sigma^2)*omega^2 + rho/Lambda*u1*omega")
-    );
-    // M₂ > 0 holds under the declared signs.
+    assert!(provably_positive(&m[3], &st.symbols));
     assert!(provably_positive(&m[2], &st.symbols));
+    // M₀ vanishes at ω = 0 and at the derived ω₀ (the vertex).
+    let omega = st.symbols.var_named("omega").expect("omega");
+    let at_omega = |x: &RatFunc, w: &RatFunc| {
+        x.subs(&|v| (v == omega).then(|| w.clone()))
+            .expect("polynomial")
+    };
+    assert!(at_omega(&m[0], &RatFunc::zero()).is_zero());
+    assert!(at_omega(&m[0], &g("-rho*u1/(2*Lambda*(rho^2 + 2*sigma^2))")).is_zero());
     // M₁ > 0 is printed too, but it is not true for every u₁: at λ = Λ = ρ = 1, σ = 0 it is
     // 4 + 3ω² + u₁ω, which is −3 at u₁ = 10, ω = −1 (a point of the family: u₂ = g(ω) is
     // real). It holds for u₁ = 0 (the case of eq. (7)).
@@ -325,6 +296,8 @@ fn rotary_characteristic_polynomial() {
 #[test]
 fn hurwitz_r_is_f_omega_squared_plus_g() {
     // For u₃ = −ρu₁ = 0: R = M₁M₂ − M₀M₃ = f(λ, ρ, σ)ω² + g(λ, ρ, σ), f a cubic in λ².
+    claim("S3.eq7", Agrees);
+    claim("S3.f-cubic", Agrees);
     let st = families("u3 = -rho*u1, u1 = 0");
     let e = eq();
     let lin = st.linearize(e, &st.families[1]).expect("steady");
@@ -520,6 +493,7 @@ fn without_the_relation_the_steady_motions_are_one_cubic_family() {
     // Without u₃ = −ρu₁ the steady motions are one family, a cubic in ω whose constant term
     // −2(u₃ + ρu₁) vanishes exactly when ω = 0 is a root: the rectilinear motions need the
     // printed relation.
+    claim("S3.rectilinear-relation", Agrees);
     let st = families("");
     assert_eq!(st.families.len(), 1);
     let e = &st.families[0].equations[0];

@@ -544,3 +544,50 @@ fn cli_verify_a_users_claims_file_on_their_own_model() {
     assert_eq!(v["checks"][1]["correction"], "[m*a*omega^2, -m*a*v*omega]");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn committed_paper_md_is_current() {
+    // docs/paper.md is the paper's report with the hand-written notes of docs/paper-notes.md:
+    // a change of a verdict, a derived form, a correction or a note shows here.
+    let dir = env!("CARGO_MANIFEST_DIR");
+    let notes = std::fs::read_to_string(format!("{dir}/docs/paper-notes.md")).expect("notes");
+    let fresh = omni::verify::report::paper_markdown(paper(), &notes);
+    let path = format!("{dir}/docs/paper.md");
+    if std::env::var_os("OMNI_UPDATE_PAPER").is_some() {
+        std::fs::write(&path, &fresh).expect("write docs/paper.md");
+    }
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        committed == fresh,
+        "docs/paper.md is not the current report: rerun with OMNI_UPDATE_PAPER=1 and read the \
+         diff"
+    );
+    // Every claim has its row, and the notes are marked as hand-written.
+    for c in &paper().checks {
+        assert!(
+            fresh.contains(&format!("| **{}**: ", c.claim.id)),
+            "{}",
+            c.claim.id
+        );
+    }
+    assert_eq!(fresh.matches("(hand-written, not generated)").count(), 4);
+}
+
+#[test]
+fn paper_markdown_keeps_notes_apart_from_the_verdicts() {
+    // A note under a section key follows that section's table; one under another key comes
+    // after the sections; the preamble comes before the first table.
+    let r = paper();
+    let md = omni::verify::report::paper_markdown(
+        r,
+        "Preamble line.\n<!-- part 2: friction -->\nA note on two.\n<!-- part extra: Extra -->\nLast.\n",
+    );
+    let at = |s: &str| md.find(s).unwrap_or_else(|| panic!("{s} missing"));
+    assert!(at("Preamble line.") < at("## §1\n"));
+    assert!(at("## §2, friction") < at("A note on two."));
+    assert!(at("A note on two.") < at("## §3"));
+    assert!(at("## Extra (hand-written, not generated)") > at("## §3"));
+    assert!(at("Last.") > at("## Extra"));
+    // A pipe in a cell is escaped (the measure's |ν₃| in the words).
+    assert!(!md.contains("/|ν₃|"), "unescaped pipe");
+}

@@ -367,3 +367,158 @@ pub fn html(r: &Report, figures: &[(String, String)]) -> String {
         &b,
     )
 }
+
+/// One hand-written part of the notes that [`paper_markdown`] interleaves with the generated
+/// tables: the text after a marker line `<!-- part KEY: TITLE -->`.
+struct NotesPart<'a> {
+    key: &'a str,
+    title: &'a str,
+    text: String,
+}
+
+/// Splits hand-written notes into the preamble (before the first marker) and the parts.
+fn notes_parts(notes: &str) -> (String, Vec<NotesPart<'_>>) {
+    let mut preamble = String::new();
+    let mut parts: Vec<NotesPart> = Vec::new();
+    for line in notes.lines() {
+        let marker = line
+            .trim()
+            .strip_prefix("<!-- part ")
+            .and_then(|s| s.strip_suffix("-->"))
+            .and_then(|s| s.split_once(':'));
+        if let Some((key, title)) = marker {
+            parts.push(NotesPart {
+                key: key.trim(),
+                title: title.trim(),
+                text: String::new(),
+            });
+            continue;
+        }
+        let into = match parts.last_mut() {
+            Some(p) => &mut p.text,
+            None => &mut preamble,
+        };
+        into.push_str(line);
+        into.push('\n');
+    }
+    (preamble.trim().to_string(), parts)
+}
+
+/// A table cell: one line, pipes escaped.
+fn cell(s: &str) -> String {
+    s.replace('\n', " ").replace('|', "\\|")
+}
+
+/// A code span that survives the backticks it may contain.
+fn code(s: &str) -> String {
+    let s = cell(s);
+    if s.contains('`') {
+        format!("`` {s} ``")
+    } else {
+        format!("`{s}`")
+    }
+}
+
+/// `docs/paper.md`: the verdicts of a report as one table per section of the paper, each
+/// followed by the hand-written notes on that section, clearly marked as such. `notes` holds a
+/// preamble and parts introduced by `<!-- part KEY: TITLE -->` lines, KEY a section of the
+/// claims (`1`, `2`, …) or any other word (appended after the sections). Every verdict,
+/// derived form and correction in the tables comes from the report; the notes hold none of
+/// the tables' content.
+pub fn paper_markdown(r: &Report, notes: &str) -> String {
+    let (preamble, parts) = notes_parts(notes);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "<!-- Generated from the report of `omni verify` on `{PAPER}` by \
+         `omni::verify::report::paper_markdown`, with the hand-written notes of \
+         `docs/paper-notes.md`. Do not edit: change the claims or the notes, then run \
+         `OMNI_UPDATE_PAPER=1 cargo test --test lib -- committed_paper_md_is_current`. -->\n",
+        PAPER = super::PAPER_CLAIMS_NAME
+    );
+    let _ = writeln!(out, "# {}: the claims checked by derivation\n", r.paper);
+    if !preamble.is_empty() {
+        let _ = writeln!(out, "{preamble}\n");
+    }
+    let (a, d, u) = r.summary();
+    let _ = writeln!(
+        out,
+        "**Generated from the report: {a} agree, {d} differ, {u} unverifiable.**"
+    );
+    let mut sections: Vec<&str> = Vec::new();
+    for c in &r.checks {
+        if !sections.contains(&c.claim.section.as_str()) {
+            sections.push(&c.claim.section);
+        }
+    }
+    for sec in &sections {
+        let part = parts
+            .iter()
+            .find(|p| p.key == *sec || p.key == format!("§{sec}"));
+        let title = part.map(|p| p.title).unwrap_or("");
+        let _ = if title.is_empty() {
+            writeln!(out, "\n## §{sec}\n")
+        } else {
+            writeln!(out, "\n## §{sec}, {title}\n")
+        };
+        let _ = writeln!(
+            out,
+            "| claim | as printed (transcribed) | verdict | evidence (generated) |\n|---|---|---|---|"
+        );
+        for c in r.checks.iter().filter(|c| c.claim.section == *sec) {
+            let printed = match &c.claim.printed {
+                Some(t) => code(t),
+                None if !c.claim.printed_text.is_empty() => {
+                    format!("text: {}", code(&c.claim.printed_text))
+                }
+                None => String::new(),
+            };
+            let mut evidence = cell(&c.evidence);
+            if c.verdict == Verdict::Differs {
+                if let Some(dv) = derived_ascii(c) {
+                    let _ = write!(evidence, "; derived: {}", code(&dv));
+                }
+                match &c.correction {
+                    Some(k) => {
+                        let _ = write!(
+                            evidence,
+                            "; fix (found by search, checked exactly): {} → {}",
+                            cell(&k.edit),
+                            code(&k.text)
+                        );
+                    }
+                    None => evidence.push_str("; no single edit of the print makes it agree"),
+                }
+            }
+            let _ = writeln!(
+                out,
+                "| **{}**: {} | {} | {} | {} |",
+                c.claim.id,
+                cell(&c.claim.words),
+                printed,
+                bold(c.verdict),
+                evidence
+            );
+        }
+        if let Some(p) = part.filter(|p| !p.text.trim().is_empty()) {
+            let _ = writeln!(
+                out,
+                "\n### Notes on §{sec} (hand-written, not generated)\n\n{}",
+                p.text.trim()
+            );
+        }
+    }
+    for p in parts.iter().filter(|p| {
+        !sections
+            .iter()
+            .any(|s| p.key == *s || p.key == format!("§{s}"))
+    }) {
+        let _ = writeln!(
+            out,
+            "\n## {} (hand-written, not generated)\n\n{}",
+            p.title,
+            p.text.trim()
+        );
+    }
+    out
+}
