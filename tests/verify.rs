@@ -570,7 +570,11 @@ fn committed_paper_md_is_current() {
             c.claim.id
         );
     }
-    assert_eq!(fresh.matches("(hand-written, not generated)").count(), 4);
+    assert_eq!(
+        fresh.matches("(hand-written, not generated)").count(),
+        notes.matches("<!-- part ").count(),
+        "each part of the notes under a hand-written heading"
+    );
 }
 
 #[test]
