@@ -680,7 +680,13 @@ def main():
     ap.add_argument("--mutants", type=int, default=60,
                     help="answers deliberately corrupted to show the checks catch them "
                          "(default 60; 0 to skip)")
+    ap.add_argument("--shard", default="0/1",
+                    help="K/N: check only cases K, K+N, K+2N, … of the seed's list, so that N "
+                         "processes share one run (default 0/1, all of them)")
     opts = ap.parse_args()
+    shard, shards = (int(x) for x in opts.shard.split("/"))
+    if not 0 <= shard < shards:
+        ap.error("--shard K/N needs 0 <= K < N")
     command = [opts.oracle] if opts.oracle else [build_oracle()]
     rng = random.Random(opts.seed)
     gen = Gen(rng)
@@ -689,6 +695,7 @@ def main():
     t0 = time.perf_counter()
     cases = [gen.case(op) for op in OPS for _ in range(counts[op])]
     rng.shuffle(cases)
+    cases = cases[shard::shards]
     t_gen = time.perf_counter() - t0
     t1 = time.perf_counter()
     answers = run_oracle(cases, command, opts.limit)
@@ -697,7 +704,12 @@ def main():
                   "check_s": 0.0} for op in OPS}
     timeouts = []
     failures = []
-    for case, ans in zip(cases, answers):
+    for k, (case, ans) in enumerate(zip(cases, answers)):
+        if k % 25 == 0:
+            done = sum(v["cases"] for v in stats.values())
+            bad = sum(v["disagree"] for v in stats.values())
+            print(f"[{time.perf_counter() - t0:7.0f} s] checked {done} of {len(cases)}, "
+                  f"{bad} disagreements", file=sys.stderr, flush=True)
         s = stats[case.op]
         t = time.perf_counter()
         s["cases"] += 1
@@ -718,7 +730,8 @@ def main():
     for case, bad in mutants:
         caught += safe_check(case, bad) is not None
     total = time.perf_counter() - t0
-    print(f"SymPy {sympy.__version__}, seed {opts.seed}, {len(cases)} cases")
+    print(f"SymPy {sympy.__version__}, seed {opts.seed}, shard {shard}/{shards}, "
+          f"{len(cases)} cases")
     print(f"{'operation':<10} {'cases':>6} {'agree':>6} {'disagree':>8} {'timeout':>7} "
           f"{'omni ms':>9} {'SymPy s':>8}")
     for op in OPS:

@@ -801,6 +801,32 @@ mod gcd_laws {
         assert_eq!(RatFunc::zero().recip_within(budget), Err(TooLarge::Zero));
     }
 
+    /// The algebra fuzzer's next timeout (session 6): c/(b·c) with b of degree 81 in cos θ with
+    /// √3, and c = sin θ·(1 + θ⁹ − θ⁹cos²θ). Rationalizing b·c and cancelling c afterwards took
+    /// seconds; the free-ring gcd cancelled first leaves 1/b, rationalized against √3 alone.
+    #[test]
+    fn a_common_factor_is_cancelled_before_the_rationalization() {
+        use omni::core::algebra::Budget;
+        let mut t = Symbols::new();
+        t.add("y", SymbolKind::Parameter, Sign::Real);
+        t.add("th", SymbolKind::Coordinate, Sign::Real);
+        let scope = Scope::everything(&t);
+        let poly = |s: &str| parse_str(s, &scope).unwrap().as_poly().unwrap().clone();
+        let b = poly(
+            "36*y^9 + 12*y^9*cos(th)^27*sqrt(3) + 3*y^9*cos(th)^54 + 3*y^18*cos(th)^27 \
+             + 6*y^18*sqrt(3) + y^27 + 36*cos(th)^27 + 6*cos(th)^54*sqrt(3) + cos(th)^81 \
+             + 24*sqrt(3)",
+        );
+        let c = poly("sin(th)*(1 + th^9 - th^9*cos(th)^2)");
+        let budget = Budget {
+            products: 100_000,
+            terms: 10_000,
+        };
+        let (bc, c1, b1) = (&b * &c, c.clone(), b.clone());
+        let got = within(20, move || RatFunc::new_within(c1, bc, budget)).expect("terminates");
+        assert_eq!(got, Ok(RatFunc::new(Poly::one(), b1)));
+    }
+
     /// The SymPy differential run's slow derivative (query 78 of seed 8, minimal form): its
     /// normal form took 36 ms, its derivative did not finish in 15 s before the modular gcd; now
     /// milliseconds. Checked against the quotient rule written out.

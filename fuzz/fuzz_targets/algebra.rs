@@ -102,6 +102,13 @@ fn value(p: &Poly) -> Option<Q> {
     p.eval_exact(&at)
 }
 
+/// With `OMNI_FUZZ_PRINT`, the time of one step of the checks.
+fn trace(step: &str, since: std::time::Instant) {
+    if std::env::var_os("OMNI_FUZZ_PRINT").is_some() {
+        eprintln!("{step}: {:?}", since.elapsed());
+    }
+}
+
 fuzz_target!(|input: (Tree, Tree, Tree)| {
     let mut budget = 40;
     let (Some(a), Some(b), Some(c)) = (
@@ -116,10 +123,13 @@ fuzz_target!(|input: (Tree, Tree, Tree)| {
         eprintln!("a = {a:?}\nb = {b:?}\nc = {c:?}");
     }
     // Ring laws as structural equality.
+    let t = std::time::Instant::now();
     assert_eq!(&a * &b, &b * &a);
     assert_eq!(&(&a + &b) * &c, &(&a * &c) + &(&b * &c));
     assert_eq!(&(&a * &b) * &c, &a * &(&b * &c));
     assert!((&a - &a).is_zero());
+    trace("ring laws", t);
+    let t = std::time::Instant::now();
     // Evaluation commutes with the operations.
     if let (Some(va), Some(vb)) = (value(&a), value(&b)) {
         assert_eq!(value(&(&a * &b)), Some(va.clone() * vb.clone()));
@@ -135,10 +145,13 @@ fuzz_target!(|input: (Tree, Tree, Tree)| {
         (&a * &b).diff_symbol(TH),
         &(&a.diff_symbol(TH) * &b) + &(&a * &b.diff_symbol(TH))
     );
+    trace("evaluation and product rules", t);
     // The gcd divides both, in the free ring (div_exact) and in the ring (divide), and the
     // cofactors are exact; square roots and sines included.
     if a.len() <= 12 && b.len() <= 12 && !a.is_zero() && !b.is_zero() && !c.is_zero() {
+        let t = std::time::Instant::now();
         let g = gcd(&(&a * &c), &(&b * &c));
+        trace("gcd", t);
         assert!(!g.is_zero());
         assert!(
             div_exact(&(&a * &c), &g).is_some(),
@@ -160,8 +173,13 @@ fuzz_target!(|input: (Tree, Tree, Tree)| {
             products: MAX_PRODUCTS,
             terms: MAX_TERMS,
         };
-        if let Ok(r) = RatFunc::new_within(&a * &c, &b * &c, budget) {
+        let t = std::time::Instant::now();
+        let r = RatFunc::new_within(&a * &c, &b * &c, budget);
+        trace("a·c/(b·c)", t);
+        if let Ok(r) = r {
+            let t = std::time::Instant::now();
             assert_eq!(r, RatFunc::new(a.clone(), b.clone()));
+            trace("a/b", t);
         }
     }
 });

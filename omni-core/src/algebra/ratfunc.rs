@@ -171,6 +171,20 @@ impl RatFunc {
             });
         }
         let (mut num, mut den) = (num, den);
+        // A common factor cancelled before the rationalization is not multiplied by the
+        // conjugates (a·c/(b·c) with c holding roots and sines would rationalize c as well,
+        // seconds on the algebra fuzzer's inputs). The gcd is the free ring's, atoms as
+        // indeterminates: num = g·n' and den = g·d' there hold in the ring too, g ≠ 0 in the
+        // ring since it divides den, and n', d' stay reduced (their degrees in each atom are at
+        // most num's and den's).
+        if den.contains_where(|v| v.is_algebraic()) && num.is_polynomial() && den.is_polynomial() {
+            let g = gcd(&num, &den);
+            if !g.is_constant() {
+                if let (Some(n), Some(d)) = (div_exact(&num, &g), div_exact(&den, &g)) {
+                    (num, den) = (n, d);
+                }
+            }
+        }
         // Rationalize: multiply by conjugates until the denominator has no algebraic atom.
         let mut spent = 0usize;
         while let Some(conj) = den.rationalizing_conjugate() {
