@@ -256,10 +256,11 @@ pub struct SleighIncline {
 /// dE/dt = Σ ν_α Q_α = 2Φ = −kv² ≤ 0. The only steady motion is rest (F = 0 forces ω = 0,
 /// then v = 0; a straight motion slows down). Linearized there, B = diag(−k, 0): the root −k/m
 /// and a zero root whose eigenvector, the ω-axis, is not a family of steady motions
-/// (v̇ = aω² there), so the linear approximation does not decide it. The centre manifold
+/// (v̇ = aω² there), so the zero root is not neutral but Lyapunov's critical case of one zero
+/// root, which the linear approximation does not decide. The centre manifold
 /// v = maω²/k + … carries ω̇ = −m²a²ω³/(k(I + ma²)) + …: for a ≠ 0 rest is asymptotically
-/// stable, with the slow algebraic decay of a cubic (`omni linearize` reports the zero root as
-/// coming from the kernel of B; that it is not a manifold of equilibria here is this note's).
+/// stable, with the slow algebraic decay of a cubic. `omni linearize sleigh-viscous --at
+/// "v=0, omega=0"` says so: F does not vanish along the kernel of B, a critical case.
 #[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
 #[model(
     extends(ChaplyginSleigh),

@@ -467,6 +467,9 @@ fn viscous_sleigh_loses_energy_at_twice_the_rayleigh_function() {
     assert!(linearize(e, "v = v, omega = 0").is_err());
     let lin = linearize(e, "v = 0, omega = 0").expect("rest is steady");
     assert_eq!(lin.zero_roots, 1);
+    // Its kernel, the ω-axis, is not a family of steady motions (v̇ = aω² there): a critical
+    // case, not a manifold of equilibria.
+    assert!(!lin.kernel_steady && !lin.has_jordan_block());
     snapshot!("family-sleigh-viscous", omni::report::text(e));
     snapshot!(
         "family-sleigh-viscous-linearization",

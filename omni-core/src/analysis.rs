@@ -9,6 +9,7 @@ use std::fmt;
 
 pub mod critical;
 pub mod input;
+pub mod kernel;
 pub mod lyapunov;
 pub mod steady;
 pub mod taylor;
@@ -121,6 +122,10 @@ pub struct Linearization {
     /// dim ker B: the zero roots that the tangent directions of a manifold of equilibria through
     /// the point account for (equal to `zero_roots` when every zero root comes from one).
     pub kernel_dimension: usize,
+    /// Whether F vanishes on ν₀ + ker B, so that the kernel's zero roots are the tangents of a
+    /// family of steady motions ([`kernel::kernel_is_steady`]); `false` makes a semisimple
+    /// zero root a critical case too (the viscous sleigh at rest).
+    pub kernel_steady: bool,
     /// det(μA − B) / (μ^zero_roots · positive_factor): the polynomial whose roots decide
     /// stability.
     pub reduced: Poly,
@@ -358,6 +363,7 @@ pub fn linearize_point(
     };
     let hurwitz = hurwitz_determinants(&reduced, mu);
     let kernel_dimension = m - jacobian.rank();
+    let kernel_steady = kernel::kernel_is_steady(eq, &symbols, &point, &jacobian, given);
     let (conditions, violated) = lienard_chipart(&reduced, mu, &hurwitz, &symbols);
     let conditions = without_implied(conditions, &symbols);
     Ok(Linearization {
@@ -368,6 +374,7 @@ pub fn linearize_point(
         charpoly,
         zero_roots,
         kernel_dimension,
+        kernel_steady,
         reduced,
         positive_factor,
         hurwitz,

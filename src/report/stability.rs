@@ -109,6 +109,12 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
              Jordan block",
             lin.zero_roots, lin.kernel_dimension
         )));
+    } else if lin.zero_roots > 0 && !lin.kernel_steady {
+        head.note(Label::plain(format!(
+            "zero roots: {} (the kernel of B has dimension {}, but F does not vanish along it: \
+             not a family of steady motions through the point)",
+            lin.zero_roots, lin.kernel_dimension
+        )));
     } else if full || lin.zero_roots > 0 {
         head.note(Label::plain(format!(
             "zero roots: {} ({} from the kernel of B: a manifold of equilibria)",
@@ -117,6 +123,7 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
     }
     head.data("zero_roots", Fact::Count(lin.zero_roots));
     head.data("kernel_dimension", Fact::Count(lin.kernel_dimension));
+    head.data("kernel_steady", Fact::Flag(lin.kernel_steady));
     if full {
         head.formula(
             "positive_factor",
@@ -174,6 +181,14 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
             "critical case: {extra} a Jordan block, so the linear approximation grows \
              secularly (like a power of t); the linearization does not decide stability"
         )));
+    }
+    if lin.zero_roots > 0 && !lin.kernel_steady && !lin.has_jordan_block() {
+        tail.note(Label::plain(
+            "critical case: the zero root is not explained by steady motions along the kernel \
+             of B, so the linear approximation does not decide stability; the nonlinear terms \
+             do (a curved family of steady motions tangent to the kernel, which `omni steady` \
+             would find, would make it neutral)",
+        ));
     }
     tail.data("violated", Fact::Flag(lin.violated));
     tail.data("jordan_block", Fact::Flag(lin.has_jordan_block()));
