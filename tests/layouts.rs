@@ -184,3 +184,232 @@ fn a_layout_with_a_direction_that_is_not_a_unit_vector_is_refused() {
     let err = OmniwheelLayout::new("empty").build().unwrap_err();
     assert!(err.message.contains("between 1 and"), "{err}");
 }
+
+fn oracle_agrees(eq: &Equations) {
+    let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
+    assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
+    assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+}
+
+fn f(eq: &Equations, text: &str) -> RatFunc {
+    formula(&eq.spec.symbols, text)
+}
+
+fn energy_integral(eq: &Equations) -> &RatFunc {
+    let i = eq
+        .first_integrals
+        .iter()
+        .find(|i| i.kind == omni_core::mechanics::IntegralKind::Energy)
+        .expect("the energy is an integral");
+    assert!(i.derivative.is_zero());
+    &i.expr
+}
+
+/// The regular triangle written with the derive's `omniwheels(...)`: positions as exact
+/// expressions, rolling directions as angles in degrees.
+#[derive(NonholonomicModel, Debug)]
+#[model(
+    name = "triangle-by-derive",
+    omniwheels((0, d, 180), (-sqrt(3)/2*d, -d/2, -60), (sqrt(3)/2*d, -d/2, 60)),
+)]
+struct DerivedTriangle {
+    #[param(positive)]
+    lambda: f64,
+    #[param(symbol = "Lambda", positive)]
+    big_lambda: f64,
+    #[param(symbol = "M", positive)]
+    mass: f64,
+    #[param(symbol = "R", positive)]
+    radius: f64,
+    #[param(positive)]
+    d: f64,
+}
+
+/// The four-wheel mecanum idealization with the derive.
+#[derive(NonholonomicModel, Debug)]
+#[model(
+    name = "four-wheel-by-derive",
+    omniwheels((a, b, -45), (a, -b, 45), (-a, b, 45), (-a, -b, -45)),
+)]
+struct DerivedFourWheel {
+    #[param(positive)]
+    lambda: f64,
+    #[param(symbol = "Lambda", positive)]
+    big_lambda: f64,
+    #[param(symbol = "M", positive)]
+    mass: f64,
+    #[param(symbol = "R", positive)]
+    radius: f64,
+    #[param(positive)]
+    a: f64,
+    #[param(positive)]
+    b: f64,
+}
+
+/// The paper's vehicle by its layout: wheel 1 at x = Λσ rolling along y, wheel 2 at y = Λρ
+/// rolling along −x, wheel 3 at x = −Λσ rolling along −y.
+#[derive(NonholonomicModel, Debug)]
+#[model(
+    name = "paper-by-layout",
+    omniwheels((Lambda*sigma, 0, 90), (0, Lambda*rho, 180), (-Lambda*sigma, 0, 270)),
+)]
+struct PaperLayout {
+    #[param(positive)]
+    lambda: f64,
+    #[param(symbol = "Lambda", positive)]
+    big_lambda: f64,
+    rho: f64,
+    sigma: f64,
+    #[param(symbol = "M", positive)]
+    mass: f64,
+    #[param(symbol = "R", positive)]
+    radius: f64,
+}
+
+/// A layout model is a base like any other: the triangle on a slope.
+#[derive(NonholonomicModel, Debug)]
+#[model(
+    extends(DerivedTriangle),
+    name = "triangle-incline",
+    with(potential_energy = M*g*y),
+)]
+struct TriangleIncline {
+    lambda: f64,
+    big_lambda: f64,
+    mass: f64,
+    radius: f64,
+    d: f64,
+    #[param(positive)]
+    g: f64,
+}
+
+/// The derived equations of two descriptions of one vehicle are the same, exactly: Ξ and V, A,
+/// F, ν̇, the energy and the first integrals (symbol tables may order the parameters apart).
+fn same_vehicle(a: &Equations, b: &Equations) {
+    let (n, m) = (b.spec.n(), b.spec.m());
+    assert_eq!((a.spec.n(), a.spec.m()), (n, m));
+    assert_eq!(a.spec.constraint_rows, b.spec.constraint_rows);
+    for i in 0..n {
+        for k in 0..m {
+            assert_eq!(transfer(a, b, &a.spec.map[(i, k)]), b.spec.map[(i, k)]);
+        }
+    }
+    for i in 0..m {
+        for j in 0..m {
+            assert_eq!(
+                transfer(a, b, &a.mass_matrix[(i, j)]),
+                b.mass_matrix[(i, j)],
+                "A[{i}][{j}]"
+            );
+        }
+        assert_eq!(transfer(a, b, &a.rhs[i]), b.rhs[i], "F[{i}]");
+        assert_eq!(
+            transfer(a, b, &a.acceleration[i]),
+            b.acceleration[i],
+            "ν̇[{i}]"
+        );
+    }
+    assert_eq!(transfer(a, b, &a.energy), b.energy);
+    assert_eq!(a.first_integrals.len(), b.first_integrals.len());
+    for (x, y) in a.first_integrals.iter().zip(&b.first_integrals) {
+        assert_eq!(transfer(a, b, &x.expr), y.expr);
+    }
+    assert_eq!(a.invariant_measure, b.invariant_measure);
+}
+
+#[test]
+fn a_layout_written_with_the_derive_is_the_run_time_layout() {
+    same_vehicle(DerivedTriangle::equations(), layouts::regular_triangle());
+    same_vehicle(DerivedFourWheel::equations(), layouts::four_wheel());
+    // √3/2 in Ξ exactly, from the angle −60°.
+    let e = DerivedTriangle::equations();
+    let row = e.spec.map.row(e.spec.constraint_rows[1]).to_vec();
+    assert_eq!(row[1], f(e, "-sqrt(3)/2"));
+    // The paper's vehicle by its layout is the built-in `omniwheel`, and its generated code
+    // agrees with the exact equations (its directions are rational: the numeric check
+    // evaluates exactly at rational points).
+    same_vehicle(PaperLayout::equations(), OmniVehicle::equations());
+    let model = PaperLayout {
+        lambda: 0.3,
+        big_lambda: 1.1,
+        rho: 0.4,
+        sigma: 0.7,
+        mass: 2.0,
+        radius: 0.1,
+    };
+    crate::numeric::check_generated(&model, 33, 32);
+    // A variant of it: gravity along the slope, T + U conserved.
+    let incline = TriangleIncline::equations();
+    oracle_agrees(incline);
+    let h = energy_integral(incline);
+    assert_eq!(*h, &transfer(e, incline, &e.energy) + &f(incline, "M*g*y"));
+    assert!(incline.time_derivative(h).is_zero());
+}
+
+/// A model file read by the command line goes through the same front end: the layout in
+/// `tests/fixtures/layout.rs` derives the built-in `four-wheel`'s equations.
+#[test]
+fn a_layout_in_a_model_file_derives_on_the_command_line() {
+    let file = syn::parse_file(include_str!("fixtures/layout.rs")).expect("parses");
+    let models = omni_core::syntax::find_models(&file);
+    let (_, from_file) =
+        omni_core::syntax::parse_and_derive_chain(&models).expect("one model, derived");
+    same_vehicle(&from_file, layouts::four_wheel());
+    let (code, out, err) = crate::common::omni(&["derive", "tests/fixtures/layout.rs"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, omni::report::text(&from_file));
+}
+
+/// Angles and unit vectors are exact: 15° multiples are cos/sin in square roots; a direction
+/// (3/5, 4/5) is a unit vector; anything else is refused at the wheel, with the key named.
+#[test]
+fn layout_directions_are_exact_or_refused() {
+    let model = |wheels: &str, fields: &str| {
+        format!(
+            "#[derive(NonholonomicModel)]\n#[model(name = \"t\", omniwheels({wheels}))]\n\
+             struct T {{ #[param(positive)] lambda: f64, #[param(symbol = \"Lambda\", positive)] \
+             big_lambda: f64, #[param(symbol = \"M\", positive)] mass: f64, \
+             #[param(symbol = \"R\", positive)] radius: f64, {fields} }}"
+        )
+    };
+    let derive = |wheels: &str| omni_core::syntax::equations_from_source(&model(wheels, ""));
+    // 15° and 75°: (√6 ± √2)/4, a unit vector exactly; the lever arm of a wheel at (1, 0).
+    let e = derive("(1, 0, 15), (0, 1, 75), (-1, -1, 180)").expect("derives");
+    let s = &e.spec.symbols;
+    let row = |k: usize| e.spec.map.row(e.spec.constraint_rows[k]).to_vec();
+    assert_eq!(row(0)[0], formula(s, "(sqrt(6) + sqrt(2))/4"));
+    assert_eq!(row(0)[1], formula(s, "(sqrt(6) - sqrt(2))/4"));
+    assert_eq!(row(0)[2], formula(s, "(sqrt(6) - sqrt(2))/(4*Lambda)"));
+    assert_eq!(row(2)[..2], [formula(s, "-1"), RatFunc::zero()]);
+    // −300° is 60°; a vector of rationals on the unit circle.
+    let a = derive("(1, 0, -300), (0, 1, (3/5, 4/5))").expect("derives");
+    let r = |k: usize| a.spec.map.row(a.spec.constraint_rows[k]).to_vec();
+    assert_eq!(r(0)[1], formula(&a.spec.symbols, "sqrt(3)/2"));
+    assert_eq!(r(1)[2], formula(&a.spec.symbols, "-3/(5*Lambda)"));
+    let refused = |wheels: &str, fields: &str| {
+        omni_core::syntax::equations_from_source(&model(wheels, fields))
+            .expect_err("refused")
+            .to_string()
+    };
+    assert!(refused("(0, 1, 10)", "").contains("a multiple of 15"));
+    assert!(refused("(0, 1, (1, 1))", "").contains("not a unit vector"));
+    assert!(refused("(0, 1, d)", "d: f64").contains("fixed angle in degrees"));
+    assert!(refused("(0, 1)", "").contains("`(x, y, angle)`"));
+    assert!(refused("", "").contains("at least one wheel"));
+    let clash = omni_core::syntax::equations_from_source(
+        &model("(0, 1, 90)", "").replace("name = \"t\",", "name = \"t\", coordinates(x),"),
+    )
+    .expect_err("refused")
+    .to_string();
+    assert!(clash.contains("is given by `omniwheels(...)`"), "{clash}");
+    let missing = omni_core::syntax::equations_from_source(&model("(0, 1, 90)", "").replace(
+        "#[param(symbol = \"Lambda\", positive)] big_lambda: f64, ",
+        "",
+    ))
+    .expect_err("refused")
+    .to_string();
+    assert!(
+        missing.contains("declare a field for each of Λ"),
+        "{missing}"
+    );
+}

@@ -21,6 +21,27 @@
 //! )]
 //! ```
 //!
+//! A vehicle on ideal omniwheels can be described by the layout of its wheels instead
+//! ([`crate::mechanics::OmniwheelLayout`] at run time, the same equations):
+//!
+//! ```text
+//! #[model(
+//!     name = "triangle",
+//!     omniwheels((0, d, 180), (-sqrt(3)/2*d, -d/2, -60), (sqrt(3)/2*d, -d/2, 60)),
+//! )]
+//! ```
+//!
+//! Each wheel is `(x, y, angle)`: its centre in the body axes of the centre of mass S, in wheel
+//! radii (exact expressions: rationals, `sqrt(n)`, parameters), and the direction in which it
+//! rolls, an angle in degrees from the body's x axis that is a multiple of 15 (its cosine and
+//! sine are then exact in square roots), or a unit vector of numbers `(x, y, (3/5, 4/5))`. The
+//! layout writes the coordinates x, y, θ, χ₁ … χₙ, the pseudovelocities ν₁, ν₂ (the body-frame
+//! velocity of S over R) and ν₃ = Λθ̇, the kinematics, Ξ with rows (eₓ, eᵧ, (xeᵧ − yeₓ)/Λ),
+//! the kinetic energy 2T = M(ẋ² + ẏ²) + Λ²MR²θ̇² + λ²MR²Σχ̇ᵢ² and `normalize = M*R^2`; the
+//! struct declares λ, Λ, M and R (symbols `lambda`, `Lambda`, `M`, `R`) beside the layout's own
+//! parameters, and may add forces, dissipation or a potential energy. A variant extends it as
+//! any base, and `replace(omniwheels(...))` changes the layout.
+//!
 //! A variant starts from another model and says what it changes, nothing else:
 //!
 //! ```text
@@ -46,8 +67,8 @@
 
 pub use crate::front::{
     equations_from_source, Key, COMBINE, CONSTRAINT_MATRIX, COORDINATES, CRATE, DEFINE,
-    DISSIPATION, EXTENDS, FORCES, KINEMATICS, KINETIC_ENERGY, NAME, NORMALIZE, POTENTIAL_ENERGY,
-    PSEUDOVELOCITIES, REPLACE, SUBSTITUTE, TIME_SCALE, WITH,
+    DISSIPATION, EXTENDS, FORCES, KINEMATICS, KINETIC_ENERGY, NAME, NORMALIZE, OMNIWHEELS,
+    POTENTIAL_ENERGY, PSEUDOVELOCITIES, REPLACE, SUBSTITUTE, TIME_SCALE, WITH,
 };
 
 // The derive's and the command line's entry points, on syn's types: reachable, not documented

@@ -39,6 +39,10 @@ pub const NORMALIZE: &str = "normalize";
 pub const TIME_SCALE: &str = "time_scale";
 /// `combine(u1 = M*R^2*b/c^2*U1, ...)` (named input combinations the equations are written in)
 pub const COMBINE: &str = "combine";
+/// `omniwheels((0, d, 180), (x, y, angle), ...)` (a vehicle on ideal omniwheels by the layout
+/// of its wheels: it gives the coordinates, pseudovelocities, kinematics, Ξ, kinetic energy and
+/// normalization of [`crate::mechanics::OmniwheelLayout`])
+pub const OMNIWHEELS: &str = "omniwheels";
 /// `extends(OmniVehicle)` (a variant: the base's description, changed by `with`, `replace` and
 /// `substitute`)
 pub const EXTENDS: &str = "extends";
@@ -81,6 +85,8 @@ pub enum Key {
     TimeScale,
     /// [`COMBINE`]
     Combine,
+    /// [`OMNIWHEELS`]
+    Omniwheels,
     /// [`EXTENDS`]
     Extends,
     /// [`WITH`]
@@ -97,7 +103,7 @@ pub enum Key {
 
 impl Key {
     /// The attribute keys, in the order the language reference lists them.
-    pub const ATTRIBUTES: [Key; 14] = [
+    pub const ATTRIBUTES: [Key; 15] = [
         Key::Name,
         Key::Crate,
         Key::Coordinates,
@@ -112,6 +118,7 @@ impl Key {
         Key::Normalize,
         Key::TimeScale,
         Key::Combine,
+        Key::Omniwheels,
     ];
 
     /// The keys of a variant, which say how it changes its base.
@@ -134,6 +141,7 @@ impl Key {
             Key::Normalize => NORMALIZE,
             Key::TimeScale => TIME_SCALE,
             Key::Combine => COMBINE,
+            Key::Omniwheels => OMNIWHEELS,
             Key::Extends => EXTENDS,
             Key::With => WITH,
             Key::Replace => REPLACE,
@@ -174,6 +182,7 @@ impl Key {
             Key::Normalize => "normalize = M*R^2",
             Key::TimeScale => "time_scale = c/(M*R^2)",
             Key::Combine => "combine(u1 = M*R^2*b/c^2*U1, ...)",
+            Key::Omniwheels => "omniwheels((0, d, 180), (-sqrt(3)/2*d, -d/2, -60), ...)",
             Key::Extends => "extends(OmniVehicle)",
             Key::With => "with(dissipation = -c/2*nu1^2, ...)",
             Key::Replace => "replace(normalize = m, ...)",
@@ -284,6 +293,9 @@ pub(crate) struct Attrs {
     pub normalize: Option<Entry<Expr>>,
     pub time_scale: Option<Entry<Expr>>,
     pub combine: Option<Entry<Vec<Assign>>>,
+    /// `omniwheels(...)`: the wheels as read, until [`super::omniwheels::expand`] writes the
+    /// parts they stand for.
+    pub omniwheels: Option<Entry<Vec<super::omniwheels::WrittenWheel>>>,
     /// `extends(Base)`: the base, by its Rust path.
     pub extends: Option<Entry<syn::Path>>,
     /// `with(...)`: parts the base does not have.
@@ -426,6 +438,12 @@ impl Attrs {
             Key::TimeScale => put(&mut self.time_scale, at, single(it, key, cx)),
             // combine(u1 = M*R^2*b/c^2*(-U2), u2 = M*R^2*b/c^2*U1)
             Key::Combine => put(&mut self.combine, at, pairs(it, key, cx)),
+            // omniwheels((0, d, 180), (-sqrt(3)/2*d, -d/2, -60), (sqrt(3)/2*d, -d/2, 60))
+            Key::Omniwheels => put(
+                &mut self.omniwheels,
+                at,
+                args(it, key, cx).and_then(|a| super::omniwheels::wheels(a, cx)),
+            ),
             // extends(OmniVehicle)
             Key::Extends => put(
                 &mut self.extends,
@@ -461,6 +479,8 @@ fn parts(it: &Item, key: Key, cx: &mut Ctxt) -> Option<Box<Attrs>> {
             return None;
         }
     }
+    // A layout inside `replace(...)` stands for the parts it gives, which replace the base's.
+    let _ = super::omniwheels::expand(&mut attrs, cx);
     Some(Box::new(attrs))
 }
 
@@ -642,6 +662,7 @@ impl Model {
                 }
             }
         }
+        let layout = super::omniwheels::expand(&mut attrs, cx);
         if !seen {
             cx.at(
                 Key::Model,
@@ -650,6 +671,9 @@ impl Model {
                  #[model(coordinates(...), pseudovelocities(...), kinematics(...), kinetic_energy = ...)]",
             );
             return None;
+        }
+        if let Some(at) = layout {
+            super::omniwheels::check_parameters(&params, at, cx);
         }
         Some(Model {
             type_name: Name::of(&input.ident),
