@@ -3,6 +3,9 @@
 use crate::{Equations, NonholonomicModel};
 
 pub mod layouts;
+pub mod vehicles;
+
+pub use vehicles::{OmniVehicleIncline, TwoWheeledVehicle};
 
 /// The omniwheel vehicle of §1 of the paper: wheels 1 and 3 parallel, wheel 2 perpendicular,
 /// centres at the vertices of an isosceles triangle, moving by inertia on a horizontal plane.
@@ -336,6 +339,14 @@ pub fn builtin() -> Vec<Builtin> {
         builtin!(
             SleighViscous,
             "Chaplygin sleigh with viscous friction along the blade"
+        ),
+        builtin!(
+            TwoWheeledVehicle,
+            "dynamically symmetric two-wheeled vehicle, free: reduces to the Chaplygin sleigh"
+        ),
+        builtin!(
+            OmniVehicleIncline,
+            "omniwheel vehicle on an inclined plane (gravity along the slope)"
         ),
         Builtin {
             name: "regular-triangle",

@@ -39,6 +39,7 @@ mod steady;
 mod tape;
 mod trailers;
 mod ui;
+mod vehicles;
 mod verify;
 
 /// The CLI fixture, compiled with the derive so that the two paths can be compared.
