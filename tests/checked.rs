@@ -7,8 +7,8 @@
 use crate::numeric::Lcg;
 use omni::core::algebra::Sign;
 use omni::models::{
-    ChaplyginSleigh, OmniVehicle, OmniVehicleControlled, OmniVehicleFriction, Section2Sleigh,
-    SleighIncline, SleighViscous,
+    ChaplyginSleigh, OmniVehicle, OmniVehicleControlled, OmniVehicleFriction, OmniVehicleIncline,
+    Section2Sleigh, SleighIncline, SleighViscous, TwoWheeledVehicle,
 };
 use omni::simulate::{
     builtin_controlled as controlled, builtin_friction as friction, builtin_omniwheel as omniwheel,
@@ -284,7 +284,7 @@ fn every_builtin_model_rejects_degenerate_parameters() {
     // A new built-in model with generated code must be added here (the layout models are
     // run-time models: `every_layout_model_rejects_degenerate_parameters_on_the_tape`).
     let layouts = omni::models::layouts::all();
-    assert_eq!(omni::models::builtin().len(), 7 + layouts.len());
+    assert_eq!(omni::models::builtin().len(), 9 + layouts.len());
     degenerate_parameters_are_errors(&omniwheel_case());
     degenerate_parameters_are_errors(&friction_case());
     degenerate_parameters_are_errors(&controlled_case());
@@ -293,6 +293,40 @@ fn every_builtin_model_rejects_degenerate_parameters() {
     degenerate_parameters_are_errors(&section2);
     degenerate_parameters_are_errors(&incline);
     degenerate_parameters_are_errors(&viscous);
+    let (two_wheeled, incline) = vehicle_cases();
+    degenerate_parameters_are_errors(&two_wheeled);
+    degenerate_parameters_are_errors(&incline);
+}
+
+/// The vehicles of `src/models/vehicles.rs`, each made from its fields in declaration order.
+fn vehicle_cases() -> (Case<TwoWheeledVehicle>, Case<OmniVehicleIncline>) {
+    (
+        Case {
+            make: |v| TwoWheeledVehicle {
+                body_mass: v[0],
+                l: v[1],
+                body_inertia: v[2],
+                wheel_mass: v[3],
+                wheel_axial: v[4],
+                wheel_diametral: v[5],
+                b: v[6],
+                r: v[7],
+            },
+            valid: vec![3.0, 0.2, 0.4, 0.5, 0.01, 0.006, 0.25, 0.1],
+        },
+        Case {
+            make: |v| OmniVehicleIncline {
+                lambda: v[0],
+                big_lambda: v[1],
+                rho: v[2],
+                sigma: v[3],
+                mass: v[4],
+                radius: v[5],
+                g: v[6],
+            },
+            valid: vec![0.3, 0.8, 0.2, 0.5, 2.0, 0.1, 9.0],
+        },
+    )
 }
 
 #[test]

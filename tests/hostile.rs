@@ -407,10 +407,24 @@ fn no_empty_condition_heading() {
     let run = |model: &str| {
         let (code, out, err) = omni(&["linearize", model, "--at", "nu1=0, nu2=0, nu3=0"]);
         assert_eq!(code, 0, "{err}");
-        out.lines().last().unwrap_or_default().to_string()
+        // The line under the conditions' heading.
+        let mut lines = out
+            .lines()
+            .skip_while(|l| !l.starts_with("asymptotic stability"));
+        lines.nth(1).unwrap_or_default().to_string()
     };
     // At rest the free vehicle's B vanishes: every root is zero.
     assert_eq!(run("omniwheel"), "  none: every root is a zero root");
+    // ... and the kernel, all of ν-space, is not made of steady motions (ν₁ν₃ ≠ 0 is not
+    // steady): the report ends on the critical case.
+    let (_, out, _) = omni(&["linearize", "omniwheel", "--at", "nu1=0, nu2=0, nu3=0"]);
+    assert!(
+        out.lines()
+            .last()
+            .unwrap_or_default()
+            .starts_with("critical case"),
+        "{out}"
+    );
     // With friction every Liénard–Chipart condition is proved.
     assert_eq!(
         run("omniwheel-friction"),
