@@ -1,4 +1,5 @@
-//! omni-core: the exact algebra, nonholonomic mechanics and code emission behind omni.
+//! omni-core: the exact algebra, nonholonomic mechanics, description language and numerics
+//! behind omni. The code generator of the derive lives in `omni-derive`.
 //!
 //! Everything on the symbolic path is exact (`BigRational` coefficients); floating point appears
 //! only in emitted code and numeric evaluation.
@@ -6,7 +7,6 @@
 
 pub mod algebra;
 pub mod analysis;
-pub mod codegen;
 pub mod front;
 pub mod mechanics;
 pub mod numeric;

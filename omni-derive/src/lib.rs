@@ -1,10 +1,15 @@
 //! The `#[derive(NonholonomicModel)]` macro of omni.
 //!
-//! The macro is thin: it parses the tokens with syn and hands them to `omni-core`, which parses
-//! the model description (the same parser the `omni` command line uses), derives the exact
-//! equations and emits the implementation. Errors come back as spanned compile errors beside a
-//! stub implementation, so that one mistake shows as one error. See the `omni` crate for the
+//! The macro parses the tokens with syn and hands them to `omni-core`'s front end, which reads
+//! the model description (the same front end the `omni` command line uses), and to its
+//! derivation of the exact equations; the code generator here (`codegen`) emits the
+//! implementation from them. Errors come back as spanned compile errors beside a stub
+//! implementation, so that one mistake shows as one error. See the `omni` crate for the
 //! description language.
+
+mod codegen;
+#[cfg(test)]
+mod expansion_tests;
 
 use proc_macro::TokenStream;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -14,7 +19,7 @@ use syn::{parse_macro_input, DeriveInput};
 #[proc_macro_derive(NonholonomicModel, attributes(model, param))]
 pub fn derive_nonholonomic_model(input: TokenStream) -> TokenStream {
     let input = parse_macro_input!(input as DeriveInput);
-    guarded(&input, omni_core::codegen::expand).into()
+    guarded(&input, codegen::expand).into()
 }
 
 /// The second half of a variant's derive: `[Base] ... [Variant]`, the bracketed descriptions of
@@ -31,7 +36,7 @@ pub fn __extend(input: TokenStream) -> TokenStream {
     let expand = |_: &DeriveInput| {
         let mut all = rest.to_vec();
         all.push(last.clone());
-        omni_core::codegen::expand_chain(&all)
+        codegen::expand_chain(&all)
     };
     guarded(last, expand).into()
 }
@@ -72,10 +77,8 @@ fn guarded(
         format!("internal error in omni while deriving this model: {what}"),
     );
     // The stub reads only the attributes; should it fail too, the error alone remains.
-    catch_unwind(AssertUnwindSafe(|| {
-        omni_core::codegen::fallback(input, error.clone())
-    }))
-    .unwrap_or_else(|_| error.to_compile_error())
+    catch_unwind(AssertUnwindSafe(|| codegen::fallback(input, error.clone())))
+        .unwrap_or_else(|_| error.to_compile_error())
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! Straight-line programs built from exact expressions: the one hash-consing and hoisting
-//! strategy behind both the derive's emitted Rust ([`crate::codegen`]) and the run-time tape
-//! ([`super::tape`]).
+//! strategy behind both the derive's emitted Rust (`omni-derive/src/codegen.rs`) and the
+//! run-time tape ([`super::tape`]).
 //!
 //! A [`Builder`] turns rational functions over a [`ModelSpec`]'s variables into instructions
 //! on slots. It evaluates only the variables its outputs use, shares every repeated variable,

@@ -5,13 +5,13 @@
 //! monomial and coefficient (hash-consing), and compute what depends on the parameters alone
 //! first: each polynomial is grouped by its monomials in the state (q, ν), and the coefficient
 //! of each group, a polynomial in the parameters divided by a parameter-only denominator, is
-//! one hoisted `let`. That strategy is [`crate::numeric::program`]'s, shared with the run-time
+//! one hoisted `let`. That strategy is `omni_core::numeric::program`'s, shared with the run-time
 //! tape: the emitter only renders the program's instructions as tokens.
 
-use crate::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolKind, Var};
-use crate::mechanics::{Equations, ModelSpec};
-use crate::numeric::program::{Builder, Instr, Name, Op, Slot, Term};
-use crate::syntax::{parse_and_derive_chain, ParsedModel};
+use omni_core::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolKind, Var};
+use omni_core::mechanics::{Equations, ModelSpec};
+use omni_core::numeric::program::{Builder, Instr, Name, Op, Slot, Term};
+use omni_core::syntax::{parse_and_derive_chain, ParsedModel};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use syn::DeriveInput;
@@ -141,19 +141,6 @@ impl<'a> Emitter<'a> {
         quote!(let #id: f64 = #e;)
     }
 
-    /// Emits an expression for a rational function and returns it.
-    ///
-    /// # Panics
-    /// If the expression reads a variable the spec does not bind (not a parameter, input,
-    /// combination, coordinate or pseudovelocity), or a limit of the program is exceeded: an
-    /// internal error, since the derivation only produces bound variables.
-    pub fn expr(&mut self, r: &RatFunc) -> TokenStream {
-        match self.builder.value(r) {
-            Ok(op) => self.op(&op),
-            Err(e) => panic!("codegen: {e}"),
-        }
-    }
-
     /// Emits `let outI: f64 = …;` for the next output and returns its name.
     fn output(&mut self, r: &RatFunc) -> Ident {
         match self.builder.output(r) {
@@ -202,7 +189,7 @@ pub fn body(
 /// of the base's callback macro, which carries the base's description and passes both to
 /// [`expand_chain`] (the facade's `__private::extend!`).
 pub fn expand(input: &DeriveInput) -> TokenStream {
-    if let Some(base) = crate::syntax::extends_of(input) {
+    if let Some(base) = omni_core::syntax::extends_of(input) {
         return quote!(#base ! { [#input] });
     }
     expand_chain(std::slice::from_ref(input))
@@ -889,8 +876,8 @@ fn fallback_in(input: &DeriveInput, root: &DeriveInput, err: syn::Error) -> Toke
         return errors;
     }
     let ident = &input.ident;
-    let krate = crate::syntax::crate_path(input);
-    let (n, m) = crate::syntax::dimensions(root).unwrap_or((1, 1));
+    let krate = omni_core::syntax::crate_path(input);
+    let (n, m) = omni_core::syntax::dimensions(root).unwrap_or((1, 1));
     let na = quote!(#krate::__private::nalgebra);
     let nn = Literal::usize_unsuffixed(n);
     let mm = Literal::usize_unsuffixed(m);
