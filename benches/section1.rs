@@ -49,6 +49,14 @@ fn bench(c: &mut Criterion) {
     c.bench_function("section1/parse+derive (source text → equations)", |b| {
         b.iter(|| omni::core::syntax::equations_from_source(black_box(source)).expect("derives"))
     });
+    // What `equations()` runs once: the embedded spec read back, then the derivation.
+    let embedded = omni_core::embedded::write(&parsed.spec);
+    c.bench_function("section1/read+derive (embedded spec → equations)", |b| {
+        b.iter(|| {
+            let spec = omni_core::embedded::read(black_box(&embedded)).expect("reads");
+            omni::core::mechanics::derive(&spec).expect("derives")
+        })
+    });
     c.bench_function("section1/lagrange oracle (spec → A, F)", |b| {
         b.iter(|| omni_core::mechanics::lagrange::mass_matrix_and_rhs(black_box(&parsed.spec)))
     });

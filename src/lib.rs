@@ -138,7 +138,8 @@ pub trait NonholonomicModel {
     /// Number of parameters (fields).
     const PARAMETERS: usize;
     /// The model's description, as the compiler saw it without its doc comments (the
-    /// generated impl's rustdoc describes the model); [`Self::equations`] derives from it.
+    /// generated impl's rustdoc describes the model). For people and tools: [`Self::equations`]
+    /// reads the validated description the compiler embedded, not this text.
     const SOURCE: &'static str;
     /// The coordinates' names, in order.
     const COORDINATE_NAMES: &'static [&'static str];
@@ -177,7 +178,9 @@ pub trait NonholonomicModel {
     fn velocity(values: &[f64]) -> Self::Velocity;
 
     /// The exact derivation: L*, A, P_α, brackets, F, integrals, constraint structure.
-    /// Derived once, on first use, by the same parser and derivation the compiler ran.
+    /// Derived once, on first use, by the derivation the compiler ran, from the validated
+    /// description ([`Equations::spec`]) the compiler embedded in omni's own text form: the run
+    /// time reads no Rust tokens, so a binary that calls it does not link syn.
     ///
     /// # Panics
     /// Never for a model that compiled: the compiler already derived the same source.
@@ -305,19 +308,19 @@ pub mod __private {
         text
     }
 
-    /// Derives a model from the source the compiler saw.
-    ///
-    /// This is why a binary that calls `equations()` carries syn: the run time reads SOURCE
-    /// with the one front end and expression parser the derive uses, which read tokens with
-    /// syn. Embedding the validated description instead (in omni's own syntax, or as emitted
-    /// constructors of the `ModelSpec`) would need either a second, syn-free parser kept in
-    /// agreement with the first, or code generation over every field of `ModelSpec` and the
-    /// symbol table, which are being reshaped (typed symbol handles); not done.
+    /// Derives a model from the validated description the derive embedded
+    /// ([`omni_core::embedded`]'s text: the spec the compiler derived, expressions in omni's
+    /// ASCII syntax). No front end and no syn: the text is read by omni's own small reader.
     ///
     /// # Panics
-    /// If the source does not derive, which cannot happen for code that compiled.
-    pub fn equations_from_source(source: &str) -> crate::Equations {
-        match omni_core::syntax::equations_from_source(source) {
+    /// If the text does not read back or derive, which cannot happen for code that compiled:
+    /// the compiler derived the same spec.
+    pub fn equations_from_embedded(text: &str) -> crate::Equations {
+        let spec = match omni_core::embedded::read(text) {
+            Ok(spec) => spec,
+            Err(e) => panic!("a model that compiled does not read back at run time: {e}"),
+        };
+        match omni_core::mechanics::derive(&spec) {
             Ok(eq) => eq,
             Err(e) => panic!("a model that compiled failed to derive at run time: {e}"),
         }

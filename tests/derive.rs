@@ -93,6 +93,27 @@ fn run_time_equations_match_a_fresh_derivation() {
     assert_eq!(&fresh, OmniVehicle::equations());
 }
 
+/// `equations()` reads the validated description the compiler embedded (no front end at run
+/// time); for every built-in derive model (variants included) it is exactly what the front end
+/// and the derivation make of the original description.
+#[test]
+fn embedded_description_gives_the_equations_of_the_original_one() {
+    let mut checked = Vec::new();
+    for b in omni::models::builtin() {
+        if b.type_name.is_empty() {
+            continue; // A layout built at run time: no derive, nothing embedded.
+        }
+        let fresh = omni::core::syntax::equations_from_source(b.source).expect("derives");
+        assert_eq!((b.equations)(), &fresh, "{}", b.name);
+        checked.push(b.name);
+    }
+    assert_eq!(checked.len(), 7, "{checked:?}");
+    // A variant, whose description is a chain: the composed spec is embedded.
+    use crate::variants_fixture::TurnDamper;
+    let fresh = omni::core::syntax::equations_from_source(TurnDamper::SOURCE).expect("derives");
+    assert_eq!(TurnDamper::equations(), &fresh);
+}
+
 #[deny(
     warnings,
     unused_qualifications,

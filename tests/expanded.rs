@@ -69,7 +69,7 @@ const _: () = {
         const COORDINATES: usize = 4;
         const PSEUDOVELOCITIES: usize = 2;
         const PARAMETERS: usize = 11;
-        /** The description the derivation reads (the struct's `#[model]` and `#[param]` attributes, without doc comments); [`equations`](Self::equations) derives it again at run time.
+        /** The description the derivation reads (the struct's `#[model]` and `#[param]` attributes, without doc comments). [`equations`](Self::equations) does not read it: it derives the equations from the validated description the compiler embedded.
 
  ```text
  #[derive(NonholonomicModel, Debug)]
@@ -126,7 +126,9 @@ const _: () = {
         fn equations() -> &'static ::omni::Equations {
             static EQUATIONS: ::std::sync::OnceLock<::omni::Equations> = ::std::sync::OnceLock::new();
             EQUATIONS
-                .get_or_init(|| ::omni::__private::equations_from_source(Self::SOURCE))
+                .get_or_init(|| ::omni::__private::equations_from_embedded(
+                    "omni-model 1\nname: \"strict-sleigh\"\ntype: \"StrictSleigh\"\nsymbol: \"m\" \"m\" \"m\" parameter positive\nsymbol: \"a\" \"a\" \"a\" parameter positive\nsymbol: \"I\" \"I\" \"I\" parameter positive\nsymbol: \"J\" \"J\" \"J\" parameter positive\nsymbol: \"k\" \"k\" \"k\" parameter nonzero\nsymbol: \"r\" \"r\" \"r\" parameter real\nsymbol: \"d\" \"d\" \"d\" parameter real\nsymbol: \"g\" \"g\" \"g\" parameter real\nsymbol: \"b\" \"b\" \"b\" parameter positive\nsymbol: \"c\" \"c\" \"c\" parameter positive\nsymbol: \"U\" \"U\" \"U\" input real\nsymbol: \"x\" \"x\" \"x\" coordinate real\nsymbol: \"y\" \"y\" \"y\" coordinate real\nsymbol: \"theta\" \"θ\" \"\\\\theta\" coordinate real\nsymbol: \"phi\" \"φ\" \"\\\\phi\" coordinate real\nsymbol: \"v\" \"v\" \"v\" pseudovelocity real\nsymbol: \"omega\" \"ω\" \"\\\\omega\" pseudovelocity real\nsymbol: \"dot(x)\" \"x\u{307}\" \"\\\\dot{x}\" velocity 11 real\nsymbol: \"dot(y)\" \"y\u{307}\" \"\\\\dot{y}\" velocity 12 real\nsymbol: \"dot(theta)\" \"θ\u{307}\" \"\\\\dot{\\\\theta}\" velocity 13 real\nsymbol: \"dot(phi)\" \"φ\u{307}\" \"\\\\dot{\\\\phi}\" velocity 14 real\nsymbol: \"ddot(x)\" \"x\u{308}\" \"\\\\ddot{x}\" acceleration 11 real\nsymbol: \"ddot(y)\" \"y\u{308}\" \"\\\\ddot{y}\" acceleration 12 real\nsymbol: \"ddot(theta)\" \"θ\u{308}\" \"\\\\ddot{\\\\theta}\" acceleration 13 real\nsymbol: \"ddot(phi)\" \"φ\u{308}\" \"\\\\ddot{\\\\phi}\" acceleration 14 real\nsymbol: \"p_x\" \"p_x\" \"p_{x}\" momentum 11 real\nsymbol: \"p_y\" \"p_y\" \"p_{y}\" momentum 12 real\nsymbol: \"p_theta\" \"p_θ\" \"p_{\\\\theta}\" momentum 13 real\nsymbol: \"p_phi\" \"p_φ\" \"p_{\\\\phi}\" momentum 14 real\nsymbol: \"dot(v)\" \"v\u{307}\" \"\\\\dot{v}\" pseudo_acceleration 15 real\nsymbol: \"dot(omega)\" \"ω\u{307}\" \"\\\\dot{\\\\omega}\" pseudo_acceleration 16 real\nsymbol: \"u\" \"u\" \"u\" input real\nparameter: 0 \"m\"\nparameter: 1 \"a\"\nparameter: 2 \"inertia\"\nparameter: 3 \"wheel\"\nparameter: 4 \"k\"\nparameter: 5 \"r\"\nparameter: 6 \"d\"\nparameter: 7 \"g\"\nparameter: 8 \"b\"\nparameter: 9 \"c\"\nparameter: 10 \"voltage\"\ncoordinates: 11 12 13 14\npseudovelocities: 15 16\nvelocities: 17 18 19 20\naccelerations: 21 22 23 24\nmomenta: 25 26 27 28\npseudo_accelerations: 29 30\nmap: 4 2\nmap_row: cos(theta); 0\nmap_row: sin(theta); 0\nmap_row: 0; 1/k\nmap_row: 1/(r + d); 0\nconstraint_rows:\nkinetic_energy: m*dot(x)^2/2 + m*dot(y)^2/2 + I*dot(theta)^2/2 + J*dot(phi)^2/2 + m*sqrt(2)*dot(theta)^2/2 + m*a*cos(theta)*dot(y)*dot(theta) - m*a*sin(theta)*dot(x)*dot(theta) + m*a^2*dot(theta)^2/2 - m*sqrt(2)*cos(theta)^2*dot(theta)^2/2\npotential_energy: m*g*sin(theta)\ndissipation: -c*omega^2/2\nforce: 0\nforce: 0\nforce: 0\nforce: b*U - c*dot(phi)\nnormalization: m\ntime_scale: c/m\ncombination: 31 b*U/c\ninput_inverse: 10 c*u/b\n",
+                ))
         }
         fn parameter_values(&self) -> Self::Parameters {
             [

@@ -167,7 +167,7 @@ fn variants_across_modules_derive_their_composed_description() {
     let nu = DampedCart::velocity(&[3.0]);
     assert_eq!(cart.rhs(&q, &nu)[0], -8.0 - 1.5);
     assert_eq!(DampedCart::NAME, "damped-spring-cart");
-    // SOURCE is the chain, root first: `equations()` re-derives it at run time.
+    // SOURCE is the chain, root first (what `equations()` reads is the composed spec).
     assert_eq!(DampedCart::SOURCE.matches("struct ").count(), 3);
 }
 
@@ -573,8 +573,10 @@ fn the_command_line_derives_a_variant_from_a_file() {
 }
 
 /// The README's "Your own vehicle": a crate of one's own that depends on omni by path without
-/// its default features (no command line), derives a variant of a built-in and runs its
-/// generated code. Built by cargo in a target directory of its own under `target/tests/`
+/// its default features (no command line), derives a variant of a built-in, runs its generated
+/// code and its exact derivation; clap and serde_json are not among the binary's dependencies,
+/// and the binary links no syn (`equations()` reads the embedded description without it).
+/// Built by cargo in a target directory of its own under `target/tests/`
 /// (sharing trybuild's would have the two projects rebuild each other's dependencies); the
 /// first run compiles omni's lean dependencies once, later runs only what changed.
 #[test]
@@ -623,6 +625,63 @@ fn your_own_vehicle_in_a_crate_of_its_own() {
     };
     let mut expected = [0.0; 5];
     model.state_derivative(&[0.0, 0.0, 0.0, 1.0, 0.5], &mut expected);
+    let eq = TurnDamper::equations();
+    let energy = omni::core::algebra::Printer::new(&eq.spec.symbols)
+        .print(&eq.energy, omni::core::algebra::Format::Ascii);
     let printed = String::from_utf8(out.stdout).expect("UTF-8");
-    assert_eq!(printed, format!("my-sleigh {expected:?}\n"));
+    assert_eq!(printed, format!("my-sleigh {expected:?}\nE = {energy}\n"));
+
+    // What the binary is built from: the normal dependencies, proc macros (which run in the
+    // compiler, not in the binary) left out.
+    let tree = Command::new(env!("CARGO"))
+        .args(["tree", "--offline", "-e", "normal,no-proc-macro"])
+        .args(["--prefix", "none", "--format", "{p}"])
+        .env("CARGO_TARGET_DIR", dir.join("target"))
+        .current_dir(&dir)
+        .output()
+        .expect("cargo tree runs");
+    assert!(
+        tree.status.success(),
+        "{}",
+        String::from_utf8_lossy(&tree.stderr)
+    );
+    let names: std::collections::BTreeSet<String> = String::from_utf8(tree.stdout)
+        .expect("UTF-8")
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
+        .collect();
+    for needed in ["my-vehicle", "omni", "omni-core", "nalgebra"] {
+        assert!(names.contains(needed), "{needed} missing from {names:?}");
+    }
+    for banned in ["clap", "serde_json", "omni-derive"] {
+        assert!(!names.contains(banned), "{banned} in {names:?}");
+    }
+
+    // The linked code: the symbol table (nm, where binutils is installed) has the run-time
+    // reader of the embedded description and nothing of syn, quote or proc-macro2 (omni-core
+    // still depends on them for its front end; the linker drops what equations() does not
+    // reach).
+    let binary = dir.join("target/debug/my-vehicle");
+    match Command::new("nm")
+        .args(["-C", "--defined-only"])
+        .arg(&binary)
+        .output()
+    {
+        Ok(nm) if nm.status.success() => {
+            let symbols = String::from_utf8_lossy(&nm.stdout);
+            assert!(
+                symbols.contains("omni_core::embedded::read"),
+                "the listing is real: the binary reads its embedded description"
+            );
+            for krate in [" syn::", " quote::", " proc_macro2::", " <syn::"] {
+                let hits: Vec<&str> = symbols.lines().filter(|l| l.contains(krate)).collect();
+                assert!(
+                    hits.is_empty(),
+                    "{krate} linked: {:?}",
+                    &hits[..hits.len().min(5)]
+                );
+            }
+        }
+        _ => eprintln!("nm is not available: the binary's symbols are not checked"),
+    }
 }

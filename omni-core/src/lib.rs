@@ -7,6 +7,7 @@
 
 pub mod algebra;
 pub mod analysis;
+pub mod embedded;
 pub mod front;
 pub mod mechanics;
 pub mod numeric;

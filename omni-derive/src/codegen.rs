@@ -256,6 +256,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
     let (n, m) = (spec.n(), spec.m());
     let name = &spec.name;
     let source = chain_source(inputs);
+    let embedded = omni_core::embedded::write(spec);
     let fields = &parsed.fields;
     let model_doc = model_doc(eq, fields);
     let param = |k: usize| {
@@ -392,7 +393,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
                 fn equations() -> &'static #krate::Equations {
                     static EQUATIONS: ::std::sync::OnceLock<#krate::Equations> =
                         ::std::sync::OnceLock::new();
-                    EQUATIONS.get_or_init(|| #krate::__private::equations_from_source(Self::SOURCE))
+                    EQUATIONS.get_or_init(|| #krate::__private::equations_from_embedded(#embedded))
                 }
 
                 fn parameter_values(&self) -> Self::Parameters {
@@ -508,8 +509,8 @@ fn source_doc(inputs: &[DeriveInput]) -> String {
     let fence = "`".repeat(longest.max(2) + 1);
     let mut doc = String::from(
         " The description the derivation reads (the struct's `#[model]` and `#[param]` \
-         attributes, without doc comments); [`equations`](Self::equations) derives it again at \
-         run time.\n\n",
+         attributes, without doc comments). [`equations`](Self::equations) does not read it: it \
+         derives the equations from the validated description the compiler embedded.\n\n",
     );
     if inputs.len() > 1 {
         doc += " A variant: its base's description comes first.\n\n";
@@ -621,8 +622,8 @@ fn tokens_text(tokens: TokenStream) -> String {
     out
 }
 
-/// The model's description as the generated code embeds it (`SOURCE`, and the run-time
-/// derivation of `equations()`): the input's tokens without its doc comments, which the
+/// The model's description as the generated code embeds it (`SOURCE`, for people; `equations()`
+/// reads the validated spec instead, in `omni_core::embedded`'s form): the input's tokens without its doc comments, which the
 /// description language does not read and the struct itself keeps.
 pub fn embedded_source(input: &DeriveInput) -> String {
     let mut input = input.clone();

@@ -52,7 +52,15 @@ fn expansion_of_the_omniwheel_model() {
     let embedded = codegen::embedded_source(&input);
     let mut count = 0;
     let tokens = redact(tokens, &embedded, &mut count);
-    assert_eq!(count, 1, "SOURCE, which equations() reads");
+    assert_eq!(count, 1, "SOURCE, the description for people");
+    // So is the validated description equations() reads: its own snapshot shows it a part a
+    // line, which the literal's escapes would not.
+    let spec = omni_core::syntax::parse_model(&input).expect("parses").spec;
+    let spec_text = omni_core::embedded::write(&spec);
+    let mut count = 0;
+    let tokens = redact(tokens, &spec_text, &mut count);
+    assert_eq!(count, 1, "the embedded spec, which equations() reads");
+    snapshot("derive-embedded-omniwheel", &spec_text);
     let file: syn::File = syn::parse2(tokens).expect("the expansion is valid Rust");
     let pretty = prettyplease::unparse(&file);
     // The literal is redacted; SOURCE's rustdoc still shows the description, a line an entry.
