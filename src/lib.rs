@@ -41,7 +41,10 @@
 //!   and the paper's figures (`figures`, plotters).
 //!
 //! A library user who needs neither depends on `omni` with `default-features = false`; the
-//! derive, the generated code, [`core`] and the text and LaTeX reports stay.
+//! derive, the generated code, [`core`] and the text and LaTeX reports stay. syn is still a
+//! dependency (omni-core's front end, and the string parser of the analyses), but a binary
+//! that evaluates models and calls `equations()` links none of it: the derive embeds the
+//! validated description in omni's own text form.
 #![warn(missing_docs)]
 
 extern crate self as omni;

@@ -227,9 +227,9 @@ pub fn parse_and_derive_chain(inputs: &[DeriveInput]) -> syn::Result<(ParsedMode
     Ok((parsed, eq))
 }
 
-/// Derives a model from the source text of its struct (what the derive macro embeds, so that
-/// `equations()` at run time goes through the same parser as the compiler). A variant's source
-/// is its chain: the root's struct, then each variant's, the model derived last.
+/// Derives a model from the source text of its struct (a derived model's `SOURCE`; at run time
+/// `equations()` reads the embedded spec instead, [`crate::embedded`]). A variant's source is
+/// its chain: the root's struct, then each variant's, the model derived last.
 pub fn equations_from_source(source: &str) -> syn::Result<Equations> {
     let inputs = syn::parse::Parser::parse_str(parse_many, source)?;
     if inputs.is_empty() {
