@@ -5,13 +5,13 @@
 //! monomial and coefficient (hash-consing), and compute what depends on the parameters alone
 //! first: each polynomial is grouped by its monomials in the state (q, ν), and the coefficient
 //! of each group, a polynomial in the parameters divided by a parameter-only denominator, is
-//! one hoisted `let`. That strategy is [`crate::numeric::program`]'s, shared with the run-time
+//! one hoisted `let`. That strategy is `omni_core::numeric::program`'s, shared with the run-time
 //! tape: the emitter only renders the program's instructions as tokens.
 
-use crate::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolKind, Var};
-use crate::mechanics::{Equations, ModelSpec};
-use crate::numeric::program::{Builder, Instr, Name, Op, Slot, Term};
-use crate::syntax::{parse_and_derive_chain, ParsedModel};
+use omni_core::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolKind, Var};
+use omni_core::mechanics::{Equations, ModelSpec};
+use omni_core::numeric::program::{Builder, Instr, Name, Op, Slot, Term};
+use omni_core::syntax::{parse_and_derive_chain, ParsedModel};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use syn::DeriveInput;
@@ -141,19 +141,6 @@ impl<'a> Emitter<'a> {
         quote!(let #id: f64 = #e;)
     }
 
-    /// Emits an expression for a rational function and returns it.
-    ///
-    /// # Panics
-    /// If the expression reads a variable the spec does not bind (not a parameter, input,
-    /// combination, coordinate or pseudovelocity), or a limit of the program is exceeded: an
-    /// internal error, since the derivation only produces bound variables.
-    pub fn expr(&mut self, r: &RatFunc) -> TokenStream {
-        match self.builder.value(r) {
-            Ok(op) => self.op(&op),
-            Err(e) => panic!("codegen: {e}"),
-        }
-    }
-
     /// Emits `let outI: f64 = …;` for the next output and returns its name.
     fn output(&mut self, r: &RatFunc) -> Ident {
         match self.builder.output(r) {
@@ -202,7 +189,7 @@ pub fn body(
 /// of the base's callback macro, which carries the base's description and passes both to
 /// [`expand_chain`] (the facade's `__private::extend!`).
 pub fn expand(input: &DeriveInput) -> TokenStream {
-    if let Some(base) = crate::syntax::extends_of(input) {
+    if let Some(base) = omni_core::syntax::extends_of(input) {
         return quote!(#base ! { [#input] });
     }
     expand_chain(std::slice::from_ref(input))
@@ -269,6 +256,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
     let (n, m) = (spec.n(), spec.m());
     let name = &spec.name;
     let source = chain_source(inputs);
+    let embedded = omni_core::embedded::write(spec);
     let fields = &parsed.fields;
     let model_doc = model_doc(eq, fields);
     let param = |k: usize| {
@@ -405,7 +393,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
                 fn equations() -> &'static #krate::Equations {
                     static EQUATIONS: ::std::sync::OnceLock<#krate::Equations> =
                         ::std::sync::OnceLock::new();
-                    EQUATIONS.get_or_init(|| #krate::__private::equations_from_source(Self::SOURCE))
+                    EQUATIONS.get_or_init(|| #krate::__private::equations_from_embedded(#embedded))
                 }
 
                 fn parameter_values(&self) -> Self::Parameters {
@@ -521,8 +509,8 @@ fn source_doc(inputs: &[DeriveInput]) -> String {
     let fence = "`".repeat(longest.max(2) + 1);
     let mut doc = String::from(
         " The description the derivation reads (the struct's `#[model]` and `#[param]` \
-         attributes, without doc comments); [`equations`](Self::equations) derives it again at \
-         run time.\n\n",
+         attributes, without doc comments). [`equations`](Self::equations) does not read it: it \
+         derives the equations from the validated description the compiler embedded.\n\n",
     );
     if inputs.len() > 1 {
         doc += " A variant: its base's description comes first.\n\n";
@@ -634,8 +622,8 @@ fn tokens_text(tokens: TokenStream) -> String {
     out
 }
 
-/// The model's description as the generated code embeds it (`SOURCE`, and the run-time
-/// derivation of `equations()`): the input's tokens without its doc comments, which the
+/// The model's description as the generated code embeds it (`SOURCE`, for people; `equations()`
+/// reads the validated spec instead, in `omni_core::embedded`'s form): the input's tokens without its doc comments, which the
 /// description language does not read and the struct itself keeps.
 pub fn embedded_source(input: &DeriveInput) -> String {
     let mut input = input.clone();
@@ -889,8 +877,8 @@ fn fallback_in(input: &DeriveInput, root: &DeriveInput, err: syn::Error) -> Toke
         return errors;
     }
     let ident = &input.ident;
-    let krate = crate::syntax::crate_path(input);
-    let (n, m) = crate::syntax::dimensions(root).unwrap_or((1, 1));
+    let krate = omni_core::syntax::crate_path(input);
+    let (n, m) = omni_core::syntax::dimensions(root).unwrap_or((1, 1));
     let na = quote!(#krate::__private::nalgebra);
     let nn = Literal::usize_unsuffixed(n);
     let mm = Literal::usize_unsuffixed(m);
