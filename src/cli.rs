@@ -653,7 +653,8 @@ pub fn simulate_command(
 /// claims file (default: the paper's, built in) on its models (built-in names or `.rs` files),
 /// writes `report.md`, `report.json` and `report.html` under `out` (with the paper's
 /// figures, `fig2`–`fig4` as SVG and PNG, for the paper's claims), and returns the table
-/// (text), the JSON or the page.
+/// (text), the JSON or the page. With `--format json` only `report.md` and `report.json` are
+/// written: the figures are drawn only for the page.
 pub fn verify_command(
     claims: Option<&str>,
     out: &str,
@@ -714,6 +715,11 @@ pub fn verify_command(
     };
     write("report.md", &verify::report::markdown(&report))?;
     write("report.json", &json)?;
+    // JSON on standard output is for programs: the page and its figures (the slow part of the
+    // run, and not part of the JSON) are not made.
+    if matches!(format, OutputFormat::Json) {
+        return Ok(json);
+    }
     // The paper's report carries its figures: written beside it and put inline in the page.
     let mut figures = Vec::new();
     if claims.is_none() {
@@ -744,7 +750,6 @@ pub fn verify_command(
     let page = verify::report::html(&report, &figures);
     write("report.html", &page)?;
     Ok(match format {
-        OutputFormat::Json => json,
         OutputFormat::Html => page,
         _ => verify::report::text(&report),
     })

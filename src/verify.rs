@@ -7,6 +7,7 @@
 pub mod claims;
 pub mod compare;
 pub mod edit;
+pub mod facts;
 pub mod report;
 pub mod select;
 
@@ -214,10 +215,17 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
             &symbols,
             &signs,
             sel.motions.as_ref(),
+            sel.fact.as_ref(),
         )
     };
     let j = match judge(printed.as_deref()) {
-        Ok(j) => j,
+        // The selector's account of how the quantity was derived completes the evidence.
+        Ok(mut j) => {
+            if !sel.how.is_empty() {
+                j.evidence = format!("{}; {}", j.evidence, sel.how.join("; "));
+            }
+            j
+        }
         Err(why) => {
             let mut k = unverifiable(c, symbols.clone(), why);
             k.derived = derived;

@@ -447,6 +447,13 @@ fn cli_verify_json_is_the_report() {
     assert_eq!(written, out);
     let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
     assert_eq!(md, omni::verify::report::markdown(paper()));
+    // JSON is for programs: neither the page nor the figures are made.
+    for f in ["report.html", "fig2.svg", "fig3.svg", "fig4.svg"] {
+        assert!(!dir.join(f).exists(), "{f} not written with --format json");
+    }
+    let (code, table, err) = omni(&["verify", "--out", d]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(table, omni::verify::report::text(paper()));
     // The page: every claim as a section, formulas as MathML (balanced, no <merror>), no
     // LaTeX outside the quotations of the source text, no script, nothing fetched, and the
     // three figures inline (their files written beside it).
@@ -543,4 +550,274 @@ fn cli_verify_a_users_claims_file_on_their_own_model() {
     );
     assert_eq!(v["checks"][1]["correction"], "[m*a*omega^2, -m*a*v*omega]");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A claims file of one claim, the printed value optional.
+fn claim(model: &str, select: &str, printed: Option<&str>, compare: &str, extra: &str) -> Check {
+    let printed = printed.map_or(String::new(), |p| format!("printed: {p}\n"));
+    let text = format!(
+        "paper: test\nsource: none\n\nclaim T.1\nsection: 1\nwords: a test\nmodel: {model}\n\
+         select: {select}\n{printed}compare: {compare}\n{extra}"
+    );
+    let file = parse("test.claims", &text).unwrap_or_else(|e| panic!("{e}"));
+    verify(&file, &builtin_model).checks.remove(0)
+}
+
+fn derived(c: &Check) -> String {
+    omni::verify::report::derived_ascii(c).unwrap_or_default()
+}
+
+#[test]
+fn point_velocity_comes_from_the_kinematics() {
+    // Q at (0, −Δ) from S: v_Qξ/R = ν₁ + Δν₃/Λ, v_Qη/R = ν₂.
+    let c = claim(
+        "omniwheel",
+        "point_velocity(0, -Delta)",
+        Some("[nu1 + Delta*Lambda^(-1)*nu3, nu2]"),
+        "equal",
+        "symbols: Delta positive\n",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    // At S itself the velocity is v_S/R = (ν₁, ν₂); a wrong side of Q is found.
+    let c = claim(
+        "omniwheel",
+        "point_velocity(0, 0)",
+        Some("[nu1, nu2]"),
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    let c = claim(
+        "omniwheel",
+        "point_velocity(0, -Delta).entries(1)",
+        Some("[nu1 - Delta*Lambda^(-1)*nu3]"),
+        "equal",
+        "symbols: Delta positive\n",
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+}
+
+#[test]
+fn wheel_rows_agree_with_xi_up_to_a_sign_per_row() {
+    let select = "wheel_rows(delta1, -Delta, 0, 1; 0, delta2 - Delta, 1, 0; -delta1, -Delta, 0, 1)";
+    let extra = "symbols: delta1 positive, delta2 positive, Delta positive\n";
+    let cmp = "equal up to a sign per row after substitution (delta1 = Lambda*sigma, delta2 = Lambda*rho + Delta)";
+    let c = claim(
+        "omniwheel",
+        select,
+        Some("[[0, 1, sigma], [-1, 0, rho], [0, -1, sigma]]"),
+        cmp,
+        extra,
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    assert!(c.evidence.contains("(+, −, −"), "{}", c.evidence);
+    assert_eq!(
+        derived(&c),
+        "[[0, 1, delta1/Lambda], [1, 0, (-delta2 + Delta)/Lambda], [0, 1, -delta1/Lambda]]"
+    );
+    // Eq. (1)'s second row, χ̇₂ = ν₁ + (δ₂ − Δ)θ̇, is not a row of the geometry up to sign.
+    let c = claim(
+        "omniwheel",
+        select,
+        Some("[[0, 1, sigma], [1, 0, rho], [0, -1, sigma]]"),
+        cmp,
+        extra,
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+    assert!(c.evidence.contains("rows 2 differ"), "{}", c.evidence);
+}
+
+#[test]
+fn the_projected_integral_curves_are_concentric_ellipses() {
+    let extra = "symbols: k real\nassume: rho positive\n";
+    let c = claim(
+        "omniwheel",
+        "energy_on_level(linear = M*R^2*k; nu1)",
+        None,
+        "ellipses in (nu2, nu3) centred on (nu2 = 0)",
+        extra,
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    assert!(
+        c.evidence
+            .contains("(nu2, nu3) = (0, k/(1 + lambda^2*rho^2 + 2*lambda^2*sigma^2))"),
+        "{}",
+        c.evidence
+    );
+    // The centre is not on ν₃ = 0.
+    let c = claim(
+        "omniwheel",
+        "energy_on_level(linear = M*R^2*k; nu1)",
+        None,
+        "ellipses in (nu2, nu3) centred on (nu3 = 0)",
+        extra,
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+    // Without ρ > 0 the quadratic part (divided by ρ²) is not proved definite.
+    let c = claim(
+        "omniwheel",
+        "energy_on_level(linear = M*R^2*k; nu1)",
+        None,
+        "ellipses in (nu2, nu3) centred on (nu2 = 0)",
+        "symbols: k real\n",
+    );
+    assert_eq!(c.verdict, Verdict::Unverifiable, "{}", c.evidence);
+}
+
+const F_OF_EQ7: &str = "steady(nu1 = p, nu2 = r, nu3 = Lambda*omega; u3 = -rho*u1, u1 = 0).family(2).linearization.hurwitz(2).coefficient(omega, 2)";
+
+#[test]
+fn the_supremum_is_a_real_algebraic_number() {
+    let select = format!("{F_OF_EQ7}.supremum_where_negative(lambda, rho, sigma)");
+    let c = claim(
+        "omniwheel-controlled",
+        &select,
+        Some("15/100"),
+        "supremum below",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    // 3/2 − √2: the root of 4L² − 12L + 1, minimal.
+    assert_eq!(derived(&c), "1 - 12*L + 4*L^2");
+    assert!(
+        c.evidence
+            .contains("(minimal polynomial) in [0.0857864376, 0.0857864377]"),
+        "{}",
+        c.evidence
+    );
+    // Below 0.0858 but not below 0.0857.
+    let c = claim(
+        "omniwheel-controlled",
+        &select,
+        Some("858/10000"),
+        "supremum below",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    let c = claim(
+        "omniwheel-controlled",
+        &select,
+        Some("857/10000"),
+        "supremum below",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+}
+
+#[test]
+fn the_lyapunov_scaling_in_lambda_is_exact() {
+    let c = claim(
+        "omniwheel-controlled",
+        "lyapunov_scaling(Lambda)",
+        None,
+        "positive",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    assert_eq!(derived(&c), "1/Lambda^2");
+    assert!(c.evidence.contains("L₁(Λ) = Λ^-2·L₁(1)"), "{}", c.evidence);
+    // The friction term c(ν₁ + ΔΛ⁻¹ν₃) breaks the scaling: nothing is claimed.
+    let c = claim(
+        "omniwheel-friction",
+        "lyapunov_scaling(Lambda)",
+        None,
+        "positive",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Unverifiable, "{}", c.evidence);
+}
+
+const ROTARY_U1_0: &str =
+    "steady(nu1 = p, nu2 = r, nu3 = Lambda*omega; u3 = -rho*u1, u1 = 0).family(2)";
+
+#[test]
+fn the_sampling_certifies_each_sign_of_l1() {
+    let select = format!("{ROTARY_U1_0}.lyapunov_sampling(6; lambda, rho, sigma; Lambda = 1)");
+    let c = claim(
+        "omniwheel-controlled",
+        &select,
+        None,
+        "certified positive at every sample",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    // Points, inside, certified: every point inside certified.
+    let d = derived(&c);
+    let counts: Vec<i64> = d
+        .trim_matches(|ch| ch == '[' || ch == ']')
+        .split(", ")
+        .map(|x| x.parse().expect("a count"))
+        .collect();
+    assert_eq!(counts[0], 6);
+    assert!(counts[1] >= 4 && counts[2] == counts[1], "{d}");
+}
+
+#[test]
+fn the_domains_are_classified_from_the_exact_conditions() {
+    let select = format!("{ROTARY_U1_0}.domains(6; lambda, rho, sigma; Lambda = 1)");
+    let c = claim("omniwheel-controlled", &select, None, "domains", "");
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    assert!(!c.evidence.contains("NOT proved"), "{}", c.evidence);
+}
+
+#[test]
+fn the_hurwitz_pattern_needs_the_witness_to_show_it() {
+    let fam = "steady(nu1 = p, nu2 = r, nu3 = Lambda*omega; u3 = -rho*u1).family(2)";
+    // Fig. 3's parameters (domain II): ω₋ < ω₀ < 0 < ω₊, R < 0 outside.
+    let c = claim(
+        "omniwheel-controlled",
+        &format!("{fam}.hurwitz_pattern(lambda = 1/10, Lambda = 1, rho = 2, sigma = 1/5, u1 = 4)"),
+        None,
+        "sign pattern",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    assert!(c.evidence.contains("proved > 0"), "{}", c.evidence);
+    // λ = ρ = σ = 1 is in domain I (f > 0): R has no real root, the pattern is absent.
+    let c = claim(
+        "omniwheel-controlled",
+        &format!("{fam}.hurwitz_pattern(lambda = 1, Lambda = 1, rho = 1, sigma = 1, u1 = 4)"),
+        None,
+        "sign pattern",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+}
+
+#[test]
+fn both_signs_and_substitution_segments() {
+    let c = claim(
+        "omniwheel-controlled",
+        &format!("{F_OF_EQ7}.at(sigma = rho/2)"),
+        None,
+        "takes both signs",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    // A positive definite minor never takes both signs.
+    let c = claim(
+        "omniwheel-friction",
+        "mass_matrix.minor(1, 3)",
+        None,
+        "takes both signs",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+    // `.at` and `.times`: ν̇ vanishes on ν₃ = 0; ν̇₁·Λ/ν₂ at ν₃ = 1 is A's inverse entry.
+    let c = claim(
+        "omniwheel",
+        "rhs.at(nu3 = 0)",
+        Some("[0, 0, 0]"),
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    let c = claim(
+        "omniwheel",
+        "rhs.entries(1).times(Lambda/nu2).at(nu3 = 1)",
+        Some("[1]"),
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
 }

@@ -80,6 +80,28 @@ pub enum Comparison {
         /// Whether the claim is of global asymptotic stability.
         global: bool,
     },
+    /// Each row of the derived matrix equals the printed row or its negative, after the
+    /// substitution (a sign per row: the sense in which a wheel angle is counted).
+    RowSigns(Vec<(String, String)>),
+    /// The level sets of the derived quadratic in the two named variables are concentric
+    /// ellipses whose centre has the printed coordinate (`x = value`).
+    Ellipses {
+        /// The two variables of the plane.
+        vars: (String, String),
+        /// The printed coordinate of the centre.
+        centre: (String, String),
+    },
+    /// The derived supremum (a real algebraic number) is below the printed number.
+    SupremumBelow,
+    /// Every sign of a sampling is certified positive.
+    CertifiedPositive,
+    /// The sign pattern of a Hurwitz polynomial along a family: at the witness, and its sign
+    /// on the interval over every parameter value.
+    SignPattern,
+    /// The domains I and II of a family's parameters, as classified.
+    Domains,
+    /// The derived expression takes both signs at exact points of the declared domain.
+    BothSigns,
     /// Not decided by the engine; the claim's `reason` says why.
     Unverifiable,
 }
@@ -335,8 +357,41 @@ fn comparison(text: &str) -> Result<Comparison, String> {
         "asymptotically stable" => Comparison::AsymptoticallyStable { global: false },
         "globally asymptotically stable" => Comparison::AsymptoticallyStable { global: true },
         "unverifiable" => Comparison::Unverifiable,
+        "supremum below" => Comparison::SupremumBelow,
+        "certified positive at every sample" => Comparison::CertifiedPositive,
+        "sign pattern" => Comparison::SignPattern,
+        "domains" => Comparison::Domains,
+        "takes both signs" => Comparison::BothSigns,
         _ => {
-            if let Some(a) = with("equal after substitution") {
+            if let Some(a) = with("equal up to a sign per row after substitution") {
+                Comparison::RowSigns(assignments(a)?)
+            } else if let Some(rest) = t.strip_prefix("ellipses in") {
+                // ellipses in (x, y) centred on (x = value)
+                let (vars, centre) = rest
+                    .split_once("centred on")
+                    .ok_or("ellipses in (x, y) centred on (x = value)")?;
+                let strip = |s: &str| -> Option<String> {
+                    s.trim()
+                        .strip_prefix('(')
+                        .and_then(|r| r.strip_suffix(')'))
+                        .map(|r| r.trim().to_string())
+                };
+                let vars = strip(vars).ok_or("ellipses in (x, y) centred on (x = value)")?;
+                let (x, y) = vars.split_once(',').ok_or("ellipses in (x, y)")?;
+                let centre = strip(centre).ok_or("centred on (x = value)")?;
+                let c = assignments(&centre)?;
+                let [c] = c.as_slice() else {
+                    return Err("centred on (x = value): one coordinate".into());
+                };
+                let (x, y) = (x.trim(), y.trim());
+                if !is_name(x) || !is_name(y) {
+                    return Err(format!("`{vars}` are not two variable names"));
+                }
+                Comparison::Ellipses {
+                    vars: (x.to_string(), y.to_string()),
+                    centre: c.clone(),
+                }
+            } else if let Some(a) = with("equal after substitution") {
                 Comparison::Substitution(assignments(a)?)
             } else if let Some(a) = with("violated after substitution") {
                 Comparison::Violated(assignments(a)?)
@@ -353,9 +408,12 @@ fn comparison(text: &str) -> Result<Comparison, String> {
             } else {
                 return Err(format!(
                     "unknown comparison `{t}` (equal, equal up to a positive factor, equal up \
-                     to a constant factor, equal after substitution (x = e, ...), positive, \
-                     conditions, violated after substitution (x = e, ...), roots in (x), \
-                     exponents in (x), holds, unverifiable)"
+                     to a constant factor, equal after substitution (x = e, ...), equal up to a \
+                     sign per row after substitution (x = e, ...), positive, conditions, \
+                     violated after substitution (x = e, ...), roots in (x), exponents in (x), \
+                     holds, ellipses in (x, y) centred on (x = e), supremum below, certified \
+                     positive at every sample, sign pattern, domains, takes both signs, \
+                     unverifiable)"
                 ));
             }
         }
@@ -450,6 +508,11 @@ pub fn parse(file: &str, text: &str) -> Result<ClaimFile, ClaimError> {
                 Comparison::Positive
                     | Comparison::Violated(_)
                     | Comparison::AsymptoticallyStable { .. }
+                    | Comparison::Ellipses { .. }
+                    | Comparison::CertifiedPositive
+                    | Comparison::SignPattern
+                    | Comparison::Domains
+                    | Comparison::BothSigns
             );
             need(printed_optional || c.printed.is_some(), "printed")?;
         }

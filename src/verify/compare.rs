@@ -3,7 +3,9 @@
 //! of stability conditions, roots, exponents, equations on the motions.
 
 use super::claims::{split_top, Comparison, Shape};
+use super::facts::{upoly_text, Fact};
 use super::select::{assignments_in, substitute, Motions};
+use num_traits::{ToPrimitive, Zero};
 use omni_core::algebra::sign::{provably_nonpositive, provably_positive};
 use omni_core::algebra::{Format, Printer, RatFunc, Role, Sign, Symbols, Var, Q};
 use omni_core::front::{parse_str, Scope};
@@ -94,6 +96,7 @@ pub fn judge(
     table: &Symbols,
     symbols: &Symbols,
     motions: Option<&Motions>,
+    fact: Option<&Fact>,
 ) -> Result<Judgement, String> {
     let d = derived.entries();
     let need_printed = || printed.ok_or_else(|| "the claim prints no formula".to_string());
@@ -341,6 +344,183 @@ pub fn judge(
             ok(true, evidence.join("; "))
         }
         Comparison::AsymptoticallyStable { global } => stability_class(&d, *global),
+        Comparison::RowSigns(subs) => {
+            let p = need_printed()?;
+            let Shape::Matrix(rows) = derived else {
+                return Err("`equal up to a sign per row` needs a matrix".into());
+            };
+            let text: Vec<String> = subs.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+            let sub = assignments_in(table, &text.join(", "))?;
+            let width = rows.first().map_or(0, |r| r.len());
+            if p.len() != rows.len() * width {
+                return ok(false, "the derived and printed matrices differ in shape");
+            }
+            let mut signs = Vec::new();
+            let mut bad = Vec::new();
+            for (i, row) in rows.iter().enumerate() {
+                let dr: Vec<RatFunc> = row
+                    .iter()
+                    .map(|e| substitute(e, &sub))
+                    .collect::<Result<_, _>>()?;
+                let pr: Vec<RatFunc> = p[i * width..(i + 1) * width]
+                    .iter()
+                    .map(|e| substitute(e, &sub))
+                    .collect::<Result<_, _>>()?;
+                if dr == pr {
+                    signs.push("+");
+                } else if dr.iter().zip(&pr).all(|(a, b)| &-a == b) {
+                    signs.push("−");
+                } else {
+                    bad.push(i);
+                }
+            }
+            if bad.is_empty() {
+                ok(
+                    true,
+                    format!(
+                        "each row equals the printed one after {} up to its sign ({}: the sense \
+                         in which each wheel angle is counted, which the text does not fix)",
+                        text.join(", "),
+                        signs.join(", ")
+                    ),
+                )
+            } else {
+                ok(
+                    false,
+                    format!(
+                        "after {}, rows {} differ from the printed ones by more than a sign",
+                        text.join(", "),
+                        list(&bad)
+                    ),
+                )
+            }
+        }
+        Comparison::Ellipses { vars, centre } => {
+            let [e] = d.as_slice() else {
+                return Err("`ellipses` needs one derived expression".into());
+            };
+            ellipses(e, table, symbols, vars, centre)
+        }
+        Comparison::SupremumBelow => {
+            let p = need_printed()?;
+            let Some(Fact::Supremum(sup)) = fact else {
+                return Err("`supremum below` needs the selector `supremum_where_negative`".into());
+            };
+            let bound = p
+                .first()
+                .and_then(|b| b.as_constant())
+                .ok_or("the printed bound is not a number")?;
+            let Some(value) = &sup.value else {
+                return ok(false, format!("sup {} = +∞ ({})", sup.variable, sup.how));
+            };
+            let mut r = value.clone();
+            // Refine until the bound is outside the isolating interval (or is the value).
+            for _ in 0..400 {
+                if r.hi < bound || r.lo >= bound {
+                    break;
+                }
+                let w = (&r.hi - &r.lo) * Q::from_i128(1, 2);
+                r.refine(&w);
+            }
+            let below = r.hi < bound;
+            let (lo, hi) = r.enclosure(10);
+            let poly = sup
+                .polynomial
+                .as_ref()
+                .map(|p| upoly_text(p, "L"))
+                .unwrap_or_default();
+            let kind = if sup.minimal {
+                "minimal polynomial"
+            } else {
+                "a defining polynomial"
+            };
+            ok(
+                below,
+                format!(
+                    "sup {} over the domain = the root of {poly} ({kind}) in [{lo}, {hi}], \
+                     {} the printed {} exactly; {}",
+                    sup.variable,
+                    if below { "below" } else { "not below" },
+                    bound.to_f64().map_or(bound.to_string(), |b| b.to_string()),
+                    sup.how
+                ),
+            )
+        }
+        Comparison::CertifiedPositive => {
+            let Some(Fact::Sampling(s)) = fact else {
+                return Err(
+                    "`certified positive at every sample` needs a sampling selector".into(),
+                );
+            };
+            if s.inside == 0 {
+                return Err(format!("no sample point inside the domain: {}", s.how));
+            }
+            if s.failures.is_empty() {
+                ok(
+                    true,
+                    format!("positive at every sample, each sign certified: {}", s.how),
+                )
+            } else {
+                ok(
+                    false,
+                    format!(
+                        "not certified positive at {} (first at {}): {}",
+                        s.failures.len(),
+                        s.failures[0],
+                        s.how
+                    ),
+                )
+            }
+        }
+        Comparison::SignPattern => {
+            let Some(Fact::Pattern(p)) = fact else {
+                return Err("`sign pattern` needs the selector `hurwitz_pattern`".into());
+            };
+            match (p.witness_holds, p.universal) {
+                (false, _) => ok(
+                    false,
+                    format!("the pattern fails at the witness: {}", p.witness),
+                ),
+                (true, Some(false)) => ok(false, format!("{}; but {}", p.witness, p.general)),
+                (true, Some(true)) => ok(true, format!("{}; {}", p.witness, p.general)),
+                (true, None) => Err(format!(
+                    "the pattern holds at the witness ({}), but {}",
+                    p.witness, p.general
+                )),
+            }
+        }
+        Comparison::Domains => {
+            let Some(Fact::Domains(dm)) = fact else {
+                return Err("`domains` needs the selector `domains`".into());
+            };
+            if dm.holds {
+                ok(true, dm.how.clone())
+            } else {
+                Err(format!("not every step is decided: {}", dm.how))
+            }
+        }
+        Comparison::BothSigns => {
+            let [e] = d.as_slice() else {
+                return Err("`takes both signs` needs one derived expression".into());
+            };
+            let neg = counterexample(e, symbols);
+            let pos = counterexample(&-*e, symbols);
+            match (neg, pos) {
+                (Search::Found(a, va), Search::Found(b, vb)) if !va.is_zero() && !vb.is_zero() => ok(
+                    true,
+                    format!("{va} < 0 at the exact point {a}, and {} > 0 at {b}", -vb),
+                ),
+                (Search::Found(a, va), _) if !va.is_zero() => ok(
+                    false,
+                    format!("{va} < 0 at {a}, but no point with a positive value among {SAMPLES} exact points"),
+                ),
+                (_, Search::Found(b, vb)) if !vb.is_zero() => ok(
+                    false,
+                    format!("{} > 0 at {b}, but no point with a negative value among {SAMPLES} exact points", -vb),
+                ),
+                _ => Err(format!("neither sign found among {SAMPLES} exact points")),
+            }
+        }
         Comparison::Unverifiable => Err("unverifiable".into()),
     }
 }
@@ -548,4 +728,84 @@ pub fn with_signs(t: &Symbols, assume: &[(String, Sign)]) -> Result<Symbols, Str
         out.add_with_display(&s.name, &s.unicode, &s.latex, s.kind, sign);
     }
     Ok(out)
+}
+
+/// Whether the level sets of the quadratic `e` in `vars` are concentric ellipses with the
+/// printed centre coordinate: e = a x² + b xy + c y² + d x + f y + h (times a factor free of
+/// x, y) with a, c and 4ac − b² proved positive (or −e's), the centre the solution of ∇e = 0.
+fn ellipses(
+    e: &RatFunc,
+    table: &Symbols,
+    symbols: &Symbols,
+    vars: &(String, String),
+    centre: &(String, String),
+) -> Result<Judgement, String> {
+    let v = |n: &str| table.var_named(n).ok_or_else(|| format!("no symbol `{n}`"));
+    let (x, y) = (v(&vars.0)?, v(&vars.1)?);
+    if e.denom().contains(x) || e.denom().contains(y) {
+        return Err("the expression is not a polynomial in the plane's variables".into());
+    }
+    let num = e.numer();
+    let den = RatFunc::from(e.denom().clone());
+    let c = |i: i32, j: i32| -> Result<RatFunc, String> {
+        RatFunc::from(num.coefficient(x, i).coefficient(y, j))
+            .checked_div(&den)
+            .ok_or_else(|| "zero denominator".to_string())
+    };
+    let total = num
+        .terms()
+        .iter()
+        .map(|(m, _)| m.exponent(x) + m.exponent(y))
+        .max()
+        .unwrap_or(0);
+    if total != 2 {
+        return ok(
+            false,
+            format!(
+                "not a quadratic in ({}, {}): degree {total}",
+                vars.0, vars.1
+            ),
+        );
+    }
+    let (a, b, cc, dx, dy) = (c(2, 0)?, c(1, 1)?, c(0, 2)?, c(1, 0)?, c(0, 1)?);
+    let det = &(&a * &cc).scale(&Q::int(4)) - &(&b * &b);
+    let definite = provably_positive(&det, symbols)
+        && ((provably_positive(&a, symbols) && provably_positive(&cc, symbols))
+            || (provably_positive(&-&a, symbols) && provably_positive(&-&cc, symbols)));
+    if !definite {
+        return Err("the quadratic part is not proved definite by the sign machinery".into());
+    }
+    // ∇e = 0: 2a x + b y = −dx, b x + 2c y = −dy.
+    let two = Q::int(2);
+    let xc = (&(&b * &dy) - &(&dx * &cc).scale(&two))
+        .checked_div(&det)
+        .ok_or("singular")?;
+    let yc = (&(&b * &dx) - &(&dy * &a).scale(&two))
+        .checked_div(&det)
+        .ok_or("singular")?;
+    let want = parse_str(&centre.1, &Scope::everything(table)).map_err(|m| m.to_string())?;
+    let got = if centre.0 == vars.0 {
+        &xc
+    } else if centre.0 == vars.1 {
+        &yc
+    } else {
+        return Err(format!("`{}` is not a variable of the plane", centre.0));
+    };
+    let p = Printer::new(table);
+    let shown = format!(
+        "({}, {}) = ({}, {})",
+        vars.0,
+        vars.1,
+        p.print(&xc, Format::Ascii),
+        p.print(&yc, Format::Ascii)
+    );
+    ok(
+        got == &want,
+        format!(
+            "the integral on the plane is a quadratic in ({}, {}) with definite quadratic part (a, c, \
+             4ac − b² proved of one sign): its levels are concentric ellipses (one centre for \
+             every level), centred at {shown}",
+            vars.0, vars.1
+        ),
+    )
 }

@@ -3,10 +3,19 @@
 //! A selector is a path of segments separated by `.`, each a name with optional arguments in
 //! parentheses: `mass_matrix`, `rhs`, `linearization(nu1 = 0, nu2 = v, nu3 = 0).B`,
 //! `steady(nu1 = p, nu2 = r, nu3 = Lambda*omega; u3 = -rho*u1).family(2).vertex.input`.
+//!
+//! Beyond the derived formulas ([`super::facts`] computes these): `point_velocity(ξ, η)` (a
+//! body point's velocity from the kinematics), `wheel_rows(ξ, η, e_ξ, e_η; …)` (constraint rows
+//! of wheels placed in the body), `energy_on_level(linear = k; ν)` (the energy with ν
+//! eliminated by the linear integral), `lyapunov_scaling(p)` (L₁(p)/L₁(1)); on a value `.at(x =
+//! e, …)`, `.times(e)`, `.supremum_where_negative(x, y, z)`; on a family
+//! `.hurwitz_pattern(witness)`, `.lyapunov_sampling(n; x, y, z; p = q)`, `.domains(…)`,
+//! `.curve.input`.
 
 use super::claims::{split_top, Shape};
+use super::facts::{self, Fact};
 use crate::Equations;
-use omni_core::algebra::{Matrix, Poly, RatFunc, Symbols, Var};
+use omni_core::algebra::{Matrix, Poly, RatFunc, Sign, SymbolKind, Symbols, Var, Q};
 use omni_core::analysis::steady::{steady, Family, SteadyMotions};
 use omni_core::analysis::{conditions_at_infinity, linearize, Linearization};
 use omni_core::front::{parse_str, Scope};
@@ -24,6 +33,10 @@ pub struct Selected {
     pub motions: Option<Motions>,
     /// Where it came from, in words (for the evidence).
     pub note: String,
+    /// A derived fact that is not a formula (a supremum, a sampling, a sign pattern).
+    pub fact: Option<Fact>,
+    /// How the quantity was derived, in words, when the evidence should say it.
+    pub how: Vec<String>,
 }
 
 /// The equations of motion solved for ν̇ on a level of a first integral.
@@ -111,6 +124,8 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
     let nu: Vec<RatFunc> = (0..m).map(|a| RatFunc::var(spec.nu(a))).collect();
     let mut symbols = base.clone();
     let mut motions = None;
+    let mut fact: Option<Fact> = None;
+    let mut how: Vec<String> = Vec::new();
     let first = &segs[0];
     let mut node: Node = match first.name.as_str() {
         "linearization" => {
@@ -292,9 +307,67 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                     });
                     Shape::Vector(acc.into_iter().map(|(_, e)| e).collect())
                 }
+                "point_velocity" => {
+                    let args = first
+                        .args
+                        .as_deref()
+                        .ok_or("point_velocity(xi, eta) needs the point")?;
+                    let p = exprs(&symbols, args, 2)?;
+                    Shape::Vector(facts::point_velocity(eq, &symbols, &p[0], &p[1])?.to_vec())
+                }
+                "wheel_rows" => {
+                    let args = first
+                        .args
+                        .as_deref()
+                        .ok_or("wheel_rows(xi, eta, e_xi, e_eta; ...) needs the wheels")?;
+                    let rows = split_top(args, ';')
+                        .ok_or("the parentheses do not balance")?
+                        .iter()
+                        .map(|w| {
+                            let p = exprs(&symbols, w, 4)?;
+                            let w = [p[0].clone(), p[1].clone(), p[2].clone(), p[3].clone()];
+                            facts::wheel_row(eq, &symbols, &w)
+                        })
+                        .collect::<Result<Vec<_>, String>>()?;
+                    Shape::Matrix(rows)
+                }
+                "energy_on_level" => {
+                    let args = first
+                        .args
+                        .as_deref()
+                        .ok_or("energy_on_level(linear = value; nu) needs arguments")?;
+                    let (lhs, var) = args
+                        .split_once(';')
+                        .ok_or("energy_on_level(linear = value; nu)")?;
+                    let (kind, value) = lhs
+                        .split_once('=')
+                        .ok_or("energy_on_level(linear = value; nu)")?;
+                    if kind.trim() != "linear" {
+                        return Err(
+                            "energy_on_level eliminates a velocity by the linear integral".into(),
+                        );
+                    }
+                    let level = parse_in(&symbols, value.trim())?;
+                    let x = var_in(&symbols, var)?;
+                    Shape::Scalar(facts::energy_on_level(eq, &level, x)?)
+                }
+                "lyapunov_scaling" => {
+                    let p = var_in(&symbols, first.args.as_deref().unwrap_or(""))?;
+                    let (factor, ev) = facts::lyapunov_scaling(eq, p)?;
+                    how.push(ev);
+                    Shape::Scalar(factor)
+                }
                 other => return Err(format!("unknown quantity `{other}`")),
             };
-            if !matches!(name, "rhs_at" | "level") {
+            if !matches!(
+                name,
+                "rhs_at"
+                    | "level"
+                    | "point_velocity"
+                    | "wheel_rows"
+                    | "energy_on_level"
+                    | "lyapunov_scaling"
+            ) {
                 no_args(first)?;
             }
             Node::Value(v)
@@ -368,12 +441,74 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                         fam.solved.iter().map(|(_, e)| e.clone()).collect(),
                     )),
                     ("", "curve") => Node::Family(st, "curve", k),
+                    ("", "lyapunov_sampling") => {
+                        // `n; lambda, rho, sigma; Lambda = 1`
+                        let args = s.args.as_deref().unwrap_or("");
+                        let parts = split_top(args, ';').ok_or("unbalanced")?;
+                        let [n, vars, fixed] = parts.as_slice() else {
+                            return Err("lyapunov_sampling(n; x, y, z; p = value, ...)".into());
+                        };
+                        let n: usize = n.trim().parse().map_err(|_| "the number of points")?;
+                        let vars = three_vars(&symbols, vars)?;
+                        let fixed = rationals(&symbols, fixed)?;
+                        let smp = facts::cached_sampling(eq, &st, k, vars, &fixed, n)?;
+                        let counts = [smp.points, smp.inside, smp.positive]
+                            .map(|c| RatFunc::int(i64::try_from(c).unwrap_or(i64::MAX)));
+                        fact = Some(Fact::Sampling(smp));
+                        Node::Value(Shape::Vector(counts.to_vec()))
+                    }
+                    ("", "domains") => {
+                        // `n; lambda, rho, sigma; Lambda = 1`: the sampling of l₁ as above.
+                        let args = s.args.as_deref().unwrap_or("");
+                        let parts = split_top(args, ';').ok_or("unbalanced")?;
+                        let [n, vars, fixed] = parts.as_slice() else {
+                            return Err("domains(n; x, y, z; p = value, ...)".into());
+                        };
+                        let n: usize = n.trim().parse().map_err(|_| "the number of points")?;
+                        let vars = three_vars(&symbols, vars)?;
+                        let fixed = rationals(&symbols, fixed)?;
+                        let d = facts::domains(eq, &st, k, vars, &fixed, n)?;
+                        let value = Shape::Vector(vec![d.f.clone(), d.g.clone()]);
+                        fact = Some(Fact::Domains(d));
+                        Node::Value(value)
+                    }
+                    ("", "hurwitz_pattern") => {
+                        let c = fam.curve.as_ref().ok_or("the family is not a curve")?;
+                        let vertex = c.folds.first().ok_or("the curve has no vertex")?;
+                        let lin = st.linearize(eq, fam).map_err(|e| e.to_string())?;
+                        let deg = lin.reduced.degree(lin.mu).unwrap_or(0);
+                        if deg < 2 {
+                            return Err("no Hurwitz determinant Δₙ₋₁".into());
+                        }
+                        let r = lin.hurwitz[deg as usize - 2].clone();
+                        let witness = assignments_in(&symbols, s.args.as_deref().unwrap_or(""))?
+                            .into_iter()
+                            .map(|(v, e)| {
+                                e.as_constant()
+                                    .map(|q| (v, q))
+                                    .ok_or_else(|| "the witness needs rational values".to_string())
+                            })
+                            .collect::<Result<Vec<_>, String>>()?;
+                        let p = facts::hurwitz_pattern(
+                            &r,
+                            &symbols,
+                            c.parameter,
+                            [&vertex.parameter, &RatFunc::zero()],
+                            &witness,
+                        )?;
+                        fact = Some(Fact::Pattern(p));
+                        Node::Value(Shape::Scalar(r))
+                    }
                     ("", "vertex") => Node::Family(st, "vertex", k),
                     ("curve", "solved") => {
                         let c = fam.curve.as_ref().ok_or("the family is not a curve")?;
                         Node::Value(Shape::Vector(
                             c.solved.iter().map(|(_, e)| e.clone()).collect(),
                         ))
+                    }
+                    ("curve", "input") => {
+                        let c = fam.curve.as_ref().ok_or("the family is not a curve")?;
+                        Node::Value(Shape::Scalar(c.input_value.clone()))
                     }
                     ("vertex", w) => {
                         let c = fam.curve.as_ref().ok_or("the family is not a curve")?;
@@ -401,6 +536,35 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                     }
                     _ => return Err("`upper` needs a matrix".into()),
                 },
+                "at" => {
+                    let sub = assignments_in(&symbols, s.args.as_deref().unwrap_or(""))?;
+                    Node::Value(v.try_map(|e| substitute(e, &sub))?)
+                }
+                "times" => {
+                    let k = parse_in(&symbols, s.args.as_deref().unwrap_or(""))?;
+                    Node::Value(v.try_map(|e| Ok::<_, String>(e * &k))?)
+                }
+                "supremum_where_negative" => {
+                    let vars = three_vars(&symbols, s.args.as_deref().unwrap_or(""))?;
+                    let Shape::Scalar(e) = v else {
+                        return Err("`supremum_where_negative` needs one expression".into());
+                    };
+                    let sup = facts::supremum_where_negative(&e, &symbols, vars)?;
+                    let l = match symbols.var_named("L") {
+                        Some(l) => l,
+                        None => {
+                            let i = symbols.add("L", SymbolKind::Other, Sign::Positive);
+                            symbols.var(i)
+                        }
+                    };
+                    let value = sup
+                        .polynomial
+                        .as_ref()
+                        .map(|p| RatFunc::from(p.to_poly(l).primitive_integer().1))
+                        .unwrap_or_else(RatFunc::zero);
+                    fact = Some(Fact::Supremum(sup));
+                    Node::Value(Shape::Scalar(value))
+                }
                 "entries" => {
                     let flat: Vec<RatFunc> = v.entries().into_iter().cloned().collect();
                     let k = index_list(s.args.as_deref().unwrap_or(""), flat.len())?;
@@ -447,9 +611,41 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
             value,
             motions,
             note: selector.to_string(),
+            fact,
+            how,
         }),
         _ => Err("the selector names an analysis, not a quantity (add e.g. `.B`)".into()),
     }
+}
+
+/// `n` expressions separated by commas.
+fn exprs(symbols: &Symbols, text: &str, n: usize) -> Result<Vec<RatFunc>, String> {
+    let parts = split_top(text, ',').ok_or("the parentheses do not balance")?;
+    if parts.len() != n {
+        return Err(format!("`{text}`: {n} expressions expected"));
+    }
+    parts.iter().map(|p| parse_in(symbols, p)).collect()
+}
+
+/// Three variable names separated by commas.
+fn three_vars(symbols: &Symbols, text: &str) -> Result<[Var; 3], String> {
+    let v: Vec<Var> = text
+        .split(',')
+        .map(|n| var_in(symbols, n))
+        .collect::<Result<_, _>>()?;
+    <[Var; 3]>::try_from(v).map_err(|_| format!("`{text}`: three variables expected"))
+}
+
+/// `name = rational, ...`.
+fn rationals(symbols: &Symbols, text: &str) -> Result<Vec<(String, Q)>, String> {
+    assignments_in(symbols, text)?
+        .into_iter()
+        .map(|(v, e)| {
+            e.as_constant()
+                .map(|q| (symbols.get(v.index).name.clone(), q))
+                .ok_or_else(|| format!("`{text}`: rational values expected"))
+        })
+        .collect()
 }
 
 /// The analysis table with the claim's symbols added after its own (indices kept).
