@@ -427,7 +427,7 @@ pub fn judge(
             let poly = sup
                 .polynomial
                 .as_ref()
-                .map(|p| upoly_text(p, "L"))
+                .map(|p| upoly_text(p, "L", true))
                 .unwrap_or_default();
             let kind = if sup.minimal {
                 "minimal polynomial"

@@ -325,13 +325,18 @@ fn defining(r: &RealAlgebraic, polys: &[UPoly]) -> (UPoly, bool) {
     (r.poly.clone(), false)
 }
 
-/// The polynomial with coprime integer coefficients in the variable `x`, for the report.
-pub fn upoly_text(p: &UPoly, x: &str) -> String {
+/// The polynomial in the variable `x`, for the report: as it is, or (`primitive`) up to a
+/// constant factor with coprime integer coefficients (a defining polynomial).
+pub fn upoly_text(p: &UPoly, x: &str, primitive: bool) -> String {
     let mut t = Symbols::new();
     let i = t.add(x, SymbolKind::Other, Sign::Real);
     let v = t.var(i);
-    let (_, prim) = p.to_poly(v).primitive_integer();
-    Printer::new(&t).print(&RatFunc::from(prim), Format::Ascii)
+    let poly = if primitive {
+        p.to_poly(v).primitive_integer().1
+    } else {
+        p.to_poly(v)
+    };
+    Printer::new(&t).print(&RatFunc::from(poly), Format::Ascii)
 }
 
 /// The supremum of L over {f < 0, s ≥ 0, t ≥ 0, L > 0}, where f is written in even powers of
@@ -403,7 +408,7 @@ pub fn supremum_where_negative(
         }
         edges.push(format!(
             "on {edge} f = a·x² + d·x + e with d² − 4ae = {}",
-            upoly_text(&disc, "L")
+            upoly_text(&disc, "L", false)
         ));
         all_polys.extend([e, d, disc]);
     }
