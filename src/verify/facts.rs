@@ -241,7 +241,8 @@ fn cells(polys: &[UPoly], holds: &dyn Fn(&Q) -> bool) -> Cells {
             r.refine(&w);
         }
     }
-    roots.retain(|r| r.lo >= zero && r.hi > zero && !(r.poly.eval(&zero).is_zero() && r.lo < zero));
+    // The positive roots (a root 0 straddled by its interval is 0 itself: dropped).
+    roots.retain(|r| r.lo >= zero && r.hi > zero);
     roots.sort_by(|a, b| a.hi.cmp(&b.hi));
     let mut out = Vec::new();
     let mut from = q(0, 1);
@@ -738,7 +739,7 @@ pub fn hurwitz_pattern(
             let si = t.add("s_", SymbolKind::Other, Sign::Positive);
             let s = t.var(si);
             let through = &(ends[0]
-                + &(&(ends[1] - ends[0]))
+                + &(ends[1] - ends[0])
                     .checked_div(&(&RatFunc::one() + &RatFunc::var(s)))
                     .ok_or("division by zero")?);
             let on = r
