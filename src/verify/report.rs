@@ -163,6 +163,13 @@ pub fn markdown(r: &Report) -> String {
             );
         }
         let _ = writeln!(out, "Evidence: {}", c.evidence);
+        if let Some(k) = figure_number(&c.claim.id) {
+            let _ = writeln!(
+                out,
+                "\nIllustration: `fig{k}.svg` beside this report, as omni computes it (written by \
+                 `omni verify` with text or HTML output, and by `omni figures`)."
+            );
+        }
     }
     out
 }
@@ -245,6 +252,13 @@ fn verdict_html(v: Verdict) -> String {
         "<strong style=\"color:{colour}\">{}</strong>",
         mathml::escape(v.key())
     )
+}
+
+/// The number of the paper's figure a claim is about (`Fig3`, `Fig2.direction`).
+fn figure_number(id: &str) -> Option<usize> {
+    let rest = id.strip_prefix("Fig")?;
+    let digits: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+    digits.parse().ok()
 }
 
 /// One self-contained HTML page: the summary table, then each claim with the printed text,
@@ -341,7 +355,17 @@ pub fn html(r: &Report, figures: &[(String, String)]) -> String {
                 "<p>Correction: no single edit of the printed formula makes it agree.</p>\n",
             );
         }
-        let _ = writeln!(b, "<p>Evidence: {}</p>\n</section>", esc(&c.evidence));
+        let _ = writeln!(b, "<p>Evidence: {}</p>", esc(&c.evidence));
+        // A figure claim points at the figure as omni draws it (the figures are in the order
+        // fig2, fig3, fig4).
+        if let Some(k) = figure_number(&c.claim.id).filter(|k| (2..2 + figures.len()).contains(k)) {
+            let _ = writeln!(
+                b,
+                "<p>Illustration: <a href=\"#figure-{}\">Fig. {k} as omni computes it</a>.</p>",
+                k - 1
+            );
+        }
+        b.push_str("</section>\n");
     }
     if !figures.is_empty() {
         b.push_str("<section id=\"figures\">\n<h2>Figures</h2>\n");
