@@ -631,6 +631,9 @@ pub fn lyapunov_sampling(
         how: String::new(),
     };
     let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+    // The points first (cheap, in order), then the exact analyses on the available cores;
+    // the tally is taken in the points' order, so the result does not depend on the threads.
+    let mut candidates: Vec<Vec<(String, Q)>> = Vec::new();
     for k in 1..=n as u64 {
         out.points += 1;
         let big_l = l_star * halton(k, 2);
@@ -659,24 +662,57 @@ pub fn lyapunov_sampling(
         for (v, p) in vars.iter().zip(point) {
             values.push((name(*v), grid(p)));
         }
+        candidates.push(values);
+    }
+    // For each candidate: None outside (not two Hopf points), else the exact l₁ at each.
+    type Outcome = Result<Option<Vec<Option<f64>>>, String>;
+    let analyse = |values: &Vec<(String, Q)>| -> Outcome {
         let borrowed: Vec<(&str, Q)> = values
             .iter()
             .map(|(n, v)| (n.as_str(), v.clone()))
             .collect();
         let an = prep.analyse(&borrowed, true).map_err(|e| e.to_string())?;
         if an.hopf.len() != 2 {
-            continue;
+            return Ok(None);
         }
+        Ok(Some(
+            an.hopf
+                .iter()
+                .map(|h| match &h.exact {
+                    Some(Ok(e)) if e.sign > 0 => Some(e.value()),
+                    _ => None,
+                })
+                .collect(),
+        ))
+    };
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |k| k.get())
+        .clamp(1, 8);
+    let chunk = candidates.len().div_ceil(threads).max(1);
+    let outcomes: Vec<Outcome> = std::thread::scope(|scope| {
+        let handles: Vec<_> = candidates
+            .chunks(chunk)
+            .map(|part| scope.spawn(|| part.iter().map(analyse).collect::<Vec<Outcome>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| vec![Err("a sampling thread panicked".to_string())])
+            })
+            .collect()
+    });
+    for (values, outcome) in candidates.iter().zip(outcomes) {
+        let Some(signs) = outcome? else { continue };
         out.inside += 1;
         let mut all = true;
-        for h in &an.hopf {
-            match &h.exact {
-                Some(Ok(e)) if e.sign > 0 => {
-                    let v = e.value();
+        for v in signs {
+            match v {
+                Some(v) => {
                     min = min.min(v);
                     max = max.max(v);
                 }
-                _ => all = false,
+                None => all = false,
             }
         }
         if all {
