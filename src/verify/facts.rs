@@ -448,8 +448,8 @@ pub fn supremum_where_negative(
     })
 }
 
-/// The scaling of the first Lyapunov coefficient in the parameter `p`: weights w (of the
-/// pseudovelocities) and w_u (of the inputs) in {1, −1, 2, −2, 1/2…} such that each component
+/// The scaling of the first Lyapunov coefficient in the parameter `p`: weights w of the
+/// pseudovelocities (±1, ±2) and w_u of the inputs (w, 0, ±1, ±2) such that each component
 /// of the acceleration satisfies f(p^w ν, p^{w_u} u; p) = p^m f(ν, u; 1) exactly. Then with
 /// ν = p^w a the motion in a is the p = 1 motion with time scaled by p^{m − w}; l₁ does not
 /// change with the time scale and scales as 1/k² under x = k·x̃ (⟨q, q⟩ = 1), so
