@@ -136,7 +136,7 @@ fn unverifiable(c: &Claim, symbols: Symbols, why: String) -> Check {
 type Edited = (Vec<String>, Vec<(String, String)>, Vec<RatFunc>);
 
 /// Names of the functions of the ASCII syntax (never factors).
-const FUNCTIONS: [&str; 5] = ["dot", "ddot", "cos", "sin", "sqrt"];
+const FUNCTIONS: [&str; 6] = ["dot", "ddot", "cos", "sin", "tan", "sqrt"];
 
 /// Decides one claim.
 pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {

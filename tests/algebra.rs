@@ -1433,7 +1433,7 @@ mod parser {
     fn errors_name_the_problem() {
         assert_error("x + foo", "unknown symbol `foo`");
         assert_error("2x", "`2x` is not a number");
-        assert_error("sin(2*theta)", "takes one coordinate or parameter");
+        assert_error("sin(theta/2)", "non-integer multiple 1/2 of `theta`");
         assert_error("sin(nu2)", "is a pseudovelocity");
         assert_error("1/(x - x)", "division by zero");
         assert_error("x/0", "division by zero");
@@ -1443,11 +1443,97 @@ mod parser {
         assert_error("0^-1", "negative power of zero");
         assert_error("sqrt(x)", "positive rational constant");
         assert_error("sqrt(-2)", "positive rational constant");
-        assert_error("tan(theta)", "unknown function `tan`");
+        assert_error("exp(theta)", "unknown function `exp`");
         assert_error("x y", "unexpected token");
         assert_error("dot(x)", "is not a coordinate");
         assert_error("2.5f64", "no type suffix");
         assert_error("", "expected a number");
+    }
+
+    /// sin, cos and tan of integer combinations of symbols, expanded into the atoms: each
+    /// expansion equals the textbook identity written in the atoms, and agrees with its
+    /// derivative.
+    #[test]
+    fn angle_sums_and_multiples_expand_exactly() {
+        assert_eq!(
+            parse("sin(x - theta)"),
+            parse("sin(x)*cos(theta) - cos(x)*sin(theta)")
+        );
+        assert_eq!(
+            parse("cos(x - theta)"),
+            parse("cos(x)*cos(theta) + sin(x)*sin(theta)")
+        );
+        assert_eq!(
+            parse("cos(x + y + theta)"),
+            parse(
+                "cos(x)*cos(y)*cos(theta) - cos(x)*sin(y)*sin(theta) \
+                 - sin(x)*cos(y)*sin(theta) - sin(x)*sin(y)*cos(theta)"
+            )
+        );
+        assert_eq!(parse("cos(2*theta)"), parse("2*cos(theta)^2 - 1"));
+        assert_eq!(parse("cos(2*theta)"), parse("cos(theta)^2 - sin(theta)^2"));
+        assert_eq!(
+            parse("sin(3*theta)"),
+            parse("3*sin(theta) - 4*sin(theta)^3")
+        );
+        assert_eq!(parse("cos(-theta)"), parse("cos(theta)"));
+        assert_eq!(parse("sin(-2*theta)"), parse("-2*sin(theta)*cos(theta)"));
+        assert_eq!(parse("sin(theta - theta)"), RatFunc::zero());
+        assert_eq!(parse("cos(0*theta)"), RatFunc::one());
+        assert_eq!(
+            parse("sin(x - 2*theta)^2 + cos(x - 2*theta)^2"),
+            RatFunc::one()
+        );
+        // Definitions are expanded inside the argument.
+        let s = symbols();
+        let defs = [("d".to_string(), parse("x - theta"))];
+        let scope = Scope {
+            symbols: &s,
+            definitions: &defs,
+            allowed: &|_| true,
+            what: "the expression",
+            quotient_rule: None,
+        };
+        assert_eq!(
+            parse_str("cos(2*d)", &scope).unwrap(),
+            parse("cos(2*x - 2*theta)")
+        );
+        // tan is sin/cos, and satisfies the addition theorem.
+        assert_eq!(parse("tan(theta)"), parse("sin(theta)/cos(theta)"));
+        assert_eq!(
+            parse("tan(x - theta)"),
+            parse("(tan(x) - tan(theta))/(1 + tan(x)*tan(theta))")
+        );
+        // d/dθ sin(x − 2θ) = −2 cos(x − 2θ), d/dθ tan θ = 1 + tan² θ: the derivative of the
+        // expansion is the expansion of the derivative.
+        let theta = s.index("theta").unwrap();
+        assert_eq!(
+            parse("sin(x - 2*theta)").diff_symbol(theta),
+            parse("-2*cos(x - 2*theta)")
+        );
+        assert_eq!(
+            parse("tan(theta)").diff_symbol(theta),
+            parse("1 + tan(theta)^2")
+        );
+    }
+
+    /// What has no exact expansion in the atoms is refused, naming what is wrong, at the
+    /// argument.
+    #[test]
+    fn angles_without_an_expansion_are_refused() {
+        assert_error("sin(theta/2)", "non-integer multiple 1/2 of `theta`");
+        assert_error("cos(x*theta)", "a product or power of symbols");
+        assert_error("cos(theta^2)", "a product or power of symbols");
+        assert_error("sin(theta + 1)", "the constant term 1");
+        assert_error("sin(1/theta)", "has a denominator in symbols");
+        assert_error("sin(nu2 + theta)", "`nu2` is a pseudovelocity");
+        assert_error("sin(sin(theta))", "contains a sine, cosine or square root");
+        assert_error("cos(101*theta)", "up to 100");
+        assert_error("tan()", "takes one argument");
+        assert_error("tan(x, y)", "takes one argument");
+        let s = symbols();
+        let e = parse_str("x + sin(theta/2)", &Scope::everything(&s)).unwrap_err();
+        assert_eq!(e.location, Some((1, 8)), "{e}");
     }
 
     #[test]

@@ -11,8 +11,9 @@
 //! ```
 //!
 //! `^` binds tighter than unary minus (`-x^2 = -(x^2)`), unlike Rust's `^`. Decimal literals are
-//! read exactly (`0.15 = 3/20`). Calls: `sin(q)`, `cos(q)` of a coordinate or parameter,
-//! `sqrt(r)` of a positive rational constant, `dot(q)` (the velocity q̇) and `ddot(q)`.
+//! read exactly (`0.15 = 3/20`). Calls: `sin(x)`, `cos(x)`, `tan(x)` of an integer combination
+//! of coordinates and parameters (`sin(theta1 - theta2)`, `cos(2*theta)`), expanded exactly by
+//! the angle-addition formulas into the atoms sin q, cos q (`tan = sin/cos`), `sqrt(r)` of a positive rational constant, `dot(q)` (the velocity q̇) and `ddot(q)`.
 //!
 //! Every input is bounded (see `limits.rs`): nesting depth, literal length, exponents, and the
 //! size of every intermediate result, checked before the work it would take is done.
@@ -566,35 +567,36 @@ fn single_ident(content: ParseStream, what: &str) -> syn::Result<Ident> {
 fn call(f: &Ident, content: ParseStream, scope: &Scope, depth: usize) -> syn::Result<RatFunc> {
     let name = f.to_string();
     match name.as_str() {
-        "sin" | "cos" => {
-            let msg = format!(
-                "`{name}` takes one coordinate or parameter, e.g. {name}(theta); \
-                 expand multiple angles (sin 2θ = 2 sin θ cos θ)"
-            );
-            let id = single_ident(content, &msg)?;
-            let i = scope.symbols.index(&id.to_string()).ok_or_else(|| {
-                syn::Error::new(
-                    id.span(),
-                    format!("unknown symbol `{id}` in {}", scope.what),
-                )
-            })?;
-            match scope.symbols.get(i).kind {
-                SymbolKind::Coordinate | SymbolKind::Parameter | SymbolKind::Other => {}
-                k => {
-                    return Err(syn::Error::new(
-                        id.span(),
-                        format!("`{id}` is {}; {msg}", kind_name(k)),
-                    ))
-                }
-            }
-            if !(scope.allowed)(scope.symbols.get(i).kind) {
+        "sin" | "cos" | "tan" => {
+            let span = content.span();
+            if content.is_empty() {
                 return Err(syn::Error::new(
-                    id.span(),
-                    format!("`{id}` cannot appear in {}", scope.what),
+                    span,
+                    format!("`{name}` takes one argument, e.g. {name}(theta)"),
                 ));
             }
-            let role = if name == "sin" { Role::Sin } else { Role::Cos };
-            Ok(RatFunc::var(Var { index: i, role }))
+            let arg = parse_sum(content, scope, depth)?;
+            if !content.is_empty() {
+                return Err(content.error(format!("`{name}` takes one argument")));
+            }
+            let terms = angle_terms(&name, &arg, scope).map_err(|m| syn::Error::new(span, m))?;
+            let (c, s) = cos_sin_of_sum(&terms, span, scope)?;
+            match name.as_str() {
+                "sin" => Ok(s),
+                "cos" => Ok(c),
+                _ => {
+                    if let Some(rule) = scope.quotient_rule {
+                        rule(&s, &c, scope.symbols).map_err(|m| syn::Error::new(span, m))?;
+                    }
+                    check_work(&s, &c, 0, span, scope)?;
+                    // cos x is never the zero polynomial: a normal form of atoms.
+                    let t = s.checked_div(&c).ok_or_else(|| {
+                        syn::Error::new(span, format!("tan of a right angle in {}", scope.what))
+                    })?;
+                    check_size(&t, span, scope)?;
+                    Ok(t)
+                }
+            }
         }
         "dot" | "ddot" => {
             let msg = format!("`{name}` takes one coordinate, e.g. {name}(x)");
@@ -633,9 +635,128 @@ fn call(f: &Ident, content: ParseStream, scope: &Scope, depth: usize) -> syn::Re
         }
         _ => Err(syn::Error::new(
             f.span(),
-            format!("unknown function `{name}`: the functions are sin, cos, sqrt, dot and ddot"),
+            format!(
+                "unknown function `{name}`: the functions are sin, cos, tan, sqrt, dot and ddot"
+            ),
         )),
     }
+}
+
+/// The argument of `sin`/`cos`/`tan` as an integer combination Σ kᵢ·qᵢ of symbols (coordinates,
+/// parameters, free symbols), each (symbol index, kᵢ): what the angle-addition and
+/// multiple-angle formulas expand exactly into the atoms sin qᵢ, cos qᵢ. Anything else (a
+/// fraction of an angle, a product, a constant term) has no exact expansion in those atoms and
+/// is refused with what is wrong.
+fn angle_terms(name: &str, arg: &RatFunc, scope: &Scope) -> Result<Vec<(u32, i64)>, String> {
+    let hint = format!(
+        "`{name}` takes an integer combination of coordinates or parameters, e.g. \
+         {name}(theta), {name}(theta1 - theta2) or {name}(2*theta)"
+    );
+    if !arg.denom().is_one() {
+        return Err(format!(
+            "the argument of `{name}` has a denominator in symbols; {hint}"
+        ));
+    }
+    let mut out = Vec::new();
+    for (m, c) in arg.numer().terms() {
+        let factors = m.factors();
+        if factors.is_empty() {
+            return Err(format!(
+                "the argument of `{name}` has the constant term {c}: sin and cos of a number are \
+                 not exact rationals; {hint}"
+            ));
+        }
+        let &[(v, 1)] = factors else {
+            return Err(format!(
+                "the argument of `{name}` has a product or power of symbols, which omni cannot \
+                 expand into sines and cosines of the symbols; {hint}"
+            ));
+        };
+        if !matches!(v.role, Role::Real | Role::NonZero) {
+            return Err(format!(
+                "the argument of `{name}` contains a sine, cosine or square root; {hint}"
+            ));
+        }
+        let kind = scope.symbols.get(v.index).kind;
+        if !matches!(
+            kind,
+            SymbolKind::Coordinate | SymbolKind::Parameter | SymbolKind::Other
+        ) {
+            return Err(format!(
+                "`{}` is {}; {hint}",
+                scope.symbols.get(v.index).name,
+                kind_name(kind)
+            ));
+        }
+        let bound = i64::from(MAX_EXPONENT);
+        let k = c
+            .is_integer()
+            .then(|| i64::try_from(c.numer()).ok())
+            .flatten()
+            .filter(|k| k.abs() <= bound)
+            .ok_or_else(|| {
+                if c.is_integer() {
+                    format!(
+                        "the multiple {c} of `{}` in `{name}` is too large: omni expands \
+                         multiple angles up to {MAX_EXPONENT}",
+                        scope.symbols.get(v.index).name
+                    )
+                } else {
+                    format!(
+                        "the argument of `{name}` has the non-integer multiple {c} of `{}`, \
+                         which has no exact expansion in sin and cos of `{}`; {hint}",
+                        scope.symbols.get(v.index).name,
+                        scope.symbols.get(v.index).name
+                    )
+                }
+            })?;
+        out.push((v.index, k));
+    }
+    Ok(out)
+}
+
+/// (cos x, sin x) of x = Σ kᵢ·qᵢ in the atoms: the rotation e^{ix} = ∏ (cos qᵢ + i sin qᵢ)^{kᵢ}
+/// multiplied out as pairs, by repeated squaring for the multiples, every product within the
+/// parser's bounds (the normal form reduces sin² = 1 − cos² as it goes).
+fn cos_sin_of_sum(
+    terms: &[(u32, i64)],
+    span: Span,
+    scope: &Scope,
+) -> syn::Result<(RatFunc, RatFunc)> {
+    let mut spent = 0;
+    // (a + ib)(c + id) = (ac − bd) + i(ad + bc).
+    let mut rotate = |x: &(RatFunc, RatFunc), y: &(RatFunc, RatFunc)| -> syn::Result<_> {
+        let ac = checked_mul(&x.0, &y.0, &mut spent, span, scope)?;
+        let bd = checked_mul(&x.1, &y.1, &mut spent, span, scope)?;
+        let ad = checked_mul(&x.0, &y.1, &mut spent, span, scope)?;
+        let bc = checked_mul(&x.1, &y.0, &mut spent, span, scope)?;
+        let r = (&ac - &bd, &ad + &bc);
+        check_size(&r.0, span, scope)?;
+        check_size(&r.1, span, scope)?;
+        Ok(r)
+    };
+    let mut acc = (RatFunc::one(), RatFunc::zero());
+    for &(index, k) in terms {
+        let atom = |role| RatFunc::var(Var { index, role });
+        // cos(−q) = cos q, sin(−q) = −sin q.
+        let mut sq = (atom(Role::Cos), atom(Role::Sin));
+        if k < 0 {
+            sq.1 = -&sq.1;
+        }
+        let mut n = k.unsigned_abs();
+        let mut power = (RatFunc::one(), RatFunc::zero());
+        while n > 0 {
+            if n & 1 == 1 {
+                power = rotate(&power, &sq)?;
+            }
+            n >>= 1;
+            if n > 0 {
+                sq = rotate(&sq, &sq)?;
+            }
+        }
+        acc = rotate(&acc, &power)?;
+    }
+    Ok(acc)
 }
 
 /// A literal as quoted in a message: at most 40 characters, the middle elided.

@@ -179,7 +179,7 @@ impl ModelSpec {
 }
 
 /// The function names of the expression language, which cannot name a symbol.
-pub const RESERVED_NAMES: [&str; 5] = ["sin", "cos", "sqrt", "dot", "ddot"];
+pub const RESERVED_NAMES: [&str; 6] = ["sin", "cos", "tan", "sqrt", "dot", "ddot"];
 
 /// Coefficients of an expression that is linear and homogeneous in the given variables.
 pub fn linear_in(e: &RatFunc, vars: &[Var]) -> Option<Vec<RatFunc>> {

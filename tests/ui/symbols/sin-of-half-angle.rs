@@ -6,7 +6,7 @@ use omni::NonholonomicModel;
     pseudovelocities(v, w),
     kinematics(
         x = cos(theta)*v,
-        y = sin(2*theta)*v,
+        y = sin(theta/2)*v,
         theta = w,
     ),
     kinetic_energy = (m*(dot(x)^2 + dot(y)^2) + I*dot(theta)^2)/2,
