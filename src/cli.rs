@@ -554,6 +554,13 @@ pub fn hopf_command(
                     .position(|f| f.curve.is_some())
                     .ok_or("no family is a curve u = g(x) of one free unknown")?,
             };
+            if !st.shape.is_empty() {
+                return Err(
+                    "`omni hopf` follows families of the equations in ν alone; A and F of this \
+                     model depend on shape coordinates"
+                        .to_string(),
+                );
+            }
             let taylor = TaylorData::new(eq).map_err(|e| e.to_string())?;
             let prep = PreparedFamily::new(eq, &taylor, &st, index).map_err(|e| e.to_string())?;
             let refs: Vec<(&str, crate::core::algebra::Q)> = parameters

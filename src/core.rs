@@ -62,9 +62,12 @@ pub mod analysis {
     /// The steady motions: the exact solution of F(ν) = 0 in families, with their stability.
     pub mod steady {
         pub use omni_core::analysis::steady::{
-            steady, Branch, Curve, Family, Fold, Opening, SteadyMotions,
+            steady, Branch, Curve, Family, Fold, Opening, ShapeUnknown, SteadyMotions,
         };
     }
+
+    /// Shape coordinates: the coordinates A and F depend on, taken into the state.
+    pub use omni_core::analysis::shape;
 
     /// Critical points along a family of steady motions, as real algebraic numbers.
     pub use omni_core::analysis::critical;

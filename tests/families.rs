@@ -435,8 +435,18 @@ fn inclined_sleigh_conserves_kinetic_plus_potential_energy() {
     assert!(!e
         .time_derivative(&f(e, "m*v^2/2 + (I + m*a^2)*omega^2/2"))
         .is_zero());
-    // No steady motion to linearize at (and F depends on θ).
-    assert!(linearize(e, "v = 0, omega = 0").is_err());
+    // θ is a shape coordinate (A and F depend on it, and θ̇ = ω): rest is no steady motion,
+    // at any heading.
+    let err = linearize(e, "v = 0, omega = 0, theta = 0").unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("the point is not a steady motion"),
+        "{err}"
+    );
+    // With θ in the state (cos θ, sin θ on the circle): F = 0 needs sin θ = 0 and, for a ≠ 0
+    // (the solver's generic case), cos θ = 0, so no steady motion.
+    let st = omni::core::analysis::steady::steady(e, "", "").expect("solved");
+    assert!(st.families.is_empty(), "{:?}", st.families);
     snapshot!("family-sleigh-incline", omni::report::text(e));
     let model = SleighIncline {
         m: 2.0,

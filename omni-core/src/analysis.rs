@@ -2,7 +2,7 @@
 //! polynomial det(μA − B) by fraction-free elimination, zero roots from manifolds of
 //! equilibria factored out, and the Hurwitz determinants of what remains.
 
-use crate::algebra::{Format, Matrix, Poly, Printer, RatFunc, Sign, SymbolKind, Symbols, Var};
+use crate::algebra::{Matrix, Poly, Printer, RatFunc, Sign, SymbolKind, Symbols, Var};
 use crate::front::{parse_str, Scope};
 use crate::mechanics::Equations;
 use std::fmt;
@@ -10,6 +10,7 @@ use std::fmt;
 pub mod critical;
 pub mod input;
 pub mod lyapunov;
+pub mod shape;
 pub mod steady;
 pub mod taylor;
 
@@ -26,8 +27,23 @@ pub enum AnalysisError {
         /// F at the point, ASCII.
         residual: Vec<String>,
     },
-    /// A or F depend on the configuration: the reduced system in ν is not closed.
+    /// A or F depend on the configuration where a system in ν alone is needed.
     NotReduced,
+    /// A and F depend on the shape coordinates, but the row of q̇ = V(q)ν of one of them
+    /// depends on a coordinate outside them: the system in (shape, ν) is not closed.
+    NotClosed {
+        /// The shape coordinates (those A and F depend on).
+        shape: Vec<String>,
+        /// The shape coordinate whose row depends on another coordinate.
+        row: String,
+        /// That other coordinate.
+        depends_on: String,
+    },
+    /// A shape coordinate enters A or F as a polynomial, not through its sine and cosine.
+    ShapeNotAnAngle {
+        /// The coordinate.
+        coordinate: String,
+    },
     /// A given relation could not be read.
     Given(InputError),
     /// The mass matrix is singular at the point (det A = 0 there): A δν̇ = B δν is not an
@@ -60,8 +76,25 @@ impl fmt::Display for AnalysisError {
             ),
             AnalysisError::NotReduced => write!(
                 f,
-                "the equations depend on the coordinates; linearization in the pseudovelocities \
-                 needs A and F free of q"
+                "the equations depend on the coordinates, and this analysis needs A and F free \
+                 of q"
+            ),
+            AnalysisError::NotClosed {
+                shape,
+                row,
+                depends_on,
+            } => write!(
+                f,
+                "A and F depend on the coordinates {}, which join the state; but the row of \
+                 `{row}` in q̇ = V(q)ν depends on `{depends_on}`, on which A and F do not \
+                 depend, so the equations in ({}, ν) are not closed",
+                shape.join(", "),
+                shape.join(", ")
+            ),
+            AnalysisError::ShapeNotAnAngle { coordinate } => write!(
+                f,
+                "A or F depend on the coordinate `{coordinate}` as a polynomial; omni takes \
+                 into the state coordinates that enter through sin and cos (angles) only"
             ),
             AnalysisError::Given(m) => write!(f, "cannot read the given relations: {m}"),
             AnalysisError::SingularMass => write!(
@@ -110,7 +143,11 @@ pub struct Linearization {
     pub symbols: Symbols,
     /// The steady motion, ν_α as expressions.
     pub point: Vec<RatFunc>,
-    /// B = ∂F/∂ν at the point.
+    /// The shape coordinates at the point (empty when A and F are free of q): the state is
+    /// then (shape, ν), and `jacobian` and `charpoly` are those of ṡ = V_s ν, A ν̇ = F
+    /// ([`shape`]).
+    pub shape: Vec<shape::ShapeValue>,
+    /// B = ∂F/∂ν at the point (∂(V_s ν, F)/∂(s, ν) with shape coordinates).
     pub jacobian: Matrix,
     /// The variable μ of the characteristic polynomial.
     pub mu: Var,
@@ -243,6 +280,7 @@ pub fn fresh_symbol(symbols: &mut Symbols, base: &str, sign: Sign) -> u32 {
 /// model does not know (such as `v`) become new real symbols.
 pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisError> {
     let spec = &eq.spec;
+    let shape_coordinates = shape::closed_shape(eq)?;
     let mut symbols = spec.symbols.clone();
     for id in new_identifiers(at, &symbols).map_err(AnalysisError::Point)? {
         symbols.add(&id, SymbolKind::Other, Sign::Real);
@@ -250,8 +288,20 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
     let mu_index = fresh_symbol(&mut symbols, "mu", Sign::Real);
     let mu = symbols.var(mu_index);
     let mut point: Vec<Option<RatFunc>> = vec![None; spec.m()];
+    let mut shape_values: Vec<Option<shape::ShapeValue>> = vec![None; shape_coordinates.len()];
     for (name, value) in pairs(at).map_err(AnalysisError::Point)? {
         let name = name.as_str();
+        if let Some(s) = shape_coordinates
+            .iter()
+            .position(|&i| spec.symbols.get(spec.coordinates[i]).name == name)
+        {
+            let c = spec.coordinates[shape_coordinates[s]];
+            shape_values[s] = Some(
+                shape::angle_value(&symbols, c, name, value.trim())
+                    .map_err(AnalysisError::Point)?,
+            );
+            continue;
+        }
         let k = spec
             .pseudovelocities
             .iter()
@@ -278,13 +328,29 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
             })
         })
         .collect::<Result<_, _>>()?;
-    linearize_point(eq, symbols, mu, point, &|_| None)
+    let shape_values: Vec<shape::ShapeValue> = shape_values
+        .into_iter()
+        .enumerate()
+        .map(|(s, v)| {
+            v.ok_or_else(|| {
+                AnalysisError::Point(InputError::Missing {
+                    name: spec
+                        .symbols
+                        .get(spec.coordinates[shape_coordinates[s]])
+                        .name
+                        .clone(),
+                })
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    shape::linearize_state(eq, symbols, mu, point, shape_values, &|_| None)
 }
 
 /// Linearizes the reduced equations at an exact point ν = `point` (expressions over
 /// `symbols`, which extends the model's table and holds μ), after substituting `given` for
 /// parameters and inputs (a relation such as u₃ = −ρu₁, or a family's input as a function of
-/// its parameter). The point must be steady under the substitution.
+/// its parameter). The point must be steady under the substitution. When A and F depend on
+/// shape coordinates their values are needed: [`shape::linearize_state`].
 pub fn linearize_point(
     eq: &Equations,
     symbols: Symbols,
@@ -292,88 +358,7 @@ pub fn linearize_point(
     point: Vec<RatFunc>,
     given: &dyn Fn(Var) -> Option<RatFunc>,
 ) -> Result<Linearization, AnalysisError> {
-    let spec = &eq.spec;
-    let on_q = |e: &RatFunc| e.contains_where(|v| spec.is_coordinate_var(v));
-    if eq.rhs.iter().any(on_q) || (0..spec.m()).any(|i| eq.mass_matrix.row(i).iter().any(on_q)) {
-        return Err(AnalysisError::NotReduced);
-    }
-    let at_point = |e: &RatFunc| {
-        e.subs(&|v| {
-            (0..spec.m())
-                .find(|&k| spec.nu(k) == v)
-                .map(|k| point[k].clone())
-                .or_else(|| given(v))
-        })
-        .ok_or_else(|| {
-            AnalysisError::Point(InputError::DividesByZero {
-                what: "the point".into(),
-            })
-        })
-    };
-    let residual: Vec<RatFunc> = eq.rhs.iter().map(at_point).collect::<Result<_, _>>()?;
-    if residual.iter().any(|r| !r.is_zero()) {
-        let p = Printer::new(&symbols);
-        return Err(AnalysisError::NotSteady {
-            residual: residual.iter().map(|r| p.print(r, Format::Ascii)).collect(),
-        });
-    }
-    let m = spec.m();
-    let mut jacobian = Matrix::zeros(m, m);
-    for a in 0..m {
-        for b in 0..m {
-            jacobian[(a, b)] = at_point(&eq.rhs[a].diff_var(spec.nu(b)))?;
-        }
-    }
-    let mut mass = Matrix::zeros(m, m);
-    for i in 0..m {
-        for j in 0..m {
-            mass[(i, j)] = at_point(&eq.mass_matrix[(i, j)])?;
-        }
-    }
-    let det = Matrix::pencil_determinant(&mass, &jacobian, mu);
-    let charpoly = det.numer().clone();
-    // The coefficient of μᵐ is det A (up to the row scaling of the elimination).
-    if charpoly.degree(mu) != Some(m as i32) {
-        return Err(AnalysisError::SingularMass);
-    }
-    let zero_roots = charpoly.min_degree(mu).unwrap_or(0).max(0) as usize;
-    let shifted = charpoly.mul_monomial(&crate::algebra::Monomial::var(mu, -(zero_roots as i32)));
-    // The content in μ (gcd of the coefficients), removed when provably positive: it changes no
-    // root and no sign condition.
-    // (The gcd works on nonnegative exponents: a unit monomial in invertible symbols is set
-    // apart and restored.)
-    let unit = Poly::monomial_inverse(&shifted.nonzero_monomial_content());
-    let polynomial = shifted.mul_monomial(&unit);
-    let content = polynomial
-        .coefficients_in(mu)
-        .iter()
-        .fold(Poly::zero(), |g, (_, c)| crate::algebra::gcd(&g, c));
-    let (positive_factor, reduced) = if !content.is_constant()
-        && crate::algebra::sign::provably_positive(&RatFunc::from(content.clone()), &symbols)
-    {
-        let r = crate::algebra::div_exact(&polynomial, &content).expect("content divides");
-        (content, r.mul_monomial(&Poly::monomial_inverse(&unit)))
-    } else {
-        (Poly::one(), shifted)
-    };
-    let hurwitz = hurwitz_determinants(&reduced, mu);
-    let kernel_dimension = m - jacobian.rank();
-    let (conditions, violated) = lienard_chipart(&reduced, mu, &hurwitz, &symbols);
-    let conditions = without_implied(conditions, &symbols);
-    Ok(Linearization {
-        symbols,
-        point,
-        jacobian,
-        mu,
-        charpoly,
-        zero_roots,
-        kernel_dimension,
-        reduced,
-        positive_factor,
-        hurwitz,
-        conditions,
-        violated,
-    })
+    shape::linearize_state(eq, symbols, mu, point, Vec::new(), given)
 }
 
 /// Whether `c > 0` follows from `by > 0` and the declared signs: `by` is solved for a symbol it

@@ -6,6 +6,7 @@ use super::display::Display;
 use super::document::{Document, Fact, Item, Label, Layout, Relation, Section, Shown, Status};
 use crate::Equations;
 use omni_core::algebra::{Format, Printer, RatFunc, Symbols, Var};
+use omni_core::analysis::shape::ShapeValue;
 use omni_core::analysis::steady::{Opening, SteadyMotions};
 use omni_core::analysis::Linearization;
 
@@ -26,6 +27,23 @@ fn point_section(eq: &Equations, symbols: &Symbols, point: &[RatFunc], heading: 
         s.expr(a.to_string(), var_label(symbols, eq.spec.nu(a)), e);
     }
     s
+}
+
+/// The shape coordinates of a point (their cosines and sines), after its pseudovelocities.
+fn shape_lines(s: &mut Section, symbols: &Symbols, shape: &[ShapeValue]) {
+    for v in shape {
+        let sym = symbols.get(v.coordinate);
+        for (f, e) in [("cos", &v.cos), ("sin", &v.sin)] {
+            s.expr(
+                format!("{f}_{}", sym.name),
+                Label::new(
+                    format!("{f} {}", sym.unicode),
+                    format!("\\{f} {}", sym.latex),
+                ),
+                e,
+            );
+        }
+    }
 }
 
 /// det(μA − B) as μ^k · (positive factor) · (reduced polynomial collected in μ), when that
@@ -188,10 +206,9 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
 /// The document of a linearization at one point.
 pub fn linearization(eq: &Equations, lin: &Linearization, collect: Option<&str>) -> Document {
     let by = collect.and_then(|n| lin.symbols.var_named(n));
-    let mut sections = vec![
-        model_name(eq),
-        point_section(eq, &lin.symbols, &lin.point, "at the steady motion"),
-    ];
+    let mut point = point_section(eq, &lin.symbols, &lin.point, "at the steady motion");
+    shape_lines(&mut point, &lin.symbols, &lin.shape);
+    let mut sections = vec![model_name(eq), point];
     for item in stability(eq, lin, by, true) {
         if let Item::Group(g) = item {
             sections.push(g);
@@ -370,6 +387,11 @@ pub fn steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> Docu
             );
         }
         g.data("point", Fact::Exprs(fam.point.clone()));
+        if !fam.shape.is_empty() {
+            let mut shape = Section::new("shape", Some(Label::plain("shape")), Layout::List);
+            shape_lines(&mut shape, sy, &fam.shape);
+            g.items.push(Item::Group(shape));
+        }
         if let Some(c) = &fam.curve {
             g.items.push(Item::Group(curve(st, c)));
         }

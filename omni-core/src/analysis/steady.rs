@@ -28,13 +28,14 @@
 //! linear in an input (u₂) is also a curve u₂ = g(ω) of a bifurcation diagram, with its fold
 //! points (the vertex of a parabola) and the side its branches open to.
 
-use super::{linearize_point, AnalysisError, Linearization};
+use super::shape::{linearize_state, ShapeValue};
+use super::{AnalysisError, Linearization};
 use crate::algebra::sign::{provably_nonpositive, provably_positive};
 use crate::algebra::{
     div_exact, gcd, Format, Monomial, Poly, Printer, RatFunc, Role, Sign, SymbolKind, Symbols, Var,
 };
 use crate::front::{parse_str, Scope};
-use crate::mechanics::Equations;
+use crate::mechanics::{Equations, ModelSpec};
 
 /// How many branch steps the solver takes before it reports the system as beyond it.
 const STEP_LIMIT: usize = 400;
@@ -42,12 +43,17 @@ const STEP_LIMIT: usize = 400;
 const ELIMINATIONS: u8 = 3;
 /// The largest number of terms an equation may reach before the system is beyond the solver.
 const TERM_LIMIT: usize = 2000;
+/// The largest product of the numbers of terms of two equations whose resultant is formed.
+const RESULTANT_LIMIT: usize = 2500;
 
 /// The steady motions of a model: the families of solutions of F(ν) = 0.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct SteadyMotions {
     /// The model's symbols, extended with the unknowns and μ.
     pub symbols: Symbols,
+    /// The shape coordinates (those A and F depend on; [`super::shape`]), each with its value:
+    /// fixed by `--unknowns`, or the two unknowns `cos_s`, `sin_s`.
+    pub shape: Vec<ShapeUnknown>,
     /// The unknowns, in the order they were introduced.
     pub unknowns: Vec<Var>,
     /// ν_α in the unknowns.
@@ -58,6 +64,163 @@ pub struct SteadyMotions {
     pub families: Vec<Family>,
     /// The variable μ for linearizations.
     pub mu: Var,
+}
+
+/// A shape coordinate of a steady-motion problem and its value in the unknowns.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct ShapeUnknown {
+    /// The coordinate's symbol.
+    pub coordinate: u32,
+    /// Its cosine and sine: fixed values, or the unknowns `cos_s`, `sin_s`.
+    pub value: ShapeValue,
+}
+
+/// A family on which a shape angle's cosine (or sine) is left free with the equation X² = 1
+/// (the other solved to 0) is two: X = 1 and X = −1 (ψ = 0 and ψ = π, or ±π/2), each a point
+/// at which the equations vanish exactly.
+fn on_the_axes(fam: Family, shape: &[ShapeUnknown]) -> Vec<Family> {
+    let mut out = Vec::new();
+    let mut work = vec![fam];
+    'next: while let Some(fam) = work.pop() {
+        for s in shape {
+            for x in [&s.value.cos, &s.value.sin] {
+                let Some(&u) = fam.free.iter().find(|&&u| RatFunc::var(u) == *x) else {
+                    continue;
+                };
+                let unit = &(&Poly::var(u) * &Poly::var(u)) - &Poly::one();
+                let Some(k) = fam
+                    .equations
+                    .iter()
+                    .position(|e| *e == unit || *e == -&unit)
+                else {
+                    continue;
+                };
+                // X = −1 first in the output (popped last): ψ = 0 before ψ = π.
+                for sign in [-1, 1] {
+                    let value = RatFunc::int(sign);
+                    let at = |e: &RatFunc| e.subs(&|v| (v == u).then(|| value.clone()));
+                    let mut f = fam.clone();
+                    f.equations.remove(k);
+                    let (Some(solved), Some(point), Some(equations)) = (
+                        f.solved
+                            .iter()
+                            .map(|(v, e)| at(e).map(|e| (*v, e)))
+                            .collect::<Option<Vec<_>>>(),
+                        f.point.iter().map(at).collect::<Option<Vec<_>>>(),
+                        f.equations
+                            .iter()
+                            .map(|e| at(&RatFunc::from(e.clone())).map(|r| r.numer().clone()))
+                            .collect::<Option<Vec<_>>>(),
+                    ) else {
+                        continue;
+                    };
+                    if equations.iter().any(|e| e.is_constant() && !e.is_zero()) {
+                        continue;
+                    }
+                    f.solved = solved;
+                    f.solved.push((u, value));
+                    f.point = point;
+                    f.equations = equations.into_iter().filter(|e| !e.is_zero()).collect();
+                    f.free.retain(|&w| w != u);
+                    work.push(f);
+                }
+                continue 'next;
+            }
+        }
+        out.push(fam);
+    }
+    out
+}
+
+/// The shape values on a family; an angle left free by the solution (its cosine and sine both
+/// free, on the unit circle and in no other equation) becomes the angle itself, its unknowns
+/// replaced by the atoms cos s, sin s and the circle dropped.
+fn on_the_circle(fam: &mut Family, shape: &[ShapeUnknown], circles: &[Poly], spec: &ModelSpec) {
+    let solved = |x: &RatFunc| -> RatFunc {
+        match x.numer().terms() {
+            [(m, _)] if x.numer().len() == 1 && m.factors().len() == 1 => {
+                let v = m.factors()[0].0;
+                fam.solved
+                    .iter()
+                    .find(|(u, _)| *u == v)
+                    .map(|(_, e)| e.clone())
+                    .unwrap_or_else(|| x.clone())
+            }
+            _ => x.clone(),
+        }
+    };
+    let mut values: Vec<ShapeValue> = shape
+        .iter()
+        .map(|s| ShapeValue {
+            coordinate: s.coordinate,
+            cos: solved(&s.value.cos),
+            sin: solved(&s.value.sin),
+        })
+        .collect();
+    for (s, value) in shape.iter().zip(values.iter_mut()) {
+        let (Some(c), Some(sn)) = (
+            fam.free
+                .iter()
+                .copied()
+                .find(|&u| RatFunc::var(u) == s.value.cos),
+            fam.free
+                .iter()
+                .copied()
+                .find(|&u| RatFunc::var(u) == s.value.sin),
+        ) else {
+            continue;
+        };
+        let Some(circle) = circles.iter().find(|p| p.contains(c) && p.contains(sn)) else {
+            continue;
+        };
+        let same = |e: &Poly| {
+            let (_, e) = e.primitive_integer();
+            let (_, k) = circle.primitive_integer();
+            e == k || e == -&k
+        };
+        let elsewhere = fam
+            .equations
+            .iter()
+            .any(|e| !same(e) && (e.contains(c) || e.contains(sn)));
+        if elsewhere {
+            continue;
+        }
+        fam.equations.retain(|e| !same(e));
+        let atom = |role| {
+            RatFunc::var(Var {
+                index: s.coordinate,
+                role,
+            })
+        };
+        let back = |e: &RatFunc| {
+            e.subs(&|v| {
+                if v == c {
+                    Some(atom(Role::Cos))
+                } else if v == sn {
+                    Some(atom(Role::Sin))
+                } else {
+                    None
+                }
+            })
+            .expect("substituting atoms for symbols cannot divide by zero")
+        };
+        for (_, e) in fam.solved.iter_mut() {
+            *e = back(e);
+        }
+        for e in fam.point.iter_mut() {
+            *e = back(e);
+        }
+        fam.free.retain(|&u| u != c && u != sn);
+        fam.free.push(spec.symbols.var(s.coordinate));
+        value.cos = atom(Role::Cos);
+        value.sin = atom(Role::Sin);
+        fam.equations = fam
+            .equations
+            .iter()
+            .map(|e| back(&RatFunc::from(e.clone())).numer().clone())
+            .collect();
+    }
+    fam.shape = values;
 }
 
 /// One family of steady motions.
@@ -79,6 +242,9 @@ pub struct Family {
     pub nonzero: Vec<Poly>,
     /// ν on the family.
     pub point: Vec<RatFunc>,
+    /// The shape coordinates on the family (cos s, sin s), parallel to
+    /// [`SteadyMotions::shape`]: a free angle is its own atoms cos s, sin s.
+    pub shape: Vec<ShapeValue>,
     /// The family as a curve of a bifurcation diagram, when it is one.
     pub curve: Option<Curve>,
 }
@@ -171,13 +337,7 @@ use super::InputError;
 /// parameters or inputs (`"u3 = -rho*u1"`; may be empty).
 pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotions, AnalysisError> {
     let spec = &eq.spec;
-    if eq
-        .rhs
-        .iter()
-        .any(|e| e.contains_where(|v| spec.is_coordinate_var(v)))
-    {
-        return Err(AnalysisError::NotReduced);
-    }
+    let shape_coordinates = super::shape::closed_shape(eq)?;
     // The model's own symbols come first in the extended table; new ones are neither
     // parameters nor state.
     let own = spec.symbols.len() as u32;
@@ -191,12 +351,35 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
     let m = spec.m();
     let mut point: Vec<RatFunc> = (0..m).map(|a| RatFunc::var(spec.nu(a))).collect();
     let mut unknown_vars: Vec<Var> = Vec::new();
+    let mut fixed_shape: Vec<Option<ShapeValue>> = vec![None; shape_coordinates.len()];
     let written = pairs(unknowns).map_err(AnalysisError::Point)?;
     if written.is_empty() {
         unknown_vars = (0..m).map(|a| spec.nu(a)).collect();
     } else {
         let mut seen = vec![false; m];
         for (name, value) in &written {
+            if let Some(s) = shape_coordinates
+                .iter()
+                .position(|&i| spec.symbols.get(spec.coordinates[i]).name == *name)
+            {
+                let c = spec.coordinates[shape_coordinates[s]];
+                if !super::input::new_identifiers(value, &symbols)
+                    .map_err(AnalysisError::Point)?
+                    .is_empty()
+                {
+                    return Err(AnalysisError::Point(InputError::Expression {
+                        name: name.clone(),
+                        message: "a shape coordinate among the unknowns is fixed at an angle \
+                                  in the model's symbols (psi = 0); leave it out to solve for it"
+                            .into(),
+                    }));
+                }
+                fixed_shape[s] = Some(
+                    super::shape::angle_value(&symbols, c, name, value)
+                        .map_err(AnalysisError::Point)?,
+                );
+                continue;
+            }
             let k = spec
                 .pseudovelocities
                 .iter()
@@ -232,6 +415,40 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             }
         }
     }
+    // A shape angle not fixed is two unknowns, its cosine and sine, on the unit circle.
+    let mut shape: Vec<ShapeUnknown> = Vec::new();
+    for (s, &i) in shape_coordinates.iter().enumerate() {
+        let c = spec.coordinates[i];
+        let value = match fixed_shape[s].take() {
+            Some(v) => v,
+            None => {
+                let sym = spec.symbols.get(c);
+                let mut atom = |f: &str| {
+                    let k = symbols.add_with_display(
+                        &format!("{f}_{}", sym.name),
+                        &format!("{f} {}", sym.unicode),
+                        &format!("\\{f} {}", sym.latex),
+                        SymbolKind::Other,
+                        Sign::Real,
+                    );
+                    symbols.var(k)
+                };
+                let (cos, sin) = (atom("cos"), atom("sin"));
+                unknown_vars.push(cos);
+                unknown_vars.push(sin);
+                ShapeValue {
+                    coordinate: c,
+                    cos: RatFunc::var(cos),
+                    sin: RatFunc::var(sin),
+                }
+            }
+        };
+        shape.push(ShapeUnknown {
+            coordinate: c,
+            value,
+        });
+    }
+    let shape_values: Vec<ShapeValue> = shape.iter().map(|s| s.value.clone()).collect();
     let mu_index = super::fresh_symbol(&mut symbols, "mu", Sign::Real);
     let mu = symbols.var(mu_index);
     let mut given_subs: Vec<(Var, RatFunc)> = Vec::new();
@@ -306,8 +523,15 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             })
         })?;
     }
-    let eqs: Vec<Poly> = eq
+    // F = 0 and, for the shape coordinates, ṡ = V_s ν = 0 (a relative equilibrium).
+    let rows: Vec<RatFunc> = eq
         .rhs
+        .iter()
+        .cloned()
+        .chain(shape_coordinates.iter().map(|&i| spec.velocity_in_nu(i)))
+        .map(|e| super::shape::at_shape(&e, &shape_values))
+        .collect();
+    let mut eqs: Vec<Poly> = rows
         .iter()
         .map(|f| {
             f.subs(&|v| {
@@ -324,6 +548,15 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             })
         })
         .collect::<Result<_, _>>()?;
+    let circles: Vec<Poly> = shape
+        .iter()
+        .filter_map(|s| {
+            let (c, s) = (s.value.cos.numer(), s.value.sin.numer());
+            (s.len() == 1 && unknown_vars.iter().any(|&u| Poly::var(u) == *s))
+                .then(|| &(&(c * c) + &(s * s)) - &Poly::one())
+        })
+        .collect();
+    eqs.extend(circles.iter().cloned());
     let branches = solve_system(&symbols, &unknown_vars, eqs)?;
     let inputs: Vec<Var> = symbols
         .iter()
@@ -357,7 +590,7 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             .copied()
             .filter(|v| !b.solved.iter().any(|(x, _)| x == v))
             .collect();
-        let mut fam = Family {
+        let fam = Family {
             solved: order_like(&b.solved, &unknown_vars),
             free,
             equations: b
@@ -369,13 +602,18 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             implicit_relations: b.implicit,
             nonzero: b.nonzero,
             point: fam_point,
+            shape: Vec::new(),
             curve: None,
         };
-        fam.curve = curve(&fam, &inputs, &unknown_vars, &symbols);
-        families.push(fam);
+        for mut fam in on_the_axes(fam, &shape) {
+            on_the_circle(&mut fam, &shape, &circles, spec);
+            fam.curve = curve(&fam, &inputs, &unknown_vars, &symbols);
+            families.push(fam);
+        }
     }
     Ok(SteadyMotions {
         symbols,
+        shape,
         unknowns: unknown_vars,
         point,
         given: given_subs,
@@ -786,6 +1024,11 @@ impl Solver<'_> {
                     if !(b.eqs[i].contains(u) && b.eqs[j].contains(u)) {
                         continue;
                     }
+                    // The Sylvester determinant of two large equations can take hours: such a
+                    // system is reported as beyond the solver instead.
+                    if b.eqs[i].len().saturating_mul(b.eqs[j].len()) > RESULTANT_LIMIT {
+                        continue;
+                    }
                     let Some(r) = crate::algebra::univariate::resultant(&b.eqs[i], &b.eqs[j], u)
                     else {
                         continue;
@@ -926,6 +1169,13 @@ impl SteadyMotions {
                         .map(|(_, e)| e.clone())
                 })
         };
-        linearize_point(eq, self.symbols.clone(), self.mu, point, &given)
+        linearize_state(
+            eq,
+            self.symbols.clone(),
+            self.mu,
+            point,
+            family.shape.clone(),
+            &given,
+        )
     }
 }
