@@ -3,6 +3,7 @@
 use crate::{Equations, NonholonomicModel};
 
 pub mod layouts;
+pub mod trains;
 
 /// The omniwheel vehicle of §1 of the paper: wheels 1 and 3 parallel, wheel 2 perpendicular,
 /// centres at the vertices of an isosceles triangle, moving by inertia on a horizontal plane.
@@ -230,9 +231,9 @@ pub struct Section2Sleigh {
 /// potential energy U = mg(y + a·sin θ) of its centre of mass, g the component of gravity along
 /// the line of steepest slope (g₀ sin α). U depends on the coordinates, so L* does and the
 /// equations read θ: m·v̇ = maω² − mg·sin θ, (I + ma²)·ω̇ = −ma·vω − mga·cos θ. T + U is an
-/// integral (proved exactly along the derived equations in `tests/families.rs`). There is no
-/// steady motion (the knife edge cannot hold the sleigh against the slope at any heading), and
-/// A, F depend on θ, which the linearization does not yet take as a state.
+/// integral (proved exactly along the derived equations in `tests/families.rs`). F depends on
+/// θ, a shape coordinate of `omni steady`/`omni linearize` (θ̇ = ω): there is no steady motion
+/// for a ≠ 0 (the knife edge cannot hold the sleigh against the slope at any heading).
 #[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
 #[model(
     extends(ChaplyginSleigh),
@@ -359,6 +360,9 @@ pub fn builtin() -> Vec<Builtin> {
             source: layouts::FOUR_WHEEL.0,
         },
     ]
+    .into_iter()
+    .chain(trains::builtin())
+    .collect()
 }
 
 /// A built-in by the Rust path a model file's `extends(...)` gives: its last segment is the

@@ -51,3 +51,96 @@ fn what_proves_the_closure_ranks_of_the_other_models() {
     assert_eq!(omni.constraints.closure_rank, 5);
     assert_eq!(omni.constraints.closure_proof, ClosureProof::ExactlyClosed);
 }
+
+/// The built-in trains (`sleigh-train-n`, off-axle hitching): their equations, the straight
+/// motion, and the steady turning at a constant hitch angle, a relative equilibrium in the
+/// shape coordinate ψ₁.
+mod sleigh_train {
+    use crate::common::{formula, snapshot};
+    use omni::core::algebra::{Format, RatFunc};
+    use omni::core::analysis::{linearize, steady::steady};
+    use omni::models::trains;
+    use omni_core::mechanics::lagrange;
+
+    #[test]
+    fn one_trailer_agrees_with_the_lagrange_derivation() {
+        let eq = trains::one_trailer();
+        let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
+        assert_eq!(a, eq.mass_matrix, "mass matrices differ");
+        assert_eq!(f, eq.rhs, "right-hand sides differ");
+        // A and F depend on the hitch angle only (the plane's motions are symmetries).
+        let shape = omni::core::analysis::shape::closed_shape(eq).expect("closed");
+        assert_eq!(shape, [3]);
+        snapshot!(
+            "family-sleigh-train-1",
+            omni::report::text(trains::one_trailer())
+        );
+    }
+
+    #[test]
+    fn straight_motion_of_one_trailer() {
+        let eq = trains::one_trailer();
+        let lin = linearize(eq, "v = V, omega = 0, psi1 = 0").expect("a steady motion");
+        let s = &lin.symbols;
+        // State (ψ₁, v, ω): the zero root of the family of straight motions (any V), and a
+        // quadratic whose constant term vanishes where steady turning appears (m·a·l = b·m_t·c).
+        assert_eq!((lin.zero_roots, lin.kernel_dimension), (1, 1));
+        let mu = lin.mu;
+        let coefficient = |k| RatFunc::from(lin.reduced.coefficient(mu, k));
+        assert_eq!(
+            &coefficient(0) / &coefficient(2),
+            formula(
+                s,
+                "V^2*(m*a*l - b*m_t*c)/l^2/(I + m*a^2 + b^2*(J + m_t*c^2)/l^2)"
+            )
+        );
+        // Without the trailer's mass and offset (m_t, J, b → 0) the roots are the sleigh's
+        // −maV/(I + ma²) and the trailer's kinematic −V/l: the product of the two factors.
+        let limit = RatFunc::from(lin.reduced.clone())
+            .subs(&|v| {
+                ["m_t", "J", "b"]
+                    .iter()
+                    .any(|n| s.var_named(n) == Some(v))
+                    .then(RatFunc::zero)
+            })
+            .expect("a polynomial");
+        assert_eq!(limit, formula(s, "((I + m*a^2)*mu + m*a*V)*(mu + V/l)"));
+        snapshot!(
+            "family-sleigh-train-1-linearization",
+            omni::report::text_linearization(eq, &lin, Format::Unicode, None)
+        );
+    }
+
+    #[test]
+    fn steady_turning_at_a_constant_hitch_angle() {
+        let eq = trains::one_trailer();
+        // Steady turning needs the pin force that turns the tractor (ma/b) to be the one the
+        // trailer needs (m_t c/l): m·a·l = b·m_t·c (the constant term above).
+        let st = steady(eq, "", "a = b*m_t*c/(m*l)").expect("solved");
+        let s = &st.symbols;
+        let (omega, psi) = (s.var_named("omega").unwrap(), s.var_named("psi1").unwrap());
+        let turning = st
+            .families
+            .iter()
+            .find(|f| f.free.contains(&omega) && f.free.contains(&psi))
+            .expect("a two-parameter family of turnings");
+        // The instantaneous centre is on both blades' normals: v/ω = (l + b cos ψ)/sin ψ.
+        let v = &turning.point[0];
+        assert_eq!(
+            v * &formula(s, "sin(psi1)"),
+            formula(s, "omega*(l + b*cos(psi1))")
+        );
+        let lin = st.linearize(eq, turning).expect("a relative equilibrium");
+        // The family is two-dimensional (ψ₁, ω): two zero roots, both from the kernel.
+        assert_eq!((lin.zero_roots, lin.kernel_dimension), (2, 2));
+        snapshot!(
+            "family-sleigh-train-1-turning",
+            omni::report::text_linearization(eq, &lin, Format::Unicode, None)
+        );
+        // Straight motion is a family of its own: ψ₁ = 0, ω = 0, v free.
+        let v_var = s.var_named("v").unwrap();
+        assert!(st.families.iter().any(|f| f.free == [v_var]
+            && f.shape[0].cos == RatFunc::one()
+            && f.shape[0].sin.is_zero()));
+    }
+}

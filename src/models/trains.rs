@@ -1,0 +1,139 @@
+//! The Chaplygin sleigh towing n trailers, built at run time with [`SpecBuilder`] for any n
+//! ([`sleigh_train`]); the built-in `sleigh-train-1` is the train with one trailer.
+//!
+//! Body 0 is the tractor, the sleigh of `chaplygin-sleigh`: knife edge at Q₀ = (x, y), heading
+//! θ, centre of mass at signed distance a ahead of Q₀ along the blade, mass m, moment of inertia
+//! I about its centre of mass. Trailer i (1 ≤ i ≤ n) is hitched by a pin Pᵢ at distance b behind
+//! the knife edge of body i − 1 (off-axle hitching; b = 0 would put the pin on the blade) and
+//! runs on its own knife edge Qᵢ at distance l behind the pin; its centre of mass is at signed
+//! distance c ahead of Qᵢ, its mass m_t and its moment of inertia J about the centre of mass
+//! (all trailers alike). Its configuration is the hitch angle ψᵢ = θᵢ₋₁ − θᵢ, so the absolute
+//! heading is θᵢ = θ − ψ₁ − ⋯ − ψᵢ. The coordinates are (x, y, θ, ψ₁, …, ψₙ), the
+//! pseudovelocities the tractor's (v, ω).
+//!
+//! The pin moves with Ṗᵢ = vᵢ₋₁e(θᵢ₋₁) − bωᵢ₋₁e⊥(θᵢ₋₁); the knife edge of trailer i allows no
+//! velocity along e⊥(θᵢ), which gives the recursion
+//!
+//! ```text
+//! vᵢ = vᵢ₋₁ cos ψᵢ + b ωᵢ₋₁ sin ψᵢ,   ωᵢ = (vᵢ₋₁ sin ψᵢ − b ωᵢ₋₁ cos ψᵢ)/l,   ψ̇ᵢ = ωᵢ₋₁ − ωᵢ,
+//! ```
+//!
+//! with (v₀, ω₀) = (v, ω): n knife-edge constraints on two pseudovelocities. Each step multiplies
+//! by a 2 × 2 matrix of single atoms, so the coefficients of ψ̇ₙ have 2ⁿ⁻¹ monomials in the
+//! atoms sin ψᵢ, cos ψᵢ, all distinct: with b ≠ 0 the size of the map, and of everything
+//! derived from it, grows like 2ⁿ (docs/benchmarks.md).
+//!
+//! A and F depend on the hitch angles only (the plane's translations and rotations are
+//! symmetries), so ψ₁, …, ψₙ are the shape coordinates of `omni steady` and `omni linearize`.
+
+use crate::Equations;
+use omni_core::algebra::Sign;
+use omni_core::mechanics::{derive, SpecBuilder};
+use std::sync::OnceLock;
+
+/// The heading θᵢ = θ − ψ₁ − ⋯ − ψᵢ of body i, as text.
+fn heading(i: usize) -> String {
+    (1..=i).fold("theta".to_string(), |s, j| format!("{s} - psi{j}"))
+}
+
+/// The angular velocity θ̇ᵢ = θ̇ − ψ̇₁ − ⋯ − ψ̇ᵢ of body i, as text.
+fn turning(i: usize) -> String {
+    (1..=i).fold("dot(theta)".to_string(), |s, j| {
+        format!("{s} - dot(psi{j})")
+    })
+}
+
+/// The description of the sleigh towing `trailers` trailers (see the module documentation).
+pub fn sleigh_train(trailers: usize) -> SpecBuilder {
+    let mut coordinates = vec!["x".to_string(), "y".into(), "theta".into()];
+    coordinates.extend((1..=trailers).map(|i| format!("psi{i}")));
+    let names: Vec<&str> = coordinates.iter().map(String::as_str).collect();
+    let mut builder = SpecBuilder::new(&format!("sleigh-train-{trailers}"))
+        .parameter("m", Sign::Positive)
+        .parameter("a", Sign::Real)
+        .parameter("I", Sign::Positive)
+        .parameter("b", Sign::Positive)
+        .parameter("l", Sign::Positive)
+        .parameter("m_t", Sign::Positive)
+        .parameter("c", Sign::Real)
+        .parameter("J", Sign::Positive)
+        .coordinates(&names)
+        .pseudovelocities(&["v", "omega"])
+        .kinematics("x", "cos(theta)*v")
+        .kinematics("y", "sin(theta)*v")
+        .kinematics("theta", "omega");
+    // (vᵢ, ωᵢ) as text, by the recursion of the module documentation.
+    let (mut speed, mut turn) = ("v".to_string(), "omega".to_string());
+    for i in 1..=trailers {
+        let next_speed = format!("(cos(psi{i})*({speed}) + b*sin(psi{i})*({turn}))");
+        let next_turn = format!("(sin(psi{i})*({speed}) - b*cos(psi{i})*({turn}))/l");
+        builder = builder.kinematics(&format!("psi{i}"), &format!("{turn} - {next_turn}"));
+        (speed, turn) = (next_speed, next_turn);
+    }
+    // The tractor: the Chaplygin sleigh.
+    let mut energy = vec![
+        "m/2*((dot(x) - a*sin(theta)*dot(theta))^2 + (dot(y) + a*cos(theta)*dot(theta))^2)"
+            .to_string(),
+        "I/2*dot(theta)^2".into(),
+    ];
+    // Trailer i: Ġᵢ = Q̇₀ − Σⱼ kᵢⱼ θ̇ⱼ e⊥(θⱼ) with kᵢ₀ = b, kᵢⱼ = b + l (0 < j < i),
+    // kᵢᵢ = l − c, so |Ġᵢ|² = |Q̇₀|² + 2Σⱼ kᵢⱼ θ̇ⱼ (ẋ sin θⱼ − ẏ cos θⱼ)
+    // + Σⱼ,ₖ kᵢⱼ kᵢₖ θ̇ⱼ θ̇ₖ cos(θⱼ − θₖ), written with cos(θⱼ − θₖ) = cos(ψⱼ₊₁ + ⋯ + ψₖ).
+    let arm = |i: usize, j: usize| -> &'static str {
+        match j {
+            0 => "b",
+            j if j == i => "(l - c)",
+            _ => "(b + l)",
+        }
+    };
+    for i in 1..=trailers {
+        let mut square = vec!["dot(x)^2 + dot(y)^2".to_string()];
+        for j in 0..=i {
+            let (h, w) = (heading(j), turning(j));
+            square.push(format!(
+                "2*{}*({w})*(dot(x)*sin({h}) - dot(y)*cos({h}))",
+                arm(i, j)
+            ));
+            square.push(format!("{}^2*({w})^2", arm(i, j)));
+            for k in j + 1..=i {
+                let between = (j + 1..=k)
+                    .map(|r| format!("psi{r}"))
+                    .collect::<Vec<_>>()
+                    .join(" + ");
+                square.push(format!(
+                    "2*{}*{}*({w})*({})*cos({between})",
+                    arm(i, j),
+                    arm(i, k),
+                    turning(k)
+                ));
+            }
+        }
+        energy.push(format!("m_t/2*({})", square.join(" + ")));
+        energy.push(format!("J/2*({})^2", turning(i)));
+    }
+    builder.kinetic_energy(&energy.join(" + "))
+}
+
+/// The equations of the train with one trailer, `sleigh-train-1`, derived once. (Longer trains
+/// come from [`sleigh_train`]; their derivation does not yet end in reasonable time:
+/// docs/benchmarks.md.)
+pub fn one_trailer() -> &'static Equations {
+    static CELL: OnceLock<Equations> = OnceLock::new();
+    CELL.get_or_init(|| {
+        let spec = sleigh_train(1)
+            .build()
+            .unwrap_or_else(|e| panic!("a built-in train is a valid description: {e}"));
+        derive(&spec).unwrap_or_else(|e| panic!("a built-in train derives: {e}"))
+    })
+}
+
+/// The built-in trains: `sleigh-train-1`.
+pub fn builtin() -> [super::Builtin; 1] {
+    [super::Builtin {
+        name: "sleigh-train-1",
+        type_name: "",
+        description: "Chaplygin sleigh towing a trailer hitched behind its knife edge",
+        equations: one_trailer,
+        source: "omni::models::trains::sleigh_train(1)",
+    }]
+}
