@@ -236,11 +236,20 @@ fn omniwheel_incline_conserves_kinetic_plus_potential_energy() {
         .first_integrals
         .iter()
         .any(|i| i.kind == IntegralKind::Linear && i.expr == linear));
-    // No steady motion: F depends on θ, and the reduced system in ν is not closed.
-    assert_eq!(
+    // No steady motion: F depends on θ, which is then a shape coordinate of the state (θ̇ = ν₃/Λ
+    // closes), so the point needs θ; at rest gravity along the slope leaves F ≠ 0 at any θ.
+    assert!(matches!(
         linearize(e, "nu1 = 0, nu2 = 0, nu3 = 0"),
-        Err(AnalysisError::NotReduced)
-    );
+        Err(AnalysisError::Point(_))
+    ));
+    for theta in ["0", "t"] {
+        let at = format!("nu1 = 0, nu2 = 0, nu3 = 0, theta = {theta}");
+        assert!(
+            matches!(linearize(e, &at), Err(AnalysisError::NotSteady { .. })),
+            "{at}: {:?}",
+            linearize(e, &at).map(|_| ())
+        );
+    }
     snapshot!("vehicle-omniwheel-incline", omni::report::text(e));
     let model = OmniVehicleIncline {
         lambda: 0.3,
