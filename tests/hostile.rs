@@ -2,7 +2,7 @@
 //! the mistake, the place) or a correct result, quickly; never a wrapped number, a crash or a
 //! hang. The inputs are the sleigh fixture with one line added, run through the `omni` binary.
 
-use omni::core::algebra::{Monomial, Poly, Role, Scope, Symbols, Var};
+use omni::core::algebra::{Format, Monomial, Poly, Printer, Role, Scope, Symbols, Var};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -264,8 +264,8 @@ fn parser_limits_apply_to_strings_too() {
     );
     let scope = Scope::everything(&symbols);
     let p = |s: &str| omni::core::algebra::parse_str(s, &scope).map_err(|e| e.to_string());
-    assert!(p("x^101").unwrap_err().contains("exponents up to 100"));
-    assert!(p("x^100").is_ok());
+    assert!(p("x^1001").unwrap_err().contains("exponents up to 1000"));
+    assert!(p("x^1000").is_ok());
     assert!(p(&format!("{}x{}", "(".repeat(129), ")".repeat(129)))
         .unwrap_err()
         .contains("nested more than 128"));
@@ -283,6 +283,29 @@ fn parser_limits_apply_to_strings_too() {
     // message cut a character in two and panicked).
     let e = p("1XGXGŽΣ1XŽΣ1XGXGŽΣ1XŽΣXGXGŽΣ1XGŽΣ").unwrap_err();
     assert!(e.contains("no type suffix"), "{e}");
+}
+
+#[test]
+fn a_rationalized_result_prints_in_a_form_that_parses_back() {
+    // Found by the fuzzer: rationalizing L^59 + √3 doubles the degree, and the printed L^118
+    // passed the exponent bound of 100 that the parser had then. Exponents are now bounded by
+    // the degree bound, which every result of the parser is within.
+    let mut symbols = Symbols::new();
+    symbols.add(
+        "L",
+        omni::core::algebra::SymbolKind::Parameter,
+        omni::core::algebra::Sign::NonZero,
+    );
+    let scope = Scope::everything(&symbols);
+    let e = omni::core::algebra::parse_str(
+        "1/(13E34+3333333E33+3/3E33/3*L^ 59 + sqrt(3))*L^ 1",
+        &scope,
+    )
+    .expect("within the bounds");
+    let printed = Printer::new(&symbols).print(&e, Format::Ascii);
+    assert!(printed.contains("L^118"), "{printed}");
+    let back = omni::core::algebra::parse_str(&printed, &scope).expect("the printed form parses");
+    assert_eq!(back, e);
 }
 
 #[test]

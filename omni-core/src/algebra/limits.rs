@@ -17,8 +17,14 @@ pub const MAX_LITERAL_DIGITS: usize = 10_000;
 /// Absolute value of the exponent of a decimal literal (`1e300`).
 pub const MAX_DECIMAL_EXPONENT: u32 = 1000;
 
-/// Absolute value of an integer exponent (`x^n`).
-pub const MAX_EXPONENT: u32 = 100;
+/// Absolute value of an integer exponent (`x^n`): the degree bound, so that every result the
+/// parser forms (whose degrees are within [`MAX_DEGREE`]) prints in a form it reads back; the
+/// work of a power is bounded by the degree, term and product bounds of each step.
+pub const MAX_EXPONENT: u32 = 1000;
+
+/// Absolute value of the integer multiple k in `sin(k·q)`, `cos(k·q)`, `tan(k·q)`, expanded
+/// exactly by the multiple-angle formulas.
+pub const MAX_MULTIPLE_ANGLE: u32 = 100;
 
 /// Degree of any variable in an intermediate result of the parser (`(x^100)^100` is refused).
 pub const MAX_DEGREE: i64 = 1000;

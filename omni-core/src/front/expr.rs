@@ -20,7 +20,7 @@
 
 use crate::algebra::limits::{
     MAX_COEFFICIENT_BITS, MAX_DECIMAL_EXPONENT, MAX_DEGREE, MAX_EXPONENT, MAX_LITERAL_DIGITS,
-    MAX_NESTING, MAX_PRODUCTS, MAX_TERMS,
+    MAX_MULTIPLE_ANGLE, MAX_NESTING, MAX_PRODUCTS, MAX_TERMS,
 };
 use crate::algebra::poly::Q;
 use crate::algebra::radical::sqrt_rational;
@@ -713,7 +713,7 @@ fn angle_terms(name: &str, arg: &RatFunc, scope: &Scope) -> Result<Vec<(u32, i64
                 kind_name(kind)
             ));
         }
-        let bound = i64::from(MAX_EXPONENT);
+        let bound = i64::from(MAX_MULTIPLE_ANGLE);
         let k = c
             .is_integer()
             .then(|| i64::try_from(c.numer()).ok())
@@ -723,7 +723,7 @@ fn angle_terms(name: &str, arg: &RatFunc, scope: &Scope) -> Result<Vec<(u32, i64
                 if c.is_integer() {
                     format!(
                         "the multiple {c} of `{}` in `{name}` is too large: omni expands \
-                         multiple angles up to {MAX_EXPONENT}",
+                         multiple angles up to {MAX_MULTIPLE_ANGLE}",
                         scope.symbols.get(v.index).name
                     )
                 } else {
