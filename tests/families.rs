@@ -3,7 +3,7 @@
 //! built-ins, each cross-checked by the Lagrange derivation and read against the mechanics.
 
 use crate::common::{formula, snapshot};
-use omni::core::algebra::{Format, Printer, RatFunc, Sign};
+use omni::core::algebra::{Format, Poly, Printer, RatFunc, Sign};
 use omni::core::analysis::linearize;
 use omni::models::{
     ChaplyginSleigh, OmniVehicle, OmniVehicleControlled, OmniVehicleFriction, Section2Sleigh,
@@ -443,10 +443,27 @@ fn inclined_sleigh_conserves_kinetic_plus_potential_energy() {
             .starts_with("the point is not a steady motion"),
         "{err}"
     );
-    // With θ in the state (cos θ, sin θ on the circle): F = 0 needs sin θ = 0 and, for a ≠ 0
-    // (the solver's generic case), cos θ = 0, so no steady motion.
+    // With θ in the state (cos θ, sin θ on the circle): F = 0 needs sin θ = 0 and, for a ≠ 0,
+    // cos θ = 0, so no steady motion. For a = 0 (the centre of mass on the blade) gravity has
+    // no component along the blade when it points along a level line (θ = 0 or π): uniform
+    // motion there, v free and ω = 0. Those are the two families, each with the relation a = 0.
     let st = omni::core::analysis::steady::steady(e, "", "").expect("solved");
-    assert!(st.families.is_empty(), "{:?}", st.families);
+    assert_eq!(st.families.len(), 2, "{:?}", st.families);
+    let a = e.spec.symbols.index("a").expect("a parameter a");
+    let mut cosines = Vec::new();
+    for fam in &st.families {
+        assert_eq!(fam.relations.len(), 1, "{fam:?}");
+        assert_eq!(fam.relations[0].0.index, a);
+        assert!(fam.relations[0].1.is_zero());
+        assert!(fam.equations.is_empty() && fam.free.len() == 1, "{fam:?}");
+        assert_eq!(fam.shape.len(), 1);
+        assert!(fam.shape[0].sin.is_zero());
+        cosines.push(fam.shape[0].cos.clone());
+    }
+    assert!(
+        cosines.contains(&RatFunc::from(Poly::int(1)))
+            && cosines.contains(&RatFunc::from(Poly::int(-1)))
+    );
     snapshot!("family-sleigh-incline", omni::report::text(e));
     let model = SleighIncline {
         m: 2.0,

@@ -239,7 +239,7 @@ fn check_branch(b: &Branch, s: &Setup, fs: &[&Poly]) -> Result<Checked, TestCase
     })
 }
 
-const CASES: u32 = 160;
+const CASES: u32 = 1000;
 
 /// The systems the random search once failed on (a residual (1 − v₀)²/v₀ on a branch with
 /// v₀² − v₀ = 0, v₀ ≠ 0, which vanishes there): every branch checks, and the known solution is
@@ -294,8 +294,8 @@ fn branches_are_sound_and_cover_the_known_solution() {
         -2i64..=2,
         -2i64..=2,
     );
-    // A fixed seed: at other seeds the search can meet the open failure of
-    // `a_vanishing_pivot_in_a_parameter_loses_its_branch` (below).
+    // A fixed seed, so that CI is deterministic; the case another seed found is kept as
+    // `a_vanishing_pivot_in_a_parameter_keeps_its_branch` (below).
     run_deterministic(CASES, strategy, |(a11, a12, a21, a22, x0, y0)| {
         let s = setup();
         // F = M(x, y, a)·(x − x₀, y − y₀): (x₀, y₀) solves it for every a.
@@ -356,16 +356,13 @@ fn branches_are_sound_and_cover_the_known_solution() {
     );
 }
 
-/// Open (found by the random search, session 6): f₁ = 5yax − (y + ya)(y + 1),
-/// f₂ = 3ax − 2a(y + 1). For a ∉ {0, 3/7} the solutions are (2/3, 0) and (0, −1); at a = 3/7
-/// the whole line x = (2y + 2)/3 solves it, and at a = 0 the lines y = 0 and y = −1. The
-/// solver returns the two generic branches with 3 − 7a ≠ 0 and a ≠ 0 among their conditions,
-/// but no branch for 3 − 7a = 0 or a = 0: a pivot that vanishes at a parameter value loses
-/// its branch. `omni steady` can therefore miss the steady motions of special parameter
-/// values; the generic branches it prints carry their conditions.
+/// Found by the random search (session 6): f₁ = 5yax − (y + ya)(y + 1), f₂ = 3ax − 2a(y + 1).
+/// For a ∉ {0, 3/7} the solutions are (2/3, 0) and (0, −1); at a = 3/7 the whole line
+/// x = (2y + 2)/3 solves it, and at a = 0 the lines y = 0 and y = −1. The solver used to assume
+/// a pivot in the parameters nonzero (3 − 7a, a) and lost the special values; it now splits
+/// on it, so each special value keeps its own branch.
 #[test]
-#[ignore = "open: a pivot vanishing at a parameter value loses its branch (see the doc comment)"]
-fn a_vanishing_pivot_in_a_parameter_loses_its_branch() {
+fn a_vanishing_pivot_in_a_parameter_keeps_its_branch() {
     let s = setup();
     type Terms = Vec<(u8, u8, u8, i64)>;
     let (a11, a12, a21, a22): (Terms, Terms, Terms, Terms) = (
@@ -380,8 +377,27 @@ fn a_vanishing_pivot_in_a_parameter_loses_its_branch() {
     let f2 = &(&build(&s, &a21) * &dx) + &(&build(&s, &a22) * &dy);
     let found =
         solve_system(&s.symbols, &[s.x, s.y], vec![f1.clone(), f2.clone()]).expect("solvable");
-    let p = (Q::int(0), Q::int(-1), Q::new(3.into(), 7.into()));
-    assert!(found.iter().any(|b| contains(b, &s, &p)), "{found:?}");
+    let points = [
+        // On the line of a = 3/7, away from the generic solutions.
+        (Q::int(4), Q::int(5), Q::new(3.into(), 7.into())),
+        (Q::int(0), Q::int(-1), Q::new(3.into(), 7.into())),
+        // On the lines of a = 0, x free.
+        (Q::int(5), Q::int(0), Q::int(0)),
+        (Q::int(7), Q::int(-1), Q::int(0)),
+        // The generic solutions.
+        (Q::new(2.into(), 3.into()), Q::int(0), Q::int(2)),
+        (Q::int(0), Q::int(-1), Q::int(2)),
+    ];
+    for p in &points {
+        assert!(found.iter().any(|b| contains(b, &s, p)), "{p:?}: {found:?}");
+    }
+    // And every branch is sound: checked as in the property test.
+    for b in &found {
+        assert!(
+            !matches!(check_branch(b, &s, &[&f1, &f2]), Ok(Checked::Not) | Err(_)),
+            "{b:?}"
+        );
+    }
 }
 
 /// Measured: 20–25 % (82 of 400): the solver reports a branch left with several equations that

@@ -12,8 +12,10 @@
 //! 3. splits on a monomial factor of the unknowns (ω·Q = 0: ω = 0 or ω ≠ 0, Q = 0) and on a
 //!    common factor of two equations;
 //! 4. solves an equation that is linear in an unknown, x = −rest/c: directly when c is provably
-//!    nonzero, under the generic assumption c ≠ 0 when c involves parameters only (recorded),
-//!    and with a split (c ≠ 0, or c = 0 added) when c involves unknowns;
+//!    nonzero, and otherwise with a split: c ≠ 0 (recorded), or c = 0 added, with e = rest on
+//!    that branch; a c in the parameters only becomes a relation among them (step 2), so that a
+//!    special value of a parameter at which the pivot vanishes keeps its own solutions (and a
+//!    relation that cannot be solved for a parameter removes the coefficients it divides);
 //! 5. when nothing is linear, adds the resultant of two equations with respect to an unknown
 //!    they share (at most three times in a branch), so that what follows can split or solve
 //!    it; a resultant free of the unknowns is a condition on the parameters (a nonzero
@@ -728,6 +730,36 @@ impl Solver<'_> {
         Some(pp)
     }
 
+    /// `e` with every coefficient (a polynomial in the parameters, at one monomial of the
+    /// unknowns) that a relation `rel = 0` of the branch divides left out: those coefficients
+    /// vanish on the branch, and a pivot among them must not be chosen again.
+    fn vanish_on(&self, e: &Poly, rel: &Poly) -> Poly {
+        fn go(e: &Poly, rel: &Poly, unknowns: &[Var]) -> Poly {
+            match unknowns.split_first() {
+                None => {
+                    if !e.is_zero() && div_exact(e, rel).is_some() {
+                        Poly::zero()
+                    } else {
+                        e.clone()
+                    }
+                }
+                Some((&u, rest)) if e.contains(u) => {
+                    let mut out = Poly::zero();
+                    for (k, c) in e.coefficients_in(u) {
+                        let c = go(&c, rel, rest);
+                        out = &out + &c.mul_monomial(&Monomial::var(u, k));
+                    }
+                    out
+                }
+                Some((_, rest)) => go(e, rel, rest),
+            }
+        }
+        if rel.is_constant() {
+            return e.clone();
+        }
+        go(e, rel, self.unknowns)
+    }
+
     /// Substitutes x = value everywhere in the branch and records it; `false` when a
     /// denominator vanishes identically, which makes the branch inconsistent.
     #[must_use]
@@ -771,7 +803,11 @@ impl Solver<'_> {
             // 1. Reduce.
             let mut eqs = Vec::new();
             for e in &b.eqs {
-                if let Some(r) = self.reduce(e, &b.nonzero) {
+                let e = b
+                    .implicit
+                    .iter()
+                    .fold(e.clone(), |e, rel| self.vanish_on(&e, rel));
+                if let Some(r) = self.reduce(&e, &b.nonzero) {
                     if r.len() > TERM_LIMIT {
                         return Err(self.too_hard(&b.eqs));
                     }
@@ -795,6 +831,34 @@ impl Solver<'_> {
                 if self.provably_nonzero(&rel, &b.nonzero) {
                     continue; // inconsistent branch
                 }
+                // A monomial factor v·g = 0: v = 0, or v ≠ 0 and g = 0.
+                if let Some(v) = Self::relation_monomial_factor(&rel, &b.nonzero) {
+                    let mut zero = b.clone();
+                    zero.eqs.push(Poly::var(v));
+                    let mut nonzero = b;
+                    nonzero.nonzero.push(Poly::var(v));
+                    nonzero.eqs.push(rel);
+                    stack.push(nonzero);
+                    stack.push(zero);
+                    continue;
+                }
+                // Two relations in one and the same parameter hold where their gcd vanishes.
+                let rel = match Self::univariate_in(&rel).and_then(|v| {
+                    let k = b
+                        .implicit
+                        .iter()
+                        .position(|i| Self::univariate_in(i) == Some(v))?;
+                    Some(b.implicit.remove(k))
+                }) {
+                    Some(other) => {
+                        let g = gcd(&rel, &other);
+                        if g.is_constant() {
+                            continue; // no common root: inconsistent branch
+                        }
+                        g.primitive_integer().1
+                    }
+                    None => rel,
+                };
                 match self.solve_relation(&rel, &b.nonzero) {
                     Some((v, value)) => {
                         if !Self::substitute(&mut b, v, &value) {
@@ -834,15 +898,12 @@ impl Solver<'_> {
                             stack.push(b);
                         }
                     }
-                    Coefficient::Generic => {
-                        b.nonzero.push(c);
-                        if Self::substitute(&mut b, x, &value) {
-                            stack.push(b);
-                        }
-                    }
-                    Coefficient::Split => {
+                    Coefficient::Generic | Coefficient::Split => {
+                        // c = 0 (then e = rest; for a c in the parameters only, a relation
+                        // among them, so that no special value of a parameter loses its
+                        // solutions) or c ≠ 0 and x = −rest/c.
                         let mut vanishing = b.clone();
-                        vanishing.eqs.push(e.clone());
+                        vanishing.eqs.push(rest);
                         vanishing.eqs.push(c.clone());
                         let mut generic = b;
                         generic.nonzero.push(c);
@@ -923,6 +984,28 @@ impl Solver<'_> {
             used.extend(new);
         }
         true
+    }
+
+    /// The one symbol a relation contains, if it contains exactly one.
+    fn univariate_in(rel: &Poly) -> Option<Var> {
+        let vars = rel.vars();
+        if vars.len() == 1 {
+            vars.into_iter().next()
+        } else {
+            None
+        }
+    }
+
+    /// A symbol (not known nonzero) that divides a relation of two or more terms.
+    fn relation_monomial_factor(rel: &Poly, nonzero: &[Poly]) -> Option<Var> {
+        if rel.len() < 2 {
+            return None;
+        }
+        rel.vars().into_iter().find(|&v| {
+            v.role != Role::Sqrt
+                && !Self::nonzero_var(v, nonzero)
+                && rel.min_degree(v).unwrap_or(0) > 0
+        })
     }
 
     /// A relation among parameters solved for an input (preferred) or a parameter that appears
