@@ -286,26 +286,37 @@ fn parser_limits_apply_to_strings_too() {
 }
 
 #[test]
-fn a_rationalized_result_prints_in_a_form_that_parses_back() {
-    // Found by the fuzzer: rationalizing L^59 + √3 doubles the degree, and the printed L^118
-    // passed the exponent bound of 100 that the parser had then. Exponents are now bounded by
-    // the degree bound, which every result of the parser is within.
+fn what_the_parser_accepts_prints_in_a_form_that_parses_back() {
+    // The symbols of the expression fuzzer's target.
     let mut symbols = Symbols::new();
-    symbols.add(
-        "L",
-        omni::core::algebra::SymbolKind::Parameter,
-        omni::core::algebra::Sign::NonZero,
-    );
+    use omni::core::algebra::{Sign, SymbolKind};
+    symbols.add("x", SymbolKind::Parameter, Sign::Real);
+    symbols.add("y", SymbolKind::Parameter, Sign::Positive);
+    symbols.add("L", SymbolKind::Parameter, Sign::NonZero);
+    symbols.add("th", SymbolKind::Coordinate, Sign::Real);
     let scope = Scope::everything(&symbols);
-    let e = omni::core::algebra::parse_str(
-        "1/(13E34+3333333E33+3/3E33/3*L^ 59 + sqrt(3))*L^ 1",
-        &scope,
-    )
-    .expect("within the bounds");
-    let printed = Printer::new(&symbols).print(&e, Format::Ascii);
+    let round_trip = |text: &str| {
+        let e = omni::core::algebra::parse_str(text, &scope).expect("within the bounds");
+        let printed = Printer::new(&symbols).print(&e, Format::Ascii);
+        let back = omni::core::algebra::parse_str(&printed, &scope)
+            .unwrap_or_else(|err| panic!("`{printed}` does not parse: {err}"));
+        assert_eq!(back, e, "{printed}");
+        printed
+    };
+    // Rationalizing L^59 + √3 doubles the degree: the printed L^118 passed the exponent bound
+    // of 100 that the parser had then. Exponents are now bounded by the degree bound, which
+    // every result of the parser is within.
+    let printed = round_trip("1/(13E34+3333333E33+3/3E33/3*L^ 59 + sqrt(3))*L^ 1");
     assert!(printed.contains("L^118"), "{printed}");
-    let back = omni::core::algebra::parse_str(&printed, &scope).expect("the printed form parses");
-    assert_eq!(back, e);
+    // (5 + x^521 + x^533)/x^533 was refused on reading back: the degree bound added the
+    // numerator's degree to the denominator's. It is now a bound per symbol, numerators with
+    // numerators and denominators with denominators.
+    round_trip("1/x^12 - 1/x^533 + 5");
+    round_trip("x^600*L^600");
+    // A 1789-term numerator over a 456-term denominator was refused on reading back as a
+    // product of 1789 by 456 terms: the division forms 1789 + 456 term products, not their
+    // product, and the bound now counts those.
+    round_trip("1/(13E3+y+-4/th-3/(1 + sqrt(6))*L^ 1 + 334/23+2/(0 + sqrt(2))*L^ 1 + sqrt(3))*L^ 1---5442/L-0-y*x*x+2/(9/((9/(1 + sqrt(2)/33+333E33+3333)*L^ 1 + sqrt(3))*L^ 01 + sqrt(1)/33+333E33+x +3333)*L^ 0 + sqrt(3))*-L^ 00");
 }
 
 #[test]

@@ -22,7 +22,7 @@ use crate::algebra::limits::{
     MAX_COEFFICIENT_BITS, MAX_DECIMAL_EXPONENT, MAX_DEGREE, MAX_EXPONENT, MAX_LITERAL_DIGITS,
     MAX_MULTIPLE_ANGLE, MAX_NESTING, MAX_PRODUCTS, MAX_TERMS,
 };
-use crate::algebra::poly::Q;
+use crate::algebra::poly::{Poly, Q};
 use crate::algebra::radical::sqrt_rational;
 use crate::algebra::ratfunc::{Budget, RatFunc, TooLarge};
 use crate::algebra::var::{Role, SymbolKind, Symbols, Var};
@@ -233,6 +233,28 @@ fn size(r: &RatFunc) -> (usize, i64, u64) {
     (r.numer().len() + r.denom().len(), degree, bits)
 }
 
+/// The largest |exponent| of each symbol in `p`.
+fn degrees(p: &Poly) -> std::collections::BTreeMap<Var, i64> {
+    let mut d = std::collections::BTreeMap::new();
+    for (m, _) in p.terms() {
+        for &(v, e) in m.factors() {
+            let k = d.entry(v).or_insert(0i64);
+            *k = (*k).max(i64::from(e).abs());
+        }
+    }
+    d
+}
+
+/// A bound on the largest |exponent| of any symbol in the product `p·q`.
+fn product_degree(p: &Poly, q: &Poly) -> i64 {
+    let (dp, dq) = (degrees(p), degrees(q));
+    dp.keys()
+        .chain(dq.keys())
+        .map(|v| dp.get(v).copied().unwrap_or(0) + dq.get(v).copied().unwrap_or(0))
+        .max()
+        .unwrap_or(0)
+}
+
 /// Which bound of `limits.rs` an intermediate result would pass.
 enum Bound {
     Terms,
@@ -311,13 +333,18 @@ fn check_work(
     span: Span,
     scope: &Scope,
 ) -> syn::Result<usize> {
-    let (ta, da, ba) = size(a);
-    let (tb, db, bb) = size(b);
-    let products = ta.saturating_mul(tb);
+    let (ta, _, ba) = size(a);
+    let (tb, _, bb) = size(b);
+    // Numerators multiply with numerators and denominators with denominators.
+    let products = (a.numer().len().saturating_mul(b.numer().len()))
+        .saturating_add(a.denom().len().saturating_mul(b.denom().len()));
     if products.saturating_add(spent) > MAX_PRODUCTS {
         return Err(too_large(span, scope, Bound::Products(ta, tb)));
     }
-    if da + db > MAX_DEGREE {
+    // The degree of each symbol in the product's numerator is at most the sum of its degrees in
+    // the numerators, likewise for the denominators (normal forms: the product's denominator is
+    // free of sines and roots already, so nothing is rationalized).
+    if product_degree(a.numer(), b.numer()).max(product_degree(a.denom(), b.denom())) > MAX_DEGREE {
         return Err(too_large(span, scope, Bound::Degree));
     }
     if ba + bb > 2 * MAX_COEFFICIENT_BITS {
