@@ -766,6 +766,31 @@ mod gcd_laws {
         assert_eq!(q, p("125/sin(th)^3"));
     }
 
+    /// The algebra fuzzer's session-7 timeout: gcd(a·c, b·c) with a = sin θ, b = sin³θ and a
+    /// c in x, θ, cos θ, sin θ, √2, √3, √5 (seven indeterminates of the free ring) took 5 s of
+    /// CPU in release, all in the heuristic gcd, whose images grow at each level and which
+    /// retries at each; it now stops at a total work bound and the modular gcd finds it.
+    #[test]
+    fn gcd_in_seven_indeterminates_leaves_the_heuristic_early() {
+        let mut t = Symbols::new();
+        t.add("x", SymbolKind::Parameter, Sign::Real);
+        t.add("th", SymbolKind::Coordinate, Sign::Real);
+        let scope = Scope::everything(&t);
+        let p = |s: &str| parse_str(s, &scope).unwrap();
+        let c = p(include_str!("fixtures/gcd-seven-variables.txt"));
+        let (a, b) = (p("sin(th)"), p("sin(th) - cos(th)^2*sin(th)"));
+        let (ac, bc) = (&a * &c, &b * &c);
+        let (pa, pb) = (ac.as_poly().unwrap().clone(), bc.as_poly().unwrap().clone());
+        let g = within(60, move || gcd(&pa, &pb)).expect("terminates");
+        let expected = (&a * &c).as_poly().unwrap().clone();
+        assert!(
+            div_exact(&g, &expected).is_some_and(|k| k.is_constant()),
+            "{g:?}"
+        );
+        let q = within(60, move || &ac / &bc).expect("terminates");
+        assert_eq!(q, &a / &b);
+    }
+
     /// The bounded normal form (`RatFunc::new_within`, what the parser uses) equals the
     /// unbounded one within its budget and refuses before the work when past it: the algebra
     /// fuzzer's session-6 timeout, a·c/(b·c) with six square roots and a sine in c, took 5 s

@@ -262,6 +262,12 @@ impl RatFunc {
         if o.is_zero() {
             return None;
         }
+        if o.num.contains_where(|v| v.is_algebraic()) {
+            // 1/o would rationalize o's numerator by its conjugates, a common factor with
+            // self's numerator included; the normal form of the quotient cancels the free-ring
+            // gcd first, so only what remains is rationalized.
+            return Some(RatFunc::new(&self.num * &o.den, &self.den * &o.num));
+        }
         Some(self * &o.recip_unchecked())
     }
 

@@ -20,9 +20,28 @@ const MAX_IMAGE_BITS: u64 = 1 << 16;
 /// How many evaluation points are tried at each level.
 const ATTEMPTS: usize = 6;
 
+/// The total size, in bits, of all the images one heuristic gcd may form over its recursion
+/// and retries: each level multiplies the bits of its images and retries up to [`ATTEMPTS`]
+/// times, so in many variables (six or seven atoms and symbols) the heuristic alone could take
+/// seconds where the modular gcd that follows it takes milliseconds.
+const WORK_BITS: u64 = 1 << 23;
+
 /// A candidate for gcd(f, g) of two polynomials with integer coefficients and nonnegative
-/// exponents, or `None` when the heuristic fails. Not verified at the top level.
+/// exponents, or `None` when the heuristic fails or passes its work bound. Not verified at the
+/// top level.
 pub(super) fn candidate(f: &Poly, g: &Poly) -> Option<Poly> {
+    let mut work = WORK_BITS;
+    candidate_within(f, g, &mut work)
+}
+
+/// The bits of all coefficients of `p`, charged against `work`; `None` when it runs out.
+fn charge(p: &Poly, work: &mut u64) -> Option<()> {
+    let bits: u64 = p.terms().iter().map(|(_, c)| c.numer().bits()).sum();
+    *work = work.checked_sub(bits)?;
+    Some(())
+}
+
+fn candidate_within(f: &Poly, g: &Poly, work: &mut u64) -> Option<Poly> {
     if f.is_zero() || g.is_zero() {
         return None;
     }
@@ -39,7 +58,7 @@ pub(super) fn candidate(f: &Poly, g: &Poly) -> Option<Poly> {
         let (with, without) = if f.contains(x) { (f, g) } else { (g, f) };
         let mut h = without.clone();
         for (_, c) in with.coefficients_in(x) {
-            h = candidate(&h, &c)?;
+            h = candidate_within(&h, &c, work)?;
             if h.is_constant() {
                 break;
             }
@@ -54,9 +73,14 @@ pub(super) fn candidate(f: &Poly, g: &Poly) -> Option<Poly> {
             return None;
         }
         let (ff, gg) = (evaluate(f, x, &xi), evaluate(g, x, &xi));
+        charge(&ff, work)?;
+        charge(&gg, work)?;
         if !ff.is_zero() && !gg.is_zero() {
-            if let Some(h) = candidate(&ff, &gg) {
+            if let Some(h) = candidate_within(&ff, &gg, work) {
                 let h = interpolate(&h, x, &xi).primitive_integer().1;
+                // The exact divisions below cost about as much as the operands' images.
+                charge(f, work)?;
+                charge(g, work)?;
                 if !h.is_zero()
                     && super::div_exact_free(f, &h).is_some()
                     && super::div_exact_free(g, &h).is_some()
