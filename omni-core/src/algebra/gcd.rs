@@ -87,6 +87,9 @@ pub enum Method {
     Modular,
     /// The primitive remainder sequence alone (slow: its coefficients can grow exponentially).
     RemainderSequence,
+    /// What [`gcd`] does without the remainder sequence: the heuristic gcd, else the modular
+    /// gcd, `None` when that refuses. What a bounded normal form uses, so that it ends.
+    Bounded,
 }
 
 /// [`gcd`] by a chosen method, to compare the methods; `None` only when [`Method::Modular`]
@@ -174,7 +177,7 @@ fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
     if coprime_images(&pa, &pb) {
         return Some(normalize(c));
     }
-    if m == Method::Auto {
+    if m == Method::Auto || m == Method::Bounded {
         if let Some(g) = certified_heuristic(&pa, &pb, x) {
             return Some(normalize(&g * &c));
         }
@@ -183,7 +186,7 @@ fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
         let (fa, fb) = (from_univariate(&pa, x), from_univariate(&pb, x));
         match modular::gcd(&fa, &fb) {
             Some(g) => return Some(normalize(&g * &c)),
-            None if m == Method::Modular => return None,
+            None if m == Method::Modular || m == Method::Bounded => return None,
             // Refused (past the bounds on primes and work): the remainder sequence, which
             // always ends, however slowly.
             None => {}

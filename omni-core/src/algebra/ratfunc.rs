@@ -30,6 +30,9 @@ pub enum TooLarge {
     Products(usize),
     /// A rationalization step would leave this many terms.
     Terms(usize),
+    /// A gcd of the normal form would need the remainder sequence (the modular gcd refused
+    /// past its bounds), whose coefficients can grow without a useful bound.
+    Gcd,
     /// The reciprocal of zero.
     Zero,
 }
@@ -177,8 +180,17 @@ impl RatFunc {
         // indeterminates: num = g·n' and den = g·d' there hold in the ring too, g ≠ 0 in the
         // ring since it divides den, and n', d' stay reduced (their degrees in each atom are at
         // most num's and den's).
+        // A finite budget takes no gcd that needs the remainder sequence.
+        let bounded = budget != Budget::UNBOUNDED;
+        let gcd_within = |a: &Poly, b: &Poly| {
+            if bounded {
+                super::gcd::gcd_by(a, b, super::gcd::Method::Bounded).ok_or(TooLarge::Gcd)
+            } else {
+                Ok(gcd(a, b))
+            }
+        };
         if den.contains_where(|v| v.is_algebraic()) && num.is_polynomial() && den.is_polynomial() {
-            let g = gcd(&num, &den);
+            let g = gcd_within(&num, &den)?;
             if !g.is_constant() {
                 if let (Some(n), Some(d)) = (div_exact(&num, &g), div_exact(&den, &g)) {
                     (num, den) = (n, d);
@@ -216,7 +228,7 @@ impl RatFunc {
         }
         // Cancel the gcd, which may be any factor of the denominator.
         let candidate = den.clone();
-        Ok(RatFunc::from_parts_dividing(num, den, Some(&candidate)))
+        RatFunc::from_parts_dividing_with(num, den, Some(&candidate), &gcd_within)
     }
 
     /// `num / den` where every common factor of `num` and `den` divides `candidate`, and `den`
@@ -226,8 +238,21 @@ impl RatFunc {
     /// The numerator is made polynomial by a unit monomial shift and split by its
     /// algebraic-atom pattern, so that only atom-free polynomials enter the gcd.
     fn from_parts_dividing(num: Poly, den: Poly, candidate: Option<&Poly>) -> RatFunc {
+        match Self::from_parts_dividing_with(num, den, candidate, &|a, b| Ok(gcd(a, b))) {
+            Ok(r) => r,
+            Err(e) => unreachable!("an unbounded gcd refused: {e:?}"),
+        }
+    }
+
+    /// [`RatFunc::from_parts_dividing`] with the gcd given (a bounded one may refuse).
+    fn from_parts_dividing_with(
+        num: Poly,
+        den: Poly,
+        candidate: Option<&Poly>,
+        gcd: &dyn Fn(&Poly, &Poly) -> Result<Poly, TooLarge>,
+    ) -> Result<RatFunc, TooLarge> {
         if num.is_zero() {
-            return RatFunc::zero();
+            return Ok(RatFunc::zero());
         }
         let (mut num, mut den) = (num, den);
         if let Some(c) = candidate.filter(|c| !c.is_constant()) {
@@ -235,7 +260,7 @@ impl RatFunc {
             let shifted = num.mul_monomial(&shift);
             let mut g = c.clone();
             for part in algebraic_parts(&shifted) {
-                g = gcd(&g, &part);
+                g = gcd(&g, &part)?;
                 if g.is_one() {
                     break;
                 }
@@ -248,13 +273,13 @@ impl RatFunc {
         }
         if den.is_constant() {
             let c = den.as_constant().expect("constant");
-            return RatFunc::from(num.scale(&c.recip()));
+            return Ok(RatFunc::from(num.scale(&c.recip())));
         }
         let (c, pp) = den.primitive_integer();
-        RatFunc {
+        Ok(RatFunc {
             num: num.scale(&c.recip()),
             den: pp,
-        }
+        })
     }
 
     /// `self / o`, or `None` when `o` is zero.

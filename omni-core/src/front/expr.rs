@@ -264,6 +264,8 @@ enum Bound {
     Products(usize, usize),
     /// Rationalizing a denominator with so many square roots and sines.
     Rationalize(usize),
+    /// A gcd of a normal form past the modular gcd's bounds.
+    Gcd,
 }
 
 fn too_large(span: Span, scope: &Scope, bound: Bound) -> syn::Error {
@@ -272,6 +274,9 @@ fn too_large(span: Span, scope: &Scope, bound: Bound) -> syn::Error {
         Bound::Degree => format!("a degree above {MAX_DEGREE}"),
         Bound::Bits => format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
         Bound::Products(a, b) => format!("a product of {a} by {b} terms"),
+        Bound::Gcd => "a quotient whose normal form needs a gcd past the modular gcd's bounds \
+                       (more than 256 primes or 2·10⁸ terms of work)"
+            .to_string(),
         Bound::Rationalize(k) => format!(
             "rationalizing a denominator with {k} square roots and sines takes more than \
              {MAX_PRODUCTS} term products"
@@ -316,6 +321,7 @@ fn reciprocal(
     };
     d.recip_within(budget).map_err(|e| match e {
         TooLarge::Zero => zero(),
+        TooLarge::Gcd => too_large(span, scope, Bound::Gcd),
         TooLarge::Products(_) | TooLarge::Terms(_) => {
             let atoms = d.numer().vars().into_iter().filter(|v| v.is_algebraic());
             too_large(span, scope, Bound::Rationalize(atoms.count()))
