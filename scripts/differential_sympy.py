@@ -39,7 +39,9 @@ import json
 import math
 import os
 import random
+import re
 import select
+import signal
 import subprocess
 import sys
 import time
@@ -48,17 +50,22 @@ from fractions import Fraction
 
 
 def import_sympy():
-    try:
-        import sympy  # noqa: F401
-    except ImportError:
-        print("installing sympy for this script (pip install sympy)", file=sys.stderr)
-        subprocess.check_call([sys.executable, "-m", "pip", "install", "--quiet", "sympy"])
+    """SymPy, installed if missing, with gmpy2 (SymPy then takes its integers and rationals
+    from GMP, several times faster than its pure-Python ones)."""
+    import importlib.util
+
+    missing = [m for m in ("sympy", "gmpy2") if importlib.util.find_spec(m) is None]
+    if missing:
+        print(f"installing {' '.join(missing)} for this script (pip install sympy gmpy2)",
+              file=sys.stderr)
+        subprocess.check_call([sys.executable, "-m", "pip", "install", "--quiet", *missing])
     import sympy
 
     return sympy
 
 
 sympy = import_sympy()
+from sympy.external.gmpy import GROUND_TYPES  # noqa: E402
 from sympy import QQ, Symbol, factorint  # noqa: E402
 from sympy.parsing.sympy_parser import (  # noqa: E402
     convert_xor,
@@ -73,6 +80,8 @@ POOL = ["x", "y", "z", "a", "b", "c", "r", "th", "ph", "psi"]
 RADICANDS = [Fraction(2), Fraction(3), Fraction(5), Fraction(6), Fraction(8), Fraction(12),
              Fraction(1, 2), Fraction(3, 4), Fraction(10), Fraction(7, 3)]
 PRIMES = [2, 3, 5, 7]
+ATOM_RE = re.compile(r"\b(?:sin|cos)\(\s*([A-Za-z_]\w*)\s*\)")
+SQRT_RE = re.compile(r"\bsqrt\(\s*([-0-9/() ]+?)\s*\)")
 OPS = ["normal", "mul", "gcd", "diff", "resultant", "charpoly"]
 SHARE = {"normal": 0.15, "mul": 0.2, "gcd": 0.17, "diff": 0.2, "resultant": 0.14, "charpoly": 0.14}
 
@@ -118,23 +127,42 @@ def mul_terms(a, b):
 class Ring:
     """The field QQ(gens) of one case: symbols, trig atoms of its angles, radicals, μ."""
 
-    def __init__(self, names, first=None):
+    def __init__(self, names, first=None, angles=None, primes=None):
+        """`angles` (default: every name) get the atoms S_q, C_q; `primes` (default: PRIMES)
+        the atoms R_p. SymPy's dense algorithms (resultant, gcd) pay for every generator, even
+        an absent one, so `check` passes only those that occur (`Ring.used`)."""
         self.names = list(names)
+        angles = self.names if angles is None else [n for n in self.names if n in angles]
+        primes = PRIMES if primes is None else sorted(primes)
         order = ([first] if first else []) + [n for n in self.names if n != first]
-        gens = order + [f"_S_{n}" for n in self.names] + [f"_C_{n}" for n in self.names]
-        gens += [f"_R{p}" for p in PRIMES]
+        gens = order + [f"_S_{n}" for n in angles] + [f"_C_{n}" for n in angles]
+        gens += [f"_R{p}" for p in primes]
         self.F, *g = field(gens, QQ)
         self.R = self.F.ring
         self.gen_names = gens
         self.g = dict(zip(gens, g))
         self.pos = {n: i for i, n in enumerate(gens)}
-        self.trig = [(self.pos[f"_S_{n}"], self.pos[f"_C_{n}"]) for n in self.names]
-        self.rads = [(self.pos[f"_R{p}"], p) for p in PRIMES]
-        self.atom_pos = {self.pos[f"_S_{n}"] for n in self.names} | {i for i, _ in self.rads}
+        self.trig = [(self.pos[f"_S_{n}"], self.pos[f"_C_{n}"]) for n in angles]
+        self.rads = [(self.pos[f"_R{p}"], p) for p in primes]
+        self.atom_pos = {self.pos[f"_S_{n}"] for n in angles} | {i for i, _ in self.rads}
+        self.terms = {}  # the Reader's atoms
         self.local = {n: Pair(self.R.gens[i], self.R.one, n) for i, n in enumerate(gens)}
         self.local["sin"] = lambda q: self.local[f"_S_{q.name}"]
         self.local["cos"] = lambda q: self.local[f"_C_{q.name}"]
         self.local["sqrt"] = lambda k: Pair.lift(self.R, self.sqrt_expr(as_fraction(k)))
+
+    @staticmethod
+    def used(names, texts):
+        """The angles q with sin q or cos q and the primes p with √p in `texts` (a superset:
+        every radicand's primes of odd exponent)."""
+        angles, primes = set(), set()
+        for t in texts:
+            angles.update(m[1] for m in ATOM_RE.finditer(t))
+            for m in SQRT_RE.finditer(t):
+                k = Fraction(m[1].replace(" ", "").strip("()"))
+                primes.update(p for p, e in factorint(k.numerator * k.denominator).items()
+                              if e % 2)
+        return angles & set(names), primes
 
     def sqrt_expr(self, k):
         """√k for a positive rational k as s·√p₁⋯√p_j (a SymPy expression in the R_p)."""
@@ -172,9 +200,15 @@ class Ring:
         return self.poly(num) if den is None else self.poly(num) / self.poly(den)
 
     def parse(self, text):
-        """omni's ASCII form, read by SymPy's parser (^ as **) and evaluated into a
-        numerator/denominator pair of polynomials of QQ[gens] (no cancellation, so that a long
-        answer reads in linear time)."""
+        """omni's ASCII form, read into a numerator/denominator pair of polynomials of
+        QQ[gens] (no cancellation, so that a long answer reads in linear time). A small
+        recursive-descent reader (`Reader`): SymPy's `parse_expr` spent most of a check
+        tokenizing and building expression trees. `parse_sympy` is the reference it is
+        compared with at the start of every run."""
+        return Reader(self, text).read()
+
+    def parse_sympy(self, text):
+        """omni's ASCII form, read by SymPy's parser (^ as **) and evaluated into a Pair."""
         e = parse_expr(text, local_dict=self.local,
                        transformations=standard_transformations + (convert_xor,))
         return Pair.lift(self.R, e)
@@ -223,10 +257,16 @@ class Ring:
     def diff(self, f, name):
         """d/dq of numer/denom by the quotient rule, with d/dq = ∂_q + C_q ∂_{S_q} − S_q ∂_{C_q}
         (a derivation of the quotient ring); returns a Pair (no cancellation)."""
-        x, s_, c_ = (self.R.gens[self.pos[k]] for k in (name, f"_S_{name}", f"_C_{name}"))
+        x = self.R.gens[self.pos[name]]
+        if f"_S_{name}" not in self.pos:  # no sin or cos of this symbol in the ring
 
-        def d(p):
-            return p.diff(x) + c_ * p.diff(s_) - s_ * p.diff(c_)
+            def d(p):
+                return p.diff(x)
+        else:
+            s_, c_ = (self.R.gens[self.pos[k]] for k in (f"_S_{name}", f"_C_{name}"))
+
+            def d(p):
+                return p.diff(x) + c_ * p.diff(s_) - s_ * p.diff(c_)
 
         n, den = f.numer, f.denom
         return Pair(d(n) * den - n * d(den), den * den)
@@ -238,6 +278,188 @@ def as_fraction(k):
         k = k.numer.LC / k.denom.LC
         return Fraction(int(QQ.numer(k)), int(QQ.denom(k)))
     return Fraction(int(k.p), int(k.q))
+
+
+TOKEN_RE = re.compile(r"\s*(?:(\d+)|([A-Za-z_]\w*)|(.))")
+
+
+class Reader:
+    """A reader of omni's ASCII form: sums, products, quotients, integer powers, parentheses,
+    integers, symbols, sin(q), cos(q) and sqrt(k) for a rational k. Products of atoms stay
+    Laurent polynomials (dicts monomial → coefficient, exponents of any sign) and become a
+    Pair only when divided by a sum; anything else is an error."""
+
+    def __init__(self, ring, text):
+        self.ring, self.n = ring, ring.R.ngens
+        self.toks = [(m[1], m[2], m[3]) for m in TOKEN_RE.finditer(text) if m[0].strip()]
+        self.i = 0
+
+    def read(self):
+        v = self.sum()
+        if self.i != len(self.toks):
+            raise ValueError(f"unexpected token {self.toks[self.i]}")
+        return self.pair(v)
+
+    def peek(self):
+        return self.toks[self.i][2] if self.i < len(self.toks) else None
+
+    def take(self, op):
+        if self.peek() != op:
+            raise ValueError(f"expected {op!r} at token {self.i}")
+        self.i += 1
+
+    # Values: dict (a Laurent polynomial) or Pair.
+    def pair(self, v):
+        if isinstance(v, Pair):
+            return v
+        R = self.ring.R
+        if not v:
+            return Pair(R.zero, R.one)
+        low = [min(0, *(m[k] for m in v)) for k in range(self.n)]
+        numer = R.from_dict({tuple(e - l for e, l in zip(m, low)): c for m, c in v.items()})
+        return Pair(numer, R.from_dict({tuple(-l for l in low): QQ(1)}))
+
+    def add(self, a, b, sign):
+        if isinstance(a, dict) and isinstance(b, dict):
+            out = dict(a)
+            for m, c in b.items():
+                c = out.get(m, 0) + (c if sign > 0 else -c)
+                if c:
+                    out[m] = c
+                else:
+                    out.pop(m, None)
+            return out
+        return self.pair(a) + self.pair(b) if sign > 0 else self.pair(a) - self.pair(b)
+
+    def mul(self, a, b):
+        if isinstance(a, dict) and isinstance(b, dict):
+            if len(a) == 1 and len(b) == 1:
+                (ma, ca), = a.items()
+                (mb, cb), = b.items()
+                return {tuple(map(int.__add__, ma, mb)): ca * cb}
+            out = {}
+            for ma, ca in a.items():
+                for mb, cb in b.items():
+                    m = tuple(x + y for x, y in zip(ma, mb))
+                    c = out.get(m, 0) + ca * cb
+                    if c:
+                        out[m] = c
+                    else:
+                        out.pop(m, None)
+            return out
+        return self.pair(a) * self.pair(b)
+
+    def div(self, a, b):
+        if isinstance(b, dict) and len(b) == 1:
+            (mb, cb), = b.items()
+            inv = {tuple(-x for x in mb): 1 / cb}
+            return self.mul(a, inv)
+        return self.pair(a) / self.pair(b)
+
+    def power(self, a, e):
+        if isinstance(a, dict) and len(a) == 1:
+            (m, c), = a.items()
+            return {tuple(e * x for x in m): c ** e}
+        if isinstance(a, dict) and e >= 0:
+            if e < 0:
+                a, e = self.div({(0,) * self.n: QQ(1)}, a), -e
+            out = {(0,) * self.n: QQ(1)}
+            for _ in range(e):
+                out = self.mul(out, a)
+            return out
+        return self.pair(a) ** e
+
+    def sum(self):
+        v = self.product()
+        while self.peek() in ("+", "-"):
+            sign = 1 if self.peek() == "+" else -1
+            self.i += 1
+            v = self.add(v, self.product(), sign)
+        return v
+
+    def product(self):
+        v = self.unary()
+        while self.peek() in ("*", "/"):
+            op = self.peek()
+            self.i += 1
+            w = self.unary()
+            v = self.mul(v, w) if op == "*" else self.div(v, w)
+        return v
+
+    def unary(self):
+        if self.peek() == "-":
+            self.i += 1
+            return self.mul({(0,) * self.n: QQ(-1)}, self.unary())
+        if self.peek() == "+":
+            self.i += 1
+            return self.unary()
+        v = self.atom()
+        if self.peek() == "^":
+            self.i += 1
+            v = self.power(v, self.exponent())
+        return v
+
+    def exponent(self):
+        if self.peek() == "(":
+            self.i += 1
+            e = self.exponent()
+            self.take(")")
+            return e
+        if self.peek() == "-":
+            self.i += 1
+            return -self.exponent()
+        num, _, _ = self.toks[self.i]
+        if num is None:
+            raise ValueError("an exponent that is not an integer")
+        self.i += 1
+        return int(num)
+
+    def atom(self):
+        if self.i >= len(self.toks):
+            raise ValueError("unexpected end")
+        num, name, op = self.toks[self.i]
+        self.i += 1
+        zero = (0,) * self.n
+        if num is not None:
+            return {zero: QQ(int(num))}
+        if op == "(":
+            v = self.sum()
+            self.take(")")
+            return v
+        if op is not None:
+            raise ValueError(f"unexpected {op!r}")
+        pos = self.ring.pos
+        if name in ("sin", "cos", "sqrt"):
+            self.take("(")
+            if name == "sqrt":
+                k = self.pair(self.sum())
+                self.take(")")
+                if not (k.numer.is_ground and k.denom.is_ground):
+                    raise ValueError("sqrt of a nonconstant")
+                return self.gen_term(self.ring.sqrt_expr(as_fraction(k)))
+            q = self.toks[self.i][1]
+            self.i += 1
+            self.take(")")
+            return self.gen_term(Symbol(f"_{'S' if name == 'sin' else 'C'}_{q}"))
+        if name not in pos or name.startswith("_"):
+            raise ValueError(f"unknown symbol {name}")
+        return self.gen_term(Symbol(name))
+
+    def gen_term(self, e):
+        """A product of generators times a rational (a SymPy expression) as one term."""
+        cache = self.ring.terms
+        if e not in cache:
+            cache[e] = self.term_of(e)
+        return dict(cache[e])
+
+    def term_of(self, e):
+        c, m = QQ(1), [0] * self.n
+        for f in sympy.Mul.make_args(e):
+            if f.is_Rational:
+                c *= QQ(int(f.p), int(f.q))
+            else:
+                m[self.ring.pos[f.name]] += 1  # KeyError: an atom the ring lacks
+        return {tuple(m): c}
 
 
 class Pair:
@@ -473,11 +695,20 @@ def sin_at_most_once(fs):
 # ---------------------------------------------------------------------------------------------
 
 
-def check(case, ans):
-    """None when omni's answer agrees with SymPy, else a description of the disagreement."""
+def check(case, ans, full=False):
+    """None when omni's answer agrees with SymPy, else a description of the disagreement.
+    The ring has the atoms that occur in the inputs or in omni's answer (all of them with
+    `full`)."""
     if not ans.get("ok"):
         return f"omni error: {ans.get('error')}"
-    ring = Ring(case.names(), first=case.var if case.op == "resultant" else None)
+    first = case.var if case.op == "resultant" else None
+    if full:
+        ring = Ring(case.names(), first=first)
+    else:
+        texts = case.query()["args"] + list(ans.get("args", []))
+        texts += [ans.get(k, "") for k in ("result", "numer", "denom")]
+        angles, primes = Ring.used(case.names(), texts)
+        ring = Ring(case.names(), first=first, angles=angles, primes=primes)
     gen = [ring.expr(n, d) for n, d in case.args]
     normal = [ring.parse(t) for t in ans["args"]]
     for i, (g, n) in enumerate(zip(gen, normal)):
@@ -508,12 +739,7 @@ def check(case, ans):
         return None
     elif op == "resultant":
         f, g = ring.as_poly(normal[0]), ring.as_poly(normal[1])
-        want = ring.F(f.resultant(g).set_ring(ring.R))
-        # SymPy's subresultant PRS swaps f and g when deg f < deg g without the sign
-        # (−1)^(deg f · deg g) (sympy/sympy#10666, open in 1.14): put it back.
-        m, n = f.degree(), g.degree()
-        if m < n and (m * n) % 2 == 1:
-            want = -want
+        want = Pair(sylvester_resultant(ring, f, g), ring.R.one)
     elif op == "charpoly":
         want = charpoly_reference(ring, gen)
     else:
@@ -523,6 +749,35 @@ def check(case, ans):
     if op in ("normal", "mul", "diff", "charpoly"):
         return canonical(ring, ans)
     return None
+
+
+def sylvester_resultant(ring, f, g):
+    """Res_x(f, g) = det of the Sylvester matrix, f's rows first, x the ring's first generator:
+    the definition itself. The determinant is the constant coefficient of SymPy's
+    division-free characteristic polynomial over QQ[other gens] (times (−1)^size).
+    SymPy's own `resultant` (a dense subresultant PRS in every generator) took minutes on
+    cubics in 7 generators, and it drops the sign (−1)^(deg f·deg g) when deg f < deg g and
+    both degrees are odd (sympy/sympy#10666, open in 1.14)."""
+    R = ring.R
+    if f == 0 or g == 0:
+        return R.zero
+
+    def coeffs(p):  # highest degree first, each a polynomial free of x
+        out = [R.zero] * (p.degree(0) + 1)
+        for mon, c in p.items():
+            out[mon[0]] += R({(0,) + mon[1:]: c})
+        return out[::-1]
+
+    cf, cg = coeffs(f), coeffs(g)
+    m, n = len(cf) - 1, len(cg) - 1
+    size = m + n
+    if size == 0:
+        return R.one
+    rows = [[R.zero] * i + cf + [R.zero] * (size - m - 1 - i) for i in range(n)]
+    rows += [[R.zero] * i + cg + [R.zero] * (size - n - 1 - i) for i in range(m)]
+    K = R.to_domain()
+    chi = DomainMatrix(rows, (size, size), K).charpoly()
+    return R(chi[-1]) * (-1) ** size
 
 
 def content(coeffs):
@@ -560,10 +815,97 @@ def canonical(ring, ans):
     # num may carry negative powers of nonzero symbols: its SymPy denominator is a monomial.
     if len(num.denom.monoms()) != 1:
         return f"numerator {ans['numer']!r} is not a Laurent polynomial"
-    g = num.numer.gcd(den.numer)
+    if coprime_certificate(num.numer, den.numer):
+        return None
+    g = num.numer.gcd(den.numer)  # no certificate: SymPy's gcd decides (slow in many gens)
     if not g.is_ground:
         return f"numerator and denominator share the factor {g.as_expr()}"
     return None
+
+
+CERT_PRIME = 2 ** 61 - 1
+
+
+def coprime_certificate(a, b, tries=3):
+    """True only if a and b (polynomials of QQ[gens]) are proven coprime; False means "not
+    proven" (the caller then computes the gcd).
+
+    The proof: let g = gcd(a, b) and x a generator. For a ring map φ: Z[gens] → F_p[x] (the
+    coefficients mod p, every other generator at a residue) that keeps deg_x a (φ(lc_x a) ≠ 0),
+    φ(g) keeps deg_x g too (lc_x a = lc_x g · lc_x(a/g)) and divides φ(a) and φ(b), so
+    deg_x gcd(φ(a), φ(b)) ≥ deg_x g. If that gcd is constant for every generator x of b, g has
+    degree 0 in every generator: a constant. The residues only choose which map is tried; an
+    unlucky choice can only make the proof fail, never succeed wrongly. A few gcds of
+    univariate images replace a multivariate gcd that SymPy takes minutes for."""
+    if a == 0 or b == 0:
+        return (a + b).is_ground and a + b != 0
+    if a.is_ground or b.is_ground:
+        return True
+    p = CERT_PRIME
+    ia, ib = integer_terms(a, p), integer_terms(b, p)
+    n = a.ring.ngens
+    xs = [i for i in range(n) if b.degree(i) > 0]
+    rng = random.Random(len(ia) * 7919 + len(ib))  # deterministic
+    for _ in range(tries):
+        pt = [rng.randrange(1, p) for _ in range(n)]
+        if all(univariate_coprime(ia, ib, x, pt, p) for x in xs):
+            return True
+    return False
+
+
+def integer_terms(f, p):
+    """f's terms with its coefficients scaled to integers (a unit of QQ[gens], so the gcd is
+    unchanged) and taken mod p."""
+    den = 1
+    for c in f.coeffs():
+        den = den * int(QQ.denom(c)) // math.gcd(den, int(QQ.denom(c)))
+    return [(m, int(QQ.numer(c)) * (den // int(QQ.denom(c))) % p) for m, c in f.items()]
+
+
+def univariate_coprime(ia, ib, x, pt, p):
+    """The certificate's step for one generator x: φ keeps deg_x of a or of b, and
+    gcd(φ(a), φ(b)) in F_p[x] is a constant."""
+    fa, da = univariate_image(ia, x, pt, p)
+    fb, db = univariate_image(ib, x, pt, p)
+    if len(fa) - 1 != da and len(fb) - 1 != db:
+        return False
+    return len(gf_gcd(fa, fb, p)) == 1
+
+
+def univariate_image(terms, x, pt, p):
+    """φ(f) as a coefficient list (index = degree in x, no trailing zeros) and deg_x f."""
+    deg = max(m[x] for m, _ in terms)
+    out = [0] * (deg + 1)
+    for m, c in terms:
+        v = c
+        for i, e in enumerate(m):
+            if e and i != x:
+                v = v * pow(pt[i], e, p) % p
+        out[m[x]] = (out[m[x]] + v) % p
+    while out and out[-1] == 0:
+        out.pop()
+    return out, deg
+
+
+def gf_gcd(f, g, p):
+    """A gcd in F_p[x] of coefficient lists (low degree first); [] is the zero polynomial."""
+    while g:
+        f = gf_rem(f, g, p)
+        f, g = g, f
+    return f
+
+
+def gf_rem(f, g, p):
+    f = list(f)
+    inv = pow(g[-1], p - 2, p)
+    while len(f) >= len(g):
+        q = f[-1] * inv % p
+        shift = len(f) - len(g)
+        for i, c in enumerate(g):
+            f[shift + i] = (f[shift + i] - q * c) % p
+        while f and f[-1] == 0:
+            f.pop()
+    return f
 
 
 # ---------------------------------------------------------------------------------------------
@@ -599,19 +941,63 @@ def run_oracle(cases, command, limit=20.0):
     return answers
 
 
+class CheckTimeout(BaseException):
+    """The check of one answer ran past its CPU time limit (a BaseException, so that
+    `safe_check` does not count it as a checker error)."""
+
+
+def _on_limit(signum, frame):
+    raise CheckTimeout()
+
+
+def timed_check(case, ans, limit):
+    """safe_check within `limit` CPU seconds of this process (SIGPROF counts CPU time, not
+    the wall clock, so that a loaded machine does not turn slow checks into undecided ones)."""
+    old = signal.signal(signal.SIGPROF, _on_limit)
+    signal.setitimer(signal.ITIMER_PROF, limit)
+    try:
+        return safe_check(case, ans)
+    finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, old)
+
+
+def parser_self_test(cases, answers, count=40):
+    """The fast reader against SymPy's parser on every text of the first answers: the same
+    element of QQ(gens), exactly, or the run stops."""
+    for case, ans in list(zip(cases, answers))[:count]:
+        if not ans.get("ok"):
+            continue
+        ring = Ring(case.names())
+        for t in ans["args"] + [ans["result"], ans["numer"], ans["denom"]]:
+            x, y = ring.parse(t), ring.parse_sympy(t)
+            if x.numer * y.denom != y.numer * x.denom:
+                sys.exit(f"the reader and SymPy's parser read {t!r} differently")
+
+
 def safe_check(case, ans):
     try:
         return check(case, ans)
+    except Exception:  # perhaps an atom the scan missed: again with every atom
+        pass
+    try:
+        return check(case, ans, full=True)
     except Exception as e:  # a failure to read omni's answer is a disagreement too
         return f"checker exception: {type(e).__name__}: {e}"
 
 
-def mutate(case, ans):
+def mutate(case, ans, k):
     """omni's answer with one deliberate error: a gcd times a nonconstant factor, any other
-    result plus a small term (the normal form of the arguments is left as omni gave it)."""
+    result plus a small term; every second answer with a canonical form instead keeps its
+    value but has numerator and denominator times a common factor, which the coprimality
+    check must find (the normal form of the arguments is left as omni gave it)."""
     bad = dict(ans)
     name = case.symbols[0]["name"] if case.symbols[0]["name"] != "mu" else case.symbols[1]["name"]
-    if case.op == "gcd":
+    if k % 2 and case.op in ("normal", "mul", "diff", "charpoly"):
+        bad["numer"] = f"({ans['numer']})*({name} + 1)"
+        bad["denom"] = f"({ans['denom']})*({name} + 1)"
+        bad["result"] = f"({bad['numer']})/({bad['denom']})"
+    elif case.op == "gcd":
         bad["result"] = f"({ans['result']})*({name} + 1)"
     else:
         bad["result"] = f"({ans['result']}) + {name}/7"
@@ -683,6 +1069,10 @@ def main():
     ap.add_argument("--shard", default="0/1",
                     help="K/N: check only cases K, K+N, K+2N, … of the seed's list, so that N "
                          "processes share one run (default 0/1, all of them)")
+    ap.add_argument("--check-limit", type=float, default=300.0,
+                    help="CPU seconds SymPy may take to check one answer; an answer past it "
+                         "is reported as not decided (default 300)")
+    ap.add_argument("--log", help="append one JSON line per case (verdict, times) to this file")
     opts = ap.parse_args()
     shard, shards = (int(x) for x in opts.shard.split("/"))
     if not 0 <= shard < shards:
@@ -700,50 +1090,83 @@ def main():
     t1 = time.perf_counter()
     answers = run_oracle(cases, command, opts.limit)
     t_oracle = time.perf_counter() - t1
-    stats = {op: {"cases": 0, "agree": 0, "disagree": 0, "timeout": 0, "omni_us": 0,
-                  "check_s": 0.0} for op in OPS}
-    timeouts = []
-    failures = []
+    parser_self_test(cases, answers)
+    stats = {op: {"cases": 0, "agree": 0, "disagree": 0, "timeout": 0, "undecided": 0,
+                  "omni_us": 0, "omni_max_us": 0, "check_cpu": 0.0, "check_max": 0.0}
+             for op in OPS}
+    timeouts, undecided, failures = [], [], []
+    log = open(opts.log, "a") if opts.log else None
     for k, (case, ans) in enumerate(zip(cases, answers)):
         if k % 25 == 0:
             done = sum(v["cases"] for v in stats.values())
             bad = sum(v["disagree"] for v in stats.values())
+            und = sum(v["undecided"] for v in stats.values())
             print(f"[{time.perf_counter() - t0:7.0f} s] checked {done} of {len(cases)}, "
-                  f"{bad} disagreements", file=sys.stderr, flush=True)
+                  f"{bad} disagreements, {und} not decided", file=sys.stderr, flush=True)
         s = stats[case.op]
-        t = time.perf_counter()
         s["cases"] += 1
+        index = k * shards + shard  # the case's number in the seed's list
         if ans.get("timeout"):
             s["timeout"] += 1
             timeouts.append(case)
-            continue
-        why = safe_check(case, ans)
-        s["check_s"] += time.perf_counter() - t
-        s["omni_us"] += ans.get("micros", 0)
-        if why:
-            s["disagree"] += 1
-            failures.append((case, why))
+            verdict, why, cpu = "unanswered", None, 0.0
         else:
-            s["agree"] += 1
+            s["omni_us"] += ans.get("micros", 0)
+            s["omni_max_us"] = max(s["omni_max_us"], ans.get("micros", 0))
+            c0 = time.process_time()
+            try:
+                why = timed_check(case, ans, opts.check_limit)
+                verdict = "disagree" if why else "agree"
+            except CheckTimeout:
+                why, verdict = None, "undecided"
+            cpu = time.process_time() - c0
+            s["check_cpu"] += cpu
+            s["check_max"] = max(s["check_max"], cpu)
+            s[verdict] += 1
+            if verdict == "disagree":
+                failures.append((case, why))
+            elif verdict == "undecided":
+                undecided.append(case)
+        if log:
+            log.write(json.dumps({"seed": opts.seed, "case": index, "op": case.op,
+                                  "verdict": verdict, "why": why,
+                                  "omni_us": ans.get("micros"), "check_cpu_s": round(cpu, 3)})
+                      + "\n")
+            log.flush()
     caught = 0
-    mutants = [(c, mutate(c, a)) for c, a in zip(cases, answers) if a.get("ok")][:opts.mutants]
+    answered = [(c, a) for c, a in zip(cases, answers) if a.get("ok")]
+    mutants = [(c, mutate(c, a, k)) for k, (c, a) in enumerate(answered[:opts.mutants])]
     for case, bad in mutants:
-        caught += safe_check(case, bad) is not None
+        try:
+            caught += timed_check(case, bad, opts.check_limit) is not None
+        except CheckTimeout:
+            pass
     total = time.perf_counter() - t0
-    print(f"SymPy {sympy.__version__}, seed {opts.seed}, shard {shard}/{shards}, "
-          f"{len(cases)} cases")
-    print(f"{'operation':<10} {'cases':>6} {'agree':>6} {'disagree':>8} {'timeout':>7} "
-          f"{'omni ms':>9} {'SymPy s':>8}")
+    print(f"SymPy {sympy.__version__} (ground types {GROUND_TYPES}), seed {opts.seed}, "
+          f"shard {shard}/{shards}, {len(cases)} cases")
+    print(f"{'operation':<10} {'cases':>5} {'agree':>5} {'disagree':>8} {'unanswered':>10} "
+          f"{'undecided':>9} {'omni ms mean':>12} {'omni ms max':>11} {'check s mean':>12} "
+          f"{'check s max':>11}")
     for op in OPS:
         s = stats[op]
-        print(f"{op:<10} {s['cases']:>6} {s['agree']:>6} {s['disagree']:>8} {s['timeout']:>7} "
-              f"{s['omni_us'] / 1000:>9.1f} {s['check_s']:>8.1f}")
-    print(f"generation {t_gen:.1f} s, oracle process {t_oracle:.1f} s, total {total:.1f} s")
+        answered_n = max(1, s["cases"] - s["timeout"])
+        print(f"{op:<10} {s['cases']:>5} {s['agree']:>5} {s['disagree']:>8} {s['timeout']:>10} "
+              f"{s['undecided']:>9} {s['omni_us'] / 1000 / answered_n:>12.2f} "
+              f"{s['omni_max_us'] / 1000:>11.1f} {s['check_cpu'] / answered_n:>12.3f} "
+              f"{s['check_max']:>11.2f}")
+    decided = sum(s["agree"] + s["disagree"] for s in stats.values())
+    print(f"decided {decided} of {len(cases)}; generation {t_gen:.1f} s, oracle process "
+          f"{t_oracle:.1f} s wall, total {total:.1f} s wall, {time.process_time():.1f} s CPU "
+          f"(this process)")
     print(f"corrupted answers caught: {caught} of {len(mutants)}")
     if caught != len(mutants):
         print("the checks missed a corrupted answer")
         return 1
-    status = 0
+    if undecided:
+        print(f"{len(undecided)} answers not decided within {opts.check_limit:g} CPU s of "
+              "checking (they do not count as checked); the smallest:")
+        print(json.dumps(min(undecided, key=Case.size).query()))
+    status = 1 if undecided else 0
     if timeouts:
         status = 1
         print(f"{len(timeouts)} queries unanswered within {opts.limit:g} s (a performance "
