@@ -23,15 +23,21 @@ How answers are compared (all exact, no floating point, no random evaluation poi
   characteristic polynomial is det(μI − M), by DomainMatrix.charpoly on D·M with D the lcm of
   the denominators, rescaled). omni's answer is also checked to be canonical: the denominator
   has no sin or √ atom and integer coprime coefficients, and numerator and denominator are
-  coprime (SymPy gcd in the free ring, after a unit monomial shift).
+  coprime in the free ring (after a unit monomial shift): proved by univariate images mod a
+  prime (`coprime_certificate`, a proof, not a sample), or else by SymPy's gcd.
 - gcd: omni's `gcd` is the gcd of the free polynomial ring (atoms as indeterminates), as its
   documentation says; it is compared with SymPy's gcd of the same normal forms (omni echoes
   its normal form of each argument) up to a nonzero rational constant, and checked to have
   coprime integer coefficients.
-- resultant: Res_x(f, g) = det of the Sylvester matrix with f's rows first, which is SymPy's
-  convention too; compared exactly (no sign or constant freedom) on omni's normal forms of
-  f and g.
+- resultant: Res_x(f, g) = det of the Sylvester matrix with f's rows first, computed as that
+  determinant (DomainMatrix, division-free) and compared exactly (no sign or constant
+  freedom) on omni's normal forms of f and g.
 - For every query, omni's normal form of each argument is checked equal to the generated one.
+
+Speed (seed 8 went from hours to minutes): each case's ring has only the atoms that occur;
+omni's answers are read by a small reader, checked against SymPy's parser at the start of
+each run; gmpy2 backs SymPy's integers. A check over `--check-limit` CPU seconds is reported
+as not decided, and not counted as checked. `--log FILE` keeps one JSON line per case.
 """
 
 import argparse
@@ -1158,6 +1164,11 @@ def main():
     print(f"decided {decided} of {len(cases)}; generation {t_gen:.1f} s, oracle process "
           f"{t_oracle:.1f} s wall, total {total:.1f} s wall, {time.process_time():.1f} s CPU "
           f"(this process)")
+    slow = sorted(((a.get("micros", 0), k * shards + shard, c.op)
+                   for k, (c, a) in enumerate(zip(cases, answers)) if a.get("ok")),
+                  reverse=True)[:5]
+    print("omni's slowest answers: " + ", ".join(f"case {i} ({op}) {us / 1000:.0f} ms"
+                                                 for us, i, op in slow))
     print(f"corrupted answers caught: {caught} of {len(mutants)}")
     if caught != len(mutants):
         print("the checks missed a corrupted answer")
