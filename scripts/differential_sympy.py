@@ -239,7 +239,7 @@ class Ring:
                         m2 = list(mm)
                         m2[si] = e % 2
                         m2[ci] += 2 * j
-                        nxt.append((m2, cc * sympy.binomial(k, j) * (-1) ** j))
+                        nxt.append((m2, cc * (-math.comb(k, j) if j % 2 else math.comb(k, j))))
                 partial = nxt
             for mm, cc in partial:
                 out[tuple(mm)] += cc
@@ -476,6 +476,9 @@ class Pair:
 
     def __init__(self, numer, denom, name=None):
         self.numer, self.denom, self.name = numer, denom, name
+
+    def as_expr(self):
+        return self.numer.as_expr() / self.denom.as_expr()
 
     @staticmethod
     def lift(ring, x):
@@ -801,13 +804,13 @@ def charpoly_reference(ring, entries):
     rows = [[K.convert(ring.as_poly(entries[i * n + j] * ring.F(d))) for j in range(n)]
             for i in range(n)]
     coeffs = DomainMatrix(rows, (n, n), K).charpoly()
-    mu = ring.F(ring.g["mu"])
-    df = ring.F(d)
-    # χ_M(μ) = χ_{DM}(Dμ)/Dⁿ = Σ c_k μ^{n−k} / D^k.
-    out = ring.F(0)
+    mu = ring.R.gens[ring.pos["mu"]]
+    # χ_M(μ) = χ_{DM}(Dμ)/Dⁿ = Σ c_k μ^{n−k} D^{n−k} / Dⁿ, kept as a Pair: summing in the
+    # field cancels at every step (a gcd of large polynomials, minutes for one 4×4 case).
+    out = ring.R.zero
     for k, c in enumerate(coeffs):
-        out += ring.F(c) * mu ** (n - k) / df ** k
-    return out
+        out += ring.R(c) * mu ** (n - k) * d ** (n - k)
+    return Pair(out, d ** n)
 
 
 def canonical(ring, ans):
