@@ -143,4 +143,31 @@ mod sleigh_train {
             && f.shape[0].cos == RatFunc::one()
             && f.shape[0].sin.is_zero()));
     }
+
+    /// Without the relation m·a·l = b·m_t·c the system in (v, ω, cos ψ₁, sin ψ₁) needs
+    /// resultants of equations of 29 and 22 terms in nine symbols (a 9 × 9 Sylvester matrix,
+    /// minutes each): the solver ends within its budget of work, in families or in a clear
+    /// `TooHard`, never in a hang (it did not end before the budget).
+    #[test]
+    fn steady_motions_of_one_trailer_end_without_a_relation() {
+        use omni::core::analysis::AnalysisError;
+        use std::time::Duration;
+        // Generous for a debug build on a loaded machine; the release binary takes seconds.
+        const HANG: Duration = Duration::from_secs(120);
+        let (send, receive) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = send.send(steady(trains::one_trailer(), "", "").map(|st| {
+                let v = st.symbols.var_named("v").unwrap();
+                st.families.iter().any(|f| {
+                    f.free == [v] && f.shape[0].cos == RatFunc::one() && f.shape[0].sin.is_zero()
+                })
+            }));
+        });
+        match receive.recv_timeout(HANG) {
+            Ok(Ok(straight)) => assert!(straight, "the straight motion is a family"),
+            Ok(Err(AnalysisError::TooHard { equations })) => assert!(!equations.is_empty()),
+            Ok(Err(e)) => panic!("unexpected error: {e}"),
+            Err(_) => panic!("omni steady sleigh-train-1 did not end in {HANG:?}"),
+        }
+    }
 }

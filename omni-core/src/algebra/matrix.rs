@@ -215,6 +215,28 @@ impl Matrix {
         }
     }
 
+    /// [`Matrix::determinant`] within a budget of `work` term products of the elimination
+    /// (see [`Matrix::determinant`]; a product of polynomials of a and b terms costs a·b),
+    /// decreased by what it spends: `None` when it would need more. For callers that must end
+    /// quickly on any input, such as the steady-motion solver's resultants, whose Sylvester
+    /// determinants can take hours.
+    ///
+    /// # Panics
+    /// If the matrix is not square.
+    pub fn determinant_within(&self, work: &mut u64) -> Option<RatFunc> {
+        assert_eq!(self.rows, self.cols, "determinant of a non-square matrix");
+        if self.rows <= 2 {
+            return Some(self.determinant());
+        }
+        let (rows, scale) = self.polynomial_rows();
+        let det = bareiss_within(rows, self.cols, work)?.0;
+        let mut den = Poly::one();
+        for d in &scale {
+            den = &den * d;
+        }
+        Some(RatFunc::new(det, den))
+    }
+
     /// The characteristic polynomial det(x·I − M) by Berkowitz's algorithm: division-free,
     /// O(n⁴) ring operations, and x never enters the arithmetic. Entries with denominators are
     /// brought over one common denominator D first (χ_M(x) = χ_{DM}(Dx)/Dⁿ).
@@ -522,7 +544,20 @@ fn pivot_cost(p: &Poly) -> (bool, usize, i32) {
 /// nonzero entry first): returns the determinant of a square matrix (zero when singular, and
 /// for non-square input) and the rank. Every quotient is exact in the ring of normal forms
 /// (Sylvester's identity), so no GCD is taken.
-fn bareiss(mut m: Vec<Vec<Poly>>, cols: usize) -> (Poly, usize) {
+fn bareiss(m: Vec<Vec<Poly>>, cols: usize) -> (Poly, usize) {
+    bareiss_within(m, cols, &mut u64::MAX.clone()).expect("an unbounded elimination ends")
+}
+
+/// [`bareiss`] within a budget of `work` term products (each product or exact quotient of two
+/// polynomials counts the product of their numbers of terms), which it decreases by what it
+/// spends: `None` when the elimination would need more. The count is deterministic, so a
+/// refusal is the same on every machine.
+fn bareiss_within(mut m: Vec<Vec<Poly>>, cols: usize, work: &mut u64) -> Option<(Poly, usize)> {
+    let mut spend = |a: &Poly, b: &Poly| -> Option<()> {
+        let cost = (a.len() as u64).saturating_mul(b.len() as u64);
+        *work = work.checked_sub(cost)?;
+        Some(())
+    };
     let rows = m.len();
     let mut prev = Poly::one();
     let mut negative = false;
@@ -560,17 +595,22 @@ fn bareiss(mut m: Vec<Vec<Poly>>, cols: usize) -> (Poly, usize) {
                 // Row i only scales: (piv·m_ij) / prev.
                 for j in r + 1..cols {
                     if !m[i][j].is_zero() {
+                        spend(&piv, &m[i][j])?;
                         let v = &piv * &m[i][j];
+                        spend(&v, &prev)?;
                         m[i][j] = divide(&v, &prev).expect("Bareiss quotients are exact");
                     }
                 }
                 continue;
             }
             for j in r + 1..cols {
+                spend(&piv, &m[i][j])?;
+                spend(&f, &m[r][j])?;
                 let v = &(&piv * &m[i][j]) - &(&f * &m[r][j]);
                 m[i][j] = if prev.is_one() || v.is_zero() {
                     v
                 } else {
+                    spend(&v, &prev)?;
                     divide(&v, &prev).expect("Bareiss quotients are exact")
                 };
             }
@@ -587,7 +627,7 @@ fn bareiss(mut m: Vec<Vec<Poly>>, cols: usize) -> (Poly, usize) {
     } else {
         Poly::zero()
     };
-    (det, rank)
+    Some((det, rank))
 }
 
 impl std::ops::Index<(usize, usize)> for Matrix {

@@ -43,6 +43,16 @@ pub fn resultant(f: &Poly, g: &Poly, x: Var) -> Option<RatFunc> {
     Some(sylvester(f, g, x)?.determinant())
 }
 
+/// [`resultant`] within a budget of `work` term products of the fraction-free elimination
+/// ([`Matrix::determinant_within`]), decreased by what it spends: `None` also when it would
+/// need more.
+pub fn resultant_within(f: &Poly, g: &Poly, x: Var, work: &mut u64) -> Option<RatFunc> {
+    if f.is_zero() || g.is_zero() {
+        return None;
+    }
+    sylvester(f, g, x)?.determinant_within(work)
+}
+
 /// The discriminant (−1)^{n(n−1)/2} Res_x(f, ∂f/∂x) / lc_x(f), for deg_x f = n ≥ 1.
 pub fn discriminant(f: &Poly, x: Var) -> Option<RatFunc> {
     let n = f.degree(x)?;

@@ -45,6 +45,12 @@ const ELIMINATIONS: u8 = 3;
 const TERM_LIMIT: usize = 2000;
 /// The largest product of the numbers of terms of two equations whose resultant is formed.
 const RESULTANT_LIMIT: usize = 2500;
+/// The most term products the Sylvester determinants of all the resultants of one solution
+/// may form (about a second of work): past it a resultant is refused, and a system that needs
+/// it is beyond the solver. Two equations of 29 and 22 terms in nine symbols, of degrees 5 and
+/// 4 in the unknown, need far more (`sleigh-train-1` without `--given`: a 9 × 9 Sylvester
+/// matrix whose determinant has 1232 terms, a minute, and more resultants after it).
+const RESULTANT_WORK: u64 = 2_000_000;
 
 /// The steady motions of a model: the families of solutions of F(ν) = 0.
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -306,6 +312,9 @@ pub struct Branch {
     /// Relations among the other symbols that could not be solved for one, each `= 0`.
     pub implicit: Vec<Poly>,
     eliminations: u8,
+    /// The resultants already formed or refused in this branch, (equation, equation, unknown):
+    /// each is attempted once (one can take a second).
+    tried: Vec<(Poly, Poly, Var)>,
 }
 
 /// Solves the polynomial system `equations = 0` for `unknowns` over the field of rational
@@ -317,13 +326,19 @@ pub fn solve_system(
     unknowns: &[Var],
     equations: Vec<Poly>,
 ) -> Result<Vec<Branch>, AnalysisError> {
-    Solver { symbols, unknowns }.solve(Branch {
+    Solver {
+        symbols,
+        unknowns,
+        work: std::cell::Cell::new(RESULTANT_WORK),
+    }
+    .solve(Branch {
         eqs: equations,
         solved: Vec::new(),
         nonzero: Vec::new(),
         relations: Vec::new(),
         implicit: Vec::new(),
         eliminations: 0,
+        tried: Vec::new(),
     })
 }
 
@@ -654,6 +669,8 @@ fn oriented(e: &Poly, unknowns: &[Var], symbols: &Symbols) -> Poly {
 struct Solver<'a> {
     symbols: &'a Symbols,
     unknowns: &'a [Var],
+    /// The term products left for resultants ([`RESULTANT_WORK`]).
+    work: std::cell::Cell<u64>,
 }
 
 enum Coefficient {
@@ -869,7 +886,7 @@ impl Solver<'_> {
             }
             // 5. One elimination by a resultant.
             if b.eqs.len() >= 2 && b.eliminations < ELIMINATIONS {
-                if let Some(r) = self.eliminate(&b) {
+                if let Some(r) = self.eliminate(&mut b) {
                     // The resultant joins the equations; it replaces none of them, since its
                     // zeros include x where the two share a root in y only over ℂ, or where
                     // both leading coefficients vanish.
@@ -1017,7 +1034,7 @@ impl Solver<'_> {
 
     /// A resultant of two equations with respect to an unknown they share that is not already
     /// an equation of the branch.
-    fn eliminate(&self, b: &Branch) -> Option<Poly> {
+    fn eliminate(&self, b: &mut Branch) -> Option<Poly> {
         for i in 0..b.eqs.len() {
             for j in i + 1..b.eqs.len() {
                 for &u in self.unknowns {
@@ -1029,8 +1046,17 @@ impl Solver<'_> {
                     if b.eqs[i].len().saturating_mul(b.eqs[j].len()) > RESULTANT_LIMIT {
                         continue;
                     }
-                    let Some(r) = crate::algebra::univariate::resultant(&b.eqs[i], &b.eqs[j], u)
-                    else {
+                    let key = (b.eqs[i].clone(), b.eqs[j].clone(), u);
+                    if b.tried.contains(&key) {
+                        continue;
+                    }
+                    b.tried.push(key);
+                    let mut work = self.work.get();
+                    let r = crate::algebra::univariate::resultant_within(
+                        &b.eqs[i], &b.eqs[j], u, &mut work,
+                    );
+                    self.work.set(work);
+                    let Some(r) = r else {
                         continue;
                     };
                     if r.is_zero() {
