@@ -28,6 +28,7 @@ mod figures;
 mod hopf;
 mod hostile;
 mod layouts;
+mod measures;
 mod models;
 mod ode;
 mod oracle;

@@ -5,10 +5,12 @@ pub mod constraints;
 pub mod derive;
 pub mod integrals;
 pub mod lagrange;
+pub mod measure;
 pub mod spec;
 
 pub use crate::front::{ExprPlace, Omniwheel, OmniwheelLayout, SpecBuilder, SpecError};
 pub use constraints::{ConstraintStructure, IntegrableCombination};
 pub use derive::{derive, DeriveError, Equations};
 pub use integrals::{FirstIntegral, IntegralKind, InvariantMeasure};
+pub use measure::{shape_measure, ShapeMeasure, ShapeMeasureSearch};
 pub use spec::{ModelSpec, Parameter};

@@ -470,7 +470,79 @@ fn integrals(eq: &Equations) -> Vec<Section> {
         }
     }
     out.push(im);
+    if let Some(search) = omni_core::mechanics::shape_measure(eq) {
+        out.push(shape_measure_section(spec, &search));
+    }
     out
+}
+
+/// The search of a density ∏|f_j(s)|^b_j ∏|ν_k|^a_k in the shape coordinates s as well
+/// (`omni_core::mechanics::measure`): the factors of the ansatz, and the measure found or the
+/// proof that there is none of this form.
+fn shape_measure_section(
+    spec: &ModelSpec,
+    search: &omni_core::mechanics::ShapeMeasureSearch,
+) -> Section {
+    use omni_core::algebra::RatFunc;
+    use omni_core::mechanics::ShapeMeasureSearch;
+    let p = omni_core::algebra::Printer::new(&spec.symbols);
+    let mut sm = Section::new(
+        "shape_measure",
+        Some(Label::plain(
+            "invariant measure ∏|f_j(s)|^b_j ∏|ν_k|^a_k ds dν in the shape coordinates s",
+        )),
+        Layout::Object,
+    );
+    let factors = match search {
+        ShapeMeasureSearch::Found(m) => &m.factors,
+        ShapeMeasureSearch::Absent { factors } => factors,
+    };
+    let factors: Vec<RatFunc> = factors.iter().cloned().map(RatFunc::from).collect();
+    for (j, f) in factors.iter().enumerate() {
+        sm.expr(
+            &format!("factor_{}", j + 1),
+            Label::new(format!("f_{}", j + 1), format!("f_{{{}}}", j + 1)),
+            f,
+        );
+    }
+    sm.data("factors", Fact::Exprs(factors));
+    match search {
+        ShapeMeasureSearch::Found(m) => {
+            sm.data("found", Fact::Flag(true));
+            let powers: Vec<String> = m
+                .factor_exponents
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| !b.is_zero())
+                .map(|(j, b)| format!("|f_{}|^({})", j + 1, p.print(b, Format::Unicode)))
+                .collect();
+            let nu = measure(spec, &m.exponents);
+            sm.note(Label::plain(format!(
+                "ρ = {}{}",
+                if powers.is_empty() {
+                    String::new()
+                } else {
+                    powers.join(" · ") + " · "
+                },
+                nu.unicode
+            )));
+            sm.data("factor_exponents", Fact::Exprs(m.factor_exponents.clone()));
+            sm.data("exponents", Fact::Exprs(m.exponents.clone()));
+            sm.expr(
+                "divergence",
+                Label::new("div(ρf)/ρ", "\\operatorname{div}(\\rho f)/\\rho"),
+                &m.divergence,
+            );
+            sm.data("free_directions", Fact::Count(m.free_directions));
+        }
+        ShapeMeasureSearch::Absent { .. } => {
+            sm.data("found", Fact::Flag(false));
+            sm.note(Label::plain(
+                "none of this form: the linear system for the exponents has no solution",
+            ));
+        }
+    }
+    sm
 }
 
 /// The measure ∏|ν_k|^a_k dν₁∧…∧dν_m, written out: `|ν₃|^(−1) · dν₁∧dν₂∧dν₃`.

@@ -1,0 +1,210 @@
+//! Invariant measures of the reduced system in the state (s, ν), s the shape coordinates (the
+//! coordinates A and F depend on, [`crate::analysis::shape`]):
+//!
+//! ```text
+//! ṡ = V_s(s) ν,   ν̇ = A(s)⁻¹F(s, ν) = N(s, ν)/D(s).
+//! ```
+//!
+//! The ansatz is a density ρ = ∏_j |f_j(s)|^{b_j} · ∏_k |ν_k|^{a_k} with real exponents, the
+//! factors f_j drawn from a fixed list of candidates in the shape coordinates:
+//!
+//! - cos s and sin s of every shape angle s;
+//! - the numerator and the denominator of det A(s), and the common denominator D of ν̇;
+//! - refined into a coprime base: two candidates with a common factor g (a polynomial gcd) are
+//!   replaced by g and their cofactors, until the candidates are pairwise coprime (so that
+//!   √det A, det A^{-1/2}, a factor shared by det A and D, … are all products of powers of
+//!   the candidates), constants and candidates free of s dropped.
+//!
+//! The Liouville equation div(ρX) = 0 divided by ρ is linear in the exponents:
+//!
+//! ```text
+//! Σ_j b_j (Σ_i ṡ_i ∂f_j/∂s_i)/f_j + Σ_k a_k ν̇_k/ν_k + div X = 0,
+//! div X = Σ_i ∂ṡ_i/∂s_i + Σ_k ∂ν̇_k/∂ν_k,
+//! ```
+//!
+//! an identity in the state (ν and the atoms cos s, sin s in their normal form, whose monomials
+//! are linearly independent over the rational functions of the parameters). Over the common
+//! denominator its coefficients are a linear system with coefficients in the parameters,
+//! solved exactly: a solution is a measure of the ansatz, proved by computing div(ρX)/ρ with
+//! its exponents (zero); no solution proves that the ansatz holds none.
+
+use super::derive::Equations;
+use super::integrals::coefficient_matrix;
+use crate::algebra::{div_exact, gcd, Poly, RatFunc, Role, Var};
+
+/// An invariant measure ∏_j |f_j(s)|^{b_j} ∏_k |ν_k|^{a_k} ds dν of the system in (s, ν).
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct ShapeMeasure {
+    /// The factors f_j(s) of the ansatz (the coprime base of the candidates).
+    pub factors: Vec<Poly>,
+    /// Their exponents b_j (a particular solution: free exponents set to zero).
+    pub factor_exponents: Vec<RatFunc>,
+    /// The exponents a_k of |ν_k|.
+    pub exponents: Vec<RatFunc>,
+    /// Dimension of the family of solutions (0: the exponents are unique).
+    pub free_directions: usize,
+    /// div(ρX)/ρ, computed exactly with the exponents: zero.
+    pub divergence: RatFunc,
+}
+
+/// The outcome of the search for a measure with shape coordinates.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum ShapeMeasureSearch {
+    /// A measure of the ansatz, proved.
+    Found(ShapeMeasure),
+    /// The ansatz holds no invariant measure: the linear system for the exponents has no
+    /// solution. The factors searched are listed.
+    Absent {
+        /// The factors f_j(s) the ansatz was built on.
+        factors: Vec<Poly>,
+    },
+}
+
+/// The symbols (coordinate indices) of the shape coordinates of a model whose system in
+/// (s, ν) is closed; `None` when there are none or the system is not closed.
+fn shape_symbols(eq: &Equations) -> Option<Vec<u32>> {
+    let shape = crate::analysis::shape::closed_shape(eq).ok()?;
+    if shape.is_empty() {
+        return None;
+    }
+    Some(shape.iter().map(|&i| eq.spec.coordinates[i]).collect())
+}
+
+/// A polynomial up to its rational content and sign, for comparing candidates.
+fn primitive(p: &Poly) -> Poly {
+    p.primitive_integer().1
+}
+
+/// The coprime base of the candidates (see the module documentation), in a deterministic order:
+/// pairs are refined by their gcd until every two are coprime; constants and factors free of
+/// the shape coordinates are dropped.
+fn coprime_base(candidates: Vec<Poly>, on_shape: &dyn Fn(&Poly) -> bool) -> Vec<Poly> {
+    let keep = |p: &Poly| !p.is_constant() && on_shape(p);
+    let mut base: Vec<Poly> = Vec::new();
+    for c in candidates {
+        // A monomial content in invertible symbols is a unit: the gcd works on nonnegative
+        // exponents, so it is removed first.
+        let unit = Poly::monomial_inverse(&c.nonzero_monomial_content());
+        let c = primitive(&c.mul_monomial(&unit));
+        if keep(&c) && !base.contains(&c) {
+            base.push(c);
+        }
+    }
+    'refine: loop {
+        for i in 0..base.len() {
+            for j in i + 1..base.len() {
+                let g = gcd(&base[i], &base[j]);
+                if g.is_constant() {
+                    continue;
+                }
+                let (a, b) = (
+                    div_exact(&base[i], &g).expect("the gcd divides"),
+                    div_exact(&base[j], &g).expect("the gcd divides"),
+                );
+                let (a, b, g) = (primitive(&a), primitive(&b), primitive(&g));
+                base.remove(j);
+                base.remove(i);
+                for p in [g, a, b] {
+                    if keep(&p) && !base.contains(&p) {
+                        base.push(p);
+                    }
+                }
+                continue 'refine;
+            }
+        }
+        break;
+    }
+    base
+}
+
+/// Searches an invariant measure ρ(s, ν) = ∏|f_j(s)|^{b_j} ∏|ν_k|^{a_k} of the system in the
+/// state (s, ν) (the module documentation states the ansatz). `None` when the model has no
+/// shape coordinates (then [`super::integrals::invariant_measure`] is the search), when the
+/// system in (s, ν) is not closed, or when the denominator of ν̇ depends on ν.
+pub fn shape_measure(eq: &Equations) -> Option<ShapeMeasureSearch> {
+    let spec = &eq.spec;
+    let shape = shape_symbols(eq)?;
+    let shape_rows: Vec<usize> = shape
+        .iter()
+        .map(|&c| {
+            spec.coordinates
+                .iter()
+                .position(|&x| x == c)
+                .expect("a shape coordinate is a coordinate")
+        })
+        .collect();
+    let m = spec.m();
+    let (nums, den) = &eq.acceleration_common;
+    if den.contains_where(|v| spec.is_pseudovelocity_var(v)) {
+        return None;
+    }
+    let on_shape =
+        |p: &Poly| p.contains_where(|v| shape.contains(&v.index) && v.role != Role::Sqrt);
+    // The candidates: cos s, sin s; det A's numerator and denominator; D.
+    let mut candidates = Vec::new();
+    for &c in &shape {
+        for role in [Role::Cos, Role::Sin] {
+            candidates.push(Poly::var(Var { index: c, role }));
+        }
+    }
+    let det = eq.mass_matrix.determinant();
+    candidates.push(det.numer().clone());
+    candidates.push(det.denom().clone());
+    candidates.push(den.clone());
+    let factors = coprime_base(candidates, &on_shape);
+    let rates: Vec<RatFunc> = shape_rows.iter().map(|&i| spec.velocity_in_nu(i)).collect();
+    let d = RatFunc::from(den.clone());
+    // Every column times D (free of ν): the factors' log-derivatives along ṡ, the ν_k terms,
+    // and div X.
+    let mut cols: Vec<RatFunc> = factors
+        .iter()
+        .map(|f| {
+            let mut acc = RatFunc::zero();
+            for (&c, rate) in shape.iter().zip(&rates) {
+                let df = f.diff_symbol(c);
+                if !df.is_zero() {
+                    acc = &acc + &(rate * &RatFunc::from(df));
+                }
+            }
+            &(&acc * &d) / &RatFunc::from(f.clone())
+        })
+        .collect();
+    for (k, n) in nums.iter().enumerate() {
+        cols.push(&RatFunc::from(n.clone()) / &RatFunc::var(spec.nu(k)));
+    }
+    let mut divergence = Poly::zero();
+    for (k, n) in nums.iter().enumerate() {
+        divergence = &divergence + &n.diff_var(spec.nu(k));
+    }
+    let mut div = RatFunc::from(divergence);
+    for (&c, rate) in shape.iter().zip(&rates) {
+        let dr = rate.diff_symbol(c);
+        if !dr.is_zero() {
+            div = &div + &(&dr * &d);
+        }
+    }
+    cols.push(div);
+    let state = |v: Var| !spec.is_parameter_var(v);
+    let mat = coefficient_matrix(&cols, &state);
+    let unknowns = factors.len() + m;
+    let basis = mat.null_space();
+    let Some(particular) = basis.iter().find(|v| !v[unknowns].is_zero()) else {
+        return Some(ShapeMeasureSearch::Absent { factors });
+    };
+    let scale = particular[unknowns].recip()?;
+    let solution: Vec<RatFunc> = particular[..unknowns].iter().map(|x| x * &scale).collect();
+    let mut check = cols[unknowns].clone();
+    for (x, col) in solution.iter().zip(&cols) {
+        if !x.is_zero() {
+            check = &check + &(x * col);
+        }
+    }
+    let check = &check / &d;
+    Some(ShapeMeasureSearch::Found(ShapeMeasure {
+        factor_exponents: solution[..factors.len()].to_vec(),
+        exponents: solution[factors.len()..].to_vec(),
+        factors,
+        free_directions: basis.len() - 1,
+        divergence: check,
+    }))
+}
