@@ -1040,6 +1040,23 @@ mod gcd_laws {
             prop_assert_eq!(m, gcd_by(&ac, &bc, Method::RemainderSequence));
         }
 
+        /// The automatic ladder (the coprimality proof by images in every variable, the
+        /// heuristic) against the remainder sequence, on coprime pairs and on multiples.
+        #[test]
+        fn automatic_gcd_equals_the_remainder_sequence(
+            a in plain_poly(), b in plain_poly(), c in nonzero_plain_poly()
+        ) {
+            prop_assert_eq!(
+                gcd_by(&a, &b, Method::Auto),
+                gcd_by(&a, &b, Method::RemainderSequence)
+            );
+            let (ac, bc) = (&a * &c, &b * &c);
+            prop_assert_eq!(
+                gcd_by(&ac, &bc, Method::Auto),
+                gcd_by(&ac, &bc, Method::RemainderSequence)
+            );
+        }
+
         /// With atoms: a, b with sin θ and √2, √3 (and cos θ, Λ ≥ 0), c free of sin and √ so
         /// that a·c and b·c are free products.
         #[test]

@@ -1,10 +1,11 @@
 //! Multivariate polynomial GCD over ℚ and exact division.
 //!
-//! A gcd goes down a ladder: cheap proofs first (a monomial operand, contents, coprime images
-//! mod p), then the heuristic gcd (`heuristic.rs`, accepted with a proof), then Brown's dense
-//! modular gcd (`modular.rs`: images mod word-size primes, evaluation and interpolation,
-//! Chinese remaindering, accepted when it divides both operands), and the primitive remainder
-//! sequence only when the modular path refuses (past its bounds on primes and work, see
+//! A gcd goes down a ladder: cheap proofs first (a monomial operand, coprime images mod p in
+//! every shared variable, contents, coprime images in the main variable), then the heuristic
+//! gcd (`heuristic.rs`, accepted with a proof), then Brown's dense modular gcd (`modular.rs`:
+//! images mod word-size primes, evaluation and interpolation, Chinese remaindering, accepted
+//! when it divides both operands), and the primitive remainder sequence only when the modular
+//! path refuses (past its bounds on primes and work, see
 //! [`MAX_DEGREE`], [`MAX_PRIMES`] and [`MAX_WORK`]).
 //!
 //! These routines work in the free polynomial ring: every variable, atoms included, is an
@@ -79,7 +80,8 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
 /// coprime images mod p) leave open.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Method {
-    /// What [`gcd`] does: the heuristic gcd (accepted with a proof), else Brown's modular gcd,
+    /// What [`gcd`] does: a proof of coprimality by images in every variable first, then the
+    /// heuristic gcd (accepted with a proof), else Brown's modular gcd,
     /// else (when the modular path refuses, see [`MAX_DEGREE`], [`MAX_PRIMES`], [`MAX_WORK`])
     /// the primitive remainder sequence.
     Auto,
@@ -144,9 +146,16 @@ fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
             gcd_free(&a1, &b1, m)?.mul_monomial(&Monomial::from_factors(common)),
         ));
     }
+    let (va, vb) = (a.vars(), b.vars());
+    // Most gcds are trivial, and proving it variable by variable costs one evaluation of each
+    // operand per shared variable, where the recursion below first computes the contents (gcds
+    // of many large coefficients: minutes on the Cramer numerators of a train with two
+    // trailers, docs/benchmarks.md).
+    if m == Method::Auto && coprime_in_every_variable(a, b, &va, &vb) {
+        return Some(Poly::one());
+    }
     // A common factor only involves the shared variables: reduce each operand to the gcd of its
     // coefficients with respect to the others.
-    let (va, vb) = (a.vars(), b.vars());
     if va.iter().any(|v| !vb.contains(v)) {
         return gcd_over(a, &vb, b, m);
     }
@@ -245,6 +254,41 @@ fn gcd_over(
         }
     }
     gcd_free(&g, other, m)
+}
+
+/// Whether `a` and `b` (nonconstant, exponents ≥ 0, variables `va` and `vb`) are proved
+/// coprime: for every shared variable x, their images in x mod p, at a sample point where both
+/// leading coefficients in x survive, are coprime. A common factor g has lc_x(g) dividing
+/// lc_x(a) (Gauss's lemma, up to the integer content), so its image keeps its degree in x and
+/// divides both images: coprime images prove deg_x g = 0. A g of degree 0 in every variable
+/// is a constant. `false` proves nothing (an unlucky point, or a common factor).
+fn coprime_in_every_variable(
+    a: &Poly,
+    b: &Poly,
+    va: &std::collections::BTreeSet<Var>,
+    vb: &std::collections::BTreeSet<Var>,
+) -> bool {
+    use super::modp;
+    // The point, drawn once: a sine or cosine's value costs an inversion mod p.
+    let values: Vec<(Var, Option<u64>)> =
+        va.union(vb).map(|&v| (v, modp::sample(v, 101))).collect();
+    let at = |v: Var| {
+        values
+            .binary_search_by_key(&v, |x| x.0)
+            .ok()
+            .and_then(|i| values[i].1)
+    };
+    va.intersection(vb).all(|&x| {
+        let (Some(ia), Some(ib)) = (
+            modp::univariate_image(a, x, &at),
+            modp::univariate_image(b, x, &at),
+        ) else {
+            return false;
+        };
+        // The images have the operands' degrees in x unless a leading coefficient vanishes.
+        let survives = |i: &[u64]| i.last().is_some_and(|&c| c != 0);
+        survives(&ia) && survives(&ib) && modp::univariate_gcd_degree(ia, ib) == 0
+    })
 }
 
 /// Whether two univariate polynomials (coefficients in the other variables) have coprime images

@@ -15,7 +15,16 @@ use num_traits::ToPrimitive;
 pub const P: u64 = (1 << 61) - 1;
 
 fn mul(a: u64, b: u64) -> u64 {
-    ((a as u128 * b as u128) % P as u128) as u64
+    // p = 2⁶¹ − 1 is a Mersenne prime: 2⁶¹ ≡ 1, so x = hi·2⁶¹ + lo ≡ hi + lo (two folds and
+    // one subtraction instead of a 128-bit division, the hot spot of the coprimality proofs).
+    let x = a as u128 * b as u128;
+    let fold = |x: u128| (x & P as u128) + (x >> 61);
+    let r = fold(fold(x)) as u64;
+    if r >= P {
+        r - P
+    } else {
+        r
+    }
 }
 
 fn add(a: u64, b: u64) -> u64 {
@@ -106,6 +115,31 @@ pub fn eval_poly(p: &Poly, at: &dyn Fn(Var) -> Option<u64>) -> Option<u64> {
         acc = add(acc, x);
     }
     Some(acc)
+}
+
+/// The image mod p of `p` as a univariate polynomial in `x` (coefficients by ascending degree),
+/// the other variables at `at`; `x` must occur with nonnegative exponents only. `None` when a
+/// coefficient or another variable has no value.
+pub fn univariate_image(p: &Poly, x: Var, at: &dyn Fn(Var) -> Option<u64>) -> Option<Vec<u64>> {
+    let mut out: Vec<u64> = Vec::new();
+    for (m, c) in p.terms() {
+        let mut y = rational(c)?;
+        let mut degree = 0usize;
+        for &(v, e) in m.factors() {
+            if v == x {
+                degree = usize::try_from(e).ok()?;
+                continue;
+            }
+            let val = at(v)?;
+            let val = if e < 0 { inv(val)? } else { val };
+            y = mul(y, pow(val, e.unsigned_abs() as u64));
+        }
+        if out.len() <= degree {
+            out.resize(degree + 1, 0);
+        }
+        out[degree] = add(out[degree], y);
+    }
+    Some(out)
 }
 
 /// The value of a rational function mod p (`None` at a pole mod p).
@@ -214,6 +248,33 @@ pub fn rank_lower_bound(rows: &[Vec<RatFunc>], salt: u64) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_mersenne_reduction_is_the_remainder() {
+        let edge = [
+            0,
+            1,
+            2,
+            P - 1,
+            P - 2,
+            1 << 60,
+            (1 << 61) - 3,
+            0x1234_5678_9ABC_DEF,
+        ];
+        for &a in &edge {
+            for &b in &edge {
+                assert_eq!(mul(a, b) as u128, (a as u128 * b as u128) % P as u128);
+            }
+        }
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..10_000 {
+            z = z
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let (a, b) = (z % P, z.rotate_left(17) % P);
+            assert_eq!(mul(a, b) as u128, (a as u128 * b as u128) % P as u128);
+        }
+    }
 
     #[test]
     fn circle_points_satisfy_the_relation() {
