@@ -56,9 +56,10 @@ fn what_proves_the_closure_ranks_of_the_other_models() {
 /// motion, and the steady turning at a constant hitch angle, a relative equilibrium in the
 /// shape coordinate ψ₁.
 mod sleigh_train {
-    use crate::common::{formula, snapshot};
+    use crate::common::{formula, part, snapshot};
     use omni::core::algebra::{Format, RatFunc};
     use omni::core::analysis::{linearize, steady::steady};
+    use omni::core::mechanics::DeriveError;
     use omni::models::trains;
     use omni_core::mechanics::lagrange;
 
@@ -109,6 +110,66 @@ mod sleigh_train {
             "family-sleigh-train-1-linearization",
             omni::report::text_linearization(eq, &lin, Format::Unicode, None)
         );
+    }
+
+    #[test]
+    fn two_trailers_agree_with_the_lagrange_derivation() {
+        let eq = trains::two_trailers();
+        let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
+        assert_eq!(a, eq.mass_matrix, "mass matrices differ");
+        assert_eq!(f, eq.rhs, "right-hand sides differ");
+        let shape = omni::core::analysis::shape::closed_shape(eq).expect("closed");
+        assert_eq!(shape, [3, 4]);
+        // ν̇ over det A (Cramer) and canonical ν̇ are the same functions: N_k·D = ν̇_k·D·det A
+        // with D the canonical denominator (a product of polynomials, no gcd).
+        let (nums, den) = &eq.acceleration_common;
+        for (n, acc) in nums.iter().zip(&eq.acceleration) {
+            assert_eq!(n * acc.denom(), acc.numer() * den);
+        }
+        // det A has sin ψ₁ sin ψ₂ terms, so the canonical denominator is its norm under
+        // sin ↦ −sin (959 terms), not det A (69 terms).
+        assert!(den.contains_where(|v| v.role == omni::core::algebra::Role::Sin));
+        assert!(!eq.acceleration[0]
+            .denom()
+            .contains_where(|v| v.is_algebraic()));
+        snapshot!("family-sleigh-train-2-mass-matrix", part(eq, "mass_matrix"));
+    }
+
+    #[test]
+    fn straight_motion_of_two_trailers() {
+        let eq = trains::two_trailers();
+        let lin = linearize(eq, "v = V, omega = 0, psi1 = 0, psi2 = 0").expect("a steady motion");
+        let s = &lin.symbols;
+        // State (ψ₁, ψ₂, v, ω): the zero root of the family of straight motions.
+        assert_eq!((lin.zero_roots, lin.kernel_dimension), (1, 1));
+        // Without the trailers' masses and the offsets (m_t, J, b → 0): the sleigh's root and
+        // each trailer's kinematic −V/l (ψ̇₁ = ω − Vψ₁/l, ψ̇₂ = Vψ₁/l − Vψ₂/l: triangular).
+        let limit = RatFunc::from(lin.reduced.clone())
+            .subs(&|v| {
+                ["m_t", "J", "b"]
+                    .iter()
+                    .any(|n| s.var_named(n) == Some(v))
+                    .then(RatFunc::zero)
+            })
+            .expect("a polynomial");
+        assert_eq!(limit, formula(s, "((I + m*a^2)*mu + m*a*V)*(mu + V/l)^2"));
+        snapshot!(
+            "family-sleigh-train-2-linearization",
+            omni::report::text_linearization(eq, &lin, Format::Unicode, None)
+        );
+    }
+
+    #[test]
+    fn three_trailers_are_refused_with_the_size_of_the_normal_form() {
+        // det A has sines in three patterns; its sine-free norm is the product of four
+        // conjugates: refused by the bound, before it is formed.
+        let spec = trains::sleigh_train(3).build().expect("valid");
+        match omni::core::mechanics::derive(&spec) {
+            Err(e @ DeriveError::AccelerationTooLarge { .. }) => {
+                assert!(e.to_string().contains("det A (217 terms)"), "{e}");
+            }
+            other => panic!("expected a refusal, got {:?}", other.map(|_| ())),
+        }
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! The Chaplygin sleigh towing n trailers, built at run time with [`SpecBuilder`] for any n
-//! ([`sleigh_train`]); the built-in `sleigh-train-1` is the train with one trailer.
+//! ([`sleigh_train`]); the built-ins `sleigh-train-1` and `sleigh-train-2` are the trains with
+//! one and two trailers.
 //!
 //! Body 0 is the tractor, the sleigh of `chaplygin-sleigh`: knife edge at Q₀ = (x, y), heading
 //! θ, centre of mass at signed distance a ahead of Q₀ along the blade, mass m, moment of inertia
@@ -114,26 +115,46 @@ pub fn sleigh_train(trailers: usize) -> SpecBuilder {
     builder.kinetic_energy(&energy.join(" + "))
 }
 
-/// The equations of the train with one trailer, `sleigh-train-1`, derived once. (Longer trains
-/// come from [`sleigh_train`]; their derivation does not yet end in reasonable time:
-/// docs/benchmarks.md.)
-pub fn one_trailer() -> &'static Equations {
-    static CELL: OnceLock<Equations> = OnceLock::new();
-    CELL.get_or_init(|| {
-        let spec = sleigh_train(1)
+/// The equations of the train with `trailers` trailers, derived once into `cell`.
+fn derived(cell: &'static OnceLock<Equations>, trailers: usize) -> &'static Equations {
+    cell.get_or_init(|| {
+        let spec = sleigh_train(trailers)
             .build()
             .unwrap_or_else(|e| panic!("a built-in train is a valid description: {e}"));
         derive(&spec).unwrap_or_else(|e| panic!("a built-in train derives: {e}"))
     })
 }
 
-/// The built-in trains: `sleigh-train-1`.
-pub fn builtin() -> [super::Builtin; 1] {
-    [super::Builtin {
-        name: "sleigh-train-1",
-        type_name: "",
-        description: "Chaplygin sleigh towing a trailer hitched behind its knife edge",
-        equations: one_trailer,
-        source: "omni::models::trains::sleigh_train(1)",
-    }]
+/// The equations of the train with one trailer, `sleigh-train-1`, derived once.
+pub fn one_trailer() -> &'static Equations {
+    static CELL: OnceLock<Equations> = OnceLock::new();
+    derived(&CELL, 1)
+}
+
+/// The equations of the train with two trailers, `sleigh-train-2`, derived once. (Longer
+/// trains come from [`sleigh_train`]; their ν̇ is out of reach of the canonical form:
+/// docs/benchmarks.md.)
+pub fn two_trailers() -> &'static Equations {
+    static CELL: OnceLock<Equations> = OnceLock::new();
+    derived(&CELL, 2)
+}
+
+/// The built-in trains: `sleigh-train-1` and `sleigh-train-2`.
+pub fn builtin() -> [super::Builtin; 2] {
+    [
+        super::Builtin {
+            name: "sleigh-train-1",
+            type_name: "",
+            description: "Chaplygin sleigh towing a trailer hitched behind its knife edge",
+            equations: one_trailer,
+            source: "omni::models::trains::sleigh_train(1)",
+        },
+        super::Builtin {
+            name: "sleigh-train-2",
+            type_name: "",
+            description: "Chaplygin sleigh towing two trailers, each hitched behind a knife edge",
+            equations: two_trailers,
+            source: "omni::models::trains::sleigh_train(2)",
+        },
+    ]
 }

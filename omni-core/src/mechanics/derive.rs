@@ -11,7 +11,7 @@
 use super::constraints::{self, ConstraintStructure};
 use super::integrals::{self, FirstIntegral, InvariantMeasure};
 use super::spec::ModelSpec;
-use crate::algebra::{Matrix, Poly, RatFunc, Var};
+use crate::algebra::{Budget, Matrix, Poly, RatFunc, TooLarge, Var};
 use std::fmt;
 
 /// The exact equations of motion of a model and everything derived on the way.
@@ -56,11 +56,28 @@ pub struct Equations {
     pub constraints: ConstraintStructure,
 }
 
+/// The bound on the canonical form of ν̇ = A⁻¹F ([`RatFunc::new_within`]): about 50 times
+/// what the sleigh with two trailers needs (75 000 term products, 24 000 terms), and a few
+/// hundred megabytes at most (a product's terms are allocated at once), well under what one
+/// more trailer asks (docs/benchmarks.md).
+pub const ACCELERATION_BUDGET: Budget = Budget {
+    products: 4_000_000,
+    terms: 1_000_000,
+};
+
 /// Why a derivation failed.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub enum DeriveError {
     /// det A = 0 identically.
     SingularMassMatrix,
+    /// The canonical form of ν̇ = A⁻¹F is out of reach: det A has sines, and rationalizing it
+    /// by conjugates passes [`ACCELERATION_BUDGET`].
+    AccelerationTooLarge {
+        /// Terms of det A (the denominator of Cramer's rule, before the rationalization).
+        denominator_terms: usize,
+        /// What the refused rationalization step would have formed.
+        refused: String,
+    },
     /// A leading principal minor of A is provably not positive.
     NotPositiveDefinite {
         /// Order of the minor.
@@ -77,6 +94,15 @@ impl fmt::Display for DeriveError {
                 f,
                 "the mass matrix A = ∂²L*/∂ν² is singular (det A = 0): the kinetic energy does \
                  not depend on every pseudovelocity; check the kinetic energy and the map"
+            ),
+            DeriveError::AccelerationTooLarge {
+                denominator_terms,
+                refused,
+            } => write!(
+                f,
+                "ν̇ = A⁻¹F is too large for its canonical form: det A ({denominator_terms} terms) \
+                 has sines, and its denominator free of sines (the product of det A's \
+                 conjugates under sin ↦ −sin) would pass {refused}"
             ),
             DeriveError::NotPositiveDefinite { order, minor } => write!(
                 f,
@@ -216,10 +242,25 @@ pub fn derive_with_forces(
     let (acc_num, acc_den) = mass_matrix
         .solve_common(&rhs)
         .ok_or(DeriveError::SingularMassMatrix)?;
+    // The canonical form of ν̇ has a denominator free of sines: when det A has sines (a train
+    // with two or more trailers: sin ψᵢ sin ψⱼ terms), it is rationalized by conjugates, each
+    // doubling its degree. Bounded, so that a model whose canonical ν̇ is out of reach gets an
+    // error instead of exhausting the memory.
     let acceleration: Vec<RatFunc> = acc_num
         .iter()
-        .map(|n| RatFunc::new(n.clone(), acc_den.clone()))
-        .collect();
+        .map(|n| {
+            RatFunc::new_within(n.clone(), acc_den.clone(), ACCELERATION_BUDGET).map_err(|e| {
+                DeriveError::AccelerationTooLarge {
+                    denominator_terms: acc_den.len(),
+                    refused: match e {
+                        TooLarge::Products(p) => format!("{p} term products"),
+                        TooLarge::Terms(t) => format!("{t} terms"),
+                        TooLarge::Zero => "a division by zero".into(),
+                    },
+                }
+            })
+        })
+        .collect::<Result<_, _>>()?;
 
     let mut energy = RatFunc::zero();
     for i in 0..n {
