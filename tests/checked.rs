@@ -282,9 +282,9 @@ fn sleigh_cases() -> (
 #[test]
 fn every_builtin_model_rejects_degenerate_parameters() {
     // A new built-in model with generated code must be added here (the layout models are
-    // run-time models, as is the train: `every_layout_model_rejects_degenerate_parameters_on_the_tape`).
+    // run-time models, as are the trains: `every_layout_model_rejects_degenerate_parameters_on_the_tape`).
     let layouts = omni::models::layouts::all();
-    assert_eq!(omni::models::builtin().len(), 9 + layouts.len() + 1);
+    assert_eq!(omni::models::builtin().len(), 9 + layouts.len() + 2);
     degenerate_parameters_are_errors(&omniwheel_case());
     degenerate_parameters_are_errors(&friction_case());
     degenerate_parameters_are_errors(&controlled_case());
@@ -564,8 +564,11 @@ fn errors_are_std_errors_with_a_source() {
 #[test]
 fn every_layout_model_rejects_degenerate_parameters_on_the_tape() {
     use omni_core::numeric::{Tape, TapeError};
-    let train: omni::models::layouts::Named = ("sleigh-train-1", omni::models::trains::one_trailer);
-    for (name, equations) in omni::models::layouts::all().into_iter().chain([train]) {
+    let trains: [omni::models::layouts::Named; 2] = [
+        ("sleigh-train-1", omni::models::trains::one_trailer),
+        ("sleigh-train-2", omni::models::trains::two_trailers),
+    ];
+    for (name, equations) in omni::models::layouts::all().into_iter().chain(trains) {
         let eq = equations();
         let tape = Tape::new(eq).unwrap_or_else(|e| panic!("{name}: {e}"));
         let valid: Vec<f64> = (0..tape.parameter_count())

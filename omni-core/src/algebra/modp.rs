@@ -259,7 +259,7 @@ mod tests {
             P - 2,
             1 << 60,
             (1 << 61) - 3,
-            0x1234_5678_9ABC_DEF,
+            0x0123_4567_89AB_CDEF,
         ];
         for &a in &edge {
             for &b in &edge {
