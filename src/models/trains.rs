@@ -1,6 +1,8 @@
 //! The Chaplygin sleigh towing n trailers, built at run time with [`SpecBuilder`] for any n
-//! ([`sleigh_train`]); the built-ins `sleigh-train-1` and `sleigh-train-2` are the trains with
-//! one and two trailers.
+//! ([`sleigh_train`]); the built-in `sleigh-train-1` is the train with one trailer, and
+//! [`two_trailers`] the train with two (not a built-in yet: its ν̇ has about 22 000 terms per
+//! component, and the checks every built-in goes through — the display's round trip, the tape —
+//! take minutes on it).
 //!
 //! Body 0 is the tractor, the sleigh of `chaplygin-sleigh`: knife edge at Q₀ = (x, y), heading
 //! θ, centre of mass at signed distance a ahead of Q₀ along the blade, mass m, moment of inertia
@@ -131,7 +133,7 @@ pub fn one_trailer() -> &'static Equations {
     derived(&CELL, 1)
 }
 
-/// The equations of the train with two trailers, `sleigh-train-2`, derived once. (Longer
+/// The equations of the train with two trailers, derived once. (Longer
 /// trains come from [`sleigh_train`]; their ν̇ is out of reach of the canonical form:
 /// docs/benchmarks.md.)
 pub fn two_trailers() -> &'static Equations {
@@ -139,22 +141,13 @@ pub fn two_trailers() -> &'static Equations {
     derived(&CELL, 2)
 }
 
-/// The built-in trains: `sleigh-train-1` and `sleigh-train-2`.
-pub fn builtin() -> [super::Builtin; 2] {
-    [
-        super::Builtin {
-            name: "sleigh-train-1",
-            type_name: "",
-            description: "Chaplygin sleigh towing a trailer hitched behind its knife edge",
-            equations: one_trailer,
-            source: "omni::models::trains::sleigh_train(1)",
-        },
-        super::Builtin {
-            name: "sleigh-train-2",
-            type_name: "",
-            description: "Chaplygin sleigh towing two trailers, each hitched behind a knife edge",
-            equations: two_trailers,
-            source: "omni::models::trains::sleigh_train(2)",
-        },
-    ]
+/// The built-in trains: `sleigh-train-1`.
+pub fn builtin() -> [super::Builtin; 1] {
+    [super::Builtin {
+        name: "sleigh-train-1",
+        type_name: "",
+        description: "Chaplygin sleigh towing a trailer hitched behind its knife edge",
+        equations: one_trailer,
+        source: "omni::models::trains::sleigh_train(1)",
+    }]
 }
