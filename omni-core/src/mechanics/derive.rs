@@ -255,6 +255,9 @@ pub fn derive_with_forces(
                     refused: match e {
                         TooLarge::Products(p) => format!("{p} term products"),
                         TooLarge::Terms(t) => format!("{t} terms"),
+                        TooLarge::Gcd => {
+                            "the modular gcd's bounds in a gcd of its normal form".into()
+                        }
                         TooLarge::Zero => "a division by zero".into(),
                     },
                 }
