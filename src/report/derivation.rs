@@ -500,7 +500,7 @@ fn shape_measure_section(
     let factors: Vec<RatFunc> = factors.iter().cloned().map(RatFunc::from).collect();
     for (j, f) in factors.iter().enumerate() {
         sm.expr(
-            &format!("factor_{}", j + 1),
+            format!("factor_{}", j + 1),
             Label::new(format!("f_{}", j + 1), format!("f_{{{}}}", j + 1)),
             f,
         );
