@@ -285,17 +285,24 @@ fn parser_limits_apply_to_strings_too() {
     assert!(e.contains("no type suffix"), "{e}");
 }
 
+/// The symbols of the expression fuzzer's target (`fuzz/fuzz_targets/expr.rs`), so that its
+/// findings parse here as they did there.
+fn expr_fuzzer_symbols() -> Symbols {
+    use omni::core::algebra::{Sign, SymbolKind};
+    let mut symbols = Symbols::new();
+    symbols.add("x", SymbolKind::Parameter, Sign::Real);
+    symbols.add("y", SymbolKind::Parameter, Sign::Positive);
+    symbols.add("L", SymbolKind::Parameter, Sign::NonZero);
+    symbols.add("th", SymbolKind::Coordinate, Sign::Real);
+    symbols
+}
+
 #[test]
 fn nested_reciprocals_with_roots_end_quickly() {
     // Found by the expression fuzzer: nested reciprocals with √2, √3, √7 and L ran for minutes
     // in the remainder-sequence gcd of a normal form. A bounded normal form takes no gcd past
     // the modular gcd's bounds: the parser refuses in about a second (release).
-    let mut symbols = Symbols::new();
-    use omni::core::algebra::{Sign, SymbolKind};
-    symbols.add("x", SymbolKind::Parameter, Sign::Real);
-    symbols.add("y", SymbolKind::Parameter, Sign::Positive);
-    symbols.add("L", SymbolKind::Parameter, Sign::NonZero);
-    symbols.add("th", SymbolKind::Coordinate, Sign::Real);
+    let symbols = expr_fuzzer_symbols();
     let scope = Scope::everything(&symbols);
     let start = Instant::now();
     let r = omni::core::algebra::parse_str("2/(9/((9/((9/((9/(1 + sqrt(1)/33+333E20+3333)*L^ 1 + sqrt(7))*L^ 01 *+ sqrt(2)/33+333E33+3333)*L^ 0 + sqrt(3))*1 + sqrt(1)/33+333E33+3333)*L^ 1 + sqrt(7))*L^ 01 + sqrt(2)/33+333E33+3333)*L^ 1 + sqrt(3))*L^ 0", &scope);
@@ -310,13 +317,7 @@ fn nested_reciprocals_with_roots_end_quickly() {
 
 #[test]
 fn what_the_parser_accepts_prints_in_a_form_that_parses_back() {
-    // The symbols of the expression fuzzer's target.
-    let mut symbols = Symbols::new();
-    use omni::core::algebra::{Sign, SymbolKind};
-    symbols.add("x", SymbolKind::Parameter, Sign::Real);
-    symbols.add("y", SymbolKind::Parameter, Sign::Positive);
-    symbols.add("L", SymbolKind::Parameter, Sign::NonZero);
-    symbols.add("th", SymbolKind::Coordinate, Sign::Real);
+    let symbols = expr_fuzzer_symbols();
     let scope = Scope::everything(&symbols);
     let round_trip = |text: &str| {
         let e = omni::core::algebra::parse_str(text, &scope).expect("within the bounds");
