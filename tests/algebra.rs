@@ -808,6 +808,7 @@ mod gcd_laws {
         let budget = Budget {
             products: 100_000,
             terms: 10_000,
+            ..Budget::UNBOUNDED
         };
         let (n, d) = (poly("y + L"), poly("sqrt(2) + sqrt(3) + sin(th) + L"));
         let bounded = RatFunc::new_within(n.clone(), d.clone(), budget).expect("within");
@@ -846,6 +847,7 @@ mod gcd_laws {
         let budget = Budget {
             products: 100_000,
             terms: 10_000,
+            ..Budget::UNBOUNDED
         };
         let (bc, c1, b1) = (&b * &c, c.clone(), b.clone());
         let got = within(20, move || RatFunc::new_within(c1, bc, budget)).expect("terminates");

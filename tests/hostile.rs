@@ -301,7 +301,9 @@ fn expr_fuzzer_symbols() -> Symbols {
 fn nested_reciprocals_with_roots_end_quickly() {
     // Found by the expression fuzzer: nested reciprocals with √2, √3, √7 and L ran for minutes
     // in the remainder-sequence gcd of a normal form. A bounded normal form takes no gcd past
-    // the modular gcd's bounds: the parser refuses in about a second (release).
+    // the modular gcd's bounds: the parser refused in about a second (release). Its
+    // rationalization's products of rationals of 1000 bits are now refused first, by the limb
+    // budget (0.1 s of CPU in release, where the rationalization alone took 0.5 s).
     let symbols = expr_fuzzer_symbols();
     let scope = Scope::everything(&symbols);
     let start = Instant::now();
@@ -312,7 +314,41 @@ fn nested_reciprocals_with_roots_end_quickly() {
         start.elapsed()
     );
     let err = r.expect_err("refused").to_string();
-    assert!(err.contains("past the modular gcd's bounds"), "{err}");
+    assert!(err.contains("limb products"), "{err}");
+}
+
+/// The expression fuzzer's last open finding (session 7) and its slow units: nested reciprocals
+/// with √2, √3, √7, L and literals like 3E333/23 took 2.8–17.8 s of CPU in release, in the
+/// products and reductions of rationals of thousands of bits (which a budget of term products
+/// does not see) and in the univariate gcds of the modular gcd (degree 332 in x). The parser's
+/// budget now counts limb products and the gcds' arithmetic; each ends in a refusal naming the
+/// bound, within about a second in release (docs/fuzzing.md).
+#[test]
+fn products_of_large_coefficients_are_bounded() {
+    let symbols = expr_fuzzer_symbols();
+    let scope = Scope::everything(&symbols);
+    let refused = |text: &str, expect: &str| {
+        let start = Instant::now();
+        let err = omni::core::algebra::parse_str(text, &scope)
+            .expect_err("refused")
+            .to_string();
+        assert!(err.contains(expect), "{err}");
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "{:?}",
+            start.elapsed()
+        );
+    };
+    // 82 s of wall time under load before, in the modular gcd's univariate gcds.
+    refused(
+        "1/(1/(22/x^0-1/x^1/x^0332/3E333/23+3333/23/y^22 + sqrt(3))*L^ 1 + sqrt(2))*L^ 1",
+        "operations of work",
+    );
+    // Rationalizations of rationals of thousands of bits (5 s of wall time under load).
+    refused(
+        "1/(1/x^1/x^0332/3E333/23+9/(13E34+9/(3/3E67/3E76/3+9/(3333/23+7/(3333/23/y^22 + sqrt(7))*L^ 1 + sqrt(2))*L^ 2 + sqrt(7))*L^ 1 + sqrt(3))*L^ 2 + sqrt(7))*L^ 1 + sqrt(2)",
+        "limb products",
+    );
 }
 
 #[test]

@@ -5,7 +5,6 @@
 
 use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
-use omni_core::algebra::limits::{MAX_PRODUCTS, MAX_TERMS};
 use omni_core::algebra::radical::sqrt_rational;
 use omni_core::algebra::{div_exact, divide, gcd, Budget, Poly, RatFunc, Role, Var, Q};
 
@@ -169,10 +168,7 @@ fuzz_target!(|input: (Tree, Tree, Tree)| {
         // Within the parser's budget (`RatFunc::new_within`): rationalizing b·c's square roots
         // and sines costs 2ᵏ − 1 conjugates, and the unbounded form took seconds on operands with
         // six roots (docs/fuzzing.md); a refusal is the bound working, not a finding.
-        let budget = Budget {
-            products: MAX_PRODUCTS,
-            terms: MAX_TERMS,
-        };
+        let budget = Budget::PARSER;
         let t = std::time::Instant::now();
         let r = RatFunc::new_within(&a * &c, &b * &c, budget);
         trace("a·c/(b·c)", t);

@@ -97,18 +97,42 @@ pub enum Method {
 /// [`gcd`] by a chosen method, to compare the methods; `None` only when [`Method::Modular`]
 /// refuses. Every method gives the same normalized gcd.
 pub fn gcd_by(a: &Poly, b: &Poly, method: Method) -> Option<Poly> {
+    gcd_mode(a, b, Mode { method, work: None })
+}
+
+/// [`gcd_by`] with [`Method::Bounded`] and its work charged to `budget`: every modular gcd on
+/// the way takes its arithmetic (operations mod p, words of coefficients reduced) from it, and
+/// the gcd is refused (`None`) when it runs out. The heuristic gcd keeps its own bound. What
+/// the parser's normal forms use, all the gcds of one normal form sharing one budget.
+pub fn gcd_within(a: &Poly, b: &Poly, budget: &std::cell::Cell<u64>) -> Option<Poly> {
+    let mode = Mode {
+        method: Method::Bounded,
+        work: Some(budget),
+    };
+    gcd_mode(a, b, mode)
+}
+
+/// A method, and for a charged bounded gcd the budget its modular gcds take their work from.
+#[derive(Clone, Copy)]
+struct Mode<'a> {
+    method: Method,
+    work: Option<&'a std::cell::Cell<u64>>,
+}
+
+fn gcd_mode(a: &Poly, b: &Poly, mode: Mode) -> Option<Poly> {
     match FreeAtoms::of(&[a, b]) {
-        None => gcd_free(a, b, method),
+        None => gcd_free(a, b, mode),
         // Renamed back, the leading term may be another one: normalize again.
         Some(atoms) => Some(normalize(atoms.back(&gcd_free(
             &atoms.out(a),
             &atoms.out(b),
-            method,
+            mode,
         )?))),
     }
 }
 
-fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
+fn gcd_free(a: &Poly, b: &Poly, mode: Mode) -> Option<Poly> {
+    let m = mode.method;
     if a.is_zero() {
         return Some(normalize(b.clone()));
     }
@@ -146,7 +170,7 @@ fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
         let a1 = a.mul_monomial(&Poly::monomial_inverse(&ca));
         let b1 = b.mul_monomial(&Poly::monomial_inverse(&cb));
         return Some(normalize(
-            gcd_free(&a1, &b1, m)?.mul_monomial(&Monomial::from_factors(common)),
+            gcd_free(&a1, &b1, mode)?.mul_monomial(&Monomial::from_factors(common)),
         ));
     }
     let (va, vb) = (a.vars(), b.vars());
@@ -160,24 +184,24 @@ fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
     // A common factor only involves the shared variables: reduce each operand to the gcd of its
     // coefficients with respect to the others.
     if va.iter().any(|v| !vb.contains(v)) {
-        return gcd_over(a, &vb, b, m);
+        return gcd_over(a, &vb, b, mode);
     }
     if vb.iter().any(|v| !va.contains(v)) {
-        return gcd_over(b, &va, a, m);
+        return gcd_over(b, &va, a, mode);
     }
     let x = max_var(a, b).expect("nonconstant operands have variables");
     let (ina, inb) = (a.contains(x), b.contains(x));
     if !ina {
-        return gcd_free(a, &content(&univariate(b, x), m)?, m);
+        return gcd_free(a, &content(&univariate(b, x), mode)?, mode);
     }
     if !inb {
-        return gcd_free(&content(&univariate(a, x), m)?, b, m);
+        return gcd_free(&content(&univariate(a, x), mode)?, b, mode);
     }
     let ua = univariate(a, x);
     let ub = univariate(b, x);
-    let ca = content(&ua, m)?;
-    let cb = content(&ub, m)?;
-    let c = gcd_free(&ca, &cb, m)?;
+    let ca = content(&ua, mode)?;
+    let cb = content(&ub, mode)?;
+    let c = gcd_free(&ca, &cb, mode)?;
     let pa = divide_coeffs(&ua, &ca);
     let pb = divide_coeffs(&ub, &cb);
     // Most gcds are trivial: coprime images mod p at a point where both leading coefficients
@@ -193,7 +217,11 @@ fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
     }
     if m != Method::RemainderSequence {
         let (fa, fb) = (from_univariate(&pa, x), from_univariate(&pb, x));
-        match modular::gcd(&fa, &fb) {
+        let g = match mode.work {
+            Some(budget) => modular::gcd_charged(&fa, &fb, budget),
+            None => modular::gcd(&fa, &fb),
+        };
+        match g {
             Some(g) => return Some(normalize(&g * &c)),
             None if m == Method::Modular || m == Method::Bounded => return None,
             // Refused (past the bounds on primes and work): the remainder sequence, which
@@ -201,7 +229,7 @@ fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
             None => {}
         }
     }
-    let g = prs_gcd(pa, pb, m)?;
+    let g = prs_gcd(pa, pb, mode)?;
     Some(normalize(&from_univariate(&g, x) * &c))
 }
 
@@ -238,7 +266,7 @@ fn gcd_over(
     p: &Poly,
     keep: &std::collections::BTreeSet<Var>,
     other: &Poly,
-    m: Method,
+    mode: Mode,
 ) -> Option<Poly> {
     let mut groups: std::collections::BTreeMap<Monomial, Vec<(Monomial, Q)>> = Default::default();
     for (m, c) in p.terms() {
@@ -251,12 +279,12 @@ fn gcd_over(
     coeffs.sort_by_key(|c| c.len());
     let mut g = Poly::zero();
     for c in &coeffs {
-        g = gcd_free(&g, c, m)?;
+        g = gcd_free(&g, c, mode)?;
         if g.is_one() {
             return Some(g);
         }
     }
-    gcd_free(&g, other, m)
+    gcd_free(&g, other, mode)
 }
 
 /// Whether `a` and `b` (nonconstant, exponents ≥ 0, variables `va` and `vb`) are proved
@@ -315,7 +343,7 @@ fn coprime_images(a: &[Poly], b: &[Poly]) -> bool {
     false
 }
 
-fn content(c: &[Poly], m: Method) -> Option<Poly> {
+fn content(c: &[Poly], m: Mode) -> Option<Poly> {
     let mut g = Poly::zero();
     for p in c {
         if p.is_zero() {
@@ -338,7 +366,7 @@ fn divide_coeffs(c: &[Poly], d: &Poly) -> Vec<Poly> {
 /// The primitive part of a univariate polynomial over the ring of the other variables: divided
 /// by the gcd of its coefficients, and by its numeric content, so that the integers of a
 /// remainder sequence stay small.
-fn primitive(c: Vec<Poly>, m: Method) -> Option<Vec<Poly>> {
+fn primitive(c: Vec<Poly>, m: Mode) -> Option<Vec<Poly>> {
     let g = content(&c, m)?;
     let c = if g.is_one() || g.is_zero() {
         c
@@ -360,7 +388,7 @@ fn primitive(c: Vec<Poly>, m: Method) -> Option<Vec<Poly>> {
 
 /// GCD of two primitive univariate polynomials (coefficients in the ring of the other
 /// variables) by the primitive PRS.
-fn prs_gcd(mut a: Vec<Poly>, mut b: Vec<Poly>, m: Method) -> Option<Vec<Poly>> {
+fn prs_gcd(mut a: Vec<Poly>, mut b: Vec<Poly>, m: Mode) -> Option<Vec<Poly>> {
     trim(&mut a);
     trim(&mut b);
     if a.len() < b.len() {

@@ -35,6 +35,29 @@ pub const MAX_TERMS: usize = 10_000;
 /// Term products one multiplication, division or power of the parser may form in all.
 pub const MAX_PRODUCTS: usize = 100_000;
 
+/// Limb products (64-bit word products) one multiplication, division, power or
+/// rationalization of the parser may form in all. The product of polynomials p·q costs
+/// `p.product_limbs(q)` ([`crate::algebra::Poly::product_limbs`]): over the term pairs,
+/// (limbs(a) + limbs(b))², the words of the coefficients' numerators and denominators
+/// ([`crate::algebra::Q::limbs`], weighted 8 for a non-integer, whose sums are reduced by a
+/// binary gcd), so it counts the size of the coefficients where [`MAX_PRODUCTS`] counts only
+/// the terms. Small integer coefficients weigh 2, so products of them meet [`MAX_PRODUCTS`]
+/// first; rationals of thousands of bits multiplied term by term (nested reciprocals with roots
+/// and literals like `3E333/23`) meet this bound, where they took seconds. The largest step the
+/// tests accept (a rationalization in `hostile::what_the_parser_accepts_prints_in_a_form_that_parses_back`)
+/// is 4.8·10⁷ (about 0.1 s in release); this bound is about 0.5 s of products (docs/fuzzing.md).
+pub const MAX_LIMB_PRODUCTS: u64 = 200_000_000;
+
+/// Work all the gcds of one normal form of the parser (a quotient's cancellation) may do
+/// together: operations mod p, words of coefficients reduced mod a prime and words of the
+/// candidate's exact divisions in the modular gcd ([`crate::algebra::gcd::gcd_within`]), an
+/// upper estimate of each. The modular gcd's own bound (2·10⁸ terms) counts terms evaluated,
+/// which does not see a univariate gcd of degree 300 (10⁵ operations per image) nor
+/// coefficients of 1000 bits, and it applied to each gcd alone, not to the many gcds of one
+/// content. The largest accepted normal form of the tests charges 1.2·10⁸ (about 0.4 s in
+/// release); this bound is about 0.7 s.
+pub const MAX_GCD_WORK: u64 = 200_000_000;
+
 /// Bits of the numerator and of the denominator of any coefficient of a literal, a product, a
 /// quotient or a power in the parser (a sum adds at most a bit per term, and only its number of
 /// terms is checked): 3322 bits hold every 1000-digit integer, so a coefficient prints as literals well

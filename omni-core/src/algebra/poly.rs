@@ -293,6 +293,31 @@ impl Poly {
         self.terms.len()
     }
 
+    /// The coefficients' size in 64-bit words, summed over the terms ([`Q::limbs`]).
+    pub fn limbs(&self) -> u64 {
+        self.terms.iter().map(|(_, c)| c.limbs()).sum()
+    }
+
+    /// The cost of the product `p·q` in limb products: Σ over the term pairs of
+    /// (limbs(a) + limbs(b))², a's and b's coefficients measured by [`Q::limbs`]. Multiplying
+    /// two coefficients costs limbs(a)·limbs(b) word products, but collecting the terms adds
+    /// rationals of that size and reduces each sum by a gcd, quadratic in the size of the
+    /// result: that is what dominates when the coefficients have thousands of bits.
+    /// Computed from the sums of limbs and of their squares, without forming a pair.
+    pub fn product_limbs(&self, q: &Poly) -> u64 {
+        let moments = |p: &Poly| {
+            p.terms.iter().fold((0u64, 0u64), |(s, s2), (_, c)| {
+                let l = c.limbs();
+                (s.saturating_add(l), s2.saturating_add(l.saturating_mul(l)))
+            })
+        };
+        let ((s, s2), (t, t2)) = (moments(self), moments(q));
+        let (n, m) = (self.terms.len() as u64, q.terms.len() as u64);
+        m.saturating_mul(s2)
+            .saturating_add(s.saturating_mul(t).saturating_mul(2))
+            .saturating_add(n.saturating_mul(t2))
+    }
+
     /// Whether there are no terms (the zero polynomial).
     pub fn is_empty(&self) -> bool {
         self.terms.is_empty()

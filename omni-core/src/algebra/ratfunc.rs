@@ -13,6 +13,15 @@ pub struct Budget {
     pub products: usize,
     /// Terms of the numerator and the denominator together after each step.
     pub terms: usize,
+    /// Limb products all rationalization steps may form together: a step multiplying p by the
+    /// conjugate c costs `p.product_limbs(c)` ([`Poly::product_limbs`]), so coefficients of
+    /// thousands of bits count for what their products and reductions cost. `u64::MAX`: not
+    /// counted.
+    pub limbs: u64,
+    /// Work all the gcds of the normal form may do together, charged with their arithmetic
+    /// ([`super::gcd::gcd_within`]). `u64::MAX`: each gcd within the modular gcd's own bound
+    /// on terms ([`super::gcd::Method::Bounded`]).
+    pub gcd_work: u64,
 }
 
 impl Budget {
@@ -20,6 +29,16 @@ impl Budget {
     pub const UNBOUNDED: Budget = Budget {
         products: usize::MAX,
         terms: usize::MAX,
+        limbs: u64::MAX,
+        gcd_work: u64::MAX,
+    };
+
+    /// The expression parser's budget for one operation (`limits.rs`).
+    pub const PARSER: Budget = Budget {
+        products: super::limits::MAX_PRODUCTS,
+        terms: super::limits::MAX_TERMS,
+        limbs: super::limits::MAX_LIMB_PRODUCTS,
+        gcd_work: super::limits::MAX_GCD_WORK,
     };
 }
 
@@ -30,6 +49,8 @@ pub enum TooLarge {
     Products(usize),
     /// A rationalization step would leave this many terms.
     Terms(usize),
+    /// Rationalizing would form this many limb products (counted up to the step refused).
+    Limbs(u64),
     /// A gcd of the normal form would need the remainder sequence (the modular gcd refused
     /// past its bounds), whose coefficients can grow without a useful bound.
     Gcd,
@@ -157,8 +178,9 @@ impl RatFunc {
     }
 
     /// [`RatFunc::new`] within a budget: refuses, before forming it, a rationalization step
-    /// that would pass `budget.products` term products in all or leave more than
-    /// `budget.terms` terms (numerator and denominator together).
+    /// that would pass `budget.products` term products or `budget.limbs` limb products in all
+    /// or leave more than `budget.terms` terms (numerator and denominator together), and a gcd
+    /// past `budget.gcd_work` (or, with that unbounded, one that needs the remainder sequence).
     ///
     /// # Panics
     /// If `den` is zero.
@@ -180,10 +202,14 @@ impl RatFunc {
         // indeterminates: num = g·n' and den = g·d' there hold in the ring too, g ≠ 0 in the
         // ring since it divides den, and n', d' stay reduced (their degrees in each atom are at
         // most num's and den's).
-        // A finite budget takes no gcd that needs the remainder sequence.
+        // A finite budget takes no gcd that needs the remainder sequence; with a gcd budget,
+        // all its gcds share it.
         let bounded = budget != Budget::UNBOUNDED;
+        let gcd_work = std::cell::Cell::new(budget.gcd_work);
         let gcd_within = |a: &Poly, b: &Poly| {
-            if bounded {
+            if budget.gcd_work != u64::MAX {
+                super::gcd::gcd_within(a, b, &gcd_work).ok_or(TooLarge::Gcd)
+            } else if bounded {
                 super::gcd::gcd_by(a, b, super::gcd::Method::Bounded).ok_or(TooLarge::Gcd)
             } else {
                 Ok(gcd(a, b))
@@ -198,12 +224,21 @@ impl RatFunc {
             }
         }
         // Rationalize: multiply by conjugates until the denominator has no algebraic atom.
-        let mut spent = 0usize;
+        let (mut spent, mut spent_limbs) = (0usize, 0u64);
         while let Some(conj) = den.rationalizing_conjugate() {
             let products = (num.len().saturating_add(den.len())).saturating_mul(conj.len());
             spent = spent.saturating_add(products);
             if spent > budget.products {
                 return Err(TooLarge::Products(spent));
+            }
+            if budget.limbs != u64::MAX {
+                let limbs = num
+                    .product_limbs(&conj)
+                    .saturating_add(den.product_limbs(&conj));
+                spent_limbs = spent_limbs.saturating_add(limbs);
+                if spent_limbs > budget.limbs {
+                    return Err(TooLarge::Limbs(spent_limbs));
+                }
             }
             num = &num * &conj;
             den = &den * &conj;

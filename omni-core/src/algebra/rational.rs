@@ -162,6 +162,33 @@ impl Q {
         }
     }
 
+    /// The size of the value in the parser's budget: the 64-bit words of the numerator plus
+    /// those of the denominator (at least one each), times 8 for a value that is not an
+    /// integer. A product of two coefficients costs about `a.limbs() · b.limbs()` word
+    /// products; collecting it into a sum of rationals reduces the result by a binary gcd,
+    /// which removes about a bit per pass over the words (about 64 = 8² times a product of
+    /// that size), and which integers skip.
+    pub fn limbs(&self) -> u64 {
+        match &self.0 {
+            Repr::Small(_, d) => {
+                if *d == 1 {
+                    2
+                } else {
+                    16
+                }
+            }
+            Repr::Big(r) => {
+                let words =
+                    r.numer().bits().div_ceil(64).max(1) + r.denom().bits().div_ceil(64).max(1);
+                if r.is_integer() {
+                    words
+                } else {
+                    8 * words
+                }
+            }
+        }
+    }
+
     /// Whether the value is an integer.
     pub fn is_integer(&self) -> bool {
         match &self.0 {

@@ -19,8 +19,9 @@
 //! size of every intermediate result, checked before the work it would take is done.
 
 use crate::algebra::limits::{
-    MAX_COEFFICIENT_BITS, MAX_DECIMAL_EXPONENT, MAX_DEGREE, MAX_EXPONENT, MAX_LITERAL_DIGITS,
-    MAX_MULTIPLE_ANGLE, MAX_NESTING, MAX_PRODUCTS, MAX_TERMS,
+    MAX_COEFFICIENT_BITS, MAX_DECIMAL_EXPONENT, MAX_DEGREE, MAX_EXPONENT, MAX_GCD_WORK,
+    MAX_LIMB_PRODUCTS, MAX_LITERAL_DIGITS, MAX_MULTIPLE_ANGLE, MAX_NESTING, MAX_PRODUCTS,
+    MAX_TERMS,
 };
 use crate::algebra::poly::{Poly, Q};
 use crate::algebra::radical::sqrt_rational;
@@ -184,7 +185,7 @@ fn parse_product(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result
         if input.peek(Token![*]) {
             input.parse::<Token![*]>()?;
             let b = parse_unary(input, scope, depth)?;
-            acc = checked_mul(&acc, &b, &mut 0, start, scope)?;
+            acc = checked_mul(&acc, &b, &mut Spent::default(), start, scope)?;
         } else if input.peek(Token![/]) {
             let slash = input.parse::<Token![/]>()?;
             let span = input.span();
@@ -197,7 +198,7 @@ fn parse_product(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result
             let r = reciprocal(&d, start, scope, || {
                 syn::Error::new(zero, format!("division by zero in {}", scope.what))
             })?;
-            acc = checked_mul(&acc, &r, &mut 0, start, scope)?;
+            acc = checked_mul(&acc, &r, &mut Spent::default(), start, scope)?;
         } else {
             return Ok(acc);
         }
@@ -262,6 +263,8 @@ enum Bound {
     Bits,
     /// A product of so many by so many terms.
     Products(usize, usize),
+    /// Products of coefficients of so many limbs in all.
+    Limbs(u64),
     /// Rationalizing a denominator with so many square roots and sines.
     Rationalize(usize),
     /// A gcd of a normal form past the modular gcd's bounds.
@@ -274,9 +277,13 @@ fn too_large(span: Span, scope: &Scope, bound: Bound) -> syn::Error {
         Bound::Degree => format!("a degree above {MAX_DEGREE}"),
         Bound::Bits => format!("a coefficient of more than {MAX_COEFFICIENT_BITS} bits"),
         Bound::Products(a, b) => format!("a product of {a} by {b} terms"),
-        Bound::Gcd => "a quotient whose normal form needs a gcd past the modular gcd's bounds \
-                       (more than 256 primes or 2·10⁸ terms of work)"
-            .to_string(),
+        Bound::Limbs(n) => {
+            format!("products of large coefficients ({n} limb products, past {MAX_LIMB_PRODUCTS})")
+        }
+        Bound::Gcd => format!(
+            "a quotient whose normal form needs a gcd past the modular gcd's bounds (more \
+             than 256 primes, 2·10⁸ terms or {MAX_GCD_WORK} operations of work)"
+        ),
         Bound::Rationalize(k) => format!(
             "rationalizing a denominator with {k} square roots and sines takes more than \
              {MAX_PRODUCTS} term products"
@@ -315,13 +322,10 @@ fn reciprocal(
     scope: &Scope,
     zero: impl FnOnce() -> syn::Error,
 ) -> syn::Result<RatFunc> {
-    let budget = Budget {
-        products: MAX_PRODUCTS,
-        terms: MAX_TERMS,
-    };
-    d.recip_within(budget).map_err(|e| match e {
+    d.recip_within(Budget::PARSER).map_err(|e| match e {
         TooLarge::Zero => zero(),
         TooLarge::Gcd => too_large(span, scope, Bound::Gcd),
+        TooLarge::Limbs(n) => too_large(span, scope, Bound::Limbs(n)),
         TooLarge::Products(_) | TooLarge::Terms(_) => {
             let atoms = d.numer().vars().into_iter().filter(|v| v.is_algebraic());
             too_large(span, scope, Bound::Rationalize(atoms.count()))
@@ -329,23 +333,39 @@ fn reciprocal(
     })
 }
 
-/// Refuses a product whose operands would form more than [`MAX_PRODUCTS`] term products
-/// (`spent` of them already used by the operation it belongs to), or whose degree or
-/// coefficients would pass the limits, before it is formed. Returns the products it will form.
+/// The work an operation of the parser has done so far: term products and limb products.
+#[derive(Clone, Copy, Default)]
+struct Spent {
+    products: usize,
+    limbs: u64,
+}
+
+/// Refuses a product whose operands would form more than [`MAX_PRODUCTS`] term products or
+/// [`MAX_LIMB_PRODUCTS`] limb products (`spent` of them already used by the operation it
+/// belongs to), or whose degree or coefficients would pass the limits, before it is formed.
+/// Returns the work it will do.
 fn check_work(
     a: &RatFunc,
     b: &RatFunc,
-    spent: usize,
+    spent: Spent,
     span: Span,
     scope: &Scope,
-) -> syn::Result<usize> {
+) -> syn::Result<Spent> {
     let (ta, _, ba) = size(a);
     let (tb, _, bb) = size(b);
     // Numerators multiply with numerators and denominators with denominators.
     let products = (a.numer().len().saturating_mul(b.numer().len()))
         .saturating_add(a.denom().len().saturating_mul(b.denom().len()));
-    if products.saturating_add(spent) > MAX_PRODUCTS {
+    if products.saturating_add(spent.products) > MAX_PRODUCTS {
         return Err(too_large(span, scope, Bound::Products(ta, tb)));
+    }
+    // Likewise in limb products: each term product multiplies a coefficient of a's by one of
+    // b's and adds it into the result, a cost quadratic in the size of the product.
+    let limbs =
+        (a.numer().product_limbs(b.numer())).saturating_add(a.denom().product_limbs(b.denom()));
+    let limbs_after = limbs.saturating_add(spent.limbs);
+    if limbs_after > MAX_LIMB_PRODUCTS {
+        return Err(too_large(span, scope, Bound::Limbs(limbs_after)));
     }
     // The degree of each symbol in the product's numerator is at most the sum of its degrees in
     // the numerators, likewise for the denominators (normal forms: the product's denominator is
@@ -356,18 +376,20 @@ fn check_work(
     if ba + bb > 2 * MAX_COEFFICIENT_BITS {
         return Err(too_large(span, scope, Bound::Bits));
     }
-    Ok(products)
+    Ok(Spent { products, limbs })
 }
 
 /// `a·b` within the limits; `spent` counts the term products of the enclosing operation.
 fn checked_mul(
     a: &RatFunc,
     b: &RatFunc,
-    spent: &mut usize,
+    spent: &mut Spent,
     span: Span,
     scope: &Scope,
 ) -> syn::Result<RatFunc> {
-    *spent += check_work(a, b, *spent, span, scope)?;
+    let w = check_work(a, b, *spent, span, scope)?;
+    spent.products += w.products;
+    spent.limbs += w.limbs;
     let r = a * b;
     check_size(&r, span, scope)?;
     Ok(r)
@@ -393,7 +415,7 @@ fn checked_pow(base: &RatFunc, e: i32, span: Span, scope: &Scope) -> syn::Result
     }
     let mut acc = RatFunc::one();
     let mut sq = b;
-    let mut spent = 0;
+    let mut spent = Spent::default();
     while n > 0 {
         if n & 1 == 1 {
             acc = checked_mul(&acc, &sq, &mut spent, span, scope)?;
@@ -646,7 +668,7 @@ fn call(f: &Ident, content: ParseStream, scope: &Scope, depth: usize) -> syn::Re
                     if let Some(rule) = scope.quotient_rule {
                         rule(&s, &c, scope.symbols).map_err(|m| syn::Error::new(span, m))?;
                     }
-                    check_work(&s, &c, 0, span, scope)?;
+                    check_work(&s, &c, Spent::default(), span, scope)?;
                     // cos x is never the zero polynomial: a normal form of atoms.
                     let t = s.checked_div(&c).ok_or_else(|| {
                         syn::Error::new(span, format!("tan of a right angle in {}", scope.what))
@@ -781,7 +803,7 @@ fn cos_sin_of_sum(
     span: Span,
     scope: &Scope,
 ) -> syn::Result<(RatFunc, RatFunc)> {
-    let mut spent = 0;
+    let mut spent = Spent::default();
     // (a + ib)(c + id) = (ac − bd) + i(ad + bc).
     let mut rotate = |x: &(RatFunc, RatFunc), y: &(RatFunc, RatFunc)| -> syn::Result<_> {
         let ac = checked_mul(&x.0, &y.0, &mut spent, span, scope)?;

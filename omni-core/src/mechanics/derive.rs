@@ -63,6 +63,8 @@ pub struct Equations {
 pub const ACCELERATION_BUDGET: Budget = Budget {
     products: 4_000_000,
     terms: 1_000_000,
+    limbs: u64::MAX,
+    gcd_work: u64::MAX,
 };
 
 /// Why a derivation failed.
@@ -255,6 +257,7 @@ pub fn derive_with_forces(
                     refused: match e {
                         TooLarge::Products(p) => format!("{p} term products"),
                         TooLarge::Terms(t) => format!("{t} terms"),
+                        TooLarge::Limbs(l) => format!("{l} limb products"),
                         TooLarge::Gcd => {
                             "the modular gcd's bounds in a gcd of its normal form".into()
                         }

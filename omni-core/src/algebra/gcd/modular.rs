@@ -37,6 +37,51 @@ pub const MAX_PRIMES: usize = 256;
 /// before the modular path refuses.
 pub const MAX_WORK: u64 = 200_000_000;
 
+/// The work of one modular gcd: terms evaluated or interpolated (what [`MAX_WORK`] bounds), and,
+/// for a charged gcd ([`gcd_charged`]), its arithmetic too.
+struct Work {
+    /// What is left of the budget.
+    left: u64,
+    /// Whether word operations are charged as well as terms.
+    charged: bool,
+}
+
+impl Work {
+    /// Charges `n` terms; `None` when the budget runs out.
+    fn terms(&mut self, n: usize) -> Option<()> {
+        self.left = self.left.checked_sub(u64::try_from(n).ok()?)?;
+        Some(())
+    }
+
+    /// Charges `n` word operations (arithmetic mod p, words of big integers reduced or
+    /// multiplied) when the gcd is charged; `None` when the budget runs out.
+    fn ops(&mut self, n: usize) -> Option<()> {
+        if self.charged {
+            self.terms(n)?;
+        }
+        Some(())
+    }
+}
+
+/// Word operations a univariate gcd and the two exact divisions by it cost, at most.
+fn ugcd_ops(f: &[u64], g: &[u64]) -> usize {
+    3usize
+        .saturating_mul(f.len() + 1)
+        .saturating_mul(g.len() + 1)
+}
+
+/// Dense size of a grouped polynomial: the univariate coefficients' lengths, summed.
+fn dense_len(g: &Grouped) -> usize {
+    g.iter().map(|(_, u)| u.len()).sum()
+}
+
+/// 64-bit words of the coefficients of an integer polynomial.
+fn zlimbs(p: &Zpoly) -> usize {
+    p.iter()
+        .map(|(_, c)| usize::try_from(c.bits().div_ceil(64).max(1)).unwrap_or(usize::MAX))
+        .fold(0, usize::saturating_add)
+}
+
 /// The largest degree in one variable the dense representation accepts (a univariate image
 /// is a vector of that length).
 pub const MAX_DEGREE: i32 = 1 << 16;
@@ -407,8 +452,8 @@ impl Points {
 /// gcd(a, b) of two nonzero polynomials in ℤ_p[x₀, …, x_{k−1}] with cofactors: (g, a/g, b/g),
 /// g monic in the lexicographic order. `None` when the work budget is exhausted or the point
 /// sequence runs out (p is far larger than any degree, so only for a budget).
-fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut u64) -> Option<(Mp, Mp, Mp)> {
-    *work = work.checked_sub(u64::try_from(a.len() + b.len()).ok()?)?;
+fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut Work) -> Option<(Mp, Mp, Mp)> {
+    work.terms(a.len() + b.len())?;
     if k == 1 {
         let dense = |p: &Mp| -> Uni {
             let top = p.last().map(|t| t.0[0] as usize).unwrap_or(0);
@@ -419,6 +464,7 @@ fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut u64) -> Option<(Mp, Mp, Mp)>
             utrim(u)
         };
         let (ua, ub) = (dense(a), dense(b));
+        work.ops(ugcd_ops(&ua, &ub))?;
         let g = ugcd(z, &ua, &ub);
         let ca = udiv_exact(z, &ua, &g)?;
         let cb = udiv_exact(z, &ub, &g)?;
@@ -432,6 +478,13 @@ fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut u64) -> Option<(Mp, Mp, Mp)>
         return Some((sparse(&g), sparse(&ca), sparse(&cb)));
     }
     let (ga, gb) = (group(a, k), group(b, k));
+    // The contents: a chain of univariate gcds and exact divisions over the groups.
+    let width = (max_degree(&ga) + 1).max(max_degree(&gb) + 1);
+    work.ops(
+        3usize
+            .saturating_mul(dense_len(&ga) + dense_len(&gb))
+            .saturating_mul(width),
+    )?;
     let (ca, cb) = (content(z, &ga), content(z, &gb));
     let cg = ugcd(z, &ca, &cb);
     let ga = map_groups(&ga, |u| udiv_exact(z, u, &ca))?;
@@ -463,7 +516,8 @@ fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut u64) -> Option<(Mp, Mp, Mp)>
                 .collect()
         };
         let (aa, ba) = (eval(&ga), eval(&gb));
-        *work = work.checked_sub(u64::try_from(ga.len() + gb.len()).ok()?)?;
+        work.terms(ga.len() + gb.len())?;
+        work.ops(dense_len(&ga) + dense_len(&gb))?;
         let (h, ha, hb) = pgcd(z, &aa, &ba, k - 1, work)?;
         if is_unit(&h) {
             // The primitive parts are coprime: the gcd is the gcd of the contents.
@@ -501,6 +555,12 @@ fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut u64) -> Option<(Mp, Mp, Mp)>
             )
         };
         let n = udeg(&q);
+        // Newton's steps: an evaluation and a scaled q per group of the three interpolants.
+        work.ops(
+            2usize
+                .saturating_mul(hh.len() + aa.len() + bb.len())
+                .saturating_mul(n + 1),
+        )?;
         let dh = max_degree(&hh);
         if n > da.max(dh + max_degree(&aa)) && n > db.max(dh + max_degree(&bb)) {
             // γ·a = hh·aa and γ·b = hh·bb identically: the primitive part of hh is the gcd of
@@ -536,12 +596,31 @@ type Zpoly = Vec<(Exps, BigInt)>;
 /// integer coefficients and a positive leading coefficient, or `None` when the modular path
 /// refuses (see the module's documentation). Accepted only when it divides both operands.
 pub(super) fn gcd(a: &Poly, b: &Poly) -> Option<Poly> {
-    gcd_with_primes_below(a, b, PRIME_START)
+    let mut work = Work {
+        left: MAX_WORK,
+        charged: false,
+    };
+    gcd_with_primes_below(a, b, PRIME_START, &mut work)
+}
+
+/// [`gcd`] charged with its arithmetic, not only its terms: every operation mod p, every word
+/// of the operands' coefficients reduced mod a prime, every word of the candidate's exact
+/// divisions, taken from `budget` (in place of [`MAX_WORK`]); `None` when it runs out, with
+/// `budget` then at zero. What a bounded normal form uses: the terms alone do not see
+/// univariate gcds of high degree or coefficients of thousands of bits.
+pub(super) fn gcd_charged(a: &Poly, b: &Poly, budget: &std::cell::Cell<u64>) -> Option<Poly> {
+    let mut work = Work {
+        left: budget.get(),
+        charged: true,
+    };
+    let r = gcd_with_primes_below(a, b, PRIME_START, &mut work);
+    budget.set(if r.is_some() { work.left } else { 0 });
+    r
 }
 
 /// [`gcd`] with the primes taken downwards from `start` (small ones in tests, to meet unlucky
 /// primes).
-fn gcd_with_primes_below(a: &Poly, b: &Poly, start: u64) -> Option<Poly> {
+fn gcd_with_primes_below(a: &Poly, b: &Poly, start: u64, work: &mut Work) -> Option<Poly> {
     if a.is_zero() || b.is_zero() {
         return None;
     }
@@ -554,7 +633,7 @@ fn gcd_with_primes_below(a: &Poly, b: &Poly, start: u64) -> Option<Poly> {
     let k = vars.len();
     let (lca, lcb) = (&za.last()?.1, &zb.last()?.1);
     let gamma = super::super::rational::gcd_big(lca, lcb);
-    let mut work = MAX_WORK;
+    let words = zlimbs(&za).saturating_add(zlimbs(&zb));
     let mut prime = start.min(PRIME_START);
     // (leading exponents, the combined image in symmetric residues, the modulus).
     let mut acc: Option<(Exps, Zpoly, BigInt)> = None;
@@ -564,13 +643,14 @@ fn gcd_with_primes_below(a: &Poly, b: &Poly, start: u64) -> Option<Poly> {
         if z.of_big(lca) == 0 || z.of_big(lcb) == 0 {
             continue;
         }
+        work.ops(words)?;
         let reduce = |p: &Zpoly| -> Mp {
             p.iter()
                 .map(|(e, c)| (e.clone(), z.of_big(c)))
                 .filter(|t| t.1 != 0)
                 .collect()
         };
-        let (g, _, _) = pgcd(z, &reduce(&za), &reduce(&zb), k, &mut work)?;
+        let (g, _, _) = pgcd(z, &reduce(&za), &reduce(&zb), k, work)?;
         if is_unit(&g) {
             // The image of the gcd has at least its degree (p divides neither leading
             // coefficient), so the gcd is a constant.
@@ -581,7 +661,11 @@ fn gcd_with_primes_below(a: &Poly, b: &Poly, start: u64) -> Option<Poly> {
         match &mut acc {
             Some((best, _, _)) if lm > *best => continue, // an unlucky prime
             Some((best, h, m)) if lm == *best => {
+                let mw = usize::try_from(m.bits().div_ceil(64)).unwrap_or(usize::MAX);
+                work.ops(h.len().max(g.len()).saturating_mul(mw.saturating_add(1)))?;
                 if combine(z, h, m, &g) {
+                    // The exact divisions of the operands by the candidate.
+                    work.ops(words.saturating_mul(zlimbs(h)))?;
                     // Stable over one more prime: try the candidate.
                     if let Some(c) = accept(h, &vars, &fa, &fb) {
                         return Some(c);
@@ -741,6 +825,13 @@ mod tests {
         assert!(is_prime(4_294_967_311));
     }
 
+    fn terms_only() -> Work {
+        Work {
+            left: MAX_WORK,
+            charged: false,
+        }
+    }
+
     fn v(i: u32) -> Poly {
         Poly::var(Var {
             index: i,
@@ -771,7 +862,10 @@ mod tests {
                 .filter(|t| t.1 != 0)
                 .collect()
         };
-        let mut work = MAX_WORK;
+        let mut work = Work {
+            left: MAX_WORK,
+            charged: true,
+        };
         let (g, ca, cb) = pgcd(z, &reduce(&a), &reduce(&b), 2, &mut work).unwrap();
         assert_eq!(g, reduce(&(&v(0) + &v(1))));
         assert_eq!(
@@ -791,7 +885,10 @@ mod tests {
     fn unlucky_primes_are_discarded() {
         let g = &(&v(0) + &(&Poly::int(3) * &v(1))) + &Poly::int(2);
         let (a, b) = (&g * &(&v(0) + &Poly::int(7)), &g * &v(0));
-        assert_eq!(gcd_with_primes_below(&a, &b, 8), Some(normalized(&g)));
+        assert_eq!(
+            gcd_with_primes_below(&a, &b, 8, &mut terms_only()),
+            Some(normalized(&g))
+        );
         // A gcd with coefficients far beyond one prime: several primes and the CRT.
         let big = BigInt::from(3u32).pow(200u32);
         let g =
@@ -799,7 +896,7 @@ mod tests {
         let (a, b) = (&g * &(&v(0) + &v(1)), &g * &(&v(0) - &v(1)));
         assert_eq!(gcd(&a, &b), Some(normalized(&g)));
         // Out of primes: a refusal, not a wrong answer.
-        assert_eq!(gcd_with_primes_below(&a, &b, 30), None);
+        assert_eq!(gcd_with_primes_below(&a, &b, 30, &mut terms_only()), None);
     }
 
     #[test]
