@@ -74,14 +74,14 @@ fn bench(c: &mut Criterion) {
         if v == curve.parameter {
             return None;
         }
-        let name = st.symbols.get(v.index).name.as_str();
+        let name = st.symbols.get_var(v).name.as_str();
         if let Some((_, x)) = values.iter().find(|(n, _)| *n == name) {
             return Some(RatFunc::from(x.clone()));
         }
         st.given
             .iter()
             .chain(std::iter::once(&(curve.input, curve.input_value.clone())))
-            .find(|(g, _)| g.index == v.index)
+            .find(|(g, _)| g.same_symbol(v))
             .map(|(_, e)| e.clone())
     };
     let state: Vec<RatFunc> = curve

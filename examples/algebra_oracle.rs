@@ -26,7 +26,7 @@
 //! the parsing or printing.
 
 use omni::core::algebra::{
-    gcd, parse_str, Format, Matrix, Printer, RatFunc, Scope, Sign, SymbolKind, Symbols,
+    gcd, parse_str, Format, Matrix, Printer, RatFunc, Scope, Sign, SymbolId, SymbolKind, Symbols,
 };
 use omni_core::algebra::univariate::resultant;
 use serde_json::{json, Value};
@@ -52,7 +52,7 @@ fn symbols_of(query: &Value) -> Result<Symbols, String> {
             "positive" => Sign::Positive,
             k => return Err(format!("unknown sign `{k}`")),
         };
-        if symbols.index(name).is_some() {
+        if symbols.id(name).is_some() {
             return Err(format!("symbol `{name}` declared twice"));
         }
         symbols.add(name, kind, sign);
@@ -72,10 +72,10 @@ fn answer(query: &Value) -> Result<Value, String> {
             parse_str(text, &scope).map_err(|e| format!("parse error in `{text}`: {e}"))
         })
         .collect::<Result<_, String>>()?;
-    let var = || -> Result<u32, String> {
+    let var = || -> Result<SymbolId, String> {
         let name = query["var"].as_str().ok_or("this operation needs `var`")?;
         symbols
-            .index(name)
+            .id(name)
             .ok_or_else(|| format!("unknown variable `{name}`"))
     };
     let arity = |n: usize| -> Result<(), String> {

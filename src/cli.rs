@@ -410,7 +410,7 @@ fn per_model<T, E: std::fmt::Display>(
 /// `--collect NAME` must name a symbol of the result (a parameter, input or new unknown).
 fn known_symbol(symbols: &omni_core::algebra::Symbols, name: Option<&str>) -> Result<(), String> {
     match name {
-        Some(n) if symbols.index(n).is_none() => Err(format!(
+        Some(n) if symbols.id(n).is_none() => Err(format!(
             "`--collect {n}`: `{n}` is not a symbol of the model or of the point"
         )),
         _ => Ok(()),
@@ -499,7 +499,7 @@ fn parse_params(
     text: &str,
     symbols: &crate::core::algebra::Symbols,
 ) -> Result<Vec<(String, crate::core::algebra::Q)>, String> {
-    let known = |name: &str| symbols.index(name).is_some();
+    let known = |name: &str| symbols.id(name).is_some();
     crate::simulate::parse_exact_values(
         "--params",
         text,

@@ -34,7 +34,7 @@ pub mod algebra {
     pub use omni_core::algebra::gcd::{div_exact, divide, gcd, lcm};
     pub use omni_core::algebra::limits;
     pub use omni_core::algebra::{
-        q, Budget, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, Sign, Symbol,
+        q, Budget, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, Sign, Symbol, SymbolId,
         SymbolKind, Symbols, TooLarge, Var, Q,
     };
     // The parser reads tokens and lives in omni-core's front end; users find it here, beside

@@ -13,7 +13,7 @@
 //! report lists it under `defaulted`: the motion of ν does not depend on it, and the relative
 //! drifts do not either.
 
-use crate::core::algebra::{parse_str, Scope, Symbols, Var, Q};
+use crate::core::algebra::{parse_str, Scope, SymbolId, Symbols, Var, Q};
 use crate::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use crate::numeric_error::SINGULARITY_TOLERANCE;
 use crate::{Equations, NonholonomicModel};
@@ -272,13 +272,13 @@ pub fn parse_values(
 
 /// Whether ν̇ depends on the parameter with this symbol (directly, or through a named input
 /// combination the equations are written in).
-fn acceleration_needs(eq: &Equations, symbol: u32) -> bool {
-    let has = |v: Var| v.index == symbol;
+fn acceleration_needs(eq: &Equations, symbol: SymbolId) -> bool {
+    let has = |v: Var| v.symbol() == Some(symbol);
     eq.acceleration.iter().any(|a| {
         a.contains_where(has)
             || eq.spec.combinations.iter().any(|(c, e)| {
                 let c = *c;
-                a.contains_where(move |v: Var| v.index == c) && e.contains_where(has)
+                a.contains_where(move |v: Var| v.symbol() == Some(c)) && e.contains_where(has)
             })
     })
 }
@@ -428,7 +428,7 @@ pub fn simulate(
 ) -> Result<Simulation, SimulateError> {
     let spec = &eq.spec;
     let sy = &spec.symbols;
-    let symbol = |s: u32| sy.get(s).name.clone();
+    let symbol = |s: SymbolId| sy.get(s).name.clone();
     let param_names: Vec<String> = spec.parameters.iter().map(|p| symbol(p.symbol)).collect();
     let state_names: Vec<String> = spec
         .coordinates

@@ -3,7 +3,7 @@
 
 use omni::core::algebra::{
     div_exact, divide, gcd, lcm, parse_str, q, Format, Matrix, Monomial, Poly, Printer, RatFunc,
-    Role, Scope, Sign, SymbolKind, Symbols, Var, Q,
+    Role, Scope, Sign, SymbolId, SymbolKind, Symbols, Var, Q,
 };
 use omni_core::algebra::gcd::{gcd_by, Method};
 use omni_core::algebra::radical::sqrt_rational;
@@ -11,7 +11,7 @@ use omni_core::algebra::sign::{provably_nonpositive, provably_positive};
 use proptest::prelude::*;
 
 // ---------------------------------------------------------------------------------------------
-// Variables of the ring tests (no table needed: the ring works on bare `Var`s).
+// Variables of the ring tests (the ring works on bare `Var`s; their handles come from `id`).
 // ---------------------------------------------------------------------------------------------
 
 /// Symbol index of the real variable `x`.
@@ -25,41 +25,39 @@ const THETA: u32 = 3;
 /// Symbol index of the real variable `z` of the GCD tests.
 const Z: u32 = 4;
 
-fn real(index: u32) -> Var {
-    Var {
-        index,
-        role: Role::Real,
+/// The handle of the symbol at a position: the ring needs no table, but handles come from one,
+/// so these are the handles of a table of ten anonymous symbols.
+fn id(index: u32) -> SymbolId {
+    thread_local! {
+        static IDS: Vec<SymbolId> = {
+            let mut t = Symbols::new();
+            (0..10)
+                .map(|k| t.add(&format!("s{k}"), SymbolKind::Other, Sign::Real))
+                .collect()
+        };
     }
+    IDS.with(|ids| ids[index as usize])
+}
+
+fn real(index: u32) -> Var {
+    Var::real(id(index))
 }
 
 fn nonzero(index: u32) -> Var {
-    Var {
-        index,
-        role: Role::NonZero,
-    }
+    Var::nonzero(id(index))
 }
 
 fn cos(index: u32) -> Var {
-    Var {
-        index,
-        role: Role::Cos,
-    }
+    Var::cos(id(index))
 }
 
 fn sin(index: u32) -> Var {
-    Var {
-        index,
-        role: Role::Sin,
-    }
+    Var::sin(id(index))
 }
 
 /// The atom √p of a prime p.
 fn sqrt(p: u32) -> Var {
-    assert!((2..p).all(|d| p % d != 0), "√ atoms are primes");
-    Var {
-        index: p,
-        role: Role::Sqrt,
-    }
+    Var::sqrt(p).expect("√ atoms are primes")
 }
 
 /// √n of any positive integer, in normal form (a rational times prime atoms).
@@ -223,14 +221,17 @@ fn nonzero_plain_poly() -> impl Strategy<Value = Poly> {
 
 /// Numeric values of the ring variables (θ = 0.7).
 fn value(v: Var) -> f64 {
-    match (v.index, v.role) {
+    if let Some(n) = v.radicand() {
+        return f64::from(n).sqrt();
+    }
+    let index = v.symbol().map(|s| s.index() as u32);
+    match (index.expect("a symbol or √p"), v.role()) {
         (X, Role::Real) => 0.3,
         (Y, Role::Real) => -1.1,
         (LAMBDA, Role::NonZero) => 1.7,
         (THETA, Role::Real) => 0.7,
         (THETA, Role::Cos) => 0.7f64.cos(),
         (THETA, Role::Sin) => 0.7f64.sin(),
-        (n, Role::Sqrt) => f64::from(n).sqrt(),
         _ => panic!("no test value for {v:?}"),
     }
 }
@@ -322,14 +323,14 @@ mod ring {
                 last = Some(m);
                 for &(v, e) in m.factors() {
                     prop_assert!(e != 0);
-                    match v.role {
+                    match v.role() {
                         Role::Sin | Role::Sqrt => prop_assert_eq!(e, 1),
                         Role::Real | Role::Cos => prop_assert!(e > 0),
                         Role::NonZero => {}
                     }
-                    if v.role == Role::Sqrt {
+                    if v.role() == Role::Sqrt {
                         // Each √ atom is the root of a prime (several may occur: √2·√3).
-                        let n = v.index;
+                        let n = v.radicand().expect("the radicand of a √ atom");
                         prop_assert!(n >= 2 && (2..n).all(|k| n % k != 0), "√{} not prime", n);
                     }
                 }
@@ -520,7 +521,7 @@ mod derivative {
 
     /// d/dθ of the symbol θ (its plain variable and its sin/cos atoms).
     fn dt(p: &Poly) -> Poly {
-        p.diff_symbol(THETA)
+        p.diff_symbol(id(THETA))
     }
 
     /// A polynomial that also contains θ itself next to its trigonometric atoms.
@@ -539,21 +540,21 @@ mod derivative {
         let t = var(real(THETA));
         assert_eq!(dt(&(&t * &s)), &s + &(&t * &c));
         // Other angles and plain variables are constants.
-        assert!(var(sin(X)).diff_symbol(THETA).is_zero());
-        assert!(var(real(X)).diff_symbol(THETA).is_zero());
+        assert!(var(sin(X)).diff_symbol(id(THETA)).is_zero());
+        assert!(var(real(X)).diff_symbol(id(THETA)).is_zero());
     }
 
     #[test]
     fn laurent_and_radical_rules() {
         let l = nonzero(LAMBDA);
         assert_eq!(pw(l, -1).diff_var(l), -&pw(l, -2));
-        assert_eq!(pw(l, -1).diff_symbol(LAMBDA), -&pw(l, -2));
+        assert_eq!(pw(l, -1).diff_symbol(id(LAMBDA)), -&pw(l, -2));
         // √2 shares the index 2 with Λ but is a constant.
         let p = &var(sqrt(2)) * &var(l);
-        assert_eq!(p.diff_symbol(LAMBDA), var(sqrt(2)));
+        assert_eq!(p.diff_symbol(id(LAMBDA)), var(sqrt(2)));
         assert_eq!(p.diff_var(l), var(sqrt(2)));
         // √3 shares the index 3 with θ but is a constant.
-        assert!(var(sqrt(3)).diff_symbol(THETA).is_zero());
+        assert!(var(sqrt(3)).diff_symbol(id(THETA)).is_zero());
     }
 
     #[test]
@@ -563,9 +564,12 @@ mod derivative {
         // d/dθ 1/(1 − cosθ) = −sinθ/(1 − cosθ)².
         let r = frac(int(1), &int(1) - &c);
         let expected = frac(-&s, (&int(1) - &c).pow(2));
-        assert_eq!(r.diff_symbol(THETA), expected);
+        assert_eq!(r.diff_symbol(id(THETA)), expected);
         // d/dθ tanθ = 1/cos²θ.
-        assert_eq!(frac(s, c.clone()).diff_symbol(THETA), frac(int(1), &c * &c));
+        assert_eq!(
+            frac(s, c.clone()).diff_symbol(id(THETA)),
+            frac(int(1), &c * &c)
+        );
     }
 
     proptest! {
@@ -602,7 +606,7 @@ mod derivative {
             prop_assert_eq!(dt(&p.diff_var(l)), dt(&p).diff_var(l));
             prop_assert_eq!(p.diff_var(x).diff_var(l), p.diff_var(l).diff_var(x));
             // For a symbol without trigonometric atoms both derivatives agree.
-            prop_assert_eq!(p.diff_symbol(LAMBDA), p.diff_var(l));
+            prop_assert_eq!(p.diff_symbol(id(LAMBDA)), p.diff_var(l));
         }
     }
 
@@ -612,19 +616,19 @@ mod derivative {
         #[test]
         fn ratfunc_quotient_rule(p in poly(), d in simple_denominator()) {
             let (rp, rd) = (rf(p.clone()), rf(d.clone()));
-            let lhs = frac(p.clone(), d.clone()).diff_symbol(THETA);
+            let lhs = frac(p.clone(), d.clone()).diff_symbol(id(THETA));
             let rhs = &(&(&rf(dt(&p)) * &rd) - &(&rp * &rf(dt(&d)))) / &(&rd * &rd);
             prop_assert_eq!(lhs, rhs);
         }
 
         #[test]
         fn ratfunc_product_and_power_rules(a in ratfunc(), p in poly(), d in simple_denominator()) {
-            let dt = |r: &RatFunc| r.diff_symbol(THETA);
+            let dt = |r: &RatFunc| r.diff_symbol(id(THETA));
             let rp = rf(p.clone());
             prop_assert_eq!(dt(&(&a * &rp)), &(&dt(&a) * &rp) + &(&a * &dt(&rp)));
             // d(1/d) = −d′/d².
             let inv = rf(d.clone()).pow(-1).unwrap();
-            let expected = -&(&rf(d.diff_symbol(THETA)) * &rf(d.clone()).pow(-2).unwrap());
+            let expected = -&(&rf(d.diff_symbol(id(THETA))) * &rf(d.clone()).pow(-2).unwrap());
             prop_assert_eq!(dt(&inv), expected);
             // d(a²) = 2a·a′ (for a polynomial numerator over a simple denominator).
             let b = frac(p, d);
@@ -728,7 +732,7 @@ mod gcd_laws {
             &(&x * &l) + &(&int(3) * &(&x * &c)),
         );
         let ab = &a * &b;
-        assert!(within(20, move || ab.diff_symbol(THETA)).is_some());
+        assert!(within(20, move || ab.diff_symbol(id(THETA))).is_some());
     }
 
     #[test]
@@ -746,7 +750,7 @@ mod gcd_laws {
                    - 4*sqrt(2)*cos(th)*sin(th)^2) / (x*y*(25*L^2*cos(th)^2 - 8*sin(th)^2))",
         );
         let ab = &a * &b;
-        assert!(within(20, move || ab.diff_symbol(THETA)).is_some());
+        assert!(within(20, move || ab.diff_symbol(id(THETA))).is_some());
     }
 
     /// The algebra fuzzer's run 4 (`docs/fuzzing.md`): a denominator with sin θ, √2, √5 and √13
@@ -863,7 +867,7 @@ mod gcd_laws {
         t.add("psi", SymbolKind::Coordinate, Sign::Real);
         let scope = Scope::everything(&t);
         let p = |s: &str| parse_str(s, &scope).unwrap();
-        let z = t.index("z").expect("z");
+        let z = t.id("z").expect("z");
         let num = p("sqrt(3)*sin(z)");
         let den = p("c^2 + sqrt(6)*z*psi*cos(z)^2*sin(z)^2 + sin(z)^3");
         let f = &num / &den;
@@ -889,8 +893,8 @@ mod gcd_laws {
                    - x^2*y*cos(th)^2*sin(th) + 3/4*x^2/L^2*sqrt(2)*cos(th)^2 \
                    - 3/4*x^2/L^2*sqrt(2)*cos(th)^4) / (-3/2*x*L - 5/3*cos(th))");
         let (b2, b1) = (b.pow(2).unwrap(), b.clone());
-        let got = within(20, move || b2.diff_symbol(THETA)).expect("terminates");
-        assert_eq!(got, &(&RatFunc::int(2) * &b1) * &b1.diff_symbol(THETA));
+        let got = within(20, move || b2.diff_symbol(id(THETA))).expect("terminates");
+        assert_eq!(got, &(&RatFunc::int(2) * &b1) * &b1.diff_symbol(id(THETA)));
     }
 
     proptest! {
@@ -1179,19 +1183,19 @@ fn table() -> Symbols {
             "dot(theta)",
             "θ\u{307}",
             "\\dot{\\theta}",
-            SymbolKind::Velocity(sym::THETA),
+            SymbolKind::Velocity(id(sym::THETA)),
             Sign::Real,
         ),
         s.add("I_S", SymbolKind::Parameter, Sign::Positive),
         s.add("R", SymbolKind::Parameter, Sign::Positive),
     ];
-    assert_eq!(ids, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
+    assert_eq!(ids.map(SymbolId::index), [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
     s
 }
 
 /// The ring variable of a table symbol.
 fn tv(symbols: &Symbols, i: u32) -> Poly {
-    Poly::var(symbols.var(i))
+    Poly::var(symbols.var(id(i)))
 }
 
 /// A random term over the table: m and Λ with negative exponents, k, θ, cos θ, sin θ, ν₁, θ̇
@@ -1205,14 +1209,14 @@ fn table_term() -> impl Strategy<Value = (Monomial, Q)> {
         .prop_map(|(c, e, root)| {
             let s = table();
             let mut f = vec![
-                (s.var(sym::M), e[0]),
-                (s.var(sym::LAMBDA), e[1]),
-                (s.var(sym::K), e[2]),
-                (s.var(sym::THETA), e[3]),
+                (s.var(id(sym::M)), e[0]),
+                (s.var(id(sym::LAMBDA)), e[1]),
+                (s.var(id(sym::K)), e[2]),
+                (s.var(id(sym::THETA)), e[3]),
                 (cos(sym::THETA), e[4]),
                 (sin(sym::THETA), e[5]),
-                (s.var(sym::NU1), e[6]),
-                (s.var(sym::THETA_DOT), e[7]),
+                (s.var(id(sym::NU1)), e[6]),
+                (s.var(id(sym::THETA_DOT)), e[7]),
             ];
             if root > 0 {
                 f.push((sqrt([2, 3, 5][root - 1]), 1));
@@ -1249,7 +1253,7 @@ mod printing {
     #[test]
     fn laurent_monomial() {
         let s = table();
-        let r = rf(&(&tv(&s, sym::NU2) * &tv(&s, sym::NU3)) * &pw(s.var(sym::LAMBDA), -1));
+        let r = rf(&(&tv(&s, sym::NU2) * &tv(&s, sym::NU3)) * &pw(s.var(id(sym::LAMBDA)), -1));
         let p = Printer::new(&s);
         assert_eq!(p.print(&r, Format::Unicode), "Λ⁻¹ν₂ν₃");
         assert_eq!(p.print(&r, Format::Ascii), "nu2*nu3/Lambda");
@@ -1418,7 +1422,7 @@ mod printing {
         let scope = Scope::everything(&s);
         let r = parse_str("k*nu1^2 + 2*nu1*m - nu1 + 3 - k", &scope).unwrap();
         let p = Printer::new(&s);
-        let v = s.var(sym::NU1);
+        let v = s.var(id(sym::NU1));
         // A one-term coefficient joins its power as one term; others are parenthesized.
         assert_eq!(
             p.collected(r.numer(), v, Format::Ascii),
@@ -1460,7 +1464,7 @@ mod printing {
         #[test]
         fn collected_ascii_round_trip(r in table_ratfunc(), which in 0usize..3) {
             let s = table();
-            let v = [s.var(sym::LAMBDA), cos(sym::THETA), s.var(sym::NU1)][which];
+            let v = [s.var(id(sym::LAMBDA)), cos(sym::THETA), s.var(id(sym::NU1))][which];
             let text = Printer::new(&s).collected(r.numer(), v, Format::Ascii);
             let back = parse_str(&text, &Scope::everything(&s));
             prop_assert!(back.is_ok(), "`{}` does not parse: {:?}", text, back.err());
@@ -1630,7 +1634,7 @@ mod parser {
         );
         // d/dθ sin(x − 2θ) = −2 cos(x − 2θ), d/dθ tan θ = 1 + tan² θ: the derivative of the
         // expansion is the expansion of the derivative.
-        let theta = s.index("theta").unwrap();
+        let theta = s.id("theta").unwrap();
         assert_eq!(
             parse("sin(x - 2*theta)").diff_symbol(theta),
             parse("-2*cos(x - 2*theta)")

@@ -449,11 +449,11 @@ fn inclined_sleigh_conserves_kinetic_plus_potential_energy() {
     // motion there, v free and ω = 0. Those are the two families, each with the relation a = 0.
     let st = omni::core::analysis::steady::steady(e, "", "").expect("solved");
     assert_eq!(st.families.len(), 2, "{:?}", st.families);
-    let a = e.spec.symbols.index("a").expect("a parameter a");
+    let a = e.spec.symbols.id("a").expect("a parameter a");
     let mut cosines = Vec::new();
     for fam in &st.families {
         assert_eq!(fam.relations.len(), 1, "{fam:?}");
-        assert_eq!(fam.relations[0].0.index, a);
+        assert_eq!(fam.relations[0].0.symbol(), Some(a));
         assert!(fam.relations[0].1.is_zero());
         assert!(fam.equations.is_empty() && fam.free.len() == 1, "{fam:?}");
         assert_eq!(fam.shape.len(), 1);

@@ -340,7 +340,7 @@ fn l1_scales_as_lambda_to_the_minus_two() {
     let sym = |n: &str| e.spec.symbols.var_named(n).expect("symbol");
     let big = sym("Lambda");
     let scaled = |v: omni::core::algebra::Var| -> Option<RatFunc> {
-        let n = &e.spec.symbols.get(v.index).name;
+        let n = &e.spec.symbols.get_var(v).name;
         (e.spec.is_pseudovelocity_var(v) || ["u1", "u2", "u3"].contains(&n.as_str()))
             .then(|| &RatFunc::var(big) * &RatFunc::var(v))
     };
@@ -381,7 +381,7 @@ fn the_reflection_maps_omega_plus_to_omega_minus() {
     let e = controlled();
     let sign = [-1, 1, -1];
     let reflect = |v: omni::core::algebra::Var| -> Option<RatFunc> {
-        let n = e.spec.symbols.get(v.index).name.as_str();
+        let n = e.spec.symbols.get_var(v).name.as_str();
         if n == "u1" || n == "u3" {
             return Some(RatFunc::zero());
         }
@@ -390,7 +390,7 @@ fn the_reflection_maps_omega_plus_to_omega_minus() {
             .map(|k| RatFunc::var(v).scale(&Q::int(sign[k])))
     };
     let at_zero = |v: omni::core::algebra::Var| -> Option<RatFunc> {
-        let n = e.spec.symbols.get(v.index).name.as_str();
+        let n = e.spec.symbols.get_var(v).name.as_str();
         (n == "u1" || n == "u3").then(RatFunc::zero)
     };
     for k in 0..3 {
@@ -524,14 +524,14 @@ fn sweep(n: u64) -> Sweep {
             if v == curve.parameter {
                 return None;
             }
-            let name = st.symbols.get(v.index).name.as_str();
+            let name = st.symbols.get_var(v).name.as_str();
             if let Some((_, x)) = vals.iter().find(|(n, _)| *n == name) {
                 return Some(RatFunc::from(x.clone()));
             }
             st.given
                 .iter()
                 .chain(std::iter::once(&(curve.input, curve.input_value.clone())))
-                .find(|(g, _)| g.index == v.index)
+                .find(|(g, _)| g.same_symbol(v))
                 .map(|(_, e)| e.clone())
         };
         let state: Vec<RatFunc> = curve

@@ -2,7 +2,7 @@
 //! the mistake, the place) or a correct result, quickly; never a wrapped number, a crash or a
 //! hang. The inputs are the sleigh fixture with one line added, run through the `omni` binary.
 
-use omni::core::algebra::{Format, Monomial, Poly, Printer, Role, Scope, Symbols, Var};
+use omni::core::algebra::{Format, Monomial, Poly, Printer, Scope, Symbols, Var};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -243,10 +243,12 @@ fn endless_files_are_refused() {
 #[test]
 fn exponent_sums_are_checked_in_the_algebra() {
     // Past the parser, an overflowing exponent is a bug and panics; it never wraps.
-    let x = Var {
-        index: 0,
-        role: Role::Real,
-    };
+    let mut t = Symbols::new();
+    let x = Var::real(t.add(
+        "x",
+        omni::core::algebra::SymbolKind::Other,
+        omni::core::algebra::Sign::Real,
+    ));
     let big = Monomial::var(x, i32::MAX);
     let r = std::panic::catch_unwind(|| big.mul(&Monomial::var(x, 1)));
     assert!(r.is_err());

@@ -2,7 +2,7 @@
 //! ∏|f_j(s)|^{b_j} ∏|ν_k|^{a_k} of the system in (s, ν), found and proved exactly, or proved
 //! absent within the ansatz (`omni_core::mechanics::measure`).
 
-use omni::core::algebra::{Poly, RatFunc, Role, Sign, Var};
+use omni::core::algebra::{Poly, RatFunc, Sign, Var};
 use omni_core::mechanics::{derive, shape_measure, ShapeMeasureSearch, SpecBuilder};
 
 /// A two-link planar arm without gravity, a holonomic system in the velocities ν = q̇:
@@ -59,9 +59,9 @@ fn models_with_shape_coordinates_have_no_measure_of_the_ansatz() {
         let Some(ShapeMeasureSearch::Absent { factors }) = shape_measure(eq) else {
             panic!("{name}: no measure of the ansatz");
         };
-        let s = eq.spec.symbols.var_named(angle).expect("the angle").index;
-        let atom = |role| Poly::var(Var { index: s, role });
-        assert!(factors.contains(&atom(Role::Cos)) && factors.contains(&atom(Role::Sin)));
+        let s = eq.spec.symbols.id(angle).expect("the angle");
+        let (cos, sin) = (Poly::var(Var::cos(s)), Poly::var(Var::sin(s)));
+        assert!(factors.contains(&cos) && factors.contains(&sin));
         // det A depends on the hitch angle; on the incline A is constant.
         assert_eq!(factors.len(), if det_factor { 3 } else { 2 }, "{name}");
     }

@@ -3,7 +3,7 @@
 use num_bigint::BigInt;
 
 use num_traits::ToPrimitive;
-use omni::core::algebra::{RatFunc, Role, SymbolKind, Var, Q};
+use omni::core::algebra::{RatFunc, Role, SymbolId, SymbolKind, Var, Q};
 use omni::NonholonomicModel;
 
 /// A small deterministic generator (tests must be reproducible).
@@ -56,7 +56,7 @@ pub fn random_state(eq: &omni::Equations, params: &[f64], rng: &mut Lcg) -> Poin
     let angles: Vec<f64> = ts.iter().map(|t| 2.0 * to_f64(t).atan()).collect();
     let nus: Vec<Q> = (0..spec.m()).map(|_| rng.dyadic()).collect();
     // Named input combinations take the values of their definitions in the field inputs.
-    let combos: Vec<(u32, Q)> = spec
+    let combos: Vec<(SymbolId, Q)> = spec
         .combinations
         .iter()
         .map(|(c, e)| {
@@ -64,7 +64,7 @@ pub fn random_state(eq: &omni::Equations, params: &[f64], rng: &mut Lcg) -> Poin
                 let k = spec
                     .parameters
                     .iter()
-                    .position(|p| p.symbol == v.index)
+                    .position(|p| Some(p.symbol) == v.symbol())
                     .expect("a combination uses parameters and inputs only");
                 params[k].clone()
             };
@@ -74,21 +74,21 @@ pub fn random_state(eq: &omni::Equations, params: &[f64], rng: &mut Lcg) -> Poin
     let q: Vec<f64> = angles.clone();
     let nu: Vec<f64> = nus.iter().map(to_f64).collect();
     let exact = move |v: Var| -> Q {
-        if v.role == Role::Sqrt {
-            panic!("exact evaluation of √{} is not rational", v.index);
+        if let Some(p) = v.radicand() {
+            panic!("exact evaluation of √{p} is not rational");
         }
-        let kind = spec.symbols.get(v.index).kind;
+        let kind = spec.symbols.get_var(v).kind;
         match kind {
-            SymbolKind::Input if combos.iter().any(|(c, _)| *c == v.index) => combos
+            SymbolKind::Input if combos.iter().any(|(c, _)| Some(*c) == v.symbol()) => combos
                 .iter()
-                .find(|(c, _)| *c == v.index)
+                .find(|(c, _)| Some(*c) == v.symbol())
                 .map(|(_, x)| x.clone())
                 .expect("found"),
             SymbolKind::Parameter | SymbolKind::Input => {
                 let k = spec
                     .parameters
                     .iter()
-                    .position(|p| p.symbol == v.index)
+                    .position(|p| Some(p.symbol) == v.symbol())
                     .expect("param");
                 params[k].clone()
             }
@@ -96,9 +96,9 @@ pub fn random_state(eq: &omni::Equations, params: &[f64], rng: &mut Lcg) -> Poin
                 let i = spec
                     .coordinates
                     .iter()
-                    .position(|&c| c == v.index)
+                    .position(|&c| Some(c) == v.symbol())
                     .expect("coord");
-                match v.role {
+                match v.role() {
                     Role::Cos => cos[i].clone(),
                     Role::Sin => sin[i].clone(),
                     _ => Q::from_float(angles[i]).expect("finite"),
@@ -108,7 +108,7 @@ pub fn random_state(eq: &omni::Equations, params: &[f64], rng: &mut Lcg) -> Poin
                 let a = spec
                     .pseudovelocities
                     .iter()
-                    .position(|&c| c == v.index)
+                    .position(|&c| Some(c) == v.symbol())
                     .expect("nu");
                 nus[a].clone()
             }

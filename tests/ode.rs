@@ -1,7 +1,7 @@
 //! Trajectories of the derived equations: eq. (3) through the generated code, conservation,
 //! dense output and events against tight-tolerance runs, the stiff friction case, failures.
 
-use omni::core::algebra::{RatFunc, Role, SymbolKind, Var};
+use omni::core::algebra::{RatFunc, Role, SymbolId, SymbolKind, Var};
 use omni::core::numeric::ode::{
     Direction, Event, FailureKind, FnSystem, Invariants, Method, OdeError, OdeSystem, Options,
     Output, Problem, Solution,
@@ -62,7 +62,7 @@ impl ExactIntegrals {
         let spec = eq.spec.clone();
         // The proved integrals include the energy.
         let exprs: Vec<RatFunc> = eq.first_integrals.iter().map(|f| f.expr.clone()).collect();
-        let symbols: Vec<u32> = spec
+        let symbols: Vec<SymbolId> = spec
             .coordinates
             .iter()
             .chain(&spec.pseudovelocities)
@@ -83,13 +83,13 @@ impl ExactIntegrals {
     fn value(&self, e: &RatFunc, y: &[f64]) -> f64 {
         let n = self.spec.coordinates.len();
         let at = |v: Var| -> f64 {
-            match self.spec.symbols.get(v.index).kind {
+            match self.spec.symbols.get_var(v).kind {
                 SymbolKind::Parameter => {
                     let k = self
                         .spec
                         .parameters
                         .iter()
-                        .position(|p| p.symbol == v.index)
+                        .position(|p| Some(p.symbol) == v.symbol())
                         .expect("a parameter");
                     self.params[k]
                 }
@@ -98,9 +98,9 @@ impl ExactIntegrals {
                         .spec
                         .coordinates
                         .iter()
-                        .position(|&c| c == v.index)
+                        .position(|&c| Some(c) == v.symbol())
                         .expect("a coordinate");
-                    match v.role {
+                    match v.role() {
                         Role::Sin => y[i].sin(),
                         Role::Cos => y[i].cos(),
                         _ => y[i],
@@ -111,7 +111,7 @@ impl ExactIntegrals {
                         .spec
                         .pseudovelocities
                         .iter()
-                        .position(|&c| c == v.index)
+                        .position(|&c| Some(c) == v.symbol())
                         .expect("a pseudovelocity");
                     y[n + a]
                 }

@@ -204,8 +204,8 @@ fn steady_motions_as_printed() {
         .curve
         .as_ref()
         .expect("a curve in the (u2, omega) plane");
-    assert_eq!(st.symbols.get(c.input.index).name, "u2");
-    assert_eq!(st.symbols.get(c.parameter.index).name, "omega");
+    assert_eq!(st.symbols.get_var(c.input).name, "u2");
+    assert_eq!(st.symbols.get_var(c.parameter).name, "omega");
     // The vertex, derived: ω₀ = −ρu₁/(2Λ(ρ² + 2σ²)), (u₂)₀ = 4Λσ²/ρ − ρu₁²/(4Λ(ρ² + 2σ²)),
     // which is the vertex of the printed quadratic too.
     assert_eq!(c.folds.len(), 1);
@@ -268,7 +268,7 @@ fn rotary_characteristic_polynomial() {
     // real). It holds for u₁ = 0 (the case of eq. (7)).
     assert!(!provably_positive(&m[1], &st.symbols));
     let at = |v: omni::core::algebra::Var| -> Q {
-        match st.symbols.get(v.index).name.as_str() {
+        match st.symbols.get_var(v).name.as_str() {
             "lambda" | "Lambda" | "rho" => Q::int(1),
             "sigma" => Q::int(0),
             "u1" => Q::int(10),
@@ -327,7 +327,7 @@ fn hurwitz_r_is_f_omega_squared_plus_g() {
     ));
     let f_at = |l: Q, rho: Q, sigma: Q| {
         RatFunc::from(f_coef.clone())
-            .eval_exact(&|v| match st.symbols.get(v.index).name.as_str() {
+            .eval_exact(&|v| match st.symbols.get_var(v).name.as_str() {
                 "lambda" => l.clone(),
                 "rho" => rho.clone(),
                 "sigma" => sigma.clone(),
@@ -408,7 +408,7 @@ fn wheel_inertia_bound_on_the_section_sigma_zero() {
     // to Eq. (7) is less than 0.15." Eq. (7) has roots where f < 0. On σ = 0, f = aρ⁴ + bρ² + c
     // with a = 4λ⁴ > 0 and c > 0, so f < 0 for some ρ iff b < 0 and b² − 4ac > 0. In L = λ²
     // (J = λ²MR²): b² − 4ac = (4L² − 12L + 1)(2L + 1)², so the bound is L* = 3/2 − √2.
-    use omni::core::algebra::{Poly, Role};
+    use omni::core::algebra::Poly;
     use omni_core::algebra::univariate::UPoly;
     let st = families("u3 = -rho*u1, u1 = 0, sigma = 0");
     let lin = st.linearize(eq(), &st.families[1]).expect("steady");
@@ -445,10 +445,7 @@ fn wheel_inertia_bound_on_the_section_sigma_zero() {
     assert_eq!(d, product);
     let roots = factor.real_roots();
     let bound = roots[0].radical().expect("quadratic");
-    let sqrt2 = RatFunc::var(omni::core::algebra::Var {
-        index: 2,
-        role: Role::Sqrt,
-    });
+    let sqrt2 = RatFunc::var(omni::core::algebra::Var::sqrt(2).expect("2 is prime"));
     assert_eq!(bound, &RatFunc::from(Q::new(3.into(), 2.into())) - &sqrt2);
     let (lo, hi) = roots[0].enclosure(10);
     assert_eq!((lo.as_str(), hi.as_str()), ("0.0857864376", "0.0857864377"));
@@ -520,7 +517,7 @@ fn a_parameter_named_mu_and_given_values_against_declared_signs() {
         .expect("spec");
     let e = derive(&spec).expect("derives");
     let lin = omni::core::analysis::linearize(&e, "v = 0").expect("steady");
-    assert_eq!(lin.symbols.get(lin.mu.index).name, "mu_1");
+    assert_eq!(lin.symbols.get_var(lin.mu).name, "mu_1");
     assert_eq!(lin.conditions, vec![formula(&lin.symbols, "mu")]);
     // ρ > 0 is declared: ρ = −1 is refused, ρ = 2 is taken.
     assert!(matches!(

@@ -128,7 +128,7 @@ mod sleigh_train {
         }
         // det A has sin ψ₁ sin ψ₂ terms, so the canonical denominator is its norm under
         // sin ↦ −sin (959 terms), not det A (69 terms).
-        assert!(den.contains_where(|v| v.role == omni::core::algebra::Role::Sin));
+        assert!(den.contains_where(|v| v.role() == omni::core::algebra::Role::Sin));
         assert!(!eq.acceleration[0]
             .denom()
             .contains_where(|v| v.is_algebraic()));

@@ -7,7 +7,10 @@ use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
 use omni_core::algebra::limits::{MAX_PRODUCTS, MAX_TERMS};
 use omni_core::algebra::radical::sqrt_rational;
-use omni_core::algebra::{div_exact, divide, gcd, Budget, Poly, RatFunc, Role, Var, Q};
+use omni_core::algebra::{
+    div_exact, divide, gcd, Budget, Poly, RatFunc, Role, Sign, SymbolId, SymbolKind, Symbols, Var,
+    Q,
+};
 
 /// An expression tree over three plain symbols, a nonzero one, cos/sin of a coordinate and
 /// square roots.
@@ -27,32 +30,25 @@ const Y: u32 = 1;
 const L: u32 = 2;
 const TH: u32 = 3;
 
+/// The handle of the symbol at a position of a table of four anonymous symbols (x, y, Λ, θ).
+fn id(index: u32) -> SymbolId {
+    static IDS: std::sync::OnceLock<Vec<SymbolId>> = std::sync::OnceLock::new();
+    IDS.get_or_init(|| {
+        let mut t = Symbols::new();
+        (0..4)
+            .map(|k| t.add(&format!("s{k}"), SymbolKind::Other, Sign::Real))
+            .collect()
+    })[index as usize]
+}
+
 fn var(k: u8) -> Var {
     match k % 6 {
-        0 => Var {
-            index: X,
-            role: Role::Real,
-        },
-        1 => Var {
-            index: Y,
-            role: Role::Real,
-        },
-        2 => Var {
-            index: L,
-            role: Role::NonZero,
-        },
-        3 => Var {
-            index: TH,
-            role: Role::Real,
-        },
-        4 => Var {
-            index: TH,
-            role: Role::Cos,
-        },
-        _ => Var {
-            index: TH,
-            role: Role::Sin,
-        },
+        0 => Var::real(id(X)),
+        1 => Var::real(id(Y)),
+        2 => Var::nonzero(id(L)),
+        3 => Var::real(id(TH)),
+        4 => Var::cos(id(TH)),
+        _ => Var::sin(id(TH)),
     }
 }
 
@@ -84,7 +80,10 @@ fn build(t: &Tree, depth: u32, budget: &mut u32) -> Option<Poly> {
 /// A rational point: x = 3/7, y = −2, Λ = 5/3, θ on the unit circle at t = 1/2
 /// (cos θ = 3/5, sin θ = 4/5), so sin² + cos² = 1 holds exactly.
 fn at(v: Var) -> Q {
-    match (v.index, v.role) {
+    let Some(index) = v.symbol().map(|s| s.index() as u32) else {
+        return Q::from(0);
+    };
+    match (index, v.role()) {
         (X, Role::Real) => Q::from_i128(3, 7),
         (Y, Role::Real) => Q::from(-2),
         (L, Role::NonZero) => Q::from_i128(5, 3),
@@ -96,7 +95,7 @@ fn at(v: Var) -> Q {
 }
 
 fn value(p: &Poly) -> Option<Q> {
-    if p.contains_where(|v| v.role == Role::Sqrt) {
+    if p.contains_where(|v| v.role() == Role::Sqrt) {
         return None;
     }
     p.eval_exact(&at)
@@ -142,8 +141,8 @@ fuzz_target!(|input: (Tree, Tree, Tree)| {
         &(&a.diff_var(x) * &b) + &(&a * &b.diff_var(x))
     );
     assert_eq!(
-        (&a * &b).diff_symbol(TH),
-        &(&a.diff_symbol(TH) * &b) + &(&a * &b.diff_symbol(TH))
+        (&a * &b).diff_symbol(id(TH)),
+        &(&a.diff_symbol(id(TH)) * &b) + &(&a * &b.diff_symbol(id(TH)))
     );
     trace("evaluation and product rules", t);
     // The gcd divides both, in the free ring (div_exact) and in the ring (divide), and the

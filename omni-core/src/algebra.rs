@@ -20,4 +20,4 @@ pub use matrix::Matrix;
 pub use poly::{q, Monomial, Poly, Q};
 pub use print::{Format, Printer};
 pub use ratfunc::{Budget, RatFunc, TooLarge};
-pub use var::{Role, Sign, Symbol, SymbolKind, Symbols, Var};
+pub use var::{Role, Sign, Symbol, SymbolId, SymbolKind, Symbols, Var};

@@ -2,7 +2,7 @@
 //! polynomial det(μA − B) by fraction-free elimination, zero roots from manifolds of
 //! equilibria factored out, and the Hurwitz determinants of what remains.
 
-use crate::algebra::{Matrix, Poly, Printer, RatFunc, Sign, SymbolKind, Symbols, Var};
+use crate::algebra::{Matrix, Poly, Printer, RatFunc, Sign, SymbolId, SymbolKind, Symbols, Var};
 use crate::front::{parse_str, Scope};
 use crate::mechanics::Equations;
 use std::fmt;
@@ -274,10 +274,10 @@ fn lienard_chipart(
 
 /// Adds a new symbol named `base`, or `base_1`, `base_2`, … when the model already has a
 /// symbol of that name (a parameter called mu must not become the variable of a polynomial).
-pub fn fresh_symbol(symbols: &mut Symbols, base: &str, sign: Sign) -> u32 {
+pub fn fresh_symbol(symbols: &mut Symbols, base: &str, sign: Sign) -> SymbolId {
     let mut name = base.to_string();
     let mut k = 0;
-    while symbols.index(&name).is_some() {
+    while symbols.id(&name).is_some() {
         k += 1;
         name = format!("{base}_{k}");
     }
@@ -382,7 +382,7 @@ pub fn implied_by(c: &RatFunc, by: &RatFunc, symbols: &Symbols) -> bool {
     let t = fresh_symbol(&mut ext, "slack", Sign::Positive);
     let t = Poly::var(ext.var(t));
     for v in num.vars() {
-        if v.role == crate::algebra::Role::Sqrt
+        if v.role() == crate::algebra::Role::Sqrt
             || num.degree(v) != Some(1)
             || num.min_degree(v) != Some(0)
         {

@@ -37,7 +37,9 @@
 use crate::algebra::limits::{MAX_EXPONENT, MAX_NESTING};
 use crate::algebra::poly::Q;
 use crate::algebra::radical::sqrt_rational;
-use crate::algebra::{Format, Matrix, Printer, RatFunc, Role, Sign, SymbolKind, Symbols, Var};
+use crate::algebra::{
+    Format, Matrix, Printer, RatFunc, Role, Sign, SymbolId, SymbolKind, Symbols, Var,
+};
 use crate::mechanics::{ModelSpec, Parameter};
 use num_bigint::BigInt;
 use std::fmt;
@@ -212,7 +214,7 @@ fn read_lines(r: &mut Reader) -> Result<ModelSpec, EmbeddedError> {
         w.end()?;
         let expected = symbols.len();
         let i = symbols.add_with_display(&name, &unicode, &latex, kind, sign);
-        if i as usize != expected {
+        if i.index() != expected {
             return Err(r.error(format!("the symbol `{name}` is declared twice")));
         }
     }
@@ -224,7 +226,7 @@ fn read_lines(r: &mut Reader) -> Result<ModelSpec, EmbeddedError> {
         w.end()?;
         parameters.push(Parameter { symbol, field });
     }
-    let mut list = |key: &str| -> Result<Vec<u32>, EmbeddedError> {
+    let mut list = |key: &str| -> Result<Vec<SymbolId>, EmbeddedError> {
         let rest = r.required(key)?;
         let mut w = Words::new(rest);
         let mut out = Vec::new();
@@ -283,7 +285,7 @@ fn read_lines(r: &mut Reader) -> Result<ModelSpec, EmbeddedError> {
         definitions.push((name, r.expr(w.rest(), &symbols)?));
     }
     let time_scale = r.expr_line("time_scale", &symbols)?;
-    let mut pairs = |key: &str| -> Result<Vec<(u32, RatFunc)>, EmbeddedError> {
+    let mut pairs = |key: &str| -> Result<Vec<(SymbolId, RatFunc)>, EmbeddedError> {
         let mut out = Vec::new();
         while let Some(rest) = r.optional(key)? {
             let mut w = Words::new(rest);
@@ -443,10 +445,10 @@ impl<'t> Words<'t> {
     }
 
     /// A symbol index, which must name a symbol of the table.
-    fn index(&mut self, symbols: &Symbols) -> Result<u32, EmbeddedError> {
+    fn index(&mut self, symbols: &Symbols) -> Result<SymbolId, EmbeddedError> {
         let w = self.word()?;
         match w.parse::<u32>() {
-            Ok(i) if (i as usize) < symbols.len() => Ok(i),
+            Ok(i) if (i as usize) < symbols.len() => Ok(SymbolId::from_raw(i)),
             _ => Err(bad(format!("`{w}` is not the index of a symbol"))),
         }
     }
@@ -480,9 +482,10 @@ impl<'t> Words<'t> {
 
     fn kind(&mut self) -> Result<SymbolKind, EmbeddedError> {
         let w = self.word()?;
-        let mut of = || -> Result<u32, EmbeddedError> {
+        let mut of = || -> Result<SymbolId, EmbeddedError> {
             let x = self.word()?;
             x.parse()
+                .map(SymbolId::from_raw)
                 .map_err(|_| bad(format!("`{x}` is not a symbol index")))
         };
         Ok(match w {
@@ -678,7 +681,7 @@ impl Parser<'_> {
     }
 
     fn symbol(&self, name: &str) -> Result<RatFunc, String> {
-        match self.symbols.index(name) {
+        match self.symbols.id(name) {
             Some(i) => Ok(RatFunc::var(self.symbols.var(i))),
             None => Err(format!("unknown symbol `{name}`")),
         }
@@ -701,10 +704,10 @@ impl Parser<'_> {
                 let name = self.name()?;
                 let index = self
                     .symbols
-                    .index(&name)
+                    .id(&name)
                     .ok_or_else(|| format!("unknown symbol `{name}`"))?;
                 let role = if f == "sin" { Role::Sin } else { Role::Cos };
-                Ok(RatFunc::var(Var { index, role }))
+                Ok(RatFunc::var(Var::real(index).with_role(role)))
             }
             "dot" | "ddot" => {
                 let name = self.name()?;

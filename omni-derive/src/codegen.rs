@@ -8,7 +8,7 @@
 //! one hoisted `let`. That strategy is `omni_core::numeric::program`'s, shared with the run-time
 //! tape: the emitter only renders the program's instructions as tokens.
 
-use omni_core::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolKind, Var};
+use omni_core::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolId, SymbolKind, Var};
 use omni_core::mechanics::{Equations, ModelSpec};
 use omni_core::numeric::program::{Builder, Instr, Name, Op, Slot, Term};
 use omni_core::syntax::{parse_and_derive_chain, ParsedModel};
@@ -313,7 +313,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
     let source_doc = source_doc(inputs);
     let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
     let pcount = Literal::usize_unsuffixed(fields.len());
-    let names = |ids: &[u32]| -> Vec<String> {
+    let names = |ids: &[SymbolId]| -> Vec<String> {
         ids.iter()
             .map(|&i| spec.symbols.get(i).name.clone())
             .collect()
@@ -465,13 +465,13 @@ fn state_derivative_body(
 /// Rustdoc for the generated associated types, which rustdoc would show as nalgebra's
 /// expanded `Matrix<f64, Const<n>, …>`: what the entries are, in order.
 fn type_docs(spec: &ModelSpec, fields: &[Ident]) -> [String; 4] {
-    let shown = |ids: &[u32]| {
+    let shown = |ids: &[SymbolId]| {
         ids.iter()
             .map(|&i| spec.symbols.get(i).unicode.clone())
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let symbols: Vec<u32> = spec.parameters.iter().map(|p| p.symbol).collect();
+    let symbols: Vec<SymbolId> = spec.parameters.iter().map(|p| p.symbol).collect();
     let names = fields
         .iter()
         .map(|f| format!("`{f}`"))
@@ -652,7 +652,7 @@ fn mass_is_state_free(eq: &Equations) -> bool {
 fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
     let spec = &eq.spec;
     let printer = Printer::new(&spec.symbols);
-    let show = |i: u32| {
+    let show = |i: SymbolId| {
         let s = spec.symbols.get(i);
         if s.unicode == s.name {
             format!("`{}`", s.name)
@@ -660,7 +660,7 @@ fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
             format!("{} (`{}`)", s.unicode, s.name)
         }
     };
-    let list = |ids: &[u32]| ids.iter().map(|&i| show(i)).collect::<Vec<_>>().join(", ");
+    let list = |ids: &[SymbolId]| ids.iter().map(|&i| show(i)).collect::<Vec<_>>().join(", ");
     let mut doc = format!(
         " The model `{}`, derived by omni: A(q) ν̇ = F(q, ν), q̇ = V(q) ν.\n\n",
         spec.name

@@ -108,10 +108,10 @@ pub fn bifurcation_diagram(detail: Detail) -> Result<BifurcationDiagram, FigureE
         e.eval_f64(&|v| {
             if v == x {
                 w
-            } else if v.role == Role::Sqrt {
+            } else if v.role() == Role::Sqrt {
                 f64::NAN
             } else {
-                value(&st.symbols.get(v.index).name).unwrap_or(f64::NAN)
+                value(&st.symbols.get_var(v).name).unwrap_or(f64::NAN)
             }
         })
     };

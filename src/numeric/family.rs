@@ -129,9 +129,9 @@ fn analyse_prepared(
     let (st, taylor, lin) = (prep.st, prep.taylor, &prep.lin);
     let family = &st.families[prep.index];
     let curve = family.curve.as_ref().ok_or(FamilyError::NotACurve)?;
-    let name = |v: Var| st.symbols.get(v.index).name.clone();
+    let name = |v: Var| st.symbols.get_var(v).name.clone();
     let user = |v: Var| -> Option<Q> {
-        if v.role == Role::Sqrt {
+        if v.role() == Role::Sqrt {
             return None;
         }
         let n = name(v);
@@ -143,7 +143,7 @@ fn analyse_prepared(
     // Every symbol as an exact function of x: a user value, a given relation, a relation of
     // the family, or the curve's input.
     let fixed = |v: Var| -> Option<RatFunc> {
-        if v == x || v.role == Role::Sqrt {
+        if v == x || v.role() == Role::Sqrt {
             return None;
         }
         if let Some(q) = user(v) {
@@ -153,7 +153,7 @@ fn analyse_prepared(
             .iter()
             .chain(family.relations.iter())
             .chain(std::iter::once(&(curve.input, curve.input_value.clone())))
-            .find(|(g, _)| g.index == v.index)
+            .find(|(g, _)| g.same_symbol(v))
             .map(|(_, e)| e.clone())
     };
     let resolve = |e: &RatFunc| -> Option<RatFunc> {
@@ -187,7 +187,7 @@ fn analyse_prepared(
         let at_x = |e: &RatFunc| e.eval_f64(&|v| if v == x { xf } else { f64::NAN });
         let mut bound_values = Vec::new();
         for (v, n) in taylor.parameters.iter().zip(taylor.parameter_names()) {
-            if v.role == Role::Sqrt {
+            if v.role() == Role::Sqrt {
                 continue;
             }
             let e = resolve(&RatFunc::var(*v)).unwrap_or_else(|| RatFunc::var(*v));

@@ -5,7 +5,7 @@
 use super::display::{Abbreviation, Display, Name};
 use super::document::{Document, Fact, Item, Label, Layout, Section, Shown};
 use crate::Equations;
-use omni_core::algebra::{Format, Sign, SymbolKind};
+use omni_core::algebra::{Format, Sign, SymbolId, SymbolKind};
 use omni_core::mechanics::{IntegralKind, ModelSpec};
 
 /// Subscript digits: 12 → ₁₂.
@@ -14,7 +14,7 @@ pub(crate) fn subscript(k: usize) -> String {
 }
 
 /// The label of symbol `i` of the model's table.
-pub(crate) fn symbol(spec: &ModelSpec, i: u32) -> Label {
+pub(crate) fn symbol(spec: &ModelSpec, i: SymbolId) -> Label {
     let s = spec.symbols.get(i);
     Label::new(s.unicode.clone(), s.latex.clone())
 }
@@ -28,7 +28,7 @@ fn indexed(unicode: &str, latex: &str, k: usize) -> Label {
 }
 
 /// Names of symbols with their sign assumption in the Unicode display (`M > 0`).
-fn names(spec: &ModelSpec, idx: impl Iterator<Item = u32>, signs: bool) -> Fact {
+fn names(spec: &ModelSpec, idx: impl Iterator<Item = SymbolId>, signs: bool) -> Fact {
     Fact::Names(
         idx.map(|i| {
             let s = spec.symbols.get(i);

@@ -502,10 +502,10 @@ impl<'a> Display<'a> {
     /// symbol an analysis introduced (μ of a characteristic polynomial, the v of a steady
     /// motion), in whose powers a polynomial is collected.
     fn is_parameter(&self, v: Var) -> bool {
-        match v.role {
+        match v.role() {
             Role::Sqrt => true,
             Role::Real | Role::NonZero => matches!(
-                self.symbols.get(v.index).kind,
+                self.symbols.get_var(v).kind,
                 SymbolKind::Parameter | SymbolKind::Input
             ),
             Role::Sin | Role::Cos => false,
@@ -868,7 +868,7 @@ impl<'a> Display<'a> {
         let mut vars: Vec<Var> = terms
             .iter()
             .flat_map(|t| t.0.factors().iter().map(|x| x.0))
-            .filter(|&v| self.is_parameter(v) && v.role != Role::Sqrt)
+            .filter(|&v| self.is_parameter(v) && v.role() != Role::Sqrt)
             .collect();
         vars.sort();
         vars.dedup();
@@ -1177,7 +1177,7 @@ fn common_monomial(terms: &[(Monomial, Q)]) -> Monomial {
     };
     let mut out = Vec::new();
     for &(v, e0) in first.factors() {
-        if !matches!(v.role, Role::Real | Role::NonZero) {
+        if !matches!(v.role(), Role::Real | Role::NonZero) {
             continue;
         }
         let mut e = e0;

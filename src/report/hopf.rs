@@ -44,7 +44,7 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
     let sy = &r.steady.symbols;
     let a = &r.analysis;
     let x = a.stability.parameter;
-    let x_name = sy.get(x.index).name.clone();
+    let x_name = sy.get_var(x).name.clone();
     let mut head = Section::new("model", None, Layout::Inline);
     head.data("model", Fact::Words(eq.spec.name.clone()));
     head.data("family", Fact::Count(r.family + 1));

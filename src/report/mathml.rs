@@ -269,25 +269,25 @@ fn monomial(m: &Monomial, p: &Printer) -> String {
         }
     };
     for &(v, e) in m.factors() {
-        match v.role {
-            Role::Sqrt if e == 1 => {
+        match (v.radicand(), v.role()) {
+            (Some(n), _) if e == 1 => {
                 // √2·√3 is written √6, as the printer does.
-                root = Some(root.unwrap_or(1).saturating_mul(u64::from(v.index)));
+                root = Some(root.unwrap_or(1).saturating_mul(u64::from(n)));
             }
-            Role::Sqrt => {
+            (Some(n), _) => {
                 flush(&mut o, &mut root);
-                o.push_str(&power(&format!("<msqrt><mn>{}</mn></msqrt>", v.index), e));
+                o.push_str(&power(&format!("<msqrt><mn>{n}</mn></msqrt>"), e));
             }
-            Role::Real | Role::NonZero => {
+            (None, Role::Real | Role::NonZero) => {
                 flush(&mut o, &mut root);
-                o.push_str(&power(&ident(&s.get(v.index).unicode), e));
+                o.push_str(&power(&ident(&s.get_var(v).unicode), e));
             }
-            Role::Cos | Role::Sin => {
+            (None, _) => {
                 flush(&mut o, &mut root);
-                let fun = if v.role == Role::Cos { "cos" } else { "sin" };
+                let fun = if v.role() == Role::Cos { "cos" } else { "sin" };
                 o.push_str(&power(&format!("<mi>{fun}</mi>"), e));
                 o.push_str("<mo>&#x2061;</mo><mspace width=\"0.17em\"></mspace>");
-                o.push_str(&ident(&s.get(v.index).unicode));
+                o.push_str(&ident(&s.get_var(v).unicode));
             }
         }
     }

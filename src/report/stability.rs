@@ -17,7 +17,7 @@ fn var_label(symbols: &Symbols, v: Var) -> Label {
 }
 
 fn var_name(symbols: &Symbols, v: Var) -> String {
-    symbols.get(v.index).name.clone()
+    symbols.get_var(v).name.clone()
 }
 
 /// The point ν = (…) as a list `ν_α = value`.

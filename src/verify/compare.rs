@@ -632,9 +632,12 @@ pub fn counterexample(e: &RatFunc, symbols: &Symbols) -> Search {
     let vars: Vec<Var> = e.vars().into_iter().collect();
     if let Some(v) = vars
         .iter()
-        .find(|v| !matches!(v.role, Role::Real | Role::NonZero))
+        .find(|v| !matches!(v.role(), Role::Real | Role::NonZero))
     {
-        return Search::Unsupported(format!("it contains a non-polynomial atom ({:?})", v.role));
+        return Search::Unsupported(format!(
+            "it contains a non-polynomial atom ({:?})",
+            v.role()
+        ));
     }
     const PRIMES: [usize; 16] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53];
     if vars.len() > PRIMES.len() {
@@ -670,7 +673,7 @@ pub fn counterexample(e: &RatFunc, symbols: &Symbols) -> Search {
             .iter()
             .enumerate()
             .map(|(i, v)| {
-                let list = match symbols.get(v.index).sign {
+                let list = match symbols.get_var(*v).sign {
                     Sign::Positive => &positive,
                     Sign::NonZero => &nonzero,
                     Sign::Real => &real,
@@ -713,7 +716,7 @@ impl IsZeroQ for Q {
 /// The table with the claim's sign assumptions (indices kept).
 pub fn with_signs(t: &Symbols, assume: &[(String, Sign)]) -> Result<Symbols, String> {
     for (n, _) in assume {
-        if t.index(n).is_none() {
+        if t.id(n).is_none() {
             return Err(format!(
                 "the assumption names `{n}`, which is not a symbol here"
             ));

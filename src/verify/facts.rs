@@ -355,7 +355,7 @@ pub fn supremum_where_negative(
 ) -> Result<Supremum, String> {
     let names: Vec<String> = vars
         .iter()
-        .map(|v| symbols.get(v.index).unicode.clone())
+        .map(|v| symbols.get_var(*v).unicode.clone())
         .collect();
     if !f.denom().is_constant() {
         return Err("f is not a polynomial".into());
@@ -457,8 +457,8 @@ pub fn supremum_where_negative(
 pub fn lyapunov_scaling(eq: &Equations, p: Var) -> Result<(RatFunc, String), String> {
     let spec = &eq.spec;
     let symbols = &spec.symbols;
-    let pname = symbols.get(p.index).unicode.clone();
-    let is_input = |v: Var| symbols.get(v.index).kind == SymbolKind::Input;
+    let pname = symbols.get_var(p).unicode.clone();
+    let is_input = |v: Var| symbols.get_var(v).kind == SymbolKind::Input;
     let pr = RatFunc::var(p);
     for wnu in [1i32, -1, 2, -2] {
         for wu in [wnu, 0, 1, -1, 2, -2] {
@@ -622,7 +622,7 @@ pub fn lyapunov_sampling(
         .collect();
     let taylor = TaylorData::new(eq).map_err(|e| e.to_string())?;
     let prep = PreparedFamily::new(eq, &taylor, st, index).map_err(|e| e.to_string())?;
-    let name = |v: Var| st.symbols.get(v.index).name.clone();
+    let name = |v: Var| st.symbols.get_var(v).name.clone();
     let mut out = Sampling {
         points: 0,
         inside: 0,

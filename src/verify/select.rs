@@ -234,7 +234,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                     let c = &spec.combinations;
                     let sub = |v: Var| {
                         c.iter()
-                            .find(|(i, _)| *i == v.index)
+                            .find(|(i, _)| Some(*i) == v.symbol())
                             .map(|(_, e)| e.clone())
                     };
                     Shape::Vector(
@@ -642,7 +642,7 @@ fn rationals(symbols: &Symbols, text: &str) -> Result<Vec<(String, Q)>, String> 
         .into_iter()
         .map(|(v, e)| {
             e.as_constant()
-                .map(|q| (symbols.get(v.index).name.clone(), q))
+                .map(|q| (symbols.get_var(v).name.clone(), q))
                 .ok_or_else(|| format!("`{text}`: rational values expected"))
         })
         .collect()
@@ -652,7 +652,7 @@ fn rationals(symbols: &Symbols, text: &str) -> Result<Vec<(String, Q)>, String> 
 fn extend(analysis: &Symbols, base: &Symbols) -> Symbols {
     let mut t = analysis.clone();
     for (_, s) in base.iter() {
-        if t.index(&s.name).is_none() {
+        if t.id(&s.name).is_none() {
             t.add_with_display(&s.name, &s.unicode, &s.latex, s.kind, s.sign);
         }
     }

@@ -557,22 +557,14 @@ impl FreeAtoms {
         }
         let used: std::collections::BTreeSet<u32> = vars
             .iter()
-            .filter(|v| v.role == Role::Real)
-            .map(|v| v.index)
+            .filter(|v| v.role() == Role::Real)
+            .map(|v| v.raw())
             .collect();
         let fresh = (0..=u32::MAX).rev().filter(|i| !used.contains(i));
         let pairs = atoms
             .into_iter()
             .zip(fresh)
-            .map(|(a, index)| {
-                (
-                    a,
-                    Var {
-                        index,
-                        role: Role::Real,
-                    },
-                )
-            })
+            .map(|(a, index)| (a, Var::from_parts(index, Role::Real)))
             .collect();
         Some(FreeAtoms { pairs })
     }
@@ -611,10 +603,7 @@ mod tests {
     use super::*;
 
     fn v(i: u32) -> Poly {
-        Poly::var(Var {
-            index: i,
-            role: Role::Real,
-        })
+        Poly::var(Var::from_parts(i, Role::Real))
     }
 
     #[test]

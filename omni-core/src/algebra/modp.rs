@@ -86,13 +86,13 @@ pub fn sample(v: Var, salt: u64) -> Option<u64> {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         (z ^ (z >> 31)) % P
     };
-    let t = h((v.index as u64) << 8 ^ salt.wrapping_mul(0x1000_0001)) | 1;
-    match v.role {
+    let t = h((u64::from(v.raw())) << 8 ^ salt.wrapping_mul(0x1000_0001)) | 1;
+    match v.role() {
         Role::Real | Role::NonZero => Some(t),
         Role::Cos | Role::Sin => {
             let t2 = mul(t, t);
             let d = inv(add(1, t2))?;
-            if v.role == Role::Cos {
+            if v.role() == Role::Cos {
                 Some(mul(add(1, P - t2), d))
             } else {
                 Some(mul(mul(2, t), d))
@@ -278,22 +278,8 @@ mod tests {
 
     #[test]
     fn circle_points_satisfy_the_relation() {
-        let c = sample(
-            Var {
-                index: 3,
-                role: Role::Cos,
-            },
-            7,
-        )
-        .unwrap();
-        let s = sample(
-            Var {
-                index: 3,
-                role: Role::Sin,
-            },
-            7,
-        )
-        .unwrap();
+        let c = sample(Var::from_parts(3, Role::Cos), 7).unwrap();
+        let s = sample(Var::from_parts(3, Role::Sin), 7).unwrap();
         assert_eq!(add(mul(c, c), mul(s, s)), 1);
     }
 }

@@ -1,6 +1,6 @@
 //! Sparse multivariate (Laurent) polynomials with rational coefficients, kept in normal form.
 
-use super::var::{Role, Var};
+use super::var::{Role, SymbolId, Var};
 use num_bigint::BigInt;
 
 use num_traits::{One, Zero};
@@ -136,7 +136,7 @@ impl Monomial {
     fn needs_reduction(&self) -> bool {
         self.0
             .iter()
-            .any(|&(v, e)| matches!(v.role, Role::Sin | Role::Sqrt) && e != 1)
+            .any(|&(v, e)| matches!(v.role(), Role::Sin | Role::Sqrt) && e != 1)
     }
 }
 
@@ -171,10 +171,10 @@ fn reduce_into(m: Monomial, c: Q, out: &mut Vec<(Monomial, Q)>) {
     let mut rest: Vec<(Var, i32)> = Vec::with_capacity(m.0.len());
     let mut sin_hit: Option<(Var, i32)> = None;
     for &(v, e) in &m.0 {
-        match v.role {
+        match v.role() {
             Role::Sqrt => {
                 let half = e.div_euclid(2);
-                let p = Q::from_integer(BigInt::from(v.index));
+                let p = Q::from_integer(BigInt::from(v.raw()));
                 if half >= 0 {
                     c *= num_traits::pow(p, half.unsigned_abs() as usize);
                 } else {
@@ -196,10 +196,7 @@ fn reduce_into(m: Monomial, c: Q, out: &mut Vec<(Monomial, Q)>) {
         Some((s, e)) => {
             // s^e = s^(e mod 2) (1 − cos²)^(e div 2), expanded binomially.
             let k = (e / 2) as u32;
-            let cv = Var {
-                index: s.index,
-                role: Role::Cos,
-            };
+            let cv = s.with_role(Role::Cos);
             if e % 2 == 1 {
                 rest.push((s, 1));
             }
@@ -452,31 +449,25 @@ impl Poly {
         Poly::from_terms(out)
     }
 
-    /// Partial derivative with respect to the symbol `index`: the plain variable and its
+    /// Partial derivative with respect to a symbol: the plain variable and its
     /// `sin`/`cos` atoms (d sin q/dq = cos q, d cos q/dq = −sin q).
-    pub fn diff_symbol(&self, index: u32) -> Poly {
+    pub fn diff_symbol(&self, symbol: SymbolId) -> Poly {
         let mut out = Vec::new();
         for (m, c) in &self.terms {
             for &(v, e) in m.factors() {
-                if v.index != index || v.role == Role::Sqrt {
+                if v.symbol() != Some(symbol) {
                     continue;
                 }
                 let ce = c * Q::from_integer(BigInt::from(e));
                 let lowered = m.with_exponent(v, add_exponents(e, -1));
-                match v.role {
+                match v.role() {
                     Role::Real | Role::NonZero => out.push((lowered, ce)),
                     Role::Cos => {
-                        let s = Var {
-                            index,
-                            role: Role::Sin,
-                        };
+                        let s = Var::sin(symbol);
                         out.push((lowered.mul(&Monomial::var(s, 1)), -ce));
                     }
                     Role::Sin => {
-                        let cv = Var {
-                            index,
-                            role: Role::Cos,
-                        };
+                        let cv = Var::cos(symbol);
                         out.push((lowered.mul(&Monomial::var(cv, 1)), ce));
                     }
                     Role::Sqrt => {}
@@ -602,7 +593,7 @@ impl Poly {
     pub fn nonzero_monomial_content(&self) -> Monomial {
         let mut f = Vec::new();
         for v in self.vars() {
-            if v.role == Role::NonZero {
+            if v.role() == Role::NonZero {
                 let e = self.min_degree(v).unwrap_or(0);
                 if e != 0 {
                     f.push((v, e));
@@ -653,11 +644,11 @@ impl std::fmt::Debug for Poly {
             }
             write!(f, "{c}")?;
             for &(v, e) in m.factors() {
-                let name = match v.role {
-                    Role::Real | Role::NonZero => format!("v{}", v.index),
-                    Role::Cos => format!("cos(v{})", v.index),
-                    Role::Sin => format!("sin(v{})", v.index),
-                    Role::Sqrt => format!("√{}", v.index),
+                let name = match v.role() {
+                    Role::Real | Role::NonZero => format!("v{}", v.raw()),
+                    Role::Cos => format!("cos(v{})", v.raw()),
+                    Role::Sin => format!("sin(v{})", v.raw()),
+                    Role::Sqrt => format!("√{}", v.raw()),
                 };
                 if e == 1 {
                     write!(f, "*{name}")?;
@@ -682,10 +673,10 @@ impl Poly {
             .into_iter()
             .filter(|v| v.is_algebraic())
             .collect();
-        if let Some(&s) = atoms.iter().find(|v| v.role == Role::Sin) {
+        if let Some(&s) = atoms.iter().find(|v| v.role() == Role::Sin) {
             return Some(self.flip(|m| m.exponent(s) % 2 != 0));
         }
-        let root = atoms.iter().copied().find(|v| v.role == Role::Sqrt)?;
+        let root = atoms.iter().copied().find(|v| v.role() == Role::Sqrt)?;
         Some(self.flip(|m| m.exponent(root) % 2 != 0))
     }
 

@@ -215,9 +215,9 @@ impl<'a> Printer<'a> {
     }
 
     fn atom(&self, v: Var, f: Format) -> String {
-        match v.role {
+        match v.role() {
             Role::Real | Role::NonZero => {
-                let s = self.symbols.get(v.index);
+                let s = self.symbols.get_var(v);
                 match f {
                     Format::Unicode => s.unicode.clone(),
                     Format::Ascii => s.name.clone(),
@@ -225,15 +225,15 @@ impl<'a> Printer<'a> {
                 }
             }
             Role::Cos | Role::Sin => {
-                let s = self.symbols.get(v.index);
-                let fun = if v.role == Role::Cos { "cos" } else { "sin" };
+                let s = self.symbols.get_var(v);
+                let fun = if v.role() == Role::Cos { "cos" } else { "sin" };
                 match f {
                     Format::Unicode => format!("{fun} {}", s.unicode),
                     Format::Ascii => format!("{fun}({})", s.name),
                     Format::Latex => format!("\\{fun}{{{}}}", s.latex),
                 }
             }
-            Role::Sqrt => root(&BigUint::from(v.index), f),
+            Role::Sqrt => root(&BigUint::from(v.raw()), f),
         }
     }
 
@@ -259,10 +259,10 @@ impl<'a> Printer<'a> {
         }
         match f {
             Format::Unicode => {
-                if matches!(v.role, Role::Cos | Role::Sin) {
+                if matches!(v.role(), Role::Cos | Role::Sin) {
                     // cos²θ
-                    let s = self.symbols.get(v.index);
-                    let fun = if v.role == Role::Cos { "cos" } else { "sin" };
+                    let s = self.symbols.get_var(v);
+                    let fun = if v.role() == Role::Cos { "cos" } else { "sin" };
                     format!("{fun}{} {}", superscript(e), s.unicode)
                 } else {
                     format!("{a}{}", superscript(e))
@@ -270,9 +270,9 @@ impl<'a> Printer<'a> {
             }
             Format::Ascii => format!("{a}^{e}"),
             Format::Latex => {
-                if matches!(v.role, Role::Cos | Role::Sin) {
-                    let s = self.symbols.get(v.index);
-                    let fun = if v.role == Role::Cos { "cos" } else { "sin" };
+                if matches!(v.role(), Role::Cos | Role::Sin) {
+                    let s = self.symbols.get_var(v);
+                    let fun = if v.role() == Role::Cos { "cos" } else { "sin" };
                     format!("\\{fun}^{{{e}}}{{{}}}", s.latex)
                 } else {
                     format!("{a}^{{{e}}}")
@@ -372,19 +372,19 @@ fn factors(m: &Monomial) -> Vec<Factor> {
     let mut out: Vec<Factor> = Vec::with_capacity(m.factors().len());
     let mut at: Option<usize> = None;
     for &(v, e) in m.factors() {
-        if v.role != Role::Sqrt || e != 1 {
+        if v.role() != Role::Sqrt || e != 1 {
             out.push(Factor::Power(v, e));
             continue;
         }
         match at {
             Some(k) => {
                 if let Factor::Root(n) = &mut out[k] {
-                    *n *= v.index;
+                    *n *= v.raw();
                 }
             }
             None => {
                 at = Some(out.len());
-                out.push(Factor::Root(BigUint::from(v.index)));
+                out.push(Factor::Root(BigUint::from(v.raw())));
             }
         }
     }
@@ -403,7 +403,7 @@ fn root(n: &BigUint, f: Format) -> String {
 fn monomial_content(p: &Poly) -> Monomial {
     let mut f = Vec::new();
     for v in p.vars() {
-        if matches!(v.role, Role::Real | Role::NonZero) {
+        if matches!(v.role(), Role::Real | Role::NonZero) {
             let e = p.min_degree(v).unwrap_or(0);
             if e != 0 {
                 f.push((v, e));

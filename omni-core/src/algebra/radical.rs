@@ -132,15 +132,7 @@ pub fn sqrt_rational(c: &Q) -> Result<RatFunc, RadicandError> {
     let coeff = Q::new(BigInt::from(s), c.denom());
     let atoms = primes
         .into_iter()
-        .map(|p| {
-            (
-                Var {
-                    index: p,
-                    role: Role::Sqrt,
-                },
-                1,
-            )
-        })
+        .map(|p| (Var::from_parts(p, Role::Sqrt), 1))
         .collect();
     Ok(RatFunc::from(Poly::term(
         Monomial::from_factors(atoms),

@@ -2,7 +2,7 @@
 
 use super::gcd::{div_exact, gcd};
 use super::poly::{forward_owned, Monomial, Poly, Q};
-use super::var::Var;
+use super::var::{SymbolId, Var};
 use num_traits::{One, Zero};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -344,10 +344,10 @@ impl RatFunc {
         self.diff_with(|p| p.diff_var(v))
     }
 
-    /// Partial derivative with respect to the symbol `index` (its plain variable and its trig
+    /// Partial derivative with respect to a symbol (its plain variable and its trig
     /// atoms).
-    pub fn diff_symbol(&self, index: u32) -> RatFunc {
-        self.diff_with(|p| p.diff_symbol(index))
+    pub fn diff_symbol(&self, symbol: SymbolId) -> RatFunc {
+        self.diff_with(|p| p.diff_symbol(symbol))
     }
 
     fn diff_with(&self, d: impl Fn(&Poly) -> Poly) -> RatFunc {

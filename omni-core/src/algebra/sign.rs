@@ -20,7 +20,7 @@ enum Factor {
 fn monomial_sign(m: &Monomial, symbols: &Symbols) -> Factor {
     let mut out = Factor::Positive;
     for &(v, e) in m.factors() {
-        let f = match v.role {
+        let f = match v.role() {
             Role::Sqrt => Factor::Positive,
             Role::Cos | Role::Sin => {
                 if e % 2 == 0 {
@@ -29,7 +29,7 @@ fn monomial_sign(m: &Monomial, symbols: &Symbols) -> Factor {
                     Factor::Unknown
                 }
             }
-            Role::Real | Role::NonZero => match symbols.get(v.index).sign {
+            Role::Real | Role::NonZero => match symbols.get_var(v).sign {
                 Sign::Positive => Factor::Positive,
                 Sign::NonZero if e % 2 == 0 => Factor::Positive,
                 Sign::Real if e % 2 == 0 => Factor::NonNegative,
@@ -79,7 +79,7 @@ fn poly_positive(p: &Poly, symbols: &Symbols, depth: u32) -> bool {
         return false;
     }
     for x in p.vars() {
-        if x.role == Role::Sqrt || p.degree(x) != Some(2) || p.min_degree(x) != Some(0) {
+        if x.role() == Role::Sqrt || p.degree(x) != Some(2) || p.min_degree(x) != Some(0) {
             continue;
         }
         let a = p.coefficient(x, 2);

@@ -533,11 +533,8 @@ mod tests {
         let roots = p.real_roots();
         assert_eq!(roots.len(), 2);
         let small = roots[0].radical().expect("quadratic");
-        let expected = &RatFunc::from(Q::from_i128(3, 2))
-            - &RatFunc::var(Var {
-                index: 2,
-                role: Role::Sqrt,
-            });
+        let expected =
+            &RatFunc::from(Q::from_i128(3, 2)) - &RatFunc::var(Var::from_parts(2, Role::Sqrt));
         assert_eq!(small, expected);
         let (lo, hi) = roots[0].enclosure(10);
         assert_eq!((lo.as_str(), hi.as_str()), ("0.0857864376", "0.0857864377"));
@@ -574,14 +571,8 @@ mod tests {
 
     #[test]
     fn resultant_and_discriminant() {
-        let x = Var {
-            index: 0,
-            role: Role::Real,
-        };
-        let a = Var {
-            index: 1,
-            role: Role::Real,
-        };
+        let x = Var::from_parts(0, Role::Real);
+        let a = Var::from_parts(1, Role::Real);
         // disc_x(x² + a x + 1) = a² − 4
         let f = Poly::from_terms(vec![
             (Monomial::var(x, 2), Q::one()),

@@ -121,7 +121,7 @@ pub fn family_stability(
     values: &dyn Fn(Var) -> Option<Q>,
     excluded: &[Poly],
 ) -> Result<FamilyStability, AnalysisError> {
-    let names = |v: Var| lin.symbols.get(v.index).name.clone();
+    let names = |v: Var| lin.symbols.get_var(v).name.clone();
     let mu = lin.mu;
     let n = lin.reduced.degree(mu).unwrap_or(0).max(0) as usize;
     let lead = RatFunc::from(lin.reduced.coefficient(mu, n as i32));
@@ -272,7 +272,7 @@ fn routh_hurwitz_at(
     let eval = |e: &RatFunc| -> Result<Q, AnalysisError> {
         if let Some(v) = e.vars().into_iter().find(|&v| value(v).is_none()) {
             return Err(AnalysisError::Point(InputError::Missing {
-                name: lin.symbols.get(v.index).name.clone(),
+                name: lin.symbols.get_var(v).name.clone(),
             }));
         }
         e.eval_exact(&|v| value(v).unwrap_or_else(Q::zero))

@@ -154,7 +154,7 @@ pub(crate) fn new_identifiers(text: &str, symbols: &Symbols) -> Result<Vec<Strin
         if NOT_NUMBERS.contains(&id.as_str()) {
             return Err(InputError::NotANumber { name: id });
         }
-        if symbols.index(&id).is_none()
+        if symbols.id(&id).is_none()
             && !crate::mechanics::spec::RESERVED_NAMES.contains(&id.as_str())
             && !out.contains(&id)
         {

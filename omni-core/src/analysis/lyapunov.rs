@@ -293,7 +293,7 @@ pub fn exact_first_lyapunov(
     let at = |e: &RatFunc| -> Result<Poly, ExactL1Error> {
         let s = e
             .subs(&|v| {
-                if v == x || v.role == Role::Sqrt {
+                if v == x || v.role() == Role::Sqrt {
                     return None;
                 }
                 taylor
@@ -320,7 +320,7 @@ pub fn exact_first_lyapunov(
         }
         if let Some(v) = s.vars().into_iter().find(|&v| v != x) {
             return Err(ExactL1Error::NotPolynomialInX {
-                what: format!("the symbol {}", symbols.get(v.index).name),
+                what: format!("the symbol {}", symbols.get_var(v).name),
             });
         }
         let d = s

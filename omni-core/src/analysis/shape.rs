@@ -26,15 +26,15 @@
 use super::input::InputError;
 use super::{hurwitz_determinants, lienard_chipart, without_implied, AnalysisError};
 use super::{Linearization, Printer};
-use crate::algebra::{Format, Matrix, Poly, RatFunc, Role, Symbols, Var};
+use crate::algebra::{Format, Matrix, Poly, RatFunc, Role, SymbolId, Symbols, Var};
 use crate::front::{parse_str, Scope};
 use crate::mechanics::Equations;
 
 /// The value of a shape coordinate at a point: its cosine and sine.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct ShapeValue {
-    /// The coordinate's symbol index.
-    pub coordinate: u32,
+    /// The coordinate.s symbol.
+    pub coordinate: SymbolId,
     /// cos s at the point.
     pub cos: RatFunc,
     /// sin s at the point.
@@ -49,10 +49,10 @@ pub fn shape_coordinates(eq: &Equations) -> Vec<usize> {
     let mut used = vec![false; spec.n()];
     let mut mark = |e: &RatFunc| {
         for v in e.vars() {
-            if v.role == Role::Sqrt {
+            if v.role() == Role::Sqrt {
                 continue;
             }
-            if let Some(i) = spec.coordinates.iter().position(|&c| c == v.index) {
+            if let Some(i) = spec.coordinates.iter().position(|&c| Some(c) == v.symbol()) {
                 used[i] = true;
             }
         }
@@ -74,7 +74,11 @@ pub fn closed_shape(eq: &Equations) -> Result<Vec<usize>, AnalysisError> {
     let shape = shape_coordinates(eq);
     let name = |i: usize| spec.symbols.get(spec.coordinates[i]).name.clone();
     let names: Vec<String> = shape.iter().map(|&i| name(i)).collect();
-    let in_shape = |index: u32| shape.iter().any(|&i| spec.coordinates[i] == index);
+    let in_shape = |v: Var| {
+        shape
+            .iter()
+            .any(|&i| Some(spec.coordinates[i]) == v.symbol())
+    };
     let mut all = Vec::new();
     for i in 0..spec.m() {
         all.push(eq.rhs[i].clone());
@@ -90,25 +94,25 @@ pub fn closed_shape(eq: &Equations) -> Result<Vec<usize>, AnalysisError> {
             if !spec.is_coordinate_var(v) {
                 continue;
             }
-            if !in_shape(v.index) {
+            if !in_shape(v) {
                 let row = shape
                     .iter()
                     .copied()
                     .find(|&i| {
                         spec.velocity_in_nu(i)
-                            .contains_where(|w| w.index == v.index)
+                            .contains_where(|w| w.symbol() == v.symbol())
                     })
                     .map(name)
                     .unwrap_or_default();
                 return Err(AnalysisError::NotClosed {
                     shape: names,
                     row,
-                    depends_on: spec.symbols.get(v.index).name.clone(),
+                    depends_on: spec.symbols.get_var(v).name.clone(),
                 });
             }
-            if matches!(v.role, Role::Real | Role::NonZero) {
+            if matches!(v.role(), Role::Real | Role::NonZero) {
                 return Err(AnalysisError::ShapeNotAnAngle {
-                    coordinate: spec.symbols.get(v.index).name.clone(),
+                    coordinate: spec.symbols.get_var(v).name.clone(),
                 });
             }
         }
@@ -119,7 +123,7 @@ pub fn closed_shape(eq: &Equations) -> Result<Vec<usize>, AnalysisError> {
 /// The cosine and sine of an angle written as text (`0`, `p`, `2*p - q`), over `symbols`.
 pub fn angle_value(
     symbols: &Symbols,
-    coordinate: u32,
+    coordinate: SymbolId,
     name: &str,
     text: &str,
 ) -> Result<ShapeValue, InputError> {
@@ -144,8 +148,8 @@ pub fn at_shape(e: &RatFunc, shape: &[ShapeValue]) -> RatFunc {
         return e.clone();
     }
     e.subs(&|v| {
-        let s = shape.iter().find(|s| s.coordinate == v.index)?;
-        match v.role {
+        let s = shape.iter().find(|s| Some(s.coordinate) == v.symbol())?;
+        match v.role() {
             Role::Cos => Some(s.cos.clone()),
             Role::Sin => Some(s.sin.clone()),
             _ => None,
@@ -265,8 +269,8 @@ pub fn linearize_state(
         let nu_columns = Matrix::from_fn(n, m, |a, b| jacobian[(a, k + b)].clone());
         super::kernel::kernel_is_steady(eq, &symbols, &point, &nu_columns, &|v| {
             given(v).or_else(|| {
-                let s = shape.iter().find(|s| s.coordinate == v.index)?;
-                match v.role {
+                let s = shape.iter().find(|s| Some(s.coordinate) == v.symbol())?;
+                match v.role() {
                     Role::Cos => Some(s.cos.clone()),
                     Role::Sin => Some(s.sin.clone()),
                     _ => None,

@@ -34,7 +34,8 @@ use super::shape::{linearize_state, ShapeValue};
 use super::{AnalysisError, Linearization};
 use crate::algebra::sign::{provably_nonpositive, provably_positive};
 use crate::algebra::{
-    div_exact, gcd, Format, Monomial, Poly, Printer, RatFunc, Role, Sign, SymbolKind, Symbols, Var,
+    div_exact, gcd, Format, Monomial, Poly, Printer, RatFunc, Role, Sign, SymbolId, SymbolKind,
+    Symbols, Var,
 };
 use crate::front::{parse_str, Scope};
 use crate::mechanics::{Equations, ModelSpec};
@@ -77,8 +78,8 @@ pub struct SteadyMotions {
 /// A shape coordinate of a steady-motion problem and its value in the unknowns.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct ShapeUnknown {
-    /// The coordinate's symbol.
-    pub coordinate: u32,
+    /// The coordinate.s symbol.
+    pub coordinate: SymbolId,
     /// Its cosine and sine: fixed values, or the unknowns `cos_s`, `sin_s`.
     pub value: ShapeValue,
 }
@@ -194,12 +195,7 @@ fn on_the_circle(fam: &mut Family, shape: &[ShapeUnknown], circles: &[Poly], spe
             continue;
         }
         fam.equations.retain(|e| !same(e));
-        let atom = |role| {
-            RatFunc::var(Var {
-                index: s.coordinate,
-                role,
-            })
-        };
+        let atom = |role| RatFunc::var(Var::real(s.coordinate).with_role(role));
         let back = |e: &RatFunc| {
             e.subs(&|v| {
                 if v == c {
@@ -357,13 +353,11 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
     let shape_coordinates = super::shape::closed_shape(eq)?;
     // The model's own symbols come first in the extended table; new ones are neither
     // parameters nor state.
-    let own = spec.symbols.len() as u32;
-    let is_param = |v: Var| v.role == Role::Sqrt || (v.index < own && spec.is_parameter_var(v));
-    let is_state = |v: Var| {
-        v.role != Role::Sqrt
-            && v.index < own
-            && (spec.is_pseudovelocity_var(v) || spec.is_coordinate_var(v))
-    };
+    let own = spec.symbols.len();
+    let is_own = |v: Var| v.symbol().is_some_and(|s| s.index() < own);
+    let is_param = |v: Var| v.role() == Role::Sqrt || (is_own(v) && spec.is_parameter_var(v));
+    let is_state =
+        |v: Var| is_own(v) && (spec.is_pseudovelocity_var(v) || spec.is_coordinate_var(v));
     let mut symbols = spec.symbols.clone();
     let m = spec.m();
     let mut point: Vec<RatFunc> = (0..m).map(|a| RatFunc::var(spec.nu(a))).collect();
@@ -501,7 +495,7 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             })
         };
         let e = e.subs(&earlier).ok_or_else(zero_div)?;
-        let declared = symbols.get(v.index).sign;
+        let declared = symbols.get_var(v).sign;
         let wrong = match declared {
             Sign::Positive => crate::algebra::sign::provably_nonpositive(&e, &symbols),
             Sign::NonZero => e.is_zero(),
@@ -529,7 +523,7 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
     let given_fn = |v: Var| -> Option<RatFunc> {
         given_subs
             .iter()
-            .find(|(g, _)| g.index == v.index && v.role != Role::Sqrt)
+            .find(|(g, _)| g.same_symbol(v))
             .map(|(_, e)| e.clone())
     };
     // The given relations hold in the written pseudovelocities too (nu3 = Lambda*omega).
@@ -691,7 +685,7 @@ impl Solver<'_> {
 
     /// A symbol known to be nonzero: declared so, or a branch condition.
     fn nonzero_var(v: Var, nonzero: &[Poly]) -> bool {
-        v.role == Role::NonZero || v.role == Role::Sqrt || nonzero.contains(&Poly::var(v))
+        v.role() == Role::NonZero || v.role() == Role::Sqrt || nonzero.contains(&Poly::var(v))
     }
 
     fn provably_nonzero(&self, p: &Poly, nonzero: &[Poly]) -> bool {
@@ -728,7 +722,7 @@ impl Solver<'_> {
         let mut strip = Vec::new();
         for v in p.vars() {
             let k = p.min_degree(v).unwrap_or(0);
-            if k > 0 && v.role != Role::Sqrt && Self::nonzero_var(v, nonzero) {
+            if k > 0 && v.role() != Role::Sqrt && Self::nonzero_var(v, nonzero) {
                 strip.push((v, -k));
             }
         }
@@ -1019,7 +1013,7 @@ impl Solver<'_> {
             return None;
         }
         rel.vars().into_iter().find(|&v| {
-            v.role != Role::Sqrt
+            v.role() != Role::Sqrt
                 && !Self::nonzero_var(v, nonzero)
                 && rel.min_degree(v).unwrap_or(0) > 0
         })
@@ -1030,7 +1024,7 @@ impl Solver<'_> {
     fn solve_relation(&self, rel: &Poly, nonzero: &[Poly]) -> Option<(Var, RatFunc)> {
         let mut best: Option<(bool, usize, Var, RatFunc)> = None;
         for v in rel.vars() {
-            if v.role == Role::Sqrt || v.role == Role::Cos || v.role == Role::Sin {
+            if v.role() == Role::Sqrt || v.role() == Role::Cos || v.role() == Role::Sin {
                 continue;
             }
             if rel.degree(v) != Some(1)
@@ -1046,7 +1040,7 @@ impl Solver<'_> {
                 continue;
             }
             let value = &RatFunc::from(-&rel.coefficient(v, 0)) / &RatFunc::from(c.clone());
-            let input = self.symbols.get(v.index).kind == SymbolKind::Input;
+            let input = self.symbols.get_var(v).kind == SymbolKind::Input;
             let key = (!input, c.len());
             if best.as_ref().map(|b| key < (b.0, b.1)).unwrap_or(true) {
                 best = Some((key.0, key.1, v, value));
@@ -1199,8 +1193,8 @@ fn curve(fam: &Family, inputs: &[Var], unknowns: &[Var], symbols: &Symbols) -> O
                 Err(sign_unknown(
                     &format!(
                         "the side the curve {} = g({}) opens to",
-                        symbols.get(u.index).name,
-                        symbols.get(x.index).name
+                        symbols.get_var(u).name,
+                        symbols.get_var(x).name
                     ),
                     &k,
                     symbols,
@@ -1238,8 +1232,8 @@ pub fn sign_unknown(what: &str, e: &RatFunc, symbols: &Symbols) -> AnalysisError
     let undeclared: Vec<String> = e
         .vars()
         .into_iter()
-        .filter(|&v| v.role != Role::Sqrt && symbols.get(v.index).sign == Sign::Real && odd(v))
-        .map(|v| symbols.get(v.index).name.clone())
+        .filter(|&v| v.role() != Role::Sqrt && symbols.get_var(v).sign == Sign::Real && odd(v))
+        .map(|v| symbols.get_var(v).name.clone())
         .collect::<std::collections::BTreeSet<_>>()
         .into_iter()
         .collect();
@@ -1263,18 +1257,18 @@ impl SteadyMotions {
             None => (family.point.clone(), None),
         };
         let given = |v: Var| -> Option<RatFunc> {
-            if v.role == Role::Sqrt {
+            if v.role() == Role::Sqrt {
                 return None;
             }
             self.given
                 .iter()
                 .chain(family.relations.iter())
-                .find(|(g, _)| g.index == v.index)
+                .find(|(g, _)| g.same_symbol(v))
                 .map(|(_, e)| e.clone())
                 .or_else(|| {
                     extra
                         .as_ref()
-                        .filter(|(u, _)| u.index == v.index)
+                        .filter(|(u, _)| u.same_symbol(v))
                         .map(|(_, e)| e.clone())
                 })
         };

@@ -9,7 +9,7 @@
 //! parameter values once per parameter point ([`TaylorData::bind`]), and evaluated per state
 //! ([`BoundTaylor::at`]) by straight-line loops over `f64` coefficients.
 
-use crate::algebra::{Poly, RatFunc, Role, Var};
+use crate::algebra::{Poly, RatFunc, Var};
 use crate::mechanics::Equations;
 use num_traits::ToPrimitive;
 use std::fmt;
@@ -114,7 +114,7 @@ impl TaylorData {
         for a in &eq.acceleration {
             for v in a.vars() {
                 if spec.is_coordinate_var(v) {
-                    coords.insert(spec.symbols.get(v.index).name.clone());
+                    coords.insert(spec.symbols.get_var(v).name.clone());
                 }
             }
         }
@@ -158,9 +158,9 @@ impl TaylorData {
         let parameters: Vec<Var> = parameters.into_iter().collect();
         let names = parameters
             .iter()
-            .map(|v| match v.role {
-                Role::Sqrt => format!("sqrt({})", v.index),
-                _ => spec.symbols.get(v.index).name.clone(),
+            .map(|&v| match v.radicand() {
+                Some(p) => format!("sqrt({p})"),
+                None => spec.symbols.get_var(v).name.clone(),
             })
             .collect();
         Ok(TaylorData {
@@ -189,9 +189,9 @@ impl TaylorData {
     pub fn bind(&self, value: &dyn Fn(&str) -> Option<f64>) -> Result<BoundTaylor, TaylorError> {
         let mut vals = Vec::with_capacity(self.parameters.len());
         for (v, name) in self.parameters.iter().zip(&self.names) {
-            let x = match v.role {
-                Role::Sqrt => f64::from(v.index).sqrt(),
-                _ => value(name).ok_or_else(|| TaylorError::Unbound { name: name.clone() })?,
+            let x = match v.radicand() {
+                Some(p) => f64::from(p).sqrt(),
+                None => value(name).ok_or_else(|| TaylorError::Unbound { name: name.clone() })?,
             };
             if !x.is_finite() {
                 return Err(TaylorError::NotFinite {

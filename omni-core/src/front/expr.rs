@@ -580,7 +580,7 @@ fn lookup(id: &Ident, scope: &Scope) -> syn::Result<RatFunc> {
     if let Some((_, v)) = scope.definitions.iter().find(|(n, _)| *n == name) {
         return Ok(v.clone());
     }
-    match scope.symbols.index(&name) {
+    match scope.symbols.id(&name) {
         Some(i) => {
             let kind = scope.symbols.get(i).kind;
             if !(scope.allowed)(kind) {
@@ -660,7 +660,7 @@ fn call(f: &Ident, content: ParseStream, scope: &Scope, depth: usize) -> syn::Re
             let msg = format!("`{name}` takes one coordinate, e.g. {name}(x)");
             let id = single_ident(content, &msg)?;
             let key = format!("{name}({id})");
-            match scope.symbols.index(&key) {
+            match scope.symbols.id(&key) {
                 Some(i) if (scope.allowed)(scope.symbols.get(i).kind) => {
                     Ok(RatFunc::var(scope.symbols.var(i)))
                 }
@@ -701,11 +701,11 @@ fn call(f: &Ident, content: ParseStream, scope: &Scope, depth: usize) -> syn::Re
 }
 
 /// The argument of `sin`/`cos`/`tan` as an integer combination Σ kᵢ·qᵢ of symbols (coordinates,
-/// parameters, free symbols), each (symbol index, kᵢ): what the angle-addition and
+/// parameters, free symbols), each (the symbol's variable, kᵢ): what the angle-addition and
 /// multiple-angle formulas expand exactly into the atoms sin qᵢ, cos qᵢ. Anything else (a
 /// fraction of an angle, a product, a constant term) has no exact expansion in those atoms and
 /// is refused with what is wrong.
-fn angle_terms(name: &str, arg: &RatFunc, scope: &Scope) -> Result<Vec<(u32, i64)>, String> {
+fn angle_terms(name: &str, arg: &RatFunc, scope: &Scope) -> Result<Vec<(Var, i64)>, String> {
     let hint = format!(
         "`{name}` takes an integer combination of coordinates or parameters, e.g. \
          {name}(theta), {name}(theta1 - theta2) or {name}(2*theta)"
@@ -730,19 +730,19 @@ fn angle_terms(name: &str, arg: &RatFunc, scope: &Scope) -> Result<Vec<(u32, i64
                  expand into sines and cosines of the symbols; {hint}"
             ));
         };
-        if !matches!(v.role, Role::Real | Role::NonZero) {
+        if !matches!(v.role(), Role::Real | Role::NonZero) {
             return Err(format!(
                 "the argument of `{name}` contains a sine, cosine or square root; {hint}"
             ));
         }
-        let kind = scope.symbols.get(v.index).kind;
+        let kind = scope.symbols.get_var(v).kind;
         if !matches!(
             kind,
             SymbolKind::Coordinate | SymbolKind::Parameter | SymbolKind::Other
         ) {
             return Err(format!(
                 "`{}` is {}; {hint}",
-                scope.symbols.get(v.index).name,
+                scope.symbols.get_var(v).name,
                 kind_name(kind)
             ));
         }
@@ -757,18 +757,18 @@ fn angle_terms(name: &str, arg: &RatFunc, scope: &Scope) -> Result<Vec<(u32, i64
                     format!(
                         "the multiple {c} of `{}` in `{name}` is too large: omni expands \
                          multiple angles up to {MAX_MULTIPLE_ANGLE}",
-                        scope.symbols.get(v.index).name
+                        scope.symbols.get_var(v).name
                     )
                 } else {
                     format!(
                         "the argument of `{name}` has the non-integer multiple {c} of `{}`, \
                          which has no exact expansion in sin and cos of `{}`; {hint}",
-                        scope.symbols.get(v.index).name,
-                        scope.symbols.get(v.index).name
+                        scope.symbols.get_var(v).name,
+                        scope.symbols.get_var(v).name
                     )
                 }
             })?;
-        out.push((v.index, k));
+        out.push((v, k));
     }
     Ok(out)
 }
@@ -777,7 +777,7 @@ fn angle_terms(name: &str, arg: &RatFunc, scope: &Scope) -> Result<Vec<(u32, i64
 /// multiplied out as pairs, by repeated squaring for the multiples, every product within the
 /// parser's bounds (the normal form reduces sin² = 1 − cos² as it goes).
 fn cos_sin_of_sum(
-    terms: &[(u32, i64)],
+    terms: &[(Var, i64)],
     span: Span,
     scope: &Scope,
 ) -> syn::Result<(RatFunc, RatFunc)> {
@@ -794,8 +794,8 @@ fn cos_sin_of_sum(
         Ok(r)
     };
     let mut acc = (RatFunc::one(), RatFunc::zero());
-    for &(index, k) in terms {
-        let atom = |role| RatFunc::var(Var { index, role });
+    for &(v, k) in terms {
+        let atom = |role| RatFunc::var(v.with_role(role));
         // cos(−q) = cos q, sin(−q) = −sin q.
         let mut sq = (atom(Role::Cos), atom(Role::Sin));
         if k < 0 {

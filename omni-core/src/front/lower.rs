@@ -7,7 +7,7 @@ use super::ast::{Expr, Key};
 use super::expr::{parse_expr, Scope};
 use super::validate::{self, key_span, Valid};
 use super::Ctxt;
-use crate::algebra::{Matrix, RatFunc, Sign, SymbolKind, Symbols, Var};
+use crate::algebra::{Matrix, RatFunc, Sign, SymbolId, SymbolKind, Symbols, Var};
 use crate::mechanics::{ModelSpec, Parameter};
 use syn::parse::{ParseStream, Parser};
 
@@ -90,10 +90,10 @@ impl ExprPlace {
 struct Declaration {
     symbols: Symbols,
     parameters: Vec<Parameter>,
-    coordinates: Vec<u32>,
-    pseudovelocities: Vec<u32>,
+    coordinates: Vec<SymbolId>,
+    pseudovelocities: Vec<SymbolId>,
     /// Velocities, accelerations, momenta, pseudoaccelerations.
-    derived: [Vec<u32>; 4],
+    derived: [Vec<SymbolId>; 4],
     definitions: Vec<(String, RatFunc)>,
 }
 
@@ -118,7 +118,7 @@ impl Declaration {
             let field = p.field_name.clone();
             parameters.push(Parameter { symbol, field });
         }
-        let mut add = |names: &[super::ast::Name], kind| -> Vec<u32> {
+        let mut add = |names: &[super::ast::Name], kind| -> Vec<SymbolId> {
             let add = |n: &super::ast::Name| symbols.add(&n.text, kind, Sign::Real);
             names.iter().map(add).collect()
         };
@@ -138,7 +138,7 @@ impl Declaration {
 
     /// q̇ and q̈ for each coordinate, then p for each coordinate, then ν̇ for each
     /// pseudovelocity.
-    fn derived_symbols(&mut self) -> [Vec<u32>; 4] {
+    fn derived_symbols(&mut self) -> [Vec<SymbolId>; 4] {
         let coords = self.coordinates.clone();
         let dot = |u: &str, l: &str| dotted(u, l, '\u{307}', "dot");
         let ddot = |u: &str, l: &str| dotted(u, l, '\u{308}', "ddot");
@@ -154,7 +154,7 @@ impl Declaration {
         for &c in &coords {
             let name = format!("p_{}", self.symbols.get(c).name);
             // A user symbol already has this name: fall back to an unambiguous one.
-            let taken = self.symbols.index(&name).is_some();
+            let taken = self.symbols.id(&name).is_some();
             let name = move |n: &str| {
                 if taken {
                     format!("p__{n}")
@@ -177,11 +177,11 @@ impl Declaration {
     /// Adds one derived symbol per symbol of `of`: its name, kind and displays from the base.
     fn each(
         &mut self,
-        of: &[u32],
+        of: &[SymbolId],
         name: impl Fn(&str) -> String,
-        kind: impl Fn(u32) -> SymbolKind,
+        kind: impl Fn(SymbolId) -> SymbolKind,
         display: impl Fn(&str, &str) -> (String, String),
-    ) -> Vec<u32> {
+    ) -> Vec<SymbolId> {
         let mut out = Vec::new();
         for &c in of {
             let s = self.symbols.get(c).clone();
@@ -229,13 +229,13 @@ impl Declaration {
         self.parse(e, place).map_err(|err| cx.push(key, err)).ok()
     }
 
-    fn vars(&self, of: &[u32]) -> Vec<Var> {
+    fn vars(&self, of: &[SymbolId]) -> Vec<Var> {
         of.iter().map(|&i| self.symbols.var(i)).collect()
     }
 
     /// The input symbols, in declaration order.
-    fn inputs(&self) -> Vec<u32> {
-        let input = |i: &u32| self.symbols.get(*i).kind == SymbolKind::Input;
+    fn inputs(&self) -> Vec<SymbolId> {
+        let input = |i: &SymbolId| self.symbols.get(*i).kind == SymbolKind::Input;
         self.parameters
             .iter()
             .map(|p| p.symbol)
@@ -486,7 +486,7 @@ fn check_whole(
 }
 
 /// A spec's input combinations (symbol, expression) and the inverse map (input, expression).
-type Combinations = (Vec<(u32, RatFunc)>, Vec<(u32, RatFunc)>);
+type Combinations = (Vec<(SymbolId, RatFunc)>, Vec<(SymbolId, RatFunc)>);
 
 /// Declares the combination symbols, last in the table, and inverts the linear map from the
 /// field inputs to them.

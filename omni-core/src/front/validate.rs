@@ -378,7 +378,7 @@ pub(crate) fn pseudovelocity_rank(map: &Matrix, m: usize) -> Result<(), String> 
 const QUADRATIC: &str = "the kinetic energy must be quadratic in the velocities dot(q)";
 
 fn is_velocity(v: Var, symbols: &Symbols) -> bool {
-    v.role != Role::Sqrt && matches!(symbols.get(v.index).kind, SymbolKind::Velocity(_))
+    v.role() != Role::Sqrt && matches!(symbols.get_var(v).kind, SymbolKind::Velocity(_))
 }
 
 fn velocity_in_denominator() -> String {

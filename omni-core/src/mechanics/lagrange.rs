@@ -89,10 +89,10 @@ pub fn mass_matrix_and_rhs_with(
                     if let Some(j) = (0..n).find(|&j| spec.qddot(j) == v) {
                         return Some(&(s * s) * &RatFunc::var(spec.qddot(j)));
                     }
-                    if matches!(v.role, Role::Real | Role::NonZero) {
+                    if matches!(v.role(), Role::Real | Role::NonZero) {
                         return inputs
                             .iter()
-                            .find(|(w, _)| w.index == v.index)
+                            .find(|(w, _)| w.same_symbol(v))
                             .map(|(_, x)| x.clone());
                     }
                     None

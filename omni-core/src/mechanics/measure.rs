@@ -30,7 +30,7 @@
 
 use super::derive::Equations;
 use super::integrals::coefficient_matrix;
-use crate::algebra::{div_exact, gcd, Poly, RatFunc, Role, Var};
+use crate::algebra::{div_exact, gcd, Poly, RatFunc, SymbolId, Var};
 
 /// An invariant measure ∏_j |f_j(s)|^{b_j} ∏_k |ν_k|^{a_k} ds dν of the system in (s, ν).
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -62,7 +62,7 @@ pub enum ShapeMeasureSearch {
 
 /// The symbols (coordinate indices) of the shape coordinates of a model whose system in
 /// (s, ν) is closed; `None` when there are none or the system is not closed.
-fn shape_symbols(eq: &Equations) -> Option<Vec<u32>> {
+fn shape_symbols(eq: &Equations) -> Option<Vec<SymbolId>> {
     let shape = crate::analysis::shape::closed_shape(eq).ok()?;
     if shape.is_empty() {
         return None;
@@ -138,13 +138,12 @@ pub fn shape_measure(eq: &Equations) -> Option<ShapeMeasureSearch> {
     if den.contains_where(|v| spec.is_pseudovelocity_var(v)) {
         return None;
     }
-    let on_shape =
-        |p: &Poly| p.contains_where(|v| shape.contains(&v.index) && v.role != Role::Sqrt);
+    let on_shape = |p: &Poly| p.contains_where(|v| v.symbol().is_some_and(|s| shape.contains(&s)));
     // The candidates: cos s, sin s; det A's numerator and denominator; D.
     let mut candidates = Vec::new();
     for &c in &shape {
-        for role in [Role::Cos, Role::Sin] {
-            candidates.push(Poly::var(Var { index: c, role }));
+        for atom in [Var::cos(c), Var::sin(c)] {
+            candidates.push(Poly::var(atom));
         }
     }
     let det = eq.mass_matrix.determinant();

@@ -1,13 +1,13 @@
 //! The model specification: what a user declares about a nonholonomic system, as the front end
 //! ([`crate::front`]) validated and lowered it.
 
-use crate::algebra::{Matrix, RatFunc, SymbolKind, Symbols, Var};
+use crate::algebra::{Matrix, RatFunc, SymbolId, SymbolKind, Symbols, Var};
 
 /// A parameter of the model: a symbol and the struct field that holds its value.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct Parameter {
-    /// Symbol index.
-    pub symbol: u32,
+    /// The symbol.
+    pub symbol: SymbolId,
     /// The Rust field that holds the value (the symbol name when built without a struct).
     pub field: String,
 }
@@ -32,17 +32,17 @@ pub struct ModelSpec {
     /// Parameters in declaration order.
     pub parameters: Vec<Parameter>,
     /// Coordinates q_i.
-    pub coordinates: Vec<u32>,
+    pub coordinates: Vec<SymbolId>,
     /// Pseudovelocities ν_α.
-    pub pseudovelocities: Vec<u32>,
+    pub pseudovelocities: Vec<SymbolId>,
     /// Velocities q̇_i (symbols `dot(q)`), parallel to `coordinates`.
-    pub velocities: Vec<u32>,
+    pub velocities: Vec<SymbolId>,
     /// Accelerations q̈_i (`ddot(q)`), parallel to `coordinates`.
-    pub accelerations: Vec<u32>,
+    pub accelerations: Vec<SymbolId>,
     /// Formal momenta p_i (`p_q`), parallel to `coordinates`.
-    pub momenta: Vec<u32>,
+    pub momenta: Vec<SymbolId>,
     /// Pseudoaccelerations ν̇_α (`dot(nu)`), parallel to `pseudovelocities`.
-    pub pseudo_accelerations: Vec<u32>,
+    pub pseudo_accelerations: Vec<SymbolId>,
     /// The pseudovelocity map V(q), n × m.
     pub map: Matrix,
     /// Indices (into `coordinates`) of the rows given by the constraint matrix Ξ, in order.
@@ -66,10 +66,10 @@ pub struct ModelSpec {
     pub time_scale: RatFunc,
     /// Named input combinations u_j = Σ K_ji U_i (symbol, expression in the field inputs):
     /// the equations are written in them.
-    pub combinations: Vec<(u32, RatFunc)>,
+    pub combinations: Vec<(SymbolId, RatFunc)>,
     /// The field inputs in terms of the combinations, U_i = Σ (K⁻¹)_ij u_j (input symbol,
     /// expression), when combinations are declared.
-    pub input_inverse: Vec<(u32, RatFunc)>,
+    pub input_inverse: Vec<(SymbolId, RatFunc)>,
 }
 
 impl ModelSpec {
@@ -108,17 +108,19 @@ impl ModelSpec {
     /// Whether a variable is constant along a motion: a parameter or an input (or a trig atom
     /// of one, or an algebraic constant).
     pub fn is_parameter_var(&self, v: Var) -> bool {
-        match v.role {
+        match v.role() {
             crate::algebra::Role::Sqrt => true,
             _ => matches!(
-                self.symbols.get(v.index).kind,
+                self.symbols.get_var(v).kind,
                 SymbolKind::Parameter | SymbolKind::Input
             ),
         }
     }
     /// Whether a variable is a named input combination.
     pub fn is_combination_var(&self, v: Var) -> bool {
-        v.role != crate::algebra::Role::Sqrt && self.combinations.iter().any(|(i, _)| *i == v.index)
+        self.combinations
+            .iter()
+            .any(|(i, _)| Some(*i) == v.symbol())
     }
     /// Rewrites an expression of the physical equations (time t, pseudovelocities ν, field
     /// inputs U) as one of the equations this spec states: field inputs replaced by the
@@ -131,11 +133,17 @@ impl ModelSpec {
             return e.clone();
         }
         e.subs(&|v| {
-            if v.role == crate::algebra::Role::Sqrt {
+            if v.role() == crate::algebra::Role::Sqrt {
                 return None;
             }
-            if let Some((_, x)) = self.input_inverse.iter().find(|(i, _)| *i == v.index) {
-                if v.role == crate::algebra::Role::Real || v.role == crate::algebra::Role::NonZero {
+            if let Some((_, x)) = self
+                .input_inverse
+                .iter()
+                .find(|(i, _)| Some(*i) == v.symbol())
+            {
+                if v.role() == crate::algebra::Role::Real
+                    || v.role() == crate::algebra::Role::NonZero
+                {
                     return Some(x.clone());
                 }
             }
@@ -157,13 +165,13 @@ impl ModelSpec {
     }
     /// Whether a variable belongs to the configuration (a coordinate or its trig atom).
     pub fn is_coordinate_var(&self, v: Var) -> bool {
-        v.role != crate::algebra::Role::Sqrt
-            && self.symbols.get(v.index).kind == SymbolKind::Coordinate
+        v.role() != crate::algebra::Role::Sqrt
+            && self.symbols.get_var(v).kind == SymbolKind::Coordinate
     }
     /// Whether a variable is a pseudovelocity.
     pub fn is_pseudovelocity_var(&self, v: Var) -> bool {
-        v.role != crate::algebra::Role::Sqrt
-            && self.symbols.get(v.index).kind == SymbolKind::Pseudovelocity
+        v.role() != crate::algebra::Role::Sqrt
+            && self.symbols.get_var(v).kind == SymbolKind::Pseudovelocity
     }
     /// (Vν)_i, the velocity of coordinate i in terms of the pseudovelocities.
     pub fn velocity_in_nu(&self, i: usize) -> RatFunc {

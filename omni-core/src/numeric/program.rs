@@ -289,10 +289,9 @@ impl<'a> Builder<'a> {
         }
         let spec = self.spec;
         let param = self.is_param(v);
-        let (prefix, op) = match v.role {
-            Role::Sqrt => (Prefix::Radical, Op::Sqrt(v.index)),
-            Role::Real | Role::NonZero => {
-                let i = v.index;
+        let (prefix, op) = match (v.role(), v.symbol()) {
+            (Role::Sqrt, _) | (_, None) => (Prefix::Radical, Op::Sqrt(v.raw())),
+            (Role::Real | Role::NonZero, Some(i)) => {
                 let op = if let Some((_, def)) = spec.combinations.iter().find(|(c, _)| *c == i) {
                     // A named input combination: computed from the field inputs.
                     self.value(def)?
@@ -307,9 +306,9 @@ impl<'a> Builder<'a> {
                 };
                 (Self::prefix(param), op)
             }
-            Role::Cos | Role::Sin => {
-                let x = self.var(spec.symbols.var(v.index))?;
-                let op = if v.role == Role::Cos {
+            (Role::Cos | Role::Sin, Some(i)) => {
+                let x = self.var(spec.symbols.var(i))?;
+                let op = if v.role() == Role::Cos {
                     Op::Cos(x)
                 } else {
                     Op::Sin(x)

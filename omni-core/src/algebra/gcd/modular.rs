@@ -742,10 +742,7 @@ mod tests {
     }
 
     fn v(i: u32) -> Poly {
-        Poly::var(Var {
-            index: i,
-            role: super::super::super::var::Role::Real,
-        })
+        Poly::var(Var::from_parts(i, super::super::super::var::Role::Real))
     }
 
     fn normalized(p: &Poly) -> Poly {

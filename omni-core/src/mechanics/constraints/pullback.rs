@@ -179,10 +179,15 @@ impl Atoms {
     fn along(point: &Point, q: &[Series], len: usize) -> Atoms {
         let mut values = BTreeMap::new();
         for (&v, &(value, coordinate)) in &point.values {
-            let series = match (v.role, coordinate) {
+            let series = match (v.role(), coordinate) {
                 (Role::Cos | Role::Sin, Some(j)) => {
-                    let (c, s) = trig(&q[j], point.circle[&v.index], len, &point.reciprocals);
-                    if v.role == Role::Cos {
+                    let (c, s) = trig(
+                        &q[j],
+                        point.circle[&v.with_role(Role::Cos)],
+                        len,
+                        &point.reciprocals,
+                    );
+                    if v.role() == Role::Cos {
                         c
                     } else {
                         s
@@ -275,7 +280,7 @@ fn trig(q: &[u64], (c0, s0): (u64, u64), len: usize, reciprocals: &[u64]) -> (Se
 /// circle point (cos, sin) of every angle.
 struct Point {
     values: BTreeMap<Var, (u64, Option<usize>)>,
-    circle: HashMap<u32, (u64, u64)>,
+    circle: HashMap<Var, (u64, u64)>,
     reciprocals: Vec<u64>,
 }
 
@@ -285,27 +290,16 @@ impl Point {
         let mut circle = HashMap::new();
         let mut all = vars.clone();
         // The flow needs every coordinate's value, whether or not it occurs.
-        all.extend(spec.coordinates.iter().map(|&index| Var {
-            index,
-            role: Role::Real,
-        }));
+        all.extend(spec.coordinates.iter().map(|&c| Var::real(c)));
         for v in all {
-            let coordinate = spec.coordinates.iter().position(|&c| c == v.index);
-            let value = match v.role {
-                Role::Sqrt => sqrt_mod(u64::from(v.index))?,
-                _ => modp::sample(v, salt)?,
+            let coordinate = spec.coordinates.iter().position(|&c| Some(c) == v.symbol());
+            let value = match v.radicand() {
+                Some(p) => sqrt_mod(u64::from(p))?,
+                None => modp::sample(v, salt)?,
             };
-            if matches!(v.role, Role::Cos | Role::Sin) {
-                let at = |role| {
-                    modp::sample(
-                        Var {
-                            index: v.index,
-                            role,
-                        },
-                        salt,
-                    )
-                };
-                circle.insert(v.index, (at(Role::Cos)?, at(Role::Sin)?));
+            if matches!(v.role(), Role::Cos | Role::Sin) {
+                let at = |role| modp::sample(v.with_role(role), salt);
+                circle.insert(v.with_role(Role::Cos), (at(Role::Cos)?, at(Role::Sin)?));
             }
             values.insert(v, (value, coordinate));
         }
@@ -376,13 +370,9 @@ impl<'a> Fields<'a> {
         };
         // The flow q(t), one coefficient at a time: q_{k+1} = [X(q(t))]_k / (k + 1).
         let mut q: Vec<Series> = Vec::with_capacity(n);
-        for &index in &spec.coordinates {
+        for &c in &spec.coordinates {
             let mut s = vec![0; len];
-            s[0] = self.point.values[&Var {
-                index,
-                role: Role::Real,
-            }]
-                .0;
+            s[0] = self.point.values[&Var::real(c)].0;
             q.push(s);
         }
         let reciprocals = &self.point.reciprocals;
@@ -474,16 +464,7 @@ pub fn chain_rank(spec: &ModelSpec, fields: &[Vec<RatFunc>], salt: u64) -> Optio
     let prepared = Fields::new(spec, fields, salt, n)?;
     let mut echelon = Echelon::default();
     let a: Vec<u64> = (0..m as u32)
-        .map(|i| {
-            modp::sample(
-                Var {
-                    index: i,
-                    role: Role::Real,
-                },
-                salt ^ 0x5EED,
-            )
-            .unwrap_or(1)
-        })
+        .map(|i| modp::sample(Var::from_parts(i, Role::Real), salt ^ 0x5EED).unwrap_or(1))
         .collect();
     for row in prepared.ad_chains(&a, n)? {
         echelon.push(row);
