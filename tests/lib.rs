@@ -25,6 +25,7 @@ mod expanded;
 mod families;
 mod features;
 mod figures;
+mod function_length;
 mod hopf;
 mod hostile;
 mod layouts;

@@ -199,6 +199,13 @@ fn description(eq: &Equations) -> Vec<Section> {
         });
     }
     out.push(xi);
+    out.push(energies(spec));
+    out.push(forces(spec));
+    out
+}
+
+/// T, and U and Φ when the model has them.
+fn energies(spec: &ModelSpec) -> Section {
     let abbr = abbreviations(spec);
     let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let mut energies = Section::new("energies", None, Layout::Inline);
@@ -221,7 +228,11 @@ fn description(eq: &Equations) -> Vec<Section> {
             &spec.dissipation,
         );
     }
-    out.push(energies);
+    energies
+}
+
+/// The nonzero forces F_i on the coordinates.
+fn forces(spec: &ModelSpec) -> Section {
     let mut forces = Section::new(
         "forces",
         Some(Label::plain("forces on the coordinates")),
@@ -237,13 +248,11 @@ fn description(eq: &Equations) -> Vec<Section> {
             );
         }
     }
-    out.push(forces);
-    out
+    forces
 }
 
 fn dynamics(eq: &Equations) -> Vec<Section> {
     let spec = &eq.spec;
-    let mut out = Vec::new();
     let abbr = abbreviations(spec);
     let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let mut l = Section::new("lagrangian", None, Layout::Inline);
@@ -252,22 +261,95 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
         Label::new("L*", "L^*"),
         shown(eq, &d, &eq.lagrangian),
     );
-    out.push(l);
-    let matrix = |key: &str, label: Label, mm: &omni_core::algebra::Matrix| {
-        let mut s = Section::new(key, None, Layout::Inline);
-        s.items.push(Item::Matrix {
-            key: key.into(),
-            label,
-            rows: (0..mm.nrows()).map(|i| mm.row(i).to_vec()).collect(),
-        });
-        s
-    };
-    let mut mass = matrix(
+    let mut out = vec![l, mass_matrix(eq, &d)];
+    out.push(indexed_list(
+        &d,
+        "p_functions",
+        Label::new("P_α = Σ p_i V_iα", "P_\\alpha = \\sum_i p_i V_{i\\alpha}"),
+        ("P", "P"),
+        &eq.p_functions,
+    ));
+    out.push(momenta(eq));
+    out.push(matrix_section(
+        "formal_brackets",
+        Label::new("brackets {P_α, P_β}", "\\{P_\\alpha, P_\\beta\\}"),
+        &eq.brackets,
+    ));
+    out.push(matrix_section(
+        "brackets",
+        Label::new(
+            "starred brackets {P_α, P_β}*",
+            "\\{P_\\alpha, P_\\beta\\}^*",
+        ),
+        &eq.brackets_star,
+    ));
+    out.push(lagrangian_brackets(eq));
+    if eq.generalized_forces.iter().any(|q| !q.is_zero()) {
+        out.push(indexed_list(
+            &d,
+            "generalized_forces",
+            Label::new("generalized forces Q_α = ∂Φ/∂ν_α + Σ F_i V_iα", "Q_\\alpha"),
+            ("Q", "Q"),
+            &eq.generalized_forces,
+        ));
+    }
+    out.push(indexed_list(
+        &d,
+        "rhs",
+        Label::new("right-hand side F of A ν̇ = F", "\\mathbf{A}\\dot\\nu = F"),
+        ("F", "F"),
+        &eq.rhs,
+    ));
+    out.push(acceleration(eq, &d));
+    let mut h = Section::new("energy", None, Layout::Inline);
+    h.formula(
+        "energy",
+        Label::new("energy h = Σ q̇ ∂L/∂q̇ − L", "h"),
+        shown(eq, &d, &eq.energy),
+    );
+    out.push(h);
+    out
+}
+
+/// A section holding one matrix.
+fn matrix_section(key: &str, label: Label, mm: &omni_core::algebra::Matrix) -> Section {
+    let mut s = Section::new(key, None, Layout::Inline);
+    s.items.push(Item::Matrix {
+        key: key.into(),
+        label,
+        rows: (0..mm.nrows()).map(|i| mm.row(i).to_vec()).collect(),
+    });
+    s
+}
+
+/// A list of formulas X₁, X₂, … shown in the model's abbreviations.
+fn indexed_list(
+    d: &Display,
+    key: &str,
+    heading: Label,
+    name: (&str, &str),
+    v: &[omni_core::algebra::RatFunc],
+) -> Section {
+    let items = v
+        .iter()
+        .enumerate()
+        .map(|(a, e)| Item::Formula {
+            key: a.to_string(),
+            label: indexed(name.0, name.1, a + 1),
+            value: Shown::Display(d.expr(e)),
+        })
+        .collect();
+    list(key, heading, items)
+}
+
+/// A, and A again in the model's abbreviations when they change it.
+fn mass_matrix(eq: &Equations, d: &Display) -> Section {
+    let spec = &eq.spec;
+    let mut mass = matrix_section(
         "mass_matrix",
         Label::new("mass matrix A = ∂²L*/∂ν²", "\\mathbf{A}"),
         &eq.mass_matrix,
     );
-    // The same matrix in the model's abbreviations, for people, when they change it.
     let rows = eq.mass_matrix.to_rows();
     let abbreviated = Shown::Matrix(d.matrix(&rows));
     let plain = Shown::Matrix(Display::plain(&spec.symbols).matrix(&rows));
@@ -275,26 +357,12 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
     if abbreviated.print(&p, Format::Unicode) != plain.print(&p, Format::Unicode) {
         mass.formula("", Label::new("A", "\\mathbf{A}"), abbreviated);
     }
-    out.push(mass);
-    let indexed_list =
-        |key: &str, heading: Label, name: (&str, &str), v: &[omni_core::algebra::RatFunc]| {
-            let items = v
-                .iter()
-                .enumerate()
-                .map(|(a, e)| Item::Formula {
-                    key: a.to_string(),
-                    label: indexed(name.0, name.1, a + 1),
-                    value: Shown::Display(d.expr(e)),
-                })
-                .collect();
-            list(key, heading, items)
-        };
-    out.push(indexed_list(
-        "p_functions",
-        Label::new("P_α = Σ p_i V_iα", "P_\\alpha = \\sum_i p_i V_{i\\alpha}"),
-        ("P", "P"),
-        &eq.p_functions,
-    ));
+    mass
+}
+
+/// The momenta p* = ∂L/∂q̇ at q̇ = V(q)ν.
+fn momenta(eq: &Equations) -> Section {
+    let spec = &eq.spec;
     let momenta = eq
         .momenta
         .iter()
@@ -308,27 +376,18 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
             }
         })
         .collect();
-    out.push(list(
+    list(
         "momenta",
         Label::new(
             "momenta p* = ∂L/∂q̇ at q̇ = V(q)ν",
             "p^* = \\partial L/\\partial \\dot q",
         ),
         momenta,
-    ));
-    out.push(matrix(
-        "formal_brackets",
-        Label::new("brackets {P_α, P_β}", "\\{P_\\alpha, P_\\beta\\}"),
-        &eq.brackets,
-    ));
-    out.push(matrix(
-        "brackets",
-        Label::new(
-            "starred brackets {P_α, P_β}*",
-            "\\{P_\\alpha, P_\\beta\\}^*",
-        ),
-        &eq.brackets_star,
-    ));
+    )
+}
+
+/// The brackets {P_α, L*}.
+fn lagrangian_brackets(eq: &Equations) -> Section {
     let lb = eq
         .lagrangian_brackets
         .iter()
@@ -342,25 +401,16 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
             value: Shown::Expr(e.clone()),
         })
         .collect();
-    out.push(list(
+    list(
         "lagrangian_brackets",
         Label::new("{P_α, L*}", "\\{P_\\alpha, L^*\\}"),
         lb,
-    ));
-    if eq.generalized_forces.iter().any(|q| !q.is_zero()) {
-        out.push(indexed_list(
-            "generalized_forces",
-            Label::new("generalized forces Q_α = ∂Φ/∂ν_α + Σ F_i V_iα", "Q_\\alpha"),
-            ("Q", "Q"),
-            &eq.generalized_forces,
-        ));
-    }
-    out.push(indexed_list(
-        "rhs",
-        Label::new("right-hand side F of A ν̇ = F", "\\mathbf{A}\\dot\\nu = F"),
-        ("F", "F"),
-        &eq.rhs,
-    ));
+    )
+}
+
+/// ν̇ = A⁻¹F, shown in the model's abbreviations.
+fn acceleration(eq: &Equations, d: &Display) -> Section {
+    let spec = &eq.spec;
     let acc = eq
         .acceleration
         .iter()
@@ -371,74 +421,85 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
             value: Shown::Display(d.expr(e)),
         })
         .collect();
-    out.push(list(
+    list(
         "acceleration",
         Label::new("ν̇ = A⁻¹F", "\\dot\\nu = \\mathbf{A}^{-1}F"),
         acc,
-    ));
-    let mut h = Section::new("energy", None, Layout::Inline);
-    h.formula(
-        "energy",
-        Label::new("energy h = Σ q̇ ∂L/∂q̇ − L", "h"),
-        shown(eq, &d, &eq.energy),
-    );
-    out.push(h);
-    out
+    )
 }
 
 fn integrals(eq: &Equations) -> Vec<Section> {
     let spec = &eq.spec;
     let abbr = abbreviations(spec);
     let d = Display::with_abbreviations(&spec.symbols, &abbr);
-    let mut out = Vec::new();
     let items = eq
         .first_integrals
         .iter()
-        .map(|fi| {
-            let (kind, name) = match fi.kind {
-                IntegralKind::Energy => ("energy", Label::new("h", "h")),
-                IntegralKind::Linear => ("linear", Label::new("I", "I")),
-            };
-            let mut g = Section::new(kind, Some(Label::plain(kind)), Layout::Object);
-            g.data("kind", Fact::Words(kind.into()));
-            g.formula("expr", name.clone(), shown(eq, &d, &fi.expr));
-            g.expr(
-                "derivative",
-                Label::new(
-                    format!("d{}/dt", name.unicode),
-                    format!("\\dot {{{}}}", name.latex),
-                ),
-                &fi.derivative,
-            );
-            if fi.kind == IntegralKind::Linear {
-                let terms = fi
-                    .coefficients
-                    .iter()
-                    .enumerate()
-                    .map(|(k, c)| {
-                        let nu = symbol(spec, spec.pseudovelocities[k]);
-                        let n = &spec.symbols.get(spec.pseudovelocities[k]).name;
-                        (
-                            c.clone(),
-                            [
-                                format!("∂L*/∂{}", nu.unicode),
-                                format!("\\frac{{\\partial L^*}}{{\\partial {}}}", nu.latex),
-                                format!("dL/d{n}"),
-                            ],
-                        )
-                    })
-                    .collect();
-                g.formula("", name, Shown::Combination(terms));
-                g.data("coefficients", Fact::Exprs(fi.coefficients.clone()));
-            }
-            Item::Group(g)
-        })
+        .map(|fi| Item::Group(first_integral(eq, &d, fi)))
         .collect();
-    out.push(list(
-        "first_integrals",
-        Label::plain("first integrals (derivative along the equations computed exactly)"),
-        items,
-    ));
+    let mut out = vec![
+        list(
+            "first_integrals",
+            Label::plain("first integrals (derivative along the equations computed exactly)"),
+            items,
+        ),
+        invariant_measure(eq),
+    ];
+    if let Some(search) = omni_core::mechanics::shape_measure(eq) {
+        out.push(shape_measure_section(spec, &search));
+    }
+    out
+}
+
+/// One first integral, its derivative along the equations, and for a linear one its
+/// coefficients in the ∂L*/∂ν.
+fn first_integral(
+    eq: &Equations,
+    d: &Display,
+    fi: &omni_core::mechanics::FirstIntegral,
+) -> Section {
+    let spec = &eq.spec;
+    let (kind, name) = match fi.kind {
+        IntegralKind::Energy => ("energy", Label::new("h", "h")),
+        IntegralKind::Linear => ("linear", Label::new("I", "I")),
+    };
+    let mut g = Section::new(kind, Some(Label::plain(kind)), Layout::Object);
+    g.data("kind", Fact::Words(kind.into()));
+    g.formula("expr", name.clone(), shown(eq, d, &fi.expr));
+    g.expr(
+        "derivative",
+        Label::new(
+            format!("d{}/dt", name.unicode),
+            format!("\\dot {{{}}}", name.latex),
+        ),
+        &fi.derivative,
+    );
+    if fi.kind == IntegralKind::Linear {
+        let terms = fi
+            .coefficients
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let nu = symbol(spec, spec.pseudovelocities[k]);
+                let n = &spec.symbols.get(spec.pseudovelocities[k]).name;
+                (
+                    c.clone(),
+                    [
+                        format!("∂L*/∂{}", nu.unicode),
+                        format!("\\frac{{\\partial L^*}}{{\\partial {}}}", nu.latex),
+                        format!("dL/d{n}"),
+                    ],
+                )
+            })
+            .collect();
+        g.formula("", name, Shown::Combination(terms));
+        g.data("coefficients", Fact::Exprs(fi.coefficients.clone()));
+    }
+    g
+}
+
+/// The invariant measure ∏|ν_k|^a_k dν, or that there is none of this form.
+fn invariant_measure(eq: &Equations) -> Section {
     let mut im = Section::new(
         "invariant_measure",
         Some(Label::plain("invariant measure ∏|ν_k|^a_k dν")),
@@ -447,7 +508,7 @@ fn integrals(eq: &Equations) -> Vec<Section> {
     match &eq.invariant_measure {
         Some(m) => {
             im.data("found", Fact::Flag(true));
-            im.note(measure(spec, &m.exponents));
+            im.note(measure(&eq.spec, &m.exponents));
             im.data("exponents", Fact::Exprs(m.exponents.clone()));
             im.expr(
                 "divergence",
@@ -469,11 +530,7 @@ fn integrals(eq: &Equations) -> Vec<Section> {
             im.note(Label::plain("none of this form"));
         }
     }
-    out.push(im);
-    if let Some(search) = omni_core::mechanics::shape_measure(eq) {
-        out.push(shape_measure_section(spec, &search));
-    }
-    out
+    im
 }
 
 /// The search of a density ∏|f_j(s)|^b_j ∏|ν_k|^a_k in the shape coordinates s as well
@@ -652,39 +709,10 @@ fn constraints(eq: &Equations) -> Section {
         layout: Layout::List,
         items: forms,
     }));
-    let p = omni_core::algebra::Printer::new(&spec.symbols);
     let integrable = c
         .integrable
         .iter()
-        .map(|ic| {
-            let combo = Shown::Combination(
-                ic.coefficients
-                    .iter()
-                    .cloned()
-                    .zip(names.iter().cloned())
-                    .collect(),
-            );
-            let shown = |f| combo.print(&p, f);
-            let mut g = Section::new(
-                "integrable",
-                Some(Label::plain("integrable")),
-                Layout::Object,
-            );
-            g.formula(
-                "form",
-                Label::new(shown(Format::Unicode), shown(Format::Latex)),
-                pfaffian(spec, &ic.form),
-            );
-            g.data("combination", Fact::Exprs(ic.coefficients.clone()));
-            if let Some(phi) = &ic.integral {
-                g.formula(
-                    "integral",
-                    Label::new("first integral", "\\text{first integral}"),
-                    Shown::Expr(phi.clone()),
-                );
-            }
-            Item::Group(g)
-        })
+        .map(|ic| Item::Group(integrable_combination(spec, &names, ic)))
         .collect();
     s.items.push(Item::Group(Section {
         key: "integrable".into(),
@@ -692,30 +720,65 @@ fn constraints(eq: &Equations) -> Section {
         layout: Layout::List,
         items: integrable,
     }));
+    s.items.extend(ranks(spec, c));
+    s
+}
+
+/// One integrable combination of the constraint forms, and its first integral when found.
+fn integrable_combination(
+    spec: &ModelSpec,
+    names: &[[String; 3]],
+    ic: &omni_core::mechanics::IntegrableCombination,
+) -> Section {
+    let p = omni_core::algebra::Printer::new(&spec.symbols);
+    let combo = Shown::Combination(
+        ic.coefficients
+            .iter()
+            .cloned()
+            .zip(names.iter().cloned())
+            .collect(),
+    );
+    let shown = |f| combo.print(&p, f);
+    let mut g = Section::new(
+        "integrable",
+        Some(Label::plain("integrable")),
+        Layout::Object,
+    );
+    g.formula(
+        "form",
+        Label::new(shown(Format::Unicode), shown(Format::Latex)),
+        pfaffian(spec, &ic.form),
+    );
+    g.data("combination", Fact::Exprs(ic.coefficients.clone()));
+    if let Some(phi) = &ic.integral {
+        g.formula(
+            "integral",
+            Label::new("first integral", "\\text{first integral}"),
+            Shown::Expr(phi.clone()),
+        );
+    }
+    g
+}
+
+/// The counts of the constraint structure: constraints, the ranks of the distribution and of
+/// its Lie closure, holonomic and nonholonomic constraints.
+fn ranks(spec: &ModelSpec, c: &omni_core::mechanics::ConstraintStructure) -> Vec<Item> {
     let count = |key: &str, label: &str, n: usize| Item::Fact {
         key: key.into(),
         label: Label::plain(label),
         value: Fact::Count(n),
     };
-    s.items.push(count(
-        "constraints",
-        "constraints (n − m)",
-        spec.n() - spec.m(),
-    ));
-    s.items.push(count(
-        "distribution_rank",
-        "rank of the distribution",
-        c.distribution_rank,
-    ));
-    s.items.push(count(
-        "closure_rank",
-        "rank of its Lie closure",
-        c.closure_rank,
-    ));
-    s.items.push(count("holonomic", "holonomic", c.holonomic));
-    s.items
-        .push(count("nonholonomic", "nonholonomic", c.nonholonomic));
-    s
+    vec![
+        count("constraints", "constraints (n − m)", spec.n() - spec.m()),
+        count(
+            "distribution_rank",
+            "rank of the distribution",
+            c.distribution_rank,
+        ),
+        count("closure_rank", "rank of its Lie closure", c.closure_rank),
+        count("holonomic", "holonomic", c.holonomic),
+        count("nonholonomic", "nonholonomic", c.nonholonomic),
+    ]
 }
 
 /// The document of a derivation.

@@ -144,20 +144,14 @@ impl Node {
                     (_, Format::Ascii) => format!("{n}^{e}"),
                 }
             }
-            Node::Neg(n) => {
-                let body = n.render(p, f);
-                let body = if n.is_sum() { paren(&body, f) } else { body };
-                format!("{}{body}", minus(f))
-            }
+            Node::Neg(n) => format!("{}{}", minus(f), n.negated_body(p, f)),
             Node::Sum(ts) => {
                 let mut o = String::new();
                 for (i, t) in ts.iter().enumerate() {
                     match (i, t) {
                         (0, _) => o.push_str(&t.render(p, f)),
                         (_, Node::Neg(n)) => {
-                            let body = n.render(p, f);
-                            let body = if n.is_sum() { paren(&body, f) } else { body };
-                            o.push_str(&format!(" {} {body}", minus(f)));
+                            o.push_str(&format!(" {} {}", minus(f), n.negated_body(p, f)));
                         }
                         // A sum inside a sum keeps its parentheses.
                         (_, Node::Sum(_)) => {
@@ -182,50 +176,70 @@ impl Node {
                 vector,
                 matrix,
                 form,
-            } => {
-                let c = coeff.render(p, f);
-                let simple = matches!(**coeff, Node::Monomial(_) | Node::Abbrev(..))
-                    || matches!(&**coeff, Node::Product { denominator, factors, .. }
-                        if denominator.is_empty() && !factors.iter().any(Node::is_sum));
-                let one = matches!(&**coeff, Node::Number(q) if q.is_one());
-                match f {
-                    Format::Unicode => {
-                        let c = if one {
-                            String::new()
-                        } else if simple {
-                            c
-                        } else {
-                            format!("({c})·")
-                        };
-                        let dot = if one || c.ends_with('·') { "" } else { "·" };
-                        format!(
-                            "½{c}{dot}{v}ᵀ{m}{v}",
-                            v = vector.unicode,
-                            m = matrix.unicode
-                        )
-                    }
-                    Format::Latex => {
-                        let c = if one {
-                            String::new()
-                        } else if simple {
-                            format!("{c} \\, ")
-                        } else {
-                            format!("\\left({c}\\right) ")
-                        };
-                        format!(
-                            "\\frac{{1}}{{2}} {c}{v}^{{\\mathsf{{T}}}} {m} {v}",
-                            v = vector.latex,
-                            m = matrix.latex
-                        )
-                    }
-                    Format::Ascii => {
-                        // vᵀMv written out: ASCII has no matrices.
-                        let d = Display::plain(p.symbols());
-                        let inner = d.expr(form).render(p, f);
-                        format!("{}*({inner})/2", paren(&c, f))
-                    }
-                }
-            }
+            } => quadratic(p, f, coeff, vector, matrix, form),
+        }
+    }
+
+    /// The node after a minus sign: a sum in parentheses.
+    fn negated_body(&self, p: &Printer, f: Format) -> String {
+        let body = self.render(p, f);
+        if self.is_sum() {
+            paren(&body, f)
+        } else {
+            body
+        }
+    }
+}
+
+/// ½ c vᵀMv: the quadratic form by its matrix's name in Unicode and LaTeX, written out in
+/// ASCII (which has no matrices).
+fn quadratic(
+    p: &Printer,
+    f: Format,
+    coeff: &Node,
+    vector: &Name,
+    matrix: &Name,
+    form: &RatFunc,
+) -> String {
+    let c = coeff.render(p, f);
+    let simple = matches!(coeff, Node::Monomial(_) | Node::Abbrev(..))
+        || matches!(coeff, Node::Product { denominator, factors, .. }
+            if denominator.is_empty() && !factors.iter().any(Node::is_sum));
+    let one = matches!(coeff, Node::Number(q) if q.is_one());
+    match f {
+        Format::Unicode => {
+            let c = if one {
+                String::new()
+            } else if simple {
+                c
+            } else {
+                format!("({c})·")
+            };
+            let dot = if one || c.ends_with('·') { "" } else { "·" };
+            format!(
+                "½{c}{dot}{v}ᵀ{m}{v}",
+                v = vector.unicode,
+                m = matrix.unicode
+            )
+        }
+        Format::Latex => {
+            let c = if one {
+                String::new()
+            } else if simple {
+                format!("{c} \\, ")
+            } else {
+                format!("\\left({c}\\right) ")
+            };
+            format!(
+                "\\frac{{1}}{{2}} {c}{v}^{{\\mathsf{{T}}}} {m} {v}",
+                v = vector.latex,
+                m = matrix.latex
+            )
+        }
+        Format::Ascii => {
+            let d = Display::plain(p.symbols());
+            let inner = d.expr(form).render(p, f);
+            format!("{}*({inner})/2", paren(&c, f))
         }
     }
 }
@@ -303,32 +317,7 @@ fn join(f: Format, parts: &[String]) -> String {
 fn product(p: &Printer, f: Format, coeff: &Q, factors: &[Node], den: &[Node]) -> String {
     // ASCII has no negative exponents in a product: Λ⁻¹(v − Δc) is (v - Delta*c)/Lambda.
     if f == Format::Ascii {
-        let negative = |m: &Monomial| m.factors().iter().any(|x| x.1 < 0);
-        if factors
-            .iter()
-            .any(|n| matches!(n, Node::Monomial(m) if negative(m)))
-        {
-            let mut num = Vec::new();
-            let mut under = Vec::new();
-            for n in factors {
-                match n {
-                    Node::Monomial(m) if negative(m) => {
-                        let pos: Vec<_> = m.factors().iter().filter(|x| x.1 > 0).copied().collect();
-                        let neg: Vec<_> = m
-                            .factors()
-                            .iter()
-                            .filter(|x| x.1 < 0)
-                            .map(|x| (x.0, -x.1))
-                            .collect();
-                        if !pos.is_empty() {
-                            num.push(Node::Monomial(Monomial::from_factors(pos)));
-                        }
-                        under.push(Node::Monomial(Monomial::from_factors(neg)));
-                    }
-                    n => num.push(n.clone()),
-                }
-            }
-            under.extend(den.iter().cloned());
+        if let Some((num, under)) = negative_powers_under(factors, den) {
             return product(p, f, coeff, &num, &under);
         }
     }
@@ -337,53 +326,9 @@ fn product(p: &Printer, f: Format, coeff: &Q, factors: &[Node], den: &[Node]) ->
     if !has_den {
         return join(f, &num);
     }
-    let dpieces = {
-        let mut d = Vec::new();
-        if !coeff.denom().is_one() {
-            d.push(coeff.denom().to_string());
-        }
-        for n in den {
-            let s = n.render(p, f);
-            d.push(
-                if n.is_sum() && (f == Format::Latex || den.len() > 1 || !d.is_empty()) {
-                    paren(&s, f)
-                } else {
-                    s
-                },
-            );
-        }
-        d
-    };
+    let dpieces = denominator_pieces(p, f, coeff, den);
     match f {
-        Format::Latex => {
-            if den.is_empty() && !factors.is_empty() {
-                // ½ M R² (…): the number as a fraction in front.
-                let head = format!("\\frac{{{}}}{{{}}}", coeff.numer(), coeff.denom());
-                let rest = pieces(p, f, &Q::one(), factors);
-                return format!("{head} {}", join(f, &rest));
-            }
-            let strip = |v: Vec<String>| -> String {
-                // A lone sum needs no parentheses inside \frac.
-                if v.len() == 1 {
-                    v[0].trim_start_matches("\\left(")
-                        .trim_end_matches("\\right)")
-                        .to_string()
-                } else {
-                    join(f, &v)
-                }
-            };
-            let n = if num.len() == 1 && factors.len() == 1 && factors[0].is_sum() {
-                factors[0].render(p, f)
-            } else {
-                join(f, &num)
-            };
-            let d = if dpieces.len() == 1 && den.len() == 1 && den[0].is_sum() {
-                den[0].render(p, f)
-            } else {
-                strip(dpieces)
-            };
-            format!("\\frac{{{n}}}{{{d}}}")
-        }
+        Format::Latex => latex_fraction(p, coeff, factors, den, &num, dpieces),
         _ => {
             let n = join(f, &num);
             let d = join(f, &dpieces);
@@ -400,6 +345,99 @@ fn product(p: &Printer, f: Format, coeff: &Q, factors: &[Node], den: &[Node]) ->
             }
         }
     }
+}
+
+/// The factors with the negative powers of their monomials moved under the bar, when there
+/// are any: (numerator factors, denominator factors).
+fn negative_powers_under(factors: &[Node], den: &[Node]) -> Option<(Vec<Node>, Vec<Node>)> {
+    let negative = |m: &Monomial| m.factors().iter().any(|x| x.1 < 0);
+    if !factors
+        .iter()
+        .any(|n| matches!(n, Node::Monomial(m) if negative(m)))
+    {
+        return None;
+    }
+    let mut num = Vec::new();
+    let mut under = Vec::new();
+    for n in factors {
+        match n {
+            Node::Monomial(m) if negative(m) => {
+                let pos: Vec<_> = m.factors().iter().filter(|x| x.1 > 0).copied().collect();
+                let neg: Vec<_> = m
+                    .factors()
+                    .iter()
+                    .filter(|x| x.1 < 0)
+                    .map(|x| (x.0, -x.1))
+                    .collect();
+                if !pos.is_empty() {
+                    num.push(Node::Monomial(Monomial::from_factors(pos)));
+                }
+                under.push(Node::Monomial(Monomial::from_factors(neg)));
+            }
+            n => num.push(n.clone()),
+        }
+    }
+    under.extend(den.iter().cloned());
+    Some((num, under))
+}
+
+/// The printed pieces under the bar: the coefficient's denominator, then the factors (a sum
+/// in parentheses when it is not alone).
+fn denominator_pieces(p: &Printer, f: Format, coeff: &Q, den: &[Node]) -> Vec<String> {
+    let mut d = Vec::new();
+    if !coeff.denom().is_one() {
+        d.push(coeff.denom().to_string());
+    }
+    for n in den {
+        let s = n.render(p, f);
+        d.push(
+            if n.is_sum() && (f == Format::Latex || den.len() > 1 || !d.is_empty()) {
+                paren(&s, f)
+            } else {
+                s
+            },
+        );
+    }
+    d
+}
+
+/// A product over a denominator in LaTeX: `\frac{…}{…}`, or a number's fraction in front.
+fn latex_fraction(
+    p: &Printer,
+    coeff: &Q,
+    factors: &[Node],
+    den: &[Node],
+    num: &[String],
+    dpieces: Vec<String>,
+) -> String {
+    let f = Format::Latex;
+    if den.is_empty() && !factors.is_empty() {
+        // ½ M R² (…): the number as a fraction in front.
+        let head = format!("\\frac{{{}}}{{{}}}", coeff.numer(), coeff.denom());
+        let rest = pieces(p, f, &Q::one(), factors);
+        return format!("{head} {}", join(f, &rest));
+    }
+    let strip = |v: Vec<String>| -> String {
+        // A lone sum needs no parentheses inside \frac.
+        if v.len() == 1 {
+            v[0].trim_start_matches("\\left(")
+                .trim_end_matches("\\right)")
+                .to_string()
+        } else {
+            join(f, &v)
+        }
+    };
+    let n = if num.len() == 1 && factors.len() == 1 && factors[0].is_sum() {
+        factors[0].render(p, f)
+    } else {
+        join(f, num)
+    };
+    let d = if dpieces.len() == 1 && den.len() == 1 && den[0].is_sum() {
+        den[0].render(p, f)
+    } else {
+        strip(dpieces)
+    };
+    format!("\\frac{{{n}}}{{{d}}}")
 }
 
 /// A rational function printed in its displayed form (no abbreviations): what every renderer

@@ -6,6 +6,7 @@ use super::document::{Document, Fact, Item, Label, Layout, Section};
 use crate::core::algebra::{RatFunc, Q};
 use crate::core::analysis::steady::SteadyMotions;
 use crate::numeric::family::FamilyAnalysis;
+use crate::numeric::hopf::HopfPoint;
 use crate::Equations;
 use omni_core::analysis::critical::CriticalKind;
 
@@ -43,8 +44,7 @@ fn enclosure(lo: &Q, hi: &Q) -> Fact {
 pub fn document(eq: &Equations, r: &HopfReport) -> Document {
     let sy = &r.steady.symbols;
     let a = &r.analysis;
-    let x = a.stability.parameter;
-    let x_name = sy.get(x.index).name.clone();
+    let x_name = sy.get(a.stability.parameter.index).name.clone();
     let mut head = Section::new("model", None, Layout::Inline);
     head.data("model", Fact::Words(eq.spec.name.clone()));
     head.data("family", Fact::Count(r.family + 1));
@@ -58,6 +58,27 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
             &RatFunc::from(q.clone()),
         );
     }
+    Document {
+        symbols: sy.clone(),
+        title: Label::new(
+            format!(
+                "model {}: stability along a family, Hopf points, l₁",
+                eq.spec.name
+            ),
+            format!("\\text{{model {}: Hopf points}}", eq.spec.name),
+        ),
+        sections: vec![
+            head,
+            params,
+            critical_points(a, &x_name),
+            intervals(a),
+            hopf_points(a, &x_name),
+        ],
+    }
+}
+
+/// The critical values of the parameter along the family, as exact enclosures.
+fn critical_points(a: &FamilyAnalysis, x_name: &str) -> Section {
     let mut crit = Section::new(
         "critical_points",
         Some(Label::plain(format!("critical values of {x_name}"))),
@@ -85,6 +106,11 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
         );
         crit.items.push(Item::Group(g));
     }
+    crit
+}
+
+/// The stability on each interval between critical values.
+fn intervals(a: &FamilyAnalysis) -> Section {
     let mut intervals = Section::new(
         "intervals",
         Some(Label::plain("stability between them")),
@@ -106,6 +132,11 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
         );
         intervals.items.push(Item::Group(g));
     }
+    intervals
+}
+
+/// The Hopf points: ω₀, l₁ and its exact enclosure, or why a root is not a Hopf point.
+fn hopf_points(a: &FamilyAnalysis, x_name: &str) -> Section {
     let mut hopf = Section::new(
         "hopf_points",
         Some(Label::plain("Hopf points")),
@@ -113,48 +144,9 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
     );
     for h in &a.hopf {
         let mut g = Section::new("hopf_point", None, Layout::Object);
-        g.fact(
-            x_name.clone(),
-            Label::plain(x_name.clone()),
-            num(h.parameter),
-        );
+        g.fact(x_name, Label::plain(x_name), num(h.parameter));
         match &h.hopf {
-            Ok(p) => {
-                g.fact("omega0", Label::new("ω₀", "\\omega_0"), num(p.omega0));
-                g.fact("l1", Label::new("l₁", "l_1"), num(p.l1));
-                g.fact(
-                    "re_c1",
-                    Label::new("Re c₁ = ω₀l₁", "\\operatorname{Re} c_1"),
-                    num(p.re_c1()),
-                );
-                g.fact(
-                    "subcritical",
-                    Label::plain("subcritical (l1 > 0)"),
-                    Fact::Flag(p.l1 > 0.0),
-                );
-                g.fact(
-                    "state",
-                    Label::plain("state"),
-                    Fact::Words(
-                        p.state
-                            .iter()
-                            .map(|v| format!("{v:.12e}"))
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                    ),
-                );
-                g.fact(
-                    "other_eigenvalues",
-                    Label::plain("other eigenvalues"),
-                    Fact::Words(
-                        p.others
-                            .iter()
-                            .map(|z| format!("{:.12e}{:+.12e}i", z.re, z.im))
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                    ),
-                );
-            }
+            Ok(p) => hopf_facts(&mut g, p),
             Err(e) => {
                 g.fact(
                     "not_hopf",
@@ -179,15 +171,36 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
         }
         hopf.items.push(Item::Group(g));
     }
-    Document {
-        symbols: sy.clone(),
-        title: Label::new(
-            format!(
-                "model {}: stability along a family, Hopf points, l₁",
-                eq.spec.name
-            ),
-            format!("\\text{{model {}: Hopf points}}", eq.spec.name),
-        ),
-        sections: vec![head, params, crit, intervals, hopf],
-    }
+    hopf
+}
+
+/// The numbers of one Hopf point.
+fn hopf_facts(g: &mut Section, p: &HopfPoint) {
+    g.fact("omega0", Label::new("ω₀", "\\omega_0"), num(p.omega0));
+    g.fact("l1", Label::new("l₁", "l_1"), num(p.l1));
+    g.fact(
+        "re_c1",
+        Label::new("Re c₁ = ω₀l₁", "\\operatorname{Re} c_1"),
+        num(p.re_c1()),
+    );
+    g.fact(
+        "subcritical",
+        Label::plain("subcritical (l1 > 0)"),
+        Fact::Flag(p.l1 > 0.0),
+    );
+    let state = p.state.iter().map(|v| format!("{v:.12e}"));
+    g.fact(
+        "state",
+        Label::plain("state"),
+        Fact::Words(state.collect::<Vec<_>>().join(", ")),
+    );
+    let others = p
+        .others
+        .iter()
+        .map(|z| format!("{:.12e}{:+.12e}i", z.re, z.im));
+    g.fact(
+        "other_eigenvalues",
+        Label::plain("other eigenvalues"),
+        Fact::Words(others.collect::<Vec<_>>().join(", ")),
+    );
 }

@@ -124,86 +124,13 @@ pub fn node(n: &Node, p: &Printer) -> String {
         Node::Number(q) => number(q),
         Node::Monomial(m) => monomial(m, p),
         Node::Abbrev(a, e) => power(&ident(&a.name.unicode), *e),
-        Node::Neg(b) => {
-            let inner = node(b, p);
-            let inner = if matches!(**b, Node::Sum(_)) {
-                fenced(&inner)
-            } else {
-                inner
-            };
-            format!("<mo>−</mo>{inner}")
-        }
-        Node::Sum(ts) => {
-            let mut o = String::new();
-            for (i, t) in ts.iter().enumerate() {
-                match t {
-                    Node::Neg(b) => {
-                        let inner = node(b, p);
-                        let inner = if matches!(**b, Node::Sum(_)) {
-                            fenced(&inner)
-                        } else {
-                            inner
-                        };
-                        o.push_str(&format!("<mo>−</mo>{inner}"));
-                    }
-                    _ => {
-                        if i > 0 {
-                            o.push_str("<mo>+</mo>");
-                        }
-                        let s = node(t, p);
-                        o.push_str(&if i > 0 && matches!(t, Node::Sum(_)) {
-                            fenced(&s)
-                        } else {
-                            s
-                        });
-                    }
-                }
-            }
-            o
-        }
+        Node::Neg(b) => negated(b, p),
+        Node::Sum(ts) => sum(ts, p),
         Node::Product {
             coeff,
             factors,
             denominator,
-        } => {
-            let side = |k: &Q, nodes: &[Node]| {
-                let mut o = String::new();
-                if !k.is_one() || nodes.is_empty() {
-                    o.push_str(&format!("<mn>{k}</mn>"));
-                }
-                for f in nodes {
-                    let s = node(f, p);
-                    o.push_str(&if matches!(f, Node::Sum(_)) {
-                        fenced(&s)
-                    } else {
-                        s
-                    });
-                }
-                o
-            };
-            let num = side(&numer(coeff), factors);
-            let kd = denom(coeff);
-            if denominator.is_empty() && kd.is_one() {
-                return num;
-            }
-            if denominator.is_empty() {
-                let head = format!("<mfrac><mn>{}</mn><mn>{kd}</mn></mfrac>", numer(coeff));
-                let one = Q::one();
-                return format!("{head}{}", side(&one, factors));
-            }
-            let den = side(&kd, denominator);
-            // A lone sum over or under the bar needs no parentheses.
-            let strip = |nodes: &[Node], k: &Q, s: String| {
-                if nodes.len() == 1 && k.is_one() && matches!(nodes[0], Node::Sum(_)) {
-                    node(&nodes[0], p)
-                } else {
-                    s
-                }
-            };
-            let num = strip(factors, &numer(coeff), num);
-            let den = strip(denominator, &kd, den);
-            format!("<mfrac><mrow>{num}</mrow><mrow>{den}</mrow></mfrac>")
-        }
+        } => product(coeff, factors, denominator, p),
         Node::Quadratic {
             coeff,
             vector,
@@ -225,6 +152,81 @@ pub fn node(n: &Node, p: &Printer) -> String {
             )
         }
     }
+}
+
+/// −b, with a sum in parentheses.
+fn negated(b: &Node, p: &Printer) -> String {
+    let inner = node(b, p);
+    let inner = if matches!(b, Node::Sum(_)) {
+        fenced(&inner)
+    } else {
+        inner
+    };
+    format!("<mo>−</mo>{inner}")
+}
+
+/// A sum: negated terms with their minus, the others after a plus, an inner sum in
+/// parentheses.
+fn sum(ts: &[Node], p: &Printer) -> String {
+    let mut o = String::new();
+    for (i, t) in ts.iter().enumerate() {
+        match t {
+            Node::Neg(b) => o.push_str(&negated(b, p)),
+            _ => {
+                if i > 0 {
+                    o.push_str("<mo>+</mo>");
+                }
+                let s = node(t, p);
+                o.push_str(&if i > 0 && matches!(t, Node::Sum(_)) {
+                    fenced(&s)
+                } else {
+                    s
+                });
+            }
+        }
+    }
+    o
+}
+
+/// A product with its rational coefficient, over its denominator's factors when there are any.
+fn product(coeff: &Q, factors: &[Node], denominator: &[Node], p: &Printer) -> String {
+    let side = |k: &Q, nodes: &[Node]| {
+        let mut o = String::new();
+        if !k.is_one() || nodes.is_empty() {
+            o.push_str(&format!("<mn>{k}</mn>"));
+        }
+        for f in nodes {
+            let s = node(f, p);
+            o.push_str(&if matches!(f, Node::Sum(_)) {
+                fenced(&s)
+            } else {
+                s
+            });
+        }
+        o
+    };
+    let num = side(&numer(coeff), factors);
+    let kd = denom(coeff);
+    if denominator.is_empty() && kd.is_one() {
+        return num;
+    }
+    if denominator.is_empty() {
+        let head = format!("<mfrac><mn>{}</mn><mn>{kd}</mn></mfrac>", numer(coeff));
+        let one = Q::one();
+        return format!("{head}{}", side(&one, factors));
+    }
+    let den = side(&kd, denominator);
+    // A lone sum over or under the bar needs no parentheses.
+    let strip = |nodes: &[Node], k: &Q, s: String| {
+        if nodes.len() == 1 && k.is_one() && matches!(nodes[0], Node::Sum(_)) {
+            node(&nodes[0], p)
+        } else {
+            s
+        }
+    };
+    let num = strip(factors, &numer(coeff), num);
+    let den = strip(denominator, &kd, den);
+    format!("<mfrac><mrow>{num}</mrow><mrow>{den}</mrow></mfrac>")
 }
 
 /// The numerator and denominator of a rational as integer-valued rationals.

@@ -8,6 +8,40 @@ use crate::Equations;
 /// The document of a [`Simulation`] of `eq` over [0, t_end].
 pub fn document(eq: &Equations, s: &Simulation, t_end: f64) -> Document {
     let sol = &s.solution;
+    let state = |key: &str, heading: &str, y: &[f64]| {
+        let mut sec = Section::new(key, Some(Label::plain(heading)), Layout::Object);
+        for (n, v) in s.state_names.iter().zip(y) {
+            sec.fact(n.clone(), Label::plain(n.clone()), Fact::Number(*v));
+        }
+        sec
+    };
+    let initial = state("initial_state", "initial state", &s.initial_state);
+    let last = state(
+        "final_state",
+        &format!("state at t = {:e}", sol.final_time),
+        &sol.final_state,
+    );
+    let (params, defaulted) = parameters(s);
+    Document {
+        symbols: eq.spec.symbols.clone(),
+        title: Label::new(
+            format!("model {}: trajectory", eq.spec.name),
+            format!("\\text{{model {}: trajectory}}", eq.spec.name),
+        ),
+        sections: vec![
+            run(eq, s, t_end),
+            params,
+            defaulted,
+            initial,
+            last,
+            invariants(eq, s),
+        ],
+    }
+}
+
+/// The run: model, evaluator, method, projection, the end time and the step counts.
+fn run(eq: &Equations, s: &Simulation, t_end: f64) -> Section {
+    let sol = &s.solution;
     let mut head = Section::new("run", None, Layout::Inline);
     head.fact(
         "model",
@@ -41,6 +75,11 @@ pub fn document(eq: &Equations, s: &Simulation, t_end: f64) -> Document {
         Label::plain("right-hand side evaluations"),
         Fact::Count(sol.rhs_evaluations),
     );
+    head
+}
+
+/// The parameter values, and the parameters set to 1 because the equations do not hold them.
+fn parameters(s: &Simulation) -> (Section, Section) {
     let mut params = Section::new(
         "parameters",
         Some(Label::plain("parameters")),
@@ -66,19 +105,11 @@ pub fn document(eq: &Equations, s: &Simulation, t_end: f64) -> Document {
             names,
         );
     }
-    let state = |key: &str, heading: &str, y: &[f64]| {
-        let mut sec = Section::new(key, Some(Label::plain(heading)), Layout::Object);
-        for (n, v) in s.state_names.iter().zip(y) {
-            sec.fact(n.clone(), Label::plain(n.clone()), Fact::Number(*v));
-        }
-        sec
-    };
-    let initial = state("initial_state", "initial state", &s.initial_state);
-    let last = state(
-        "final_state",
-        &format!("state at t = {:e}", sol.final_time),
-        &sol.final_state,
-    );
+    (params, defaulted)
+}
+
+/// Each exact first integral: its expression, initial and final values and relative drift.
+fn invariants(eq: &Equations, s: &Simulation) -> Section {
     let mut inv = Section::new(
         "invariants",
         Some(Label::plain("first integrals")),
@@ -124,12 +155,5 @@ pub fn document(eq: &Equations, s: &Simulation, t_end: f64) -> Document {
         g.items.push(Item::Group(r));
         inv.items.push(Item::Group(g));
     }
-    Document {
-        symbols: eq.spec.symbols.clone(),
-        title: Label::new(
-            format!("model {}: trajectory", eq.spec.name),
-            format!("\\text{{model {}: trajectory}}", eq.spec.name),
-        ),
-        sections: vec![head, params, defaulted, initial, last, inv],
-    }
+    inv
 }

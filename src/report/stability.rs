@@ -7,7 +7,7 @@ use super::document::{Document, Fact, Item, Label, Layout, Relation, Section, Sh
 use crate::Equations;
 use omni_core::algebra::{Format, Printer, RatFunc, Symbols, Var};
 use omni_core::analysis::shape::ShapeValue;
-use omni_core::analysis::steady::{Opening, SteadyMotions};
+use omni_core::analysis::steady::{Family, Opening, SteadyMotions};
 use omni_core::analysis::Linearization;
 
 fn var_label(symbols: &Symbols, v: Var) -> Label {
@@ -87,16 +87,42 @@ fn factored_charpoly(d: &Display, lin: &Linearization) -> Option<Shown> {
 /// (collected in `by` when given) and the Liénard–Chipart conditions. `full` adds B, the
 /// positive factor and the reduced polynomial (the report of one point, not of a family).
 fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
-    let mu = var_label(&lin.symbols, lin.mu);
     // The model's abbreviations (A₁A₃ − κ²A₃²): the point's table extends the model's.
     let abbr = super::derivation::abbreviations(&eq.spec);
     let d = Display::with_abbreviations(&lin.symbols, &abbr);
-    let collected = |e: &RatFunc, x: Option<Var>| match x {
+    let mut hurwitz = Section::new("hurwitz", None, Layout::List);
+    for (k, h) in lin.hurwitz.iter().enumerate() {
+        hurwitz.formula(
+            k.to_string(),
+            Label::new(
+                format!("Δ{}", subscript(k + 1)),
+                format!("\\Delta_{{{}}}", k + 1),
+            ),
+            collected(&d, h, by),
+        );
+    }
+    vec![
+        Item::Group(characteristic(&d, lin, full)),
+        Item::Group(hurwitz),
+        Item::Group(conditions(&d, lin)),
+        Item::Group(verdict(lin)),
+    ]
+}
+
+/// `e` collected in `x` when it is a polynomial in it, else as displayed.
+fn collected(d: &Display, e: &RatFunc, x: Option<Var>) -> Shown {
+    match x {
         Some(x) if e.denom().is_one() && e.numer().contains(x) => {
             Shown::Display(d.collected(e.numer(), x))
         }
         _ => Shown::Display(d.expr(e)),
-    };
+    }
+}
+
+/// B (when `full`), det(μA − B), its variable and what its zero roots are; with `full` the
+/// positive factor and the reduced polynomial.
+fn characteristic(d: &Display, lin: &Linearization, full: bool) -> Section {
+    let mu = var_label(&lin.symbols, lin.mu);
     let mut head = Section::new("linearization", None, Layout::Inline);
     if full {
         head.items.push(Item::Matrix {
@@ -108,7 +134,7 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
         });
     }
     let charpoly = if full {
-        factored_charpoly(&d, lin).unwrap_or_else(|| Shown::Poly(lin.charpoly.clone()))
+        factored_charpoly(d, lin).unwrap_or_else(|| Shown::Poly(lin.charpoly.clone()))
     } else {
         Shown::Collected(lin.charpoly.clone(), lin.mu)
     };
@@ -121,23 +147,8 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
         charpoly,
     );
     head.data("variable", Fact::Words(var_name(&lin.symbols, lin.mu)));
-    if lin.has_jordan_block() {
-        head.note(Label::plain(format!(
-            "zero roots: {}, but the kernel of B has dimension {} only: the zero root has a \
-             Jordan block",
-            lin.zero_roots, lin.kernel_dimension
-        )));
-    } else if lin.zero_roots > 0 && !lin.kernel_steady {
-        head.note(Label::plain(format!(
-            "zero roots: {} (the kernel of B has dimension {}, but F does not vanish along it: \
-             not a family of steady motions through the point)",
-            lin.zero_roots, lin.kernel_dimension
-        )));
-    } else if full || lin.zero_roots > 0 {
-        head.note(Label::plain(format!(
-            "zero roots: {} ({} from the kernel of B: a manifold of equilibria)",
-            lin.zero_roots, lin.kernel_dimension
-        )));
+    if let Some(note) = zero_root_note(lin, full) {
+        head.note(Label::plain(note));
     }
     head.data("zero_roots", Fact::Count(lin.zero_roots));
     head.data("kernel_dimension", Fact::Count(lin.kernel_dimension));
@@ -151,20 +162,39 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
         head.formula(
             "reduced",
             Label::plain("reduced"),
-            collected(&RatFunc::from(lin.reduced.clone()), Some(lin.mu)),
+            collected(d, &RatFunc::from(lin.reduced.clone()), Some(lin.mu)),
         );
     }
-    let mut hurwitz = Section::new("hurwitz", None, Layout::List);
-    for (k, h) in lin.hurwitz.iter().enumerate() {
-        hurwitz.formula(
-            k.to_string(),
-            Label::new(
-                format!("Δ{}", subscript(k + 1)),
-                format!("\\Delta_{{{}}}", k + 1),
-            ),
-            collected(h, by),
-        );
+    head
+}
+
+/// What the zero roots of det(μA − B) are: a Jordan block, not steady motions, or a manifold
+/// of equilibria (shown for one point always, along a family only when there are zero roots).
+fn zero_root_note(lin: &Linearization, full: bool) -> Option<String> {
+    if lin.has_jordan_block() {
+        Some(format!(
+            "zero roots: {}, but the kernel of B has dimension {} only: the zero root has a \
+             Jordan block",
+            lin.zero_roots, lin.kernel_dimension
+        ))
+    } else if lin.zero_roots > 0 && !lin.kernel_steady {
+        Some(format!(
+            "zero roots: {} (the kernel of B has dimension {}, but F does not vanish along it: \
+             not a family of steady motions through the point)",
+            lin.zero_roots, lin.kernel_dimension
+        ))
+    } else if full || lin.zero_roots > 0 {
+        Some(format!(
+            "zero roots: {} ({} from the kernel of B: a manifold of equilibria)",
+            lin.zero_roots, lin.kernel_dimension
+        ))
+    } else {
+        None
     }
+}
+
+/// The Liénard–Chipart conditions, or why there are none.
+fn conditions(d: &Display, lin: &Linearization) -> Section {
     let mut conditions = Section::new(
         "conditions",
         Some(Label::plain(
@@ -173,7 +203,7 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
         Layout::List,
     );
     for c in &lin.conditions {
-        conditions.condition(collected(c, None), Relation::Positive, Status::Needed);
+        conditions.condition(collected(d, c, None), Relation::Positive, Status::Needed);
     }
     if lin.conditions.is_empty() && !lin.violated {
         if lin.reduced.degree(lin.mu).unwrap_or(0) == 0 {
@@ -189,6 +219,11 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
             "a condition is violated under the declared signs: unstable",
         ));
     }
+    conditions
+}
+
+/// The verdict: violated, and the critical cases the linear approximation does not decide.
+fn verdict(lin: &Linearization) -> Section {
     let mut tail = Section::new("verdict", None, Layout::Inline);
     if lin.has_jordan_block() {
         let extra = match lin.jordan_zero_roots() {
@@ -210,12 +245,7 @@ fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -
     }
     tail.data("violated", Fact::Flag(lin.violated));
     tail.data("jordan_block", Fact::Flag(lin.has_jordan_block()));
-    vec![
-        Item::Group(head),
-        Item::Group(hurwitz),
-        Item::Group(conditions),
-        Item::Group(tail),
-    ]
+    tail
 }
 
 /// The document of a linearization at one point.
@@ -324,6 +354,87 @@ fn curve(st: &SteadyMotions, c: &omni_core::analysis::steady::Curve) -> Section 
     s
 }
 
+/// Family `k` of the steady motions: its equations, relations, conditions, the solved and
+/// free unknowns, its point, shape values, curve, and the linearization along it.
+fn family(eq: &Equations, st: &SteadyMotions, k: usize, fam: &Family, by: Option<Var>) -> Section {
+    let sy = &st.symbols;
+    let mut g = Section::new(
+        "family",
+        Some(Label::plain(format!("family {}", k + 1))),
+        Layout::Object,
+    );
+    let mut eqs = Section::new("equations", None, Layout::List);
+    for e in &fam.equations {
+        let shown = match fam.free.iter().find(|&&x| e.contains(x)) {
+            Some(&x) => Shown::Collected(e.clone(), x),
+            None => Shown::Poly(e.clone()),
+        };
+        eqs.condition(shown, Relation::Zero, Status::Needed);
+    }
+    g.items.push(Item::Group(eqs));
+    g.items.push(Item::Group(assignments(
+        "relations",
+        Some("needs"),
+        sy,
+        &fam.relations,
+    )));
+    let mut implicit = Section::new(
+        "implicit_relations",
+        Some(Label::plain("needs")),
+        Layout::List,
+    );
+    for e in &fam.implicit_relations {
+        implicit.condition(Shown::Poly(e.clone()), Relation::Zero, Status::Needed);
+    }
+    g.items.push(Item::Group(implicit));
+    let mut nonzero = Section::new("nonzero", Some(Label::plain("where")), Layout::List);
+    for e in &fam.nonzero {
+        nonzero.condition(Shown::Poly(e.clone()), Relation::NonZero, Status::Assumed);
+    }
+    g.items.push(Item::Group(nonzero));
+    g.items
+        .push(Item::Group(assignments("solved", None, sy, &fam.solved)));
+    if !fam.free.is_empty() {
+        g.fact("free", Label::plain("free"), names(sy, &fam.free));
+    }
+    g.data("point", Fact::Exprs(fam.point.clone()));
+    if !fam.shape.is_empty() {
+        let mut shape = Section::new("shape", Some(Label::plain("shape")), Layout::List);
+        shape_lines(&mut shape, sy, &fam.shape);
+        g.items.push(Item::Group(shape));
+    }
+    if let Some(c) = &fam.curve {
+        g.items.push(Item::Group(curve(st, c)));
+    }
+    match st.linearize(eq, fam) {
+        Ok(lin) => {
+            let mut l = Section::new("stability", None, Layout::Inline);
+            l.items = stability(eq, &lin, by, false);
+            g.items.push(Item::Group(l));
+        }
+        Err(e) => {
+            g.fact(
+                "linearization_error",
+                Label::plain("no linearization"),
+                Fact::Words(e.to_string()),
+            );
+        }
+    }
+    g
+}
+
+/// Variables as names with their Unicode and LaTeX forms.
+fn names(sy: &Symbols, vars: &[Var]) -> Fact {
+    Fact::Names(
+        vars.iter()
+            .map(|&v| {
+                let l = var_label(sy, v);
+                (var_name(sy, v), l.unicode, l.latex)
+            })
+            .collect(),
+    )
+}
+
 /// The document of the steady motions: the unknowns and given relations, then each family with
 /// its equations, conditions, curve data and the linearization along it.
 pub fn steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> Document {
@@ -334,97 +445,12 @@ pub fn steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> Docu
         point_section(eq, sy, &st.point, "pseudovelocities in the unknowns"),
     ];
     let mut unknowns = Section::new("unknowns", None, Layout::Inline);
-    unknowns.data(
-        "unknowns",
-        Fact::Names(
-            st.unknowns
-                .iter()
-                .map(|&v| {
-                    let l = var_label(sy, v);
-                    (var_name(sy, v), l.unicode, l.latex)
-                })
-                .collect(),
-        ),
-    );
+    unknowns.data("unknowns", names(sy, &st.unknowns));
     sections.push(unknowns);
     sections.push(assignments("given", Some("given"), sy, &st.given));
     let mut families = Section::new("families", None, Layout::List);
     for (k, fam) in st.families.iter().enumerate() {
-        let mut g = Section::new(
-            "family",
-            Some(Label::plain(format!("family {}", k + 1))),
-            Layout::Object,
-        );
-        let mut eqs = Section::new("equations", None, Layout::List);
-        for e in &fam.equations {
-            let shown = match fam.free.iter().find(|&&x| e.contains(x)) {
-                Some(&x) => Shown::Collected(e.clone(), x),
-                None => Shown::Poly(e.clone()),
-            };
-            eqs.condition(shown, Relation::Zero, Status::Needed);
-        }
-        g.items.push(Item::Group(eqs));
-        g.items.push(Item::Group(assignments(
-            "relations",
-            Some("needs"),
-            sy,
-            &fam.relations,
-        )));
-        let mut implicit = Section::new(
-            "implicit_relations",
-            Some(Label::plain("needs")),
-            Layout::List,
-        );
-        for e in &fam.implicit_relations {
-            implicit.condition(Shown::Poly(e.clone()), Relation::Zero, Status::Needed);
-        }
-        g.items.push(Item::Group(implicit));
-        let mut nonzero = Section::new("nonzero", Some(Label::plain("where")), Layout::List);
-        for e in &fam.nonzero {
-            nonzero.condition(Shown::Poly(e.clone()), Relation::NonZero, Status::Assumed);
-        }
-        g.items.push(Item::Group(nonzero));
-        g.items
-            .push(Item::Group(assignments("solved", None, sy, &fam.solved)));
-        if !fam.free.is_empty() {
-            g.fact(
-                "free",
-                Label::plain("free"),
-                Fact::Names(
-                    fam.free
-                        .iter()
-                        .map(|&v| {
-                            let l = var_label(sy, v);
-                            (var_name(sy, v), l.unicode, l.latex)
-                        })
-                        .collect(),
-                ),
-            );
-        }
-        g.data("point", Fact::Exprs(fam.point.clone()));
-        if !fam.shape.is_empty() {
-            let mut shape = Section::new("shape", Some(Label::plain("shape")), Layout::List);
-            shape_lines(&mut shape, sy, &fam.shape);
-            g.items.push(Item::Group(shape));
-        }
-        if let Some(c) = &fam.curve {
-            g.items.push(Item::Group(curve(st, c)));
-        }
-        match st.linearize(eq, fam) {
-            Ok(lin) => {
-                let mut l = Section::new("stability", None, Layout::Inline);
-                l.items = stability(eq, &lin, by, false);
-                g.items.push(Item::Group(l));
-            }
-            Err(e) => {
-                g.fact(
-                    "linearization_error",
-                    Label::plain("no linearization"),
-                    Fact::Words(e.to_string()),
-                );
-            }
-        }
-        families.items.push(Item::Group(g));
+        families.items.push(Item::Group(family(eq, st, k, fam, by)));
     }
     sections.push(families);
     Document {

@@ -551,6 +551,68 @@ fn grid(x: f64) -> Q {
     Q::from_i128((x * 4096.0).round() as i128, 4096)
 }
 
+/// The Hurwitz determinant R = Δₙ₋₁ of a family of steady motions that is a curve with
+/// parameter x, written R = (f_N·x² + g_N)/d with d free of x: what [`lyapunov_sampling`]
+/// and [`domains`] both read.
+struct HurwitzQuadratic<'a> {
+    /// The family's curve (its parameter x and input u).
+    curve: &'a omni_core::analysis::steady::Curve,
+    /// The linearization along the family.
+    lin: omni_core::analysis::Linearization,
+    /// f = f_N/d, the coefficient of x².
+    f: RatFunc,
+    /// g = g_N/d, the coefficient of x⁰.
+    g: RatFunc,
+    /// Whether d is proved positive, so that {f < 0} = {f_N < 0}.
+    denominator_positive: bool,
+    /// f_N, the coefficient of x² in R's numerator.
+    f_numerator: RatFunc,
+}
+
+fn hurwitz_quadratic<'a>(
+    eq: &Equations,
+    st: &'a SteadyMotions,
+    index: usize,
+) -> Result<HurwitzQuadratic<'a>, String> {
+    let fam = &st.families[index];
+    let curve = fam.curve.as_ref().ok_or("the family is not a curve")?;
+    let x = curve.parameter;
+    let lin = st.linearize(eq, fam).map_err(|e| e.to_string())?;
+    let deg = lin.reduced.degree(lin.mu).unwrap_or(0);
+    if deg < 2 {
+        return Err(
+            "the characteristic polynomial has degree < 2: no Hurwitz determinant Δₙ₋₁, no Hopf \
+             points"
+                .into(),
+        );
+    }
+    let r = &lin.hurwitz[deg as usize - 2];
+    let exps: Vec<i32> = r
+        .numer()
+        .coefficients_in(x)
+        .iter()
+        .map(|(k, _)| *k)
+        .collect();
+    if r.denom().contains(x) || exps != vec![0, 2] {
+        return Err("the Hurwitz determinant is not (f·x² + g)/d with d free of x".into());
+    }
+    let den = RatFunc::from(r.denom().clone());
+    let f_numerator = RatFunc::from(r.numer().coefficient(x, 2));
+    let f = f_numerator.checked_div(&den).ok_or("zero denominator")?;
+    let g = RatFunc::from(r.numer().coefficient(x, 0))
+        .checked_div(&den)
+        .ok_or("zero denominator")?;
+    let denominator_positive = provably_positive(&den, &st.symbols);
+    Ok(HurwitzQuadratic {
+        curve,
+        lin,
+        f,
+        g,
+        denominator_positive,
+        f_numerator,
+    })
+}
+
 /// The sign of l₁ at the Hopf points of the family `index` of `st` over the domain
 /// {f(λ, ρ, σ) < 0} of the parameters `vars` = (λ, ρ, σ), f the coefficient of x² in the
 /// Hurwitz determinant R = f·x² + g of the family (x its parameter), `fixed` the other
@@ -569,32 +631,19 @@ pub fn lyapunov_sampling(
     fixed: &[(String, Q)],
     n: usize,
 ) -> Result<Sampling, String> {
-    let fam = &st.families[index];
-    let curve = fam.curve.as_ref().ok_or("the family is not a curve")?;
-    let x = curve.parameter;
-    let lin = st.linearize(eq, fam).map_err(|e| e.to_string())?;
-    let deg = lin.reduced.degree(lin.mu).unwrap_or(0);
-    if deg < 2 {
-        return Err("the characteristic polynomial has degree < 2: no Hopf points".into());
-    }
-    let r = &lin.hurwitz[deg as usize - 2];
-    if r.denom().contains(x) {
-        return Err("the Hurwitz determinant is not a polynomial in the parameter".into());
-    }
-    let exps: Vec<i32> = r
-        .numer()
-        .coefficients_in(x)
-        .iter()
-        .map(|(k, _)| *k)
-        .collect();
-    if exps != vec![0, 2] {
-        return Err("the Hurwitz determinant is not f·x² + g".into());
-    }
-    let f = RatFunc::from(r.numer().coefficient(x, 2));
-    let g = RatFunc::from(r.numer().coefficient(x, 0));
-    if !provably_positive(&g, &st.symbols) {
+    let hq = hurwitz_quadratic(eq, st, index)?;
+    if !provably_positive(&hq.g, &st.symbols) {
         return Err("g is not proved positive".into());
     }
+    // The domain {f < 0} is sampled through f's numerator: the same set when d > 0 only.
+    if !hq.denominator_positive {
+        return Err(
+            "the Hurwitz determinant's denominator d is not proved positive: {f < 0} is not \
+             the domain of f's numerator"
+                .into(),
+        );
+    }
+    let f = hq.f_numerator;
     let sup = supremum_where_negative(&f, &st.symbols, vars)?;
     let l_star = sup
         .value
@@ -925,31 +974,11 @@ pub fn domains(
     fixed: &[(String, Q)],
     n: usize,
 ) -> Result<Domains, String> {
-    let fam = &st.families[index];
-    let curve = fam.curve.as_ref().ok_or("the family is not a curve")?;
+    let HurwitzQuadratic {
+        curve, lin, f, g, ..
+    } = hurwitz_quadratic(eq, st, index)?;
     let x = curve.parameter;
-    let lin = st.linearize(eq, fam).map_err(|e| e.to_string())?;
-    let deg = lin.reduced.degree(lin.mu).unwrap_or(0);
-    if deg < 2 {
-        return Err("no Hurwitz determinant Δₙ₋₁".into());
-    }
-    let r = &lin.hurwitz[deg as usize - 2];
-    let exps: Vec<i32> = r
-        .numer()
-        .coefficients_in(x)
-        .iter()
-        .map(|(k, _)| *k)
-        .collect();
-    if r.denom().contains(x) || exps != vec![0, 2] {
-        return Err("the Hurwitz determinant is not f·x² + g".into());
-    }
-    let den = RatFunc::from(r.denom().clone());
-    let f = RatFunc::from(r.numer().coefficient(x, 2))
-        .checked_div(&den)
-        .ok_or("zero denominator")?;
-    let g = RatFunc::from(r.numer().coefficient(x, 0))
-        .checked_div(&den)
-        .ok_or("zero denominator")?;
+    let r = &lin.hurwitz[lin.reduced.degree(lin.mu).unwrap_or(0) as usize - 2];
     let symbols = &st.symbols;
     let pos = |e: &RatFunc| provably_positive(e, symbols);
     let g_pos = pos(&g);

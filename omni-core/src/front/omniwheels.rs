@@ -433,34 +433,7 @@ pub(crate) fn wheels((ts, span): &(TokenStream, Span), cx: &mut Ctxt) -> Option<
 pub(crate) fn expand(a: &mut Attrs, cx: &mut Ctxt) -> Option<Span> {
     let layout = a.omniwheels.take()?;
     let at = layout.key;
-    let given = [
-        (Key::Coordinates, a.coordinates.as_ref().map(|e| e.key)),
-        (
-            Key::Pseudovelocities,
-            a.pseudovelocities.as_ref().map(|e| e.key),
-        ),
-        (Key::Kinematics, a.kinematics.as_ref().map(|e| e.key)),
-        (
-            Key::ConstraintMatrix,
-            a.constraint_matrix.as_ref().map(|e| e.key),
-        ),
-        (Key::KineticEnergy, a.kinetic_energy.as_ref().map(|e| e.key)),
-        (Key::Normalize, a.normalize.as_ref().map(|e| e.key)),
-    ];
-    let mut clash = false;
-    for (key, span) in given {
-        if let Some(span) = span {
-            let msg = format!(
-                "`{key}` is given by `omniwheels(...)`: a layout writes the coordinates, \
-                 pseudovelocities, kinematics, constraint matrix, kinetic energy and \
-                 normalization of its vehicle (add forces, dissipation or a potential energy \
-                 beside it)"
-            );
-            cx.at(key, span, msg);
-            clash = true;
-        }
-    }
-    if clash {
+    if clashes(a, cx) {
         return None;
     }
     let n = layout.value.len();
@@ -493,8 +466,60 @@ pub(crate) fn expand(a: &mut Attrs, cx: &mut Ctxt) -> Option<Span> {
             })
             .collect(),
     });
-    let rows = layout
-        .value
+    a.constraint_matrix = Some(Entry {
+        key: at,
+        value: Xi {
+            rows_of: names(chis),
+            rows: constraint_rows(&layout.value),
+            span: at,
+        },
+    });
+    a.kinetic_energy = Some(Entry {
+        key: at,
+        value: expr(&kinetic_energy(n)),
+    });
+    a.normalize = Some(Entry {
+        key: at,
+        value: expr(NORMALIZE),
+    });
+    Some(at)
+}
+
+/// Whether a part that a layout writes is also given beside it (each such part is an error).
+fn clashes(a: &Attrs, cx: &mut Ctxt) -> bool {
+    let given = [
+        (Key::Coordinates, a.coordinates.as_ref().map(|e| e.key)),
+        (
+            Key::Pseudovelocities,
+            a.pseudovelocities.as_ref().map(|e| e.key),
+        ),
+        (Key::Kinematics, a.kinematics.as_ref().map(|e| e.key)),
+        (
+            Key::ConstraintMatrix,
+            a.constraint_matrix.as_ref().map(|e| e.key),
+        ),
+        (Key::KineticEnergy, a.kinetic_energy.as_ref().map(|e| e.key)),
+        (Key::Normalize, a.normalize.as_ref().map(|e| e.key)),
+    ];
+    let mut clash = false;
+    for (key, span) in given {
+        if let Some(span) = span {
+            let msg = format!(
+                "`{key}` is given by `omniwheels(...)`: a layout writes the coordinates, \
+                 pseudovelocities, kinematics, constraint matrix, kinetic energy and \
+                 normalization of its vehicle (add forces, dissipation or a potential energy \
+                 beside it)"
+            );
+            cx.at(key, span, msg);
+            clash = true;
+        }
+    }
+    clash
+}
+
+/// The rows (eₓ, eᵧ, (pₓeᵧ − pᵧeₓ)/Λ) of Ξ, one per wheel, spanned at the wheel.
+fn constraint_rows(wheels: &[WrittenWheel]) -> Vec<(Vec<Expr>, Span)> {
+    wheels
         .iter()
         .map(|w| {
             let ([px, py], [ex, ey]) = (&w.position, &w.direction);
@@ -508,24 +533,7 @@ pub(crate) fn expand(a: &mut Attrs, cx: &mut Ctxt) -> Option<Span> {
                 w.span,
             )
         })
-        .collect();
-    a.constraint_matrix = Some(Entry {
-        key: at,
-        value: Xi {
-            rows_of: names(chis),
-            rows,
-            span: at,
-        },
-    });
-    a.kinetic_energy = Some(Entry {
-        key: at,
-        value: expr(&kinetic_energy(n)),
-    });
-    a.normalize = Some(Entry {
-        key: at,
-        value: expr(NORMALIZE),
-    });
-    Some(at)
+        .collect()
 }
 
 /// A layout's kinetic energy and kinematics are in λ, Λ, M and R: the struct declares them.
