@@ -2,8 +2,11 @@
 //! ∏|f_j(s)|^{b_j} ∏|ν_k|^{a_k} of the system in (s, ν), found and proved exactly, or proved
 //! absent within the ansatz (`omni_core::mechanics::measure`).
 
-use omni::core::algebra::{Poly, RatFunc, Role, Sign, Var};
-use omni_core::mechanics::{derive, shape_measure, ShapeMeasureSearch, SpecBuilder};
+use omni::core::algebra::{divide, lcm, Poly, RatFunc, Role, Sign, Var};
+use omni_core::mechanics::{
+    acceleration_terms, derive, shape_measure, shape_measure_within, ShapeMeasureSearch,
+    SpecBuilder, SHAPE_MEASURE_TERMS,
+};
 
 /// A two-link planar arm without gravity, a holonomic system in the velocities ν = q̇:
 /// Liouville's theorem in (q, p) with p = M(q)q̇ gives the density det M(q₂) in (q₂, q̇), the
@@ -74,4 +77,103 @@ fn without_shape_coordinates_there_is_no_shape_search() {
         let eq = (omni::models::find(name).expect("a built-in").equations)();
         assert!(shape_measure(eq).is_none(), "{name}");
     }
+}
+
+/// The size of the canonical ν̇: every component's numerator and denominator.
+fn canonical_terms(eq: &omni::Equations) -> usize {
+    eq.acceleration
+        .iter()
+        .map(|a| a.numer().len() + a.denom().len())
+        .sum()
+}
+
+/// The common denominator of the canonical ν̇: the lcm of its components' denominators.
+fn common_denominator(eq: &omni::Equations) -> Poly {
+    eq.acceleration
+        .iter()
+        .fold(Poly::one(), |d, a| lcm(&d, a.denom()))
+}
+
+/// The size guard: the search runs exactly up to its bound on the terms of the canonical ν̇,
+/// and past it says so instead of claiming anything.
+#[test]
+fn the_search_past_its_size_bound_is_not_searched() {
+    let eq = (omni::models::find("sleigh-train-1")
+        .expect("a built-in")
+        .equations)();
+    let terms = acceleration_terms(eq);
+    assert_eq!(terms, canonical_terms(eq));
+    assert!(terms <= SHAPE_MEASURE_TERMS);
+    assert_eq!(
+        shape_measure_within(eq, terms - 1),
+        Some(ShapeMeasureSearch::NotSearched {
+            terms,
+            bound: terms - 1
+        })
+    );
+    assert!(matches!(
+        shape_measure_within(eq, terms),
+        Some(ShapeMeasureSearch::Absent { .. })
+    ));
+}
+
+/// The two-trailer train (a canonical ν̇ of about 44 000 terms) is past the bound: not
+/// searched, with its size, and the derivation report says so rather than "none of this form".
+#[test]
+fn the_two_trailer_train_is_not_searched() {
+    let eq = omni::models::trains::two_trailers();
+    let terms = acceleration_terms(eq);
+    assert_eq!(terms, canonical_terms(eq));
+    assert!(terms > 40_000, "{terms}");
+    assert_eq!(
+        shape_measure(eq),
+        Some(ShapeMeasureSearch::NotSearched {
+            terms,
+            bound: SHAPE_MEASURE_TERMS
+        })
+    );
+    let doc = omni::report::derivation::document(eq);
+    let section = doc
+        .section("shape_measure")
+        .expect("the shape-measure section");
+    let text = omni::report::text::section(&doc, section);
+    assert!(
+        text.contains(&format!(
+            "not searched: ν̇ too large ({terms} terms, bound {SHAPE_MEASURE_TERMS})"
+        )),
+        "{text}"
+    );
+    assert!(!text.contains("none of this form"), "{text}");
+}
+
+/// ν̇ = A⁻¹F = adj(A)F/det A (issue 10, item 5): for every built-in the common denominator of
+/// the canonical ν̇ divides det A exactly, in the ring of normal forms (no built-in's det A
+/// forces a conjugate on the canonical form). The table of sizes is docs/vehicles.md's
+/// (`examples/acceleration_size.rs`).
+#[test]
+fn the_common_denominator_of_every_builtin_divides_det_a() {
+    for b in omni::models::builtin() {
+        let eq = (b.equations)();
+        let det = eq.mass_matrix.determinant();
+        let d = common_denominator(eq);
+        assert!(
+            divide(det.numer(), &d).is_some(),
+            "{}: D does not divide det A",
+            b.name
+        );
+    }
+}
+
+/// The two-trailer train's det A has terms in sin ψ₁ sin ψ₂, so the sine-free denominator of
+/// the canonical form is its norm: D does not divide det A, it divides the denominator of
+/// det A's reciprocal (the factor the trigonometric normal form forces), and det A divides D.
+#[test]
+fn the_two_trailer_denominator_divides_the_normal_form_of_det_a() {
+    let eq = omni::models::trains::two_trailers();
+    let det = eq.mass_matrix.determinant();
+    let d = common_denominator(eq);
+    assert!(divide(det.numer(), &d).is_none());
+    let forced = det.recip().expect("det A is not zero");
+    assert!(divide(forced.denom(), &d).is_some());
+    assert!(divide(&d, det.numer()).is_some());
 }

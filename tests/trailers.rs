@@ -134,11 +134,10 @@ mod sleigh_train {
             .contains_where(|v| v.is_algebraic()));
     }
 
-    /// Open: the derivation report of the two-trailer train also runs the search for an
-    /// invariant measure in the shape coordinates, whose divisions by the 22 000-term ν̇ take
-    /// minutes (a gcd past the modular gcd's bounds falls back to the remainder sequence).
+    /// The mass matrix as the derivation report prints it (the report's search for a measure in
+    /// the shape coordinates stops at its size bound on this ν̇: tests/measures.rs). A is the
+    /// one the Lagrange derivation gives (`two_trailers_agree_with_the_lagrange_derivation`).
     #[test]
-    #[ignore = "open: the report's shape-measure search takes minutes on the two-trailer train"]
     fn two_trailers_mass_matrix_in_the_report() {
         let eq = trains::two_trailers();
         snapshot!("family-sleigh-train-2-mass-matrix", part(eq, "mass_matrix"));

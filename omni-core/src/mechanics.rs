@@ -12,5 +12,8 @@ pub use crate::front::{ExprPlace, Omniwheel, OmniwheelLayout, SpecBuilder, SpecE
 pub use constraints::{ConstraintStructure, IntegrableCombination};
 pub use derive::{derive, DeriveError, Equations};
 pub use integrals::{FirstIntegral, IntegralKind, InvariantMeasure};
-pub use measure::{shape_measure, ShapeMeasure, ShapeMeasureSearch};
+pub use measure::{
+    acceleration_terms, shape_measure, shape_measure_within, ShapeMeasure, ShapeMeasureSearch,
+    SHAPE_MEASURE_TERMS,
+};
 pub use spec::{ModelSpec, Parameter};

@@ -478,7 +478,8 @@ fn integrals(eq: &Equations) -> Vec<Section> {
 
 /// The search of a density ∏|f_j(s)|^b_j ∏|ν_k|^a_k in the shape coordinates s as well
 /// (`omni_core::mechanics::measure`): the factors of the ansatz, and the measure found or the
-/// proof that there is none of this form.
+/// proof that there is none of this form; or, past the search's size bound, that it was not
+/// searched (the size of ν̇ and the bound), with no claim either way.
 fn shape_measure_section(
     spec: &ModelSpec,
     search: &omni_core::mechanics::ShapeMeasureSearch,
@@ -496,7 +497,18 @@ fn shape_measure_section(
     let factors = match search {
         ShapeMeasureSearch::Found(m) => &m.factors,
         ShapeMeasureSearch::Absent { factors } => factors,
+        ShapeMeasureSearch::NotSearched { terms, bound } => {
+            sm.data("searched", Fact::Flag(false));
+            sm.note(Label::plain(format!(
+                "not searched: ν̇ too large ({terms} terms, bound {bound}); nothing is claimed \
+                 about a measure of this form"
+            )));
+            sm.data("terms", Fact::Count(*terms));
+            sm.data("bound", Fact::Count(*bound));
+            return sm;
+        }
     };
+    sm.data("searched", Fact::Flag(true));
     let factors: Vec<RatFunc> = factors.iter().cloned().map(RatFunc::from).collect();
     for (j, f) in factors.iter().enumerate() {
         sm.expr(
@@ -541,6 +553,8 @@ fn shape_measure_section(
                 "none of this form: the linear system for the exponents has no solution",
             ));
         }
+        // Returned above, before the factors.
+        ShapeMeasureSearch::NotSearched { .. } => {}
     }
     sm
 }

@@ -27,6 +27,19 @@
 //! denominator its coefficients are a linear system with coefficients in the parameters,
 //! solved exactly: a solution is a measure of the ansatz, proved by computing div(ρX)/ρ with
 //! its exponents (zero); no solution proves that the ansatz holds none.
+//!
+//! **Size guard.** The linear system is built from ν̇ = N/D over Cramer's determinant D (det A
+//! of the rows cleared of denominators, `Equations::acceleration_common`): the
+//! factors' log-derivatives times D divided by the factors, the numerators over ν_k and div X,
+//! whose coefficients are then collected over their least common denominator and eliminated
+//! with rational-function entries. When det A has products of sines, every such division is
+//! rationalized by conjugates, as the canonical ν̇ was, and the cost grows with the size of the
+//! canonical ν̇ much faster than linearly: the two-trailer train, whose canonical ν̇ has about
+//! 44 000 terms (over det A: 1 873), takes minutes in those divisions and gcds. The search
+//! therefore runs only when the canonical ν̇ has at most [`SHAPE_MEASURE_TERMS`] terms
+//! ([`acceleration_terms`]: numerators and denominators of all components); past that it ends
+//! with [`ShapeMeasureSearch::NotSearched`], which
+//! states the size and the bound and claims nothing about a measure.
 
 use super::derive::Equations;
 use super::integrals::coefficient_matrix;
@@ -47,6 +60,12 @@ pub struct ShapeMeasure {
     pub divergence: RatFunc,
 }
 
+/// The size bound of the search: the terms of the canonical ν̇ ([`acceleration_terms`]) up to
+/// which [`shape_measure`] searches. The built-ins with shape coordinates have at most a few
+/// hundred (`sleigh-train-1`: 168); the two-trailer train has about 44 000 and is not searched. The bound leaves an order of magnitude above the largest built-in while
+/// keeping the search to seconds (docs/vehicles.md).
+pub const SHAPE_MEASURE_TERMS: usize = 5_000;
+
 /// The outcome of the search for a measure with shape coordinates.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub enum ShapeMeasureSearch {
@@ -57,6 +76,13 @@ pub enum ShapeMeasureSearch {
     Absent {
         /// The factors f_j(s) the ansatz was built on.
         factors: Vec<Poly>,
+    },
+    /// Not searched: ν̇ is larger than the bound, so nothing is claimed about a measure.
+    NotSearched {
+        /// The terms of the canonical ν̇ ([`acceleration_terms`]).
+        terms: usize,
+        /// The bound the search runs within ([`SHAPE_MEASURE_TERMS`] for [`shape_measure`]).
+        bound: usize,
     },
 }
 
@@ -120,8 +146,25 @@ fn coprime_base(candidates: Vec<Poly>, on_shape: &dyn Fn(&Poly) -> bool) -> Vec<
 /// Searches an invariant measure ρ(s, ν) = ∏|f_j(s)|^{b_j} ∏|ν_k|^{a_k} of the system in the
 /// state (s, ν) (the module documentation states the ansatz). `None` when the model has no
 /// shape coordinates (then [`super::integrals::invariant_measure`] is the search), when the
-/// system in (s, ν) is not closed, or when the denominator of ν̇ depends on ν.
+/// system in (s, ν) is not closed, or when the denominator of ν̇ depends on ν. Past
+/// [`SHAPE_MEASURE_TERMS`] terms of ν̇ the outcome is [`ShapeMeasureSearch::NotSearched`].
 pub fn shape_measure(eq: &Equations) -> Option<ShapeMeasureSearch> {
+    shape_measure_within(eq, SHAPE_MEASURE_TERMS)
+}
+
+/// The size of ν̇ in its canonical form: the terms of every component's numerator and
+/// denominator, summed over the components.
+pub fn acceleration_terms(eq: &Equations) -> usize {
+    eq.acceleration
+        .iter()
+        .map(|a| a.numer().len() + a.denom().len())
+        .sum()
+}
+
+/// [`shape_measure`] with the size bound `bound` (terms of the canonical ν̇, see
+/// [`acceleration_terms`]) in place of [`SHAPE_MEASURE_TERMS`]: past it, nothing is computed
+/// beyond the shape coordinates and the outcome is [`ShapeMeasureSearch::NotSearched`].
+pub fn shape_measure_within(eq: &Equations, bound: usize) -> Option<ShapeMeasureSearch> {
     let spec = &eq.spec;
     let shape = shape_symbols(eq)?;
     let shape_rows: Vec<usize> = shape
@@ -134,9 +177,13 @@ pub fn shape_measure(eq: &Equations) -> Option<ShapeMeasureSearch> {
         })
         .collect();
     let m = spec.m();
-    let (nums, den) = &eq.acceleration_common;
+    let den = &eq.acceleration_common.1;
     if den.contains_where(|v| spec.is_pseudovelocity_var(v)) {
         return None;
+    }
+    let terms = acceleration_terms(eq);
+    if terms > bound {
+        return Some(ShapeMeasureSearch::NotSearched { terms, bound });
     }
     let on_shape =
         |p: &Poly| p.contains_where(|v| shape.contains(&v.index) && v.role != Role::Sqrt);
@@ -154,36 +201,7 @@ pub fn shape_measure(eq: &Equations) -> Option<ShapeMeasureSearch> {
     let factors = coprime_base(candidates, &on_shape);
     let rates: Vec<RatFunc> = shape_rows.iter().map(|&i| spec.velocity_in_nu(i)).collect();
     let d = RatFunc::from(den.clone());
-    // Every column times D (free of ν): the factors' log-derivatives along ṡ, the ν_k terms,
-    // and div X.
-    let mut cols: Vec<RatFunc> = factors
-        .iter()
-        .map(|f| {
-            let mut acc = RatFunc::zero();
-            for (&c, rate) in shape.iter().zip(&rates) {
-                let df = f.diff_symbol(c);
-                if !df.is_zero() {
-                    acc = &acc + &(rate * &RatFunc::from(df));
-                }
-            }
-            &(&acc * &d) / &RatFunc::from(f.clone())
-        })
-        .collect();
-    for (k, n) in nums.iter().enumerate() {
-        cols.push(&RatFunc::from(n.clone()) / &RatFunc::var(spec.nu(k)));
-    }
-    let mut divergence = Poly::zero();
-    for (k, n) in nums.iter().enumerate() {
-        divergence = &divergence + &n.diff_var(spec.nu(k));
-    }
-    let mut div = RatFunc::from(divergence);
-    for (&c, rate) in shape.iter().zip(&rates) {
-        let dr = rate.diff_symbol(c);
-        if !dr.is_zero() {
-            div = &div + &(&dr * &d);
-        }
-    }
-    cols.push(div);
+    let cols = liouville_columns(eq, &shape, &rates, &factors);
     let state = |v: Var| !spec.is_parameter_var(v);
     let mat = coefficient_matrix(&cols, &state);
     let unknowns = factors.len() + m;
@@ -207,4 +225,47 @@ pub fn shape_measure(eq: &Equations) -> Option<ShapeMeasureSearch> {
         free_directions: basis.len() - 1,
         divergence: check,
     }))
+}
+
+/// The columns of the Liouville equation times D (free of ν), one per unknown and the last
+/// the inhomogeneous term: the factors' log-derivatives along ṡ (`rates`, the rows of ṡ in ν),
+/// the ν̇_k/ν_k terms, and div X.
+fn liouville_columns(
+    eq: &Equations,
+    shape: &[u32],
+    rates: &[RatFunc],
+    factors: &[Poly],
+) -> Vec<RatFunc> {
+    let spec = &eq.spec;
+    let (nums, den) = &eq.acceleration_common;
+    let d = RatFunc::from(den.clone());
+    let mut cols: Vec<RatFunc> = factors
+        .iter()
+        .map(|f| {
+            let mut acc = RatFunc::zero();
+            for (&c, rate) in shape.iter().zip(rates) {
+                let df = f.diff_symbol(c);
+                if !df.is_zero() {
+                    acc = &acc + &(rate * &RatFunc::from(df));
+                }
+            }
+            &(&acc * &d) / &RatFunc::from(f.clone())
+        })
+        .collect();
+    for (k, n) in nums.iter().enumerate() {
+        cols.push(&RatFunc::from(n.clone()) / &RatFunc::var(spec.nu(k)));
+    }
+    let mut divergence = Poly::zero();
+    for (k, n) in nums.iter().enumerate() {
+        divergence = &divergence + &n.diff_var(spec.nu(k));
+    }
+    let mut div = RatFunc::from(divergence);
+    for (&c, rate) in shape.iter().zip(rates) {
+        let dr = rate.diff_symbol(c);
+        if !dr.is_zero() {
+            div = &div + &(&dr * &d);
+        }
+    }
+    cols.push(div);
+    cols
 }
