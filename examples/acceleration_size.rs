@@ -5,6 +5,7 @@
 //!
 //! ```text
 //! cargo run --release --example acceleration_size [RUNS]
+//! cargo run --release --example acceleration_size RUNS report
 //! ```
 //!
 //! ν̇ = A⁻¹F = adj(A)F/det A, so D divides det A unless the canonical form, whose denominators
@@ -12,7 +13,8 @@
 //! normal-form reciprocal has the denominator it forces, and D divides that one instead (the
 //! last column). Divisibility is exact, by [`divide`] in the ring of normal forms. The time is
 //! the median of RUNS (default 5) derivations from the model's spec ([`derive`]; the parsing of
-//! a built-in's description is not timed).
+//! a built-in's description is not timed). With `report`, only the median time of the
+//! two-trailer train's derivation report, its equations already derived.
 
 use omni::core::algebra::{divide, lcm, Poly, RatFunc};
 use omni::core::mechanics::{derive, Equations};
@@ -98,10 +100,19 @@ fn row(name: &str, eq: &Equations, runs: usize) -> String {
 }
 
 fn main() {
-    let runs = std::env::args()
-        .nth(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let runs = args
+        .first()
         .map(|s| s.parse().expect("RUNS is a positive integer"))
         .unwrap_or(5);
+    if args.get(1).map(String::as_str) == Some("report") {
+        let two = omni::models::trains::two_trailers();
+        println!(
+            "the two-trailer train's derivation report: {} (median of {runs})",
+            show(median_report(two, runs))
+        );
+        return;
+    }
     println!(
         "| model | coordinates | det A (terms) | D (terms) | numerators of ν̇ (terms) | \
          D divides det A | D divides den(1/det A) | derive (median of {runs}) |"
@@ -112,4 +123,22 @@ fn main() {
     }
     let two = omni::models::trains::two_trailers();
     println!("{}", row("trains::two_trailers()", two, runs));
+}
+
+/// The median time of `runs` derivation reports ([`omni::report::derivation::document`]) of
+/// equations already derived: what the report adds to the derivation (the first integrals'
+/// sections, the search for a measure in the shape coordinates, the printing).
+fn median_report(eq: &Equations, runs: usize) -> Duration {
+    let mut times: Vec<Duration> = (0..runs)
+        .map(|_| {
+            let t = Instant::now();
+            let doc = omni::report::derivation::document(eq);
+            let text = omni::report::text::render(&doc);
+            let elapsed = t.elapsed();
+            assert!(!text.is_empty());
+            elapsed
+        })
+        .collect();
+    times.sort();
+    times[times.len() / 2]
 }
