@@ -89,8 +89,9 @@ pub enum Method {
     Modular,
     /// The primitive remainder sequence alone (slow: its coefficients can grow exponentially).
     RemainderSequence,
-    /// What [`gcd`] does without the remainder sequence: the heuristic gcd, else the modular
-    /// gcd, `None` when that refuses. What a bounded normal form uses, so that it ends.
+    /// What [`gcd`] does without the remainder sequence: the proof of coprimality by images,
+    /// the heuristic gcd, else the modular gcd, `None` when that refuses. What a bounded normal
+    /// form uses, so that it ends.
     Bounded,
 }
 
@@ -154,7 +155,8 @@ fn gcd_free(a: &Poly, b: &Poly, m: Method) -> Option<Poly> {
     // operand per shared variable, where the recursion below first computes the contents (gcds
     // of many large coefficients: minutes on the Cramer numerators of a train with two
     // trailers, docs/benchmarks.md).
-    if m == Method::Auto && coprime_in_every_variable(a, b, &va, &vb) {
+    let proves_coprime = matches!(m, Method::Auto | Method::Bounded);
+    if proves_coprime && coprime_in_every_variable(a, b, &va, &vb) {
         return Some(Poly::one());
     }
     // A common factor only involves the shared variables: reduce each operand to the gcd of its
