@@ -231,7 +231,7 @@ pub fn shape_measure_within(eq: &Equations, bound: usize) -> Option<ShapeMeasure
 /// the ν̇_k/ν_k terms, and div X.
 fn liouville_columns(
     eq: &Equations,
-    shape: &[u32],
+    shape: &[SymbolId],
     rates: &[RatFunc],
     factors: &[Poly],
 ) -> Vec<RatFunc> {
