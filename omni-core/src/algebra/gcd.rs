@@ -89,8 +89,9 @@ pub enum Method {
     Modular,
     /// The primitive remainder sequence alone (slow: its coefficients can grow exponentially).
     RemainderSequence,
-    /// What [`gcd`] does without the remainder sequence: the heuristic gcd, else the modular
-    /// gcd, `None` when that refuses. What a bounded normal form uses, so that it ends.
+    /// What [`gcd`] does without the remainder sequence: the proof of coprimality by images,
+    /// the heuristic gcd, else the modular gcd, `None` when that refuses. What a bounded normal
+    /// form uses, so that it ends.
     Bounded,
 }
 
@@ -178,7 +179,8 @@ fn gcd_free(a: &Poly, b: &Poly, mode: Mode) -> Option<Poly> {
     // operand per shared variable, where the recursion below first computes the contents (gcds
     // of many large coefficients: minutes on the Cramer numerators of a train with two
     // trailers, docs/benchmarks.md).
-    if m == Method::Auto && coprime_in_every_variable(a, b, &va, &vb) {
+    let proves_coprime = matches!(m, Method::Auto | Method::Bounded);
+    if proves_coprime && coprime_in_every_variable(a, b, &va, &vb) {
         return Some(Poly::one());
     }
     // A common factor only involves the shared variables: reduce each operand to the gcd of its
@@ -585,22 +587,14 @@ impl FreeAtoms {
         }
         let used: std::collections::BTreeSet<u32> = vars
             .iter()
-            .filter(|v| v.role == Role::Real)
-            .map(|v| v.index)
+            .filter(|v| v.role() == Role::Real)
+            .map(|v| v.raw())
             .collect();
         let fresh = (0..=u32::MAX).rev().filter(|i| !used.contains(i));
         let pairs = atoms
             .into_iter()
             .zip(fresh)
-            .map(|(a, index)| {
-                (
-                    a,
-                    Var {
-                        index,
-                        role: Role::Real,
-                    },
-                )
-            })
+            .map(|(a, index)| (a, Var::from_parts(index, Role::Real)))
             .collect();
         Some(FreeAtoms { pairs })
     }
@@ -639,10 +633,7 @@ mod tests {
     use super::*;
 
     fn v(i: u32) -> Poly {
-        Poly::var(Var {
-            index: i,
-            role: Role::Real,
-        })
+        Poly::var(Var::from_parts(i, Role::Real))
     }
 
     #[test]
