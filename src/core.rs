@@ -80,5 +80,20 @@ pub mod analysis {
 pub use omni_core::syntax;
 
 /// Numerics on the exact equations: adaptive integration with events, first integrals and
-/// projection (`ode`); evaluation without a compiler (`tape`, for models read at run time).
-pub use omni_core::numeric;
+/// projection ([`numeric::ode`]); evaluation without a compiler ([`numeric::Tape`], for models
+/// read at run time).
+///
+/// The program builder behind the tape and the derive's emitted code is omni-core's internal
+/// and not part of omni's interface.
+pub mod numeric {
+    pub use omni_core::numeric::{Bound, Quantity, Tape, TapeError};
+
+    /// An adaptive ODE driver over any system given on slices: the problem, its options and
+    /// output, events, invariants, the solution and its errors.
+    pub mod ode {
+        pub use omni_core::numeric::ode::{
+            Direction, Drift, Event, EventHit, Failure, FailureKind, FnSystem, Invariants, Method,
+            OdeError, OdeSystem, Options, Output, Problem, Solution,
+        };
+    }
+}

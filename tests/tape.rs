@@ -8,13 +8,13 @@ use crate::numeric::{random_state, Lcg};
 use crate::sleigh_fixture::Sleigh;
 use num_traits::ToPrimitive;
 use omni::core::algebra::{RatFunc, Sign, Var, Q};
-use omni::core::numeric::program::{Builder, ProgramError};
 use omni::core::numeric::{Bound, Quantity, Tape, TapeError};
 use omni::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use omni::simulate::{
     builtin_controlled as controlled, builtin_friction as friction, builtin_omniwheel as omniwheel,
 };
 use omni::{Equations, NonholonomicModel};
+use omni_core::numeric::program::{Builder, ProgramError};
 
 /// A uniform f64 in [-4, 4) with 31 random bits.
 fn uniform(rng: &mut Lcg) -> f64 {
