@@ -24,8 +24,9 @@
 //! the cosine and sine are two unknowns `cos_psi1`, `sin_psi1` with cos² + sin² = 1.
 
 use super::input::InputError;
+use super::Linearization;
 use super::{hurwitz_determinants, lienard_chipart, without_implied, AnalysisError};
-use super::{Linearization, Printer};
+use crate::algebra::Printer;
 use crate::algebra::{Format, Matrix, Poly, RatFunc, Role, SymbolId, Symbols, Var};
 use crate::front::{parse_str, Scope};
 use crate::mechanics::Equations;
