@@ -616,14 +616,14 @@ fn your_own_vehicle_in_a_crate_of_its_own() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = root.join("target/tests/own-vehicle");
     std::fs::create_dir_all(dir.join("src")).expect("a scratch directory");
-    // The workspace's dev profile (omni-core optimized, as the derive needs) and its lock file,
-    // so that cargo resolves offline to the versions already built.
-    let manifest = std::fs::read_to_string(root.join("Cargo.toml")).expect("the manifest");
-    let profile = &manifest[manifest.find("[profile.").expect("profiles")..];
+    // Cargo's plain dev profile, as a new user's crate has it (unoptimized: the sleigh variant
+    // derives in well under a second even so, and omni-core compiles in a fraction of the
+    // optimized time), and the workspace's lock file, so that cargo resolves offline to the
+    // versions already downloaded.
     let toml = format!(
         "[package]\nname = \"my-vehicle\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\
          publish = false\n\n[dependencies]\nomni = {{ path = {:?}, default-features = false }}\n\n\
-         [workspace]\n\n{profile}",
+         [workspace]\n",
         root.display().to_string()
     );
     std::fs::write(dir.join("Cargo.toml"), toml).expect("written");
@@ -703,14 +703,32 @@ fn your_own_vehicle_in_a_crate_of_its_own() {
                 symbols.contains("omni_core::embedded::read"),
                 "the listing is real: the binary reads its embedded description"
             );
-            for krate in [" syn::", " quote::", " proc_macro2::", " <syn::"] {
-                let hits: Vec<&str> = symbols.lines().filter(|l| l.contains(krate)).collect();
-                assert!(
-                    hits.is_empty(),
-                    "{krate} linked: {:?}",
-                    &hits[..hits.len().min(5)]
-                );
+            // The compiler folds identical machine code: `RawVec<T>::grow_one` for every T of
+            // one size is one function with a name per T, and some of those T are syn's types
+            // (the front end's). A name counts as linked syn code only when its address has
+            // no name outside syn, quote and proc-macro2.
+            let crates = ["syn::", "quote::", "proc_macro2::"];
+            let foreign = |name: &str| crates.iter().any(|k| name.contains(k));
+            let mut names: std::collections::BTreeMap<&str, Vec<&str>> = Default::default();
+            for line in symbols.lines() {
+                let mut parts = line.splitn(3, ' ');
+                if let (Some(address), Some(_), Some(name)) =
+                    (parts.next(), parts.next(), parts.next())
+                {
+                    names.entry(address).or_default().push(name);
+                }
             }
+            let hits: Vec<&str> = names
+                .values()
+                .filter(|at| at.iter().all(|n| foreign(n)))
+                .flatten()
+                .copied()
+                .collect();
+            assert!(
+                hits.is_empty(),
+                "syn, quote or proc-macro2 linked: {:?}",
+                &hits[..hits.len().min(5)]
+            );
         }
         _ => eprintln!("nm is not available: the binary's symbols are not checked"),
     }

@@ -41,7 +41,6 @@ mod soundness;
 mod steady;
 mod tape;
 mod trailers;
-mod ui;
 mod vehicles;
 mod verify;
 

@@ -3,7 +3,7 @@
 //! under `tests/ui/pass/` must compile and run.
 //!
 //! The expected output is pinned to this machine's toolchain (rustc 1.95); another compiler may
-//! word or lay out its diagnostics differently. `TRYBUILD=overwrite cargo test --test lib ui`
+//! word or lay out its diagnostics differently. `TRYBUILD=overwrite cargo test -p omni-derive --test ui`
 //! regenerates the `.stderr` files, which must then be read: each should say what is wrong and
 //! where, with one error per mistake.
 
