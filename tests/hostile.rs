@@ -353,6 +353,28 @@ fn products_of_large_coefficients_are_bounded() {
     );
 }
 
+/// The same findings of the expression fuzzer written into a model file (its symbols renamed
+/// to the sleigh's: y → a, L → I): `omni derive` refuses each with exit 1, the bound named
+/// and the place, within a second in debug, as the parser alone does.
+#[test]
+fn fuzz_findings_are_refused_through_the_command_line() {
+    refused(
+        "fuzz-gcd",
+        "potential_energy = m*(1/(1/(22/x^0-1/x^1/x^0332/3E333/23+3333/23/a^22 + sqrt(3))*I^ 1 + sqrt(2))*I^ 1)",
+        "operations of work",
+    );
+    refused(
+        "fuzz-limbs",
+        "potential_energy = m*(1/(1/x^1/x^0332/3E333/23+9/(13E34+9/(3/3E67/3E76/3+9/(3333/23+7/(3333/23/a^22 + sqrt(7))*I^ 1 + sqrt(2))*I^ 2 + sqrt(7))*I^ 1 + sqrt(3))*I^ 2 + sqrt(7))*I^ 1 + sqrt(2))",
+        "limb products",
+    );
+    refused(
+        "fuzz-nested",
+        "potential_energy = m*(2/(9/((9/((9/((9/(1 + sqrt(1)/33+333E20+3333)*I^ 1 + sqrt(7))*I^ 01 *+ sqrt(2)/33+333E33+3333)*I^ 0 + sqrt(3))*1 + sqrt(1)/33+333E33+3333)*I^ 1 + sqrt(7))*I^ 01 + sqrt(2)/33+333E33+3333)*I^ 1 + sqrt(3))*I^ 0)",
+        "limb products",
+    );
+}
+
 #[test]
 fn what_the_parser_accepts_prints_in_a_form_that_parses_back() {
     let symbols = expr_fuzzer_symbols();
