@@ -213,30 +213,55 @@ mod sleigh_train {
             && f.shape[0].sin.is_zero()));
     }
 
-    /// Without the relation m·a·l = b·m_t·c the system in (v, ω, cos ψ₁, sin ψ₁) needs
+    /// Without a relation among the parameters the system in (v, ω, cos ψ₁, sin ψ₁) needed
     /// resultants of equations of 29 and 22 terms in nine symbols (a 9 × 9 Sylvester matrix,
-    /// minutes each): the solver ends within its budget of work, in families or in a clear
-    /// `TooHard`, never in a hang (it did not end before the budget).
+    /// minutes each), and then ended in `TooHard`: its equations had sin² ψ₁ where the circle
+    /// makes them equations in cos ψ₁. The solver now keeps every equation modulo the circle,
+    /// and divides a relation among the parameters by its factors known nonzero. The families:
+    /// rest at every hitch angle, straight motion ahead and backwards with the trailer in line
+    /// (ψ₁ = 0) or folded back (ψ₁ = π), and steady turning only where m·a·l = b·m_t·c.
     #[test]
-    fn steady_motions_of_one_trailer_end_without_a_relation() {
-        use omni::core::analysis::AnalysisError;
+    fn steady_motions_of_one_trailer_are_found_without_a_relation() {
         use std::time::Duration;
-        // Generous for a debug build on a loaded machine; the release binary takes seconds.
+        // Generous for a debug build on a loaded machine; the release binary takes 0.1 s.
         const HANG: Duration = Duration::from_secs(120);
         let (send, receive) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
-            let _ = send.send(steady(trains::one_trailer(), "", "").map(|st| {
-                let v = st.symbols.var_named("v").unwrap();
-                st.families.iter().any(|f| {
-                    f.free == [v] && f.shape[0].cos == RatFunc::one() && f.shape[0].sin.is_zero()
-                })
-            }));
+            let _ = send.send(steady(trains::one_trailer(), "", ""));
         });
-        match receive.recv_timeout(HANG) {
-            Ok(Ok(straight)) => assert!(straight, "the straight motion is a family"),
-            Ok(Err(AnalysisError::TooHard { equations })) => assert!(!equations.is_empty()),
-            Ok(Err(e)) => panic!("unexpected error: {e}"),
+        let st = match receive.recv_timeout(HANG) {
+            Ok(r) => r.expect("solved"),
             Err(_) => panic!("omni steady sleigh-train-1 did not end in {HANG:?}"),
+        };
+        let s = &st.symbols;
+        let (v, omega) = (s.var_named("v").unwrap(), s.var_named("omega").unwrap());
+        for cos in [RatFunc::one(), -&RatFunc::one()] {
+            assert!(
+                st.families.iter().any(|f| f.free == [v]
+                    && f.relations.is_empty()
+                    && f.shape[0].cos == cos
+                    && f.shape[0].sin.is_zero()),
+                "straight motion at cos ψ₁ = {cos:?}"
+            );
+        }
+        // Turning needs the relation: a = b·m_t·c/(m·l).
+        let a = s.var_named("a").unwrap();
+        let turning = st
+            .families
+            .iter()
+            .find(|f| f.free.contains(&omega) && f.implicit_relations.is_empty())
+            .filter(|f| f.shape[0].sin != RatFunc::zero())
+            .expect("a family of turnings");
+        assert_eq!(turning.relations, [(a, formula(s, "b*m_t*c/(m*l)"))]);
+        // Every family is a steady motion: F vanishes at its point, which `linearize` checks
+        // (a family with an implicit relation is only a steady motion on it, unchecked there).
+        for f in st
+            .families
+            .iter()
+            .filter(|f| f.implicit_relations.is_empty())
+        {
+            st.linearize(trains::one_trailer(), f)
+                .expect("a steady motion");
         }
     }
 }

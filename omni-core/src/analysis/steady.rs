@@ -324,9 +324,24 @@ pub fn solve_system(
     unknowns: &[Var],
     equations: Vec<Poly>,
 ) -> Result<Vec<Branch>, AnalysisError> {
+    solve_on_circles(symbols, unknowns, equations, &[])
+}
+
+/// [`solve_system`] where some pairs of unknowns (c, s) are the cosine and sine of an angle:
+/// `equations` must hold c² + s² − 1 for each pair. While both of a pair are unknown, every
+/// other equation is kept in its normal form modulo the circle (s² replaced by 1 − c², so
+/// that s enters to the first power at most); the circle itself stays as written. The ideal,
+/// and so the set of solutions, is unchanged.
+pub fn solve_on_circles(
+    symbols: &Symbols,
+    unknowns: &[Var],
+    equations: Vec<Poly>,
+    circles: &[(Var, Var)],
+) -> Result<Vec<Branch>, AnalysisError> {
     Solver {
         symbols,
         unknowns,
+        circles,
         work: std::cell::Cell::new(RESULTANT_WORK),
     }
     .solve(Branch {
@@ -568,7 +583,20 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
         })
         .collect();
     eqs.extend(circles.iter().cloned());
-    let branches = solve_system(&symbols, &unknown_vars, eqs)?;
+    let circle_pairs: Vec<(Var, Var)> = shape
+        .iter()
+        .filter_map(|s| {
+            let (c, sn) = (s.value.cos.numer(), s.value.sin.numer());
+            let single = |p: &Poly| {
+                (p.len() == 1)
+                    .then(|| unknown_vars.iter().copied().find(|&u| Poly::var(u) == *p))
+                    .flatten()
+            };
+            Some((single(c)?, single(sn)?))
+        })
+        .collect();
+    let system = eqs.clone();
+    let branches = solve_on_circles(&symbols, &unknown_vars, eqs, &circle_pairs)?;
     let inputs: Vec<Var> = symbols
         .iter()
         .filter(|(_, s)| s.kind == SymbolKind::Input)
@@ -596,6 +624,38 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
         let Some(fam_point) = point.iter().map(subs_solved).collect::<Option<Vec<_>>>() else {
             continue;
         };
+        // A family in explicit form (no equation left in the unknowns) is checked against the
+        // system it solves: each equation vanishes at the family's solution, modulo the circles
+        // of the angles left free and on its implicit relations. A branch the solver did not
+        // resolve is never shown as a steady motion. (A family with equations left would need
+        // a test of membership in their ideal; those are not checked here.)
+        let vanishes = |e: &Poly| {
+            let Some(r) = subs_solved(&RatFunc::from(e.clone())) else {
+                return false;
+            };
+            let n = circle_pairs
+                .iter()
+                .fold(r.numer().clone(), |n, &(c, sn)| modulo_circle(&n, c, sn));
+            // Without its monomial factor in invertible symbols (exact division takes
+            // polynomials, not Laurent polynomials).
+            let n = n.mul_monomial(&Poly::monomial_inverse(&n.nonzero_monomial_content()));
+            n.is_zero() || b.implicit.iter().any(|rel| div_exact(&n, rel).is_some())
+        };
+        let explicit = b.eqs.iter().all(|e| {
+            circle_pairs.iter().any(|&(c, sn)| {
+                let circle = &(&Poly::var(c).pow(2) + &Poly::var(sn).pow(2)) - &Poly::one();
+                *e == circle || *e == -&circle
+            })
+        });
+        if let Some(e) = system.iter().find(|e| explicit && !vanishes(e)) {
+            let p = Printer::new(&symbols);
+            return Err(AnalysisError::TooHard {
+                equations: std::iter::once(e)
+                    .chain(&b.eqs)
+                    .map(|e| p.poly(e, Format::Ascii))
+                    .collect(),
+            });
+        }
         let free: Vec<Var> = unknown_vars
             .iter()
             .copied()
@@ -662,9 +722,28 @@ fn oriented(e: &Poly, unknowns: &[Var], symbols: &Symbols) -> Poly {
     }
 }
 
+/// `e` modulo c² + s² − 1: every s^k with k ≥ 2 becomes s^(k mod 2)·(1 − c²)^⌊k/2⌋, so that
+/// s enters to the first power at most (a sine is a real unknown, without negative powers;
+/// an `e` with one is returned as it is).
+fn modulo_circle(e: &Poly, c: Var, sn: Var) -> Poly {
+    if e.degree(sn).unwrap_or(0) < 2 || e.min_degree(sn).unwrap_or(0) < 0 {
+        return e.clone();
+    }
+    let one_minus = &Poly::one() - &Poly::var(c).pow(2);
+    let mut out = Poly::zero();
+    for (k, coefficient) in e.coefficients_in(sn) {
+        let odd = Monomial::var(sn, k % 2);
+        let half = u32::try_from(k / 2).expect("k ≥ 0");
+        out = &out + &(&coefficient * &one_minus.pow(half)).mul_monomial(&odd);
+    }
+    out
+}
+
 struct Solver<'a> {
     symbols: &'a Symbols,
     unknowns: &'a [Var],
+    /// Pairs (cos, sin) of unknowns on the unit circle ([`solve_on_circles`]).
+    circles: &'a [(Var, Var)],
     /// The term products left for resultants ([`RESULTANT_WORK`]).
     work: std::cell::Cell<u64>,
 }
@@ -708,6 +787,48 @@ impl Solver<'_> {
                 .all(|&(v, _)| Self::nonzero_var(v, nonzero));
         }
         nonzero.iter().any(|n| n == p || *n == -p)
+    }
+
+    /// `e` modulo c² + s² − 1 for each circle of the branch whose cosine and sine are both
+    /// still unknown ([`modulo_circle`]). The circle equations themselves are left as they are.
+    fn on_circles(&self, e: &Poly, b: &Branch) -> Poly {
+        let mut e = e.clone();
+        for &(c, sn) in self.circles {
+            if b.solved.iter().any(|(x, _)| *x == c || *x == sn) {
+                continue;
+            }
+            let circle = &(&Poly::var(c).pow(2) + &Poly::var(sn).pow(2)) - &Poly::one();
+            if e != circle && e != -&circle {
+                e = modulo_circle(&e, c, sn);
+            }
+        }
+        e
+    }
+
+    /// A relation among the parameters with every factor it shares with a polynomial known
+    /// nonzero on the branch divided out: such a factor is nonzero there too, so the relation
+    /// holds exactly where the quotient vanishes ((l² − b²)(mal − b·m_t·c) = 0 where
+    /// b(mal − b·m_t·c) ≠ 0 is l² − b² = 0).
+    fn without_nonzero_factors(mut rel: Poly, nonzero: &[Poly]) -> Poly {
+        // Monomial factors in invertible symbols out first: the gcd takes polynomials, not
+        // Laurent polynomials.
+        let polynomial =
+            |p: &Poly| p.mul_monomial(&Poly::monomial_inverse(&p.nonzero_monomial_content()));
+        rel = polynomial(&rel);
+        for n in nonzero {
+            let n = polynomial(n);
+            if n.is_constant() || rel.is_constant() {
+                continue;
+            }
+            loop {
+                let g = gcd(&rel, &n);
+                if g.is_constant() {
+                    break;
+                }
+                rel = div_exact(&rel, &g).expect("the gcd divides");
+            }
+        }
+        rel.primitive_integer().1
     }
 
     /// Numerator, numeric content and known-nonzero factors removed; `None` when the equation
@@ -817,7 +938,7 @@ impl Solver<'_> {
                 let e = b
                     .implicit
                     .iter()
-                    .fold(e.clone(), |e, rel| self.vanish_on(&e, rel));
+                    .fold(self.on_circles(e, &b), |e, rel| self.vanish_on(&e, rel));
                 if let Some(r) = self.reduce(&e, &b.nonzero) {
                     if r.len() > TERM_LIMIT {
                         return Err(self.too_hard(&b.eqs));
@@ -838,7 +959,7 @@ impl Solver<'_> {
             }
             // 2. Conditions on the parameters.
             if let Some(k) = b.eqs.iter().position(|e| !self.has_unknown(e)) {
-                let rel = b.eqs.remove(k);
+                let rel = Self::without_nonzero_factors(b.eqs.remove(k), &b.nonzero);
                 if self.provably_nonzero(&rel, &b.nonzero) {
                     continue; // inconsistent branch
                 }

@@ -62,8 +62,9 @@ pub struct ShapeMeasure {
 
 /// The size bound of the search: the terms of the canonical ν̇ ([`acceleration_terms`]) up to
 /// which [`shape_measure`] searches. The built-ins with shape coordinates have at most a few
-/// hundred (`sleigh-train-1`: 168); the two-trailer train has about 44 000 and is not searched. The bound leaves an order of magnitude above the largest built-in while
-/// keeping the search to seconds (docs/vehicles.md).
+/// hundred (`sleigh-train-1`: 168); the two-trailer train has about 44 000 and is not
+/// searched. The bound leaves an order of magnitude above the largest built-in while keeping
+/// the search to seconds (docs/vehicles.md).
 pub const SHAPE_MEASURE_TERMS: usize = 5_000;
 
 /// The outcome of the search for a measure with shape coordinates.
