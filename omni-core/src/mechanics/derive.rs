@@ -344,6 +344,93 @@ fn check_mass_matrix(spec: &ModelSpec, a: &Matrix) -> Result<(), DeriveError> {
 }
 
 impl Equations {
+    /// The model.
+    pub fn spec(&self) -> &ModelSpec {
+        &self.spec
+    }
+
+    /// L*(q, ν) = L(q, V(q)ν), not normalized.
+    pub fn lagrangian(&self) -> &RatFunc {
+        &self.lagrangian
+    }
+
+    /// p_i* = ∂L/∂q̇_i at q̇ = V(q)ν.
+    pub fn momenta(&self) -> &[RatFunc] {
+        &self.momenta
+    }
+
+    /// P_α = Σ_i p_i V_iα(q), in the formal momenta.
+    pub fn p_functions(&self) -> &[RatFunc] {
+        &self.p_functions
+    }
+
+    /// Formal brackets {P_α, P_β}.
+    pub fn brackets(&self) -> &Matrix {
+        &self.brackets
+    }
+
+    /// Starred brackets {P_α, P_β}*.
+    pub fn brackets_star(&self) -> &Matrix {
+        &self.brackets_star
+    }
+
+    /// {P_α, L*}.
+    pub fn lagrangian_brackets(&self) -> &[RatFunc] {
+        &self.lagrangian_brackets
+    }
+
+    /// The generalized forces on the pseudovelocities, Q_α = ∂Φ/∂ν_α + Σ_i F_i V_iα (not
+    /// normalized; part of F).
+    pub fn generalized_forces(&self) -> &[RatFunc] {
+        &self.generalized_forces
+    }
+
+    /// The mass matrix A = ∂²L*/∂ν², divided by the normalization.
+    pub fn mass_matrix(&self) -> &Matrix {
+        &self.mass_matrix
+    }
+
+    /// The right-hand side F of A ν̇ = F, divided by the normalization, in the declared time
+    /// scale and input combinations (ν̇ then means dν̃/dτ; see [`ModelSpec::time_scale`]).
+    /// The intermediates above (L*, momenta, brackets, forces) stay in physical time.
+    pub fn rhs(&self) -> &[RatFunc] {
+        &self.rhs
+    }
+
+    /// ν̇ = A⁻¹F.
+    pub fn acceleration(&self) -> &[RatFunc] {
+        &self.acceleration
+    }
+
+    /// ν̇ over one common denominator, `(N, D)` with ν̇_k = N_k / D (not reduced): the form
+    /// the exact time derivatives use. D is the determinant of the row-scaled system A ν̇ = F
+    /// (Cramer's rule) and may have sines, which the canonical denominators of
+    /// [`Equations::acceleration`] never have.
+    pub fn acceleration_common(&self) -> (&[Poly], &Poly) {
+        (&self.acceleration_common.0, &self.acceleration_common.1)
+    }
+
+    /// The energy (Jacobi integral) Σ q̇ ∂L/∂q̇ − L at q̇ = V(q)ν, not normalized (in the
+    /// rescaled pseudovelocities when a time scale is declared: E(q, sν̃)).
+    pub fn energy(&self) -> &RatFunc {
+        &self.energy
+    }
+
+    /// First integrals proved along the equations.
+    pub fn first_integrals(&self) -> &[FirstIntegral] {
+        &self.first_integrals
+    }
+
+    /// An invariant measure ∏|ν_k|^{a_k} dν, when the reduced system admits one.
+    pub fn invariant_measure(&self) -> Option<&InvariantMeasure> {
+        self.invariant_measure.as_ref()
+    }
+
+    /// Integrable combinations of the constraints and the nonholonomic rank.
+    pub fn constraints(&self) -> &ConstraintStructure {
+        &self.constraints
+    }
+
     /// d/dt of a function of (q, ν) along the equations: ∇_ν f · A⁻¹F + ∇_q f · V(q)ν,
     /// accumulated over the common denominator of ν̇ and reduced once.
     pub fn time_derivative(&self, f: &RatFunc) -> RatFunc {
