@@ -45,7 +45,7 @@ fn bench(c: &mut Criterion) {
         |b| b.iter(|| section3(black_box(controlled))),
     );
     g.bench_function("section3 derive (time scale, combinations)", |b| {
-        b.iter(|| derive(black_box(&controlled.spec)).expect("derives"))
+        b.iter(|| derive(black_box(controlled.spec())).expect("derives"))
     });
     g.finish();
 }

@@ -136,7 +136,7 @@ fn bench(c: &mut Criterion) {
     let eqs = OmniVehicleFriction::equations();
     let lin = linearize(eqs, POINT).expect("rectilinear motion is steady");
     let mu_r = RatFunc::var(lin.mu);
-    let a = &eqs.mass_matrix;
+    let a = eqs.mass_matrix();
     let pencil = Matrix::from_fn(a.nrows(), a.ncols(), |i, j| {
         &(&mu_r * &a[(i, j)]) - &lin.jacobian[(i, j)]
     });

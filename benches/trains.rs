@@ -34,9 +34,9 @@ fn bench(c: &mut Criterion) {
         let lin = linearize(&eq, &at).expect("steady");
         // diag(1, A) at the point: A at ψ = 0.
         let k = lin.shape.len();
-        let size = k + eq.spec.m();
+        let size = k + eq.spec().m();
         let a = |i: usize, j: usize| {
-            omni::core::analysis::shape::at_shape(&eq.mass_matrix[(i, j)], &lin.shape)
+            omni::core::analysis::shape::at_shape(&eq.mass_matrix()[(i, j)], &lin.shape)
         };
         let mass = Matrix::from_fn(size, size, |i, j| match (i < k, j < k) {
             (true, true) if i == j => RatFunc::one(),

@@ -50,10 +50,11 @@ fn median_derive(eq: &Equations, runs: usize) -> Duration {
     let mut times: Vec<Duration> = (0..runs)
         .map(|_| {
             let t = Instant::now();
-            let again = derive(&eq.spec).expect("the model derives");
+            let again = derive(eq.spec()).expect("the model derives");
             let elapsed = t.elapsed();
             assert_eq!(
-                again.acceleration, eq.acceleration,
+                again.acceleration(),
+                eq.acceleration(),
                 "a deterministic derivation"
             );
             elapsed
@@ -77,13 +78,13 @@ fn show(t: Duration) -> String {
 
 /// One row of the table.
 fn row(name: &str, eq: &Equations, runs: usize) -> String {
-    let det = eq.mass_matrix.determinant();
+    let det = eq.mass_matrix().determinant();
     // The canonical ν̇: the common denominator of its components and their numerators.
     let d = &eq
-        .acceleration
+        .acceleration()
         .iter()
         .fold(Poly::one(), |d, a| lcm(&d, a.denom()));
-    let numerators: usize = eq.acceleration.iter().map(|a| a.numer().len()).sum();
+    let numerators: usize = eq.acceleration().iter().map(|a| a.numer().len()).sum();
     let det_terms = if det.denom().is_constant() {
         det.numer().len().to_string()
     } else {
@@ -91,7 +92,7 @@ fn row(name: &str, eq: &Equations, runs: usize) -> String {
     };
     format!(
         "| `{name}` | {} | {det_terms} | {} | {numerators} | {} | {} | {} |",
-        eq.spec.n(),
+        eq.spec().n(),
         d.len(),
         relation(det.numer(), d),
         divides_forced(&det, d),

@@ -179,7 +179,7 @@ pub fn load(model: &str, select: Option<&str>) -> Result<Vec<Equations>, CliErro
     if let Some(b) = models::find(model) {
         let eq = (b.equations)();
         if let Some(sel) = select {
-            if sel != b.name && sel != eq.spec.type_name {
+            if sel != b.name && sel != eq.spec().type_name {
                 return Err(CliError::NoSuchModel {
                     model: model.into(),
                     select: sel.into(),
@@ -393,7 +393,7 @@ fn per_model<T, E: std::fmt::Display>(
     let mut json_models = Vec::new();
     for eq in &eqs {
         let result = analyse(eq).map_err(|e| CliError::Analysis {
-            model: eq.spec.name.clone(),
+            model: eq.spec().name.clone(),
             error: e.to_string(),
         })?;
         match format {
@@ -621,7 +621,7 @@ pub fn simulate_command(
         })
     };
     let state_names: Vec<String> = {
-        let sp = &eq.spec;
+        let sp = eq.spec();
         sp.coordinates
             .iter()
             .chain(&sp.pseudovelocities)
@@ -637,7 +637,7 @@ pub fn simulate_command(
                 partial_csv = Some(path.to_string());
             }
             return Err(CliError::Simulation {
-                model: eq.spec.name.clone(),
+                model: eq.spec().name.clone(),
                 error,
                 partial_csv,
             });

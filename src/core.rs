@@ -23,8 +23,8 @@
 //!     .build()
 //!     .expect("valid");
 //! let eq = derive(&spec).expect("derives");
-//! let p = Printer::new(&eq.spec.symbols);
-//! assert_eq!(p.print(&eq.mass_matrix[(0, 0)], Format::Ascii), "m");
+//! let p = Printer::new(&eq.spec().symbols);
+//! assert_eq!(p.print(&eq.mass_matrix()[(0, 0)], Format::Ascii), "m");
 //! ```
 
 /// Exact algebra over ℚ: polynomials, rational functions, matrices, symbols, the printer and

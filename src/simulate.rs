@@ -190,7 +190,7 @@ pub struct Simulation {
 /// The names of a first integral list: `energy`, `linear_1`, ….
 pub fn integral_names(eq: &Equations) -> Vec<String> {
     let mut linear = 0;
-    eq.first_integrals
+    eq.first_integrals()
         .iter()
         .map(|fi| match fi.kind {
             omni_core::mechanics::IntegralKind::Energy => "energy".to_string(),
@@ -274,9 +274,9 @@ pub fn parse_values(
 /// combination the equations are written in).
 fn acceleration_needs(eq: &Equations, symbol: SymbolId) -> bool {
     let has = |v: Var| v.symbol() == Some(symbol);
-    eq.acceleration.iter().any(|a| {
+    eq.acceleration().iter().any(|a| {
         a.contains_where(has)
-            || eq.spec.combinations.iter().any(|(c, e)| {
+            || eq.spec().combinations.iter().any(|(c, e)| {
                 let c = *c;
                 a.contains_where(move |v: Var| v.symbol() == Some(c)) && e.contains_where(has)
             })
@@ -426,7 +426,7 @@ pub fn simulate(
     builtin: Option<&str>,
     req: &SimulateRequest,
 ) -> Result<Simulation, SimulateError> {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let sy = &spec.symbols;
     let symbol = |s: SymbolId| sy.get(s).name.clone();
     let param_names: Vec<String> = spec.parameters.iter().map(|p| symbol(p.symbol)).collect();

@@ -151,7 +151,7 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
     let Some(eq) = models(model) else {
         return unverifiable(c, Symbols::new(), format!("no model named `{model}`"));
     };
-    let mut base = eq.spec.symbols.clone();
+    let mut base = eq.spec().symbols.clone();
     for (n, s) in &c.symbols {
         base.add(n, SymbolKind::Other, *s);
     }
@@ -254,7 +254,7 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
     // The search over single edits of the printed entries and the claim's own definitions.
     let correction = shape.as_ref().and_then(|shape| {
         let mut factor_names: Vec<String> = eq
-            .spec
+            .spec()
             .symbols
             .iter()
             .filter(|(_, s)| s.kind == SymbolKind::Parameter)
@@ -263,10 +263,10 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
         factor_names.extend(file.defines.iter().map(|d| d.name.clone()));
         let factors = edit::factor_forms(&factor_names);
         let coordinates: Vec<String> = eq
-            .spec
+            .spec()
             .coordinates
             .iter()
-            .map(|&i| eq.spec.symbols.get(i).name.clone())
+            .map(|&i| eq.spec().symbols.get(i).name.clone())
             .collect();
         let own: Vec<(String, String)> = defs[defs.len() - own_defs..].to_vec();
         let global: Vec<(String, String)> = defs[..defs.len() - own_defs].to_vec();

@@ -36,7 +36,7 @@ fn random_state<M: NonholonomicModel>(rng: &mut Lcg) -> (M::Config, M::Velocity)
 /// `validate`, `checked` and `try_acceleration`, while the unchecked `acceleration` keeps
 /// returning numbers.
 fn degenerate_parameters_are_errors<M: NonholonomicModel + std::fmt::Debug>(case: &Case<M>) {
-    let spec = &M::equations().spec;
+    let spec = &M::equations().spec();
     let valid = (case.make)(&case.valid);
     assert_eq!(
         valid.parameter_values().as_ref(),
@@ -575,8 +575,8 @@ fn every_layout_model_rejects_degenerate_parameters_on_the_tape() {
             .map(|k| 0.5 + 0.1 * k as f64)
             .collect();
         assert!(tape.bind(&valid).is_ok(), "{name}: valid parameters");
-        for (k, p) in eq.spec.parameters.iter().enumerate() {
-            let sign = eq.spec.symbols.get(p.symbol).sign;
+        for (k, p) in eq.spec().parameters.iter().enumerate() {
+            let sign = eq.spec().symbols.get(p.symbol).sign;
             let mut bad = valid.clone();
             bad[k] = f64::NAN;
             assert!(

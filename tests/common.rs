@@ -67,14 +67,17 @@ pub fn matrix(symbols: &Symbols, rows: &[&[&str]]) -> Matrix {
 /// Asserts that two models have the same mass matrix, entry by entry in the ASCII form (their
 /// symbol tables may differ).
 pub fn same_mass_matrix(a: &Equations, b: &Equations) {
-    let (p, q) = (Printer::new(&a.spec.symbols), Printer::new(&b.spec.symbols));
-    let m = a.spec.m();
-    assert_eq!(m, b.spec.m(), "sizes differ");
+    let (p, q) = (
+        Printer::new(&a.spec().symbols),
+        Printer::new(&b.spec().symbols),
+    );
+    let m = a.spec().m();
+    assert_eq!(m, b.spec().m(), "sizes differ");
     for i in 0..m {
         for j in 0..m {
             assert_eq!(
-                p.print(&a.mass_matrix[(i, j)], Format::Ascii),
-                q.print(&b.mass_matrix[(i, j)], Format::Ascii),
+                p.print(&a.mass_matrix()[(i, j)], Format::Ascii),
+                q.print(&b.mass_matrix()[(i, j)], Format::Ascii),
                 "A[{i}][{j}]"
             );
         }

@@ -19,32 +19,32 @@ fn builtins() -> Vec<&'static Equations> {
 /// The quantities the round trip covers: A, F, ν̇, L*, h, T, the first integrals, the momenta.
 fn quantities(eq: &Equations) -> Vec<(String, RatFunc)> {
     let mut out = Vec::new();
-    let a = &eq.mass_matrix;
+    let a = eq.mass_matrix();
     for i in 0..a.nrows() {
         for j in 0..a.ncols() {
             out.push((format!("A[{i}][{j}]"), a.row(i)[j].clone()));
         }
     }
-    for (k, f) in eq.rhs.iter().enumerate() {
+    for (k, f) in eq.rhs().iter().enumerate() {
         out.push((format!("F{}", k + 1), f.clone()));
     }
-    for (k, f) in eq.acceleration.iter().enumerate() {
+    for (k, f) in eq.acceleration().iter().enumerate() {
         out.push((format!("nu_dot{}", k + 1), f.clone()));
     }
-    out.push(("L*".into(), eq.lagrangian.clone()));
-    out.push(("h".into(), eq.energy.clone()));
-    out.push(("T".into(), eq.spec.kinetic_energy.clone()));
-    for (k, fi) in eq.first_integrals.iter().enumerate() {
+    out.push(("L*".into(), eq.lagrangian().clone()));
+    out.push(("h".into(), eq.energy().clone()));
+    out.push(("T".into(), eq.spec().kinetic_energy.clone()));
+    for (k, fi) in eq.first_integrals().iter().enumerate() {
         out.push((format!("integral {k}"), fi.expr.clone()));
     }
-    for (k, p) in eq.momenta.iter().enumerate() {
+    for (k, p) in eq.momenta().iter().enumerate() {
         out.push((format!("p{k}*"), p.clone()));
     }
     out
 }
 
 fn nu(eq: &Equations) -> Vec<Var> {
-    let s = &eq.spec;
+    let s = eq.spec();
     s.pseudovelocities
         .iter()
         .map(|&i| s.symbols.var(i))
@@ -68,13 +68,13 @@ fn names() -> (Name, Name) {
 
 /// Every form of `e` the report can show: plain, in the abbreviations, as a quadratic form.
 fn displays(eq: &Equations, e: &RatFunc) -> Vec<Node> {
-    let symbols = &eq.spec.symbols;
-    let abbr = abbreviations(&eq.spec);
+    let symbols = &eq.spec().symbols;
+    let abbr = abbreviations(eq.spec());
     let plain = Display::plain(symbols);
     let short = Display::with_abbreviations(symbols, &abbr);
     let mut out = vec![plain.expr(e), short.expr(e)];
     let (v, m) = names();
-    if let Some(q) = short.quadratic(e, &nu(eq), &eq.mass_matrix, v, m) {
+    if let Some(q) = short.quadratic(e, &nu(eq), eq.mass_matrix(), v, m) {
         out.push(q);
     }
     out
@@ -89,7 +89,7 @@ fn every_displayed_form_evaluates_back_to_the_expression() {
                     node.value().as_ref(),
                     Some(&e),
                     "{} {what}: {:?}",
-                    eq.spec.name,
+                    eq.spec().name,
                     node
                 );
             }
@@ -102,10 +102,10 @@ fn every_displayed_form_parses_back_from_its_ascii() {
     // Independent of `Node::value`: the printed ASCII goes through the expression parser, with
     // the model's definitions in scope so that A1, kappa … parse as what they abbreviate.
     for eq in builtins() {
-        let symbols = &eq.spec.symbols;
+        let symbols = &eq.spec().symbols;
         let p = Printer::new(symbols);
         let scope = Scope {
-            definitions: &eq.spec.definitions,
+            definitions: &eq.spec().definitions,
             ..Scope::everything(symbols)
         };
         for (what, e) in quantities(eq) {
@@ -113,7 +113,7 @@ fn every_displayed_form_parses_back_from_its_ascii() {
                 let ascii = node.render(&p, Format::Ascii);
                 let back = parse_str(&ascii, &scope)
                     .unwrap_or_else(|err| panic!("{what}: `{ascii}` does not parse: {err}"));
-                assert_eq!(back, e, "{} {what}: `{ascii}`", eq.spec.name);
+                assert_eq!(back, e, "{} {what}: `{ascii}`", eq.spec().name);
             }
         }
     }
@@ -150,7 +150,7 @@ fn the_reports_formulas_are_their_expressions() {
         .map(|eq| {
             (
                 omni::report::derivation::document(eq),
-                eq.spec.definitions.as_slice(),
+                eq.spec().definitions.as_slice(),
             )
         })
         .collect();
@@ -159,7 +159,7 @@ fn the_reports_formulas_are_their_expressions() {
     let lin = omni::core::analysis::linearize(friction, "nu1=0, nu2=v, nu3=0").expect("linear");
     docs.push((
         omni::report::stability::linearization(friction, &lin, None),
-        &friction.spec.definitions,
+        &friction.spec().definitions,
     ));
     let controlled = find("omniwheel-controlled");
     let st = omni::core::analysis::steady::steady(
@@ -170,7 +170,7 @@ fn the_reports_formulas_are_their_expressions() {
     .expect("steady motions");
     docs.push((
         omni::report::stability::steady(controlled, &st, Some("omega")),
-        &controlled.spec.definitions,
+        &controlled.spec().definitions,
     ));
     let (mut n, mut m) = (0, 0);
     for (doc, defs) in &docs {
@@ -244,7 +244,7 @@ fn friction_forces_read_as_eq_4() {
 #[test]
 fn a_polynomial_is_collected_in_its_variable() {
     let eq = omniwheel();
-    let s = &eq.spec.symbols;
+    let s = &eq.spec().symbols;
     let lambda = s.var_named("lambda").expect("λ");
     let p = crate::common::formula(
         s,

@@ -123,18 +123,23 @@ mod across_crates {
 }
 
 fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
-    assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
-    assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
+    assert_eq!(
+        &a,
+        eq.mass_matrix(),
+        "{}: mass matrices differ",
+        eq.spec().name
+    );
+    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
 }
 
 fn f(eq: &Equations, text: &str) -> RatFunc {
-    formula(&eq.spec.symbols, text)
+    formula(&eq.spec().symbols, text)
 }
 
 fn energy_integral(eq: &Equations) -> &RatFunc {
     let i = eq
-        .first_integrals
+        .first_integrals()
         .iter()
         .find(|i| i.kind == IntegralKind::Energy)
         .expect("the energy is an integral");
@@ -148,19 +153,19 @@ fn variants_across_modules_derive_their_composed_description() {
     // The base is an ordinary model of its own.
     assert_eq!(bases::Cart { m: 2.0 }.parameter_values(), [2.0]);
     let spring = SpringCart::equations();
-    assert_eq!(spring.spec.name, "spring-cart");
-    assert_eq!(spring.rhs, vec![f(spring, "-k*x")]);
+    assert_eq!(spring.spec().name, "spring-cart");
+    assert_eq!(spring.rhs(), vec![f(spring, "-k*x")]);
     assert_eq!(f(spring, "m*v^2/2 + k*x^2/2"), *energy_integral(spring));
     let damped = DampedCart::equations();
     // k is substituted: no longer a parameter, 4m wherever the base said k.
     let names: Vec<&str> = damped
-        .spec
+        .spec()
         .parameters
         .iter()
         .map(|p| &p.field[..])
         .collect();
     assert_eq!(names, ["m", "c"]);
-    assert_eq!(damped.rhs, vec![f(damped, "-4*m*x - c*v")]);
+    assert_eq!(damped.rhs(), vec![f(damped, "-4*m*x - c*v")]);
     // The generated code is the composed model's.
     let cart = DampedCart { m: 2.0, c: 0.5 };
     let q = DampedCart::config(&[1.0]);
@@ -176,11 +181,11 @@ fn variants_across_crates_derive_and_agree_with_lagrange() {
     use across_crates::{InclineViscous, RotorSleigh};
     let rotor = RotorSleigh::equations();
     oracle_agrees(rotor);
-    assert_eq!(rotor.mass_matrix[(0, 0)], f(rotor, "m + J/r^2"));
+    assert_eq!(rotor.mass_matrix()[(0, 0)], f(rotor, "m + J/r^2"));
     let chain = InclineViscous::equations();
     oracle_agrees(chain);
     assert_eq!(
-        chain.rhs,
+        chain.rhs(),
         vec![
             f(chain, "m*a*omega^2 - m*g*sin(theta) - k*v"),
             f(chain, "-m*a*v*omega - m*g*a*cos(theta)")
@@ -215,12 +220,15 @@ fn omniwheel_builder() -> SpecBuilder {
 }
 
 fn same_equations(a: &Equations, b: &Equations) {
-    let (p, q) = (Printer::new(&a.spec.symbols), Printer::new(&b.spec.symbols));
+    let (p, q) = (
+        Printer::new(&a.spec().symbols),
+        Printer::new(&b.spec().symbols),
+    );
     let show = |p: &Printer, r: &[RatFunc]| -> Vec<String> {
         r.iter().map(|x| p.print(x, Format::Ascii)).collect()
     };
     crate::common::same_mass_matrix(a, b);
-    assert_eq!(show(&p, &a.rhs), show(&q, &b.rhs));
+    assert_eq!(show(&p, a.rhs()), show(&q, b.rhs()));
 }
 
 #[test]
@@ -299,10 +307,10 @@ fn chaplygin_sleigh_equations_and_the_stability_of_straight_motion() {
     let e = ChaplyginSleigh::equations();
     oracle_agrees(e);
     assert_eq!(
-        e.mass_matrix,
-        crate::common::matrix(&e.spec.symbols, &[&["m", "0"], &["0", "I + m*a^2"]])
+        *e.mass_matrix(),
+        crate::common::matrix(&e.spec().symbols, &[&["m", "0"], &["0", "I + m*a^2"]])
     );
-    assert_eq!(e.rhs, vec![f(e, "m*a*omega^2"), f(e, "-m*a*v*omega")]);
+    assert_eq!(e.rhs(), vec![f(e, "m*a*omega^2"), f(e, "-m*a*v*omega")]);
     assert_eq!(*energy_integral(e), f(e, "m*v^2/2 + (I + m*a^2)*omega^2/2"));
     // Straight motion v, ω = 0: one zero root, explained by the family of straight motions
     // (the kernel of B is one-dimensional), and μ = −mav/(I + ma²): stable iff av > 0.
@@ -360,8 +368,8 @@ fn section2_sleigh_is_the_limit_of_the_friction_family() {
     oracle_agrees(e);
     let a3s = "(1 + Delta^2/Lambda^2 + 2*sigma^2*lambda^2)";
     assert_eq!(
-        e.mass_matrix,
-        crate::common::matrix(&e.spec.symbols, &[&["1 + 2*lambda^2", "0"], &["0", a3s]])
+        *e.mass_matrix(),
+        crate::common::matrix(&e.spec().symbols, &[&["1 + 2*lambda^2", "0"], &["0", a3s]])
     );
     let sleigh = linearize(e, "nu2 = v, nu3 = 0").expect("steady");
     assert_eq!((sleigh.zero_roots, sleigh.kernel_dimension), (1, 1));
@@ -418,7 +426,7 @@ fn inclined_sleigh_conserves_kinetic_plus_potential_energy() {
     // The base's A; gravity's generalized forces in F.
     crate::common::same_mass_matrix(e, ChaplyginSleigh::equations());
     assert_eq!(
-        e.rhs,
+        e.rhs(),
         vec![
             f(e, "m*a*omega^2 - m*g*sin(theta)"),
             f(e, "-m*a*v*omega - m*g*a*cos(theta)")
@@ -449,7 +457,7 @@ fn inclined_sleigh_conserves_kinetic_plus_potential_energy() {
     // motion there, v free and ω = 0. Those are the two families, each with the relation a = 0.
     let st = omni::core::analysis::steady::steady(e, "", "").expect("solved");
     assert_eq!(st.families.len(), 2, "{:?}", st.families);
-    let a = e.spec.symbols.id("a").expect("a parameter a");
+    let a = e.spec().symbols.id("a").expect("a parameter a");
     let mut cosines = Vec::new();
     for fam in &st.families {
         assert_eq!(fam.relations.len(), 1, "{fam:?}");
@@ -479,16 +487,19 @@ fn viscous_sleigh_loses_energy_at_twice_the_rayleigh_function() {
     let e = SleighViscous::equations();
     oracle_agrees(e);
     crate::common::same_mass_matrix(e, ChaplyginSleigh::equations());
-    assert_eq!(e.rhs, vec![f(e, "m*a*omega^2 - k*v"), f(e, "-m*a*v*omega")]);
+    assert_eq!(
+        e.rhs(),
+        vec![f(e, "m*a*omega^2 - k*v"), f(e, "-m*a*v*omega")]
+    );
     assert!(!e
-        .first_integrals
+        .first_integrals()
         .iter()
         .any(|i| i.kind == IntegralKind::Energy));
     // dE/dt = Σ ν_α Q_α = 2Φ = −kv² along the derived equations.
-    assert_eq!(e.time_derivative(&e.energy), f(e, "-k*v^2"));
+    assert_eq!(e.time_derivative(e.energy()), f(e, "-k*v^2"));
     assert_eq!(
-        e.time_derivative(&e.energy),
-        &e.spec.dissipation * &RatFunc::int(2)
+        e.time_derivative(e.energy()),
+        &e.spec().dissipation * &RatFunc::int(2)
     );
     // Rest is the only steady motion; a straight motion slows down.
     assert!(linearize(e, "v = v, omega = 0").is_err());
@@ -656,8 +667,8 @@ fn your_own_vehicle_in_a_crate_of_its_own() {
     let mut expected = [0.0; 5];
     model.state_derivative(&[0.0, 0.0, 0.0, 1.0, 0.5], &mut expected);
     let eq = TurnDamper::equations();
-    let energy = omni::core::algebra::Printer::new(&eq.spec.symbols)
-        .print(&eq.energy, omni::core::algebra::Format::Ascii);
+    let energy = omni::core::algebra::Printer::new(&eq.spec().symbols)
+        .print(eq.energy(), omni::core::algebra::Format::Ascii);
     let printed = String::from_utf8(out.stdout).expect("UTF-8");
     assert_eq!(printed, format!("my-sleigh {expected:?}\nE = {energy}\n"));
 

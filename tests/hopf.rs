@@ -337,14 +337,14 @@ fn l1_scales_as_lambda_to_the_minus_two() {
     // Exactly: with ν = Λa and u = Λũ, eq. (6) in a is eq. (6) at Λ = 1 (A and Ξ are free of
     // Λ, and Λ⁻¹ν₂ν₃ = Λa₂a₃): f(Λa; Λũ, Λ) = Λ f(a; ũ, 1).
     let e = controlled();
-    let sym = |n: &str| e.spec.symbols.var_named(n).expect("symbol");
+    let sym = |n: &str| e.spec().symbols.var_named(n).expect("symbol");
     let big = sym("Lambda");
     let scaled = |v: omni::core::algebra::Var| -> Option<RatFunc> {
-        let n = &e.spec.symbols.get_var(v).name;
-        (e.spec.is_pseudovelocity_var(v) || ["u1", "u2", "u3"].contains(&n.as_str()))
+        let n = &e.spec().symbols.get_var(v).name;
+        (e.spec().is_pseudovelocity_var(v) || ["u1", "u2", "u3"].contains(&n.as_str()))
             .then(|| &RatFunc::var(big) * &RatFunc::var(v))
     };
-    for f in &e.acceleration {
+    for f in e.acceleration() {
         let lhs = f.subs(&scaled).expect("polynomial substitution");
         let at_one = f.subs(&|v| (v == big).then(RatFunc::one)).expect("Λ = 1");
         assert_eq!(lhs, &RatFunc::var(big) * &at_one);
@@ -381,21 +381,21 @@ fn the_reflection_maps_omega_plus_to_omega_minus() {
     let e = controlled();
     let sign = [-1, 1, -1];
     let reflect = |v: omni::core::algebra::Var| -> Option<RatFunc> {
-        let n = e.spec.symbols.get_var(v).name.as_str();
+        let n = e.spec().symbols.get_var(v).name.as_str();
         if n == "u1" || n == "u3" {
             return Some(RatFunc::zero());
         }
         (0..3)
-            .find(|&k| e.spec.nu(k) == v)
+            .find(|&k| e.spec().nu(k) == v)
             .map(|k| RatFunc::var(v).scale(&Q::int(sign[k])))
     };
     let at_zero = |v: omni::core::algebra::Var| -> Option<RatFunc> {
-        let n = e.spec.symbols.get_var(v).name.as_str();
+        let n = e.spec().symbols.get_var(v).name.as_str();
         (n == "u1" || n == "u3").then(RatFunc::zero)
     };
     for k in 0..3 {
-        let lhs = e.acceleration[k].subs(&reflect).expect("substitution");
-        let rhs = e.acceleration[k]
+        let lhs = e.acceleration()[k].subs(&reflect).expect("substitution");
+        let rhs = e.acceleration()[k]
             .subs(&at_zero)
             .expect("substitution")
             .scale(&Q::int(sign[k]));

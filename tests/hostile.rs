@@ -602,5 +602,5 @@ fn a_velocity_in_a_denominator_is_refused_at_the_division() {
         sleigh_with_kinetic_energy(cancelled).expect("the velocity cancels"),
         sleigh_with_kinetic_energy(plain).expect("derives"),
     );
-    assert_eq!(a.mass_matrix, b.mass_matrix);
+    assert_eq!(a.mass_matrix(), b.mass_matrix());
 }

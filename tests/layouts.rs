@@ -16,8 +16,8 @@ use omni_core::mechanics::lagrange;
 /// ASCII form and parsed back, exactly.
 fn transfer(a: &Equations, b: &Equations, e: &RatFunc) -> RatFunc {
     formula(
-        &b.spec.symbols,
-        &Printer::new(&a.spec.symbols).print(e, Format::Ascii),
+        &b.spec().symbols,
+        &Printer::new(&a.spec().symbols).print(e, Format::Ascii),
     )
 }
 
@@ -39,36 +39,36 @@ fn paper_layout() -> Equations {
 fn the_paper_vehicle_from_its_layout_is_the_omniwheel_model() {
     let from_layout = paper_layout();
     let written = OmniVehicle::equations();
-    let m = written.spec.m();
+    let m = written.spec().m();
     for i in 0..m {
         for j in 0..m {
             assert_eq!(
-                transfer(&from_layout, written, &from_layout.mass_matrix[(i, j)]),
-                written.mass_matrix[(i, j)],
+                transfer(&from_layout, written, &from_layout.mass_matrix()[(i, j)]),
+                written.mass_matrix()[(i, j)],
                 "A[{i}][{j}]"
             );
         }
         assert_eq!(
-            transfer(&from_layout, written, &from_layout.rhs[i]),
-            written.rhs[i],
+            transfer(&from_layout, written, &from_layout.rhs()[i]),
+            written.rhs()[i],
             "F[{i}]"
         );
     }
     assert_eq!(
-        transfer(&from_layout, written, &from_layout.energy),
-        written.energy
+        &transfer(&from_layout, written, from_layout.energy()),
+        written.energy()
     );
     assert_eq!(
-        from_layout.first_integrals.len(),
-        written.first_integrals.len()
+        from_layout.first_integrals().len(),
+        written.first_integrals().len()
     );
 }
 
 #[test]
 fn regular_triangle_has_sqrt3_over_2_in_xi_and_a_diagonal_mass_matrix() {
     let eq = layouts::regular_triangle();
-    let s = &eq.spec.symbols;
-    let row = |k: usize| eq.spec.map.row(eq.spec.constraint_rows[k]).to_vec();
+    let s = &eq.spec().symbols;
+    let row = |k: usize| eq.spec().map.row(eq.spec().constraint_rows[k]).to_vec();
     assert_eq!(row(1)[1], formula(s, "-sqrt(3)/2"));
     assert_eq!(row(2)[1], formula(s, "sqrt(3)/2"));
     for k in 0..3 {
@@ -81,7 +81,7 @@ fn regular_triangle_has_sqrt3_over_2_in_xi_and_a_diagonal_mass_matrix() {
     ];
     for (i, r) in expected.iter().enumerate() {
         for (j, e) in r.iter().enumerate() {
-            assert_eq!(eq.mass_matrix[(i, j)], formula(s, e), "A[{i}][{j}]");
+            assert_eq!(eq.mass_matrix()[(i, j)], formula(s, e), "A[{i}][{j}]");
         }
     }
 }
@@ -93,9 +93,14 @@ fn every_layout_model_agrees_with_the_lagrange_multiplier_derivation() {
         layouts::regular_triangle_friction(),
         layouts::four_wheel(),
     ] {
-        let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
-        assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
-        assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+        let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
+        assert_eq!(
+            &a,
+            eq.mass_matrix(),
+            "{}: mass matrices differ",
+            eq.spec().name
+        );
+        assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
     }
 }
 
@@ -108,11 +113,11 @@ fn every_layout_model_agrees_with_the_lagrange_multiplier_derivation() {
 #[test]
 fn regular_triangle_rectilinear_motion_is_a_jordan_block_and_not_stable() {
     let eq = layouts::regular_triangle();
-    let s = &eq.spec.symbols;
+    let s = &eq.spec().symbols;
     let k = formula(s, "2*nu3/(Lambda*(2 + 3*lambda^2))");
-    assert_eq!(eq.acceleration[0], &k * &formula(s, "nu2"));
-    assert_eq!(eq.acceleration[1], &k * &formula(s, "-nu1"));
-    assert!(eq.acceleration[2].is_zero());
+    assert_eq!(eq.acceleration()[0], &k * &formula(s, "nu2"));
+    assert_eq!(eq.acceleration()[1], &k * &formula(s, "-nu1"));
+    assert!(eq.acceleration()[2].is_zero());
     let lin = linearize(eq, "nu1 = 0, nu2 = v, nu3 = 0").expect("a steady motion");
     assert_eq!((lin.zero_roots, lin.kernel_dimension), (3, 2));
     assert!(lin.has_jordan_block());
@@ -148,10 +153,10 @@ fn the_report_of_a_jordan_block_says_critical_case() {
 #[test]
 fn regular_triangle_with_axle_friction_comes_to_rest() {
     let eq = layouts::regular_triangle_friction();
-    let s = &eq.spec.symbols;
-    let phi = &eq.spec.dissipation;
-    assert_eq!(eq.time_derivative(&eq.energy), phi + phi, "dh/dt = 2Φ");
-    let nu = |a: usize| eq.spec.nu(a);
+    let s = &eq.spec().symbols;
+    let phi = &eq.spec().dissipation;
+    assert_eq!(eq.time_derivative(eq.energy()), phi + phi, "dh/dt = 2Φ");
+    let nu = |a: usize| eq.spec().nu(a);
     let hessian = |a: usize, b: usize| phi.diff_var(nu(a)).diff_var(nu(b));
     for a in 0..3 {
         for b in 0..3 {
@@ -186,18 +191,23 @@ fn a_layout_with_a_direction_that_is_not_a_unit_vector_is_refused() {
 }
 
 fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
-    assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
-    assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
+    assert_eq!(
+        &a,
+        eq.mass_matrix(),
+        "{}: mass matrices differ",
+        eq.spec().name
+    );
+    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
 }
 
 fn f(eq: &Equations, text: &str) -> RatFunc {
-    formula(&eq.spec.symbols, text)
+    formula(&eq.spec().symbols, text)
 }
 
 fn energy_integral(eq: &Equations) -> &RatFunc {
     let i = eq
-        .first_integrals
+        .first_integrals()
         .iter()
         .find(|i| i.kind == omni_core::mechanics::IntegralKind::Energy)
         .expect("the energy is an integral");
@@ -286,35 +296,35 @@ struct TriangleIncline {
 /// The derived equations of two descriptions of one vehicle are the same, exactly: Ξ and V, A,
 /// F, ν̇, the energy and the first integrals (symbol tables may order the parameters apart).
 fn same_vehicle(a: &Equations, b: &Equations) {
-    let (n, m) = (b.spec.n(), b.spec.m());
-    assert_eq!((a.spec.n(), a.spec.m()), (n, m));
-    assert_eq!(a.spec.constraint_rows, b.spec.constraint_rows);
+    let (n, m) = (b.spec().n(), b.spec().m());
+    assert_eq!((a.spec().n(), a.spec().m()), (n, m));
+    assert_eq!(a.spec().constraint_rows, b.spec().constraint_rows);
     for i in 0..n {
         for k in 0..m {
-            assert_eq!(transfer(a, b, &a.spec.map[(i, k)]), b.spec.map[(i, k)]);
+            assert_eq!(transfer(a, b, &a.spec().map[(i, k)]), b.spec().map[(i, k)]);
         }
     }
     for i in 0..m {
         for j in 0..m {
             assert_eq!(
-                transfer(a, b, &a.mass_matrix[(i, j)]),
-                b.mass_matrix[(i, j)],
+                transfer(a, b, &a.mass_matrix()[(i, j)]),
+                b.mass_matrix()[(i, j)],
                 "A[{i}][{j}]"
             );
         }
-        assert_eq!(transfer(a, b, &a.rhs[i]), b.rhs[i], "F[{i}]");
+        assert_eq!(transfer(a, b, &a.rhs()[i]), b.rhs()[i], "F[{i}]");
         assert_eq!(
-            transfer(a, b, &a.acceleration[i]),
-            b.acceleration[i],
+            transfer(a, b, &a.acceleration()[i]),
+            b.acceleration()[i],
             "ν̇[{i}]"
         );
     }
-    assert_eq!(transfer(a, b, &a.energy), b.energy);
-    assert_eq!(a.first_integrals.len(), b.first_integrals.len());
-    for (x, y) in a.first_integrals.iter().zip(&b.first_integrals) {
+    assert_eq!(&transfer(a, b, a.energy()), b.energy());
+    assert_eq!(a.first_integrals().len(), b.first_integrals().len());
+    for (x, y) in a.first_integrals().iter().zip(b.first_integrals()) {
         assert_eq!(transfer(a, b, &x.expr), y.expr);
     }
-    assert_eq!(a.invariant_measure, b.invariant_measure);
+    assert_eq!(a.invariant_measure(), b.invariant_measure());
 }
 
 #[test]
@@ -323,7 +333,7 @@ fn a_layout_written_with_the_derive_is_the_run_time_layout() {
     same_vehicle(DerivedFourWheel::equations(), layouts::four_wheel());
     // √3/2 in Ξ exactly, from the angle −60°.
     let e = DerivedTriangle::equations();
-    let row = e.spec.map.row(e.spec.constraint_rows[1]).to_vec();
+    let row = e.spec().map.row(e.spec().constraint_rows[1]).to_vec();
     assert_eq!(row[1], f(e, "-sqrt(3)/2"));
     // The paper's vehicle by its layout is the built-in `omniwheel`, and its generated code
     // agrees with the exact equations (its directions are rational: the numeric check
@@ -342,7 +352,7 @@ fn a_layout_written_with_the_derive_is_the_run_time_layout() {
     let incline = TriangleIncline::equations();
     oracle_agrees(incline);
     let h = energy_integral(incline);
-    assert_eq!(*h, &transfer(e, incline, &e.energy) + &f(incline, "M*g*y"));
+    assert_eq!(*h, &transfer(e, incline, e.energy()) + &f(incline, "M*g*y"));
     assert!(incline.time_derivative(h).is_zero());
 }
 
@@ -375,17 +385,17 @@ fn layout_directions_are_exact_or_refused() {
     let derive = |wheels: &str| omni_core::syntax::equations_from_source(&model(wheels, ""));
     // 15° and 75°: (√6 ± √2)/4, a unit vector exactly; the lever arm of a wheel at (1, 0).
     let e = derive("(1, 0, 15), (0, 1, 75), (-1, -1, 180)").expect("derives");
-    let s = &e.spec.symbols;
-    let row = |k: usize| e.spec.map.row(e.spec.constraint_rows[k]).to_vec();
+    let s = &e.spec().symbols;
+    let row = |k: usize| e.spec().map.row(e.spec().constraint_rows[k]).to_vec();
     assert_eq!(row(0)[0], formula(s, "(sqrt(6) + sqrt(2))/4"));
     assert_eq!(row(0)[1], formula(s, "(sqrt(6) - sqrt(2))/4"));
     assert_eq!(row(0)[2], formula(s, "(sqrt(6) - sqrt(2))/(4*Lambda)"));
     assert_eq!(row(2)[..2], [formula(s, "-1"), RatFunc::zero()]);
     // −300° is 60°; a vector of rationals on the unit circle.
     let a = derive("(1, 0, -300), (0, 1, (3/5, 4/5))").expect("derives");
-    let r = |k: usize| a.spec.map.row(a.spec.constraint_rows[k]).to_vec();
-    assert_eq!(r(0)[1], formula(&a.spec.symbols, "sqrt(3)/2"));
-    assert_eq!(r(1)[2], formula(&a.spec.symbols, "-3/(5*Lambda)"));
+    let r = |k: usize| a.spec().map.row(a.spec().constraint_rows[k]).to_vec();
+    assert_eq!(r(0)[1], formula(&a.spec().symbols, "sqrt(3)/2"));
+    assert_eq!(r(1)[2], formula(&a.spec().symbols, "-3/(5*Lambda)"));
     let refused = |wheels: &str, fields: &str| {
         omni_core::syntax::equations_from_source(&model(wheels, fields))
             .expect_err("refused")

@@ -34,7 +34,7 @@ fn liouville_density_of_a_holonomic_arm_is_det_a() {
     assert!(m.divergence.is_zero());
     assert_eq!(m.free_directions, 0);
     assert!(m.exponents.iter().all(RatFunc::is_zero));
-    let det = eq.mass_matrix.determinant();
+    let det = eq.mass_matrix().determinant();
     let det = det.numer().primitive_integer().1;
     for (f, b) in m.factors.iter().zip(&m.factor_exponents) {
         let expected = if *f == det {
@@ -62,7 +62,7 @@ fn models_with_shape_coordinates_have_no_measure_of_the_ansatz() {
         let Some(ShapeMeasureSearch::Absent { factors }) = shape_measure(eq) else {
             panic!("{name}: no measure of the ansatz");
         };
-        let s = eq.spec.symbols.id(angle).expect("the angle");
+        let s = eq.spec().symbols.id(angle).expect("the angle");
         let (cos, sin) = (Poly::var(Var::cos(s)), Poly::var(Var::sin(s)));
         assert!(factors.contains(&cos) && factors.contains(&sin));
         // det A depends on the hitch angle; on the incline A is constant.
@@ -81,7 +81,7 @@ fn without_shape_coordinates_there_is_no_shape_search() {
 
 /// The size of the canonical ν̇: every component's numerator and denominator.
 fn canonical_terms(eq: &omni::Equations) -> usize {
-    eq.acceleration
+    eq.acceleration()
         .iter()
         .map(|a| a.numer().len() + a.denom().len())
         .sum()
@@ -89,7 +89,7 @@ fn canonical_terms(eq: &omni::Equations) -> usize {
 
 /// The common denominator of the canonical ν̇: the lcm of its components' denominators.
 fn common_denominator(eq: &omni::Equations) -> Poly {
-    eq.acceleration
+    eq.acceleration()
         .iter()
         .fold(Poly::one(), |d, a| lcm(&d, a.denom()))
 }
@@ -154,7 +154,7 @@ fn the_two_trailer_train_is_not_searched() {
 fn the_common_denominator_of_every_builtin_divides_det_a() {
     for b in omni::models::builtin() {
         let eq = (b.equations)();
-        let det = eq.mass_matrix.determinant();
+        let det = eq.mass_matrix().determinant();
         let d = common_denominator(eq);
         assert!(
             divide(det.numer(), &d).is_some(),
@@ -170,7 +170,7 @@ fn the_common_denominator_of_every_builtin_divides_det_a() {
 #[test]
 fn the_two_trailer_denominator_divides_the_normal_form_of_det_a() {
     let eq = omni::models::trains::two_trailers();
-    let det = eq.mass_matrix.determinant();
+    let det = eq.mass_matrix().determinant();
     let d = common_denominator(eq);
     assert!(divide(det.numer(), &d).is_none());
     let forced = det.recip().expect("det A is not zero");

@@ -77,9 +77,14 @@ struct InclinedOmni {
 }
 
 fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
-    assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
-    assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
+    assert_eq!(
+        &a,
+        eq.mass_matrix(),
+        "{}: mass matrices differ",
+        eq.spec().name
+    );
+    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
 }
 
 #[test]
@@ -95,21 +100,21 @@ fn tatarinov_and_lagrange_agree_on_every_model() {
 fn chaplygin_sleigh_textbook_equations() {
     // m v̇ = m a ω², (I + m a²) ω̇ = −m a v ω.
     let eq = Sleigh::equations();
-    let s = &eq.spec.symbols;
-    assert_eq!(eq.mass_matrix[(0, 0)], formula(s, "m"));
-    assert_eq!(eq.mass_matrix[(1, 1)], formula(s, "I + m*a^2"));
-    assert!(eq.mass_matrix[(0, 1)].is_zero());
+    let s = &eq.spec().symbols;
+    assert_eq!(eq.mass_matrix()[(0, 0)], formula(s, "m"));
+    assert_eq!(eq.mass_matrix()[(1, 1)], formula(s, "I + m*a^2"));
+    assert!(eq.mass_matrix()[(0, 1)].is_zero());
     assert_eq!(
-        eq.rhs,
+        eq.rhs(),
         vec![formula(s, "m*a*omega^2"), formula(s, "-m*a*v*omega")]
     );
     assert!(eq
-        .first_integrals
+        .first_integrals()
         .iter()
         .any(|i| i.kind == IntegralKind::Energy));
     // Two constraints removed from three coordinates by one nonholonomic constraint.
     assert_eq!(
-        (eq.constraints.holonomic, eq.constraints.nonholonomic),
+        (eq.constraints().holonomic, eq.constraints().nonholonomic),
         (0, 1)
     );
 }
@@ -117,10 +122,10 @@ fn chaplygin_sleigh_textbook_equations() {
 #[test]
 fn rolling_disk_integrals_and_constraints() {
     let eq = RollingDisk::equations();
-    let s = &eq.spec.symbols;
-    assert!(eq.rhs.iter().all(RatFunc::is_zero));
+    let s = &eq.spec().symbols;
+    assert!(eq.rhs().iter().all(RatFunc::is_zero));
     let linear: Vec<&RatFunc> = eq
-        .first_integrals
+        .first_integrals()
         .iter()
         .filter(|i| i.kind == IntegralKind::Linear)
         .map(|i| &i.expr)
@@ -130,7 +135,7 @@ fn rolling_disk_integrals_and_constraints() {
         vec![&formula(s, "(m*R^2 + Ia)*w1"), &formula(s, "Ib*w2")]
     );
     assert_eq!(
-        (eq.constraints.holonomic, eq.constraints.nonholonomic),
+        (eq.constraints().holonomic, eq.constraints().nonholonomic),
         (0, 2)
     );
 }
@@ -138,14 +143,14 @@ fn rolling_disk_integrals_and_constraints() {
 #[test]
 fn fixed_frame_sleigh_has_a_configuration_dependent_mass_matrix() {
     let eq = FixedFrameSleigh::equations();
-    let s = &eq.spec.symbols;
-    assert_eq!(eq.mass_matrix[(0, 0)], formula(s, "m/cos(theta)^2"));
+    let s = &eq.spec().symbols;
+    assert_eq!(eq.mass_matrix()[(0, 0)], formula(s, "m/cos(theta)^2"));
     assert!(
-        eq.invariant_measure.is_none(),
+        eq.invariant_measure().is_none(),
         "the reduced system is not closed in ν"
     );
     assert!(eq
-        .first_integrals
+        .first_integrals()
         .iter()
         .any(|i| i.kind == IntegralKind::Energy));
 }
@@ -153,11 +158,11 @@ fn fixed_frame_sleigh_has_a_configuration_dependent_mass_matrix() {
 #[test]
 fn inclined_plane_energy_includes_the_potential() {
     let eq = InclinedOmni::equations();
-    let s = &eq.spec.symbols;
+    let s = &eq.spec().symbols;
     let a3 = "(1 + (2*sigma^2 + rho^2)*lambda^2)";
     // The free vehicle's inertia; gravity adds −g_s/R ∂y/∂ν to F (normalized by MR²).
     assert_eq!(
-        eq.mass_matrix,
+        *eq.mass_matrix(),
         crate::common::matrix(
             s,
             &[
@@ -168,7 +173,7 @@ fn inclined_plane_energy_includes_the_potential() {
         )
     );
     assert_eq!(
-        eq.rhs,
+        eq.rhs(),
         vec![
             formula(s, "nu2*nu3/Lambda - g_s*sin(theta)/R"),
             formula(s, "-nu1*nu3/Lambda - g_s*cos(theta)/R"),
@@ -176,7 +181,7 @@ fn inclined_plane_energy_includes_the_potential() {
         ]
     );
     let energy = eq
-        .first_integrals
+        .first_integrals()
         .iter()
         .find(|i| i.kind == IntegralKind::Energy)
         .expect("energy is conserved");
@@ -281,9 +286,9 @@ struct MotorDriven {
 fn motor_torques_map_through_the_constraint_matrix() {
     // Q = Ξᵀ(bU − cΞν) = bΞᵀU − cΞᵀΞν.
     let eq = MotorDriven::equations();
-    let s = &eq.spec.symbols;
+    let s = &eq.spec().symbols;
     assert_eq!(
-        eq.generalized_forces,
+        eq.generalized_forces(),
         vec![
             formula(s, "-b*U2 - c*(nu1 - rho*nu3)"),
             formula(s, "b*(U1 - U3) - 2*c*nu2"),
@@ -295,10 +300,10 @@ fn motor_torques_map_through_the_constraint_matrix() {
     );
     oracle_agrees(eq);
     let kinds: Vec<_> = eq
-        .spec
+        .spec()
         .parameters
         .iter()
-        .map(|p| eq.spec.symbols.get(p.symbol).kind)
+        .map(|p| eq.spec().symbols.get(p.symbol).kind)
         .collect();
     assert_eq!(
         kinds

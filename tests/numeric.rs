@@ -42,7 +42,7 @@ pub fn random_point<M: NonholonomicModel>(model: &M, rng: &mut Lcg) -> Point {
 
 /// A random exact state of any derived model, at the given parameter values.
 pub fn random_state(eq: &omni::Equations, params: &[f64], rng: &mut Lcg) -> Point {
-    let spec = eq.spec.clone();
+    let spec = eq.spec().clone();
     let params: Vec<Q> = params
         .iter()
         .map(|&x| Q::from_float(x).expect("finite parameter"))
@@ -133,7 +133,7 @@ fn close(got: f64, exact: &RatFunc, at: &dyn Fn(Var) -> Q, what: &str) {
 /// Checks every generated function against the exact expressions at `count` random points.
 pub fn check_generated<M: NonholonomicModel>(model: &M, seed: u64, count: usize) {
     let eq = M::equations();
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let (n, m) = (spec.n(), spec.m());
     let mut rng = Lcg(seed);
     for _ in 0..count {
@@ -144,20 +144,20 @@ pub fn check_generated<M: NonholonomicModel>(model: &M, seed: u64, count: usize)
         let a = model.mass_matrix(&q);
         for i in 0..m {
             for j in 0..m {
-                close(a[(i, j)], &eq.mass_matrix[(i, j)], at, "mass matrix");
+                close(a[(i, j)], &eq.mass_matrix()[(i, j)], at, "mass matrix");
             }
         }
         let f = model.rhs(&q, &nu);
         let acc = model.acceleration(&q, &nu);
         for k in 0..m {
-            close(f[k], &eq.rhs[k], at, "rhs");
-            close(acc[k], &eq.acceleration[k], at, "acceleration");
+            close(f[k], &eq.rhs()[k], at, "rhs");
+            close(acc[k], &eq.acceleration()[k], at, "acceleration");
         }
         let qd = model.kinematics(&q, &nu);
         for i in 0..n {
             close(qd[i], &spec.velocity_in_nu(i), at, "kinematics");
         }
-        close(model.energy(&q, &nu), &eq.energy, at, "energy");
+        close(model.energy(&q, &nu), eq.energy(), at, "energy");
         // The flat vector field is the two halves, to the bit: the same formulas, one body.
         let state: Vec<f64> = p.q.iter().chain(&p.nu).copied().collect();
         let mut out = vec![f64::NAN; n + m];

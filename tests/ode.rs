@@ -59,9 +59,13 @@ pub struct ExactIntegrals {
 impl ExactIntegrals {
     pub fn new<M: NonholonomicModel>(model: &M) -> Self {
         let eq = M::equations();
-        let spec = eq.spec.clone();
+        let spec = eq.spec().clone();
         // The proved integrals include the energy.
-        let exprs: Vec<RatFunc> = eq.first_integrals.iter().map(|f| f.expr.clone()).collect();
+        let exprs: Vec<RatFunc> = eq
+            .first_integrals()
+            .iter()
+            .map(|f| f.expr.clone())
+            .collect();
         let symbols: Vec<SymbolId> = spec
             .coordinates
             .iter()
@@ -187,8 +191,8 @@ fn exact_integrals_agree_with_the_closed_form() {
     let mut inv = ExactIntegrals::new(&eq3_model());
     assert_eq!(inv.count(), 2, "energy and the linear integral");
     assert_eq!(
-        OmniVehicle::equations().first_integrals[0].expr,
-        OmniVehicle::equations().energy
+        &OmniVehicle::equations().first_integrals()[0].expr,
+        OmniVehicle::equations().energy()
     );
     let mut v = [0.0; 2];
     inv.values(0.0, &y0(), &mut v);

@@ -21,27 +21,32 @@ fn models() -> Vec<&'static Equations> {
 }
 
 fn forced(eq: &Equations) -> bool {
-    eq.generalized_forces.iter().any(|q| !q.is_zero())
+    eq.generalized_forces().iter().any(|q| !q.is_zero())
 }
 
 #[test]
 fn every_builtin_model_agrees_exactly_between_the_two_methods() {
     let all = models();
     // The built-ins cover each part the two paths compute separately.
-    assert!(all.iter().any(|e| !e.spec.dissipation.is_zero()), "Φ");
+    assert!(all.iter().any(|e| !e.spec().dissipation.is_zero()), "Φ");
     assert!(all
         .iter()
-        .any(|e| e.spec.forces.iter().any(|f| !f.is_zero())));
-    assert!(all.iter().any(|e| !e.spec.time_scale.is_one()), "τ = s·t");
+        .any(|e| e.spec().forces.iter().any(|f| !f.is_zero())));
+    assert!(all.iter().any(|e| !e.spec().time_scale.is_one()), "τ = s·t");
     assert!(
-        all.iter().any(|e| !e.spec.combinations.is_empty()),
+        all.iter().any(|e| !e.spec().combinations.is_empty()),
         "u = KU"
     );
-    assert!(all.iter().any(|e| !e.spec.normalization.is_one()), "N");
+    assert!(all.iter().any(|e| !e.spec().normalization.is_one()), "N");
     for eq in all {
-        let (a, f) = mass_matrix_and_rhs(&eq.spec);
-        assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
-        assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+        let (a, f) = mass_matrix_and_rhs(eq.spec());
+        assert_eq!(
+            &a,
+            eq.mass_matrix(),
+            "{}: mass matrices differ",
+            eq.spec().name
+        );
+        assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
     }
 }
 
@@ -62,10 +67,10 @@ fn the_two_force_computations_agree_on_the_pseudovelocities() {
     // Tatarinov: Q_α = ∂Φ/∂ν_α + Σ F_i V_iα. Lagrange: Q_i = F_i + ∂Φ(q, W q̇)/∂q̇_i on the
     // coordinates, W a left inverse of V, then projected. Equal on every model.
     for eq in models() {
-        let spec = &eq.spec;
+        let spec = eq.spec();
         assert_eq!(
             projected(spec, &coordinate_forces(spec)),
-            eq.generalized_forces,
+            eq.generalized_forces(),
             "{}",
             spec.name
         );
@@ -130,10 +135,10 @@ fn a_wrong_force_in_either_path_breaks_the_cross_check() {
     let (mut seen, mut transpose_caught) = (0, 0);
     for eq in models().into_iter().filter(|e| forced(e)) {
         seen += 1;
-        let spec = &eq.spec;
+        let spec = eq.spec();
         let name = &spec.name;
         let (a, f) = mass_matrix_and_rhs(spec);
-        assert_eq!((&a, &f), (&eq.mass_matrix, &eq.rhs), "{name}");
+        assert_eq!((&a, f.as_slice()), (eq.mass_matrix(), eq.rhs()), "{name}");
         let has_phi = !spec.dissipation.is_zero();
         let has_f = spec.forces.iter().any(|x| !x.is_zero());
         // Tatarinov with a wrong force, against the multiplier method.
@@ -150,24 +155,30 @@ fn a_wrong_force_in_either_path_breaks_the_cross_check() {
         for (what, w) in wrong {
             let t = derive_with_forces(spec, w).expect("derives");
             assert_eq!(
-                t.mass_matrix, eq.mass_matrix,
+                t.mass_matrix(),
+                eq.mass_matrix(),
                 "{name}: forces leave A alone"
             );
-            assert_ne!(t.rhs, f, "{name}: Tatarinov with {what} still agrees");
+            assert_ne!(t.rhs(), f, "{name}: Tatarinov with {what} still agrees");
         }
         // The multiplier method with a wrong force, against Tatarinov.
         let (_, f) = mass_matrix_and_rhs_with(spec, lagrange_forces_sign_flipped);
-        assert_ne!(f, eq.rhs, "{name}: Lagrange with the forces' sign flipped");
+        assert_ne!(
+            f,
+            eq.rhs(),
+            "{name}: Lagrange with the forces' sign flipped"
+        );
         // Through Vᵀ instead of a left inverse: right exactly when VᵀV = E (the sleighs).
         let (_, f) = mass_matrix_and_rhs_with(spec, lagrange_dissipation_through_the_transpose);
         let v = &spec.map;
         let orthonormal = v.transpose().mul(v) == omni::core::algebra::Matrix::identity(spec.m());
         if has_phi && !orthonormal {
             transpose_caught += 1;
-            assert_ne!(f, eq.rhs, "{name}: Lagrange with Φ through Vᵀ");
+            assert_ne!(f, eq.rhs(), "{name}: Lagrange with Φ through Vᵀ");
         } else {
             assert_eq!(
-                f, eq.rhs,
+                f,
+                eq.rhs(),
                 "{name}: Φ = 0 or VᵀV = E, so Vᵀ is a left inverse"
             );
         }
@@ -184,22 +195,23 @@ fn the_time_scale_and_the_combinations_are_each_paths_own() {
     let eq = omni::models::find("omniwheel-controlled")
         .map(|b| (b.equations)())
         .expect("built-in");
-    let mut spec = eq.spec.clone();
+    let mut spec = eq.spec().clone();
     spec.time_scale = &spec.time_scale * &RatFunc::int(2);
     let (a, f) = mass_matrix_and_rhs(&spec);
-    assert_ne!(f, eq.rhs, "the time scale enters the right-hand side");
+    assert_ne!(f, eq.rhs(), "the time scale enters the right-hand side");
     let fresh = omni_core::mechanics::derive(&spec).expect("derives");
-    assert_eq!((a, f), (fresh.mass_matrix.clone(), fresh.rhs.clone()));
+    assert_eq!((a, f), (fresh.mass_matrix().clone(), fresh.rhs().to_vec()));
     // The stored inverse of the combinations is Tatarinov's; the multiplier method inverts K
     // itself, so a corrupted stored inverse shows.
-    let mut spec = eq.spec.clone();
+    let mut spec = eq.spec().clone();
     let (u, x) = spec.input_inverse[0].clone();
     spec.input_inverse[0] = (u, &x * &RatFunc::int(2));
     let corrupted = omni_core::mechanics::derive(&spec).expect("derives");
     let (_, f) = mass_matrix_and_rhs(&spec);
     assert_eq!(
-        f, eq.rhs,
+        f,
+        eq.rhs(),
         "the multiplier method does not read the stored inverse"
     );
-    assert_ne!(corrupted.rhs, f, "Tatarinov's path does");
+    assert_ne!(corrupted.rhs(), f, "Tatarinov's path does");
 }

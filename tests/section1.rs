@@ -16,11 +16,11 @@ fn eq() -> &'static Equations {
 }
 
 fn u(e: &RatFunc) -> String {
-    Printer::new(&eq().spec.symbols).print(e, Format::Unicode)
+    Printer::new(&eq().spec().symbols).print(e, Format::Unicode)
 }
 
 fn f(text: &str) -> RatFunc {
-    formula(&eq().spec.symbols, text)
+    formula(&eq().spec().symbols, text)
 }
 
 #[test]
@@ -53,7 +53,7 @@ fn mass_matrix_as_printed() {
 fn mass_matrix_is_identity_plus_lambda_squared_xi_transpose_xi() {
     // "the matrix A is equal to E + λ²ΞᵀΞ" (no claim: the print has no formula to transcribe
     // in the claims syntax).
-    let s = &eq().spec.symbols;
+    let s = &eq().spec().symbols;
     let xi = matrix(
         s,
         &[
@@ -66,7 +66,7 @@ fn mass_matrix_is_identity_plus_lambda_squared_xi_transpose_xi() {
     let a = Matrix::identity(3);
     let xtx = xi.transpose().mul(&xi);
     let expected = Matrix::from_fn(3, 3, |i, j| &a[(i, j)] + &(&l2 * &xtx[(i, j)]));
-    assert_eq!(eq().mass_matrix, expected);
+    assert_eq!(*eq().mass_matrix(), expected);
 }
 
 #[test]
@@ -78,7 +78,7 @@ fn p_functions_as_printed() {
 fn formal_brackets_as_printed() {
     claim("S1.brackets", Agrees);
     // The lower half is the upper one's negative (the claim reads the upper half).
-    let b = &eq().brackets;
+    let b = &eq().brackets();
     for a in 0..3 {
         for c in 0..3 {
             assert_eq!(b[(a, c)], -&b[(c, a)], "antisymmetry");
@@ -126,16 +126,13 @@ fn first_integrals_and_invariant_measure_as_printed() {
     // assumed, and the measure's exponents are unique.
     let e = eq();
     let linear: Vec<_> = e
-        .first_integrals
+        .first_integrals()
         .iter()
         .filter(|i| i.kind == IntegralKind::Linear)
         .collect();
     assert_eq!(linear.len(), 1, "exactly one linear integral");
     assert!(linear[0].derivative.is_zero());
-    let m = e
-        .invariant_measure
-        .as_ref()
-        .expect("invariant measure found");
+    let m = e.invariant_measure().expect("invariant measure found");
     assert_eq!(m.free_directions, 0);
     assert!(m.divergence.is_zero());
 }
@@ -154,12 +151,12 @@ fn projection_on_the_plane_nu1_zero_derived_from_the_model() {
     // The same derived here from the model alone: ν₁ solved from the derived linear integral
     // on its level MR²k, substituted into the derived ν̇ = A⁻¹F.
     let e = eq();
-    let mut s = e.spec.symbols.clone();
+    let mut s = e.spec().symbols.clone();
     let ki = s.add("k", SymbolKind::Other, Sign::Real);
     let level = RatFunc::var(s.var(ki));
-    let nu1 = e.spec.nu(0);
+    let nu1 = e.spec().nu(0);
     let integral = &e
-        .first_integrals
+        .first_integrals()
         .iter()
         .find(|i| i.kind == IntegralKind::Linear)
         .expect("the linear integral is found")
@@ -172,7 +169,7 @@ fn projection_on_the_plane_nu1_zero_derived_from_the_model() {
         x.subs(&|v| (v == nu1).then(|| nu1_on_level.clone()))
             .expect("κA₃ ≠ 0")
     };
-    let acc: Vec<RatFunc> = e.acceleration.iter().map(on_level).collect();
+    let acc: Vec<RatFunc> = e.acceleration().iter().map(on_level).collect();
     let (a1, a2, a3, ka3) = (
         "(1 + lambda^2)",
         "(1 + 2*lambda^2)",
@@ -193,7 +190,7 @@ fn projection_on_the_plane_nu1_zero_derived_from_the_model() {
     let rhs = g("nu2*nu3/Lambda");
     assert_ne!(&g(&format!("({ka3} + {a1}/{kappa})")) * &acc[2], rhs);
     assert_eq!(&g(&format!("({a1}/{kappa} - {ka3})")) * &acc[2], rhs);
-    let a = &e.mass_matrix;
+    let a = e.mass_matrix();
     let (a1, a3, ka3) = (&a[(0, 0)], &a[(2, 2)], -&a[(0, 2)]);
     let kappa = &ka3 / a3;
     let derived = &(a1 / &kappa) - &ka3;
@@ -211,7 +208,7 @@ fn constraint_structure_as_stated() {
     claim("S1.holonomic-sum", Agrees);
     claim("S1.nonholonomic", Agrees);
     // The integral of the sum and the rank of the Lie closure (no claim of the paper).
-    let c = &eq().constraints;
+    let c = &eq().constraints();
     assert_eq!(c.integrable.len(), 1);
     assert_eq!(
         c.integrable[0]
@@ -265,9 +262,9 @@ fn variant(xi_row2: [&str; 3], chi3_term: &str) -> Equations {
 fn builder_and_derive_agree() {
     // The same model through the builder and through the macro: the same equations.
     let b = variant(["-1", "0", "rho"], "dot(chi3)^2");
-    assert_eq!(b.mass_matrix, eq().mass_matrix);
-    assert_eq!(b.rhs, eq().rhs);
-    assert_eq!(b.brackets_star, eq().brackets_star);
+    assert_eq!(b.mass_matrix(), eq().mass_matrix());
+    assert_eq!(b.rhs(), eq().rhs());
+    assert_eq!(b.brackets_star(), eq().brackets_star());
 }
 
 #[test]
@@ -276,8 +273,8 @@ fn equation_1_sign_of_nu1_differs_from_xi() {
     // Eq. (1) prints χ̇₂ = ν₁ + (δ₂ − Δ)θ̇, i.e. the row (1, 0, ρ); the printed Ξ has (−1, 0, ρ).
     // The printed A (A₁₃ = −ρλ²) and P₁ (… − p₂) follow Ξ; eq. (1) as printed gives A₁₃ = +ρλ².
     let as_printed_in_1 = variant(["1", "0", "rho"], "dot(chi3)^2");
-    assert_eq!(as_printed_in_1.mass_matrix[(0, 2)], f("rho*lambda^2"));
-    assert_ne!(as_printed_in_1.mass_matrix, eq().mass_matrix);
+    assert_eq!(as_printed_in_1.mass_matrix()[(0, 2)], f("rho*lambda^2"));
+    assert_ne!(as_printed_in_1.mass_matrix(), eq().mass_matrix());
 }
 
 #[test]
@@ -288,18 +285,18 @@ fn kinetic_energy_as_printed_is_not_the_one_of_the_printed_mass_matrix() {
     // derivation reproduces the printed A (see `mass_matrix_as_printed`): omni's model squares it.
     claim_differs("S1.kinetic-energy", "exponent 2 added to `dot(chi3)`");
     let printed = variant(["-1", "0", "rho"], "dot(chi3)");
-    assert_ne!(printed.mass_matrix, eq().mass_matrix);
-    assert_eq!(printed.mass_matrix[(1, 1)], f("1 + lambda^2"));
+    assert_ne!(printed.mass_matrix(), eq().mass_matrix());
+    assert_eq!(printed.mass_matrix()[(1, 1)], f("1 + lambda^2"));
     assert_eq!(
-        printed.mass_matrix[(2, 2)],
+        printed.mass_matrix()[(2, 2)],
         f("1 + (sigma^2 + rho^2)*lambda^2")
     );
 }
 
 #[test]
 fn tatarinov_and_lagrange_multipliers_agree() {
-    let spec = &eq().spec;
+    let spec = &eq().spec();
     let (a, rhs) = lagrange::mass_matrix_and_rhs(spec);
-    assert_eq!(a, eq().mass_matrix);
-    assert_eq!(rhs, eq().rhs);
+    assert_eq!(&a, eq().mass_matrix());
+    assert_eq!(rhs, eq().rhs());
 }

@@ -16,7 +16,7 @@ fn eq() -> &'static Equations {
 }
 
 fn f(text: &str) -> RatFunc {
-    formula(&eq().spec.symbols, text)
+    formula(&eq().spec().symbols, text)
 }
 
 #[test]
@@ -35,23 +35,23 @@ fn energy_balance_is_the_power_of_the_friction() {
     // dh/dt = Σ ν_α Q_α = 2Φ: the energy is no longer an integral.
     let e = eq();
     assert!(!e
-        .first_integrals
+        .first_integrals()
         .iter()
         .any(|i| i.kind == IntegralKind::Energy));
     let mut power = RatFunc::zero();
-    for (a, q) in e.generalized_forces.iter().enumerate() {
-        power = &power + &(&RatFunc::var(e.spec.nu(a)) * q);
+    for (a, q) in e.generalized_forces().iter().enumerate() {
+        power = &power + &(&RatFunc::var(e.spec().nu(a)) * q);
     }
-    assert_eq!(e.time_derivative(&e.energy), power);
-    assert_eq!(power, &e.spec.dissipation * &RatFunc::int(2));
+    assert_eq!(e.time_derivative(e.energy()), power);
+    assert_eq!(power, &e.spec().dissipation * &RatFunc::int(2));
 }
 
 #[test]
 fn friction_free_limit_is_the_free_vehicle() {
     let e = eq();
-    let c = e.spec.symbols.var_named("c").expect("c");
+    let c = e.spec().symbols.var_named("c").expect("c");
     let at_zero: Vec<RatFunc> = e
-        .rhs
+        .rhs()
         .iter()
         .map(|x| {
             x.subs(&|v| (v == c).then(RatFunc::zero))
@@ -66,9 +66,9 @@ fn friction_free_limit_is_the_free_vehicle() {
 
 #[test]
 fn tatarinov_and_lagrange_agree_with_forces() {
-    let (a, rhs) = lagrange::mass_matrix_and_rhs(&eq().spec);
-    assert_eq!(a, eq().mass_matrix);
-    assert_eq!(rhs, eq().rhs);
+    let (a, rhs) = lagrange::mass_matrix_and_rhs(eq().spec());
+    assert_eq!(&a, eq().mass_matrix());
+    assert_eq!(rhs, eq().rhs());
 }
 
 #[test]
@@ -133,13 +133,13 @@ fn linearization_at_rectilinear_motion() {
     // the sign machinery (S2.leading-positive, and directly).
     let k = claim("S2.leading-positive", Agrees);
     assert!(k.evidence.starts_with("proved > 0"), "{}", k.evidence);
-    let minor = formula(&e.spec.symbols, &format!("{a1}*{a3} - {ka3}^2"));
-    let m = &e.mass_matrix;
+    let minor = formula(&e.spec().symbols, &format!("{a1}*{a3} - {ka3}^2"));
+    let m = e.mass_matrix();
     assert_eq!(
         minor,
         &(&m[(0, 0)] * &m[(2, 2)]) - &(&m[(0, 2)] * &m[(2, 0)])
     );
-    assert!(provably_positive(&minor, &e.spec.symbols));
+    assert!(provably_positive(&minor, &e.spec().symbols));
     assert!(provably_positive(&g(&format!("{a1}*{a3} - {ka3}^2")), s));
     // The conditions, written out here (not through the library's removal of positive
     // factors): v > 0 and Λ² times the μ coefficient, c(Δ²A₁ + Λ²A₃ + 2ΔΛκA₃) − ΛκA₃v > 0.

@@ -94,13 +94,13 @@ fn equation_6_as_printed() {
 #[test]
 fn builder_and_derive_agree() {
     let b = controlled(true, true, Sign::Positive);
-    let p = Printer::new(&b.spec.symbols);
-    let q = Printer::new(&eq().spec.symbols);
+    let p = Printer::new(&b.spec().symbols);
+    let q = Printer::new(&eq().spec().symbols);
     let show = |pr: &Printer, v: &[RatFunc]| -> Vec<String> {
         v.iter().map(|x| pr.print(x, Format::Ascii)).collect()
     };
-    assert_eq!(show(&p, &b.rhs), show(&q, &eq().rhs));
-    assert_eq!(show(&p, &b.acceleration), show(&q, &eq().acceleration));
+    assert_eq!(show(&p, b.rhs()), show(&q, eq().rhs()));
+    assert_eq!(show(&p, b.acceleration()), show(&q, eq().acceleration()));
 }
 
 #[test]
@@ -109,12 +109,12 @@ fn the_input_scale_needs_c_to_the_minus_two() {
     // k = MR²bc⁻²; the paper prints u = MR²bc⁻¹UΞ, which would leave A ν̇ = Λ⁻¹a + c⁻¹u − ΞᵀΞν
     // (and is not dimensionless: c is a torque per angular velocity).
     let e = controlled(true, false, Sign::Positive);
-    let s = &e.spec.symbols;
+    let s = &e.spec().symbols;
     let at_rest: Vec<RatFunc> = e
-        .rhs
+        .rhs()
         .iter()
         .map(|x| {
-            x.subs(&|v| e.spec.is_pseudovelocity_var(v).then(RatFunc::zero))
+            x.subs(&|v| e.spec().is_pseudovelocity_var(v).then(RatFunc::zero))
                 .expect("polynomial")
         })
         .collect();
@@ -129,9 +129,9 @@ fn the_input_scale_needs_c_to_the_minus_two() {
     assert_ne!(at_rest, u_xi("M*R^2*b/c"));
     // In physical time the same term is (b/(MR²))UΞ and the friction is (c/(MR²))ΞᵀΞν.
     let phys = controlled(false, false, Sign::Positive);
-    let s = &phys.spec.symbols;
+    let s = &phys.spec().symbols;
     assert_eq!(
-        phys.rhs[1],
+        phys.rhs()[1],
         formula(s, "-nu1*nu3/Lambda + b/(M*R^2)*(U1 - U3) - 2*c/(M*R^2)*nu2")
     );
 }
@@ -141,20 +141,20 @@ fn the_time_scale_is_consistent_with_the_physical_power() {
     // h is the physical energy in the rescaled ν; dh/dτ = (1/s)·dh/dt = (1/s)·Σ ν_α Q_α,
     // with Q the physical generalized forces (time t), stated in ν̃ and u.
     let e = eq();
-    let spec = &e.spec;
+    let spec = e.spec();
     let mut power = RatFunc::zero();
-    for (a, q) in e.generalized_forces.iter().enumerate() {
+    for (a, q) in e.generalized_forces().iter().enumerate() {
         power = &power + &(&RatFunc::var(spec.nu(a)) * q);
     }
     let expected = &spec.rescale(&power) / &spec.time_scale;
-    assert_eq!(e.time_derivative(&e.energy), expected);
+    assert_eq!(e.time_derivative(e.energy()), expected);
 }
 
 #[test]
 fn tatarinov_and_lagrange_agree_with_time_scale_and_combinations() {
-    let (a, rhs) = lagrange::mass_matrix_and_rhs(&eq().spec);
-    assert_eq!(a, eq().mass_matrix);
-    assert_eq!(rhs, eq().rhs);
+    let (a, rhs) = lagrange::mass_matrix_and_rhs(eq().spec());
+    assert_eq!(&a, eq().mass_matrix());
+    assert_eq!(rhs, eq().rhs());
 }
 
 #[test]
@@ -252,7 +252,7 @@ fn rotary_characteristic_polynomial() {
     claim("S3.M0", Agrees);
     claim_differs("S3.sign-change", "Lambda^(-1)");
     // M₃ = det A, proved > 0 as an inequality of the parameters (not only as a determinant).
-    assert_eq!(m[3], e.mass_matrix.determinant());
+    assert_eq!(m[3], e.mass_matrix().determinant());
     assert!(provably_positive(&m[3], &st.symbols));
     assert!(provably_positive(&m[2], &st.symbols));
     // M₀ vanishes at ω = 0 and at the derived ω₀ (the vertex).

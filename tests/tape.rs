@@ -24,7 +24,7 @@ fn uniform(rng: &mut Lcg) -> f64 {
 /// Parameter values that respect the declared signs (positive in [1/4, 4.25), nonzero away
 /// from 0, real in [-4, 4)).
 fn random_parameters(eq: &Equations, rng: &mut Lcg) -> Vec<f64> {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     spec.parameters
         .iter()
         .map(|p| {
@@ -176,7 +176,7 @@ fn tape_of_a_model_built_at_run_time_is_the_derive_of_the_same_model() {
 /// The Jacobians (of ẏ, and of each first integral) against the exact rational value of the
 /// symbolic derivative at points where sin and cos are rational.
 fn jacobians_are_exact(eq: &Equations, seed: u64, points: usize) {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let tape = Tape::new(eq).expect("tapes");
     let (n, m) = (spec.n(), spec.m());
     let mut rng = Lcg(seed);
@@ -188,7 +188,7 @@ fn jacobians_are_exact(eq: &Equations, seed: u64, points: usize) {
     };
     let f: Vec<RatFunc> = (0..n)
         .map(|i| spec.velocity_in_nu(i))
-        .chain(eq.acceleration.iter().cloned())
+        .chain(eq.acceleration().iter().cloned())
         .collect();
     let jac: Vec<RatFunc> = f.iter().flat_map(&grad).collect();
     for _ in 0..points {
@@ -205,7 +205,7 @@ fn jacobians_are_exact(eq: &Equations, seed: u64, points: usize) {
             }
         };
         close(&eval(&bound, Quantity::Jacobian, &y), &jac, "jacobian");
-        for (k, i) in eq.first_integrals.iter().enumerate() {
+        for (k, i) in eq.first_integrals().iter().enumerate() {
             close(
                 &eval(&bound, Quantity::Integral(k), &y),
                 std::slice::from_ref(&i.expr),
@@ -436,7 +436,7 @@ fn unchecked_evaluation_panics_on_a_wrong_length() {
 
 #[test]
 fn an_unbound_variable_is_a_typed_error() {
-    let spec = &Sleigh::equations().spec;
+    let spec = &Sleigh::equations().spec();
     let mut b = Builder::new(spec);
     // q̇ is not a variable of a state function: the equations are written in ν.
     let r = RatFunc::var(spec.qdot(0));

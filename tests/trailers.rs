@@ -35,7 +35,7 @@ fn twenty_coordinates_are_bracket_generating() {
 fn every_chain_derives_with_a_closure_of_full_rank() {
     for trailers in 0..=4 {
         let eq = omni::core::syntax::equations_from_source(&source(trailers)).expect("derives");
-        let c = &eq.constraints;
+        let c = eq.constraints();
         assert_eq!(c.closure_rank, trailers + 3, "{trailers} trailers");
         assert_eq!((c.holonomic, c.nonholonomic), (0, trailers + 1));
     }
@@ -46,10 +46,16 @@ fn what_proves_the_closure_ranks_of_the_other_models() {
     // The sleigh: rank 3 = n at a point. The omniwheel: rank 5 of 6, the lower bound at a point
     // and the upper bound by an exact rank of the frame with the brackets that close it.
     let sleigh = crate::sleigh_fixture::Sleigh::equations();
-    assert_eq!(sleigh.constraints.closure_proof, ClosureProof::FullAtPoint);
+    assert_eq!(
+        sleigh.constraints().closure_proof,
+        ClosureProof::FullAtPoint
+    );
     let omni = omni::models::OmniVehicle::equations();
-    assert_eq!(omni.constraints.closure_rank, 5);
-    assert_eq!(omni.constraints.closure_proof, ClosureProof::ExactlyClosed);
+    assert_eq!(omni.constraints().closure_rank, 5);
+    assert_eq!(
+        omni.constraints().closure_proof,
+        ClosureProof::ExactlyClosed
+    );
 }
 
 /// The built-in trains (`sleigh-train-n`, off-axle hitching): their equations, the straight
@@ -66,9 +72,9 @@ mod sleigh_train {
     #[test]
     fn one_trailer_agrees_with_the_lagrange_derivation() {
         let eq = trains::one_trailer();
-        let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
-        assert_eq!(a, eq.mass_matrix, "mass matrices differ");
-        assert_eq!(f, eq.rhs, "right-hand sides differ");
+        let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
+        assert_eq!(&a, eq.mass_matrix(), "mass matrices differ");
+        assert_eq!(f, eq.rhs(), "right-hand sides differ");
         // A and F depend on the hitch angle only (the plane's motions are symmetries).
         let shape = omni::core::analysis::shape::closed_shape(eq).expect("closed");
         assert_eq!(shape, [3]);
@@ -115,21 +121,21 @@ mod sleigh_train {
     #[test]
     fn two_trailers_agree_with_the_lagrange_derivation() {
         let eq = trains::two_trailers();
-        let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
-        assert_eq!(a, eq.mass_matrix, "mass matrices differ");
-        assert_eq!(f, eq.rhs, "right-hand sides differ");
+        let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
+        assert_eq!(&a, eq.mass_matrix(), "mass matrices differ");
+        assert_eq!(f, eq.rhs(), "right-hand sides differ");
         let shape = omni::core::analysis::shape::closed_shape(eq).expect("closed");
         assert_eq!(shape, [3, 4]);
         // ν̇ over det A (Cramer) and canonical ν̇ are the same functions: N_k·D = ν̇_k·D·det A
         // with D the canonical denominator (a product of polynomials, no gcd).
-        let (nums, den) = &eq.acceleration_common;
-        for (n, acc) in nums.iter().zip(&eq.acceleration) {
+        let (nums, den) = eq.acceleration_common();
+        for (n, acc) in nums.iter().zip(eq.acceleration()) {
             assert_eq!(n * acc.denom(), acc.numer() * den);
         }
         // det A has sin ψ₁ sin ψ₂ terms, so the canonical denominator is its norm under
         // sin ↦ −sin (959 terms), not det A (69 terms).
         assert!(den.contains_where(|v| v.role() == omni::core::algebra::Role::Sin));
-        assert!(!eq.acceleration[0]
+        assert!(!eq.acceleration()[0]
             .denom()
             .contains_where(|v| v.is_algebraic()));
     }

@@ -13,26 +13,31 @@ use omni_core::algebra::sign::provably_positive;
 use omni_core::mechanics::{lagrange, IntegralKind};
 
 fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(&eq.spec);
-    assert_eq!(a, eq.mass_matrix, "{}: mass matrices differ", eq.spec.name);
-    assert_eq!(f, eq.rhs, "{}: right-hand sides differ", eq.spec.name);
+    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
+    assert_eq!(
+        &a,
+        eq.mass_matrix(),
+        "{}: mass matrices differ",
+        eq.spec().name
+    );
+    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
 }
 
 fn f(eq: &Equations, text: &str) -> RatFunc {
-    formula(&eq.spec.symbols, text)
+    formula(&eq.spec().symbols, text)
 }
 
 /// `e` of model `a` as an expression of model `b`: printed in the ASCII form and parsed back.
 fn transfer(a: &Equations, b: &Equations, e: &RatFunc) -> RatFunc {
     formula(
-        &b.spec.symbols,
-        &Printer::new(&a.spec.symbols).print(e, Format::Ascii),
+        &b.spec().symbols,
+        &Printer::new(&a.spec().symbols).print(e, Format::Ascii),
     )
 }
 
 fn energy_integral(eq: &Equations) -> &RatFunc {
     let i = eq
-        .first_integrals
+        .first_integrals()
         .iter()
         .find(|i| i.kind == IntegralKind::Energy)
         .expect("the energy is an integral");
@@ -113,17 +118,17 @@ fn two_wheeled_vehicle_equations_and_straight_motion() {
     let e = TwoWheeledVehicle::equations();
     oracle_agrees(e);
     assert_eq!(
-        e.mass_matrix,
-        crate::common::matrix(&e.spec.symbols, &[&[MASS, "0"], &["0", MOMENT]])
+        *e.mass_matrix(),
+        crate::common::matrix(&e.spec().symbols, &[&[MASS, "0"], &["0", MOMENT]])
     );
-    assert_eq!(e.rhs, vec![f(e, "m_b*l*omega^2"), f(e, "-m_b*l*v*omega")]);
+    assert_eq!(e.rhs(), vec![f(e, "m_b*l*omega^2"), f(e, "-m_b*l*v*omega")]);
     assert_eq!(
         *energy_integral(e),
         f(e, &format!("{MASS}*v^2/2 + {MOMENT}*omega^2/2"))
     );
     // The wheels' rolling: φ₁ − φ₂ + 2bθ/r is an integral of the constraints (one holonomic).
-    let s = &e.spec.symbols;
-    let phi = |k: usize| e.spec.map.row(e.spec.constraint_rows[k]).to_vec();
+    let s = &e.spec().symbols;
+    let phi = |k: usize| e.spec().map.row(e.spec().constraint_rows[k]).to_vec();
     assert_eq!(phi(0), vec![formula(s, "1/r"), formula(s, "-b/r")]);
     assert_eq!(phi(1), vec![formula(s, "1/r"), formula(s, "b/r")]);
     // Straight motion v, ω = 0: the zero root of the family of straight motions, and
@@ -166,15 +171,15 @@ fn two_wheeled_vehicle_reduces_to_the_chaplygin_sleigh() {
     for i in 0..2 {
         for j in 0..2 {
             assert_eq!(
-                to_vehicle(&sleigh.mass_matrix[(i, j)]),
-                vehicle.mass_matrix[(i, j)],
+                to_vehicle(&sleigh.mass_matrix()[(i, j)]),
+                vehicle.mass_matrix()[(i, j)],
                 "A[{i}][{j}]"
             );
         }
-        assert_eq!(to_vehicle(&sleigh.rhs[i]), vehicle.rhs[i], "F[{i}]");
+        assert_eq!(to_vehicle(&sleigh.rhs()[i]), vehicle.rhs()[i], "F[{i}]");
         assert_eq!(
-            to_vehicle(&sleigh.acceleration[i]),
-            vehicle.acceleration[i],
+            to_vehicle(&sleigh.acceleration()[i]),
+            vehicle.acceleration()[i],
             "ν̇[{i}]"
         );
     }
@@ -182,18 +187,18 @@ fn two_wheeled_vehicle_reduces_to_the_chaplygin_sleigh() {
         to_vehicle(energy_integral(sleigh)),
         *energy_integral(vehicle)
     );
-    assert_eq!(sleigh.invariant_measure, vehicle.invariant_measure);
+    assert_eq!(sleigh.invariant_measure(), vehicle.invariant_measure());
     // x, y, θ move alike: the sleigh's kinematics rows are the vehicle's first three.
     for k in 0..3 {
         for a in 0..2 {
             assert_eq!(
-                to_vehicle(&sleigh.spec.map[(k, a)]),
-                vehicle.spec.map[(k, a)]
+                to_vehicle(&sleigh.spec().map[(k, a)]),
+                vehicle.spec().map[(k, a)]
             );
         }
     }
     // The identified sleigh's I exceeds the body's own: a physical sleigh.
-    let s = &vehicle.spec.symbols;
+    let s = &vehicle.spec().symbols;
     let identified = formula(s, &format!("{MOMENT} - m_b^2*l^2/{MASS}"));
     let excess = &identified - &formula(s, "I_b");
     assert!(provably_positive(&identified, s), "I > 0");
@@ -201,7 +206,7 @@ fn two_wheeled_vehicle_reduces_to_the_chaplygin_sleigh() {
     // Without the dynamic symmetry the reduction fails: unequal wheels couple v and ω in A.
     let unequal = UnequalWheels::equations();
     oracle_agrees(unequal);
-    assert_eq!(unequal.mass_matrix[(0, 1)], f(unequal, "b*(J2 - J)/r^2"));
+    assert_eq!(unequal.mass_matrix()[(0, 1)], f(unequal, "b*(J2 - J)/r^2"));
 }
 
 #[test]
@@ -217,14 +222,14 @@ fn omniwheel_incline_conserves_kinetic_plus_potential_energy() {
         RatFunc::zero(),
     ];
     for (k, g) in gravity.iter().enumerate() {
-        assert_eq!(e.rhs[k], &transfer(base, e, &base.rhs[k]) + g, "F[{k}]");
+        assert_eq!(e.rhs()[k], &transfer(base, e, &base.rhs()[k]) + g, "F[{k}]");
     }
     // T + U with U = Mgy, and its derivative along the derived equations is exactly 0.
-    let h = &transfer(base, e, &base.energy) + &f(e, "M*g*y");
+    let h = &transfer(base, e, base.energy()) + &f(e, "M*g*y");
     assert_eq!(*energy_integral(e), h);
     assert!(e.time_derivative(&h).is_zero());
     assert!(!e
-        .time_derivative(&transfer(base, e, &base.energy))
+        .time_derivative(&transfer(base, e, base.energy()))
         .is_zero());
     // Gravity has no moment about S: the linear integral of §1 survives the slope.
     let linear = f(
@@ -233,7 +238,7 @@ fn omniwheel_incline_conserves_kinetic_plus_potential_energy() {
     );
     assert!(e.time_derivative(&linear).is_zero());
     assert!(e
-        .first_integrals
+        .first_integrals()
         .iter()
         .any(|i| i.kind == IntegralKind::Linear && i.expr == linear));
     // No steady motion: F depends on θ, which is then a shape coordinate of the state (θ̇ = ν₃/Λ
@@ -275,7 +280,7 @@ fn zero_roots_are_neutral_along_steady_families_and_critical_otherwise() {
         (layouts::regular_triangle(), "nu1 = 0, nu2 = v, nu3 = 0"),
     ] {
         let lin = linearize(eq, at).expect("steady");
-        assert!(lin.kernel_steady, "{}", eq.spec.name);
+        assert!(lin.kernel_steady, "{}", eq.spec().name);
     }
     // The viscous sleigh at rest: B = diag(−k, 0), whose kernel, the ω-axis, is not steady
     // (v̇ = aω² ≠ 0 there): Lyapunov's critical case of one zero root, semisimple.

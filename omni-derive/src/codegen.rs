@@ -250,7 +250,7 @@ fn chain_source(inputs: &[DeriveInput]) -> String {
 }
 
 fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> TokenStream {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let ident = &parsed.ident;
     let krate = &parsed.krate;
     let (n, m) = (spec.n(), spec.m());
@@ -282,7 +282,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
     let mm = Literal::usize_unsuffixed(m);
     let mass: Vec<RatFunc> = (0..m)
         .flat_map(|i| (0..m).map(move |j| (i, j)))
-        .map(|(i, j)| eq.mass_matrix[(i, j)].clone())
+        .map(|(i, j)| eq.mass_matrix()[(i, j)].clone())
         .collect();
     let mass_body = body(
         bindings(),
@@ -290,8 +290,8 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
         |e| quote!(#na::SMatrix::<f64, #mm, #mm>::from_row_slice(&[#(#e),*])),
     );
     let vec_m = |e: Vec<TokenStream>| quote!(#na::SVector::<f64, #mm>::from([#(#e),*]));
-    let rhs_body = body(bindings(), &eq.rhs, vec_m);
-    let acc_body = body(bindings(), &eq.acceleration, vec_m);
+    let rhs_body = body(bindings(), eq.rhs(), vec_m);
+    let acc_body = body(bindings(), eq.acceleration(), vec_m);
     let qdot: Vec<RatFunc> = (0..n).map(|i| spec.velocity_in_nu(i)).collect();
     let kin_body = body(
         bindings(),
@@ -300,10 +300,10 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
     );
     let energy_body = body(
         bindings(),
-        std::slice::from_ref(&eq.energy),
+        std::slice::from_ref(eq.energy()),
         |e| quote!(#(#e)*),
     );
-    let det = eq.mass_matrix.determinant();
+    let det = eq.mass_matrix().determinant();
     let printer = Printer::new(&spec.symbols);
     let det_text = printer.print(&det, Format::Ascii);
     let det_body = body(bindings(), std::slice::from_ref(&det), |e| quote!(#(#e)*));
@@ -336,18 +336,18 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
     let q_mass = arg(reads(&mass, &is_q), "q");
     let q_det = arg(reads(std::slice::from_ref(&det), &is_q), "q");
     let (q_rhs, nu_rhs) = (
-        arg(reads(&eq.rhs, &is_q), "q"),
-        arg(reads(&eq.rhs, &is_nu), "nu"),
+        arg(reads(eq.rhs(), &is_q), "q"),
+        arg(reads(eq.rhs(), &is_nu), "nu"),
     );
     let (q_acc, nu_acc) = (
-        arg(reads(&eq.acceleration, &is_q), "q"),
-        arg(reads(&eq.acceleration, &is_nu), "nu"),
+        arg(reads(eq.acceleration(), &is_q), "q"),
+        arg(reads(eq.acceleration(), &is_nu), "nu"),
     );
     let (q_kin, nu_kin) = (
         arg(reads(&qdot, &is_q), "q"),
         arg(reads(&qdot, &is_nu), "nu"),
     );
-    let energy = std::slice::from_ref(&eq.energy);
+    let energy = std::slice::from_ref(eq.energy());
     let (q_energy, nu_energy) = (
         arg(reads(energy, &is_q), "q"),
         arg(reads(energy, &is_nu), "nu"),
@@ -434,7 +434,7 @@ fn state_derivative_body(
     param: &dyn Fn(usize) -> TokenStream,
     qdot: &[RatFunc],
 ) -> TokenStream {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let n = spec.n();
     let len = n
         .checked_add(spec.m())
@@ -451,7 +451,7 @@ fn state_derivative_body(
         coordinate: &coordinate,
         pseudovelocity: &pseudovelocity,
     };
-    let outputs: Vec<RatFunc> = qdot.iter().chain(&eq.acceleration).cloned().collect();
+    let outputs: Vec<RatFunc> = qdot.iter().chain(eq.acceleration()).cloned().collect();
     let slots = (0..len).map(Literal::usize_unsuffixed);
     let inner = body(b, &outputs, |e| quote!(#(out[#slots] = #e;)*));
     let len = Literal::usize_unsuffixed(len);
@@ -639,8 +639,8 @@ pub fn embedded_source(input: &DeriveInput) -> String {
 
 /// Whether A is free of the state (parameters and inputs only).
 fn mass_is_state_free(eq: &Equations) -> bool {
-    let spec = &eq.spec;
-    !eq.mass_matrix
+    let spec = eq.spec();
+    !eq.mass_matrix()
         .to_rows()
         .iter()
         .flatten()
@@ -650,7 +650,7 @@ fn mass_is_state_free(eq: &Equations) -> bool {
 /// Rustdoc for the generated impl: the model's variables and parameters in order, with their
 /// symbols and sign assumptions, and what `validate` checks.
 fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let printer = Printer::new(&spec.symbols);
     let show = |i: SymbolId| {
         let s = spec.symbols.get(i);
@@ -747,7 +747,7 @@ fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
     let state_free = mass_is_state_free(eq);
     doc += &format!(
         "\n det A = {}; A {}, so {} checks that it is nonsingular.\n",
-        printer.print(&eq.mass_matrix.determinant(), Format::Unicode),
+        printer.print(&eq.mass_matrix().determinant(), Format::Unicode),
         if state_free {
             "does not depend on q"
         } else {
@@ -767,7 +767,7 @@ fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
 /// scale, denominators of the emitted formulas, in order of first appearance), then, when A is
 /// free of q, the singularity test on the exact det A.
 fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident]) -> TokenStream {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let printer = Printer::new(&spec.symbols);
     let mut checks = Vec::new();
     for (k, p) in spec.parameters.iter().enumerate() {
@@ -812,14 +812,14 @@ fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident
     let is_param_only = |r: &RatFunc| r.vars().into_iter().all(|v| spec.is_parameter_var(v));
     let qdot: Vec<RatFunc> = (0..spec.n()).map(|i| spec.velocity_in_nu(i)).collect();
     let formulas = eq
-        .mass_matrix
+        .mass_matrix()
         .to_rows()
         .into_iter()
         .flatten()
-        .chain(eq.rhs.iter().cloned())
-        .chain(eq.acceleration.iter().cloned())
+        .chain(eq.rhs().iter().cloned())
+        .chain(eq.acceleration().iter().cloned())
         .chain(qdot)
-        .chain(std::iter::once(eq.energy.clone()))
+        .chain(std::iter::once(eq.energy().clone()))
         .chain(spec.combinations.iter().map(|(_, d)| d.clone()));
     for r in formulas {
         let d = RatFunc::new(r.denom().clone(), Poly::one());

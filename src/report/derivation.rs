@@ -61,7 +61,7 @@ pub fn abbreviations(spec: &ModelSpec) -> Vec<Abbreviation> {
 /// `e` displayed in the model's abbreviations; a quadratic form in the pseudovelocities with
 /// Hessian c·A as ½c·νᵀAν.
 fn shown(eq: &Equations, d: &Display, e: &omni_core::algebra::RatFunc) -> Shown {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let nu: Vec<_> = spec
         .pseudovelocities
         .iter()
@@ -78,7 +78,7 @@ fn shown(eq: &Equations, d: &Display, e: &omni_core::algebra::RatFunc) -> Shown 
         ascii: "A".into(),
     };
     if !e.is_zero() {
-        if let Some(n) = d.quadratic(e, &nu, &eq.mass_matrix, vector, matrix) {
+        if let Some(n) = d.quadratic(e, &nu, eq.mass_matrix(), vector, matrix) {
             return Shown::Display(n);
         }
     }
@@ -95,7 +95,7 @@ fn list(key: &str, heading: Label, items: Vec<Item>) -> Section {
 }
 
 fn header(eq: &Equations) -> Section {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let mut s = Section::new("model", None, Layout::Inline);
     s.data("name", Fact::Words(spec.name.clone()));
     let of_kind = |k: SymbolKind| {
@@ -149,7 +149,7 @@ fn header(eq: &Equations) -> Section {
 }
 
 fn description(eq: &Equations) -> Vec<Section> {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let mut out = Vec::new();
     let mut combos = Section::new(
         "combinations",
@@ -252,14 +252,14 @@ fn forces(spec: &ModelSpec) -> Section {
 }
 
 fn dynamics(eq: &Equations) -> Vec<Section> {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let abbr = abbreviations(spec);
     let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let mut l = Section::new("lagrangian", None, Layout::Inline);
     l.formula(
         "lagrangian",
         Label::new("L*", "L^*"),
-        shown(eq, &d, &eq.lagrangian),
+        shown(eq, &d, eq.lagrangian()),
     );
     let mut out = vec![l, mass_matrix(eq, &d)];
     out.push(indexed_list(
@@ -267,13 +267,13 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
         "p_functions",
         Label::new("P_α = Σ p_i V_iα", "P_\\alpha = \\sum_i p_i V_{i\\alpha}"),
         ("P", "P"),
-        &eq.p_functions,
+        eq.p_functions(),
     ));
     out.push(momenta(eq));
     out.push(matrix_section(
         "formal_brackets",
         Label::new("brackets {P_α, P_β}", "\\{P_\\alpha, P_\\beta\\}"),
-        &eq.brackets,
+        eq.brackets(),
     ));
     out.push(matrix_section(
         "brackets",
@@ -281,16 +281,16 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
             "starred brackets {P_α, P_β}*",
             "\\{P_\\alpha, P_\\beta\\}^*",
         ),
-        &eq.brackets_star,
+        eq.brackets_star(),
     ));
     out.push(lagrangian_brackets(eq));
-    if eq.generalized_forces.iter().any(|q| !q.is_zero()) {
+    if eq.generalized_forces().iter().any(|q| !q.is_zero()) {
         out.push(indexed_list(
             &d,
             "generalized_forces",
             Label::new("generalized forces Q_α = ∂Φ/∂ν_α + Σ F_i V_iα", "Q_\\alpha"),
             ("Q", "Q"),
-            &eq.generalized_forces,
+            eq.generalized_forces(),
         ));
     }
     out.push(indexed_list(
@@ -298,14 +298,14 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
         "rhs",
         Label::new("right-hand side F of A ν̇ = F", "\\mathbf{A}\\dot\\nu = F"),
         ("F", "F"),
-        &eq.rhs,
+        eq.rhs(),
     ));
     out.push(acceleration(eq, &d));
     let mut h = Section::new("energy", None, Layout::Inline);
     h.formula(
         "energy",
         Label::new("energy h = Σ q̇ ∂L/∂q̇ − L", "h"),
-        shown(eq, &d, &eq.energy),
+        shown(eq, &d, eq.energy()),
     );
     out.push(h);
     out
@@ -344,13 +344,13 @@ fn indexed_list(
 
 /// A, and A again in the model's abbreviations when they change it.
 fn mass_matrix(eq: &Equations, d: &Display) -> Section {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let mut mass = matrix_section(
         "mass_matrix",
         Label::new("mass matrix A = ∂²L*/∂ν²", "\\mathbf{A}"),
-        &eq.mass_matrix,
+        eq.mass_matrix(),
     );
-    let rows = eq.mass_matrix.to_rows();
+    let rows = eq.mass_matrix().to_rows();
     let abbreviated = Shown::Matrix(d.matrix(&rows));
     let plain = Shown::Matrix(Display::plain(&spec.symbols).matrix(&rows));
     let p = omni_core::algebra::Printer::new(&spec.symbols);
@@ -362,9 +362,9 @@ fn mass_matrix(eq: &Equations, d: &Display) -> Section {
 
 /// The momenta p* = ∂L/∂q̇ at q̇ = V(q)ν.
 fn momenta(eq: &Equations) -> Section {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let momenta = eq
-        .momenta
+        .momenta()
         .iter()
         .enumerate()
         .map(|(i, e)| {
@@ -389,7 +389,7 @@ fn momenta(eq: &Equations) -> Section {
 /// The brackets {P_α, L*}.
 fn lagrangian_brackets(eq: &Equations) -> Section {
     let lb = eq
-        .lagrangian_brackets
+        .lagrangian_brackets()
         .iter()
         .enumerate()
         .map(|(a, e)| Item::Formula {
@@ -410,9 +410,9 @@ fn lagrangian_brackets(eq: &Equations) -> Section {
 
 /// ν̇ = A⁻¹F, shown in the model's abbreviations.
 fn acceleration(eq: &Equations, d: &Display) -> Section {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let acc = eq
-        .acceleration
+        .acceleration()
         .iter()
         .enumerate()
         .map(|(a, e)| Item::Formula {
@@ -429,11 +429,11 @@ fn acceleration(eq: &Equations, d: &Display) -> Section {
 }
 
 fn integrals(eq: &Equations) -> Vec<Section> {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let abbr = abbreviations(spec);
     let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let items = eq
-        .first_integrals
+        .first_integrals()
         .iter()
         .map(|fi| Item::Group(first_integral(eq, &d, fi)))
         .collect();
@@ -458,7 +458,7 @@ fn first_integral(
     d: &Display,
     fi: &omni_core::mechanics::FirstIntegral,
 ) -> Section {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let (kind, name) = match fi.kind {
         IntegralKind::Energy => ("energy", Label::new("h", "h")),
         IntegralKind::Linear => ("linear", Label::new("I", "I")),
@@ -505,10 +505,10 @@ fn invariant_measure(eq: &Equations) -> Section {
         Some(Label::plain("invariant measure ∏|ν_k|^a_k dν")),
         Layout::Object,
     );
-    match &eq.invariant_measure {
+    match eq.invariant_measure() {
         Some(m) => {
             im.data("found", Fact::Flag(true));
-            im.note(measure(&eq.spec, &m.exponents));
+            im.note(measure(eq.spec(), &m.exponents));
             im.data("exponents", Fact::Exprs(m.exponents.clone()));
             im.expr(
                 "divergence",
@@ -690,8 +690,8 @@ fn pfaffian(spec: &ModelSpec, f: &[omni_core::algebra::RatFunc]) -> Shown {
 }
 
 fn constraints(eq: &Equations) -> Section {
-    let spec = &eq.spec;
-    let c = &eq.constraints;
+    let spec = eq.spec();
+    let c = eq.constraints();
     let (lu, ll) = form_letter(spec);
     let names: Vec<[String; 3]> = (0..c.forms.len())
         .map(|j| {
@@ -797,7 +797,7 @@ fn ranks(spec: &ModelSpec, c: &omni_core::mechanics::ConstraintStructure) -> Vec
 
 /// The document of a derivation.
 pub fn document(eq: &Equations) -> Document {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let mut sections = vec![header(eq)];
     sections.extend(description(eq));
     sections.extend(dynamics(eq));

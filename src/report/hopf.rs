@@ -46,7 +46,7 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
     let a = &r.analysis;
     let x_name = sy.get_var(a.stability.parameter).name.clone();
     let mut head = Section::new("model", None, Layout::Inline);
-    head.data("model", Fact::Words(eq.spec.name.clone()));
+    head.data("model", Fact::Words(eq.spec().name.clone()));
     head.data("family", Fact::Count(r.family + 1));
     head.data("parameter", Fact::Words(x_name.clone()));
     head.data("normalization", Fact::Words(NORMALIZATION.into()));
@@ -63,9 +63,9 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
         title: Label::new(
             format!(
                 "model {}: stability along a family, Hopf points, l₁",
-                eq.spec.name
+                eq.spec().name
             ),
-            format!("\\text{{model {}: Hopf points}}", eq.spec.name),
+            format!("\\text{{model {}: Hopf points}}", eq.spec().name),
         ),
         sections: vec![
             head,

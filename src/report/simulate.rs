@@ -23,10 +23,10 @@ pub fn document(eq: &Equations, s: &Simulation, t_end: f64) -> Document {
     );
     let (params, defaulted) = parameters(s);
     Document {
-        symbols: eq.spec.symbols.clone(),
+        symbols: eq.spec().symbols.clone(),
         title: Label::new(
-            format!("model {}: trajectory", eq.spec.name),
-            format!("\\text{{model {}: trajectory}}", eq.spec.name),
+            format!("model {}: trajectory", eq.spec().name),
+            format!("\\text{{model {}: trajectory}}", eq.spec().name),
         ),
         sections: vec![
             run(eq, s, t_end),
@@ -46,7 +46,7 @@ fn run(eq: &Equations, s: &Simulation, t_end: f64) -> Section {
     head.fact(
         "model",
         Label::plain("model"),
-        Fact::Words(eq.spec.name.clone()),
+        Fact::Words(eq.spec().name.clone()),
     );
     head.fact(
         "evaluator",
@@ -125,7 +125,7 @@ fn invariants(eq: &Equations, s: &Simulation) -> Section {
         g.expr(
             "expression",
             Label::plain("expression"),
-            &eq.first_integrals[d.index].expr,
+            &eq.first_integrals()[d.index].expr,
         );
         g.fact(
             "initial",

@@ -24,7 +24,7 @@ fn var_name(symbols: &Symbols, v: Var) -> String {
 fn point_section(eq: &Equations, symbols: &Symbols, point: &[RatFunc], heading: &str) -> Section {
     let mut s = Section::new("point", Some(Label::plain(heading)), Layout::List);
     for (a, e) in point.iter().enumerate() {
-        s.expr(a.to_string(), var_label(symbols, eq.spec.nu(a)), e);
+        s.expr(a.to_string(), var_label(symbols, eq.spec().nu(a)), e);
     }
     s
 }
@@ -88,7 +88,7 @@ fn factored_charpoly(d: &Display, lin: &Linearization) -> Option<Shown> {
 /// positive factor and the reduced polynomial (the report of one point, not of a family).
 fn stability(eq: &Equations, lin: &Linearization, by: Option<Var>, full: bool) -> Vec<Item> {
     // The model's abbreviations (A₁A₃ − κ²A₃²): the point's table extends the model's.
-    let abbr = super::derivation::abbreviations(&eq.spec);
+    let abbr = super::derivation::abbreviations(eq.spec());
     let d = Display::with_abbreviations(&lin.symbols, &abbr);
     let mut hurwitz = Section::new("hurwitz", None, Layout::List);
     for (k, h) in lin.hurwitz.iter().enumerate() {
@@ -262,8 +262,8 @@ pub fn linearization(eq: &Equations, lin: &Linearization, collect: Option<&str>)
     Document {
         symbols: lin.symbols.clone(),
         title: Label::new(
-            format!("model {}: A δν̇ = B δν", eq.spec.name),
-            format!("\\text{{model {}}}", eq.spec.name),
+            format!("model {}: A δν̇ = B δν", eq.spec().name),
+            format!("\\text{{model {}}}", eq.spec().name),
         ),
         sections,
     }
@@ -272,7 +272,7 @@ pub fn linearization(eq: &Equations, lin: &Linearization, collect: Option<&str>)
 /// The model's name, for JSON.
 fn model_name(eq: &Equations) -> Section {
     let mut s = Section::new("model", None, Layout::Inline);
-    s.data("model", Fact::Words(eq.spec.name.clone()));
+    s.data("model", Fact::Words(eq.spec().name.clone()));
     s
 }
 
@@ -456,8 +456,8 @@ pub fn steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> Docu
     Document {
         symbols: sy.clone(),
         title: Label::new(
-            format!("model {}: steady motions, F(ν) = 0", eq.spec.name),
-            format!("\\text{{model {}: steady motions}}", eq.spec.name),
+            format!("model {}: steady motions, F(ν) = 0", eq.spec().name),
+            format!("\\text{{model {}: steady motions}}", eq.spec().name),
         ),
         sections,
     }

@@ -96,7 +96,7 @@ fn q(n: i64, d: i64) -> Q {
 /// The planar frame of a vehicle model: the coordinates x, y, θ of the point S and the unit
 /// of length R (the names the built-in vehicles use).
 fn planar_rows(eq: &Equations) -> Result<[Vec<RatFunc>; 3], String> {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let row = |name: &str| -> Result<Vec<RatFunc>, String> {
         let k = spec
             .coordinates
@@ -119,7 +119,7 @@ pub fn point_velocity(
     xi: &RatFunc,
     eta: &RatFunc,
 ) -> Result<[RatFunc; 2], String> {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let [vx, vy, vt] = planar_rows(eq)?;
     let nu: Vec<RatFunc> = (0..spec.m()).map(|a| RatFunc::var(spec.nu(a))).collect();
     let dot = |r: &[RatFunc]| {
@@ -155,8 +155,8 @@ pub fn wheel_row(
     let [xi, eta, ex, ey] = wheel;
     let [v1, v2] = point_velocity(eq, symbols, xi, eta)?;
     let rolling = &(ex * &v1) + &(ey * &v2);
-    Ok((0..eq.spec.m())
-        .map(|a| rolling.diff_var(eq.spec.nu(a)))
+    Ok((0..eq.spec().m())
+        .map(|a| rolling.diff_var(eq.spec().nu(a)))
         .collect())
 }
 
@@ -164,7 +164,7 @@ pub fn wheel_row(
 pub fn energy_on_level(eq: &Equations, level: &RatFunc, x: Var) -> Result<RatFunc, String> {
     use omni_core::mechanics::IntegralKind;
     let find = |k: IntegralKind| {
-        eq.first_integrals
+        eq.first_integrals()
             .iter()
             .find(|i| i.kind == k)
             .map(|i| i.expr.clone())
@@ -455,7 +455,7 @@ pub fn supremum_where_negative(
 /// change with the time scale and scales as 1/k² under x = k·x̃ (⟨q, q⟩ = 1), so
 /// l₁(p) = p^{−2w} l₁(1). Returns (p^{−2w}, the evidence).
 pub fn lyapunov_scaling(eq: &Equations, p: Var) -> Result<(RatFunc, String), String> {
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let symbols = &spec.symbols;
     let pname = symbols.get_var(p).unicode.clone();
     let is_input = |v: Var| symbols.get_var(v).kind == SymbolKind::Input;
@@ -474,7 +474,7 @@ pub fn lyapunov_scaling(eq: &Equations, p: Var) -> Result<(RatFunc, String), Str
             };
             let mut m: Option<i32> = None;
             let mut ok = true;
-            for f in &eq.acceleration {
+            for f in eq.acceleration() {
                 let lhs = f.subs(&scaled);
                 let at_one = f.subs(&|v| (v == p).then(RatFunc::one));
                 let (Some(lhs), Some(at_one)) = (lhs, at_one) else {
@@ -947,7 +947,9 @@ pub fn cached_sampling(
 ) -> Result<Sampling, String> {
     let key = format!(
         "{}|{:?}|{:?}|{index}|{vars:?}|{fixed:?}|{n}",
-        eq.spec.name, st.given, st.families[index].equations
+        eq.spec().name,
+        st.given,
+        st.families[index].equations
     );
     if let Ok(c) = sampling_cache().lock() {
         if let Some((_, s)) = c.iter().find(|(k, _)| *k == key) {

@@ -119,7 +119,7 @@ enum Node<'a> {
 /// own symbols (for selectors that parse expressions).
 pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected, String> {
     let segs = segments(selector)?;
-    let spec = &eq.spec;
+    let spec = eq.spec();
     let m = spec.m();
     let nu: Vec<RatFunc> = (0..m).map(|a| RatFunc::var(spec.nu(a))).collect();
     let mut symbols = base.clone();
@@ -144,18 +144,18 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
         }
         name => {
             let v = match name {
-                "mass_matrix" => matrix_shape(&eq.mass_matrix),
-                "rhs" => Shape::Vector(eq.rhs.clone()),
-                "acceleration" => Shape::Vector(eq.acceleration.clone()),
-                "p_functions" => Shape::Vector(eq.p_functions.clone()),
-                "momenta" => Shape::Vector(eq.momenta.clone()),
-                "lagrangian_brackets" => Shape::Vector(eq.lagrangian_brackets.clone()),
-                "lagrangian" => Shape::Scalar(eq.lagrangian.clone()),
-                "brackets" => matrix_shape(&eq.brackets),
-                "brackets_star" => matrix_shape(&eq.brackets_star),
+                "mass_matrix" => matrix_shape(eq.mass_matrix()),
+                "rhs" => Shape::Vector(eq.rhs().to_vec()),
+                "acceleration" => Shape::Vector(eq.acceleration().to_vec()),
+                "p_functions" => Shape::Vector(eq.p_functions().to_vec()),
+                "momenta" => Shape::Vector(eq.momenta().to_vec()),
+                "lagrangian_brackets" => Shape::Vector(eq.lagrangian_brackets().to_vec()),
+                "lagrangian" => Shape::Scalar(eq.lagrangian().clone()),
+                "brackets" => matrix_shape(eq.brackets()),
+                "brackets_star" => matrix_shape(eq.brackets_star()),
                 "dt_momenta" => Shape::Vector(
                     (0..m)
-                        .map(|a| eq.time_derivative(&eq.lagrangian.diff_var(spec.nu(a))))
+                        .map(|a| eq.time_derivative(&eq.lagrangian().diff_var(spec.nu(a))))
                         .collect(),
                 ),
                 "integrals" => {
@@ -163,7 +163,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                     let mut v: Vec<RatFunc> = Vec::new();
                     for kind in [IntegralKind::Energy, IntegralKind::Linear] {
                         v.extend(
-                            eq.first_integrals
+                            eq.first_integrals()
                                 .iter()
                                 .filter(|i| i.kind == kind)
                                 .map(|i| i.expr.clone()),
@@ -173,8 +173,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                 }
                 "measure" => {
                     let mu = eq
-                        .invariant_measure
-                        .as_ref()
+                        .invariant_measure()
                         .ok_or("the derivation found no invariant measure")?;
                     let mut density = RatFunc::one();
                     for (a, e) in mu.exponents.iter().enumerate() {
@@ -208,13 +207,13 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                 ),
                 "integrable" => {
                     let c = eq
-                        .constraints
+                        .constraints()
                         .integrable
                         .first()
                         .ok_or("no integrable combination of the constraints")?;
                     Shape::Vector(c.coefficients.clone())
                 }
-                "nonholonomic" => Shape::Scalar(RatFunc::int(eq.constraints.nonholonomic as i64)),
+                "nonholonomic" => Shape::Scalar(RatFunc::int(eq.constraints().nonholonomic as i64)),
                 "inverse_kinematics" => {
                     // ν from the rows of q̇ = V(q)ν that are not constraints.
                     let free: Vec<usize> = (0..spec.n())
@@ -238,7 +237,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                             .map(|(_, e)| e.clone())
                     };
                     Shape::Vector(
-                        eq.rhs
+                        eq.rhs()
                             .iter()
                             .map(|e| e.subs(&sub).ok_or("a combination is singular"))
                             .collect::<Result<_, _>>()?,
@@ -251,7 +250,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                         .ok_or("rhs_at(point) needs the point")?;
                     let sub = assignments_in(&symbols, args)?;
                     Shape::Vector(
-                        eq.rhs
+                        eq.rhs()
                             .iter()
                             .map(|e| substitute(e, &sub))
                             .collect::<Result<_, _>>()?,
@@ -270,7 +269,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                         k => return Err(format!("`{k}` is not an integral kind (energy, linear)")),
                     };
                     let integral = eq
-                        .first_integrals
+                        .first_integrals()
                         .iter()
                         .find(|i| i.kind == kind)
                         .ok_or("the derivation found no such integral")?;
@@ -296,7 +295,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                         if spec.nu(a) == x {
                             continue;
                         }
-                        let e = eq.acceleration[a]
+                        let e = eq.acceleration()[a]
                             .subs(&on)
                             .ok_or("singular on the level")?;
                         acc.push((spec.nudot(a), e));

@@ -23,7 +23,7 @@ fn main() {
     assert_eq!(Disk::NAME, "disk");
     assert_eq!((Disk::COORDINATES, Disk::PSEUDOVELOCITIES, Disk::PARAMETERS), (2, 1, 3));
     let eqs = Disk::equations();
-    assert_eq!(eqs.mass_matrix.nrows(), 1);
+    assert_eq!(eqs.mass_matrix().nrows(), 1);
     let d = Disk { m: 2.0, inertia: 0.5, R: 0.5 };
     assert_eq!(d.parameter_values(), [2.0, 0.5, 0.5]);
     let q = SVector::from([0.0, 0.0]);
