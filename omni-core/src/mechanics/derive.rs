@@ -14,46 +14,42 @@ use super::spec::ModelSpec;
 use crate::algebra::{Budget, Matrix, Poly, RatFunc, TooLarge, Var};
 use std::fmt;
 
-/// The exact equations of motion of a model and everything derived on the way.
+/// The exact equations of motion of a model and everything derived on the way, built by
+/// [`derive`] and read through one accessor per part.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct Equations {
-    /// The model.
-    pub spec: ModelSpec,
-    /// L*(q, ν) = L(q, V(q)ν), not normalized.
-    pub lagrangian: RatFunc,
-    /// p_i* = ∂L/∂q̇_i at q̇ = V(q)ν.
-    pub momenta: Vec<RatFunc>,
-    /// P_α = Σ_i p_i V_iα(q), in the formal momenta.
-    pub p_functions: Vec<RatFunc>,
-    /// Formal brackets {P_α, P_β}.
-    pub brackets: Matrix,
-    /// Starred brackets {P_α, P_β}*.
-    pub brackets_star: Matrix,
-    /// {P_α, L*}.
-    pub lagrangian_brackets: Vec<RatFunc>,
-    /// The generalized forces on the pseudovelocities, Q_α = ∂Φ/∂ν_α + Σ_i F_i V_iα (not
-    /// normalized; part of F).
-    pub generalized_forces: Vec<RatFunc>,
-    /// The mass matrix A = ∂²L*/∂ν², divided by the normalization.
-    pub mass_matrix: Matrix,
-    /// The right-hand side F of A ν̇ = F, divided by the normalization, in the declared time
-    /// scale and input combinations (ν̇ then means dν̃/dτ; see [`ModelSpec::time_scale`]).
-    /// The intermediates above (L*, momenta, brackets, forces) stay in physical time.
-    pub rhs: Vec<RatFunc>,
-    /// ν̇ = A⁻¹F.
-    pub acceleration: Vec<RatFunc>,
-    /// ν̇ over one common denominator, `(N, D)` with ν̇_k = N_k / D (not reduced): the form
-    /// the exact time derivatives use.
-    pub acceleration_common: (Vec<Poly>, Poly),
-    /// The energy (Jacobi integral) Σ q̇ ∂L/∂q̇ − L at q̇ = V(q)ν, not normalized (in the
-    /// rescaled pseudovelocities when a time scale is declared: E(q, sν̃)).
-    pub energy: RatFunc,
-    /// First integrals proved along the equations.
-    pub first_integrals: Vec<FirstIntegral>,
-    /// An invariant measure ∏|ν_k|^{a_k} dν, when the reduced system admits one.
-    pub invariant_measure: Option<InvariantMeasure>,
-    /// Integrable combinations of the constraints and the nonholonomic rank.
-    pub constraints: ConstraintStructure,
+    /// The model. See [`Equations::spec`].
+    pub(crate) spec: ModelSpec,
+    /// L*. See [`Equations::lagrangian`].
+    pub(crate) lagrangian: RatFunc,
+    /// p_i*. See [`Equations::momenta`].
+    pub(crate) momenta: Vec<RatFunc>,
+    /// P_α. See [`Equations::p_functions`].
+    pub(crate) p_functions: Vec<RatFunc>,
+    /// {P_α, P_β}. See [`Equations::brackets`].
+    pub(crate) brackets: Matrix,
+    /// {P_α, P_β}*. See [`Equations::brackets_star`].
+    pub(crate) brackets_star: Matrix,
+    /// {P_α, L*}. See [`Equations::lagrangian_brackets`].
+    pub(crate) lagrangian_brackets: Vec<RatFunc>,
+    /// Q_α. See [`Equations::generalized_forces`].
+    pub(crate) generalized_forces: Vec<RatFunc>,
+    /// A, normalized. See [`Equations::mass_matrix`].
+    pub(crate) mass_matrix: Matrix,
+    /// F, normalized, in the declared time scale. See [`Equations::rhs`].
+    pub(crate) rhs: Vec<RatFunc>,
+    /// ν̇ = A⁻¹F. See [`Equations::acceleration`].
+    pub(crate) acceleration: Vec<RatFunc>,
+    /// ν̇ as (N, D). See [`Equations::acceleration_common`].
+    pub(crate) acceleration_common: (Vec<Poly>, Poly),
+    /// The Jacobi integral. See [`Equations::energy`].
+    pub(crate) energy: RatFunc,
+    /// Proved first integrals. See [`Equations::first_integrals`].
+    pub(crate) first_integrals: Vec<FirstIntegral>,
+    /// The invariant measure, if any. See [`Equations::invariant_measure`].
+    pub(crate) invariant_measure: Option<InvariantMeasure>,
+    /// Integrable combinations and the rank. See [`Equations::constraints`].
+    pub(crate) constraints: ConstraintStructure,
 }
 
 /// The bound on the canonical form of ν̇ = A⁻¹F ([`RatFunc::new_within`]): about 50 times
