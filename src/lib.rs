@@ -25,7 +25,7 @@
 //! }
 //!
 //! let eqs = Disk::equations();
-//! assert_eq!(eqs.mass_matrix.nrows(), 1);
+//! assert_eq!(eqs.mass_matrix().nrows(), 1);
 //! let d = Disk { m: 2.0, inertia: 0.5, radius: 0.5 };
 //! let a = d.mass_matrix(&SVector::from([0.0, 0.0]));
 //! assert!((a[(0, 0)] - 4.0).abs() < 1e-12); // m + J/R²
