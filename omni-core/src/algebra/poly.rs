@@ -628,6 +628,13 @@ impl Poly {
         Monomial(f)
     }
 
+    /// `self` divided by [`Self::nonzero_monomial_content`]: a unit in the invertible
+    /// variables set apart, so that their smallest exponent is 0 (what the gcd and exact
+    /// division take: polynomials, not Laurent polynomials).
+    pub fn without_nonzero_monomial_content(&self) -> Poly {
+        self.mul_monomial(&Self::monomial_inverse(&self.nonzero_monomial_content()))
+    }
+
     /// The inverse of a monomial with only `NonZero` variables.
     pub fn monomial_inverse(m: &Monomial) -> Monomial {
         Monomial(m.factors().iter().map(|&(v, e)| (v, -e)).collect())

@@ -574,15 +574,7 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             })
         })
         .collect::<Result<_, _>>()?;
-    let circles: Vec<Poly> = shape
-        .iter()
-        .filter_map(|s| {
-            let (c, s) = (s.value.cos.numer(), s.value.sin.numer());
-            (s.len() == 1 && unknown_vars.iter().any(|&u| Poly::var(u) == *s))
-                .then(|| &(&(c * c) + &(s * s)) - &Poly::one())
-        })
-        .collect();
-    eqs.extend(circles.iter().cloned());
+    // The shape angles left free: their cosine and sine are unknowns, on the unit circle.
     let circle_pairs: Vec<(Var, Var)> = shape
         .iter()
         .filter_map(|s| {
@@ -595,6 +587,11 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             Some((single(c)?, single(sn)?))
         })
         .collect();
+    let circles: Vec<Poly> = circle_pairs
+        .iter()
+        .map(|&(c, sn)| unit_circle(c, sn))
+        .collect();
+    eqs.extend(circles.iter().cloned());
     let system = eqs.clone();
     let branches = solve_on_circles(&symbols, &unknown_vars, eqs, &circle_pairs)?;
     let inputs: Vec<Var> = symbols
@@ -636,17 +633,13 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
             let n = circle_pairs
                 .iter()
                 .fold(r.numer().clone(), |n, &(c, sn)| modulo_circle(&n, c, sn));
-            // Without its monomial factor in invertible symbols (exact division takes
-            // polynomials, not Laurent polynomials).
-            let n = n.mul_monomial(&Poly::monomial_inverse(&n.nonzero_monomial_content()));
+            let n = n.without_nonzero_monomial_content();
             n.is_zero() || b.implicit.iter().any(|rel| div_exact(&n, rel).is_some())
         };
-        let explicit = b.eqs.iter().all(|e| {
-            circle_pairs.iter().any(|&(c, sn)| {
-                let circle = &(&Poly::var(c).pow(2) + &Poly::var(sn).pow(2)) - &Poly::one();
-                *e == circle || *e == -&circle
-            })
-        });
+        let explicit = b
+            .eqs
+            .iter()
+            .all(|e| circles.iter().any(|circle| e == circle || *e == -circle));
         if let Some(e) = system.iter().find(|e| explicit && !vanishes(e)) {
             let p = Printer::new(&symbols);
             return Err(AnalysisError::TooHard {
@@ -720,6 +713,11 @@ fn oriented(e: &Poly, unknowns: &[Var], symbols: &Symbols) -> Poly {
     } else {
         e.clone()
     }
+}
+
+/// c² + s² − 1, the unit circle of a cosine c and a sine s.
+fn unit_circle(c: Var, sn: Var) -> Poly {
+    &(&Poly::var(c).pow(2) + &Poly::var(sn).pow(2)) - &Poly::one()
 }
 
 /// `e` modulo c² + s² − 1: every s^k with k ≥ 2 becomes s^(k mod 2)·(1 − c²)^⌊k/2⌋, so that
@@ -797,7 +795,7 @@ impl Solver<'_> {
             if b.solved.iter().any(|(x, _)| *x == c || *x == sn) {
                 continue;
             }
-            let circle = &(&Poly::var(c).pow(2) + &Poly::var(sn).pow(2)) - &Poly::one();
+            let circle = unit_circle(c, sn);
             if e != circle && e != -&circle {
                 e = modulo_circle(&e, c, sn);
             }
@@ -810,13 +808,9 @@ impl Solver<'_> {
     /// holds exactly where the quotient vanishes ((l² − b²)(mal − b·m_t·c) = 0 where
     /// b(mal − b·m_t·c) ≠ 0 is l² − b² = 0).
     fn without_nonzero_factors(mut rel: Poly, nonzero: &[Poly]) -> Poly {
-        // Monomial factors in invertible symbols out first: the gcd takes polynomials, not
-        // Laurent polynomials.
-        let polynomial =
-            |p: &Poly| p.mul_monomial(&Poly::monomial_inverse(&p.nonzero_monomial_content()));
-        rel = polynomial(&rel);
+        rel = rel.without_nonzero_monomial_content();
         for n in nonzero {
-            let n = polynomial(n);
+            let n = n.without_nonzero_monomial_content();
             if n.is_constant() || rel.is_constant() {
                 continue;
             }
@@ -837,8 +831,7 @@ impl Solver<'_> {
         if e.is_zero() {
             return None;
         }
-        let unit = Poly::monomial_inverse(&e.nonzero_monomial_content());
-        let mut p = e.mul_monomial(&unit);
+        let mut p = e.without_nonzero_monomial_content();
         // Monomial factors in invertible symbols and in unknowns known nonzero.
         let mut strip = Vec::new();
         for v in p.vars() {

@@ -111,8 +111,7 @@ fn coprime_base(candidates: Vec<Poly>, on_shape: &dyn Fn(&Poly) -> bool) -> Vec<
     for c in candidates {
         // A monomial content in invertible symbols is a unit: the gcd works on nonnegative
         // exponents, so it is removed first.
-        let unit = Poly::monomial_inverse(&c.nonzero_monomial_content());
-        let c = primitive(&c.mul_monomial(&unit));
+        let c = primitive(&c.without_nonzero_monomial_content());
         if keep(&c) && !base.contains(&c) {
             base.push(c);
         }
