@@ -4,6 +4,7 @@
 use omni::core::algebra::{parse_str, Format, Matrix, Printer, RatFunc, Scope, Symbols};
 use omni::report::document::{Document, Label, Layout, Section, Shown};
 use omni::Equations;
+use omni_core::mechanics::lagrange;
 use proptest::strategy::Strategy;
 use proptest::test_runner::{Config, TestCaseResult, TestRunner};
 
@@ -62,6 +63,19 @@ pub fn matrix(symbols: &Symbols, rows: &[&[&str]]) -> Matrix {
             .map(|r| r.iter().map(|t| formula(symbols, t)).collect())
             .collect(),
     )
+}
+
+/// Asserts that the second derivation (Lagrange with multipliers, sharing no force, time-scale or
+/// normalization code with Tatarinov's path) gives the same A and F exactly.
+pub fn oracle_agrees(eq: &Equations) {
+    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
+    assert_eq!(
+        &a,
+        eq.mass_matrix(),
+        "{}: mass matrices differ",
+        eq.spec().name
+    );
+    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
 }
 
 /// Asserts that two models have the same mass matrix, entry by entry in the ASCII form (their

@@ -2,7 +2,7 @@
 //! model files and in the builder, across modules and crates; and the Chaplygin-sleigh family of
 //! built-ins, each cross-checked by the Lagrange derivation and read against the mechanics.
 
-use crate::common::{formula, snapshot};
+use crate::common::{formula, oracle_agrees, snapshot};
 use omni::core::algebra::{Format, Poly, Printer, RatFunc, Sign};
 use omni::core::analysis::linearize;
 use omni::models::{
@@ -10,7 +10,7 @@ use omni::models::{
     SleighIncline, SleighViscous,
 };
 use omni::{Equations, NonholonomicModel};
-use omni_core::mechanics::{lagrange, IntegralKind, SpecBuilder};
+use omni_core::mechanics::{IntegralKind, SpecBuilder};
 use omni_core::syntax::Key;
 
 /// Bases and variants in separate modules of this crate: a path to the base struct is a path to
@@ -120,17 +120,6 @@ mod across_crates {
         #[param(positive)]
         pub k: f64,
     }
-}
-
-fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
-    assert_eq!(
-        &a,
-        eq.mass_matrix(),
-        "{}: mass matrices differ",
-        eq.spec().name
-    );
-    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
 }
 
 fn f(eq: &Equations, text: &str) -> RatFunc {

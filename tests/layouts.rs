@@ -2,7 +2,7 @@
 //! written-out description, the built-in symmetric vehicles, and the paper's claim on the
 //! regular triangle.
 
-use crate::common::formula;
+use crate::common::{formula, oracle_agrees};
 use omni::core::algebra::{Format, Printer, RatFunc, Sign};
 use omni::core::analysis::linearize;
 use omni::core::analysis::steady::steady;
@@ -10,7 +10,6 @@ use omni::core::mechanics::{derive, OmniwheelLayout};
 use omni::models::{layouts, OmniVehicle};
 use omni::{Equations, NonholonomicModel};
 use omni_core::algebra::sign::provably_positive;
-use omni_core::mechanics::lagrange;
 
 /// `e` of model `a` as an expression of model `b` (their symbol tables differ): printed in the
 /// ASCII form and parsed back, exactly.
@@ -93,14 +92,7 @@ fn every_layout_model_agrees_with_the_lagrange_multiplier_derivation() {
         layouts::regular_triangle_friction(),
         layouts::four_wheel(),
     ] {
-        let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
-        assert_eq!(
-            &a,
-            eq.mass_matrix(),
-            "{}: mass matrices differ",
-            eq.spec().name
-        );
-        assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
+        oracle_agrees(eq);
     }
 }
 
@@ -188,17 +180,6 @@ fn a_layout_with_a_direction_that_is_not_a_unit_vector_is_refused() {
     assert!(err.message.contains("unit vector"), "{err}");
     let err = OmniwheelLayout::new("empty").build().unwrap_err();
     assert!(err.message.contains("between 1 and"), "{err}");
-}
-
-fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
-    assert_eq!(
-        &a,
-        eq.mass_matrix(),
-        "{}: mass matrices differ",
-        eq.spec().name
-    );
-    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
 }
 
 fn f(eq: &Equations, text: &str) -> RatFunc {

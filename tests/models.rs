@@ -1,13 +1,13 @@
 //! A family of models written with the derive: the two derivations agree exactly on each,
 //! known results are reproduced, and the generated code agrees with exact evaluation.
 
-use crate::common::formula;
+use crate::common::{formula, oracle_agrees};
 use crate::numeric::check_generated;
 use crate::sleigh_fixture::Sleigh;
 use omni::core::algebra::RatFunc;
 use omni::models::OmniVehicle;
-use omni::{Equations, NonholonomicModel};
-use omni_core::mechanics::{lagrange, IntegralKind};
+use omni::NonholonomicModel;
+use omni_core::mechanics::IntegralKind;
 
 /// A vertical disk rolling on a plane: two pseudovelocities, two nonholonomic constraints.
 #[derive(NonholonomicModel)]
@@ -74,17 +74,6 @@ struct InclinedOmni {
     radius: f64,
     #[param(positive)]
     g_s: f64,
-}
-
-fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
-    assert_eq!(
-        &a,
-        eq.mass_matrix(),
-        "{}: mass matrices differ",
-        eq.spec().name
-    );
-    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
 }
 
 #[test]

@@ -62,19 +62,16 @@ fn what_proves_the_closure_ranks_of_the_other_models() {
 /// motion, and the steady turning at a constant hitch angle, a relative equilibrium in the
 /// shape coordinate ψ₁.
 mod sleigh_train {
-    use crate::common::{formula, part, snapshot};
+    use crate::common::{formula, oracle_agrees, part, snapshot};
     use omni::core::algebra::{Format, RatFunc};
     use omni::core::analysis::{linearize, steady::steady};
     use omni::core::mechanics::DeriveError;
     use omni::models::trains;
-    use omni_core::mechanics::lagrange;
 
     #[test]
     fn one_trailer_agrees_with_the_lagrange_derivation() {
         let eq = trains::one_trailer();
-        let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
-        assert_eq!(&a, eq.mass_matrix(), "mass matrices differ");
-        assert_eq!(f, eq.rhs(), "right-hand sides differ");
+        oracle_agrees(eq);
         // A and F depend on the hitch angle only (the plane's motions are symmetries).
         let shape = omni::core::analysis::shape::closed_shape(eq).expect("closed");
         assert_eq!(shape, [3]);
@@ -121,9 +118,7 @@ mod sleigh_train {
     #[test]
     fn two_trailers_agree_with_the_lagrange_derivation() {
         let eq = trains::two_trailers();
-        let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
-        assert_eq!(&a, eq.mass_matrix(), "mass matrices differ");
-        assert_eq!(f, eq.rhs(), "right-hand sides differ");
+        oracle_agrees(eq);
         let shape = omni::core::analysis::shape::closed_shape(eq).expect("closed");
         assert_eq!(shape, [3, 4]);
         // ν̇ over det A (Cramer) and canonical ν̇ are the same functions: N_k·D = ν̇_k·D·det A

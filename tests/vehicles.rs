@@ -2,7 +2,7 @@
 //! its reduction to the Chaplygin sleigh, the omniwheel vehicle on an incline; and what a zero
 //! root of a linearization is (neutral along a family of steady motions, or a critical case).
 
-use crate::common::{formula, snapshot};
+use crate::common::{formula, oracle_agrees, snapshot};
 use omni::core::algebra::{Format, Printer, RatFunc};
 use omni::core::analysis::{linearize, AnalysisError};
 use omni::models::{
@@ -10,18 +10,7 @@ use omni::models::{
 };
 use omni::{Equations, NonholonomicModel};
 use omni_core::algebra::sign::provably_positive;
-use omni_core::mechanics::{lagrange, IntegralKind};
-
-fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
-    assert_eq!(
-        &a,
-        eq.mass_matrix(),
-        "{}: mass matrices differ",
-        eq.spec().name
-    );
-    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
-}
+use omni_core::mechanics::IntegralKind;
 
 fn f(eq: &Equations, text: &str) -> RatFunc {
     formula(&eq.spec().symbols, text)
