@@ -4,7 +4,7 @@
 
 use super::gcd::divide;
 use super::poly::{Monomial, Poly};
-use super::ratfunc::RatFunc;
+use super::ratfunc::{RatFunc, TooLarge};
 use super::var::Var;
 
 /// A dense matrix of rational functions, row major.
@@ -374,6 +374,21 @@ impl Matrix {
     /// and `D` (not reduced; `D` is the determinant of the row-scaled system). `None` when
     /// singular.
     pub fn solve_common(&self, b: &[RatFunc]) -> Option<(Vec<Poly>, Poly)> {
+        self.solve_common_within(b, &mut u64::MAX.clone())
+            .expect("an unbounded solve ends")
+    }
+
+    /// [`Matrix::solve_common`] within a budget of `work` term products (a product of
+    /// polynomials of a and b terms costs a·b), decreased by what it spends: `Err` with the
+    /// work asked for when it would need more, `Ok(None)` when the matrix is singular.
+    ///
+    /// # Panics
+    /// If the matrix is not square or `b` has the wrong length.
+    pub fn solve_common_within(
+        &self,
+        b: &[RatFunc],
+        work: &mut u64,
+    ) -> Result<Option<(Vec<Poly>, Poly)>, TooLarge> {
         assert_eq!(self.rows, self.cols, "solve with a non-square matrix");
         assert_eq!(
             self.rows,
@@ -390,23 +405,23 @@ impl Matrix {
         });
         let (rows, _) = aug.polynomial_rows();
         let a: Vec<Vec<Poly>> = rows.iter().map(|r| r[..n].to_vec()).collect();
-        let den = poly_det(a.clone());
+        let den = poly_det_within(a.clone(), work)?;
         if den.is_zero() {
-            return None;
+            return Ok(None);
         }
         let nums = (0..n)
             .map(|k| {
                 if rows.iter().all(|r| r[n].is_zero()) {
-                    return Poly::zero();
+                    return Ok(Poly::zero());
                 }
                 let mut ak = a.clone();
                 for (i, r) in ak.iter_mut().enumerate() {
                     r[k] = rows[i][n].clone();
                 }
-                poly_det(ak)
+                poly_det_within(ak, work)
             })
-            .collect();
-        Some((nums, den))
+            .collect::<Result<_, _>>()?;
+        Ok(Some((nums, den)))
     }
 
     /// The inverse of a square matrix (column by column, [`Matrix::solve`]); `None` when
@@ -506,25 +521,44 @@ fn berkowitz(m: &[Vec<Poly>]) -> Vec<Poly> {
 }
 
 fn poly_det(m: Vec<Vec<Poly>>) -> Poly {
+    poly_det_within(m, &mut u64::MAX.clone()).expect("an unbounded determinant ends")
+}
+
+/// [`poly_det`] within a budget of `work` term products, each product charged before it is
+/// formed: `Err(TooLarge::Products(asked))` when the budget would not cover one.
+fn poly_det_within(m: Vec<Vec<Poly>>, work: &mut u64) -> Result<Poly, TooLarge> {
+    let mut mul = |a: &Poly, b: &Poly| -> Result<Poly, TooLarge> {
+        let cost = (a.len() as u64).saturating_mul(b.len() as u64);
+        *work = work.checked_sub(cost).ok_or(TooLarge::Products(
+            usize::try_from(cost).unwrap_or(usize::MAX),
+        ))?;
+        Ok(a * b)
+    };
     let n = m.len();
     match n {
-        0 => Poly::one(),
-        1 => m[0][0].clone(),
-        2 => &(&m[0][0] * &m[1][1]) - &(&m[0][1] * &m[1][0]),
+        0 => Ok(Poly::one()),
+        1 => Ok(m[0][0].clone()),
+        2 => Ok(&mul(&m[0][0], &m[1][1])? - &mul(&m[0][1], &m[1][0])?),
         3 => {
-            let minor = |a: &Poly, b: &Poly, c: &Poly, d: &Poly| &(a * d) - &(b * c);
             let mut acc = Poly::zero();
             for j in 0..3 {
                 if m[0][j].is_zero() {
                     continue;
                 }
                 let (k, l) = ((j + 1) % 3, (j + 2) % 3);
-                let cof = minor(&m[1][k], &m[1][l], &m[2][k], &m[2][l]);
-                acc = &acc + &(&m[0][j] * &cof);
+                let cof = &mul(&m[1][k], &m[2][l])? - &mul(&m[1][l], &m[2][k])?;
+                acc = &acc + &mul(&m[0][j], &cof)?;
             }
-            acc
+            Ok(acc)
         }
-        _ => bareiss(m, n).0,
+        _ => {
+            let before = *work;
+            bareiss_within(m, n, work)
+                .map(|(d, _)| d)
+                .ok_or(TooLarge::Products(
+                    usize::try_from(before).unwrap_or(usize::MAX),
+                ))
+        }
     }
 }
 

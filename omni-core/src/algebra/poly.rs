@@ -525,15 +525,17 @@ impl Poly {
     /// variables without a replacement are kept.
     pub fn subs_many(&self, f: &dyn Fn(Var) -> Option<Poly>) -> Poly {
         let mut acc = Vec::new();
-        let mut cache: std::collections::BTreeMap<(Var, i32), Poly> = Default::default();
+        // `f` once per variable (it may clone its value), each power once.
+        let mut values: std::collections::BTreeMap<Var, Option<Poly>> = Default::default();
+        let mut powers: std::collections::BTreeMap<(Var, i32), Poly> = Default::default();
         for (m, c) in &self.terms {
             let mut keep = Vec::new();
             let mut prod = Poly::constant(c.clone());
             for &(v, e) in m.factors() {
-                match f(v) {
+                match values.entry(v).or_insert_with(|| f(v)) {
                     Some(val) => {
                         assert!(e >= 0, "Poly::subs_many: negative exponent");
-                        let p = cache.entry((v, e)).or_insert_with(|| val.pow(e as u32));
+                        let p = powers.entry((v, e)).or_insert_with(|| val.pow(e as u32));
                         prod = &prod * &*p;
                     }
                     None => keep.push((v, e)),
