@@ -1,14 +1,16 @@
 //! Benchmark of the sleigh towing n trailers (issue 10, item 6): the derivation from the built
 //! spec, the linearization at the straight motion (ψᵢ = 0, v = V, ω = 0) in the state
-//! (ψ, ν), and the characteristic polynomial det(μ·diag(1, A) − B) alone, for n = 1, 2: from
-//! n = 3 the canonical form of ν̇ is out of reach and the derivation refuses (docs/benchmarks.md).
+//! (ψ, ν), and the characteristic polynomial det(μ·diag(1, A) − B) alone, for the off-axle
+//! train with n ≤ 4 (from n = 3 its ν̇ is not formed, and the derivation is A, F and the
+//! integrals) and the on-axle train with n ≤ 8 (docs/benchmarks.md).
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use omni::core::algebra::{Matrix, RatFunc};
 use omni::core::analysis::linearize;
 use omni::core::mechanics::derive;
-use omni::models::trains::sleigh_train;
+use omni::core::mechanics::SpecBuilder;
+use omni::models::trains::{sleigh_train, sleigh_train_on_axle};
 
 /// The straight motion of a train with n trailers.
 fn straight(n: usize) -> String {
@@ -18,11 +20,21 @@ fn straight(n: usize) -> String {
 }
 
 fn bench(c: &mut Criterion) {
-    let mut g = c.benchmark_group("trains/sleigh with n trailers");
+    type Train = fn(usize) -> SpecBuilder;
+    let trains: [(&str, Train, usize); 2] = [
+        ("trains/sleigh with n trailers", sleigh_train, 4),
+        ("trains/on the axle", sleigh_train_on_axle, 8),
+    ];
+    for (group, train, max) in trains {
+        bench_train(c, group, train, max);
+    }
+}
+
+fn bench_train(c: &mut Criterion, group: &str, train: fn(usize) -> SpecBuilder, max: usize) {
+    let mut g = c.benchmark_group(group);
     g.sample_size(10);
-    // n ≤ 2: see the module documentation.
-    for n in 1..=2 {
-        let spec = sleigh_train(n).build().expect("valid");
+    for n in 1..=max {
+        let spec = train(n).build().expect("valid");
         g.bench_with_input(BenchmarkId::new("derive", n), &spec, |b, s| {
             b.iter(|| derive(black_box(s)).expect("derives"))
         });

@@ -53,8 +53,8 @@ fn median_derive(eq: &Equations, runs: usize) -> Duration {
             let again = derive(eq.spec()).expect("the model derives");
             let elapsed = t.elapsed();
             assert_eq!(
-                again.acceleration(),
-                eq.acceleration(),
+                again.acceleration().expect("ν̇ is formed"),
+                eq.acceleration().expect("ν̇ is formed"),
                 "a deterministic derivation"
             );
             elapsed
@@ -82,9 +82,15 @@ fn row(name: &str, eq: &Equations, runs: usize) -> String {
     // The canonical ν̇: the common denominator of its components and their numerators.
     let d = &eq
         .acceleration()
+        .expect("ν̇ is formed")
         .iter()
         .fold(Poly::one(), |d, a| lcm(&d, a.denom()));
-    let numerators: usize = eq.acceleration().iter().map(|a| a.numer().len()).sum();
+    let numerators: usize = eq
+        .acceleration()
+        .expect("ν̇ is formed")
+        .iter()
+        .map(|a| a.numer().len())
+        .sum();
     let det_terms = if det.denom().is_constant() {
         det.numer().len().to_string()
     } else {

@@ -45,9 +45,9 @@ pub mod algebra {
 /// A model's specification, its builder, and the derivation of its exact equations.
 pub mod mechanics {
     pub use omni_core::mechanics::{
-        derive, ConstraintStructure, DeriveError, Equations, ExprPlace, FirstIntegral,
-        IntegrableCombination, IntegralKind, InvariantMeasure, ModelSpec, Omniwheel,
-        OmniwheelLayout, Parameter, SpecBuilder, SpecError,
+        derive, AccelerationOmitted, ConstraintStructure, DeriveError, Equations, ExprPlace,
+        FirstIntegral, IntegrableCombination, IntegralKind, InvariantMeasure, ModelSpec, Omniwheel,
+        OmniwheelLayout, Parameter, SpecBuilder, SpecError, CRAMER_WORK,
     };
 }
 

@@ -274,7 +274,18 @@ pub fn parse_values(
 /// combination the equations are written in).
 fn acceleration_needs(eq: &Equations, symbol: SymbolId) -> bool {
     let has = |v: Var| v.symbol() == Some(symbol);
-    eq.acceleration().iter().any(|a| {
+    // Without ν̇ in closed form, what A and F read (a superset of what A⁻¹F reads).
+    let formulas: Vec<omni_core::algebra::RatFunc> = match eq.acceleration() {
+        Some(acceleration) => acceleration.to_vec(),
+        None => eq
+            .mass_matrix()
+            .to_rows()
+            .into_iter()
+            .flatten()
+            .chain(eq.rhs().iter().cloned())
+            .collect(),
+    };
+    formulas.iter().any(|a| {
         a.contains_where(has)
             || eq.spec().combinations.iter().any(|(c, e)| {
                 let c = *c;

@@ -188,3 +188,40 @@ fn strict_lints_and_crate_override_compile_and_run() {
     assert_eq!(o.parameter_values(), [3.0]);
     assert_eq!(shadowing::Overridden::NAME, "overridden");
 }
+
+/// The energy's derivative along the equations, two ways, for every built-in: without A⁻¹
+/// (∇_ν h = A·(s²·norm·ν), so ∇_ν h · A⁻¹F = s²·norm·ν·F: `time_derivative_along`, the way
+/// the derivation proves the integral) and over Cramer's common denominator of ν̇ (the
+/// numerators N_k and D of `acceleration_common`, summed here by hand).
+#[test]
+fn the_energy_derivative_without_the_inverse_is_the_one_over_cramer() {
+    use omni::core::algebra::RatFunc;
+    for b in omni::models::builtin() {
+        let eq = (b.equations)();
+        let spec = eq.spec();
+        let h = eq.energy();
+        let scale = &(&spec.time_scale * &spec.time_scale) * &spec.normalization;
+        let w: Vec<RatFunc> = (0..spec.m())
+            .map(|a| &scale * &RatFunc::var(spec.nu(a)))
+            .collect();
+        let along = eq
+            .time_derivative_along(h, &w)
+            .unwrap_or_else(|| panic!("{}: A·w is ∇_ν h", b.name));
+        let (nums, den) = eq.acceleration_common().expect("Cramer's form");
+        let den = RatFunc::from(den.clone());
+        let mut cramer = RatFunc::zero();
+        for i in 0..spec.n() {
+            let d = h.diff_symbol(spec.coordinates[i]);
+            cramer = &cramer + &(&d * &spec.velocity_in_nu(i));
+        }
+        for (a, n) in nums.iter().enumerate() {
+            let g = h.diff_var(spec.nu(a));
+            cramer = &cramer + &(&(&g * &RatFunc::from(n.clone())) / &den);
+        }
+        assert_eq!(along, cramer, "{}", b.name);
+        // A wrong witness is refused, not used.
+        let twice: Vec<RatFunc> = w.iter().map(|x| x * &RatFunc::int(2)).collect();
+        assert!(h.contains_where(|v| spec.is_pseudovelocity_var(v)));
+        assert!(eq.time_derivative_along(h, &twice).is_none(), "{}", b.name);
+    }
+}

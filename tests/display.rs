@@ -28,7 +28,7 @@ fn quantities(eq: &Equations) -> Vec<(String, RatFunc)> {
     for (k, f) in eq.rhs().iter().enumerate() {
         out.push((format!("F{}", k + 1), f.clone()));
     }
-    for (k, f) in eq.acceleration().iter().enumerate() {
+    for (k, f) in eq.acceleration().expect("ν̇ is formed").iter().enumerate() {
         out.push((format!("nu_dot{}", k + 1), f.clone()));
     }
     out.push(("L*".into(), eq.lagrangian().clone()));

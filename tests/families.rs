@@ -427,10 +427,11 @@ fn inclined_sleigh_conserves_kinetic_plus_potential_energy() {
         "m*v^2/2 + (I + m*a^2)*omega^2/2 + m*g*(y + a*sin(theta))",
     );
     assert_eq!(*energy_integral(e), h);
-    assert!(e.time_derivative(&h).is_zero());
+    assert!(e.time_derivative(&h).expect("a time derivative").is_zero());
     // T alone is not conserved: the slope does work.
     assert!(!e
         .time_derivative(&f(e, "m*v^2/2 + (I + m*a^2)*omega^2/2"))
+        .expect("a time derivative")
         .is_zero());
     // θ is a shape coordinate (A and F depend on it, and θ̇ = ω): rest is no steady motion,
     // at any heading.
@@ -485,9 +486,12 @@ fn viscous_sleigh_loses_energy_at_twice_the_rayleigh_function() {
         .iter()
         .any(|i| i.kind == IntegralKind::Energy));
     // dE/dt = Σ ν_α Q_α = 2Φ = −kv² along the derived equations.
-    assert_eq!(e.time_derivative(e.energy()), f(e, "-k*v^2"));
     assert_eq!(
-        e.time_derivative(e.energy()),
+        e.time_derivative(e.energy()).expect("a time derivative"),
+        f(e, "-k*v^2")
+    );
+    assert_eq!(
+        e.time_derivative(e.energy()).expect("a time derivative"),
         &e.spec().dissipation * &RatFunc::int(2)
     );
     // Rest is the only steady motion; a straight motion slows down.

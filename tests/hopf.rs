@@ -344,7 +344,7 @@ fn l1_scales_as_lambda_to_the_minus_two() {
         (e.spec().is_pseudovelocity_var(v) || ["u1", "u2", "u3"].contains(&n.as_str()))
             .then(|| &RatFunc::var(big) * &RatFunc::var(v))
     };
-    for f in e.acceleration() {
+    for f in e.acceleration().expect("ν̇ is formed") {
         let lhs = f.subs(&scaled).expect("polynomial substitution");
         let at_one = f.subs(&|v| (v == big).then(RatFunc::one)).expect("Λ = 1");
         assert_eq!(lhs, &RatFunc::var(big) * &at_one);
@@ -394,8 +394,10 @@ fn the_reflection_maps_omega_plus_to_omega_minus() {
         (n == "u1" || n == "u3").then(RatFunc::zero)
     };
     for k in 0..3 {
-        let lhs = e.acceleration()[k].subs(&reflect).expect("substitution");
-        let rhs = e.acceleration()[k]
+        let lhs = e.acceleration().expect("ν̇ is formed")[k]
+            .subs(&reflect)
+            .expect("substitution");
+        let rhs = e.acceleration().expect("ν̇ is formed")[k]
             .subs(&at_zero)
             .expect("substitution")
             .scale(&Q::int(sign[k]));

@@ -107,9 +107,15 @@ fn regular_triangle_rectilinear_motion_is_a_jordan_block_and_not_stable() {
     let eq = layouts::regular_triangle();
     let s = &eq.spec().symbols;
     let k = formula(s, "2*nu3/(Lambda*(2 + 3*lambda^2))");
-    assert_eq!(eq.acceleration()[0], &k * &formula(s, "nu2"));
-    assert_eq!(eq.acceleration()[1], &k * &formula(s, "-nu1"));
-    assert!(eq.acceleration()[2].is_zero());
+    assert_eq!(
+        eq.acceleration().expect("ν̇ is formed")[0],
+        &k * &formula(s, "nu2")
+    );
+    assert_eq!(
+        eq.acceleration().expect("ν̇ is formed")[1],
+        &k * &formula(s, "-nu1")
+    );
+    assert!(eq.acceleration().expect("ν̇ is formed")[2].is_zero());
     let lin = linearize(eq, "nu1 = 0, nu2 = v, nu3 = 0").expect("a steady motion");
     assert_eq!((lin.zero_roots, lin.kernel_dimension), (3, 2));
     assert!(lin.has_jordan_block());
@@ -147,7 +153,11 @@ fn regular_triangle_with_axle_friction_comes_to_rest() {
     let eq = layouts::regular_triangle_friction();
     let s = &eq.spec().symbols;
     let phi = &eq.spec().dissipation;
-    assert_eq!(eq.time_derivative(eq.energy()), phi + phi, "dh/dt = 2Φ");
+    assert_eq!(
+        eq.time_derivative(eq.energy()).expect("a time derivative"),
+        phi + phi,
+        "dh/dt = 2Φ"
+    );
     let nu = |a: usize| eq.spec().nu(a);
     let hessian = |a: usize, b: usize| phi.diff_var(nu(a)).diff_var(nu(b));
     for a in 0..3 {
@@ -295,8 +305,8 @@ fn same_vehicle(a: &Equations, b: &Equations) {
         }
         assert_eq!(transfer(a, b, &a.rhs()[i]), b.rhs()[i], "F[{i}]");
         assert_eq!(
-            transfer(a, b, &a.acceleration()[i]),
-            b.acceleration()[i],
+            transfer(a, b, &a.acceleration().expect("ν̇ is formed")[i]),
+            b.acceleration().expect("ν̇ is formed")[i],
             "ν̇[{i}]"
         );
     }
@@ -334,7 +344,10 @@ fn a_layout_written_with_the_derive_is_the_run_time_layout() {
     oracle_agrees(incline);
     let h = energy_integral(incline);
     assert_eq!(*h, &transfer(e, incline, e.energy()) + &f(incline, "M*g*y"));
-    assert!(incline.time_derivative(h).is_zero());
+    assert!(incline
+        .time_derivative(h)
+        .expect("a time derivative")
+        .is_zero());
 }
 
 /// A model file read by the command line goes through the same front end: the layout in

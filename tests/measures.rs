@@ -82,6 +82,7 @@ fn without_shape_coordinates_there_is_no_shape_search() {
 /// The size of the canonical ν̇: every component's numerator and denominator.
 fn canonical_terms(eq: &omni::Equations) -> usize {
     eq.acceleration()
+        .expect("ν̇ is formed")
         .iter()
         .map(|a| a.numer().len() + a.denom().len())
         .sum()
@@ -90,6 +91,7 @@ fn canonical_terms(eq: &omni::Equations) -> usize {
 /// The common denominator of the canonical ν̇: the lcm of its components' denominators.
 fn common_denominator(eq: &omni::Equations) -> Poly {
     eq.acceleration()
+        .expect("ν̇ is formed")
         .iter()
         .fold(Poly::one(), |d, a| lcm(&d, a.denom()))
 }
@@ -101,13 +103,13 @@ fn the_search_past_its_size_bound_is_not_searched() {
     let eq = (omni::models::find("sleigh-train-1")
         .expect("a built-in")
         .equations)();
-    let terms = acceleration_terms(eq);
+    let terms = acceleration_terms(eq).expect("ν̇ is formed");
     assert_eq!(terms, canonical_terms(eq));
     assert!(terms <= SHAPE_MEASURE_TERMS);
     assert_eq!(
         shape_measure_within(eq, terms - 1),
         Some(ShapeMeasureSearch::NotSearched {
-            terms,
+            terms: Some(terms),
             bound: terms - 1
         })
     );
@@ -122,13 +124,13 @@ fn the_search_past_its_size_bound_is_not_searched() {
 #[test]
 fn the_two_trailer_train_is_not_searched() {
     let eq = omni::models::trains::two_trailers();
-    let terms = acceleration_terms(eq);
+    let terms = acceleration_terms(eq).expect("ν̇ is formed");
     assert_eq!(terms, canonical_terms(eq));
     assert!(terms > 40_000, "{terms}");
     assert_eq!(
         shape_measure(eq),
         Some(ShapeMeasureSearch::NotSearched {
-            terms,
+            terms: Some(terms),
             bound: SHAPE_MEASURE_TERMS
         })
     );

@@ -151,7 +151,12 @@ pub fn check_generated<M: NonholonomicModel>(model: &M, seed: u64, count: usize)
         let acc = model.acceleration(&q, &nu);
         for k in 0..m {
             close(f[k], &eq.rhs()[k], at, "rhs");
-            close(acc[k], &eq.acceleration()[k], at, "acceleration");
+            close(
+                acc[k],
+                &eq.acceleration().expect("ν̇ is formed")[k],
+                at,
+                "acceleration",
+            );
         }
         let qd = model.kinematics(&q, &nu);
         for i in 0..n {

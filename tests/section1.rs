@@ -169,7 +169,12 @@ fn projection_on_the_plane_nu1_zero_derived_from_the_model() {
         x.subs(&|v| (v == nu1).then(|| nu1_on_level.clone()))
             .expect("κA₃ ≠ 0")
     };
-    let acc: Vec<RatFunc> = e.acceleration().iter().map(on_level).collect();
+    let acc: Vec<RatFunc> = e
+        .acceleration()
+        .expect("ν̇ is formed")
+        .iter()
+        .map(on_level)
+        .collect();
     let (a1, a2, a3, ka3) = (
         "(1 + lambda^2)",
         "(1 + 2*lambda^2)",

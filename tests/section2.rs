@@ -42,7 +42,10 @@ fn energy_balance_is_the_power_of_the_friction() {
     for (a, q) in e.generalized_forces().iter().enumerate() {
         power = &power + &(&RatFunc::var(e.spec().nu(a)) * q);
     }
-    assert_eq!(e.time_derivative(e.energy()), power);
+    assert_eq!(
+        e.time_derivative(e.energy()).expect("a time derivative"),
+        power
+    );
     assert_eq!(power, &e.spec().dissipation * &RatFunc::int(2));
 }
 

@@ -100,7 +100,10 @@ fn builder_and_derive_agree() {
         v.iter().map(|x| pr.print(x, Format::Ascii)).collect()
     };
     assert_eq!(show(&p, b.rhs()), show(&q, eq().rhs()));
-    assert_eq!(show(&p, b.acceleration()), show(&q, eq().acceleration()));
+    assert_eq!(
+        show(&p, b.acceleration().expect("ν̇ is formed")),
+        show(&q, eq().acceleration().expect("ν̇ is formed"))
+    );
 }
 
 #[test]
@@ -147,7 +150,10 @@ fn the_time_scale_is_consistent_with_the_physical_power() {
         power = &power + &(&RatFunc::var(spec.nu(a)) * q);
     }
     let expected = &spec.rescale(&power) / &spec.time_scale;
-    assert_eq!(e.time_derivative(e.energy()), expected);
+    assert_eq!(
+        e.time_derivative(e.energy()).expect("a time derivative"),
+        expected
+    );
 }
 
 #[test]

@@ -188,7 +188,7 @@ fn jacobians_are_exact(eq: &Equations, seed: u64, points: usize) {
     };
     let f: Vec<RatFunc> = (0..n)
         .map(|i| spec.velocity_in_nu(i))
-        .chain(eq.acceleration().iter().cloned())
+        .chain(eq.acceleration().expect("ν̇ is formed").iter().cloned())
         .collect();
     let jac: Vec<RatFunc> = f.iter().flat_map(&grad).collect();
     for _ in 0..points {

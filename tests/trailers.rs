@@ -65,7 +65,7 @@ mod sleigh_train {
     use crate::common::{formula, oracle_agrees, part, snapshot};
     use omni::core::algebra::{Format, RatFunc};
     use omni::core::analysis::{linearize, steady::steady};
-    use omni::core::mechanics::DeriveError;
+    use omni::core::mechanics::{AccelerationOmitted, IntegralKind};
     use omni::models::trains;
 
     #[test]
@@ -123,14 +123,14 @@ mod sleigh_train {
         assert_eq!(shape, [3, 4]);
         // ν̇ over det A (Cramer) and canonical ν̇ are the same functions: N_k·D = ν̇_k·D·det A
         // with D the canonical denominator (a product of polynomials, no gcd).
-        let (nums, den) = eq.acceleration_common();
-        for (n, acc) in nums.iter().zip(eq.acceleration()) {
+        let (nums, den) = eq.acceleration_common().expect("Cramer's form");
+        for (n, acc) in nums.iter().zip(eq.acceleration().expect("ν̇ is formed")) {
             assert_eq!(n * acc.denom(), acc.numer() * den);
         }
         // det A has sin ψ₁ sin ψ₂ terms, so the canonical denominator is its norm under
         // sin ↦ −sin (959 terms), not det A (69 terms).
         assert!(den.contains_where(|v| v.role() == omni::core::algebra::Role::Sin));
-        assert!(!eq.acceleration()[0]
+        assert!(!eq.acceleration().expect("ν̇ is formed")[0]
             .denom()
             .contains_where(|v| v.is_algebraic()));
     }
@@ -168,17 +168,92 @@ mod sleigh_train {
         );
     }
 
+    /// Three trailers: Cramer's rule for ν̇ would pass its bound (numerators of about 8 000
+    /// terms), so ν̇ is not formed, and the rest of the derivation is there: A and F agree with
+    /// the Lagrange derivation, the energy integral is proved without A⁻¹, and the straight
+    /// motion linearizes.
     #[test]
-    fn three_trailers_are_refused_with_the_size_of_the_normal_form() {
-        // det A has sines in three patterns; its sine-free norm is the product of four
-        // conjugates: refused by the bound, before it is formed.
+    fn three_trailers_derive_without_their_acceleration() {
         let spec = trains::sleigh_train(3).build().expect("valid");
-        match omni::core::mechanics::derive(&spec) {
-            Err(e @ DeriveError::AccelerationTooLarge { .. }) => {
-                assert!(e.to_string().contains("det A (217 terms)"), "{e}");
-            }
-            other => panic!("expected a refusal, got {:?}", other.map(|_| ())),
-        }
+        let eq = omni::core::mechanics::derive(&spec).expect("derives");
+        assert!(eq.acceleration().is_none());
+        assert!(eq.acceleration_common().is_none());
+        let why = eq.acceleration_omitted().expect("a reason");
+        assert!(matches!(why, AccelerationOmitted::Cramer { .. }), "{why:?}");
+        assert!(
+            why.to_string().contains("Cramer's rule over det A"),
+            "{why}"
+        );
+        oracle_agrees(&eq);
+        let energy = eq
+            .first_integrals()
+            .iter()
+            .find(|i| i.kind == IntegralKind::Energy)
+            .expect("the energy integral, proved without ν̇");
+        assert!(energy.derivative.is_zero());
+        assert_eq!(energy.expr, *eq.energy());
+        let lin = linearize(&eq, "v = V, omega = 0, psi1 = 0, psi2 = 0, psi3 = 0")
+            .expect("a steady motion");
+        assert_eq!((lin.zero_roots, lin.kernel_dimension), (1, 1));
+        // The kinematic limit of each trailer, as for two: (μ + V/l)³ times the sleigh's root.
+        let s = &lin.symbols;
+        let limit = RatFunc::from(lin.reduced.clone())
+            .subs(&|v| {
+                ["m_t", "J", "b"]
+                    .iter()
+                    .any(|n| s.var_named(n) == Some(v))
+                    .then(RatFunc::zero)
+            })
+            .expect("a polynomial");
+        assert_eq!(limit, formula(s, "((I + m*a^2)*mu + m*a*V)*(mu + V/l)^3"));
+        // What needs ν̇ says so: the tape and the report.
+        let tape = omni::core::numeric::Tape::new(&eq).expect_err("no ν̇ to compile");
+        assert!(tape.to_string().contains("ν̇ = A⁻¹F not formed"), "{tape}");
+        let doc = omni::report::derivation::document(&eq);
+        let section = doc
+            .section("acceleration")
+            .expect("the acceleration section");
+        let text = omni::report::text::section(&doc, section);
+        assert!(text.contains("ν̇ = A⁻¹F not formed"), "{text}");
+    }
+
+    /// Four trailers hitched on the axle (b = 0, the standard n-trailer system): the map has
+    /// 2n + 3 terms (vᵢ = v cos ψ₁ ⋯ cos ψᵢ is one monomial), A is diagonal with n + 5 terms in
+    /// A_vv (the trailers' inertia loads v only: ωᵢ = vᵢ₋₁ sin ψᵢ / l), ν̇ is formed, A and F
+    /// agree with the Lagrange derivation, and without the trailers' masses the straight
+    /// motion has the sleigh's root and each trailer's kinematic −V/l.
+    #[test]
+    fn four_trailers_on_the_axle() {
+        let spec = trains::sleigh_train_on_axle(4).build().expect("valid");
+        assert_eq!(spec.name, "sleigh-train-on-axle-4");
+        let map_terms: usize = (0..spec.n())
+            .flat_map(|i| (0..spec.m()).map(move |a| (i, a)))
+            .map(|(i, a)| spec.map[(i, a)].numer().len())
+            .sum();
+        assert_eq!(map_terms, 2 * 4 + 3);
+        let eq = omni::core::mechanics::derive(&spec).expect("derives");
+        oracle_agrees(&eq);
+        let a = eq.mass_matrix();
+        assert!(a[(0, 1)].is_zero() && a[(1, 0)].is_zero());
+        assert_eq!(a[(0, 0)].numer().len(), 4 + 5);
+        assert_eq!(a[(1, 1)], formula(&eq.spec().symbols, "I + m*a^2"));
+        assert!(eq.acceleration().is_some());
+        let lin = linearize(
+            &eq,
+            "v = V, omega = 0, psi1 = 0, psi2 = 0, psi3 = 0, psi4 = 0",
+        )
+        .expect("a steady motion");
+        assert_eq!((lin.zero_roots, lin.kernel_dimension), (1, 1));
+        let s = &lin.symbols;
+        let limit = RatFunc::from(lin.reduced.clone())
+            .subs(&|v| {
+                ["m_t", "J"]
+                    .iter()
+                    .any(|n| s.var_named(n) == Some(v))
+                    .then(RatFunc::zero)
+            })
+            .expect("a polynomial");
+        assert_eq!(limit, formula(s, "((I + m*a^2)*mu + m*a*V)*(mu + V/l)^4"));
     }
 
     #[test]

@@ -167,8 +167,8 @@ fn two_wheeled_vehicle_reduces_to_the_chaplygin_sleigh() {
         }
         assert_eq!(to_vehicle(&sleigh.rhs()[i]), vehicle.rhs()[i], "F[{i}]");
         assert_eq!(
-            to_vehicle(&sleigh.acceleration()[i]),
-            vehicle.acceleration()[i],
+            to_vehicle(&sleigh.acceleration().expect("ν̇ is formed")[i]),
+            vehicle.acceleration().expect("ν̇ is formed")[i],
             "ν̇[{i}]"
         );
     }
@@ -216,16 +216,20 @@ fn omniwheel_incline_conserves_kinetic_plus_potential_energy() {
     // T + U with U = Mgy, and its derivative along the derived equations is exactly 0.
     let h = &transfer(base, e, base.energy()) + &f(e, "M*g*y");
     assert_eq!(*energy_integral(e), h);
-    assert!(e.time_derivative(&h).is_zero());
+    assert!(e.time_derivative(&h).expect("a time derivative").is_zero());
     assert!(!e
         .time_derivative(&transfer(base, e, base.energy()))
+        .expect("a time derivative")
         .is_zero());
     // Gravity has no moment about S: the linear integral of §1 survives the slope.
     let linear = f(
         e,
         "M*R^2*((1 + (2*sigma^2 + rho^2)*lambda^2)*nu3 - rho*lambda^2*nu1)",
     );
-    assert!(e.time_derivative(&linear).is_zero());
+    assert!(e
+        .time_derivative(&linear)
+        .expect("a time derivative")
+        .is_zero());
     assert!(e
         .first_integrals()
         .iter()

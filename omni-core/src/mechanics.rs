@@ -10,7 +10,7 @@ pub mod spec;
 
 pub use crate::front::{ExprPlace, Omniwheel, OmniwheelLayout, SpecBuilder, SpecError};
 pub use constraints::{ConstraintStructure, IntegrableCombination};
-pub use derive::{derive, DeriveError, Equations};
+pub use derive::{derive, AccelerationOmitted, DeriveError, Equations, CRAMER_WORK};
 pub use integrals::{FirstIntegral, IntegralKind, InvariantMeasure};
 pub use measure::{
     acceleration_terms, shape_measure, shape_measure_within, ShapeMeasure, ShapeMeasureSearch,

@@ -204,11 +204,27 @@ pub fn expand(input: &DeriveInput) -> TokenStream {
 pub fn expand_chain(inputs: &[DeriveInput]) -> TokenStream {
     let last = inputs.last().expect("a chain holds at least its model");
     match parse_and_derive_chain(inputs) {
-        Ok((parsed, eq)) => {
-            let mut out = emit_impl(inputs, &parsed, &eq);
-            out.extend(callback(inputs, &parsed));
-            out
-        }
+        Ok((parsed, eq)) => match eq.acceleration_omitted() {
+            // The generated `acceleration` and `state_derivative` are ν̇ in closed form.
+            Some(why) => {
+                let message = format!(
+                    "the generated code evaluates ν̇ = A⁻¹F in closed form, and this model's is \
+                     out of reach ({why}); derive it at run time instead \
+                     (`omni::core::mechanics::derive` on a `SpecBuilder` spec), whose A, F and \
+                     linearization need no ν̇"
+                );
+                fallback_in(
+                    last,
+                    &inputs[0],
+                    syn::Error::new(parsed.ident.span(), message),
+                )
+            }
+            None => {
+                let mut out = emit_impl(inputs, &parsed, &eq);
+                out.extend(callback(inputs, &parsed));
+                out
+            }
+        },
         Err(e) => fallback_in(last, &inputs[0], e),
     }
 }
@@ -247,6 +263,11 @@ fn callback(inputs: &[DeriveInput], parsed: &ParsedModel) -> TokenStream {
 fn chain_source(inputs: &[DeriveInput]) -> String {
     let parts: Vec<String> = inputs.iter().map(embedded_source).collect();
     parts.join("\n")
+}
+
+/// ν̇ in closed form: [`expand_chain`] emits code only for a model that has it.
+fn acceleration(eq: &Equations) -> &[RatFunc] {
+    eq.acceleration().unwrap_or_default()
 }
 
 fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> TokenStream {
@@ -291,7 +312,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
     );
     let vec_m = |e: Vec<TokenStream>| quote!(#na::SVector::<f64, #mm>::from([#(#e),*]));
     let rhs_body = body(bindings(), eq.rhs(), vec_m);
-    let acc_body = body(bindings(), eq.acceleration(), vec_m);
+    let acc_body = body(bindings(), acceleration(eq), vec_m);
     let qdot: Vec<RatFunc> = (0..n).map(|i| spec.velocity_in_nu(i)).collect();
     let kin_body = body(
         bindings(),
@@ -340,8 +361,8 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
         arg(reads(eq.rhs(), &is_nu), "nu"),
     );
     let (q_acc, nu_acc) = (
-        arg(reads(eq.acceleration(), &is_q), "q"),
-        arg(reads(eq.acceleration(), &is_nu), "nu"),
+        arg(reads(acceleration(eq), &is_q), "q"),
+        arg(reads(acceleration(eq), &is_nu), "nu"),
     );
     let (q_kin, nu_kin) = (
         arg(reads(&qdot, &is_q), "q"),
@@ -451,7 +472,7 @@ fn state_derivative_body(
         coordinate: &coordinate,
         pseudovelocity: &pseudovelocity,
     };
-    let outputs: Vec<RatFunc> = qdot.iter().chain(eq.acceleration()).cloned().collect();
+    let outputs: Vec<RatFunc> = qdot.iter().chain(acceleration(eq)).cloned().collect();
     let slots = (0..len).map(Literal::usize_unsuffixed);
     let inner = body(b, &outputs, |e| quote!(#(out[#slots] = #e;)*));
     let len = Literal::usize_unsuffixed(len);
@@ -817,7 +838,7 @@ fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident
         .into_iter()
         .flatten()
         .chain(eq.rhs().iter().cloned())
-        .chain(eq.acceleration().iter().cloned())
+        .chain(acceleration(eq).iter().cloned())
         .chain(qdot)
         .chain(std::iter::once(eq.energy().clone()))
         .chain(spec.combinations.iter().map(|(_, d)| d.clone()));

@@ -28,6 +28,14 @@
 //!
 //! A and F depend on the hitch angles only (the plane's translations and rotations are
 //! symmetries), so ψ₁, …, ψₙ are the shape coordinates of `omni steady` and `omni linearize`.
+//!
+//! [`sleigh_train_on_axle`] is the same train with b = 0: each pin on the knife edge of the
+//! body ahead (on-axle hitching, the standard n-trailer system of Laumond, "Controllability of
+//! a multibody mobile robot", IEEE Trans. Robot. Autom. 9 (1993), and Sørdalen, "Conversion of
+//! the kinematics of a car with n trailers into a chained form", ICRA 1993). Then
+//! vᵢ = v cos ψ₁ ⋯ cos ψᵢ and ωᵢ = vᵢ₋₁ sin ψᵢ / l are single monomials and the map has 2n + 1
+//! terms; the kinetic energy keeps its terms in cos(ψⱼ₊₁ + ⋯ + ψₖ), 2ᵏ⁻ʲ⁻¹ monomials each
+//! (docs/benchmarks.md, "Trains of n trailers").
 
 use crate::Equations;
 use omni_core::algebra::Sign;
@@ -48,14 +56,41 @@ fn turning(i: usize) -> String {
 
 /// The description of the sleigh towing `trailers` trailers (see the module documentation).
 pub fn sleigh_train(trailers: usize) -> SpecBuilder {
+    train(trailers, Hitch::OffAxle)
+}
+
+/// The description of the sleigh towing `trailers` trailers hitched on the axle: the pin of
+/// each on the knife edge of the body ahead (b = 0; see the module documentation).
+pub fn sleigh_train_on_axle(trailers: usize) -> SpecBuilder {
+    train(trailers, Hitch::OnAxle)
+}
+
+/// Where a trailer's pin is.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Hitch {
+    /// At the distance b > 0 behind the knife edge ahead.
+    OffAxle,
+    /// On the knife edge ahead (b = 0, and b is no parameter).
+    OnAxle,
+}
+
+/// The train with `trailers` trailers and the given hitch.
+fn train(trailers: usize, hitch: Hitch) -> SpecBuilder {
     let mut coordinates = vec!["x".to_string(), "y".into(), "theta".into()];
     coordinates.extend((1..=trailers).map(|i| format!("psi{i}")));
     let names: Vec<&str> = coordinates.iter().map(String::as_str).collect();
-    let mut builder = SpecBuilder::new(&format!("sleigh-train-{trailers}"))
+    let (name, b) = match hitch {
+        Hitch::OffAxle => (format!("sleigh-train-{trailers}"), "b"),
+        Hitch::OnAxle => (format!("sleigh-train-on-axle-{trailers}"), "0"),
+    };
+    let mut builder = SpecBuilder::new(&name)
         .parameter("m", Sign::Positive)
         .parameter("a", Sign::Real)
-        .parameter("I", Sign::Positive)
-        .parameter("b", Sign::Positive)
+        .parameter("I", Sign::Positive);
+    if hitch == Hitch::OffAxle {
+        builder = builder.parameter("b", Sign::Positive);
+    }
+    let mut builder = builder
         .parameter("l", Sign::Positive)
         .parameter("m_t", Sign::Positive)
         .parameter("c", Sign::Real)
@@ -68,8 +103,8 @@ pub fn sleigh_train(trailers: usize) -> SpecBuilder {
     // (vᵢ, ωᵢ) as text, by the recursion of the module documentation.
     let (mut speed, mut turn) = ("v".to_string(), "omega".to_string());
     for i in 1..=trailers {
-        let next_speed = format!("(cos(psi{i})*({speed}) + b*sin(psi{i})*({turn}))");
-        let next_turn = format!("(sin(psi{i})*({speed}) - b*cos(psi{i})*({turn}))/l");
+        let next_speed = format!("(cos(psi{i})*({speed}) + {b}*sin(psi{i})*({turn}))");
+        let next_turn = format!("(sin(psi{i})*({speed}) - {b}*cos(psi{i})*({turn}))/l");
         builder = builder.kinematics(&format!("psi{i}"), &format!("{turn} - {next_turn}"));
         (speed, turn) = (next_speed, next_turn);
     }
@@ -80,18 +115,24 @@ pub fn sleigh_train(trailers: usize) -> SpecBuilder {
         "I/2*dot(theta)^2".into(),
     ];
     // Trailer i: Ġᵢ = Q̇₀ − Σⱼ kᵢⱼ θ̇ⱼ e⊥(θⱼ) with kᵢ₀ = b, kᵢⱼ = b + l (0 < j < i),
-    // kᵢᵢ = l − c, so |Ġᵢ|² = |Q̇₀|² + 2Σⱼ kᵢⱼ θ̇ⱼ (ẋ sin θⱼ − ẏ cos θⱼ)
+    // kᵢᵢ = l − c (b = 0 on the axle), so |Ġᵢ|² = |Q̇₀|² + 2Σⱼ kᵢⱼ θ̇ⱼ (ẋ sin θⱼ − ẏ cos θⱼ)
     // + Σⱼ,ₖ kᵢⱼ kᵢₖ θ̇ⱼ θ̇ₖ cos(θⱼ − θₖ), written with cos(θⱼ − θₖ) = cos(ψⱼ₊₁ + ⋯ + ψₖ).
     let arm = |i: usize, j: usize| -> &'static str {
-        match j {
-            0 => "b",
-            j if j == i => "(l - c)",
-            _ => "(b + l)",
+        match (j, hitch) {
+            (j, _) if j == i => "(l - c)",
+            (0, Hitch::OffAxle) => "b",
+            (_, Hitch::OffAxle) => "(b + l)",
+            (0, Hitch::OnAxle) => "0",
+            (_, Hitch::OnAxle) => "l",
         }
     };
     for i in 1..=trailers {
         let mut square = vec!["dot(x)^2 + dot(y)^2".to_string()];
         for j in 0..=i {
+            if arm(i, j) == "0" {
+                // On the axle: the tractor's turning moves no trailer's pin.
+                continue;
+            }
             let (h, w) = (heading(j), turning(j));
             square.push(format!(
                 "2*{}*({w})*(dot(x)*sin({h}) - dot(y)*cos({h}))",

@@ -411,8 +411,18 @@ fn lagrangian_brackets(eq: &Equations) -> Section {
 /// ν̇ = A⁻¹F, shown in the model's abbreviations.
 fn acceleration(eq: &Equations, d: &Display) -> Section {
     let spec = eq.spec();
-    let acc = eq
-        .acceleration()
+    let label = Label::new("ν̇ = A⁻¹F", "\\dot\\nu = \\mathbf{A}^{-1}F");
+    let Some(acceleration) = eq.acceleration() else {
+        let mut s = list("acceleration", label, Vec::new());
+        if let Some(why) = eq.acceleration_omitted() {
+            s.note(Label::plain(format!(
+                "{why}; A and F above are the equations, and the first integrals are proved \
+                 without it"
+            )));
+        }
+        return s;
+    };
+    let acc = acceleration
         .iter()
         .enumerate()
         .map(|(a, e)| Item::Formula {
@@ -421,11 +431,7 @@ fn acceleration(eq: &Equations, d: &Display) -> Section {
             value: Shown::Display(d.expr(e)),
         })
         .collect();
-    list(
-        "acceleration",
-        Label::new("ν̇ = A⁻¹F", "\\dot\\nu = \\mathbf{A}^{-1}F"),
-        acc,
-    )
+    list("acceleration", label, acc)
 }
 
 fn integrals(eq: &Equations) -> Vec<Section> {
@@ -555,13 +561,7 @@ fn shape_measure_section(
         ShapeMeasureSearch::Found(m) => &m.factors,
         ShapeMeasureSearch::Absent { factors } => factors,
         ShapeMeasureSearch::NotSearched { terms, bound } => {
-            sm.data("searched", Fact::Flag(false));
-            sm.note(Label::plain(format!(
-                "not searched: ν̇ too large ({terms} terms, bound {bound}); nothing is claimed \
-                 about a measure of this form"
-            )));
-            sm.data("terms", Fact::Count(*terms));
-            sm.data("bound", Fact::Count(*bound));
+            not_searched(&mut sm, *terms, *bound);
             return sm;
         }
     };
@@ -614,6 +614,23 @@ fn shape_measure_section(
         ShapeMeasureSearch::NotSearched { .. } => {}
     }
     sm
+}
+
+/// The shape-measure section's content when the search did not run: ν̇ past the bound
+/// (`terms`), or not formed (`None`).
+fn not_searched(sm: &mut Section, terms: Option<usize>, bound: usize) {
+    sm.data("searched", Fact::Flag(false));
+    let why = match terms {
+        Some(terms) => format!("ν̇ too large ({terms} terms, bound {bound})"),
+        None => "ν̇ was not formed".to_string(),
+    };
+    sm.note(Label::plain(format!(
+        "not searched: {why}; nothing is claimed about a measure of this form"
+    )));
+    if let Some(terms) = terms {
+        sm.data("terms", Fact::Count(terms));
+    }
+    sm.data("bound", Fact::Count(bound));
 }
 
 /// The measure ∏|ν_k|^a_k dν₁∧…∧dν_m, written out: `|ν₃|^(−1) · dν₁∧dν₂∧dν₃`.

@@ -474,7 +474,10 @@ pub fn lyapunov_scaling(eq: &Equations, p: Var) -> Result<(RatFunc, String), Str
             };
             let mut m: Option<i32> = None;
             let mut ok = true;
-            for f in eq.acceleration() {
+            let acceleration = eq
+                .acceleration()
+                .ok_or_else(|| "the scaling needs ν̇ = A⁻¹F, which was not formed".to_string())?;
+            for f in acceleration {
                 let lhs = f.subs(&scaled);
                 let at_one = f.subs(&|v| (v == p).then(RatFunc::one));
                 let (Some(lhs), Some(at_one)) = (lhs, at_one) else {

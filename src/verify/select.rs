@@ -94,6 +94,19 @@ fn no_args(s: &Segment) -> Result<(), String> {
     }
 }
 
+/// ν̇ in closed form, or the error that it was not formed.
+fn acceleration(eq: &Equations) -> Result<&[RatFunc], String> {
+    eq.acceleration().ok_or_else(|| no_acceleration(eq))
+}
+
+/// Why ν̇ (and the time derivatives that need it) is not there.
+fn no_acceleration(eq: &Equations) -> String {
+    match eq.acceleration_omitted() {
+        Some(why) => why.to_string(),
+        None => "the time derivative needs ν̇, which has no witness here".into(),
+    }
+}
+
 fn matrix_shape(m: &Matrix) -> Shape<RatFunc> {
     Shape::Matrix(m.to_rows())
 }
@@ -146,7 +159,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
             let v = match name {
                 "mass_matrix" => matrix_shape(eq.mass_matrix()),
                 "rhs" => Shape::Vector(eq.rhs().to_vec()),
-                "acceleration" => Shape::Vector(eq.acceleration().to_vec()),
+                "acceleration" => Shape::Vector(acceleration(eq)?.to_vec()),
                 "p_functions" => Shape::Vector(eq.p_functions().to_vec()),
                 "momenta" => Shape::Vector(eq.momenta().to_vec()),
                 "lagrangian_brackets" => Shape::Vector(eq.lagrangian_brackets().to_vec()),
@@ -155,8 +168,11 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                 "brackets_star" => matrix_shape(eq.brackets_star()),
                 "dt_momenta" => Shape::Vector(
                     (0..m)
-                        .map(|a| eq.time_derivative(&eq.lagrangian().diff_var(spec.nu(a))))
-                        .collect(),
+                        .map(|a| {
+                            eq.time_derivative(&eq.lagrangian().diff_var(spec.nu(a)))
+                                .ok_or_else(|| no_acceleration(eq))
+                        })
+                        .collect::<Result<_, _>>()?,
                 ),
                 "integrals" => {
                     // The energy first, then the linear integrals, as a paper lists them.
@@ -295,7 +311,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                         if spec.nu(a) == x {
                             continue;
                         }
-                        let e = eq.acceleration()[a]
+                        let e = acceleration(eq)?[a]
                             .subs(&on)
                             .ok_or("singular on the level")?;
                         acc.push((spec.nudot(a), e));

@@ -29,8 +29,12 @@ pub const MAX_MULTIPLE_ANGLE: u32 = 100;
 /// Degree of any variable in an intermediate result of the parser (`(x^100)^100` is refused).
 pub const MAX_DEGREE: i64 = 1000;
 
-/// Terms in an intermediate result of the parser (numerator and denominator together).
-pub const MAX_TERMS: usize = 10_000;
+/// Terms in an intermediate result of the parser (numerator and denominator together). A sum
+/// is measured by the terms it changes, so a long sum costs its length; the largest real
+/// description is the kinetic energy of the on-axle train with eight trailers
+/// (`omni::models::trains::sleigh_train_on_axle(8)`, about 3·10⁴ terms: its cos(ψ₁ + ⋯ + ψ₈)
+/// expands into 2⁷ monomials), which the bound of 10⁴ it had before refused.
+pub const MAX_TERMS: usize = 100_000;
 
 /// Term products one multiplication, division or power of the parser may form in all.
 pub const MAX_PRODUCTS: usize = 100_000;

@@ -23,6 +23,9 @@ pub enum TaylorError {
         /// The coordinates it depends on.
         coordinates: Vec<String>,
     },
+    /// ν̇ = A⁻¹F was not formed (the reason, in words:
+    /// [`crate::mechanics::AccelerationOmitted`]).
+    NoAcceleration(String),
     /// A symbol of the field (a parameter or an input) has no value.
     Unbound {
         /// The symbol.
@@ -51,6 +54,7 @@ impl fmt::Display for TaylorError {
                  pseudovelocities is not closed",
                 coordinates.join(", ")
             ),
+            TaylorError::NoAcceleration(why) => write!(f, "no vector field to expand: {why}"),
             TaylorError::Unbound { name } => write!(f, "no value given for `{name}`"),
             TaylorError::NotFinite { name, value } => {
                 write!(f, "the value of `{name}` is {value}, not a finite number")
@@ -110,8 +114,12 @@ impl TaylorData {
     /// pseudovelocities. A typed error when the acceleration involves coordinates.
     pub fn new(eq: &Equations) -> Result<TaylorData, TaylorError> {
         let spec = &eq.spec;
+        let acceleration = eq
+            .acceleration
+            .as_ref()
+            .map_err(|why| TaylorError::NoAcceleration(why.to_string()))?;
         let mut coords = std::collections::BTreeSet::new();
-        for a in &eq.acceleration {
+        for a in acceleration {
             for v in a.vars() {
                 if spec.is_coordinate_var(v) {
                     coords.insert(spec.symbols.get_var(v).name.clone());
@@ -125,7 +133,7 @@ impl TaylorData {
         }
         let n = spec.m();
         let state: Vec<Var> = (0..n).map(|a| spec.nu(a)).collect();
-        let field = eq.acceleration.clone();
+        let field = acceleration.clone();
         let jacobian: Vec<Vec<RatFunc>> = field
             .iter()
             .map(|fi| state.iter().map(|&v| fi.diff_var(v)).collect())

@@ -38,10 +38,10 @@ pub struct Equations {
     pub(crate) mass_matrix: Matrix,
     /// F, normalized, in the declared time scale. See [`Equations::rhs`].
     pub(crate) rhs: Vec<RatFunc>,
-    /// ν̇ = A⁻¹F. See [`Equations::acceleration`].
-    pub(crate) acceleration: Vec<RatFunc>,
-    /// ν̇ as (N, D). See [`Equations::acceleration_common`].
-    pub(crate) acceleration_common: (Vec<Poly>, Poly),
+    /// ν̇ = A⁻¹F, or why it was not formed. See [`Equations::acceleration`].
+    pub(crate) acceleration: Result<Vec<RatFunc>, AccelerationOmitted>,
+    /// ν̇ as (N, D), when formed. See [`Equations::acceleration_common`].
+    pub(crate) acceleration_common: Option<(Vec<Poly>, Poly)>,
     /// The Jacobi integral. See [`Equations::energy`].
     pub(crate) energy: RatFunc,
     /// Proved first integrals. See [`Equations::first_integrals`].
@@ -63,19 +63,62 @@ pub const ACCELERATION_BUDGET: Budget = Budget {
     gcd_work: u64::MAX,
 };
 
-/// Why a derivation failed.
+/// The bound on Cramer's rule for ν̇ = A⁻¹F ([`Matrix::solve_common_within`]), in term
+/// products: the train with two trailers needs about 2·10⁴, the train with three 4·10⁵ (1.7 s
+/// in release, for numerators of 8 000 terms that nothing in the derivation needs).
+pub const CRAMER_WORK: u64 = 200_000;
+
+/// Why ν̇ = A⁻¹F was not formed explicitly. A, F and everything else of the derivation are
+/// there: the linearization needs only A and F, and the first integrals are proved without
+/// A⁻¹ ([`Equations::time_derivative`]).
 #[derive(Clone, PartialEq, Eq, Debug)]
-pub enum DeriveError {
-    /// det A = 0 identically.
-    SingularMassMatrix,
-    /// The canonical form of ν̇ = A⁻¹F is out of reach: det A has sines, and rationalizing it
-    /// by conjugates passes [`ACCELERATION_BUDGET`].
-    AccelerationTooLarge {
+pub enum AccelerationOmitted {
+    /// Cramer's rule over det A would pass [`CRAMER_WORK`] term products.
+    Cramer {
+        /// Terms of det A's numerator.
+        determinant_terms: usize,
+        /// Terms of the largest component of F's numerator.
+        rhs_terms: usize,
+    },
+    /// The canonical form of ν̇ is out of reach: det A has sines, and rationalizing it by
+    /// conjugates passes [`ACCELERATION_BUDGET`].
+    Canonical {
         /// Terms of det A (the denominator of Cramer's rule, before the rationalization).
         denominator_terms: usize,
         /// What the refused rationalization step would have formed.
         refused: String,
     },
+}
+
+impl fmt::Display for AccelerationOmitted {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AccelerationOmitted::Cramer {
+                determinant_terms,
+                rhs_terms,
+            } => write!(
+                f,
+                "ν̇ = A⁻¹F not formed: Cramer's rule over det A ({determinant_terms} terms) with F \
+                 (up to {rhs_terms} terms) passes {CRAMER_WORK} term products"
+            ),
+            AccelerationOmitted::Canonical {
+                denominator_terms,
+                refused,
+            } => write!(
+                f,
+                "ν̇ = A⁻¹F not formed: det A ({denominator_terms} terms) has sines, and its \
+                 denominator free of sines (the product of det A's conjugates under sin ↦ −sin) \
+                 would pass {refused}"
+            ),
+        }
+    }
+}
+
+/// Why a derivation failed.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum DeriveError {
+    /// det A = 0 identically.
+    SingularMassMatrix,
     /// A leading principal minor of A is provably not positive.
     NotPositiveDefinite {
         /// Order of the minor.
@@ -92,15 +135,6 @@ impl fmt::Display for DeriveError {
                 f,
                 "the mass matrix A = ∂²L*/∂ν² is singular (det A = 0): the kinetic energy does \
                  not depend on every pseudovelocity; check the kinetic energy and the map"
-            ),
-            DeriveError::AccelerationTooLarge {
-                denominator_terms,
-                refused,
-            } => write!(
-                f,
-                "ν̇ = A⁻¹F is too large for its canonical form: det A ({denominator_terms} terms) \
-                 has sines, and its denominator free of sines (the product of det A's \
-                 conjugates under sin ↦ −sin) would pass {refused}"
             ),
             DeriveError::NotPositiveDefinite { order, minor } => write!(
                 f,
@@ -237,32 +271,7 @@ pub fn derive_with_forces(
         .iter()
         .map(|e| spec.rescale_rhs(&(e / norm)))
         .collect();
-    let (acc_num, acc_den) = mass_matrix
-        .solve_common(&rhs)
-        .ok_or(DeriveError::SingularMassMatrix)?;
-    // The canonical form of ν̇ has a denominator free of sines: when det A has sines (a train
-    // with two or more trailers: sin ψᵢ sin ψⱼ terms), it is rationalized by conjugates, each
-    // doubling its degree. Bounded, so that a model whose canonical ν̇ is out of reach gets an
-    // error instead of exhausting the memory.
-    let acceleration: Vec<RatFunc> = acc_num
-        .iter()
-        .map(|n| {
-            RatFunc::new_within(n.clone(), acc_den.clone(), ACCELERATION_BUDGET).map_err(|e| {
-                DeriveError::AccelerationTooLarge {
-                    denominator_terms: acc_den.len(),
-                    refused: match e {
-                        TooLarge::Products(p) => format!("{p} term products"),
-                        TooLarge::Terms(t) => format!("{t} terms"),
-                        TooLarge::Limbs(l) => format!("{l} limb products"),
-                        TooLarge::Gcd => {
-                            "the modular gcd's bounds in a gcd of its normal form".into()
-                        }
-                        TooLarge::Zero => "a division by zero".into(),
-                    },
-                }
-            })
-        })
-        .collect::<Result<_, _>>()?;
+    let (acceleration_common, acceleration) = accelerations(&mass_matrix, &rhs)?;
 
     let mut energy = RatFunc::zero();
     for i in 0..n {
@@ -282,7 +291,7 @@ pub fn derive_with_forces(
         mass_matrix,
         rhs,
         acceleration,
-        acceleration_common: (acc_num, acc_den),
+        acceleration_common,
         energy,
         first_integrals: Vec::new(),
         invariant_measure: None,
@@ -292,6 +301,53 @@ pub fn derive_with_forces(
     eq.invariant_measure = integrals::invariant_measure(&eq);
     eq.constraints = constraints::analyze(spec);
     Ok(eq)
+}
+
+/// ν̇ = A⁻¹F over Cramer's common denominator and in its canonical form, each formed within
+/// its bound ([`CRAMER_WORK`], [`ACCELERATION_BUDGET`]) or omitted with the reason.
+type Accelerations = (
+    Option<(Vec<Poly>, Poly)>,
+    Result<Vec<RatFunc>, AccelerationOmitted>,
+);
+
+/// [`Accelerations`] of A ν̇ = F; an error only when A is singular.
+fn accelerations(a: &Matrix, rhs: &[RatFunc]) -> Result<Accelerations, DeriveError> {
+    let mut work = CRAMER_WORK;
+    let (nums, den) = match a.solve_common_within(rhs, &mut work) {
+        Ok(Some(cramer)) => cramer,
+        Ok(None) => return Err(DeriveError::SingularMassMatrix),
+        Err(_) => {
+            let omitted = AccelerationOmitted::Cramer {
+                determinant_terms: a.determinant().numer().len(),
+                rhs_terms: rhs.iter().map(|f| f.numer().len()).max().unwrap_or(0),
+            };
+            return Ok((None, Err(omitted)));
+        }
+    };
+    // The canonical form of ν̇ has a denominator free of sines: when det A has sines (a train
+    // with two or more trailers: sin ψᵢ sin ψⱼ terms), it is rationalized by conjugates, each
+    // doubling its degree. Bounded, so that a model whose canonical ν̇ is out of reach keeps
+    // the rest of its derivation instead of exhausting the memory.
+    let canonical = nums
+        .iter()
+        .map(|n| {
+            RatFunc::new_within(n.clone(), den.clone(), ACCELERATION_BUDGET).map_err(|e| {
+                AccelerationOmitted::Canonical {
+                    denominator_terms: den.len(),
+                    refused: match e {
+                        TooLarge::Products(p) => format!("{p} term products"),
+                        TooLarge::Terms(t) => format!("{t} terms"),
+                        TooLarge::Limbs(l) => format!("{l} limb products"),
+                        TooLarge::Gcd => {
+                            "the modular gcd's bounds in a gcd of its normal form".into()
+                        }
+                        TooLarge::Zero => "a division by zero".into(),
+                    },
+                }
+            })
+        })
+        .collect();
+    Ok((Some((nums, den)), canonical))
 }
 
 /// Q_α = ∂Φ/∂ν_α + Σ_i F_i(q, V(q)ν) V_iα, the forces acting on the pseudovelocities.
@@ -393,17 +449,25 @@ impl Equations {
         &self.rhs
     }
 
-    /// ν̇ = A⁻¹F.
-    pub fn acceleration(&self) -> &[RatFunc] {
-        &self.acceleration
+    /// ν̇ = A⁻¹F in its canonical form (denominators free of sines), `None` when it was not
+    /// formed ([`Equations::acceleration_omitted`] says why).
+    pub fn acceleration(&self) -> Option<&[RatFunc]> {
+        self.acceleration.as_deref().ok()
+    }
+
+    /// Why ν̇ = A⁻¹F was not formed, `None` when it was.
+    pub fn acceleration_omitted(&self) -> Option<&AccelerationOmitted> {
+        self.acceleration.as_ref().err()
     }
 
     /// ν̇ over one common denominator, `(N, D)` with ν̇_k = N_k / D (not reduced): the form
     /// the exact time derivatives use. D is the determinant of the row-scaled system A ν̇ = F
     /// (Cramer's rule) and may have sines, which the canonical denominators of
-    /// [`Equations::acceleration`] never have.
-    pub fn acceleration_common(&self) -> (&[Poly], &Poly) {
-        (&self.acceleration_common.0, &self.acceleration_common.1)
+    /// [`Equations::acceleration`] never have. `None` past [`CRAMER_WORK`].
+    pub fn acceleration_common(&self) -> Option<(&[Poly], &Poly)> {
+        self.acceleration_common
+            .as_ref()
+            .map(|(n, d)| (n.as_slice(), d))
     }
 
     /// The energy (Jacobi integral) Σ q̇ ∂L/∂q̇ − L at q̇ = V(q)ν, not normalized (in the
@@ -427,11 +491,87 @@ impl Equations {
         &self.constraints
     }
 
-    /// d/dt of a function of (q, ν) along the equations: ∇_ν f · A⁻¹F + ∇_q f · V(q)ν,
-    /// accumulated over the common denominator of ν̇ and reduced once.
-    pub fn time_derivative(&self, f: &RatFunc) -> RatFunc {
+    /// d/dt of a function of (q, ν) along the equations: ∇_ν f · A⁻¹F + ∇_q f · V(q)ν.
+    ///
+    /// The first way that applies: without A⁻¹ when ∇_ν f = A w for w = s²·norm·ν (the
+    /// energy's gradient, s the time scale and norm the normalization; see
+    /// [`Equations::time_derivative_along`]); over Cramer's common denominator of ν̇,
+    /// accumulated and reduced once, when ∇_ν f and ∇_q f · V(q)ν are polynomials; with the
+    /// canonical ν̇. `None` when none applies: ν̇ was not formed
+    /// ([`Equations::acceleration_omitted`]) and no witness is known.
+    pub fn time_derivative(&self, f: &RatFunc) -> Option<RatFunc> {
         let spec = &self.spec;
-        let (nums, den) = &self.acceleration_common;
+        let grads: Vec<RatFunc> = (0..spec.m()).map(|a| f.diff_var(spec.nu(a))).collect();
+        let scale = &(&spec.time_scale * &spec.time_scale) * &spec.normalization;
+        let energy_witness: Vec<RatFunc> = (0..spec.m())
+            .map(|a| &scale * &RatFunc::var(spec.nu(a)))
+            .collect();
+        if let Some(d) = self.along(f, &grads, &energy_witness) {
+            return Some(d);
+        }
+        let q_part = self.q_part(f);
+        if let Some((nums, den)) = &self.acceleration_common {
+            if grads.iter().all(|g| g.denom().is_one()) && q_part.denom().is_one() {
+                // Σ_a ∂f/∂ν_a N_a + D (∇_q f · Vν), over D.
+                let mut num = q_part.numer() * den;
+                for (g, n) in grads.iter().zip(nums) {
+                    if !g.is_zero() && !n.is_zero() {
+                        num = &num + &(g.numer() * n);
+                    }
+                }
+                return Some(RatFunc::new(num, den.clone()));
+            }
+        }
+        let acceleration = self.acceleration.as_ref().ok()?;
+        let mut acc = q_part;
+        for (g, a) in grads.iter().zip(acceleration) {
+            if !g.is_zero() {
+                acc = &acc + &(g * a);
+            }
+        }
+        Some(acc)
+    }
+
+    /// d/dt of f along the equations given a witness w with A w = ∇_ν f, checked exactly:
+    /// ∇_q f · V(q)ν + w · F, with no A⁻¹ (A is symmetric, so ∇_ν f · A⁻¹F = wᵀA A⁻¹F = w · F).
+    /// For a linear integral Σ c_k ∂L*/∂ν_k the witness is norm·c, for the energy
+    /// s²·norm·ν. `None` when A w ≠ ∇_ν f.
+    pub fn time_derivative_along(&self, f: &RatFunc, w: &[RatFunc]) -> Option<RatFunc> {
+        let spec = &self.spec;
+        let grads: Vec<RatFunc> = (0..spec.m()).map(|a| f.diff_var(spec.nu(a))).collect();
+        self.along(f, &grads, w)
+    }
+
+    /// [`Equations::time_derivative_along`] with ∇_ν f computed.
+    fn along(&self, f: &RatFunc, grads: &[RatFunc], w: &[RatFunc]) -> Option<RatFunc> {
+        let m = self.spec.m();
+        if w.len() != m {
+            return None;
+        }
+        for (a, g) in grads.iter().enumerate() {
+            let mut aw = RatFunc::zero();
+            for (b, wb) in w.iter().enumerate() {
+                let e = &self.mass_matrix[(a, b)];
+                if !e.is_zero() && !wb.is_zero() {
+                    aw = &aw + &(e * wb);
+                }
+            }
+            if aw != *g {
+                return None;
+            }
+        }
+        let mut acc = self.q_part(f);
+        for (wa, fa) in w.iter().zip(&self.rhs) {
+            if !wa.is_zero() && !fa.is_zero() {
+                acc = &acc + &(wa * fa);
+            }
+        }
+        Some(acc)
+    }
+
+    /// ∇_q f · V(q)ν.
+    fn q_part(&self, f: &RatFunc) -> RatFunc {
+        let spec = &self.spec;
         let mut q_part = RatFunc::zero();
         for i in 0..spec.n() {
             let d = f.diff_symbol(spec.coordinates[i]);
@@ -439,23 +579,6 @@ impl Equations {
                 q_part = &q_part + &(&d * &spec.velocity_in_nu(i));
             }
         }
-        let grads: Vec<RatFunc> = (0..spec.m()).map(|a| f.diff_var(spec.nu(a))).collect();
-        if grads.iter().all(|g| g.denom().is_one()) && q_part.denom().is_one() {
-            // Σ_a ∂f/∂ν_a N_a + D (∇_q f · Vν), over D.
-            let mut num = q_part.numer() * den;
-            for (g, n) in grads.iter().zip(nums) {
-                if !g.is_zero() && !n.is_zero() {
-                    num = &num + &(g.numer() * n);
-                }
-            }
-            return RatFunc::new(num, den.clone());
-        }
-        let mut acc = q_part;
-        for (g, a) in grads.iter().zip(&self.acceleration) {
-            if !g.is_zero() {
-                acc = &acc + &(g * a);
-            }
-        }
-        acc
+        q_part
     }
 }

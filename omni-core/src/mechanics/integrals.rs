@@ -83,8 +83,7 @@ pub fn normalize_vector(v: Vec<RatFunc>) -> Vec<RatFunc> {
 pub fn first_integrals(eq: &Equations) -> Vec<FirstIntegral> {
     let spec = &eq.spec;
     let mut out = Vec::new();
-    let de = eq.time_derivative(&eq.energy);
-    if de.is_zero() {
+    if let Some(de) = eq.time_derivative(&eq.energy).filter(|de| de.is_zero()) {
         out.push(FirstIntegral {
             kind: IntegralKind::Energy,
             expr: eq.energy.clone(),
@@ -141,8 +140,12 @@ pub fn first_integrals(eq: &Equations) -> Vec<FirstIntegral> {
         if expr.is_zero() {
             continue;
         }
-        let d = eq.time_derivative(&expr);
-        if d.is_zero() {
+        // ∇_ν Σ c_k ∂L*/∂ν_k = A_raw c = A·(norm·c): the witness of the proof without A⁻¹.
+        let witness: Vec<RatFunc> = c.iter().map(|ck| ck * &spec.normalization).collect();
+        let d = eq
+            .time_derivative_along(&expr, &witness)
+            .or_else(|| eq.time_derivative(&expr));
+        if let Some(d) = d.filter(|d| d.is_zero()) {
             out.push(FirstIntegral {
                 kind: IntegralKind::Linear,
                 expr,
@@ -160,12 +163,12 @@ pub fn invariant_measure(eq: &Equations) -> Option<InvariantMeasure> {
     let spec = &eq.spec;
     let m = spec.m();
     let on_q = |e: &RatFunc| e.contains_where(|v| spec.is_coordinate_var(v));
-    if eq.acceleration.iter().any(on_q) {
+    if eq.acceleration.as_ref().ok()?.iter().any(on_q) {
         return None;
     }
     // With ν̇_k = N_k/D (D free of ν), div(ρf)/ρ = 0 times D·∏ν is the polynomial identity
     // Σ_k a_k N_k ∏_{j≠k} ν_j + (Σ_k ∂N_k/∂ν_k) ∏_j ν_j = 0, linear in the exponents a.
-    let (nums, den) = &eq.acceleration_common;
+    let (nums, den) = eq.acceleration_common.as_ref()?;
     if den.contains_where(|v| spec.is_pseudovelocity_var(v)) {
         return None;
     }

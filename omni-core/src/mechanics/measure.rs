@@ -78,10 +78,12 @@ pub enum ShapeMeasureSearch {
         /// The factors f_j(s) the ansatz was built on.
         factors: Vec<Poly>,
     },
-    /// Not searched: ν̇ is larger than the bound, so nothing is claimed about a measure.
+    /// Not searched: ν̇ is larger than the bound, or was not formed, so nothing is claimed
+    /// about a measure.
     NotSearched {
-        /// The terms of the canonical ν̇ ([`acceleration_terms`]).
-        terms: usize,
+        /// The terms of the canonical ν̇ ([`acceleration_terms`]); `None` when ν̇ was not
+        /// formed ([`Equations::acceleration_omitted`]).
+        terms: Option<usize>,
         /// The bound the search runs within ([`SHAPE_MEASURE_TERMS`] for [`shape_measure`]).
         bound: usize,
     },
@@ -153,12 +155,15 @@ pub fn shape_measure(eq: &Equations) -> Option<ShapeMeasureSearch> {
 }
 
 /// The size of ν̇ in its canonical form: the terms of every component's numerator and
-/// denominator, summed over the components.
-pub fn acceleration_terms(eq: &Equations) -> usize {
-    eq.acceleration
-        .iter()
-        .map(|a| a.numer().len() + a.denom().len())
-        .sum()
+/// denominator, summed over the components; `None` when ν̇ was not formed.
+pub fn acceleration_terms(eq: &Equations) -> Option<usize> {
+    let acceleration = eq.acceleration.as_ref().ok()?;
+    Some(
+        acceleration
+            .iter()
+            .map(|a| a.numer().len() + a.denom().len())
+            .sum(),
+    )
 }
 
 /// [`shape_measure`] with the size bound `bound` (terms of the canonical ν̇, see
@@ -177,13 +182,15 @@ pub fn shape_measure_within(eq: &Equations, bound: usize) -> Option<ShapeMeasure
         })
         .collect();
     let m = spec.m();
-    let den = &eq.acceleration_common.1;
+    let terms = acceleration_terms(eq);
+    let Some((nums, den)) = eq
+        .acceleration_common()
+        .filter(|_| terms.is_some_and(|t| t <= bound))
+    else {
+        return Some(ShapeMeasureSearch::NotSearched { terms, bound });
+    };
     if den.contains_where(|v| spec.is_pseudovelocity_var(v)) {
         return None;
-    }
-    let terms = acceleration_terms(eq);
-    if terms > bound {
-        return Some(ShapeMeasureSearch::NotSearched { terms, bound });
     }
     let on_shape = |p: &Poly| p.contains_where(|v| v.symbol().is_some_and(|s| shape.contains(&s)));
     // The candidates: cos s, sin s; det A's numerator and denominator; D.
@@ -200,7 +207,7 @@ pub fn shape_measure_within(eq: &Equations, bound: usize) -> Option<ShapeMeasure
     let factors = coprime_base(candidates, &on_shape);
     let rates: Vec<RatFunc> = shape_rows.iter().map(|&i| spec.velocity_in_nu(i)).collect();
     let d = RatFunc::from(den.clone());
-    let cols = liouville_columns(eq, &shape, &rates, &factors);
+    let cols = liouville_columns(eq, &shape, &rates, &factors, (nums, den));
     let state = |v: Var| !spec.is_parameter_var(v);
     let mat = coefficient_matrix(&cols, &state);
     let unknowns = factors.len() + m;
@@ -234,9 +241,9 @@ fn liouville_columns(
     shape: &[SymbolId],
     rates: &[RatFunc],
     factors: &[Poly],
+    (nums, den): (&[Poly], &Poly),
 ) -> Vec<RatFunc> {
     let spec = &eq.spec;
-    let (nums, den) = &eq.acceleration_common;
     let d = RatFunc::from(den.clone());
     let mut cols: Vec<RatFunc> = factors
         .iter()

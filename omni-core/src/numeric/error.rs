@@ -12,6 +12,9 @@ pub enum TapeError {
     Program(ProgramError),
     /// The program exceeds the `u32` register indexes.
     TooLarge,
+    /// ν̇ = A⁻¹F was not formed (the reason, in words: [`crate::mechanics::AccelerationOmitted`]),
+    /// so there is no state derivative to compile.
+    NoAcceleration(String),
     /// A bug in the lowering (an invariant of [`super::program::Program`] broken).
     Internal(&'static str),
     /// Not one value per parameter.
@@ -95,6 +98,7 @@ impl fmt::Display for TapeError {
         match self {
             TapeError::Program(e) => write!(f, "cannot build the program: {e}"),
             TapeError::TooLarge => write!(f, "the program has more than 2³² registers"),
+            TapeError::NoAcceleration(why) => write!(f, "no state derivative to compile: {why}"),
             TapeError::Internal(what) => write!(f, "internal error in the tape: {what}"),
             TapeError::ParameterCount { expected, found } => {
                 write!(f, "expected {expected} parameter values, got {found}")

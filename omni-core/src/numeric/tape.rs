@@ -82,11 +82,14 @@ pub struct Tape {
 }
 
 /// The state derivative (V(q)ν, ν̇) and its Jacobian, exact.
-fn derivative_and_jacobian(eq: &Equations) -> (Vec<RatFunc>, Vec<RatFunc>) {
+fn derivative_and_jacobian(
+    eq: &Equations,
+    acceleration: &[RatFunc],
+) -> (Vec<RatFunc>, Vec<RatFunc>) {
     let spec = &eq.spec;
     let f: Vec<RatFunc> = (0..spec.n())
         .map(|i| spec.velocity_in_nu(i))
-        .chain(eq.acceleration.iter().cloned())
+        .chain(acceleration.iter().cloned())
         .collect();
     let jac = f.iter().flat_map(|fi| gradient(eq, fi)).collect();
     (f, jac)
@@ -109,12 +112,16 @@ impl Tape {
     pub fn new(eq: &Equations) -> Result<Tape, TapeError> {
         let spec = &eq.spec;
         let (n, m) = (spec.n(), spec.m());
-        let (derivative, jacobian) = derivative_and_jacobian(eq);
+        let acceleration = eq
+            .acceleration
+            .as_ref()
+            .map_err(|why| TapeError::NoAcceleration(why.to_string()))?;
+        let (derivative, jacobian) = derivative_and_jacobian(eq, acceleration);
         let mass: Vec<RatFunc> = eq.mass_matrix.to_rows().into_iter().flatten().collect();
         let kinematics = derivative[..n].to_vec();
         let mut functions: Vec<Vec<RatFunc>> = vec![
             derivative,
-            eq.acceleration.clone(),
+            acceleration.clone(),
             kinematics,
             mass,
             eq.rhs.clone(),
