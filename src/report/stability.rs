@@ -214,9 +214,17 @@ fn conditions(d: &Display, lin: &Linearization) -> Section {
             ));
         }
     }
-    if lin.violated {
+    if lin.unstable {
         conditions.note(Label::plain(
-            "a condition is violated under the declared signs: unstable",
+            "a coefficient is negative under the declared signs: a root has positive real \
+             part, unstable",
+        ));
+    } else if lin.violated {
+        conditions.note(Label::plain(
+            "a condition fails under the declared signs (it is ≤ 0): not every root is in the \
+             open left half-plane, so the linearization proves no asymptotic stability; roots \
+             on the imaginary axis (a zero coefficient or determinant) are a critical case it \
+             does not decide",
         ));
     }
     conditions
@@ -244,6 +252,7 @@ fn verdict(lin: &Linearization) -> Section {
         ));
     }
     tail.data("violated", Fact::Flag(lin.violated));
+    tail.data("unstable", Fact::Flag(lin.unstable));
     tail.data("jordan_block", Fact::Flag(lin.has_jordan_block()));
     tail
 }

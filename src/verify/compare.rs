@@ -543,7 +543,8 @@ fn stability_class(d: &[&RatFunc], global: bool) -> Result<Judgement, String> {
     if *violated == 1 {
         return ok(
             false,
-            "a stability condition of the linearization is violated under the declared signs: unstable",
+            "a stability condition of the linearization is violated under the declared signs: \
+             not asymptotically stable",
         );
     }
     if zero > kernel {

@@ -22,6 +22,18 @@ pub fn hurwitz_determinants(p: &Poly, mu: Var) -> Vec<RatFunc> {
     (1..=n).map(|k| h.leading_minor(k)).collect()
 }
 
+/// What the Liénard–Chipart conditions give ([`lienard_chipart`]).
+pub(crate) struct Conditions {
+    /// The conditions `expr > 0` not provably true, simplified.
+    pub conditions: Vec<RatFunc>,
+    /// Some condition is provably ≤ 0: not every root is in the open left half-plane.
+    pub violated: bool,
+    /// Some coefficient is provably < 0 (c₀ > 0): a root has positive real part, since a
+    /// polynomial whose roots all lie in the closed left half-plane is a product of factors
+    /// μ + a and μ² + bμ + c with a, b, c ≥ 0, and has no negative coefficient.
+    pub unstable: bool,
+}
+
 /// The Liénard–Chipart conditions of p(μ) = c₀μⁿ + … + cₙ with c₀ > 0: cₙ, cₙ₋₂, … > 0 and
 /// Δₙ₋₁, Δₙ₋₃, … > 0 — here all coefficients and those Hurwitz determinants, simplified.
 pub(crate) fn lienard_chipart(
@@ -29,7 +41,7 @@ pub(crate) fn lienard_chipart(
     mu: Var,
     hurwitz: &[RatFunc],
     symbols: &Symbols,
-) -> (Vec<RatFunc>, bool) {
+) -> Conditions {
     use crate::algebra::sign::{provably_nonpositive, provably_positive};
     let n = p.degree(mu).unwrap_or(0).max(0) as usize;
     let lead = RatFunc::from(p.coefficient(mu, n as i32));
@@ -44,18 +56,24 @@ pub(crate) fn lienard_chipart(
         k -= 2;
     }
     let mut out: Vec<RatFunc> = Vec::new();
-    let mut violated = false;
-    for e in raw {
+    let (mut violated, mut unstable) = (false, false);
+    for (k, e) in raw.into_iter().enumerate() {
         let s = without_positive_factors(&e, symbols);
         if provably_positive(&s, symbols) {
             continue;
         }
         if provably_nonpositive(&s, symbols) {
             violated = true;
+            // The first n + 1 entries are the coefficients.
+            unstable |= k <= n && provably_positive(&-&s, symbols);
         }
         if !out.contains(&s) {
             out.push(s);
         }
     }
-    (out, violated)
+    Conditions {
+        conditions: out,
+        violated,
+        unstable,
+    }
 }

@@ -51,8 +51,15 @@ pub struct Linearization {
     /// provably true conditions left out, and conditions implied by the others
     /// ([`implied_by`]) left out.
     pub conditions: Vec<RatFunc>,
-    /// Whether a condition is provably violated under the declared signs.
+    /// Whether a condition is provably violated (≤ 0) under the declared signs: the roots
+    /// are not all in the open left half-plane, so the linearization proves no asymptotic
+    /// stability. With roots on the imaginary axis (a conservative system's neutral motions,
+    /// a zero coefficient) that is not instability.
     pub violated: bool,
+    /// Whether a coefficient of the reduced polynomial is provably negative (its leading one
+    /// made positive): then a root has positive real part and the steady motion is unstable
+    /// (Lyapunov's theorem on instability in the first approximation).
+    pub unstable: bool,
 }
 
 impl Linearization {

@@ -279,8 +279,8 @@ pub fn linearize_state(
             })
         })
     };
-    let (conditions, violated) = lienard_chipart(&reduced, mu, &hurwitz, &symbols);
-    let conditions = without_implied(conditions, &symbols);
+    let lc = lienard_chipart(&reduced, mu, &hurwitz, &symbols);
+    let conditions = without_implied(lc.conditions, &symbols);
     Ok(Linearization {
         symbols,
         point,
@@ -295,6 +295,7 @@ pub fn linearize_state(
         positive_factor,
         hurwitz,
         conditions,
-        violated,
+        violated: lc.violated,
+        unstable: lc.unstable,
     })
 }
