@@ -6,7 +6,7 @@ pub mod layouts;
 pub mod trains;
 pub mod vehicles;
 
-pub use vehicles::{OmniVehicleIncline, TwoWheeledVehicle};
+pub use vehicles::{OmniVehicleIncline, RollingDisc, TwoWheeledVehicle};
 
 /// The omniwheel vehicle of §1 of the paper: wheels 1 and 3 parallel, wheel 2 perpendicular,
 /// centres at the vertices of an isosceles triangle, moving by inertia on a horizontal plane.
@@ -348,6 +348,10 @@ pub fn builtin() -> Vec<Builtin> {
         builtin!(
             OmniVehicleIncline,
             "omniwheel vehicle on an inclined plane (gravity along the slope)"
+        ),
+        builtin!(
+            RollingDisc,
+            "rolling disc on a horizontal plane, free to lean, turn and spin"
         ),
         Builtin {
             name: "regular-triangle",

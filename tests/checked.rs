@@ -8,7 +8,7 @@ use crate::numeric::Lcg;
 use omni::core::algebra::Sign;
 use omni::models::{
     ChaplyginSleigh, OmniVehicle, OmniVehicleControlled, OmniVehicleFriction, OmniVehicleIncline,
-    Section2Sleigh, SleighIncline, SleighViscous, TwoWheeledVehicle,
+    RollingDisc, Section2Sleigh, SleighIncline, SleighViscous, TwoWheeledVehicle,
 };
 use omni::simulate::{
     builtin_controlled as controlled, builtin_friction as friction, builtin_omniwheel as omniwheel,
@@ -284,7 +284,7 @@ fn every_builtin_model_rejects_degenerate_parameters() {
     // A new built-in model with generated code must be added here (the layout models are
     // run-time models, as are the trains: `every_layout_model_rejects_degenerate_parameters_on_the_tape`).
     let layouts = omni::models::layouts::all();
-    assert_eq!(omni::models::builtin().len(), 9 + layouts.len() + 1);
+    assert_eq!(omni::models::builtin().len(), 10 + layouts.len() + 1);
     degenerate_parameters_are_errors(&omniwheel_case());
     degenerate_parameters_are_errors(&friction_case());
     degenerate_parameters_are_errors(&controlled_case());
@@ -293,13 +293,18 @@ fn every_builtin_model_rejects_degenerate_parameters() {
     degenerate_parameters_are_errors(&section2);
     degenerate_parameters_are_errors(&incline);
     degenerate_parameters_are_errors(&viscous);
-    let (two_wheeled, incline) = vehicle_cases();
+    let (two_wheeled, incline, disc) = vehicle_cases();
     degenerate_parameters_are_errors(&two_wheeled);
     degenerate_parameters_are_errors(&incline);
+    degenerate_parameters_are_errors(&disc);
 }
 
 /// The vehicles of `src/models/vehicles.rs`, each made from its fields in declaration order.
-fn vehicle_cases() -> (Case<TwoWheeledVehicle>, Case<OmniVehicleIncline>) {
+fn vehicle_cases() -> (
+    Case<TwoWheeledVehicle>,
+    Case<OmniVehicleIncline>,
+    Case<RollingDisc>,
+) {
     (
         Case {
             make: |v| TwoWheeledVehicle {
@@ -325,6 +330,16 @@ fn vehicle_cases() -> (Case<TwoWheeledVehicle>, Case<OmniVehicleIncline>) {
                 g: v[6],
             },
             valid: vec![0.3, 0.8, 0.2, 0.5, 2.0, 0.1, 9.0],
+        },
+        Case {
+            make: |v| RollingDisc {
+                m: v[0],
+                radius: v[1],
+                diametral: v[2],
+                axial: v[3],
+                g: v[4],
+            },
+            valid: vec![1.5, 0.3, 0.04, 0.07, 9.8],
         },
     )
 }

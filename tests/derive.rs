@@ -107,7 +107,7 @@ fn embedded_description_gives_the_equations_of_the_original_one() {
         assert_eq!((b.equations)(), &fresh, "{}", b.name);
         checked.push(b.name);
     }
-    assert_eq!(checked.len(), 9, "{checked:?}");
+    assert_eq!(checked.len(), 10, "{checked:?}");
     // A variant, whose description is a chain: the composed spec is embedded.
     use crate::variants_fixture::TurnDamper;
     let fresh = omni::core::syntax::equations_from_source(TurnDamper::SOURCE).expect("derives");

@@ -288,7 +288,7 @@ fn zero_roots_are_neutral_along_steady_families_and_critical_otherwise() {
 #[test]
 fn the_vehicles_are_listed_among_the_builtins() {
     let names: Vec<&str> = omni::models::builtin().iter().map(|b| b.name).collect();
-    for name in ["two-wheeled", "omniwheel-incline"] {
+    for name in ["two-wheeled", "omniwheel-incline", "rolling-disc"] {
         assert!(names.contains(&name), "{name} in {names:?}");
     }
 }

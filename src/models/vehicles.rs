@@ -1,5 +1,6 @@
 //! Wheeled vehicles beyond the paper's §1–3: the dynamically symmetric two-wheeled vehicle that
-//! reduces to the Chaplygin sleigh, and the paper's omniwheel vehicle on an inclined plane.
+//! reduces to the Chaplygin sleigh, the paper's omniwheel vehicle on an inclined plane, and the
+//! rolling disc.
 
 use super::OmniVehicle;
 use crate::NonholonomicModel;
@@ -106,6 +107,65 @@ pub struct OmniVehicleIncline {
     /// R, the wheel radius.
     pub radius: f64,
     /// g, the component of gravity along the slope.
+    #[param(positive)]
+    pub g: f64,
+}
+
+/// The rolling disc: a thin rigid disc (or any body of revolution with a sharp rim) of radius R
+/// rolling without slipping on a horizontal plane, free to lean, turn and spin (Neimark &
+/// Fufaev, *Dynamics of Nonholonomic Systems*, 1972, ch. III; O'Reilly, "The dynamics of rolling
+/// disks and sliding disks", Nonlinear Dyn. 10, 1996, 287–305).
+///
+/// (x, y) is the geometric contact point P, φ the heading of the rolling direction
+/// t = (cos φ, sin φ, 0), θ the lean from the vertical (θ = 0 upright) and ψ the spin. With
+/// e = (−sin φ, cos φ, 0) the unit vector from the contact point to the centre is
+/// u = cos θ ẑ + sin θ e, the centre G = P + Ru and the axis n = t × u (n·ẑ = sin θ); the
+/// angular velocity is ω = φ̇ẑ − θ̇t + ψ̇n. Rolling without slipping, v_G = ω × Ru, gives
+/// Ṗ = −Rψ̇t: ẋ = −R cos φ ψ̇, ẏ = −R sin φ ψ̇, with the pseudovelocities (θ̇, φ̇, ψ̇). The
+/// kinetic energy is T = m|Ġ|²/2 + (K(θ̇² + φ̇² cos²θ) + J(ψ̇ + φ̇ sin θ)²)/2, K the moment of
+/// inertia about a diameter and J about the axis (the literature's A and C; a uniform thin disc
+/// has K = mR²/4, J = mR²/2), and U = mgR cos θ.
+///
+/// A and F depend on the lean θ alone, a shape coordinate of `omni steady` and
+/// `omni linearize` (θ̇ = w_θ). The upright straight rolling θ = 0, w_θ = w_φ = 0, w_ψ = ω is
+/// a steady motion for every ω, and the linear approximation there is neutral exactly when
+/// ω² > KmgR/(J(J + mR²)) (for the uniform disc ω² > g/(3R)), the classical condition;
+/// the steady turning at a constant lean θ₀ ≠ 0 obeys the relation derived in
+/// `docs/vehicles.md` (`tests/disc.rs` checks both exactly).
+#[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
+#[model(
+    name = "rolling-disc",
+    coordinates(x, y, phi, theta, psi),
+    pseudovelocities(w_theta, w_phi, w_psi),
+    kinematics(
+        x = -R*cos(phi)*w_psi,
+        y = -R*sin(phi)*w_psi,
+        phi = w_phi,
+        theta = w_theta,
+        psi = w_psi,
+    ),
+    kinetic_energy = m/2*((dot(x) - R*cos(theta)*sin(phi)*dot(theta)
+            - R*sin(theta)*cos(phi)*dot(phi))^2
+        + (dot(y) + R*cos(theta)*cos(phi)*dot(theta) - R*sin(theta)*sin(phi)*dot(phi))^2
+        + R^2*sin(theta)^2*dot(theta)^2)
+        + K/2*(dot(theta)^2 + cos(theta)^2*dot(phi)^2)
+        + J/2*(dot(psi) + sin(theta)*dot(phi))^2,
+    potential_energy = m*g*R*cos(theta),
+)]
+pub struct RollingDisc {
+    /// m, the mass.
+    #[param(positive)]
+    pub m: f64,
+    /// R, the radius.
+    #[param(symbol = "R", positive)]
+    pub radius: f64,
+    /// K, the moment of inertia about a diameter through the centre (the literature's A).
+    #[param(symbol = "K", positive)]
+    pub diametral: f64,
+    /// J, the moment of inertia about the axis (the literature's C).
+    #[param(symbol = "J", positive)]
+    pub axial: f64,
+    /// g, the acceleration of gravity.
     #[param(positive)]
     pub g: f64,
 }
