@@ -7,6 +7,7 @@ mod algebra;
 mod checked;
 mod cli;
 mod derive;
+mod disc;
 mod display;
 /// The emitted code of `derive::EXPANDED_MODELS` as ordinary source, under strict lints (rustc
 /// and clippy skip most lints inside a proc macro's output). Written by prettyplease and compared
