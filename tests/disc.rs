@@ -243,3 +243,57 @@ fn the_rolling_disc_has_the_invariant_measure_cos_squared_lean() {
     // Not the flat measure: ρ = 1 is not invariant.
     assert!(!divergence.is_zero());
 }
+
+/// The generated code of the uniform thin disc (m = R = 1, K = 1/4, J = 1/2, g = 9.8: the
+/// threshold ω² = g/3, ω ≈ 1.81), integrated by a fixed-step Runge–Kutta scheme from a lean
+/// of 0.01 rad: above the threshold the lean stays small, below it grows like e^{μt} with
+/// μ² = (mgRK − J(J + mR²)ω²)/(K(K + mR²)) > 0 and the disc falls.
+#[test]
+fn the_uniform_disc_rolls_upright_above_the_threshold_and_falls_below_it() {
+    let disc = RollingDisc {
+        m: 1.0,
+        radius: 1.0,
+        diametral: 0.25,
+        axial: 0.5,
+        g: 9.8,
+    };
+    let largest_lean = |omega: f64| {
+        // y = (x, y, φ, θ, ψ, w_θ, w_φ, w_ψ); rolling forward is w_ψ < 0.
+        let mut y = [0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0, -omega];
+        let h = 1e-3;
+        let mut largest: f64 = 0.0;
+        let rate = |y: &[f64; 8]| {
+            let mut d = [0.0; 8];
+            disc.state_derivative(y, &mut d);
+            d
+        };
+        let step = |y: &[f64; 8], d: &[f64; 8], c: f64| {
+            let mut z = *y;
+            for (z, d) in z.iter_mut().zip(d) {
+                *z += c * d;
+            }
+            z
+        };
+        for _ in 0..5000 {
+            let k1 = rate(&y);
+            let k2 = rate(&step(&y, &k1, h / 2.0));
+            let k3 = rate(&step(&y, &k2, h / 2.0));
+            let k4 = rate(&step(&y, &k3, h));
+            for i in 0..8 {
+                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            largest = largest.max(y[3].abs());
+            if largest > 1.0 {
+                break;
+            }
+        }
+        largest
+    };
+    // Linearly, Kδw_φ + Jωδθ is constant, so δθ oscillates about θ* = 0.01·c/(c − mgRK),
+    // c = J(J + mR²)ω²: at twice the threshold (c = 4mgRK) between 0.01 and 0.0167.
+    let threshold = (9.8f64 / 3.0).sqrt();
+    let above = largest_lean(2.0 * threshold);
+    assert!(above < 0.02, "{above}");
+    let below = largest_lean(0.7 * threshold);
+    assert!(below > 0.3, "{below}");
+}

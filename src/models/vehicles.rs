@@ -129,9 +129,11 @@ pub struct OmniVehicleIncline {
 /// A and F depend on the lean θ alone, a shape coordinate of `omni steady` and
 /// `omni linearize` (θ̇ = w_θ). The upright straight rolling θ = 0, w_θ = w_φ = 0, w_ψ = ω is
 /// a steady motion for every ω, and the linear approximation there is neutral exactly when
-/// ω² > KmgR/(J(J + mR²)) (for the uniform disc ω² > g/(3R)), the classical condition;
-/// the steady turning at a constant lean θ₀ ≠ 0 obeys the relation derived in
-/// `docs/vehicles.md` (`tests/disc.rs` checks both exactly).
+/// ω² > KmgR/(J(J + mR²)) (for the uniform disc ω² > g/(3R)), the classical condition, and
+/// unstable below it. The steady turning at a constant lean θ₀ with the turning rate Ω = w_φ
+/// obeys (J + mR²)ω₃Ω cos θ₀ − KΩ² sin θ₀ cos θ₀ + mgR sin θ₀ = 0, ω₃ = w_ψ + Ω sin θ₀ the
+/// spin about the axis. The energy T + U is an integral, and cos²θ dθ dν an invariant measure
+/// (`tests/disc.rs` checks all of it exactly; `docs/vehicles.md`).
 #[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
 #[model(
     name = "rolling-disc",
