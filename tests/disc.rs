@@ -82,10 +82,11 @@ fn rolling_disc_conserves_kinetic_plus_potential_energy() {
         .expect("the energy is an integral");
     assert!(energy.derivative.is_zero());
     assert_eq!(energy.expr, h);
-    assert!(e.time_derivative(&h).is_zero());
+    assert!(e.time_derivative(&h).expect("a time derivative").is_zero());
     // Without U it is not: gravity does work on the lean.
     assert!(!e
         .time_derivative(&(&h - &f(e, "m*g*R*cos(theta)")))
+        .expect("a time derivative")
         .is_zero());
 }
 
@@ -151,8 +152,11 @@ fn steady_motions_of_the_rolling_disc() {
 /// Systems*, 1972, ch. III; O'Reilly, Nonlinear Dyn. 10, 1996, 287–305); for the uniform thin
 /// disc (K = mR²/4, J = mR²/2) ω² > g/(3R). Below it one root is real and positive: unstable.
 /// omni's Liénard–Chipart conditions are those of asymptotic stability, which no conservative
-/// system has (Δ₁ = 0): the condition `0 > 0` is violated and the report says "unstable" for
-/// every ω; the neutral case is read off the reduced polynomial, as here.
+/// system has (Δ₁ = 0): the condition `0 > 0` is violated, and the report says that no
+/// asymptotic stability is proved and that roots on the imaginary axis are a critical case —
+/// not "unstable" (which it said for every ω before `Linearization::unstable`): no coefficient
+/// is provably negative for a free ω. At rest (ω = 0) the constant term is −mgRK < 0 and the
+/// report says unstable: the upright disc at rest falls.
 #[test]
 fn upright_rolling_linearization_and_the_classical_stability_condition() {
     let e = RollingDisc::equations();
@@ -202,7 +206,10 @@ fn upright_rolling_linearization_and_the_classical_stability_condition() {
         ]
     );
     assert!(lin.violated);
+    assert!(!lin.unstable, "neutral above the critical speed");
     assert!(lin.hurwitz.iter().all(RatFunc::is_zero));
+    let rest = linearize(e, "theta = 0, w_theta = 0, w_phi = 0, w_psi = 0").expect("steady");
+    assert!(rest.unstable, "the upright disc at rest falls");
     snapshot!(
         "vehicle-rolling-disc-linearization",
         omni::report::text_linearization(e, &lin, Format::Unicode, None)
@@ -235,11 +242,13 @@ fn the_rolling_disc_has_the_invariant_measure_cos_squared_lean() {
     let divergence = spec
         .pseudovelocities
         .iter()
-        .zip(e.acceleration())
+        .zip(e.acceleration().expect("ν̇ is formed"))
         .fold(RatFunc::zero(), |d, (&w, a)| &d + &a.diff_symbol(w));
     assert_eq!(divergence, f(e, "2*w_theta*sin(theta)/cos(theta)"));
     let rho = &cos * &cos;
-    assert!((&divergence + &(&e.time_derivative(&rho) / &rho)).is_zero());
+    assert!(
+        (&divergence + &(&e.time_derivative(&rho).expect("a time derivative") / &rho)).is_zero()
+    );
     // Not the flat measure: ρ = 1 is not invariant.
     assert!(!divergence.is_zero());
 }
