@@ -525,17 +525,15 @@ impl Poly {
     /// variables without a replacement are kept.
     pub fn subs_many(&self, f: &dyn Fn(Var) -> Option<Poly>) -> Poly {
         let mut acc = Vec::new();
-        // `f` once per variable (it may clone its value), each power once.
-        let mut values: std::collections::BTreeMap<Var, Option<Poly>> = Default::default();
-        let mut powers: std::collections::BTreeMap<(Var, i32), Poly> = Default::default();
+        let mut cache: std::collections::BTreeMap<(Var, i32), Poly> = Default::default();
         for (m, c) in &self.terms {
             let mut keep = Vec::new();
             let mut prod = Poly::constant(c.clone());
             for &(v, e) in m.factors() {
-                match values.entry(v).or_insert_with(|| f(v)) {
+                match f(v) {
                     Some(val) => {
                         assert!(e >= 0, "Poly::subs_many: negative exponent");
-                        let p = powers.entry((v, e)).or_insert_with(|| val.pow(e as u32));
+                        let p = cache.entry((v, e)).or_insert_with(|| val.pow(e as u32));
                         prod = &prod * &*p;
                     }
                     None => keep.push((v, e)),
