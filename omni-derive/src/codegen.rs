@@ -208,10 +208,9 @@ pub fn expand_chain(inputs: &[DeriveInput]) -> TokenStream {
             // The generated `acceleration` and `state_derivative` are ν̇ in closed form.
             Some(why) => {
                 let message = format!(
-                    "the generated code evaluates ν̇ = A⁻¹F in closed form, and this model's is \
-                     out of reach ({why}); derive it at run time instead \
-                     (`omni::core::mechanics::derive` on a `SpecBuilder` spec), whose A, F and \
-                     linearization need no ν̇"
+                    "{why}, and the generated code evaluates ν̇ in closed form; derive this \
+                     model at run time instead (`omni::core::mechanics::derive` on a \
+                     `SpecBuilder` spec), whose A, F, first integrals and linearization need no ν̇"
                 );
                 fallback_in(
                     last,
