@@ -100,19 +100,26 @@ mod sleigh_train {
         );
         // Without the trailer's mass and offset (m_t, J, b → 0) the roots are the sleigh's
         // −maV/(I + ma²) and the trailer's kinematic −V/l: the product of the two factors.
-        let limit = RatFunc::from(lin.reduced.clone())
-            .subs(&|v| {
-                ["m_t", "J", "b"]
-                    .iter()
-                    .any(|n| s.var_named(n) == Some(v))
-                    .then(RatFunc::zero)
-            })
-            .expect("a polynomial");
+        let limit = without(&lin, &["m_t", "J", "b"]);
         assert_eq!(limit, formula(s, "((I + m*a^2)*mu + m*a*V)*(mu + V/l)"));
         snapshot!(
             "family-sleigh-train-1-linearization",
             omni::report::text_linearization(eq, &lin, Format::Unicode, None)
         );
+    }
+
+    /// The reduced characteristic polynomial with the named parameters set to zero (the
+    /// trailers' masses and offsets: the kinematic limit of a train).
+    fn without(lin: &omni::core::analysis::Linearization, names: &[&str]) -> RatFunc {
+        let s = &lin.symbols;
+        RatFunc::from(lin.reduced.clone())
+            .subs(&|v| {
+                names
+                    .iter()
+                    .any(|n| s.var_named(n) == Some(v))
+                    .then(RatFunc::zero)
+            })
+            .expect("a polynomial")
     }
 
     #[test]
@@ -153,14 +160,7 @@ mod sleigh_train {
         assert_eq!((lin.zero_roots, lin.kernel_dimension), (1, 1));
         // Without the trailers' masses and the offsets (m_t, J, b → 0): the sleigh's root and
         // each trailer's kinematic −V/l (ψ̇₁ = ω − Vψ₁/l, ψ̇₂ = Vψ₁/l − Vψ₂/l: triangular).
-        let limit = RatFunc::from(lin.reduced.clone())
-            .subs(&|v| {
-                ["m_t", "J", "b"]
-                    .iter()
-                    .any(|n| s.var_named(n) == Some(v))
-                    .then(RatFunc::zero)
-            })
-            .expect("a polynomial");
+        let limit = without(&lin, &["m_t", "J", "b"]);
         assert_eq!(limit, formula(s, "((I + m*a^2)*mu + m*a*V)*(mu + V/l)^2"));
         snapshot!(
             "family-sleigh-train-2-linearization",
@@ -197,14 +197,7 @@ mod sleigh_train {
         assert_eq!((lin.zero_roots, lin.kernel_dimension), (1, 1));
         // The kinematic limit of each trailer, as for two: (μ + V/l)³ times the sleigh's root.
         let s = &lin.symbols;
-        let limit = RatFunc::from(lin.reduced.clone())
-            .subs(&|v| {
-                ["m_t", "J", "b"]
-                    .iter()
-                    .any(|n| s.var_named(n) == Some(v))
-                    .then(RatFunc::zero)
-            })
-            .expect("a polynomial");
+        let limit = without(&lin, &["m_t", "J", "b"]);
         assert_eq!(limit, formula(s, "((I + m*a^2)*mu + m*a*V)*(mu + V/l)^3"));
         // What needs ν̇ says so: the tape and the report.
         let tape = omni::core::numeric::Tape::new(&eq).expect_err("no ν̇ to compile");
@@ -245,14 +238,7 @@ mod sleigh_train {
         .expect("a steady motion");
         assert_eq!((lin.zero_roots, lin.kernel_dimension), (1, 1));
         let s = &lin.symbols;
-        let limit = RatFunc::from(lin.reduced.clone())
-            .subs(&|v| {
-                ["m_t", "J"]
-                    .iter()
-                    .any(|n| s.var_named(n) == Some(v))
-                    .then(RatFunc::zero)
-            })
-            .expect("a polynomial");
+        let limit = without(&lin, &["m_t", "J"]);
         assert_eq!(limit, formula(s, "((I + m*a^2)*mu + m*a*V)*(mu + V/l)^4"));
     }
 
