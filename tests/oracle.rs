@@ -5,6 +5,7 @@
 //! either path (through the test hooks `derive_with_forces`, `mass_matrix_and_rhs_with`) makes
 //! them disagree on every forced model.
 
+use crate::common::oracle_agrees;
 use omni::core::algebra::RatFunc;
 use omni::Equations;
 use omni_core::mechanics::derive::{derive_with_forces, generalized_forces, on_constraints};
@@ -39,14 +40,7 @@ fn every_builtin_model_agrees_exactly_between_the_two_methods() {
     );
     assert!(all.iter().any(|e| !e.spec().normalization.is_one()), "N");
     for eq in all {
-        let (a, f) = mass_matrix_and_rhs(eq.spec());
-        assert_eq!(
-            &a,
-            eq.mass_matrix(),
-            "{}: mass matrices differ",
-            eq.spec().name
-        );
-        assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
+        oracle_agrees(eq);
     }
 }
 
