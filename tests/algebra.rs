@@ -1620,6 +1620,7 @@ mod parser {
         let scope = Scope {
             symbols: &s,
             definitions: &defs,
+            written: &[],
             allowed: &|_| true,
             what: "the expression",
             quotient_rule: None,
@@ -1672,6 +1673,7 @@ mod parser {
         let scope = Scope {
             symbols: &s,
             definitions: &[],
+            written: &[],
             allowed: &|k| !matches!(k, SymbolKind::Pseudovelocity),
             what: "the kinetic energy",
             quotient_rule: None,
@@ -1682,6 +1684,7 @@ mod parser {
         let scope = Scope {
             symbols: &s,
             definitions: &defs,
+            written: &[],
             allowed: &|_| true,
             what: "the expression",
             quotient_rule: None,

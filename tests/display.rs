@@ -106,6 +106,7 @@ fn every_displayed_form_parses_back_from_its_ascii() {
         let p = Printer::new(symbols);
         let scope = Scope {
             definitions: &eq.spec().definitions,
+            written: &[],
             ..Scope::everything(symbols)
         };
         for (what, e) in quantities(eq) {
@@ -183,6 +184,7 @@ fn the_reports_formulas_are_their_expressions() {
         // A tree's printed ASCII, abbreviations by name, parses to the tree's value.
         let scope = Scope {
             definitions: defs,
+            written: &[],
             ..Scope::everything(&doc.symbols)
         };
         for t in trees {

@@ -34,6 +34,7 @@ mod measures;
 mod models;
 mod ode;
 mod oracle;
+mod scopes;
 mod section1;
 mod section2;
 mod section3;

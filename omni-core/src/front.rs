@@ -38,7 +38,7 @@ pub use ast::{
     REPLACE, SUBSTITUTE, TIME_SCALE, WITH,
 };
 pub use builder::{SpecBuilder, SpecError};
-pub use expr::{parse_expr, parse_str, ExprError, Scope};
+pub use expr::{kind_name, parse_expr, parse_str, ExprError, Scope};
 pub use files::{find_models, resolve_chain};
 pub use lower::ExprPlace;
 pub use omniwheels::{Omniwheel, OmniwheelLayout, MAX_WHEELS};

@@ -16,4 +16,4 @@ pub use measure::{
     acceleration_terms, shape_measure, shape_measure_within, ShapeMeasure, ShapeMeasureSearch,
     SHAPE_MEASURE_TERMS,
 };
-pub use spec::{ModelSpec, Parameter};
+pub use spec::{ModelSpec, Parameter, ScopeViolation};

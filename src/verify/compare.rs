@@ -32,6 +32,7 @@ fn parse_one(symbols: &Symbols, defs: &[(String, RatFunc)], text: &str) -> Resul
     let scope = Scope {
         symbols,
         definitions: defs,
+        written: &[],
         allowed: &|_| true,
         what: "the printed formula",
         quotient_rule: None,

@@ -26,7 +26,7 @@ use crate::algebra::limits::{
 use crate::algebra::poly::{Poly, Q};
 use crate::algebra::radical::sqrt_rational;
 use crate::algebra::ratfunc::{Budget, RatFunc, TooLarge};
-use crate::algebra::var::{Role, SymbolKind, Symbols, Var};
+use crate::algebra::var::{Role, SymbolId, SymbolKind, Symbols, Var};
 use num_bigint::BigInt;
 use proc_macro2::Span;
 use std::fmt;
@@ -37,8 +37,14 @@ use syn::{Ident, LitFloat, LitInt, Token};
 pub struct Scope<'a> {
     /// The model's symbol table.
     pub symbols: &'a Symbols,
-    /// Named abbreviations (`J = lambda^2*M*R^2`), substituted where used.
+    /// Named abbreviations (`J = lambda^2*M*R^2`), substituted where used. A use is checked
+    /// against [`Scope::allowed`] on the value it stands for, so that an abbreviation cannot
+    /// carry a symbol into a place that refuses it.
     pub definitions: &'a [(String, RatFunc)],
+    /// The tokens each definition was written with, parallel to `definitions` (shorter or empty
+    /// when not known): a use refused by its place is also reported at the token of the
+    /// definition where the refused symbol was written.
+    pub written: &'a [proc_macro2::TokenStream],
     /// Which kinds of symbols are allowed.
     pub allowed: &'a dyn Fn(SymbolKind) -> bool,
     /// What the expression is, for messages ("the kinetic energy").
@@ -58,6 +64,7 @@ impl<'a> Scope<'a> {
         Scope {
             symbols,
             definitions: &[],
+            written: &[],
             allowed: &|_| true,
             what: "the expression",
             quotient_rule: None,
@@ -65,7 +72,8 @@ impl<'a> Scope<'a> {
     }
 }
 
-fn kind_name(k: SymbolKind) -> &'static str {
+/// What a kind of symbol is called in messages ("a velocity").
+pub fn kind_name(k: SymbolKind) -> &'static str {
     match k {
         SymbolKind::Parameter => "a parameter",
         SymbolKind::Coordinate => "a coordinate",
@@ -599,8 +607,12 @@ fn parse_atom(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result<Ra
 
 fn lookup(id: &Ident, scope: &Scope) -> syn::Result<RatFunc> {
     let name = id.to_string();
-    if let Some((_, v)) = scope.definitions.iter().find(|(n, _)| *n == name) {
-        return Ok(v.clone());
+    if let Some(k) = scope.definitions.iter().position(|(n, _)| *n == name) {
+        let v = &scope.definitions[k].1;
+        return match refused_symbol(v, scope) {
+            None => Ok(v.clone()),
+            Some(bad) => Err(refused_definition(id, k, bad, scope)),
+        };
     }
     match scope.symbols.id(&name) {
         Some(i) => {
@@ -632,6 +644,53 @@ fn lookup(id: &Ident, scope: &Scope) -> syn::Result<RatFunc> {
             ),
         )),
     }
+}
+
+/// The first symbol of `v` (in the canonical order of its variables) whose kind the scope
+/// refuses: a coordinate's sine or cosine counts as the coordinate, an algebraic constant √p
+/// as nothing.
+fn refused_symbol(v: &RatFunc, scope: &Scope) -> Option<SymbolId> {
+    v.vars()
+        .into_iter()
+        .filter(|x| x.role() != Role::Sqrt)
+        .filter_map(|x| x.symbol())
+        .find(|&i| !(scope.allowed)(scope.symbols.get(i).kind))
+}
+
+/// The error for a use of definition `k` whose value holds `bad`, a symbol its place refuses:
+/// at the use, and, when the definition's tokens are known, at the token of the definition
+/// (or of an earlier definition it uses) where the symbol was written, found by reading the
+/// definition again in the scope of the use.
+fn refused_definition(id: &Ident, k: usize, bad: SymbolId, scope: &Scope) -> syn::Error {
+    let name = id.to_string();
+    let s = scope.symbols.get(bad);
+    let mut err = syn::Error::new(
+        id.span(),
+        format!(
+            "`{name}` stands for an expression in `{}`, {}, which cannot appear in {}",
+            s.name,
+            kind_name(s.kind),
+            scope.what
+        ),
+    );
+    let Some(tokens) = scope.written.get(k) else {
+        return err;
+    };
+    let inner = Scope {
+        definitions: &scope.definitions[..k],
+        written: &scope.written[..k],
+        ..*scope
+    };
+    let parser = |input: ParseStream| parse_expr(input, &inner);
+    if let Err(at) = parser.parse2(tokens.clone()) {
+        for e in at {
+            err.combine(syn::Error::new(
+                e.span(),
+                format!("{e} (written in `define({name} = ...)`)"),
+            ));
+        }
+    }
+    err
 }
 
 fn single_ident(content: ParseStream, what: &str) -> syn::Result<Ident> {

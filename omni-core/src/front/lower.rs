@@ -53,7 +53,8 @@ impl ExprPlace {
         }
     }
 
-    fn allows(self, k: SymbolKind) -> bool {
+    /// Whether a symbol of kind `k` may appear at this place.
+    pub fn allows(self, k: SymbolKind) -> bool {
         use SymbolKind::*;
         match self {
             ExprPlace::Definition => matches!(k, Parameter | Coordinate | Velocity(_)),
@@ -95,6 +96,8 @@ struct Declaration {
     /// Velocities, accelerations, momenta, pseudoaccelerations.
     derived: [Vec<SymbolId>; 4],
     definitions: Vec<(String, RatFunc)>,
+    /// The tokens of each definition, parallel to `definitions`.
+    written: Vec<proc_macro2::TokenStream>,
 }
 
 impl Declaration {
@@ -131,6 +134,7 @@ impl Declaration {
             pseudovelocities,
             derived: Default::default(),
             definitions: Vec::new(),
+            written: Vec::new(),
         };
         d.derived = d.derived_symbols();
         d
@@ -199,6 +203,7 @@ impl Declaration {
         Scope {
             symbols: &self.symbols,
             definitions: &self.definitions,
+            written: &self.written,
             allowed: place.predicate(),
             what: place.describe(),
             quotient_rule: match place {
@@ -300,6 +305,7 @@ pub(crate) fn lower(v: &Valid, cx: &mut Ctxt) -> Option<ModelSpec> {
     for d in &v.definitions {
         if let Some(e) = decl.expr(&d.value, ExprPlace::Definition, Key::Define, cx) {
             decl.definitions.push((d.name.text.clone(), e));
+            decl.written.push(d.value.tokens.clone());
         }
     }
     let parsed = parse_parts(v, &decl, cx);

@@ -117,6 +117,9 @@ impl fmt::Display for AccelerationOmitted {
 /// Why a derivation failed.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub enum DeriveError {
+    /// A quantity holds a symbol its place does not allow (a spec not built by the front end,
+    /// which refuses it where it is written).
+    OutOfScope(crate::mechanics::spec::ScopeViolation),
     /// det A = 0 identically.
     SingularMassMatrix,
     /// A leading principal minor of A is provably not positive.
@@ -131,6 +134,7 @@ pub enum DeriveError {
 impl fmt::Display for DeriveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            DeriveError::OutOfScope(v) => write!(f, "{v}"),
             DeriveError::SingularMassMatrix => write!(
                 f,
                 "the mass matrix A = ∂²L*/∂ν² is singular (det A = 0): the kinetic energy does \
@@ -193,6 +197,9 @@ pub fn derive_with_forces(
     spec: &ModelSpec,
     forces: PseudovelocityForces,
 ) -> Result<Equations, DeriveError> {
+    if let Some(v) = spec.scope_violation() {
+        return Err(DeriveError::OutOfScope(v));
+    }
     let (n, m) = (spec.n(), spec.m());
     let qdot: Vec<RatFunc> = (0..n).map(|i| spec.velocity_in_nu(i)).collect();
     let lag = &spec.kinetic_energy - &spec.potential_energy;

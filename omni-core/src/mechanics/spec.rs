@@ -186,6 +186,67 @@ impl ModelSpec {
     }
 }
 
+/// A quantity of a spec that holds a symbol its place does not allow (a velocity in U, a
+/// coordinate in the time scale): [`ModelSpec::scope_violation`].
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct ScopeViolation {
+    /// Where the symbol is.
+    pub place: crate::front::ExprPlace,
+    /// The symbol's name (`dot(x)`).
+    pub symbol: String,
+    /// What kind of symbol it is, as the messages say it ("a velocity").
+    pub kind: &'static str,
+}
+
+impl std::fmt::Display for ScopeViolation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "`{}` is {} and cannot appear in {}",
+            self.symbol,
+            self.kind,
+            self.place.describe()
+        )
+    }
+}
+
+impl ModelSpec {
+    /// The first symbol of a quantity that its place does not allow, by the rules of the
+    /// description language ([`crate::front::ExprPlace`]), checked on the spec itself: the
+    /// front end refuses such a symbol where it is written or used, and this is the same rule
+    /// for a spec built any other way (by hand, read back from its embedded text).
+    /// `derive` refuses a spec with one.
+    pub fn scope_violation(&self) -> Option<ScopeViolation> {
+        use crate::front::ExprPlace as P;
+        let map = (0..self.n()).flat_map(|i| (0..self.m()).map(move |a| (i, a)));
+        let mut quantities: Vec<(P, &RatFunc)> = map
+            .map(|(i, a)| (P::ConstraintMatrix, &self.map[(i, a)]))
+            .collect();
+        quantities.extend([
+            (P::KineticEnergy, &self.kinetic_energy),
+            (P::PotentialEnergy, &self.potential_energy),
+            (P::Dissipation, &self.dissipation),
+            (P::Normalization, &self.normalization),
+            (P::TimeScale, &self.time_scale),
+        ]);
+        quantities.extend(self.forces.iter().map(|f| (P::Forces, f)));
+        quantities.extend(self.combinations.iter().map(|(_, e)| (P::Combination, e)));
+        quantities.into_iter().find_map(|(place, e)| {
+            let s = e
+                .vars()
+                .into_iter()
+                .filter(|v| v.role() != crate::algebra::Role::Sqrt)
+                .map(|v| self.symbols.get_var(v))
+                .find(|s| !place.allows(s.kind))?;
+            Some(ScopeViolation {
+                place,
+                symbol: s.name.clone(),
+                kind: crate::front::kind_name(s.kind),
+            })
+        })
+    }
+}
+
 /// The function names of the expression language, which cannot name a symbol.
 pub const RESERVED_NAMES: [&str; 6] = ["sin", "cos", "tan", "sqrt", "dot", "ddot"];
 
