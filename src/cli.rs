@@ -417,12 +417,24 @@ fn known_symbol(symbols: &omni_core::algebra::Symbols, name: Option<&str>) -> Re
     }
 }
 
-/// `omni linearize MODEL --at "nu1=0, nu2=v, nu3=0"`: B, det(μA − B), zero roots, Hurwitz
-/// determinants.
+/// The point of `omni linearize` and the parameters' values and relations that hold there.
+#[derive(Clone, Copy, Debug)]
+pub struct Point<'a> {
+    /// `--at "nu1=0, nu2=v, nu3=0"`.
+    pub at: &'a str,
+    /// `--params "lambda=1/10"`: exact values of parameters.
+    pub params: &'a str,
+    /// `--given "u3=-rho*u1"`: relations among parameters and inputs.
+    pub given: &'a str,
+}
+
+/// `omni linearize MODEL --at "nu1=0, nu2=v, nu3=0" [--params ...] [--given ...]`: B,
+/// det(μA − B), zero roots, Hurwitz determinants. The values of `--params` are exact constants
+/// and join the relations of `--given` (a name in both is given twice).
 pub fn linearize_command(
     model: &str,
     select: Option<&str>,
-    at: &str,
+    point: &Point,
     collect: Option<&str>,
     format: OutputFormat,
 ) -> Result<String, CliError> {
@@ -431,7 +443,14 @@ pub fn linearize_command(
         select,
         format,
         |eq| {
-            let lin = omni_core::analysis::linearize(eq, at).map_err(|e| e.to_string())?;
+            parse_params(point.params, &eq.spec().symbols)?;
+            let given = [point.given, point.params]
+                .into_iter()
+                .filter(|t| !t.trim().is_empty())
+                .collect::<Vec<_>>()
+                .join(", ");
+            let lin = omni_core::analysis::linearization::linearize_given(eq, point.at, &given)
+                .map_err(|e| e.to_string())?;
             known_symbol(&lin.symbols, collect)?;
             Ok::<_, String>(lin)
         },

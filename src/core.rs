@@ -56,7 +56,7 @@ pub mod mechanics {
 pub mod analysis {
     pub use omni_core::analysis::{
         conditions_at_infinity, hurwitz_determinants, limit_at_infinity, linearize,
-        without_positive_factors, AnalysisError, InputError, Limit, Linearization,
+        linearize_given, without_positive_factors, AnalysisError, InputError, Limit, Linearization,
     };
 
     /// The steady motions: the exact solution of F(ν) = 0 in families, with their stability.

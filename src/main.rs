@@ -3,7 +3,7 @@
 use clap::{Parser, Subcommand};
 use omni::cli::{
     derive_command, figures_command, hopf_command, linearize_command, models_command,
-    simulate_command, steady_command, verify_command, OutputFormat,
+    simulate_command, steady_command, verify_command, OutputFormat, Point,
 };
 use omni::simulate::{MethodName, SimulateRequest};
 
@@ -51,6 +51,12 @@ enum Command {
         /// The steady motion, e.g. "nu1=0, nu2=v, nu3=0" (new names become symbols).
         #[arg(long)]
         at: String,
+        /// Exact values of parameters, e.g. "lambda=1/10, rho=2".
+        #[arg(long, default_value = "")]
+        params: String,
+        /// Relations among parameters and inputs, read in order, e.g. "u3=-rho*u1".
+        #[arg(long, default_value = "")]
+        given: String,
         /// Print the Hurwitz determinants collected in powers of this symbol (text, latex).
         #[arg(long)]
         collect: Option<String>,
@@ -218,10 +224,22 @@ fn run(args: Args) {
         Command::Linearize {
             model,
             at,
+            params,
+            given,
             collect,
             select,
             format,
-        } => linearize_command(&model, select.as_deref(), &at, collect.as_deref(), format),
+        } => linearize_command(
+            &model,
+            select.as_deref(),
+            &Point {
+                at: &at,
+                params: &params,
+                given: &given,
+            },
+            collect.as_deref(),
+            format,
+        ),
         Command::Steady {
             model,
             unknowns,

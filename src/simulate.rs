@@ -13,10 +13,14 @@
 //! report lists it under `defaulted`: the motion of ν does not depend on it, and the relative
 //! drifts do not either.
 
-use crate::core::algebra::{parse_str, Scope, SymbolId, Symbols, Var, Q};
+use crate::core::algebra::{
+    parse_str, RatFunc, Scope, Sign, SymbolId, SymbolKind, Symbols, Var, Q,
+};
 use crate::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use crate::numeric_error::SINGULARITY_TOLERANCE;
 use crate::{Equations, NonholonomicModel};
+use num_traits::Zero;
+use omni_core::analysis::input::{identifiers, is_pi, PI_NAMES};
 use omni_core::numeric::ode::{
     FnSystem, Invariants, Method, OdeError, Options, Output, Problem, Solution,
 };
@@ -215,8 +219,29 @@ pub fn parse_exact_values(
     unknown: &str,
     check: impl Fn(&str, &str) -> Result<(), String>,
 ) -> Result<Vec<(String, String, Q)>, SimulateError> {
+    let read = |name: &str, value: &str| {
+        if identifiers(value).iter().any(|id| is_pi(id, symbols)) {
+            return Err(format!(
+                "the value of `{name}`: π is not an exact value of omni (values are rationals \
+                 and square roots)"
+            ));
+        }
+        read_constant(name, value, symbols)
+    };
+    read_values(flag, text, (known, unknown), check, read)
+}
+
+/// Reads `name = value, …` (each name known and given once, each value passing `check`) with
+/// `read` for the values.
+fn read_values<T>(
+    flag: &'static str,
+    text: &str,
+    (known, unknown): (impl Fn(&str) -> bool, &str),
+    check: impl Fn(&str, &str) -> Result<(), String>,
+    read: impl Fn(&str, &str) -> Result<T, String>,
+) -> Result<Vec<(String, String, T)>, SimulateError> {
     let err = |message: String| SimulateError::Value { flag, message };
-    let mut out: Vec<(String, String, Q)> = Vec::new();
+    let mut out: Vec<(String, String, T)> = Vec::new();
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let (name, value) = part
             .split_once('=')
@@ -229,18 +254,25 @@ pub fn parse_exact_values(
             return Err(err(format!("`{name}` is given twice")));
         }
         check(name, value).map_err(err)?;
-        let e = parse_str(value, &Scope::everything(symbols))
-            .map_err(|e| err(format!("the value of `{name}`: {e}")))?;
-        let q = e
-            .as_constant()
-            .ok_or_else(|| err(format!("the value of `{name}` is not a number")))?;
-        out.push((name.to_string(), value.to_string(), q));
+        let x = read(name, value).map_err(err)?;
+        out.push((name.to_string(), value.to_string(), x));
     }
     Ok(out)
 }
 
+/// An exact constant written in the ASCII form over `symbols`.
+fn read_constant(name: &str, value: &str, symbols: &Symbols) -> Result<Q, String> {
+    let e = parse_str(value, &Scope::everything(symbols))
+        .map_err(|e| format!("the value of `{name}`: {e}"))?;
+    e.as_constant()
+        .ok_or_else(|| format!("the value of `{name}` is not a number"))
+}
+
 /// Reads `name = value, …` as [`parse_exact_values`] does, each value also finite in f64 (and
-/// not written as a floating-point special such as `NaN` or `inf`).
+/// not written as a floating-point special such as `NaN` or `inf`). Here a value may also be
+/// a + b·π with exact a and b (`pi/2`, `1 - pi`), `pi` (or `π`) meaning π unless the model
+/// declares a symbol of that name: the value is the f64 nearest to a plus b times the f64
+/// nearest to π.
 pub fn parse_values(
     flag: &'static str,
     text: &str,
@@ -256,18 +288,45 @@ pub fn parse_values(
         }
         Ok(())
     };
-    let exact = parse_exact_values(flag, text, symbols, known, unknown, special)?;
-    exact
-        .into_iter()
-        .map(|(name, value, q)| {
-            let x = num_traits::ToPrimitive::to_f64(&q).unwrap_or(f64::NAN);
-            if !x.is_finite() {
-                let message = format!("`{name} = {value}` is not finite in f64");
-                return Err(SimulateError::Value { flag, message });
-            }
-            Ok((name, x))
+    let read = |name: &str, value: &str| {
+        let (a, b) = read_with_pi(name, value, symbols)?;
+        let f = |q: &Q| num_traits::ToPrimitive::to_f64(q).unwrap_or(f64::NAN);
+        let x = if b.is_zero() {
+            f(&a)
+        } else {
+            f(&a) + f(&b) * std::f64::consts::PI
+        };
+        if !x.is_finite() {
+            return Err(format!("`{name} = {value}` is not finite in f64"));
+        }
+        Ok(x)
+    };
+    let values = read_values(flag, text, (known, unknown), special, read)?;
+    Ok(values.into_iter().map(|(name, _, x)| (name, x)).collect())
+}
+
+/// A value a + b·π with exact a and b, π written `pi` or `π` (when not a model symbol).
+fn read_with_pi(name: &str, value: &str, symbols: &Symbols) -> Result<(Q, Q), String> {
+    let mut table = symbols.clone();
+    let pis: Vec<Var> = PI_NAMES
+        .iter()
+        .filter(|n| is_pi(n, symbols))
+        .map(|n| {
+            let i = table.add(n, SymbolKind::Other, Sign::Real);
+            table.var(i)
         })
-        .collect()
+        .collect();
+    let e = parse_str(value, &Scope::everything(&table))
+        .map_err(|e| format!("the value of `{name}`: {e}"))?;
+    let not_a_number = || format!("the value of `{name}` is not a number (nor a + b·pi)");
+    let mut rest = e.clone();
+    let mut b = Q::zero();
+    for &p in &pis {
+        let c = e.diff_var(p).as_constant().ok_or_else(not_a_number)?;
+        rest = &rest - &(&RatFunc::from(c.clone()) * &RatFunc::var(p));
+        b += c;
+    }
+    Ok((rest.as_constant().ok_or_else(not_a_number)?, b))
 }
 
 /// Whether ν̇ depends on the parameter with this symbol (directly, or through a named input

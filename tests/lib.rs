@@ -43,6 +43,7 @@ mod soundness;
 mod steady;
 mod tape;
 mod trailers;
+mod values;
 mod vehicles;
 mod verify;
 

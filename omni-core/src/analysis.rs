@@ -29,4 +29,4 @@ pub(crate) use hurwitz::lienard_chipart;
 pub use implication::{implied_by, without_implied, without_positive_factors};
 pub use input::InputError;
 pub use limits::{conditions_at_infinity, limit_at_infinity, Limit};
-pub use linearization::{linearize, linearize_point, Linearization};
+pub use linearization::{linearize, linearize_given, linearize_point, Linearization};

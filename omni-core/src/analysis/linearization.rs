@@ -2,10 +2,9 @@
 //! polynomial with the zero roots that a manifold of equilibria explains set apart.
 
 use super::fresh::fresh_symbol;
-use super::input::{new_identifiers, pairs, InputError};
+use super::input::{new_identifiers, pairs, parse_value, InputError};
 use super::{shape, AnalysisError};
-use crate::algebra::{Matrix, Poly, RatFunc, Sign, SymbolKind, Symbols, Var};
-use crate::front::{parse_str, Scope};
+use crate::algebra::{Matrix, Poly, RatFunc, Sign, SymbolId, SymbolKind, Symbols, Var};
 use crate::mechanics::Equations;
 
 /// The linearization A δν̇ = B δν at a steady motion and its characteristic polynomial.
@@ -81,71 +80,104 @@ impl Linearization {
 /// Linearizes the reduced equations at `at`, written `"nu1 = 0, nu2 = v, nu3 = 0"`; names the
 /// model does not know (such as `v`) become new real symbols.
 pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisError> {
+    linearize_given(eq, at, "")
+}
+
+/// [`linearize`] after substituting `given` for parameters and inputs, written as `omni
+/// steady` reads it (`"u3 = -rho*u1, lambda = 1/10"`: each a parameter or input of the model
+/// in terms of the others and of numbers; the values of `--params` are such relations).
+pub fn linearize_given(
+    eq: &Equations,
+    at: &str,
+    given: &str,
+) -> Result<Linearization, AnalysisError> {
     let spec = &eq.spec;
     let shape_coordinates = shape::closed_shape(eq)?;
     let mut symbols = spec.symbols.clone();
-    for id in new_identifiers(at, &symbols).map_err(AnalysisError::Point)? {
-        symbols.add(&id, SymbolKind::Other, Sign::Real);
+    let pairs = pairs(at).map_err(AnalysisError::Point)?;
+    let is_shape = |name: &str| {
+        shape_coordinates
+            .iter()
+            .position(|&i| spec.symbols.get(spec.coordinates[i]).name == name)
+    };
+    // The new symbols of the values (in an angle, `pi` is π).
+    for (name, value) in &pairs {
+        let ids = match is_shape(name) {
+            Some(_) => super::input::new_angle_identifiers(value, &symbols),
+            None => {
+                super::input::refuse_pi(name, value, &symbols).map_err(AnalysisError::Point)?;
+                new_identifiers(value, &symbols)
+            }
+        };
+        for id in ids.map_err(AnalysisError::Point)? {
+            symbols.add(&id, SymbolKind::Other, Sign::Real);
+        }
     }
+    // The state variables left free at the point (`v = v`): their symbols mean their values.
+    let free: Vec<SymbolId> = pairs
+        .iter()
+        .filter(|(name, value)| name == value)
+        .filter_map(|(name, _)| spec.symbols.id(name))
+        .collect();
+    let given = super::input::given_relations(given, &symbols, &|v| spec.is_parameter_var(v))
+        .map_err(AnalysisError::Given)?;
     let mu_index = fresh_symbol(&mut symbols, "mu", Sign::Real);
     let mu = symbols.var(mu_index);
     let mut point: Vec<Option<RatFunc>> = vec![None; spec.m()];
     let mut shape_values: Vec<Option<shape::ShapeValue>> = vec![None; shape_coordinates.len()];
-    for (name, value) in pairs(at).map_err(AnalysisError::Point)? {
-        let name = name.as_str();
-        if let Some(s) = shape_coordinates
-            .iter()
-            .position(|&i| spec.symbols.get(spec.coordinates[i]).name == name)
-        {
+    for (name, value) in &pairs {
+        if let Some(s) = is_shape(name) {
             let c = spec.coordinates[shape_coordinates[s]];
-            shape_values[s] = Some(
-                shape::angle_value(&symbols, c, name, value.trim())
-                    .map_err(AnalysisError::Point)?,
-            );
+            let v = shape::angle_value(&symbols, c, name, value).map_err(AnalysisError::Point)?;
+            shape_values[s] = Some(v);
             continue;
         }
         let k = spec
             .pseudovelocities
             .iter()
-            .position(|&i| spec.symbols.get(i).name == name)
+            .position(|&i| spec.symbols.get(i).name == *name)
             .ok_or_else(|| {
-                AnalysisError::Point(InputError::NotAPseudovelocity { name: name.into() })
+                AnalysisError::Point(InputError::NotAPseudovelocity { name: name.clone() })
             })?;
-        let v = parse_str(value.trim(), &Scope::everything(&symbols)).map_err(|e| {
-            AnalysisError::Point(InputError::Expression {
-                name: name.into(),
-                message: e.to_string(),
-            })
-        })?;
+        let v = parse_value(name, value, &symbols, &free).map_err(AnalysisError::Point)?;
         point[k] = Some(v);
     }
+    let missing = |id: SymbolId| {
+        AnalysisError::Point(InputError::Missing {
+            name: spec.symbols.get(id).name.clone(),
+        })
+    };
     let point: Vec<RatFunc> = point
         .into_iter()
         .enumerate()
-        .map(|(k, p)| {
-            p.ok_or_else(|| {
-                AnalysisError::Point(InputError::Missing {
-                    name: spec.symbols.get(spec.pseudovelocities[k]).name.clone(),
-                })
-            })
-        })
+        .map(|(k, p)| p.ok_or_else(|| missing(spec.pseudovelocities[k])))
         .collect::<Result<_, _>>()?;
     let shape_values: Vec<shape::ShapeValue> = shape_values
         .into_iter()
         .enumerate()
-        .map(|(s, v)| {
-            v.ok_or_else(|| {
-                AnalysisError::Point(InputError::Missing {
-                    name: spec
-                        .symbols
-                        .get(spec.coordinates[shape_coordinates[s]])
-                        .name
-                        .clone(),
-                })
+        .map(|(s, v)| v.ok_or_else(|| missing(spec.coordinates[shape_coordinates[s]])))
+        .collect::<Result<_, _>>()?;
+    let given_fn = |v: Var| super::input::given_value(&given, v);
+    // The relations hold in the point's values too (nu2 = v*rho with rho given).
+    let holds = |e: &RatFunc| {
+        e.subs(&given_fn).ok_or_else(|| {
+            AnalysisError::Given(InputError::DividesByZero {
+                what: "a value of the point".into(),
             })
         })
-        .collect::<Result<_, _>>()?;
-    shape::linearize_state(eq, symbols, mu, point, shape_values, &|_| None)
+    };
+    let point = point.iter().map(holds).collect::<Result<Vec<_>, _>>()?;
+    let shape_values = shape_values
+        .into_iter()
+        .map(|v| {
+            Ok(shape::ShapeValue {
+                cos: holds(&v.cos)?,
+                sin: holds(&v.sin)?,
+                ..v
+            })
+        })
+        .collect::<Result<Vec<_>, AnalysisError>>()?;
+    shape::linearize_state(eq, symbols, mu, point, shape_values, &given_fn)
 }
 
 /// Linearizes the reduced equations at an exact point ν = `point` (expressions over
