@@ -120,6 +120,17 @@ pub fn verify(file: &ClaimFile, models: ModelLookup) -> Report {
     }
 }
 
+/// Whether a comparison matches the printed entries with the derived ones one to one.
+fn entrywise(c: &Comparison) -> bool {
+    matches!(
+        c,
+        Comparison::Equal
+            | Comparison::PositiveFactor
+            | Comparison::ConstantFactor
+            | Comparison::Substitution(_)
+    )
+}
+
 fn unverifiable(c: &Claim, symbols: Symbols, why: String) -> Check {
     Check {
         claim: c.clone(),
@@ -190,6 +201,18 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
         Some(Err(e)) => return unverifiable(c, symbols, format!("the printed value: {e}")),
         None => None,
     };
+    // An entrywise comparison needs the print in the derived shape: a vector of four entries
+    // printed for a 2 × 2 matrix says nothing about its rows.
+    if let (Some(s), true) = (&shape, entrywise(&c.compare)) {
+        let (printed, derived) = (s.dimensions(), sel.value.dimensions());
+        if printed != derived {
+            let why = format!(
+                "the print is {printed} and `{selector}` is {derived}: write the print in the \
+                 derived shape"
+            );
+            return unverifiable(c, symbols, why);
+        }
+    }
     let entries: Vec<String> = shape
         .as_ref()
         .map(|s| s.entries().into_iter().cloned().collect())
@@ -251,7 +274,10 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
             evidence: j.evidence,
         };
     }
-    // The search over single edits of the printed entries and the claim's own definitions.
+    // The search over single edits of the printed entries and the claim's own definitions,
+    // within a bound on the candidates tried; `searched` is how many there were when the
+    // bound cut them.
+    let mut searched: Option<usize> = None;
     let correction = shape.as_ref().and_then(|shape| {
         let mut factor_names: Vec<String> = eq
             .spec()
@@ -301,6 +327,10 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
         if n > 1 {
             candidates.extend(edit::swaps(&entries));
         }
+        if candidates.len() > CORRECTION_CANDIDATES {
+            searched = Some(candidates.len());
+            candidates.truncate(CORRECTION_CANDIDATES);
+        }
         candidates.iter().find_map(|e| {
             try_edit(e).map(|(ents, ds, p)| {
                 let mut text = shape_text(&shape.rebuild(&ents));
@@ -321,6 +351,13 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
             })
         })
     });
+    let mut evidence = j.evidence;
+    if let (None, Some(total)) = (&correction, searched) {
+        evidence = format!(
+            "{evidence}; the search for a one-edit correction tried the first \
+             {CORRECTION_CANDIDATES} of its {total} candidates"
+        );
+    }
     Check {
         claim: c.clone(),
         symbols,
@@ -328,9 +365,13 @@ pub fn check(file: &ClaimFile, c: &Claim, models: ModelLookup) -> Check {
         derived,
         verdict: Verdict::Differs,
         correction,
-        evidence: j.evidence,
+        evidence,
     }
 }
+
+/// The most candidate edits the correction search of one claim tries (each is parsed and
+/// judged): a printed formula of hundreds of terms has tens of thousands.
+pub const CORRECTION_CANDIDATES: usize = 2000;
 
 /// The symbols of the printed targets that a consistent rescaling may apply to: those that
 /// are not functions.

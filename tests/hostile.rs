@@ -1,6 +1,18 @@
 //! Hostile and edge inputs: each ends in a clear error (exit 1, a message naming the bound or
 //! the mistake, the place) or a correct result, quickly; never a wrapped number, a crash or a
 //! hang. The inputs are the sleigh fixture with one line added, run through the `omni` binary.
+//!
+//! The classes of hostile input and where each is tested (a class gets its tests before it is
+//! called handled):
+//!
+//! | class | tests |
+//! |---|---|
+//! | bounds of the parser and the algebra (exponents, literals, nesting, sizes, work) | this file, the tests before `command_line_values_are_checked` |
+//! | scope rules on the model as derived (a symbol carried into a key by `define`, `substitute`, `replace`, `with`) | `scopes.rs` (every kind × key × indirection) |
+//! | command-line values (repeats, NaN, a state variable on a right-hand side, `pi`, `--params`/`--given` of `linearize`) | `command_line_values_are_checked`, `command_line_values_mean_one_thing`, `values.rs` |
+//! | the verifier agreeing by accident (shape of the print, selector indices, witness signs, sample counts, the correction search's bound) | `verify.rs`: `a_claim_cannot_agree_by_accident`, `witness_points_and_samplings_stay_in_the_declared_domain`, `a_long_wrong_print_is_decided_within_the_search_bound` |
+//! | steady motions solved, not guessed (factored equations split into branches, implicit families not linearized at a generic point) | `steady.rs`: `factored_equations_split_into_branches` |
+//! | integrals at constant inputs | `measures.rs`: `an_integral_at_constant_inputs_says_so_and_does_not_divide_by_an_input` |
 
 use omni::core::algebra::{Format, Monomial, Poly, Printer, Scope, Symbols, Var};
 use std::process::{Command, Stdio};
@@ -523,6 +535,119 @@ fn command_line_values_are_checked() {
     refused(
         &["derive", "omniwheel", "--model", "foo"],
         "`--model foo` names none of it",
+    );
+}
+
+/// A value on the command line has one meaning: a state variable on a right-hand side is
+/// refused (`--at "v=omega, omega=0"` printed a report that set ω = 0 and kept ω in B), and
+/// `pi` is π or refused, never a fresh symbol (`--at "v=pi"` printed B with a symbol π).
+#[test]
+fn command_line_values_mean_one_thing() {
+    let refused = |args: &[&str], expect: &str| {
+        let (code, out, err) = omni(args);
+        assert_eq!(code, 1, "{args:?} exited {code}:\n{out}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    };
+    let state = "cannot appear in a value on the command line";
+    refused(
+        &["linearize", "chaplygin-sleigh", "--at", "v=omega, omega=0"],
+        &format!("`v`: `omega` is a pseudovelocity and {state}"),
+    );
+    refused(
+        &["linearize", "chaplygin-sleigh", "--at", "v=theta, omega=0"],
+        &format!("`theta` is a coordinate and {state}"),
+    );
+    refused(
+        &["linearize", "chaplygin-sleigh", "--at", "v=dot(x), omega=0"],
+        &format!("`dot(x)` is a velocity and {state}"),
+    );
+    refused(
+        &["steady", "chaplygin-sleigh", "--unknowns", "v=dot(x)"],
+        &format!("`dot(x)` is a velocity and {state}"),
+    );
+    refused(
+        &["steady", "omniwheel", "--unknowns", "nu1=nu2*p"],
+        &format!("`nu2` is a pseudovelocity and {state}"),
+    );
+    let disc = ["w_theta=0", "w_phi=0", "w_psi=w"].join(", ");
+    refused(
+        &[
+            "linearize",
+            "rolling-disc",
+            "--at",
+            &format!("theta=x, {disc}"),
+        ],
+        &format!("`x` is a coordinate and {state}"),
+    );
+    let pi = "π is not an exact value of omni";
+    refused(
+        &["linearize", "chaplygin-sleigh", "--at", "v=pi, omega=0"],
+        &format!("`v`: {pi}"),
+    );
+    refused(
+        &["steady", "chaplygin-sleigh", "--unknowns", "v=2*pi"],
+        &format!("`v`: {pi}"),
+    );
+    refused(
+        &["steady", "omniwheel-controlled", "--given", "u3=pi*u1"],
+        &format!("`u3`: {pi}"),
+    );
+    refused(
+        &["hopf", "omniwheel-controlled", "--params", "lambda=pi"],
+        &format!("`lambda`: {pi}"),
+    );
+    refused(
+        &[
+            "linearize",
+            "chaplygin-sleigh",
+            "--at",
+            "v=w, omega=0",
+            "--params",
+            "m=pi",
+        ],
+        &format!("`m`: {pi}"),
+    );
+    refused(
+        &[
+            "linearize",
+            "rolling-disc",
+            "--at",
+            &format!("theta=pi/5, {disc}"),
+        ],
+        "the angle 1/5·π has no exact cosine and sine",
+    );
+    refused(
+        &[
+            "linearize",
+            "rolling-disc",
+            "--at",
+            &format!("theta=pi*alpha, {disc}"),
+        ],
+        "the multiple of pi in an angle must be a rational number",
+    );
+    refused(
+        &[
+            "linearize",
+            "chaplygin-sleigh",
+            "--at",
+            "v=w, omega=0",
+            "--params",
+            "m=1",
+            "--given",
+            "m=2",
+        ],
+        "`m` is given twice",
+    );
+    refused(
+        &[
+            "linearize",
+            "chaplygin-sleigh",
+            "--at",
+            "v=w, omega=0",
+            "--given",
+            "v=2",
+        ],
+        "`v` is not a parameter or an input",
     );
 }
 

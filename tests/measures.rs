@@ -179,3 +179,41 @@ fn the_two_trailer_denominator_divides_the_normal_form_of_det_a() {
     assert!(divide(forced.denom(), &d).is_some());
     assert!(divide(&d, det.numer()).is_some());
 }
+
+/// A linear integral whose coefficients involve an input holds only while the input is
+/// constant, says so, and is not divided by the input (which may vanish): for F = (v₂, u·v₂)
+/// on a free particle in the plane, d/dt(u·v₁ − v₂) = 0 at constant u, and the integral is
+/// −u·v₁ + v₂ (at u = 0 it is v₂, as it must be), not v₁ − v₂/u.
+#[test]
+fn an_integral_at_constant_inputs_says_so_and_does_not_divide_by_an_input() {
+    use omni::core::algebra::Sign;
+    use omni::core::mechanics::{derive, IntegralKind, SpecBuilder};
+    let spec = SpecBuilder::new("gyro")
+        .parameter("m", Sign::Positive)
+        .input("u")
+        .coordinates(&["x", "y"])
+        .pseudovelocities(&["v1", "v2"])
+        .kinematics("x", "v1")
+        .kinematics("y", "v2")
+        .kinetic_energy("(dot(x)^2 + dot(y)^2)/2")
+        .force("x", "dot(y)")
+        .force("y", "u*dot(y)")
+        .build()
+        .expect("a valid model");
+    let eq = derive(&spec).expect("derives");
+    let linear: Vec<_> = eq
+        .first_integrals()
+        .iter()
+        .filter(|f| f.kind == IntegralKind::Linear)
+        .collect();
+    assert_eq!(linear.len(), 1);
+    let s = &eq.spec().symbols;
+    let want = [
+        crate::common::formula(s, "-u"),
+        crate::common::formula(s, "1"),
+    ];
+    assert_eq!(linear[0].coefficients, want);
+    assert_eq!(linear[0].constant_inputs, vec![s.id("u").expect("u")]);
+    let text = omni::report::text(&eq);
+    assert!(text.contains("an integral while u is constant"), "{text}");
+}

@@ -407,3 +407,50 @@ const TOO_HARD_CEILING: f64 = 0.35;
 /// Measured: 0 (of 734 branches, all checked symbolically; none had two or more equations, as
 /// those end as too hard). Branches with no symbolic check and no rational point on the grid.
 const UNCHECKED_CEILING: f64 = 0.1;
+
+/// An equation that factors splits into branches before solving: b²ω³ = 0 is ω = 0 or b = 0,
+/// u(d₁cos φ + d₂)³ = 0 is u = 0 or d₁cos φ + d₂ = 0; no family is linearized at a point
+/// that is not steady, and a family left implicit says so instead of being linearized at a
+/// generic point of its free unknowns.
+#[test]
+fn factored_equations_split_into_branches() {
+    use omni::core::analysis::steady::steady;
+    use omni::core::mechanics::{derive, SpecBuilder};
+    let base = |name: &str, q3: &str| {
+        SpecBuilder::new(name)
+            .parameter("m", Sign::Positive)
+            .parameter("I", Sign::Positive)
+            .coordinates(&["x", "y", q3])
+            .pseudovelocities(&["v", "omega"])
+            .kinematics("x", &format!("cos({q3})*v"))
+            .kinematics("y", &format!("sin({q3})*v"))
+            .kinematics(q3, "omega")
+            .kinetic_energy(&format!("m/2*(dot(x)^2 + dot(y)^2) + I/2*dot({q3})^2"))
+    };
+    let cubic = base("cubic-friction", "theta")
+        .parameter("b", Sign::Real)
+        .dissipation("-b^2*omega^4/4");
+    let motor = base("motor", "phi")
+        .parameter("d1", Sign::Real)
+        .parameter("d2", Sign::Real)
+        .input("u")
+        .force("phi", "u*(d1*cos(phi) + d2)^3");
+    // The motor: u = 0 or d₁ = d₂ = 0 hold everywhere (four overlapping families of the pivot's
+    // case splits), d₁cos φ + d₂ = 0 on one, implicit in sin φ.
+    for (b, families) in [(cubic, 2), (motor, 5)] {
+        let eq = derive(&b.build().expect("valid")).expect("derives");
+        let st = steady(&eq, "", "").expect("solved");
+        let name = &eq.spec().name;
+        assert_eq!(st.families.len(), families, "{name}");
+        for fam in &st.families {
+            // No family keeps a product as an equation.
+            for e in &fam.equations {
+                assert!(e.len() > 1, "{name}: a monomial equation left: {e:?}");
+            }
+            match st.linearize(&eq, fam) {
+                Ok(_) | Err(AnalysisError::ImplicitFamily { .. }) => {}
+                Err(e) => panic!("{name}: {e}"),
+            }
+        }
+    }
+}

@@ -872,3 +872,127 @@ fn both_signs_and_substitution_segments() {
     );
     assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
 }
+
+/// The verifier cannot agree by accident: the print must have the derived shape, selector
+/// indices are checked, witness values respect the declared signs, and sampling sizes and the
+/// correction search are bounded.
+#[test]
+fn a_claim_cannot_agree_by_accident() {
+    // The omniwheel's A, 3 × 3, and its nine entries printed as a vector; the three entries
+    // of F printed as a 3 × 1 matrix; a scalar for a vector of one entry.
+    let a = "[[1 + lambda^2, 0, -lambda^2*rho], [0, 1 + 2*lambda^2, 0], \
+             [-lambda^2*rho, 0, 1 + lambda^2*(rho^2 + 2*sigma^2)]]";
+    let c = one("omniwheel", "mass_matrix", a, "equal", "");
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    let flat = a
+        .replace("[[", "[")
+        .replace("]]", "]")
+        .replace("], [", ", ");
+    let c = one("omniwheel", "mass_matrix", &flat, "equal", "");
+    assert_eq!(c.verdict, Verdict::Unverifiable, "{}", c.evidence);
+    assert!(
+        c.evidence
+            .contains("the print is a vector of 9 entries and `mass_matrix` is a 3 × 3 matrix"),
+        "{}",
+        c.evidence
+    );
+    let c = one(
+        "omniwheel",
+        "rhs",
+        "[[nu2*nu3/Lambda], [-nu1*nu3/Lambda], [0]]",
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Unverifiable, "{}", c.evidence);
+    let c = one(
+        "omniwheel",
+        "mass_matrix.entries(1)",
+        "[1 + lambda^2]",
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Agrees, "{}", c.evidence);
+    let c = one(
+        "omniwheel",
+        "mass_matrix.entries(1)",
+        "1 + lambda^2",
+        "equal",
+        "",
+    );
+    assert_eq!(
+        c.verdict,
+        Verdict::Unverifiable,
+        "a scalar for a 1-vector: {}",
+        c.evidence
+    );
+    // A minor with a repeated index, an index past the matrix, two indices for one family.
+    for (select, expect) in [
+        ("mass_matrix.minor(1, 1)", "the index 1 is given twice"),
+        ("mass_matrix.minor(1, 4)", "`4` is not an index from 1 to 3"),
+        (
+            "steady(nu1 = p, nu2 = r, nu3 = Lambda*omega).family(1, 2)",
+            "one index from 1 to",
+        ),
+    ] {
+        let c = one("omniwheel", select, "0", "equal", "");
+        assert_eq!(c.verdict, Verdict::Unverifiable, "{select}");
+        assert!(c.evidence.contains(expect), "{select}: {}", c.evidence);
+    }
+}
+
+#[test]
+fn witness_points_and_samplings_stay_in_the_declared_domain() {
+    let family = "steady(nu1 = p, nu2 = r, nu3 = Lambda*omega; u3 = -rho*u1).family(2)";
+    let c = one(
+        "omniwheel-controlled",
+        &format!("{family}.hurwitz_pattern(lambda = -1/10, rho = 2, sigma = 1/5, Lambda = 1)"),
+        "0",
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Unverifiable);
+    assert!(
+        c.evidence
+            .contains("`lambda = -1/10` is outside the declared sign of `lambda`"),
+        "{}",
+        c.evidence
+    );
+    for n in ["0", "10001", "18446744073709551616"] {
+        let c = one(
+            "omniwheel-controlled",
+            &format!("{family}.lyapunov_sampling({n}; lambda, rho, sigma; Lambda = 1)"),
+            "[1, 1, 1]",
+            "equal",
+            "",
+        );
+        assert_eq!(c.verdict, Verdict::Unverifiable, "{n}");
+        assert!(
+            c.evidence
+                .contains("the number of points is from 1 to 10000"),
+            "{n}: {}",
+            c.evidence
+        );
+    }
+}
+
+/// A printed formula with hundreds of extra terms is decided (differs) and its correction
+/// search stops at its bound, saying so.
+#[test]
+fn a_long_wrong_print_is_decided_within_the_search_bound() {
+    let extra: Vec<String> = (1..=300).map(|k| format!("{k}*lambda^{k}")).collect();
+    let printed = format!(
+        "[nu2*nu3/Lambda + {}, -nu1*nu3/Lambda, 0]",
+        extra.join(" + ")
+    );
+    let c = one("omniwheel", "rhs", &printed, "equal", "");
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+    assert!(c.correction.is_none());
+    assert!(
+        c.evidence.contains(&format!(
+            "tried the first {} of its",
+            omni::verify::CORRECTION_CANDIDATES
+        )),
+        "{}",
+        c.evidence
+    );
+}

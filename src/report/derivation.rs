@@ -480,6 +480,32 @@ fn first_integral(
         ),
         &fi.derivative,
     );
+    if !fi.constant_inputs.is_empty() {
+        let names: Vec<(String, String, String)> = fi
+            .constant_inputs
+            .iter()
+            .map(|&i| {
+                let s = spec.symbols.get(i);
+                (s.name.clone(), s.unicode.clone(), s.latex.clone())
+            })
+            .collect();
+        let list = |k: usize| -> String {
+            let each: Vec<&str> = names
+                .iter()
+                .map(|n| if k == 0 { n.1.as_str() } else { n.2.as_str() })
+                .collect();
+            each.join(", ")
+        };
+        let verb = if names.len() == 1 { "is" } else { "are" };
+        let text = |k: usize| {
+            format!(
+                "an integral while {} {verb} constant: its derivative is taken with the inputs fixed",
+                if k == 0 { list(0) } else { format!("${}$", list(1)) }
+            )
+        };
+        g.note(Label::new(text(0), text(1)));
+        g.data("holds_while_constant", Fact::Names(names));
+    }
     if fi.kind == IntegralKind::Linear {
         let terms = fi
             .coefficients

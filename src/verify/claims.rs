@@ -200,6 +200,24 @@ impl<T> Shape<T> {
         }
     }
 
+    /// The dimensions in words (`a scalar`, `a vector of 4 entries`, `a 2 × 2 matrix`), equal
+    /// for two shapes exactly when their kinds and dimensions are.
+    pub fn dimensions(&self) -> String {
+        match self {
+            Shape::Scalar(_) => "a scalar".into(),
+            Shape::Vector(v) => format!("a vector of {} entries", v.len()),
+            Shape::Matrix(m) => {
+                let widths: Vec<usize> = m.iter().map(Vec::len).collect();
+                match widths.first() {
+                    Some(&w) if widths.iter().all(|&x| x == w) => {
+                        format!("a {} × {w} matrix", m.len())
+                    }
+                    _ => format!("a matrix of rows of {widths:?} entries"),
+                }
+            }
+        }
+    }
+
     /// The shape rebuilt from entries in reading order (the same dimensions as `self`).
     pub fn rebuild<U: Clone>(&self, flat: &[U]) -> Shape<U> {
         match self {

@@ -111,13 +111,28 @@ fn matrix_shape(m: &Matrix) -> Shape<RatFunc> {
     Shape::Matrix(m.to_rows())
 }
 
+/// Indices from 1 to n, each at most once (a minor of rows 1, 1 is no minor).
 fn index_list(args: &str, n: usize) -> Result<Vec<usize>, String> {
-    args.split(',')
-        .map(|t| match t.trim().parse::<usize>() {
-            Ok(k) if k >= 1 && k <= n => Ok(k - 1),
-            _ => Err(format!("`{}` is not an index from 1 to {n}", t.trim())),
-        })
-        .collect()
+    let mut out: Vec<usize> = Vec::new();
+    for t in args.split(',') {
+        let k = match t.trim().parse::<usize>() {
+            Ok(k) if k >= 1 && k <= n => k - 1,
+            _ => return Err(format!("`{}` is not an index from 1 to {n}", t.trim())),
+        };
+        if out.contains(&k) {
+            return Err(format!("the index {} is given twice", k + 1));
+        }
+        out.push(k);
+    }
+    Ok(out)
+}
+
+/// One index from 1 to n (`family(2)`, `hurwitz(3)`).
+fn single_index(args: &str, n: usize) -> Result<usize, String> {
+    match index_list(args, n)?[..] {
+        [k] => Ok(k),
+        _ => Err(format!("`{args}`: one index from 1 to {n}")),
+    }
 }
 
 /// What a path segment applies to.
@@ -411,8 +426,8 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                         .to_vec(),
                     ),
                     "hurwitz" => {
-                        let k = index_list(s.args.as_deref().unwrap_or(""), lin.hurwitz.len())?;
-                        Shape::Scalar(lin.hurwitz[k[0]].clone())
+                        let k = single_index(s.args.as_deref().unwrap_or(""), lin.hurwitz.len())?;
+                        Shape::Scalar(lin.hurwitz[k].clone())
                     }
                     "conditions_at_infinity" => {
                         let x = var_in(&lin.symbols, s.args.as_deref().unwrap_or(""))?;
@@ -435,7 +450,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
             }
             Node::Steady(st) => match s.name.as_str() {
                 "family" => {
-                    let k = index_list(s.args.as_deref().unwrap_or(""), st.families.len())?[0];
+                    let k = single_index(s.args.as_deref().unwrap_or(""), st.families.len())?;
                     Node::Family(st, "", k)
                 }
                 other => return Err(format!("steady motions have no `{other}` (family(n))")),
@@ -463,7 +478,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                         let [n, vars, fixed] = parts.as_slice() else {
                             return Err("lyapunov_sampling(n; x, y, z; p = value, ...)".into());
                         };
-                        let n: usize = n.trim().parse().map_err(|_| "the number of points")?;
+                        let n = sample_count(n)?;
                         let vars = three_vars(&symbols, vars)?;
                         let fixed = rationals(&symbols, fixed)?;
                         let smp = facts::cached_sampling(eq, &st, k, vars, &fixed, n)?;
@@ -479,7 +494,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                         let [n, vars, fixed] = parts.as_slice() else {
                             return Err("domains(n; x, y, z; p = value, ...)".into());
                         };
-                        let n: usize = n.trim().parse().map_err(|_| "the number of points")?;
+                        let n = sample_count(n)?;
                         let vars = three_vars(&symbols, vars)?;
                         let fixed = rationals(&symbols, fixed)?;
                         let d = facts::domains(eq, &st, k, vars, &fixed, n)?;
@@ -496,14 +511,7 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                             return Err("no Hurwitz determinant Δₙ₋₁".into());
                         }
                         let r = lin.hurwitz[deg as usize - 2].clone();
-                        let witness = assignments_in(&symbols, s.args.as_deref().unwrap_or(""))?
-                            .into_iter()
-                            .map(|(v, e)| {
-                                e.as_constant()
-                                    .map(|q| (v, q))
-                                    .ok_or_else(|| "the witness needs rational values".to_string())
-                            })
-                            .collect::<Result<Vec<_>, String>>()?;
+                        let witness = rational_values(&symbols, s.args.as_deref().unwrap_or(""))?;
                         let p = facts::hurwitz_pattern(
                             &r,
                             &symbols,
@@ -587,7 +595,9 @@ pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected
                 }
                 "minor" => match v {
                     Shape::Matrix(rows) => {
-                        let k = index_list(s.args.as_deref().unwrap_or(""), rows.len())?;
+                        // A minor of a square block: rows and columns from 1 to the smaller.
+                        let width = rows.first().map_or(0, Vec::len);
+                        let k = index_list(s.args.as_deref().unwrap_or(""), rows.len().min(width))?;
                         let sub = Matrix::from_rows(
                             k.iter()
                                 .map(|&i| k.iter().map(|&j| rows[i][j].clone()).collect())
@@ -653,14 +663,52 @@ fn three_vars(symbols: &Symbols, text: &str) -> Result<[Var; 3], String> {
 
 /// `name = rational, ...`.
 fn rationals(symbols: &Symbols, text: &str) -> Result<Vec<(String, Q)>, String> {
+    rational_values(symbols, text).map(|values| {
+        values
+            .into_iter()
+            .map(|(v, q)| (symbols.get_var(v).name.clone(), q))
+            .collect()
+    })
+}
+
+/// `x = q, ...` with rational values, each within the declared sign of its symbol (a witness
+/// or a fixed value at λ = −1 for λ > 0 is a point outside the model's domain).
+fn rational_values(symbols: &Symbols, text: &str) -> Result<Vec<(Var, Q)>, String> {
     assignments_in(symbols, text)?
         .into_iter()
         .map(|(v, e)| {
-            e.as_constant()
-                .map(|q| (symbols.get_var(v).name.clone(), q))
-                .ok_or_else(|| format!("`{text}`: rational values expected"))
+            let q = e
+                .as_constant()
+                .ok_or_else(|| format!("`{text}`: rational values expected"))?;
+            let s = symbols.get_var(v);
+            let outside = match s.sign {
+                Sign::Positive => !q.is_positive(),
+                Sign::NonZero => num_traits::Zero::is_zero(&q),
+                Sign::Real => false,
+            };
+            if outside {
+                return Err(format!(
+                    "`{} = {q}` is outside the declared sign of `{}`",
+                    s.name, s.name
+                ));
+            }
+            Ok((v, q))
         })
         .collect()
+}
+
+/// The most points a sampling selector may ask for (each is an exact analysis).
+pub const MAX_SAMPLES: usize = 10_000;
+
+/// The number of points of a sampling selector, from 1 to [`MAX_SAMPLES`].
+fn sample_count(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=MAX_SAMPLES).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "`{}`: the number of points is from 1 to {MAX_SAMPLES}",
+            text.trim()
+        )),
+    }
 }
 
 /// The analysis table with the claim's symbols added after its own (indices kept).

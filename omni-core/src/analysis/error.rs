@@ -41,6 +41,13 @@ pub enum AnalysisError {
         /// The equations left when the solver stopped.
         equations: Vec<String>,
     },
+    /// A family of steady motions given by equations in its free unknowns (or relations among
+    /// the parameters) that the solver did not solve: its points are not explicit, so it is
+    /// not linearized at a generic point, where those equations would not hold.
+    ImplicitFamily {
+        /// The equations and relations, each `= 0`, ASCII.
+        equations: Vec<String>,
+    },
     /// A sign is needed that the declared signs do not decide.
     SignUnknown {
         /// What the sign decides.
@@ -94,6 +101,12 @@ impl fmt::Display for AnalysisError {
                 "the steady-motion system is beyond the solver (elimination by linear solving, \
                  factor splitting and one resultant); left: {}",
                 equations.join(", ")
+            ),
+            AnalysisError::ImplicitFamily { equations } => write!(
+                f,
+                "the family is given implicitly by {} = 0, which omni did not solve for its \
+                 free unknowns; it is linearized only at explicit points",
+                equations.join(" = 0, ")
             ),
             AnalysisError::SignUnknown {
                 what,

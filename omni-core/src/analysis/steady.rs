@@ -37,8 +37,63 @@ use crate::algebra::{
     div_exact, gcd, Format, Monomial, Poly, Printer, RatFunc, Role, Sign, SymbolId, SymbolKind,
     Symbols, Var,
 };
-use crate::front::{parse_str, Scope};
 use crate::mechanics::{Equations, ModelSpec};
+
+/// The largest equation (in terms) whose repeated factors are taken out before solving.
+const SQUAREFREE_TERMS: usize = 200;
+
+/// The gcd of the coefficients of `p` as a polynomial in `unknowns` (a polynomial in the other
+/// symbols), with a positive leading coefficient and integer content 1.
+fn content_in(p: &Poly, unknowns: &[Var]) -> Poly {
+    fn leaves(p: &Poly, unknowns: &[Var], out: &mut Vec<Poly>) {
+        match unknowns.split_first() {
+            None => out.push(p.clone()),
+            Some((&u, rest)) if p.contains(u) => {
+                for (_, c) in p.coefficients_in(u) {
+                    leaves(&c, rest, out);
+                }
+            }
+            Some((_, rest)) => leaves(p, rest, out),
+        }
+    }
+    let mut cs = Vec::new();
+    leaves(p, unknowns, &mut cs);
+    let mut g = Poly::zero();
+    for c in cs {
+        g = if g.is_zero() { c } else { gcd(&g, &c) };
+        if g.is_constant() {
+            return Poly::one();
+        }
+    }
+    g.primitive_integer().1
+}
+
+/// `p` with each repeated factor in one of `vars` taken once (the zeros are the same): for
+/// each v, the primitive part of p in v divided by its gcd with its derivative in v, the
+/// content in v kept (b²ω³ in ω is b²ω, so that b = 0 stays a branch). Polynomials of more
+/// than [`SQUAREFREE_TERMS`] terms are left as they are.
+fn squarefree_in(mut p: Poly, vars: &[Var]) -> Poly {
+    if p.len() > SQUAREFREE_TERMS {
+        return p;
+    }
+    for &u in vars {
+        if p.degree(u).unwrap_or(0) < 2 {
+            continue;
+        }
+        let content = content_in(&p, &[u]);
+        let Some(primitive) = div_exact(&p, &content) else {
+            continue;
+        };
+        let g = gcd(&primitive, &primitive.diff_var(u));
+        if !g.contains(u) {
+            continue;
+        }
+        if let Some(q) = div_exact(&primitive, &g) {
+            p = (&content * &q).primitive_integer().1;
+        }
+    }
+    p
+}
 
 /// How many branch steps the solver takes before it reports the system as beyond it.
 const STEP_LIMIT: usize = 400;
@@ -371,8 +426,6 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
     let own = spec.symbols.len();
     let is_own = |v: Var| v.symbol().is_some_and(|s| s.index() < own);
     let is_param = |v: Var| v.role() == Role::Sqrt || (is_own(v) && spec.is_parameter_var(v));
-    let is_state =
-        |v: Var| is_own(v) && (spec.is_pseudovelocity_var(v) || spec.is_coordinate_var(v));
     let mut symbols = spec.symbols.clone();
     let m = spec.m();
     let mut point: Vec<RatFunc> = (0..m).map(|a| RatFunc::var(spec.nu(a))).collect();
@@ -383,16 +436,29 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
         unknown_vars = (0..m).map(|a| spec.nu(a)).collect();
     } else {
         let mut seen = vec![false; m];
+        // The pseudovelocities that stay unknowns of their own (not written, or written as
+        // themselves): their symbols may appear in the others' values.
+        let free: Vec<SymbolId> = spec
+            .pseudovelocities
+            .iter()
+            .copied()
+            .filter(|&i| {
+                let n = &spec.symbols.get(i).name;
+                written.iter().all(|(w, v)| w != n || v == n)
+            })
+            .collect();
         for (name, value) in &written {
             if let Some(s) = shape_coordinates
                 .iter()
                 .position(|&i| spec.symbols.get(spec.coordinates[i]).name == *name)
             {
                 let c = spec.coordinates[shape_coordinates[s]];
-                if !super::input::new_identifiers(value, &symbols)
-                    .map_err(AnalysisError::Point)?
-                    .is_empty()
-                {
+                let fresh = |id: &String| {
+                    symbols.id(id).is_none()
+                        && !crate::mechanics::spec::RESERVED_NAMES.contains(&id.as_str())
+                        && !super::input::is_pi(id, &symbols)
+                };
+                if super::input::identifiers(value).iter().any(fresh) {
                     return Err(AnalysisError::Point(InputError::Expression {
                         name: name.clone(),
                         message: "a shape coordinate among the unknowns is fixed at an angle \
@@ -413,26 +479,19 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
                 .ok_or_else(|| {
                     AnalysisError::Point(InputError::NotAPseudovelocity { name: name.clone() })
                 })?;
+            if value == name {
+                continue; // written as itself: an unknown of its own, as if not written
+            }
             seen[k] = true;
+            super::input::refuse_pi(name, value, &symbols).map_err(AnalysisError::Point)?;
             for id in
                 super::input::new_identifiers(value, &symbols).map_err(AnalysisError::Point)?
             {
                 let i = symbols.add(&id, SymbolKind::Other, Sign::Real);
                 unknown_vars.push(symbols.var(i));
             }
-            let v = parse_str(value, &Scope::everything(&symbols)).map_err(|e| {
-                AnalysisError::Point(InputError::Expression {
-                    name: name.clone(),
-                    message: e.to_string(),
-                })
-            })?;
-            if v.contains_where(is_state) {
-                return Err(AnalysisError::Point(InputError::StateInUnknown {
-                    name: name.clone(),
-                    value: value.clone(),
-                }));
-            }
-            point[k] = v;
+            point[k] = super::input::parse_value(name, value, &symbols, &free)
+                .map_err(AnalysisError::Point)?;
         }
         // Pseudovelocities not written stay unknowns of their own.
         for (k, s) in seen.iter().enumerate() {
@@ -477,70 +536,9 @@ pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotio
     let shape_values: Vec<ShapeValue> = shape.iter().map(|s| s.value.clone()).collect();
     let mu_index = super::fresh_symbol(&mut symbols, "mu", Sign::Real);
     let mu = symbols.var(mu_index);
-    let mut given_subs: Vec<(Var, RatFunc)> = Vec::new();
-    for (name, value) in pairs(given).map_err(AnalysisError::Given)? {
-        let v = symbols
-            .var_named(&name)
-            .filter(|&v| is_param(v))
-            .ok_or_else(|| {
-                AnalysisError::Given(InputError::NotAParameter { name: name.clone() })
-            })?;
-        let e = parse_str(&value, &Scope::everything(&symbols)).map_err(|e| {
-            AnalysisError::Given(InputError::Expression {
-                name: name.clone(),
-                message: e.to_string(),
-            })
-        })?;
-        if e.contains_where(|x| !is_param(x)) {
-            return Err(AnalysisError::Given(InputError::NotParametersOnly {
-                name: name.clone(),
-                value: value.clone(),
-            }));
-        }
-        // Read in order: earlier relations hold in this one, and this one in the earlier.
-        let earlier = |x: Var| {
-            given_subs
-                .iter()
-                .find(|(g, _)| *g == x)
-                .map(|(_, e): &(Var, RatFunc)| e.clone())
-        };
-        let zero_div = || {
-            AnalysisError::Given(InputError::DividesByZero {
-                what: format!("`{name} = {value}`"),
-            })
-        };
-        let e = e.subs(&earlier).ok_or_else(zero_div)?;
-        let declared = symbols.get_var(v).sign;
-        let wrong = match declared {
-            Sign::Positive => crate::algebra::sign::provably_nonpositive(&e, &symbols),
-            Sign::NonZero => e.is_zero(),
-            Sign::Real => false,
-        };
-        if wrong {
-            return Err(AnalysisError::Given(InputError::ContradictsSign {
-                name: name.clone(),
-                value: value.clone(),
-                sign: declared,
-            }));
-        }
-        if e.contains(v) || given_subs.iter().any(|(g, _)| *g == v) {
-            return Err(AnalysisError::Given(InputError::Circular {
-                name: name.clone(),
-            }));
-        }
-        for g in given_subs.iter_mut() {
-            g.1 =
-                g.1.subs(&|x| (x == v).then(|| e.clone()))
-                    .ok_or_else(zero_div)?;
-        }
-        given_subs.push((v, e));
-    }
-    let given_fn = |v: Var| -> Option<RatFunc> {
-        given_subs
-            .iter()
-            .find(|(g, _)| g.same_symbol(v))
-            .map(|(_, e)| e.clone())
-    };
+    let given_subs =
+        super::input::given_relations(given, &symbols, &is_param).map_err(AnalysisError::Given)?;
+    let given_fn = |v: Var| super::input::given_value(&given_subs, v);
     // The given relations hold in the written pseudovelocities too (nu3 = Lambda*omega).
     for x in point.iter_mut() {
         *x = x.subs(&given_fn).ok_or_else(|| {
@@ -852,7 +850,12 @@ impl Solver<'_> {
             }
         }
         let (_, pp) = p.primitive_integer();
-        Some(pp)
+        Some(self.squarefree(pp))
+    }
+
+    /// `p` with each repeated factor in an unknown taken once ([`squarefree_in`]).
+    fn squarefree(&self, p: Poly) -> Poly {
+        squarefree_in(p, self.unknowns)
     }
 
     /// `e` with every coefficient (a polynomial in the parameters, at one monomial of the
@@ -953,6 +956,12 @@ impl Solver<'_> {
             // 2. Conditions on the parameters.
             if let Some(k) = b.eqs.iter().position(|e| !self.has_unknown(e)) {
                 let rel = Self::without_nonzero_factors(b.eqs.remove(k), &b.nonzero);
+                let own: Vec<Var> = rel
+                    .vars()
+                    .into_iter()
+                    .filter(|v| v.role() != Role::Sqrt)
+                    .collect();
+                let rel = squarefree_in(rel, &own);
                 if self.provably_nonzero(&rel, &b.nonzero) {
                     continue; // inconsistent branch
                 }
@@ -1053,6 +1062,17 @@ impl Solver<'_> {
                 stack.push(on_g);
                 continue;
             }
+            // 3c. A common factor of an equation's coefficients: g = 0, or g ≠ 0.
+            if let Some((k, g)) = self.content_factor(&b) {
+                let mut zero = b.clone();
+                zero.eqs[k] = g.clone();
+                let mut nonzero = b;
+                nonzero.eqs[k] = div_exact(&nonzero.eqs[k], &g).expect("the content divides");
+                nonzero.nonzero.push(g);
+                stack.push(nonzero);
+                stack.push(zero);
+                continue;
+            }
             // 5. One elimination by a resultant.
             if b.eqs.len() >= 2 && b.eliminations < ELIMINATIONS {
                 if let Some(r) = self.eliminate(&mut b) {
@@ -1123,7 +1143,9 @@ impl Solver<'_> {
 
     /// A symbol (not known nonzero) that divides a relation of two or more terms.
     fn relation_monomial_factor(rel: &Poly, nonzero: &[Poly]) -> Option<Var> {
-        if rel.len() < 2 {
+        // A single symbol (u = 0) is solved; a product of symbols (d₂u = 0) splits.
+        let product = rel.len() == 1 && rel.terms()[0].0.factors().len() > 1;
+        if rel.len() < 2 && !product {
             return None;
         }
         rel.vars().into_iter().find(|&v| {
@@ -1163,9 +1185,12 @@ impl Solver<'_> {
         best.map(|(_, _, v, e)| (v, e))
     }
 
+    /// An equation with a factor u (an unknown not known nonzero) besides itself: a sum with
+    /// a monomial factor (ω·Q), or a product of unknowns and parameters (b²ω³, bω).
     fn monomial_factor(&self, b: &Branch) -> Option<(usize, Var)> {
         for (k, e) in b.eqs.iter().enumerate() {
-            if e.len() < 2 {
+            // A product linear in an unknown (u = 0 itself, r·ω) is step 4's to solve.
+            if e.len() < 2 && self.unknowns.iter().any(|&u| e.degree(u) == Some(1)) {
                 continue;
             }
             for &u in self.unknowns {
@@ -1175,6 +1200,18 @@ impl Solver<'_> {
             }
         }
         None
+    }
+
+    /// An equation whose coefficients in the unknowns have a common factor g in the
+    /// parameters that is not known nonzero (b·(v² + ω²)): g = 0, or g ≠ 0 and the quotient.
+    fn content_factor(&self, b: &Branch) -> Option<(usize, Poly)> {
+        b.eqs.iter().enumerate().find_map(|(k, e)| {
+            if !self.has_unknown(e) {
+                return None;
+            }
+            let g = content_in(e, self.unknowns);
+            (!g.is_constant() && !self.provably_nonzero(&g, &b.nonzero)).then_some((k, g))
+        })
     }
 
     fn linear_pick(&self, b: &Branch) -> Option<(usize, Var, Poly, Coefficient)> {
@@ -1368,7 +1405,16 @@ impl SteadyMotions {
     ) -> Result<Linearization, AnalysisError> {
         let (point, extra): (Vec<RatFunc>, Option<(Var, RatFunc)>) = match &family.curve {
             Some(c) => (c.point.clone(), Some((c.input, c.input_value.clone()))),
-            None => (family.point.clone(), None),
+            None => {
+                if !family.equations.is_empty() || !family.implicit_relations.is_empty() {
+                    let p = Printer::new(&self.symbols);
+                    let equations = family.equations.iter().chain(&family.implicit_relations);
+                    return Err(AnalysisError::ImplicitFamily {
+                        equations: equations.map(|e| p.poly(e, Format::Ascii)).collect(),
+                    });
+                }
+                (family.point.clone(), None)
+            }
         };
         let given = |v: Var| -> Option<RatFunc> {
             if v.role() == Role::Sqrt {

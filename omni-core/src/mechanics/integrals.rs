@@ -26,6 +26,10 @@ pub struct FirstIntegral {
     pub coefficients: Vec<RatFunc>,
     /// Its derivative along the equations, computed exactly: zero.
     pub derivative: RatFunc,
+    /// The inputs (and input combinations) the integral depends on: the derivative is taken
+    /// with the inputs constant, so the integral holds while these are constant, and not
+    /// along a varying control. Empty when it holds whatever the inputs do.
+    pub constant_inputs: Vec<crate::algebra::SymbolId>,
 }
 
 /// An invariant measure ∏_k |ν_k|^{a_k} dν₁∧…∧dν_m of the reduced system ν̇ = A⁻¹F(ν).
@@ -73,10 +77,32 @@ pub fn coefficient_matrix(exprs: &[RatFunc], state: &dyn Fn(Var) -> bool) -> Mat
 
 /// Scales a vector so that its first nonzero entry is 1.
 pub fn normalize_vector(v: Vec<RatFunc>) -> Vec<RatFunc> {
-    match v.iter().find(|x| !x.is_zero()).and_then(|x| x.recip()) {
+    normalize_vector_by(v, &|_| true)
+}
+
+/// Scales a vector so that its first nonzero entry that `may_divide` accepts is 1 (the
+/// vector as it is when there is none): a linear integral is not divided by an input, which
+/// may vanish.
+pub fn normalize_vector_by(v: Vec<RatFunc>, may_divide: &dyn Fn(&RatFunc) -> bool) -> Vec<RatFunc> {
+    let pivot = v.iter().find(|x| !x.is_zero() && may_divide(x));
+    match pivot.and_then(|x| x.recip()) {
         Some(s) => v.iter().map(|x| x * &s).collect(),
         None => v,
     }
+}
+
+/// The inputs and input combinations an expression depends on, in the order of the table.
+fn inputs_of(spec: &crate::mechanics::ModelSpec, e: &RatFunc) -> Vec<crate::algebra::SymbolId> {
+    let mut out: Vec<crate::algebra::SymbolId> = e
+        .vars()
+        .into_iter()
+        .filter(|v| v.role() != crate::algebra::Role::Sqrt)
+        .filter_map(|v| v.symbol())
+        .filter(|&i| spec.symbols.get(i).kind == crate::algebra::SymbolKind::Input)
+        .collect();
+    out.sort();
+    out.dedup();
+    out
 }
 
 /// The energy and the linear integrals of a derived model.
@@ -89,6 +115,7 @@ pub fn first_integrals(eq: &Equations) -> Vec<FirstIntegral> {
             expr: eq.energy.clone(),
             coefficients: Vec::new(),
             derivative: de,
+            constant_inputs: inputs_of(spec, &eq.energy),
         });
     }
     let m = spec.m();
@@ -129,8 +156,9 @@ pub fn first_integrals(eq: &Equations) -> Vec<FirstIntegral> {
     } else {
         mat.null_space()
     };
+    let free_of_inputs = |x: &RatFunc| inputs_of(spec, x).is_empty();
     for c in basis {
-        let c = normalize_vector(c);
+        let c = normalize_vector_by(c, &free_of_inputs);
         let mut expr = RatFunc::zero();
         for (ck, pk) in c.iter().zip(&momenta) {
             if !ck.is_zero() {
@@ -148,6 +176,7 @@ pub fn first_integrals(eq: &Equations) -> Vec<FirstIntegral> {
         if let Some(d) = d.filter(|d| d.is_zero()) {
             out.push(FirstIntegral {
                 kind: IntegralKind::Linear,
+                constant_inputs: inputs_of(spec, &expr),
                 expr,
                 coefficients: c,
                 derivative: d,
