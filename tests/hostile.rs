@@ -1,6 +1,9 @@
 //! Hostile and edge inputs: each ends in a clear error (exit 1, a message naming the bound or
 //! the mistake, the place) or a correct result, quickly; never a wrapped number, a crash or a
 //! hang. The inputs are the sleigh fixture with one line added, run through the `omni` binary.
+//! A name or a display the reports would show raw (a line break in a model name, `\input` in
+//! a LaTeX display) is refused here too; what the renderers do with hostile strings is
+//! `tests/escaping.rs`.
 
 use omni::core::algebra::{Format, Monomial, Poly, Printer, Scope, Symbols, Var};
 use std::process::{Command, Stdio};
@@ -625,4 +628,44 @@ fn a_velocity_in_a_denominator_is_refused_at_the_division() {
         sleigh_with_kinetic_energy(plain).expect("derives"),
     );
     assert_eq!(a.mass_matrix(), b.mass_matrix());
+}
+
+/// A model file whose name and LaTeX display would be written into the reports as they are:
+/// `omni derive` refuses both, naming the place, and writes no report. (The renderers escape
+/// every name as well: `tests/escaping.rs`.)
+#[test]
+fn names_that_would_reach_a_report_raw_are_refused() {
+    let src = include_str!("fixtures/sleigh.rs");
+    let dir = std::env::temp_dir().join(format!("omni-hostile-names-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    for (file, from, to, expect) in [
+        (
+            "name_newline",
+            "name = \"sleigh\"",
+            "name = \"sleigh\\n\\\\input{/etc/passwd}\"",
+            "holds the invisible character \\u{a}",
+        ),
+        (
+            "latex_input",
+            "#[param(symbol = \"I\", positive)]",
+            "#[param(symbol = \"I\", positive, latex = \"\\\\input{/etc/passwd}\")]",
+            "uses the command `\\input`",
+        ),
+    ] {
+        assert!(src.contains(from), "{from}");
+        let path = dir.join(format!("{file}.rs"));
+        std::fs::write(&path, src.replacen(from, to, 1)).expect("scratch file");
+        for format in ["text", "latex"] {
+            let (code, out, err) = omni(&[
+                "derive",
+                path.to_str().expect("UTF-8 path"),
+                "--format",
+                format,
+            ]);
+            assert_eq!(code, 1, "{file}: expected exit 1\nstdout: {out}\nstderr: {err}");
+            assert!(err.contains(expect), "{file}: message lacks {expect:?}:\n{err}");
+            assert!(err.contains(&format!("{file}.rs:")), "{file}: no place in\n{err}");
+            assert!(out.is_empty(), "{file}: a report was written:\n{out}");
+        }
+    }
 }

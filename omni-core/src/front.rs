@@ -27,6 +27,7 @@ pub mod expr;
 mod files;
 mod items;
 mod lower;
+pub mod names;
 mod omniwheels;
 #[cfg(test)]
 mod tests;

@@ -61,6 +61,12 @@
 //!
 //! Field attribute: `#[param(symbol = "Lambda", positive)]` (`positive`, `nonzero` or `real`,
 //! the default; `display = "Λ"` and `latex = "\\Lambda"` override the derived displays).
+//! The reports show the model's `name` and a `display` as written, so neither may hold an
+//! invisible character (a control character such as a line break, a line separator, a
+//! bidirectional override); a `latex` display is LaTeX written into the output as it is, so it
+//! is a math-mode fragment of letters, digits, `_ ^ { } ' ( ) [ ] , . + - * / |`, the spacing
+//! commands and the letter, accent and font commands of [`crate::front::names`]
+//! (`\input`, `%` or `^^` are refused).
 //!
 //! The front end that reads it lives in [`crate::front`] (ast, validate, lower); this module
 //! keeps the names its callers use.

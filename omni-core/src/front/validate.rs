@@ -38,6 +38,7 @@ pub(crate) struct Valid<'a> {
 /// Checks the description as written. `None` when the symbols themselves are wrong (then
 /// nothing else can be checked); the other mistakes are reported and their parts left out.
 pub(crate) fn check<'a>(model: &'a Model, cx: &mut Ctxt) -> Option<Valid<'a>> {
+    shown_as_written(model, cx);
     let (coordinates, pseudovelocities) = symbols(model, cx)?;
     let a = &model.attrs;
     let mut covered = vec![false; coordinates.len()];
@@ -61,6 +62,31 @@ pub(crate) fn check<'a>(model: &'a Model, cx: &mut Ctxt) -> Option<Valid<'a>> {
             cx,
         ),
     })
+}
+
+/// The strings the reports show as written: the model's name and each parameter's Unicode
+/// display have no invisible character, each LaTeX display is of the small math-mode language
+/// of [`super::names::latex_display`].
+fn shown_as_written(model: &Model, cx: &mut Ctxt) {
+    if let Some(e) = &model.attrs.name {
+        if let Err(msg) = super::names::printable("the model name", &e.value) {
+            cx.at(Key::Name, e.key, msg);
+        }
+    }
+    for p in &model.params {
+        let display = p
+            .display
+            .as_deref()
+            .map(|d| super::names::printable("the display", d));
+        let latex = p.latex.as_deref().map(super::names::latex_display);
+        for msg in [display, latex]
+            .into_iter()
+            .flatten()
+            .filter_map(Result::err)
+        {
+            cx.at(Key::Param, p.symbol.span, msg);
+        }
+    }
 }
 
 /// `coordinates(...)` and `pseudovelocities(...)`: given, not empty, at most one pseudovelocity
