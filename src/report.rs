@@ -10,6 +10,7 @@
 pub mod derivation;
 pub mod display;
 pub mod document;
+pub mod escape;
 pub mod hopf;
 pub mod html;
 #[cfg(feature = "json")]

@@ -9,6 +9,7 @@ mod cli;
 mod derive;
 mod disc;
 mod display;
+mod escaping;
 /// The emitted code of `derive::EXPANDED_MODELS` as ordinary source, under strict lints (rustc
 /// and clippy skip most lints inside a proc macro's output). Written by prettyplease and compared
 /// byte for byte with the current expansion, so rustfmt leaves it alone.

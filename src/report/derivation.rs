@@ -822,13 +822,13 @@ pub fn document(eq: &Equations) -> Document {
     sections.push(constraints(eq));
     Document {
         symbols: spec.symbols.clone(),
-        title: Label::new(
+        title: Label::words(
             match spec.type_name.as_str() {
                 // Built at run time (the builder, a layout): no Rust type to name.
                 "" => format!("model {}", spec.name),
                 t => format!("model {} ({t})", spec.name),
             },
-            format!("\\text{{model {}}}", spec.name),
+            &format!("model {}", spec.name),
         ),
         sections,
     }

@@ -24,12 +24,19 @@ impl Label {
         }
     }
 
-    /// A label spelled the same in both forms (plain words).
+    /// A label spelled the same in both forms (plain words; in LaTeX `\text{…}` of the words
+    /// escaped by [`super::escape::latex_text`], since they may hold a user's name).
     pub fn plain(text: impl Into<String>) -> Self {
         let t = text.into();
+        Label::words(t.clone(), &t)
+    }
+
+    /// A label with its Unicode spelling and, in LaTeX, the words `words` in `\text{…}`
+    /// (escaped by [`super::escape::latex_text`]).
+    pub fn words(unicode: impl Into<String>, words: &str) -> Self {
         Label {
-            latex: format!("\\text{{{t}}}"),
-            unicode: t,
+            unicode: unicode.into(),
+            latex: format!("\\text{{{}}}", super::escape::latex_text(words)),
         }
     }
 }

@@ -60,12 +60,12 @@ pub fn document(eq: &Equations, r: &HopfReport) -> Document {
     }
     Document {
         symbols: sy.clone(),
-        title: Label::new(
+        title: Label::words(
             format!(
                 "model {}: stability along a family, Hopf points, l₁",
                 eq.spec().name
             ),
-            format!("\\text{{model {}: Hopf points}}", eq.spec().name),
+            &format!("model {}: Hopf points", eq.spec().name),
         ),
         sections: vec![
             head,

@@ -1,7 +1,10 @@
 //! The LaTeX form of a report document: one `align*` block per top-level section (per group,
 //! for a section of groups such as the families of steady motions), headings as comments.
+//! Every string of words is escaped by [`super::escape`]: a heading or title by
+//! [`latex_comment`], a sentence by [`latex_text`].
 
 use super::document::{Document, Fact, Item, Section};
+use super::escape::{latex_comment, latex_text};
 use omni_core::algebra::{Format, Printer};
 use std::fmt::Write;
 
@@ -11,7 +14,7 @@ const F: Format = Format::Latex;
 pub fn render(doc: &Document) -> String {
     let p = doc.printer();
     let mut o = String::new();
-    let _ = writeln!(o, "% omni: {}", doc.title.unicode);
+    let _ = writeln!(o, "% omni: {}", latex_comment(&doc.title.unicode));
     for s in doc.sections.iter().filter(|s| s.shows()) {
         let groups = s.items.iter().all(|i| matches!(i, Item::Group(_)));
         if groups && s.heading.is_none() {
@@ -33,7 +36,7 @@ fn block(o: &mut String, p: &Printer, s: &Section) {
         return;
     }
     if let Some(h) = &s.heading {
-        let _ = writeln!(o, "% {}", h.unicode);
+        let _ = writeln!(o, "% {}", latex_comment(&h.unicode));
     }
     let _ = writeln!(o, "\\begin{{align*}}");
     for item in &s.items {
@@ -47,7 +50,7 @@ fn nested(o: &mut String, p: &Printer, s: &Section) {
         return;
     }
     if let Some(h) = &s.heading {
-        let _ = writeln!(o, "% {}", h.unicode);
+        let _ = writeln!(o, "% {}", latex_comment(&h.unicode));
     }
     for item in &s.items {
         item_into(o, p, item);
@@ -89,7 +92,7 @@ fn item_into(o: &mut String, p: &Printer, item: &Item) {
                     .map(|n| n.2.clone())
                     .collect::<Vec<_>>()
                     .join(", "),
-                Fact::Words(w) => format!("\\text{{{}}}", escape(w)),
+                Fact::Words(w) => format!("\\text{{{}}}", latex_text(w)),
                 Fact::Exprs(es) => es
                     .iter()
                     .map(|e| super::display::print(p, e, F))
@@ -104,23 +107,4 @@ fn item_into(o: &mut String, p: &Printer, item: &Item) {
         Item::Data { .. } => {}
         Item::Group(s) => nested(o, p, s),
     }
-}
-
-/// Words in `\text{…}`: LaTeX's special characters escaped (an error message or a key such
-/// as `pair_sum_zero` may contain them).
-fn escape(w: &str) -> String {
-    let mut o = String::with_capacity(w.len());
-    for c in w.chars() {
-        match c {
-            '\\' => o.push_str("\\textbackslash{}"),
-            '_' | '{' | '}' | '#' | '$' | '%' | '&' => {
-                o.push('\\');
-                o.push(c);
-            }
-            '^' => o.push_str("\\^{}"),
-            '~' => o.push_str("\\~{}"),
-            _ => o.push(c),
-        }
-    }
-    o
 }

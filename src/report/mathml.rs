@@ -297,11 +297,9 @@ fn monomial(m: &Monomial, p: &Printer) -> String {
     o
 }
 
-/// `<`, `>` and `&` escaped.
+/// A string as HTML or MathML text: [`super::escape::html`].
 pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    super::escape::html(s)
 }
 
 const SUBSCRIPTS: &str = "₀₁₂₃₄₅₆₇₈₉";

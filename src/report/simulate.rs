@@ -24,10 +24,7 @@ pub fn document(eq: &Equations, s: &Simulation, t_end: f64) -> Document {
     let (params, defaulted) = parameters(s);
     Document {
         symbols: eq.spec().symbols.clone(),
-        title: Label::new(
-            format!("model {}: trajectory", eq.spec().name),
-            format!("\\text{{model {}: trajectory}}", eq.spec().name),
-        ),
+        title: Label::plain(format!("model {}: trajectory", eq.spec().name)),
         sections: vec![
             run(eq, s, t_end),
             params,

@@ -270,9 +270,9 @@ pub fn linearization(eq: &Equations, lin: &Linearization, collect: Option<&str>)
     }
     Document {
         symbols: lin.symbols.clone(),
-        title: Label::new(
+        title: Label::words(
             format!("model {}: A δν̇ = B δν", eq.spec().name),
-            format!("\\text{{model {}}}", eq.spec().name),
+            &format!("model {}", eq.spec().name),
         ),
         sections,
     }
@@ -464,9 +464,9 @@ pub fn steady(eq: &Equations, st: &SteadyMotions, collect: Option<&str>) -> Docu
     sections.push(families);
     Document {
         symbols: sy.clone(),
-        title: Label::new(
+        title: Label::words(
             format!("model {}: steady motions, F(ν) = 0", eq.spec().name),
-            format!("\\text{{model {}: steady motions}}", eq.spec().name),
+            &format!("model {}: steady motions", eq.spec().name),
         ),
         sections,
     }

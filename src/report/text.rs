@@ -1,6 +1,9 @@
-//! The Unicode review text of a report document (what people read and snapshots hold).
+//! The Unicode review text of a report document (what people read and snapshots hold). Every
+//! string written is passed through [`escape::text`]: an invisible character of a name (a line
+//! break, an ANSI escape) is shown as its code.
 
 use super::document::{Document, Fact, Item, Section};
+use super::escape;
 use omni_core::algebra::{Format, Printer};
 use std::fmt::Write;
 
@@ -11,7 +14,7 @@ const F: Format = Format::Unicode;
 pub fn render(doc: &Document) -> String {
     let p = doc.printer();
     let mut o = String::new();
-    let _ = writeln!(o, "{}", doc.title.unicode);
+    let _ = writeln!(o, "{}", escape::text(&doc.title.unicode));
     let mut first = true;
     for s in doc.sections.iter().filter(|s| s.shows()) {
         if !first {
@@ -37,7 +40,7 @@ fn section_into(o: &mut String, p: &Printer, s: &Section, depth: usize) {
     let pad = "  ".repeat(depth);
     let inner = match &s.heading {
         Some(h) => {
-            let _ = writeln!(o, "{pad}{}:", h.unicode);
+            let _ = writeln!(o, "{pad}{}:", escape::text(&h.unicode));
             depth + 1
         }
         None => depth,
@@ -55,23 +58,38 @@ fn item_into(o: &mut String, p: &Printer, item: &Item, depth: usize) {
     let pad = "  ".repeat(depth);
     match item {
         Item::Formula { label, value, .. } => {
-            let _ = writeln!(o, "{pad}{} = {}", label.unicode, value.print(p, F));
+            let _ = writeln!(
+                o,
+                "{pad}{} = {}",
+                escape::text(&label.unicode),
+                escape::text(&value.print(p, F))
+            );
         }
         Item::Matrix { label, rows, .. } => {
-            let _ = writeln!(o, "{pad}{}:", label.unicode);
+            let _ = writeln!(o, "{pad}{}:", escape::text(&label.unicode));
             for r in rows {
                 let r: Vec<String> = r.iter().map(|e| super::display::print(p, e, F)).collect();
-                let _ = writeln!(o, "{pad}  [{}]", r.join(", "));
+                let _ = writeln!(o, "{pad}  [{}]", escape::text(&r.join(", ")));
             }
         }
         Item::Condition(c) => {
-            let _ = writeln!(o, "{pad}{}{}", c.expr.print(p, F), c.relation.suffix(F));
+            let _ = writeln!(
+                o,
+                "{pad}{}{}",
+                escape::text(&c.expr.print(p, F)),
+                c.relation.suffix(F)
+            );
         }
         Item::Fact { label, value, .. } => {
-            let _ = writeln!(o, "{pad}{}: {}", label.unicode, fact(p, value));
+            let _ = writeln!(
+                o,
+                "{pad}{}: {}",
+                escape::text(&label.unicode),
+                escape::text(&fact(p, value))
+            );
         }
         Item::Note(n) => {
-            let _ = writeln!(o, "{pad}{}", n.unicode);
+            let _ = writeln!(o, "{pad}{}", escape::text(&n.unicode));
         }
         Item::Data { .. } => {}
         Item::Group(s) => section_into(o, p, s, depth),

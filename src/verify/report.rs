@@ -5,6 +5,7 @@
 use super::claims::{Comparison, Shape};
 use super::{shape_text, Check, Report, Verdict};
 use crate::report::document::Shown;
+use crate::report::escape;
 use crate::report::{html as page, mathml};
 use omni_core::algebra::{Format, Printer, RatFunc};
 use std::fmt::Write;
@@ -54,15 +55,16 @@ pub fn derived_ascii(c: &Check) -> Option<String> {
 
 /// The table: id, section, verdict, one line of evidence.
 pub fn text(r: &Report) -> String {
+    let t = |s: &str| escape::text(s).into_owned();
     let w = r
         .checks
         .iter()
-        .map(|c| c.claim.id.len())
+        .map(|c| t(&c.claim.id).chars().count())
         .max()
         .unwrap_or(2)
         .max(5);
     let mut out = String::new();
-    let _ = writeln!(out, "{}", r.paper);
+    let _ = writeln!(out, "{}", t(&r.paper));
     let _ = writeln!(out);
     let _ = writeln!(out, "{:w$}  §    {:12}  evidence", "claim", "verdict");
     for c in &r.checks {
@@ -73,10 +75,10 @@ pub fn text(r: &Report) -> String {
         let _ = writeln!(
             out,
             "{:w$}  {:3}  {:12}  {}",
-            c.claim.id,
-            c.claim.section,
+            t(&c.claim.id),
+            t(&c.claim.section),
             c.verdict.key(),
-            ev
+            t(&ev)
         );
     }
     let (a, d, u) = r.summary();
@@ -86,16 +88,23 @@ pub fn text(r: &Report) -> String {
 }
 
 /// Markdown: each claim with the printed formula as printed, the derived one in LaTeX math
-/// (`$$…$$`), the verdict, the correction and the evidence.
+/// (`$$…$$`), the verdict, the correction and the evidence. Every string of the claims file
+/// and of the evidence is escaped by [`escape::markdown`] (or put in a code span or block by
+/// [`escape::markdown_code`] and [`escape::markdown_fence`]).
 pub fn markdown(r: &Report) -> String {
+    let md = escape::markdown;
     let mut out = String::new();
     let (a, d, u) = r.summary();
-    let _ = writeln!(out, "# {}: the claims checked by derivation\n", r.paper);
     let _ = writeln!(
         out,
-        "Source text: `{}`. Every verdict, derived formula and correction below was computed by \
+        "# {}: the claims checked by derivation\n",
+        md(&r.paper)
+    );
+    let _ = writeln!(
+        out,
+        "Source text: {}. Every verdict, derived formula and correction below was computed by \
          `omni verify` when this file was written; none is transcribed.\n",
-        r.source
+        escape::markdown_code(&r.source, false)
     );
     let _ = writeln!(out, "**{a} agree, {d} differ, {u} unverifiable.**\n");
     let _ = writeln!(out, "| claim | § | verdict |\n|---|---|---|");
@@ -103,75 +112,84 @@ pub fn markdown(r: &Report) -> String {
         let _ = writeln!(
             out,
             "| [{}](#{}) | {} | {} |",
-            c.claim.id,
+            md(&c.claim.id),
             anchor(&c.claim.id),
-            c.claim.section,
+            md(&c.claim.section),
             bold(c.verdict)
         );
     }
     for c in &r.checks {
-        let p = Printer::new(&c.symbols);
-        let _ = writeln!(out, "\n## {}\n", c.claim.id);
-        let _ = writeln!(out, "§{}: {}\n", c.claim.section, c.claim.words);
-        if !c.claim.printed_text.is_empty() {
-            let _ = writeln!(
-                out,
-                "Printed (as in the source text):\n\n```text\n{}\n```\n",
-                c.claim.printed_text
-            );
-        }
-        if let Some(t) = &c.claim.printed {
-            let _ = writeln!(out, "Transcribed: `{t}`\n");
-        }
-        // Equations are read as lhs − rhs and checked against the accelerations on the motions.
-        let equations = c.claim.compare == Comparison::Holds;
-        if let Some(v) = &c.printed {
-            let what = if equations {
-                "Read as (lhs − rhs of each equation)"
-            } else {
-                "Read as"
-            };
-            let _ = writeln!(out, "{what}:\n\n$$\n{}\n$$\n", latex_of(v, &p));
-        }
-        if let Some(d) = &c.derived {
-            let what = if equations {
-                ", the remaining ν̇ on the motions"
-            } else {
-                ""
-            };
-            let _ = writeln!(
-                out,
-                "Derived (`{}`{what}):\n\n$$\n{}\n$$\n",
-                c.claim.select.as_deref().unwrap_or(""),
-                latex_of_shown(d, &p)
-            );
-        }
-        let _ = writeln!(out, "Verdict: {}\n", bold(c.verdict));
-        if let Some(k) = &c.correction {
-            let _ = writeln!(
-                out,
-                "Correction (found by search, checked exactly): {}: `{}`\n",
-                k.edit, k.text
-            );
-            if let Some(v) = &k.value {
-                let _ = writeln!(out, "$$\n{}\n$$\n", latex_of(v, &p));
-            }
-        } else if c.verdict == Verdict::Differs {
-            let _ = writeln!(
-                out,
-                "Correction: no single edit of the printed formula makes it agree.\n"
-            );
-        }
-        let _ = writeln!(out, "Evidence: {}", c.evidence);
-        if let Some(k) = figure_number(&c.claim.id) {
-            let _ = writeln!(
-                out,
-                "\nIllustration: `fig{k}.svg` beside this report, as omni computes it (written by \
-                 `omni verify` with text or HTML output, and by `omni figures`)."
-            );
-        }
+        markdown_check(&mut out, c);
     }
     out
+}
+
+/// One claim of [`markdown`]: its heading, words, printed and transcribed forms, the formula as
+/// read, the derived one, the verdict, the correction and the evidence.
+fn markdown_check(out: &mut String, c: &Check) {
+    let md = escape::markdown;
+    let code = |s: &str| escape::markdown_code(s, false);
+    let p = Printer::new(&c.symbols);
+    let _ = writeln!(out, "\n## {}\n", md(&c.claim.id));
+    let _ = writeln!(out, "§{}: {}\n", md(&c.claim.section), md(&c.claim.words));
+    if !c.claim.printed_text.is_empty() {
+        let _ = writeln!(
+            out,
+            "Printed (as in the source text):\n\n{}\n",
+            escape::markdown_fence(&c.claim.printed_text, "text")
+        );
+    }
+    if let Some(t) = &c.claim.printed {
+        let _ = writeln!(out, "Transcribed: {}\n", code(t));
+    }
+    // Equations are read as lhs − rhs and checked against the accelerations on the motions.
+    let equations = c.claim.compare == Comparison::Holds;
+    if let Some(v) = &c.printed {
+        let what = if equations {
+            "Read as (lhs − rhs of each equation)"
+        } else {
+            "Read as"
+        };
+        let _ = writeln!(out, "{what}:\n\n$$\n{}\n$$\n", latex_of(v, &p));
+    }
+    if let Some(d) = &c.derived {
+        let what = if equations {
+            ", the remaining ν̇ on the motions"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            out,
+            "Derived ({}{what}):\n\n$$\n{}\n$$\n",
+            code(c.claim.select.as_deref().unwrap_or("")),
+            latex_of_shown(d, &p)
+        );
+    }
+    let _ = writeln!(out, "Verdict: {}\n", bold(c.verdict));
+    if let Some(k) = &c.correction {
+        let _ = writeln!(
+            out,
+            "Correction (found by search, checked exactly): {}: {}\n",
+            md(&k.edit),
+            code(&k.text)
+        );
+        if let Some(v) = &k.value {
+            let _ = writeln!(out, "$$\n{}\n$$\n", latex_of(v, &p));
+        }
+    } else if c.verdict == Verdict::Differs {
+        let _ = writeln!(
+            out,
+            "Correction: no single edit of the printed formula makes it agree.\n"
+        );
+    }
+    let _ = writeln!(out, "Evidence: {}", md(&c.evidence));
+    if let Some(k) = figure_number(&c.claim.id) {
+        let _ = writeln!(
+            out,
+            "\nIllustration: `fig{k}.svg` beside this report, as omni computes it (written by \
+             `omni verify` with text or HTML output, and by `omni figures`)."
+        );
+    }
 }
 
 fn bold(v: Verdict) -> String {
@@ -428,19 +446,14 @@ fn notes_parts(notes: &str) -> (String, Vec<NotesPart<'_>>) {
     (preamble.trim().to_string(), parts)
 }
 
-/// A table cell: one line, pipes escaped.
+/// A table cell of words: [`escape::markdown`] (one line, `|` and inline markup escaped).
 fn cell(s: &str) -> String {
-    s.replace('\n', " ").replace('|', "\\|")
+    escape::markdown(s)
 }
 
-/// A code span that survives the backticks it may contain.
+/// A code span in a table cell: [`escape::markdown_code`].
 fn code(s: &str) -> String {
-    let s = cell(s);
-    if s.contains('`') {
-        format!("`` {s} ``")
-    } else {
-        format!("`{s}`")
-    }
+    escape::markdown_code(s, true)
 }
 
 /// `docs/paper.md`: the verdicts of a report as one table per section of the paper, each
@@ -460,7 +473,11 @@ pub fn paper_markdown(r: &Report, notes: &str) -> String {
          `OMNI_UPDATE_PAPER=1 cargo test --test lib -- committed_paper_md_is_current`. -->\n",
         PAPER = super::PAPER_CLAIMS_NAME
     );
-    let _ = writeln!(out, "# {}: the claims checked by derivation\n", r.paper);
+    let _ = writeln!(
+        out,
+        "# {}: the claims checked by derivation\n",
+        cell(&r.paper)
+    );
     if !preamble.is_empty() {
         let _ = writeln!(out, "{preamble}\n");
     }
@@ -480,10 +497,13 @@ pub fn paper_markdown(r: &Report, notes: &str) -> String {
             .iter()
             .find(|p| p.key == *sec || p.key == format!("§{sec}"));
         let title = part.map(|p| p.title).unwrap_or("");
+        // The title is the hand-written notes' (Markdown by their author); the section is the
+        // claims file's.
+        let shown = cell(sec);
         let _ = if title.is_empty() {
-            writeln!(out, "\n## §{sec}\n")
+            writeln!(out, "\n## §{shown}\n")
         } else {
-            writeln!(out, "\n## §{sec}, {title}\n")
+            writeln!(out, "\n## §{shown}, {title}\n")
         };
         let _ = writeln!(
             out,
@@ -517,7 +537,7 @@ pub fn paper_markdown(r: &Report, notes: &str) -> String {
             let _ = writeln!(
                 out,
                 "| **{}**: {} | {} | {} | {} |",
-                c.claim.id,
+                cell(&c.claim.id),
                 cell(&c.claim.words),
                 printed,
                 bold(c.verdict),
@@ -527,7 +547,8 @@ pub fn paper_markdown(r: &Report, notes: &str) -> String {
         if let Some(p) = part.filter(|p| !p.text.trim().is_empty()) {
             let _ = writeln!(
                 out,
-                "\n### Notes on §{sec} (hand-written, not generated)\n\n{}",
+                "\n### Notes on §{} (hand-written, not generated)\n\n{}",
+                cell(sec),
                 p.text.trim()
             );
         }
