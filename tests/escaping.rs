@@ -88,15 +88,13 @@ fn document(name: &str) -> Document {
 
 /// A particle named `name`, derived.
 fn particle(name: &str) -> omni::Equations {
-    let spec = SpecBuilder::new(name)
-        .parameter("m", Sign::Positive)
-        .coordinates(&["x"])
-        .pseudovelocities(&["v"])
-        .kinematics("x", "v")
-        .kinetic_energy("m*dot(x)^2/2")
-        .build()
-        .expect("a valid model");
+    let spec = particle_spec(name).build().expect("a valid model");
     derive(&spec).expect("derived")
+}
+
+/// A particle of mass `m` named `name`, to be built.
+fn particle_spec(name: &str) -> SpecBuilder {
+    particle_builder(name).parameter("m", Sign::Positive)
 }
 
 #[test]
@@ -111,10 +109,22 @@ fn latex_of_a_document_with_a_hostile_name_has_no_live_command() {
 }
 
 #[test]
-fn latex_of_a_derivation_named_to_close_text_has_no_live_command() {
-    // A printable name, which the front end accepts: `}` would close `\text{model …}`.
-    let eq = particle("x}\\input{/etc/passwd}\\immediate\\write18{id}{");
-    assert_inert_latex(&omni::report::latex(&eq));
+fn latex_and_text_of_derivations_named_through_the_api_are_inert() {
+    // The front end refuses a line break in a name; a spec built or changed through the API
+    // reaches the renderers all the same, and its name ends a LaTeX comment unless escaped.
+    for name in ["x\n\\input{/etc/passwd}", "x}\r\\immediate\\write18{id}{"] {
+        let mut spec = particle_spec("p").build().expect("a valid model");
+        spec.name = name.into();
+        let eq = derive(&spec).expect("derived");
+        assert_inert_latex(&omni::report::latex(&eq));
+        let harmless = particle_spec("p").build().expect("a valid model");
+        let harmless = derive(&harmless).expect("derived");
+        assert_eq!(
+            omni::report::text(&eq).lines().count(),
+            omni::report::text(&harmless).lines().count(),
+            "the name made a line"
+        );
+    }
 }
 
 #[test]

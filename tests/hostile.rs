@@ -662,9 +662,18 @@ fn names_that_would_reach_a_report_raw_are_refused() {
                 "--format",
                 format,
             ]);
-            assert_eq!(code, 1, "{file}: expected exit 1\nstdout: {out}\nstderr: {err}");
-            assert!(err.contains(expect), "{file}: message lacks {expect:?}:\n{err}");
-            assert!(err.contains(&format!("{file}.rs:")), "{file}: no place in\n{err}");
+            assert_eq!(
+                code, 1,
+                "{file}: expected exit 1\nstdout: {out}\nstderr: {err}"
+            );
+            assert!(
+                err.contains(expect),
+                "{file}: message lacks {expect:?}:\n{err}"
+            );
+            assert!(
+                err.contains(&format!("{file}.rs:")),
+                "{file}: no place in\n{err}"
+            );
             assert!(out.is_empty(), "{file}: a report was written:\n{out}");
         }
     }
