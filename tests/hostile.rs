@@ -2,6 +2,10 @@
 //! the mistake, the place) or a correct result, quickly; never a wrapped number, a crash or a
 //! hang. The inputs are the sleigh fixture with one line added, run through the `omni` binary.
 //!
+//! A name or a display the reports would show raw (a line break in a model name, `\input` in
+//! a LaTeX display) is refused here too; what the renderers do with hostile strings is
+//! `tests/escaping.rs`.
+//!
 //! The classes of hostile input and where each is tested (a class gets its tests before it is
 //! called handled):
 //!
@@ -13,6 +17,7 @@
 //! | the verifier agreeing by accident (shape of the print, selector indices, witness signs, sample counts, the correction search's bound) | `verify.rs`: `a_claim_cannot_agree_by_accident`, `witness_points_and_samplings_stay_in_the_declared_domain`, `a_long_wrong_print_is_decided_within_the_search_bound` |
 //! | steady motions solved, not guessed (factored equations split into branches, implicit families not linearized at a generic point) | `steady.rs`: `factored_equations_split_into_branches` |
 //! | integrals at constant inputs | `measures.rs`: `an_integral_at_constant_inputs_says_so_and_does_not_divide_by_an_input` |
+//! | user strings in every output (names, displays, claims in text, LaTeX, HTML, Markdown, JSON) | `escaping.rs`, and `names_that_would_reach_a_report_raw_are_refused` here |
 
 use omni::core::algebra::{Format, Monomial, Poly, Printer, Scope, Symbols, Var};
 use std::process::{Command, Stdio};
@@ -750,4 +755,53 @@ fn a_velocity_in_a_denominator_is_refused_at_the_division() {
         sleigh_with_kinetic_energy(plain).expect("derives"),
     );
     assert_eq!(a.mass_matrix(), b.mass_matrix());
+}
+
+/// A model file whose name and LaTeX display would be written into the reports as they are:
+/// `omni derive` refuses both, naming the place, and writes no report. (The renderers escape
+/// every name as well: `tests/escaping.rs`.)
+#[test]
+fn names_that_would_reach_a_report_raw_are_refused() {
+    let src = include_str!("fixtures/sleigh.rs");
+    let dir = std::env::temp_dir().join(format!("omni-hostile-names-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    for (file, from, to, expect) in [
+        (
+            "name_newline",
+            "name = \"sleigh\"",
+            "name = \"sleigh\\n\\\\input{/etc/passwd}\"",
+            "holds the invisible character \\u{a}",
+        ),
+        (
+            "latex_input",
+            "#[param(symbol = \"I\", positive)]",
+            "#[param(symbol = \"I\", positive, latex = \"\\\\input{/etc/passwd}\")]",
+            "uses the command `\\input`",
+        ),
+    ] {
+        assert!(src.contains(from), "{from}");
+        let path = dir.join(format!("{file}.rs"));
+        std::fs::write(&path, src.replacen(from, to, 1)).expect("scratch file");
+        for format in ["text", "latex"] {
+            let (code, out, err) = omni(&[
+                "derive",
+                path.to_str().expect("UTF-8 path"),
+                "--format",
+                format,
+            ]);
+            assert_eq!(
+                code, 1,
+                "{file}: expected exit 1\nstdout: {out}\nstderr: {err}"
+            );
+            assert!(
+                err.contains(expect),
+                "{file}: message lacks {expect:?}:\n{err}"
+            );
+            assert!(
+                err.contains(&format!("{file}.rs:")),
+                "{file}: no place in\n{err}"
+            );
+            assert!(out.is_empty(), "{file}: a report was written:\n{out}");
+        }
+    }
 }
