@@ -489,19 +489,16 @@ fn first_integral(
                 (s.name.clone(), s.unicode.clone(), s.latex.clone())
             })
             .collect();
-        let list = |k: usize| -> String {
-            let each: Vec<&str> = names
-                .iter()
-                .map(|n| if k == 0 { n.1.as_str() } else { n.2.as_str() })
-                .collect();
-            each.join(", ")
-        };
+        let unicode: Vec<&str> = names.iter().map(|n| n.1.as_str()).collect();
+        let latex: Vec<&str> = names.iter().map(|n| n.2.as_str()).collect();
         let verb = if names.len() == 1 { "is" } else { "are" };
-        let text = |k: usize| {
-            format!(
-                "an integral while {} {verb} constant: its derivative is taken with the inputs fixed",
-                if k == 0 { list(0) } else { format!("${}$", list(1)) }
-            )
+        let rest = format!("{verb} constant: its derivative is taken with the inputs fixed");
+        let text = |k: usize| match k {
+            0 => format!("an integral while {} {rest}", unicode.join(", ")),
+            _ => format!(
+                "\\text{{an integral while }}{}\\text{{ {rest}}}",
+                latex.join(",\\ ")
+            ),
         };
         g.note(Label::new(text(0), text(1)));
         g.data("holds_while_constant", Fact::Names(names));
