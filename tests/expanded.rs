@@ -886,3 +886,299 @@ macro_rules! __omni_model_StrictSleigh_978149c6b423b861 {
 #[doc(hidden)]
 #[allow(unused_imports)]
 pub use __omni_model_StrictSleigh_978149c6b423b861 as StrictSleigh;
+/// A spherical pendulum: A = diag(m l², m l² sin²θ), U = m g l (1 − cos θ).
+#[derive(Debug)]
+pub struct SphericalPendulum {
+    /// m, the mass.
+    pub m: f64,
+    /// l, the length of the rod.
+    pub l: f64,
+    /// g, gravity.
+    pub g: f64,
+}
+#[doc(hidden)]
+const _: () = {
+    #[automatically_derived]
+    #[allow(clippy::similar_names, clippy::too_many_lines)]
+    /** The model `spherical-pendulum`, derived by omni: A(q) ν̇ = F(q, ν), q̇ = V(q) ν.
+
+ - coordinates q (2): θ (`theta`), φ (`phi`)
+ - pseudovelocities ν (2): `w`, `p`
+ - kinematics: dθ/dt = w, dφ/dt = p
+ - the flat state y of `state_derivative` (4): (θ, φ, w, p)
+ - kinetic energy T = ml²θ̇²/2 + ml²φ̇²/2 − ml²·cos² θ·φ̇²/2
+ - potential energy U = mlg − mlg·cos θ
+
+ Fields, in the order of `parameter_values`:
+
+ | field | symbol | kind |
+ |---|---|---|
+ | `m` | `m` | parameter, positive |
+ | `l` | `l` | parameter, positive |
+ | `g` | `g` | parameter |
+
+ det A = m²l⁴ − m²l⁴·cos² θ; A depends on q, so `try_acceleration` (at each q) checks that it is nonsingular.
+*/
+    impl ::omni::NonholonomicModel for SphericalPendulum {
+        const NAME: &'static str = "spherical-pendulum";
+        const COORDINATES: usize = 2;
+        const PSEUDOVELOCITIES: usize = 2;
+        const PARAMETERS: usize = 3;
+        /** The description the derivation reads (the struct's `#[model]` and `#[param]` attributes, without doc comments). [`equations`](Self::equations) does not read it: it derives the equations from the validated description the compiler embedded.
+
+ ```text
+ #[derive(NonholonomicModel, Debug)]
+ #[model(
+     name = "spherical-pendulum",
+     coordinates(theta, phi),
+     pseudovelocities(w, p),
+     kinematics(theta = w, phi = p),
+     kinetic_energy = m*l^2*(dot(theta)^2 + sin(theta)^2*dot(phi)^2)/2,
+     potential_energy = m*g*l*(1 - cos(theta)),
+ )]
+ struct SphericalPendulum {
+     #[param(positive)] m: f64,
+     #[param(positive)] l: f64,
+     g: f64,
+ }
+ ```
+*/
+        const SOURCE: &'static str = ::omni::__private::source(
+            "# [derive (NonholonomicModel , Debug)] # [model (name = \"spherical-pendulum\" , coordinates (theta , phi) , pseudovelocities (w , p) , kinematics (theta = w , phi = p) , kinetic_energy = m * l ^ 2 * (dot (theta) ^ 2 + sin (theta) ^ 2 * dot (phi) ^ 2) / 2 , potential_energy = m * g * l * (1 - cos (theta)) ,)] pub struct SphericalPendulum { # [param (positive)] pub m : f64 , # [param (positive)] pub l : f64 , pub g : f64 , }",
+        );
+        const COORDINATE_NAMES: &'static [&'static str] = &["theta", "phi"];
+        const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &["w", "p"];
+        const MASS_DETERMINANT: &'static str = "m^2*l^4 - m^2*l^4*cos(theta)^2";
+        /// q = (θ, φ): `SVector<f64, 2>`.
+        type Config = ::omni::__private::nalgebra::SVector<f64, 2>;
+        /// ν = (w, p) (and ν̇, F): `SVector<f64, 2>`.
+        type Velocity = ::omni::__private::nalgebra::SVector<f64, 2>;
+        /// A(q): `SMatrix<f64, 2, 2>`.
+        type Mass = ::omni::__private::nalgebra::SMatrix<f64, 2, 2>;
+        /// (m, l, g), the fields `m`, `l`, `g`: `[f64; 3]`.
+        type Parameters = [f64; 3];
+        fn config(values: &[f64]) -> Self::Config {
+            ::core::assert_eq!(values.len(), 2, "a configuration has {} coordinates", 2);
+            ::omni::__private::nalgebra::SVector::<f64, 2>::from_column_slice(values)
+        }
+        fn velocity(values: &[f64]) -> Self::Velocity {
+            ::core::assert_eq!(values.len(), 2, "there are {} pseudovelocities", 2);
+            ::omni::__private::nalgebra::SVector::<f64, 2>::from_column_slice(values)
+        }
+        fn equations() -> &'static ::omni::Equations {
+            static EQUATIONS: ::std::sync::OnceLock<::omni::Equations> = ::std::sync::OnceLock::new();
+            EQUATIONS
+                .get_or_init(|| ::omni::__private::equations_from_embedded(
+                    "omni-model 1\nname: \"spherical-pendulum\"\ntype: \"SphericalPendulum\"\nsymbol: \"m\" \"m\" \"m\" parameter positive\nsymbol: \"l\" \"l\" \"l\" parameter positive\nsymbol: \"g\" \"g\" \"g\" parameter real\nsymbol: \"theta\" \"θ\" \"\\\\theta\" coordinate real\nsymbol: \"phi\" \"φ\" \"\\\\phi\" coordinate real\nsymbol: \"w\" \"w\" \"w\" pseudovelocity real\nsymbol: \"p\" \"p\" \"p\" pseudovelocity real\nsymbol: \"dot(theta)\" \"θ\u{307}\" \"\\\\dot{\\\\theta}\" velocity 3 real\nsymbol: \"dot(phi)\" \"φ\u{307}\" \"\\\\dot{\\\\phi}\" velocity 4 real\nsymbol: \"ddot(theta)\" \"θ\u{308}\" \"\\\\ddot{\\\\theta}\" acceleration 3 real\nsymbol: \"ddot(phi)\" \"φ\u{308}\" \"\\\\ddot{\\\\phi}\" acceleration 4 real\nsymbol: \"p_theta\" \"p_θ\" \"p_{\\\\theta}\" momentum 3 real\nsymbol: \"p_phi\" \"p_φ\" \"p_{\\\\phi}\" momentum 4 real\nsymbol: \"dot(w)\" \"w\u{307}\" \"\\\\dot{w}\" pseudo_acceleration 5 real\nsymbol: \"dot(p)\" \"p\u{307}\" \"\\\\dot{p}\" pseudo_acceleration 6 real\nparameter: 0 \"m\"\nparameter: 1 \"l\"\nparameter: 2 \"g\"\ncoordinates: 3 4\npseudovelocities: 5 6\nvelocities: 7 8\naccelerations: 9 10\nmomenta: 11 12\npseudo_accelerations: 13 14\nmap: 2 2\nmap_row: 1; 0\nmap_row: 0; 1\nconstraint_rows:\nkinetic_energy: m*l^2*dot(theta)^2/2 + m*l^2*dot(phi)^2/2 - m*l^2*cos(theta)^2*dot(phi)^2/2\npotential_energy: m*l*g - m*l*g*cos(theta)\ndissipation: 0\nforce: 0\nforce: 0\nnormalization: 1\ntime_scale: 1\n",
+                ))
+        }
+        fn parameter_values(&self) -> Self::Parameters {
+            [self.m, self.l, self.g]
+        }
+        #[inline]
+        fn mass_matrix(&self, q: &Self::Config) -> Self::Mass {
+            let p1: f64 = self.m;
+            let p2: f64 = self.l;
+            let p3: f64 = p2 * p2;
+            let p4: f64 = p1 * p3;
+            let out0: f64 = p4;
+            let out1: f64 = 0.0;
+            let out2: f64 = 0.0;
+            let s5: f64 = q[0];
+            let s6: f64 = s5.sin();
+            let s7: f64 = s6 * s6;
+            let out3: f64 = p4 * s7;
+            ::omni::__private::nalgebra::SMatrix::<
+                f64,
+                2,
+                2,
+            >::from_row_slice(&[out0, out1, out2, out3])
+        }
+        #[inline]
+        fn mass_determinant(&self, q: &Self::Config) -> f64 {
+            let p4: f64 = self.m;
+            let p5: f64 = p4 * p4;
+            let p6: f64 = self.l;
+            let p7: f64 = p6 * p6;
+            let p8: f64 = p7 * p7;
+            let p9: f64 = p5 * p8;
+            let s1: f64 = q[0];
+            let s2: f64 = s1.sin();
+            let s3: f64 = s2 * s2;
+            let out0: f64 = p9 * s3;
+            out0
+        }
+        #[inline]
+        fn rhs(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity {
+            let p3: f64 = self.m;
+            let p4: f64 = self.l;
+            let p5: f64 = p3 * p4;
+            let p6: f64 = self.g;
+            let p7: f64 = p5 * p6;
+            let k8: f64 = -p7;
+            let p14: f64 = p4 * p4;
+            let p15: f64 = p3 * p14;
+            let k19: f64 = -2.0 * p15;
+            let s1: f64 = q[0];
+            let s2: f64 = s1.sin();
+            let s9: f64 = s1.cos();
+            let s10: f64 = s9 * s2;
+            let s11: f64 = nu[1];
+            let s12: f64 = s11 * s11;
+            let s13: f64 = s10 * s12;
+            let out0: f64 = k8 * s2 + p15 * s13;
+            let s16: f64 = nu[0];
+            let s17: f64 = s10 * s16;
+            let s18: f64 = s17 * s11;
+            let out1: f64 = k19 * s18;
+            ::omni::__private::nalgebra::SVector::<f64, 2>::from([out0, out1])
+        }
+        #[inline]
+        fn acceleration(&self, q: &Self::Config, nu: &Self::Velocity) -> Self::Velocity {
+            let p3: f64 = self.l;
+            let p4: f64 = 1.0 / p3;
+            let p5: f64 = self.g;
+            let p6: f64 = p4 * p5;
+            let k7: f64 = -p6;
+            let s1: f64 = q[0];
+            let s2: f64 = s1.sin();
+            let s8: f64 = s1.cos();
+            let s9: f64 = s8 * s2;
+            let s10: f64 = nu[1];
+            let s11: f64 = s10 * s10;
+            let s12: f64 = s9 * s11;
+            let out0: f64 = k7 * s2 + s12;
+            let s13: f64 = nu[0];
+            let s14: f64 = s9 * s13;
+            let s15: f64 = s14 * s10;
+            let s16: f64 = s2 * s2;
+            let s17: f64 = -s16;
+            let s18: f64 = 1.0 / s17;
+            let out1: f64 = (2.0 * s15) * s18;
+            ::omni::__private::nalgebra::SVector::<f64, 2>::from([out0, out1])
+        }
+        #[inline]
+        fn kinematics(&self, _q: &Self::Config, nu: &Self::Velocity) -> Self::Config {
+            let s1: f64 = nu[0];
+            let out0: f64 = s1;
+            let s2: f64 = nu[1];
+            let out1: f64 = s2;
+            ::omni::__private::nalgebra::SVector::<f64, 2>::from([out0, out1])
+        }
+        #[inline]
+        fn energy(&self, q: &Self::Config, nu: &Self::Velocity) -> f64 {
+            let p5: f64 = self.m;
+            let p6: f64 = self.l;
+            let p7: f64 = p5 * p6;
+            let p8: f64 = self.g;
+            let p9: f64 = p7 * p8;
+            let p14: f64 = p6 * p6;
+            let p15: f64 = p5 * p14;
+            let k16: f64 = 0.5 * p15;
+            let s1: f64 = q[0];
+            let s2: f64 = s1.sin();
+            let s3: f64 = s1.cos();
+            let s4: f64 = if s3 >= 0.0 { s2 * s2 / (1.0 + s3) } else { 1.0 - s3 };
+            let s10: f64 = nu[1];
+            let s11: f64 = s10 * s10;
+            let s12: f64 = s2 * s2;
+            let s13: f64 = s11 * s12;
+            let s17: f64 = nu[0];
+            let s18: f64 = s17 * s17;
+            let out0: f64 = p9 * s4 + k16 * s13 + k16 * s18;
+            out0
+        }
+        #[inline]
+        fn state_derivative(&self, state: &[f64], out: &mut [f64]) {
+            ::core::assert_eq!(state.len(), 4, "the state (q, ν) has {} entries", 4);
+            ::core::assert_eq!(out.len(), 4, "the output (q̇, ν̇) has {} entries", 4);
+            {
+                let p5: f64 = self.l;
+                let p6: f64 = 1.0 / p5;
+                let p7: f64 = self.g;
+                let p8: f64 = p6 * p7;
+                let k9: f64 = -p8;
+                let s1: f64 = state[2];
+                let out0: f64 = s1;
+                let s2: f64 = state[3];
+                let out1: f64 = s2;
+                let s3: f64 = state[0];
+                let s4: f64 = s3.sin();
+                let s10: f64 = s3.cos();
+                let s11: f64 = s10 * s4;
+                let s12: f64 = s2 * s2;
+                let s13: f64 = s11 * s12;
+                let out2: f64 = k9 * s4 + s13;
+                let s14: f64 = s11 * s1;
+                let s15: f64 = s14 * s2;
+                let s16: f64 = s4 * s4;
+                let s17: f64 = -s16;
+                let s18: f64 = 1.0 / s17;
+                let out3: f64 = (2.0 * s15) * s18;
+                out[0] = out0;
+                out[1] = out1;
+                out[2] = out2;
+                out[3] = out3;
+            }
+        }
+        fn validate(&self) -> ::core::result::Result<(), ::omni::ParamError> {
+            if !self.m.is_finite() {
+                return ::core::result::Result::Err(::omni::ParamError::NotFinite {
+                    parameter: "m",
+                    symbol: "m",
+                    value: self.m,
+                });
+            }
+            if self.m <= 0.0 {
+                return ::core::result::Result::Err(::omni::ParamError::Sign {
+                    parameter: "m",
+                    symbol: "m",
+                    value: self.m,
+                    assumption: ::omni::SignAssumption::Positive,
+                });
+            }
+            if !self.l.is_finite() {
+                return ::core::result::Result::Err(::omni::ParamError::NotFinite {
+                    parameter: "l",
+                    symbol: "l",
+                    value: self.l,
+                });
+            }
+            if self.l <= 0.0 {
+                return ::core::result::Result::Err(::omni::ParamError::Sign {
+                    parameter: "l",
+                    symbol: "l",
+                    value: self.l,
+                    assumption: ::omni::SignAssumption::Positive,
+                });
+            }
+            if !self.g.is_finite() {
+                return ::core::result::Result::Err(::omni::ParamError::NotFinite {
+                    parameter: "g",
+                    symbol: "g",
+                    value: self.g,
+                });
+            }
+            ::core::result::Result::Ok(())
+        }
+    }
+};
+#[doc(hidden)]
+#[macro_export]
+#[allow(non_local_definitions, clippy::crate_in_macro_def)]
+macro_rules! __omni_model_SphericalPendulum_d1cd97709dc8bde2 {
+    ($($variant:tt)*) => {
+        ::omni::__private::extend! { [#[doc =
+        " A spherical pendulum: A = diag(m l², m l² sin²θ), U = m g l (1 − cos θ)."]
+        #[derive(NonholonomicModel, Debug)] #[model(name = "spherical-pendulum",
+        coordinates(theta, phi), pseudovelocities(w, p), kinematics(theta = w, phi = p),
+        kinetic_energy = m * l ^ 2 * (dot(theta) ^ 2 + sin(theta) ^ 2 * dot(phi) ^ 2) /
+        2, potential_energy = m * g * l * (1 - cos(theta)),)] pub struct
+        SphericalPendulum { #[doc = " m, the mass."] #[param(positive)] pub m : f64,
+        #[doc = " l, the length of the rod."] #[param(positive)] pub l : f64, #[doc =
+        " g, gravity."] pub g : f64, }] $($variant)* }
+    };
+}
+#[doc(hidden)]
+#[allow(unused_imports)]
+pub use __omni_model_SphericalPendulum_d1cd97709dc8bde2 as SphericalPendulum;

@@ -3,7 +3,7 @@
 //! against exact rational evaluation (the Jacobians), against central differences, along the
 //! conservation laws, and on bad input.
 
-use crate::expanded::StrictSleigh;
+use crate::expanded::{SphericalPendulum, StrictSleigh};
 use crate::numeric::{random_state, Lcg};
 use crate::sleigh_fixture::Sleigh;
 use num_traits::ToPrimitive;
@@ -141,6 +141,16 @@ fn tape_is_the_generated_code_bit_for_bit() {
     // Every feature of the code generator: √2, a nonzero parameter, a combination of
     // inputs, a time scale, state and parameter denominators.
     agrees_with_generated(StrictSleigh::equations(), strict, 15, 8, 32);
+    // sin²θ and 1 − cos θ, evaluated stably: both branches of 1 − cos θ (θ in [−4, 4)).
+    agrees_with_generated(SphericalPendulum::equations(), spherical, 16, 8, 32);
+}
+
+fn spherical(p: &[f64]) -> SphericalPendulum {
+    SphericalPendulum {
+        m: p[0],
+        l: p[1],
+        g: p[2],
+    }
 }
 
 #[test]

@@ -10,7 +10,7 @@
 
 use omni_core::algebra::{Format, Poly, Printer, RatFunc, Sign, SymbolId, SymbolKind, Var};
 use omni_core::mechanics::{Equations, ModelSpec};
-use omni_core::numeric::program::{Builder, Instr, Name, Op, Slot, Term};
+use omni_core::numeric::program::{Builder, Instr, Name, Op, ProgramError, Slot, Term};
 use omni_core::syntax::{parse_and_derive_chain, ParsedModel};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -115,6 +115,14 @@ impl<'a> Emitter<'a> {
                 let x = self.ident(*x);
                 quote!(1.0 / #x)
             }
+            Op::OneMinusCos { sin, cos } => {
+                let (s, c) = (self.ident(*sin), self.ident(*cos));
+                quote!(if #c >= 0.0 { #s * #s / (1.0 + #c) } else { 1.0 - #c })
+            }
+            Op::OnePlusCos { sin, cos } => {
+                let (s, c) = (self.ident(*sin), self.ident(*cos));
+                quote!(if #c >= 0.0 { 1.0 + #c } else { #s * #s / (1.0 - #c) })
+            }
             Op::Sum(terms) => self.sum(terms),
             Op::RecipSum(terms) => {
                 let d = self.sum(terms);
@@ -142,11 +150,12 @@ impl<'a> Emitter<'a> {
     }
 
     /// Emits `let outI: f64 = …;` for the next output and returns its name.
-    fn output(&mut self, r: &RatFunc) -> Ident {
-        match self.builder.output(r) {
-            Ok(s) => self.ident(s),
-            Err(e) => panic!("codegen: {e}"),
-        }
+    ///
+    /// # Errors
+    /// As [`Builder::output`]: an exact constant with no normal `f64`, a limit exceeded.
+    fn output(&mut self, r: &RatFunc) -> Result<Ident, ProgramError> {
+        let s = self.builder.output(r)?;
+        Ok(self.ident(s))
     }
 
     /// The statements emitted so far: parameter-only first, then state-dependent.
@@ -164,22 +173,25 @@ impl<'a> Emitter<'a> {
 
 /// Emits a function body computing the given outputs; `wrap` builds the return value from the
 /// output expressions.
+///
+/// # Errors
+/// As [`Builder::output`]: an exact constant with no normal `f64`, a limit exceeded.
 pub fn body(
     b: Bindings,
     outputs: &[RatFunc],
     wrap: impl FnOnce(Vec<TokenStream>) -> TokenStream,
-) -> TokenStream {
+) -> Result<TokenStream, ProgramError> {
     let mut em = Emitter::new(b);
-    let exprs: Vec<TokenStream> = outputs
+    let exprs = outputs
         .iter()
         .map(|r| {
-            let id = em.output(r);
-            quote!(#id)
+            let id = em.output(r)?;
+            Ok(quote!(#id))
         })
-        .collect();
+        .collect::<Result<Vec<TokenStream>, ProgramError>>()?;
     let stmts = em.statements();
     let ret = wrap(exprs);
-    quote!({ #stmts #ret })
+    Ok(quote!({ #stmts #ret }))
 }
 
 /// The expansion of `#[derive(NonholonomicModel)]`: the impl of the facade trait and the
@@ -218,13 +230,25 @@ pub fn expand_chain(inputs: &[DeriveInput]) -> TokenStream {
                     syn::Error::new(parsed.ident.span(), message),
                 )
             }
-            None => {
-                let mut out = emit_impl(inputs, &parsed, &eq);
-                out.extend(callback(inputs, &parsed));
-                out
-            }
+            None => match emit_impl(inputs, &parsed, &eq) {
+                Ok(mut out) => {
+                    out.extend(callback(inputs, &parsed));
+                    out
+                }
+                Err(e) => fallback_in(last, &inputs[0], program_error(last, &parsed, &e)),
+            },
         },
         Err(e) => fallback_in(last, &inputs[0], e),
+    }
+}
+
+/// A program that cannot be emitted (an exact constant with no normal `f64`), as a compile
+/// error at the model's `#[model]` attribute (at its name when it has none).
+fn program_error(input: &DeriveInput, parsed: &ParsedModel, e: &ProgramError) -> syn::Error {
+    let message = format!("cannot emit f64 code for this model: {e}");
+    match input.attrs.iter().find(|a| a.path().is_ident("model")) {
+        Some(attr) => syn::Error::new_spanned(attr, message),
+        None => syn::Error::new(parsed.ident.span(), message),
     }
 }
 
@@ -269,7 +293,11 @@ fn acceleration(eq: &Equations) -> &[RatFunc] {
     eq.acceleration().unwrap_or_default()
 }
 
-fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> TokenStream {
+fn emit_impl(
+    inputs: &[DeriveInput],
+    parsed: &ParsedModel,
+    eq: &Equations,
+) -> Result<TokenStream, ProgramError> {
     let spec = eq.spec();
     let ident = &parsed.ident;
     let krate = &parsed.krate;
@@ -308,27 +336,27 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
         bindings(),
         &mass,
         |e| quote!(#na::SMatrix::<f64, #mm, #mm>::from_row_slice(&[#(#e),*])),
-    );
+    )?;
     let vec_m = |e: Vec<TokenStream>| quote!(#na::SVector::<f64, #mm>::from([#(#e),*]));
-    let rhs_body = body(bindings(), eq.rhs(), vec_m);
-    let acc_body = body(bindings(), acceleration(eq), vec_m);
+    let rhs_body = body(bindings(), eq.rhs(), vec_m)?;
+    let acc_body = body(bindings(), acceleration(eq), vec_m)?;
     let qdot: Vec<RatFunc> = (0..n).map(|i| spec.velocity_in_nu(i)).collect();
     let kin_body = body(
         bindings(),
         &qdot,
         |e| quote!(#na::SVector::<f64, #nn>::from([#(#e),*])),
-    );
+    )?;
     let energy_body = body(
         bindings(),
         std::slice::from_ref(eq.energy()),
         |e| quote!(#(#e)*),
-    );
+    )?;
     let det = eq.mass_matrix().determinant();
     let printer = Printer::new(&spec.symbols);
     let det_text = printer.print(&det, Format::Ascii);
-    let det_body = body(bindings(), std::slice::from_ref(&det), |e| quote!(#(#e)*));
-    let validate_body = validate_body(eq, bindings(), krate, fields);
-    let state_body = state_derivative_body(eq, &param, &qdot);
+    let det_body = body(bindings(), std::slice::from_ref(&det), |e| quote!(#(#e)*))?;
+    let validate_body = validate_body(eq, bindings(), krate, fields)?;
+    let state_body = state_derivative_body(eq, &param, &qdot)?;
     let [config_doc, velocity_doc, mass_doc, parameters_doc] = type_docs(spec, fields);
     let source_doc = source_doc(inputs);
     let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
@@ -372,7 +400,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
         arg(reads(energy, &is_q), "q"),
         arg(reads(energy, &is_nu), "nu"),
     );
-    quote! {
+    Ok(quote! {
         #[doc(hidden)]
         const _: () = {
             #[automatically_derived]
@@ -444,7 +472,7 @@ fn emit_impl(inputs: &[DeriveInput], parsed: &ParsedModel, eq: &Equations) -> To
                 fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #validate_body
             }
         };
-    }
+    })
 }
 
 /// The body of `state_derivative`: q̇ then ν̇ as one straight-line body over the flat state
@@ -453,7 +481,7 @@ fn state_derivative_body(
     eq: &Equations,
     param: &dyn Fn(usize) -> TokenStream,
     qdot: &[RatFunc],
-) -> TokenStream {
+) -> Result<TokenStream, ProgramError> {
     let spec = eq.spec();
     let n = spec.n();
     let len = n
@@ -473,13 +501,13 @@ fn state_derivative_body(
     };
     let outputs: Vec<RatFunc> = qdot.iter().chain(acceleration(eq)).cloned().collect();
     let slots = (0..len).map(Literal::usize_unsuffixed);
-    let inner = body(b, &outputs, |e| quote!(#(out[#slots] = #e;)*));
+    let inner = body(b, &outputs, |e| quote!(#(out[#slots] = #e;)*))?;
     let len = Literal::usize_unsuffixed(len);
-    quote!({
+    Ok(quote!({
         ::core::assert_eq!(state.len(), #len, "the state (q, ν) has {} entries", #len);
         ::core::assert_eq!(out.len(), #len, "the output (q̇, ν̇) has {} entries", #len);
         #inner
-    })
+    }))
 }
 
 /// Rustdoc for the generated associated types, which rustdoc would show as nalgebra's
@@ -786,7 +814,12 @@ fn model_doc(eq: &Equations, fields: &[Ident]) -> String {
 /// then every parameter-only quantity the equations divide by (normalization factor, time
 /// scale, denominators of the emitted formulas, in order of first appearance), then, when A is
 /// free of q, the singularity test on the exact det A.
-fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident]) -> TokenStream {
+fn validate_body(
+    eq: &Equations,
+    b: Bindings,
+    krate: &syn::Path,
+    fields: &[Ident],
+) -> Result<TokenStream, ProgramError> {
     let spec = eq.spec();
     let printer = Printer::new(&spec.symbols);
     let mut checks = Vec::new();
@@ -865,7 +898,7 @@ fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident
     } else {
         quote!()
     };
-    let tail = body(b, &outputs, |e| {
+    let checks_of = |e: Vec<TokenStream>| {
         quote! {
             #(
                 if !(#e.is_finite() && #e != 0.0) {
@@ -879,8 +912,14 @@ fn validate_body(eq: &Equations, b: Bindings, krate: &syn::Path, fields: &[Ident
             #singular
             ::core::result::Result::Ok(())
         }
-    });
-    quote!({ #(#checks)* #tail })
+    };
+    // No divisor: no straight-line code, and no block of its own (`unused_braces`).
+    let tail = if outputs.is_empty() {
+        checks_of(Vec::new())
+    } else {
+        body(b, &outputs, checks_of)?
+    };
+    Ok(quote!({ #(#checks)* #tail }))
 }
 
 /// The compile errors, beside a stub impl so that one mistake shows as one error: uses of the

@@ -76,8 +76,10 @@ fn expansion_of_the_omniwheel_model() {
 /// Models whose expansion is committed as `tests/expanded.rs`, between them using every part of
 /// the code generator: a q-dependent mass matrix, a nonzero parameter with negative powers, a
 /// parameter-only denominator, forces, inputs and their combinations, a normalization, a time
-/// scale, a square root, potential energy and dissipation.
-const EXPANDED_MODELS: &[&str] = &[r#"
+/// scale, a square root, potential energy and dissipation; and the stable 1 ∓ cos θ of a sin²θ
+/// in A and of a 1 − cos θ in U.
+const EXPANDED_MODELS: &[&str] = &[
+    r#"
 /// A sleigh whose blade turns a wheel of inertia J, with a control torque: every feature the
 /// code generator has, in one small model.
 #[derive(NonholonomicModel, Debug)]
@@ -128,7 +130,30 @@ pub struct StrictSleigh {
     #[param(symbol = "U", input)]
     pub voltage: f64,
 }
-"#];
+"#,
+    r#"
+/// A spherical pendulum: A = diag(m l², m l² sin²θ), U = m g l (1 − cos θ).
+#[derive(NonholonomicModel, Debug)]
+#[model(
+    name = "spherical-pendulum",
+    coordinates(theta, phi),
+    pseudovelocities(w, p),
+    kinematics(theta = w, phi = p),
+    kinetic_energy = m*l^2*(dot(theta)^2 + sin(theta)^2*dot(phi)^2)/2,
+    potential_energy = m*g*l*(1 - cos(theta)),
+)]
+pub struct SphericalPendulum {
+    /// m, the mass.
+    #[param(positive)]
+    pub m: f64,
+    /// l, the length of the rod.
+    #[param(positive)]
+    pub l: f64,
+    /// g, gravity.
+    pub g: f64,
+}
+"#,
+];
 
 /// The committed expansion: each model's struct without the derive's attributes, then the
 /// code the derive emits for it.
@@ -200,4 +225,28 @@ fn expansion_is_deterministic() {
     let a = codegen::expand(&input).to_string();
     let b = codegen::expand(&input).to_string();
     assert_eq!(a, b);
+}
+
+/// An exact constant with no normal `f64` (10⁴⁰⁰, 10⁻⁴⁰⁰) is a compile error at the
+/// `#[model]` attribute, not a 0 or an ∞ in the emitted code.
+#[test]
+fn a_constant_without_a_normal_f64_is_a_compile_error() {
+    for scale in ["10^400", "10^(-400)"] {
+        let source = format!(
+            "#[model(coordinates(x), pseudovelocities(v), kinematics(x = v), \
+             kinetic_energy = {scale}*m*dot(x)^2/2, potential_energy = m*x)] \
+             struct Scaled {{ #[param(positive)] m: f64 }}"
+        );
+        let input: syn::DeriveInput = syn::parse_str(&source).expect("parses");
+        let text = codegen::expand(&input).to_string();
+        assert!(
+            text.contains("compile_error") && text.contains("has no normal f64"),
+            "{scale}: {text}"
+        );
+        // The error is at the attribute, whose `#` is the first character of the source (the
+        // struct's name is further on).
+        let first = codegen::expand(&input).into_iter().next().expect("tokens");
+        let at = first.span().start();
+        assert_eq!((at.line, at.column), (1, 0), "{scale}: at the attribute");
+    }
 }

@@ -7,7 +7,8 @@
 //! fused where an exact identity allows (a·b + x = x + a·b, −a + b = b − a), and the sin and cos
 //! of one angle are one step. The operations and their order are the emitted Rust's, so the
 //! values agree bit for bit (Rust does not contract a·b + c into a fused multiply-add, and
-//! `sin_cos` returns what `sin` and `cos` do).
+//! `sin_cos` returns what `sin` and `cos` do). The stable 1 ∓ cos x of an angle is one step,
+//! with the emitted code's branch and operations.
 
 use super::error::TapeError;
 use super::program::{Instr, Op, Program, Slot, Term};
@@ -37,6 +38,10 @@ pub(super) enum Step {
     MulSub(u32, u32, u32, u32),
     /// (d, e) = (sin a, cos a), one step for the two atoms of one angle.
     SinCos(u32, u32, u32),
+    /// d = 1 − c from s = sin x, c = cos x: `if c >= 0 { s·s / (1 + c) } else { 1 − c }`.
+    OneMinusCos(u32, u32, u32),
+    /// d = 1 + c from s = sin x, c = cos x: `if c >= 0 { 1 + c } else { s·s / (1 − c) }`.
+    OnePlusCos(u32, u32, u32),
 }
 
 /// A lowered function: the state values it reads, its steps and the registers of its outputs.
@@ -235,6 +240,16 @@ impl Lowerer {
             Op::Cos(x) => unary(self, *x, Step::Cos, out),
             Op::Sin(x) => unary(self, *x, Step::Sin, out),
             Op::Recip(x) => unary(self, *x, Step::Recip, out),
+            Op::OneMinusCos { sin, cos } | Op::OnePlusCos { sin, cos } => {
+                let (a, b) = (self.of(*sin)?, self.of(*cos)?);
+                let d = self.register(f64::NAN)?;
+                out.push(if matches!(op, Op::OnePlusCos { .. }) {
+                    Step::OnePlusCos(d, a, b)
+                } else {
+                    Step::OneMinusCos(d, a, b)
+                });
+                Ok(d)
+            }
             Op::Mul(x, y) => {
                 let (a, b) = (self.of(*x)?, self.of(*y)?);
                 let d = self.register(f64::NAN)?;

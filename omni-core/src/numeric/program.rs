@@ -9,10 +9,39 @@
 //! the state (q, ν), and the coefficient of each group, a polynomial in the parameters over a
 //! parameter-only denominator, is one hoisted slot. What depends on the state goes into the
 //! state segment of the current [`Function`]; several functions share one parameter segment.
+//!
+//! # Precision: no cancellation from the normal form
+//!
+//! The exact layer writes sin²x as 1 − cos²x, so a term the user wrote as m·sin²θ would be
+//! evaluated as m − m·cos²θ: near θ = 0 (or π) that difference of two nearly equal numbers
+//! loses all relative precision (at θ = 10⁻⁸ it is 0), and so would det A, A⁻¹F and the
+//! energy. The builder therefore groups the terms of each state polynomial (a numerator, a
+//! state denominator) by their monomial μ in the state with the cosines taken out (ν, q and
+//! sines), and factors the powers of 1 − cos x and 1 + cos x out of each group's polynomial in
+//! the cosines and parameters, exactly: G = (1 − c)ᵃ (1 + c)ᵇ Q with Q(c = ±1) ≢ 0, tested by
+//! exact division. A group with such a factor is evaluated as μ · (1 − c)ᵃ (1 + c)ᵇ · Q, with
+//! (1 − c)ᵏ (1 + c)ᵏ written sin²ᵏx (k = min(a, b): a sin²θ the user wrote is sin θ · sin θ
+//! again, no branch) and what is left of one factor computed without cancellation
+//! ([`Op::OneMinusCos`], [`Op::OnePlusCos`]: 1 − c = sin²x / (1 + c) when c ≥ 0, and
+//! 1 + c = sin²x / (1 − c) when c < 0). What is left, Q and the groups without such a factor, has no cancellation from the
+//! normal form near cos x = ±1 (there Q is near its nonzero value at ±1), and none near
+//! cos x = 0 either, where the normal form's cosines are the small atoms. A cancellation the
+//! model itself writes, U = mgl(1 − cos θ), is factored the same way and so computed stably
+//! too. Polynomials without such a factor are built exactly as before, term for term.
+//!
+//! Parameter-only quantities (hoisted coefficients, the divisors `validate` checks) are
+//! evaluated as written; only a parameter angle's cosine inside a state group is factored.
+//!
+//! # Constants
+//!
+//! Every exact coefficient becomes the nearest `f64` ([`constant`]); one that has no normal
+//! `f64` (it overflows to ±∞, or underflows to a subnormal or 0, e.g. 10⁻⁴⁰⁰) is refused with
+//! [`ProgramError::Constant`] rather than silently becoming 0 or ∞: the model should be
+//! written in other units.
 
 use crate::algebra::{Monomial, Poly, RatFunc, Role, Var, Q};
 use crate::mechanics::ModelSpec;
-use num_traits::{One, ToPrimitive};
+use num_traits::{One, ToPrimitive, Zero};
 use std::collections::HashMap;
 use std::fmt;
 
@@ -87,6 +116,22 @@ pub enum Op {
     Pseudovelocity(usize),
     /// √n, correctly rounded.
     Sqrt(u32),
+    /// 1 − cos x of an angle, from its `sin` and `cos` slots, without cancellation:
+    /// `if cos >= 0 { sin·sin / (1 + cos) } else { 1 − cos }`.
+    OneMinusCos {
+        /// sin x.
+        sin: Slot,
+        /// cos x.
+        cos: Slot,
+    },
+    /// 1 + cos x of an angle, from its `sin` and `cos` slots, without cancellation:
+    /// `if cos >= 0 { 1 + cos } else { sin·sin / (1 − cos) }`.
+    OnePlusCos {
+        /// sin x.
+        sin: Slot,
+        /// cos x.
+        cos: Slot,
+    },
     /// cos x.
     Cos(Slot),
     /// sin x.
@@ -156,6 +201,9 @@ pub enum ProgramError {
     TooManySlots,
     /// A zero or unnegatable exponent (a monomial out of normal form).
     Exponent(i32),
+    /// An exact constant with no normal `f64`: it would overflow to ±∞ or underflow to a
+    /// subnormal or 0 (the constant, printed exactly).
+    Constant(String),
 }
 
 impl fmt::Display for ProgramError {
@@ -164,16 +212,92 @@ impl fmt::Display for ProgramError {
             ProgramError::Unbound(name) => write!(f, "variable `{name}` has no binding"),
             ProgramError::TooManySlots => write!(f, "the program has more than 2³² slots"),
             ProgramError::Exponent(e) => write!(f, "exponent {e} out of normal form"),
+            ProgramError::Constant(c) => write!(
+                f,
+                "the exact constant {c} has no normal f64 (it would overflow to infinity or \
+                 underflow to zero); write the model in other units"
+            ),
         }
     }
 }
 
 impl std::error::Error for ProgramError {}
 
-/// The `f64` nearest to an exact coefficient (NaN when it has none), as every consumer of a
-/// program evaluates it.
-pub fn constant(c: &Q) -> f64 {
-    c.to_f64().unwrap_or(f64::NAN)
+/// The `f64` nearest to an exact coefficient, as every consumer of a program evaluates it.
+///
+/// # Errors
+/// [`ProgramError::Constant`] when it has no normal `f64`: a nonzero constant whose nearest
+/// `f64` is infinite, 0 or subnormal (a scale of 10⁻⁴⁰⁰ or 10⁴⁰⁰ in the model).
+pub fn constant(c: &Q) -> Result<f64, ProgramError> {
+    if c.is_zero() {
+        return Ok(0.0);
+    }
+    match c.to_f64() {
+        Some(x) if x.is_normal() => Ok(x),
+        _ => Err(ProgramError::Constant(c.to_string())),
+    }
+}
+
+/// p / (c − a) when c − a divides p exactly (p(c = a) ≡ 0, a = ±1), by synthetic division in
+/// `c`; `None` otherwise, or when p has a negative power of `c` or none.
+fn divide_root(p: &Poly, c: Var, a: &Q) -> Option<Poly> {
+    let parts = p.coefficients_in(c);
+    let low = parts.first()?.0;
+    let d = usize::try_from(parts.last()?.0).ok()?;
+    if low < 0 || d == 0 {
+        return None;
+    }
+    let mut dense = vec![Poly::zero(); d + 1];
+    for (k, q) in parts {
+        dense[usize::try_from(k).ok()?] = q;
+    }
+    // r_{k−1} = p_k + a·r_k from r_d = 0; the remainder is p_0 + a·r_0.
+    let mut r = Poly::zero();
+    let mut quotient = Poly::zero();
+    for k in (1..=d).rev() {
+        r = &dense[k] + &r.scale(a);
+        let e = i32::try_from(k - 1).ok()?;
+        quotient = &quotient + &r.mul_monomial(&Monomial::var(c, e));
+    }
+    (&dense[0] + &r.scale(a)).is_zero().then_some(quotient)
+}
+
+/// G = (1 − c)ᵃ (1 + c)ᵇ Q for each cosine c of G, exactly: the nonzero powers (c, a, b) and
+/// the cofactor Q.
+fn factor_versines(g: &Poly) -> (Vec<(Var, u32, u32)>, Poly) {
+    let (one, minus_one) = (Q::one(), -Q::one());
+    let mut rest = g.clone();
+    let mut factors = Vec::new();
+    let cosines: Vec<Var> = g
+        .vars()
+        .into_iter()
+        .filter(|v| v.role() == Role::Cos)
+        .collect();
+    for c in cosines {
+        let (mut a, mut b) = (0, 0);
+        // p = (c − 1)·q = (1 − c)·(−q); p = (c + 1)·q.
+        while let Some(q) = divide_root(&rest, c, &one) {
+            rest = -q;
+            a += 1;
+        }
+        while let Some(q) = divide_root(&rest, c, &minus_one) {
+            rest = q;
+            b += 1;
+        }
+        if a + b > 0 {
+            factors.push((c, a, b));
+        }
+    }
+    (factors, rest)
+}
+
+/// The terms of a polynomial with one state monomial μ free of cosines (ν, q, sines), with the
+/// powers of 1 ∓ cos factored out of their polynomial in the cosines and parameters:
+/// μ · Π (1 − c)ᵃ (1 + c)ᵇ · rest.
+struct Group {
+    key: Monomial,
+    factors: Vec<(Var, u32, u32)>,
+    rest: Poly,
 }
 
 #[derive(Hash, PartialEq, Eq, Clone)]
@@ -183,6 +307,10 @@ enum Key {
     Mono(Monomial),
     Coeff(Poly, Poly),
     Recip(Poly),
+    /// (1 − c)ᵉ (`false`) or (1 + c)ᵉ (`true`) of a cosine c.
+    Versine(Var, bool, u32),
+    /// μ · Π (1 − c)ᵃ (1 + c)ᵇ.
+    Factored(Monomial, Vec<(Var, u32, u32)>),
 }
 
 /// A parameter-only coefficient: a constant, or a slot.
@@ -381,10 +509,10 @@ impl<'a> Builder<'a> {
         let mut parts = Vec::with_capacity(p.len());
         for (m, c) in p.terms() {
             let t = match (self.mono(m)?, c.is_one(), (-c).is_one()) {
-                (None, _, _) => Term::Const(constant(c)),
+                (None, _, _) => Term::Const(constant(c)?),
                 (Some(x), true, _) => Term::Slot(x),
                 (Some(x), _, true) => Term::Neg(x),
-                (Some(x), _, _) => Term::Scaled(constant(c), x),
+                (Some(x), _, _) => Term::Scaled(constant(c)?, x),
             };
             parts.push(t);
         }
@@ -395,7 +523,7 @@ impl<'a> Builder<'a> {
     fn coefficient(&mut self, num: &Poly, den: &Poly) -> Result<Factor, ProgramError> {
         if den.is_one() {
             if let Some(c) = num.as_constant() {
-                return Ok(Factor::Const(constant(&c)));
+                return Ok(Factor::Const(constant(&c)?));
             }
             if num.len() == 1 && num.terms()[0].1.is_one() {
                 if let Some(x) = self.mono(&num.terms()[0].0)? {
@@ -436,14 +564,21 @@ impl<'a> Builder<'a> {
         if let Some(&s) = self.cache.get(&Key::Recip(den.clone())) {
             return Ok(s);
         }
-        let d = self.sum(den)?;
         let param = den.vars().into_iter().all(|v| self.is_param(v));
+        let groups = if param { Vec::new() } else { self.groups(den) };
+        let op = if groups.iter().any(|g| !g.factors.is_empty()) {
+            // A state denominator with a factor 1 ∓ cos: its stable value, then 1/x.
+            let terms = self.stable_terms(groups, &Poly::one())?;
+            Op::Recip(self.define(Prefix::State, false, Op::Sum(terms))?)
+        } else {
+            Op::RecipSum(self.sum(den)?)
+        };
         let prefix = if param {
             Prefix::Coefficient
         } else {
             Prefix::State
         };
-        let s = self.define(prefix, param, Op::RecipSum(d))?;
+        let s = self.define(prefix, param, op)?;
         if param {
             self.program.divisors.push((s, den.clone()));
         }
@@ -453,10 +588,12 @@ impl<'a> Builder<'a> {
 
     /// The value of a rational function, its parts defined in the program: the numerator
     /// grouped by state monomial, each group's parameter coefficient hoisted, and a state
-    /// denominator's reciprocal multiplied in last.
+    /// denominator's reciprocal multiplied in last; the powers of 1 ∓ cos factored out of
+    /// numerator and denominator (see the module docs).
     ///
     /// # Errors
-    /// [`ProgramError::Unbound`] for a variable the spec does not bind; the other variants
+    /// [`ProgramError::Unbound`] for a variable the spec does not bind,
+    /// [`ProgramError::Constant`] for a coefficient with no normal `f64`; the other variants
     /// when a limit is exceeded.
     pub fn value(&mut self, r: &RatFunc) -> Result<Op, ProgramError> {
         if r.is_zero() {
@@ -469,10 +606,28 @@ impl<'a> Builder<'a> {
         } else {
             (Poly::one(), Some(den))
         };
-        // Group the numerator by state monomial, in order of first appearance.
+        let groups = self.groups(r.numer());
+        let parts = if groups.iter().all(|g| g.factors.is_empty()) {
+            self.grouped_terms(r.numer(), &coef_den)?
+        } else {
+            self.stable_terms(groups, &coef_den)?
+        };
+        Ok(match state_den {
+            None => Op::Sum(parts),
+            Some(d) => Op::Quotient {
+                numer: parts,
+                recip: self.recip(&d)?,
+                grouped: true,
+            },
+        })
+    }
+
+    /// The terms of `p / coef_den` (`coef_den` parameter-only): `p` grouped by state
+    /// monomial, in order of first appearance, each group's coefficient hoisted.
+    fn grouped_terms(&mut self, p: &Poly, coef_den: &Poly) -> Result<Vec<Term>, ProgramError> {
         let mut groups: Vec<(Monomial, Vec<(Monomial, Q)>)> = Vec::new();
         let mut index: HashMap<Monomial, usize> = HashMap::new();
-        for (m, c) in r.numer().terms() {
+        for (m, c) in p.terms() {
             let (s, p) = m.split(|v| !self.is_param(v));
             match index.get(&s) {
                 Some(&g) => groups[g].1.push((p, c.clone())),
@@ -487,26 +642,153 @@ impl<'a> Builder<'a> {
             let coef = Poly::from_terms(terms);
             let unit = coef_den.is_one() && (coef.is_one() || (-&coef).is_one());
             let t = match self.mono(&s)? {
-                None => match self.coefficient(&coef, &coef_den)? {
+                None => match self.coefficient(&coef, coef_den)? {
                     Factor::Const(c) => Term::Const(c),
                     Factor::Slot(k) => Term::Slot(k),
                 },
                 Some(x) if unit && coef.is_one() => Term::Slot(x),
                 Some(x) if unit => Term::Neg(x),
-                Some(x) => match self.coefficient(&coef, &coef_den)? {
+                Some(x) => match self.coefficient(&coef, coef_den)? {
                     Factor::Const(c) => Term::Scaled(c, x),
                     Factor::Slot(k) => Term::Product(k, x),
                 },
             };
             parts.push(t);
         }
-        Ok(match state_den {
-            None => Op::Sum(parts),
-            Some(d) => Op::Quotient {
-                numer: parts,
-                recip: self.recip(&d)?,
-                grouped: true,
-            },
-        })
+        Ok(parts)
+    }
+
+    /// The groups of a polynomial by state monomial free of cosines, in order of first
+    /// appearance, each with its powers of 1 ∓ cos factored out; no group when the polynomial
+    /// has no cosine.
+    fn groups(&self, p: &Poly) -> Vec<Group> {
+        if !p.contains_where(|v| v.role() == Role::Cos) {
+            return Vec::new();
+        }
+        let mut groups: Vec<(Monomial, Vec<(Monomial, Q)>)> = Vec::new();
+        let mut index: HashMap<Monomial, usize> = HashMap::new();
+        for (m, c) in p.terms() {
+            let (key, rest) = m.split(|v| !self.is_param(v) && v.role() != Role::Cos);
+            match index.get(&key) {
+                Some(&g) => groups[g].1.push((rest, c.clone())),
+                None => {
+                    index.insert(key.clone(), groups.len());
+                    groups.push((key, vec![(rest, c.clone())]));
+                }
+            }
+        }
+        groups
+            .into_iter()
+            .map(|(key, terms)| {
+                let (factors, rest) = factor_versines(&Poly::from_terms(terms));
+                Group { key, factors, rest }
+            })
+            .collect()
+    }
+
+    /// The terms of a polynomial given by its groups (`coef_den` divides each coefficient):
+    /// a group without a factor 1 ∓ cos as [`Builder::grouped_terms`] writes it, a group with
+    /// one as the single term rest · (μ · Π (1 − c)ᵃ (1 + c)ᵇ).
+    fn stable_terms(
+        &mut self,
+        groups: Vec<Group>,
+        coef_den: &Poly,
+    ) -> Result<Vec<Term>, ProgramError> {
+        let mut parts = Vec::with_capacity(groups.len());
+        for g in groups {
+            if g.factors.is_empty() {
+                let whole = g.rest.mul_monomial(&g.key);
+                parts.extend(self.grouped_terms(&whole, coef_den)?);
+                continue;
+            }
+            let x = self.factored(&g.key, &g.factors)?;
+            let rest = self.grouped_terms(&g.rest, coef_den)?;
+            parts.push(match rest.as_slice() {
+                [Term::Const(c)] if *c == 1.0 => Term::Slot(x),
+                [Term::Const(c)] if *c == -1.0 => Term::Neg(x),
+                [Term::Const(c)] => Term::Scaled(*c, x),
+                [Term::Slot(k)] => Term::Product(*k, x),
+                _ => {
+                    let param = g.rest.vars().into_iter().all(|v| self.is_param(v));
+                    let k = self.define(Self::prefix(param), param, Op::Sum(rest))?;
+                    Term::Product(k, x)
+                }
+            });
+        }
+        Ok(parts)
+    }
+
+    /// μ · Π (1 − c)ᵃ (1 + c)ᵇ, hash-consed; (1 − c)ᵏ (1 + c)ᵏ is sin²ᵏx, k = min(a, b).
+    fn factored(
+        &mut self,
+        key: &Monomial,
+        factors: &[(Var, u32, u32)],
+    ) -> Result<Slot, ProgramError> {
+        let k = Key::Factored(key.clone(), factors.to_vec());
+        if let Some(&s) = self.cache.get(&k) {
+            return Ok(s);
+        }
+        let mut acc = self.mono(key)?;
+        for &(c, a, b) in factors {
+            // (1 − c)ᵏ (1 + c)ᵏ = sin²ᵏx: a power of the sine, then what is left of one factor.
+            let k = a.min(b);
+            let mut parts = Vec::with_capacity(2);
+            if k > 0 {
+                let symbol = c.symbol().ok_or(ProgramError::Exponent(0))?;
+                let e = i32::try_from(2 * u64::from(k)).map_err(|_| ProgramError::TooManySlots)?;
+                parts.push(self.pow(Var::sin(symbol), e)?);
+            }
+            for (plus, e) in [(false, a - k), (true, b - k)] {
+                if e > 0 {
+                    parts.push(self.versine(c, plus, e)?);
+                }
+            }
+            for p in parts {
+                acc = Some(match acc {
+                    None => p,
+                    Some(h) => self.mul(h, p)?,
+                });
+            }
+        }
+        let s = acc.ok_or(ProgramError::Exponent(0))?;
+        self.cache.insert(k, s);
+        Ok(s)
+    }
+
+    /// x·y, in the parameter segment when both are.
+    fn mul(&mut self, x: Slot, y: Slot) -> Result<Slot, ProgramError> {
+        let param = self.in_parameters[x.index()] && self.in_parameters[y.index()];
+        self.define(Self::prefix(param), param, Op::Mul(x, y))
+    }
+
+    /// (1 − c)ᵉ, or (1 + c)ᵉ when `plus`, of a cosine c, by repeated squaring.
+    fn versine(&mut self, c: Var, plus: bool, e: u32) -> Result<Slot, ProgramError> {
+        let k = Key::Versine(c, plus, e);
+        if let Some(&s) = self.cache.get(&k) {
+            return Ok(s);
+        }
+        let s = if e > 1 {
+            let h = self.versine(c, plus, e / 2)?;
+            let sq = self.mul(h, h)?;
+            if e % 2 == 1 {
+                let x = self.versine(c, plus, 1)?;
+                self.mul(sq, x)?
+            } else {
+                sq
+            }
+        } else {
+            let symbol = c.symbol().ok_or(ProgramError::Exponent(0))?;
+            let sin = self.var(Var::sin(symbol))?;
+            let cos = self.var(c)?;
+            let param = self.is_param(c);
+            let op = if plus {
+                Op::OnePlusCos { sin, cos }
+            } else {
+                Op::OneMinusCos { sin, cos }
+            };
+            self.define(Self::prefix(param), param, op)?
+        };
+        self.cache.insert(k, s);
+        Ok(s)
     }
 }

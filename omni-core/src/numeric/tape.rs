@@ -25,7 +25,11 @@
 //! singularity; for that, evaluate [`Quantity::MassMatrix`].
 //!
 //! The values are those of the derive's generated code bit for bit: the same program, the same
-//! operations in the same order.
+//! operations in the same order. Like the generated code, the tape evaluates each exact form
+//! without the cancellation of the trigonometric normal form (sin²θ is not 1 − cos²θ near
+//! θ = 0), and refuses an exact constant with no normal `f64` ([`TapeError::Program`] with
+//! [`ProgramError::Constant`](super::program::ProgramError::Constant)); see
+//! [`super::program`].
 
 use super::error::TapeError;
 use super::lower::{lower, Flat, Lowered, Step};
@@ -350,6 +354,14 @@ fn run(steps: &[Step], r: &[Cell<f64>]) {
                 let (s, c) = g(a).sin_cos();
                 at(d).set(s);
                 at(e).set(c);
+            }
+            Step::OneMinusCos(d, s, c) => {
+                let (s, c) = (g(s), g(c));
+                at(d).set(if c >= 0.0 { s * s / (1.0 + c) } else { 1.0 - c });
+            }
+            Step::OnePlusCos(d, s, c) => {
+                let (s, c) = (g(s), g(c));
+                at(d).set(if c >= 0.0 { 1.0 + c } else { s * s / (1.0 - c) });
             }
         }
     }
