@@ -34,6 +34,7 @@ mod measures;
 mod models;
 mod ode;
 mod oracle;
+mod precision;
 mod scopes;
 mod section1;
 mod section2;
