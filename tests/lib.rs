@@ -35,6 +35,7 @@ mod measures;
 mod models;
 mod ode;
 mod oracle;
+mod precision;
 mod scopes;
 mod section1;
 mod section2;
