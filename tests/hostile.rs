@@ -571,9 +571,15 @@ fn command_line_values_mean_one_thing() {
         &format!("`dot(x)` is a velocity and {state}"),
     );
     refused(
-        &["steady", "omniwheel", "--unknowns", "nu1=nu2*p"],
+        &["steady", "omniwheel", "--unknowns", "nu1=nu2*p, nu2=r"],
         &format!("`nu2` is a pseudovelocity and {state}"),
     );
+    // A pseudovelocity left free (not written, or written as itself) means its own value.
+    for free in ["nu1=nu2*p", "nu1=nu2*p, nu2=nu2"] {
+        let (code, out, err) = omni(&["steady", "omniwheel", "--unknowns", free]);
+        assert_eq!(code, 0, "{free}: {err}");
+        assert!(out.contains("ν₁ = ν₂p") && out.contains("ν₂ = ν₂"), "{free}: {out}");
+    }
     let disc = ["w_theta=0", "w_phi=0", "w_psi=w"].join(", ");
     refused(
         &[
