@@ -578,7 +578,10 @@ fn command_line_values_mean_one_thing() {
     for free in ["nu1=nu2*p", "nu1=nu2*p, nu2=nu2"] {
         let (code, out, err) = omni(&["steady", "omniwheel", "--unknowns", free]);
         assert_eq!(code, 0, "{free}: {err}");
-        assert!(out.contains("ν₁ = ν₂p") && out.contains("ν₂ = ν₂"), "{free}: {out}");
+        assert!(
+            out.contains("ν₁ = ν₂p") && out.contains("ν₂ = ν₂"),
+            "{free}: {out}"
+        );
     }
     let disc = ["w_theta=0", "w_phi=0", "w_psi=w"].join(", ");
     refused(
