@@ -13,14 +13,12 @@
 //! report lists it under `defaulted`: the motion of ν does not depend on it, and the relative
 //! drifts do not either.
 
-use crate::core::algebra::{
-    parse_str, RatFunc, Scope, Sign, SymbolId, SymbolKind, Symbols, Var, Q,
-};
+use crate::core::algebra::{parse_str, Scope, SymbolId, Symbols, Var, Q};
 use crate::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use crate::numeric_error::SINGULARITY_TOLERANCE;
 use crate::{Equations, NonholonomicModel};
 use num_traits::Zero;
-use omni_core::analysis::input::{identifiers, is_pi, PI_NAMES};
+use omni_core::analysis::input::{identifiers, is_pi, pi_multiple, with_pi};
 use omni_core::numeric::ode::{
     FnSystem, Invariants, Method, OdeError, Options, Output, Problem, Solution,
 };
@@ -307,25 +305,11 @@ pub fn parse_values(
 
 /// A value a + b·π with exact a and b, π written `pi` or `π` (when not a model symbol).
 fn read_with_pi(name: &str, value: &str, symbols: &Symbols) -> Result<(Q, Q), String> {
-    let mut table = symbols.clone();
-    let pis: Vec<Var> = PI_NAMES
-        .iter()
-        .filter(|n| is_pi(n, symbols))
-        .map(|n| {
-            let i = table.add(n, SymbolKind::Other, Sign::Real);
-            table.var(i)
-        })
-        .collect();
+    let (table, pis) = with_pi(symbols);
     let e = parse_str(value, &Scope::everything(&table))
         .map_err(|e| format!("the value of `{name}`: {e}"))?;
     let not_a_number = || format!("the value of `{name}` is not a number (nor a + b·pi)");
-    let mut rest = e.clone();
-    let mut b = Q::zero();
-    for &p in &pis {
-        let c = e.diff_var(p).as_constant().ok_or_else(not_a_number)?;
-        rest = &rest - &(&RatFunc::from(c.clone()) * &RatFunc::var(p));
-        b += c;
-    }
+    let (rest, b) = pi_multiple(&e, &pis).ok_or_else(not_a_number)?;
     Ok((rest.as_constant().ok_or_else(not_a_number)?, b))
 }
 

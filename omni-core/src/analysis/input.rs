@@ -156,6 +156,35 @@ pub fn is_pi(id: &str, symbols: &Symbols) -> bool {
     PI_NAMES.contains(&id) && symbols.id(id).is_none()
 }
 
+/// A copy of `symbols` with each name of π ([`PI_NAMES`]) that the model does not use declared
+/// as a real symbol, and their variables: a value with π is read over it and its multiple of π
+/// taken apart by [`pi_multiple`].
+pub fn with_pi(symbols: &Symbols) -> (Symbols, Vec<Var>) {
+    let mut table = symbols.clone();
+    let pis = PI_NAMES
+        .iter()
+        .filter(|n| is_pi(n, symbols))
+        .map(|n| {
+            let i = table.add(n, SymbolKind::Other, Sign::Real);
+            table.var(i)
+        })
+        .collect();
+    (table, pis)
+}
+
+/// `e` as rest + r·π, the symbols of π `pis` ([`with_pi`]): (rest, r), or `None` when π's
+/// coefficient is not a rational number (π², α·π).
+pub fn pi_multiple(e: &RatFunc, pis: &[Var]) -> Option<(RatFunc, crate::algebra::Q)> {
+    let mut rest = e.clone();
+    let mut multiple = crate::algebra::Q::int(0);
+    for &p in pis {
+        let r = e.diff_var(p).as_constant()?;
+        rest = &rest - &(&RatFunc::from(r.clone()) * &RatFunc::var(p));
+        multiple = &multiple + &r;
+    }
+    Some((rest, multiple))
+}
+
 /// Refuses a value of `name` that names π (see [`InputError::Pi`]), before it could be read as
 /// a new symbol.
 pub(crate) fn refuse_pi(name: &str, text: &str, symbols: &Symbols) -> Result<(), InputError> {

@@ -23,17 +23,14 @@
 //! cosine and sine, computed exactly by the expression language; in the steady-motion solver
 //! the cosine and sine are two unknowns `cos_psi1`, `sin_psi1` with cos² + sin² = 1.
 
-use super::input::{is_pi, parse_value_allowing_pi, InputError, PI_NAMES};
+use super::input::{parse_value_allowing_pi, pi_multiple, with_pi, InputError};
 use super::Linearization;
 use super::{hurwitz_determinants, lienard_chipart, without_implied, AnalysisError};
 use crate::algebra::Printer;
-use crate::algebra::{
-    Format, Matrix, Poly, RatFunc, Role, Sign, SymbolId, SymbolKind, Symbols, Var, Q,
-};
+use crate::algebra::{Format, Matrix, Poly, RatFunc, Role, SymbolId, Symbols, Var, Q};
 use crate::front::{parse_str, Scope};
 use crate::mechanics::Equations;
 use num_integer::Integer;
-use num_traits::Zero;
 
 /// The value of a shape coordinate at a point: its cosine and sine.
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -141,30 +138,15 @@ pub fn angle_value(
         name: name.to_string(),
         message,
     };
-    let mut table = symbols.clone();
-    let pis: Vec<Var> = PI_NAMES
-        .iter()
-        .filter(|n| is_pi(n, symbols))
-        .map(|n| {
-            let i = table.add(n, SymbolKind::Other, Sign::Real);
-            table.var(i)
-        })
-        .collect();
+    let (table, pis) = with_pi(symbols);
     // `theta = theta` keeps the angle free: its own symbol may stand for it.
     let free: Vec<SymbolId> = (text.trim() == name)
         .then_some(coordinate)
         .into_iter()
         .collect();
     let angle = parse_value_allowing_pi(name, text, &table, &free)?;
-    let mut rest = angle.clone();
-    let mut multiple = Q::zero();
-    for &p in &pis {
-        let r = angle.diff_var(p).as_constant().ok_or_else(|| {
-            error("the multiple of pi in an angle must be a rational number".into())
-        })?;
-        rest = &rest - &(&RatFunc::from(r.clone()) * &RatFunc::var(p));
-        multiple += r;
-    }
+    let (rest, multiple) = pi_multiple(&angle, &pis)
+        .ok_or_else(|| error("the multiple of pi in an angle must be a rational number".into()))?;
     let (c0, s0) = cos_sin_of_pi_multiple(&multiple).ok_or_else(|| {
         error(format!(
             "the angle {multiple}·π has no exact cosine and sine in omni's numbers (the \
