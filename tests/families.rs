@@ -691,10 +691,10 @@ fn your_own_vehicle_in_a_crate_of_its_own() {
         assert!(!names.contains(banned), "{banned} in {names:?}");
     }
 
-    // The linked code: the symbol table (nm, where binutils is installed) has the run-time
-    // reader of the embedded description and nothing of syn, quote or proc-macro2 (omni-core
-    // still depends on them for its front end; the linker drops what equations() does not
-    // reach).
+    // The linked code: the symbol table (nm, from binutils, which `.ci/run` installs) has the
+    // run-time reader of the embedded description and nothing of syn, quote or proc-macro2
+    // (omni-core still depends on them for its front end; the linker drops what equations()
+    // does not reach). Without nm the check cannot run, and that is a failure, not a pass.
     let binary = dir.join("target/debug/my-vehicle");
     match Command::new("nm")
         .args(["-C", "--defined-only"])
@@ -734,6 +734,10 @@ fn your_own_vehicle_in_a_crate_of_its_own() {
                 &hits[..hits.len().min(5)]
             );
         }
-        _ => eprintln!("nm is not available: the binary's symbols are not checked"),
+        Ok(nm) => panic!(
+            "nm failed on the binary: {}",
+            String::from_utf8_lossy(&nm.stderr)
+        ),
+        Err(e) => panic!("nm (binutils) is needed to check the binary's symbols: {e}"),
     }
 }

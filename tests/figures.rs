@@ -211,6 +211,28 @@ fn fig4_sweep_is_certified() {
     assert!(fig.grid.count_ii() > 0);
     assert!(!fig.lower.is_empty() && fig.lower.len() == fig.upper.len());
     assert!(fig.lower.iter().zip(&fig.upper).all(|(a, b)| a.1 < b.1));
+    // Every cell's domain is the exact sign of f at the grid point (the floats themselves, as
+    // rationals): the certificate of each cell, checked by exact evaluation.
+    let cond = omni::numeric::sweep::DomainConditions::get().expect("f derived");
+    let s = &fig.grid.section;
+    let (mut one, mut two) = (0, 0);
+    for i in 0..s.n_lambda {
+        for j in 0..s.n_r {
+            let (rho, sigma) = s.rho_sigma(s.r_at(j));
+            let f = cond
+                .eval_exact(s.lambda_at(i), rho, sigma)
+                .expect("a finite point");
+            let exact = if f.is_negative() {
+                two += 1;
+                omni::numeric::sweep::Domain::II
+            } else {
+                one += 1;
+                omni::numeric::sweep::Domain::I
+            };
+            assert_eq!(fig.grid.at(i, j), exact, "cell ({i}, {j})");
+        }
+    }
+    assert!(one > 0 && two > 0, "both domains on the grid: {one}, {two}");
 }
 
 fn temp_dir(tag: &str) -> std::path::PathBuf {

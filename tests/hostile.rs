@@ -317,7 +317,7 @@ fn expr_fuzzer_symbols() -> Symbols {
 }
 
 #[test]
-fn nested_reciprocals_with_roots_end_quickly() {
+fn nested_reciprocals_with_roots_are_refused_by_the_limb_budget() {
     // Found by the expression fuzzer: nested reciprocals with √2, √3, √7 and L ran for minutes
     // in the remainder-sequence gcd of a normal form. A bounded normal form takes no gcd past
     // the modular gcd's bounds: the parser refused in about a second (release). Its
