@@ -996,3 +996,40 @@ fn a_long_wrong_print_is_decided_within_the_search_bound() {
         c.evidence
     );
 }
+
+/// The certified-sampling comparison fails on a sampling with a point whose sign was not
+/// certified positive, and refuses a sampling with no point inside the domain.
+#[test]
+fn a_sampling_with_an_uncertified_sign_does_not_agree() {
+    use omni::verify::claims::Shape;
+    use omni::verify::compare::judge;
+    use omni::verify::facts::{Fact, Sampling};
+    let symbols = omni::core::algebra::Symbols::new();
+    let sampling = |inside: usize, failures: Vec<String>| {
+        Fact::Sampling(Sampling {
+            points: 10,
+            inside,
+            positive: inside - failures.len().min(inside),
+            failures,
+            how: "a test sampling".into(),
+        })
+    };
+    let counts = Shape::Vector(vec![]);
+    let decide = |fact: &Fact| {
+        judge(
+            &Comparison::CertifiedPositive,
+            &counts,
+            None,
+            &symbols,
+            &symbols,
+            None,
+            Some(fact),
+        )
+    };
+    let all = decide(&sampling(5, vec![])).expect("decided");
+    assert!(all.holds, "{}", all.evidence);
+    let one = decide(&sampling(5, vec!["lambda = 1/8".into()])).expect("decided");
+    assert!(!one.holds, "{}", one.evidence);
+    assert!(one.evidence.contains("not certified positive at 1 (first at lambda = 1/8)"));
+    assert!(decide(&sampling(0, vec![])).is_err(), "no point inside");
+}
