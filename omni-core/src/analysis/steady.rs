@@ -5,12 +5,15 @@
 //! The solver keeps a list of branches. In each it
 //!
 //! 1. reduces every equation: numerator, numeric content, factors known to be nonzero (declared
-//!    signs, earlier branch conditions) removed;
+//!    signs, earlier branch conditions) removed, and each repeated factor in an unknown taken
+//!    once (u(d₁cos φ + d₂)³ is u(d₁cos φ + d₂): the same zeros);
 //! 2. turns an equation free of the unknowns into a condition on the parameters, solved for an
 //!    input (or a parameter) when one appears linearly — or drops the branch when the
 //!    condition is provably false;
-//! 3. splits on a monomial factor of the unknowns (ω·Q = 0: ω = 0 or ω ≠ 0, Q = 0) and on a
-//!    common factor of two equations;
+//! 3. splits on a monomial factor of the unknowns (ω·Q = 0: ω = 0 or ω ≠ 0, Q = 0; b²ω³ = 0:
+//!    ω = 0, or ω ≠ 0 and b = 0), on a common factor of two equations and, when nothing is
+//!    linear, on a common factor of an equation's coefficients (b·(v² + ω²) = 0: b = 0, or
+//!    b ≠ 0 and v² + ω² = 0); a relation that is a product of symbols splits the same way;
 //! 4. solves an equation that is linear in an unknown, x = −rest/c: directly when c is provably
 //!    nonzero, and otherwise with a split: c ≠ 0 (recorded), or c = 0 added, with e = rest on
 //!    that branch; a c in the parameters only becomes a relation among them (step 2), so that a
@@ -26,7 +29,10 @@
 //! triangular set is reported as beyond the solver rather than returned.
 //!
 //! What remains in a branch is a family: unknowns solved as rational functions of the free
-//! ones, and the equations the free ones satisfy. A family given by one equation that is
+//! ones, and the equations the free ones satisfy. A family with such equations (or with
+//! relations among the parameters not solved for one) is implicit: it is not linearized at a
+//! generic point of its free unknowns, where its equations would not hold
+//! ([`AnalysisError::ImplicitFamily`]). A family given by one equation that is
 //! linear in an input (u₂) is also a curve u₂ = g(ω) of a bifurcation diagram, with its fold
 //! points (the vertex of a parabola) and the side its branches open to.
 
