@@ -400,7 +400,7 @@ fn an_underflowing_normalization_factor_is_an_error() {
     }
 }
 
-mod degenerate {
+pub(crate) mod degenerate {
     use omni::NonholonomicModel;
 
     /// A = diag(m, J) with J of no declared sign: singular at J = 0, free of q.

@@ -68,14 +68,48 @@ pub fn matrix(symbols: &Symbols, rows: &[&[&str]]) -> Matrix {
 /// Asserts that the second derivation (Lagrange with multipliers, sharing no force, time-scale or
 /// normalization code with Tatarinov's path) gives the same A and F exactly.
 pub fn oracle_agrees(eq: &Equations) {
-    let (a, f) = lagrange::mass_matrix_and_rhs(eq.spec());
-    assert_eq!(
-        &a,
-        eq.mass_matrix(),
-        "{}: mass matrices differ",
-        eq.spec().name
-    );
-    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", eq.spec().name);
+    let spec = eq.spec();
+    let (a, f) = lagrange::mass_matrix_and_rhs(spec);
+    assert_eq!(&a, eq.mass_matrix(), "{}: mass matrices differ", spec.name);
+    assert_eq!(f, eq.rhs(), "{}: right-hand sides differ", spec.name);
+}
+
+/// [`oracle_agrees`], and, when ν̇ was formed, that it solves the oracle's A ν̇ = F exactly and
+/// that every first integral's derivative along those equations, Σ ∂I/∂q_i (Vν)_i +
+/// Σ ∂I/∂ν_α ν̇_α with that ν̇, vanishes: the integrals are checked on the oracle's equations,
+/// not by the witness of their proof.
+pub fn oracle_agrees_with_integrals(eq: &Equations) {
+    oracle_agrees(eq);
+    let spec = eq.spec();
+    let (a, f) = (eq.mass_matrix(), eq.rhs());
+    let Some(nudot) = eq.acceleration() else {
+        return;
+    };
+    for (i, fi) in f.iter().enumerate() {
+        let mut row = RatFunc::zero();
+        for (j, x) in nudot.iter().enumerate() {
+            row = &row + &(&a[(i, j)] * x);
+        }
+        assert_eq!(&row, fi, "{}: row {} of A ν̇ = F", spec.name, i + 1);
+    }
+    for integral in eq.first_integrals() {
+        let e = &integral.expr;
+        let mut d = RatFunc::zero();
+        for i in 0..spec.n() {
+            let dq = e.diff_symbol(spec.coordinates[i]);
+            if !dq.is_zero() {
+                d = &d + &(&dq * &spec.velocity_in_nu(i));
+            }
+        }
+        for (k, x) in nudot.iter().enumerate() {
+            d = &d + &(&e.diff_var(spec.nu(k)) * x);
+        }
+        assert!(
+            d.is_zero(),
+            "{}: an integral's derivative along the oracle's equations is not 0",
+            spec.name
+        );
+    }
 }
 
 /// Asserts that two models have the same mass matrix, entry by entry in the ASCII form (their

@@ -120,7 +120,7 @@ fn embedded_description_gives_the_equations_of_the_original_one() {
     unused_results,
     missing_debug_implementations
 )]
-mod strict {
+pub(crate) mod strict {
     use omni::NonholonomicModel;
 
     /// A model compiled under strict lints.
@@ -139,7 +139,7 @@ mod strict {
     }
 }
 
-mod shadowing {
+pub(crate) mod shadowing {
     /// A local module named like the facade: generated code must not pick it up.
     #[allow(dead_code)]
     mod omni {}

@@ -814,3 +814,25 @@ fn names_that_would_reach_a_report_raw_are_refused() {
         }
     }
 }
+
+/// The differential run against SymPy (session 11, seed 8, shard 0): `0/d` with a d whose
+/// reciprocal's rationalization passes the gcd's bounds was refused as too large. A zero
+/// numerator needs no reciprocal: the quotient is 0 for every d ≢ 0, and 0/0 is still refused.
+#[test]
+fn zero_over_a_large_denominator_is_zero() {
+    use omni::core::algebra::{parse_str, Sign, SymbolKind};
+    let mut symbols = Symbols::new();
+    symbols.add("x", SymbolKind::Parameter, Sign::Real);
+    symbols.add("a", SymbolKind::Parameter, Sign::NonZero);
+    symbols.add("c", SymbolKind::Parameter, Sign::Positive);
+    symbols.add("psi", SymbolKind::Coordinate, Sign::Real);
+    let scope = Scope::everything(&symbols);
+    let d = "psi^2*a^(-2)*x*cos(x)^3*sqrt(12)*c*a*sin(psi)^2 + sin(psi)^3*x*c^2*c*a*sin(psi)^2 \
+             + sin(psi)^2";
+    let q = parse_str(&format!("(0)/({d})"), &scope).expect("0/d is 0");
+    assert!(q.is_zero());
+    let q = parse_str(&format!("(x - x)/({d})*(1 + x)"), &scope).expect("0/d is 0");
+    assert!(q.is_zero());
+    let err = parse_str("0/(sin(psi)^2 + cos(psi)^2 - 1)", &scope).expect_err("0/0");
+    assert!(err.to_string().contains("division by zero"), "{err}");
+}

@@ -5,7 +5,7 @@
 //! either path (through the test hooks `derive_with_forces`, `mass_matrix_and_rhs_with`) makes
 //! them disagree on every forced model.
 
-use crate::common::oracle_agrees;
+use crate::common::{oracle_agrees, oracle_agrees_with_integrals};
 use omni::core::algebra::RatFunc;
 use omni::Equations;
 use omni_core::mechanics::derive::{derive_with_forces, generalized_forces, on_constraints};
@@ -208,4 +208,38 @@ fn the_time_scale_and_the_combinations_are_each_paths_own() {
         "the multiplier method does not read the stored inverse"
     );
     assert_ne!(corrupted.rhs(), f, "Tatarinov's path does");
+}
+
+/// Every model the test suite writes beyond the built-ins agrees with the oracle (A, F, ν̇ and
+/// the first integrals, `common::oracle_agrees`): the strict all-features sleigh of
+/// `expanded.rs`, the strict and shadowed models of `derive.rs`, the degenerate models of
+/// `checked.rs`, and the §3 builder variants with and without the time scale and the input
+/// combinations.
+#[test]
+fn every_model_of_the_test_suite_agrees_with_the_oracle() {
+    use crate::checked::degenerate::{Diagonal, Geared, Pendular, Sheared};
+    use crate::derive::shadowing::{Overridden, Particle};
+    use omni::core::algebra::Sign;
+    use omni::NonholonomicModel;
+    let derived = [
+        crate::expanded::StrictSleigh::equations(),
+        crate::derive::strict::Strict::equations(),
+        Particle::equations(),
+        Overridden::equations(),
+        Diagonal::equations(),
+        Sheared::equations(),
+        Pendular::equations(),
+        Geared::equations(),
+    ];
+    for eq in derived {
+        oracle_agrees_with_integrals(eq);
+    }
+    for time_scale in [false, true] {
+        for combine in [false, true] {
+            for rho in [Sign::Positive, Sign::Real] {
+                let eq = crate::section3::controlled(time_scale, combine, rho);
+                oracle_agrees_with_integrals(&eq);
+            }
+        }
+    }
 }

@@ -21,7 +21,7 @@ pub fn eq() -> &'static Equations {
 
 /// The controlled vehicle as the builder states it, optionally without the time scale and
 /// the combinations (to see what they do).
-fn controlled(time_scale: bool, combine: bool, rho: Sign) -> Equations {
+pub(crate) fn controlled(time_scale: bool, combine: bool, rho: Sign) -> Equations {
     let mut b = SpecBuilder::new("controlled");
     for (p, s) in [
         ("lambda", Sign::Positive),

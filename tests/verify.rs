@@ -1030,6 +1030,8 @@ fn a_sampling_with_an_uncertified_sign_does_not_agree() {
     assert!(all.holds, "{}", all.evidence);
     let one = decide(&sampling(5, vec!["lambda = 1/8".into()])).expect("decided");
     assert!(!one.holds, "{}", one.evidence);
-    assert!(one.evidence.contains("not certified positive at 1 (first at lambda = 1/8)"));
+    assert!(one
+        .evidence
+        .contains("not certified positive at 1 (first at lambda = 1/8)"));
     assert!(decide(&sampling(0, vec![])).is_err(), "no point inside");
 }

@@ -201,8 +201,19 @@ fn parse_product(input: ParseStream, scope: &Scope, depth: usize) -> syn::Result
             if let Some(rule) = scope.quotient_rule {
                 rule(&acc, &d, scope.symbols).map_err(|m| syn::Error::new(start, m))?;
             }
-            // a/d = a·(1/d): the reciprocal's rationalization and the product are bounded.
             let zero = span.join(slash.span).unwrap_or(span);
+            // 0/d = 0 for every d ≢ 0: no reciprocal to form (its rationalization can pass the
+            // bounds for a d whose quotient is trivially 0).
+            if acc.is_zero() {
+                if d.is_zero() {
+                    return Err(syn::Error::new(
+                        zero,
+                        format!("division by zero in {}", scope.what),
+                    ));
+                }
+                continue;
+            }
+            // a/d = a·(1/d): the reciprocal's rationalization and the product are bounded.
             let r = reciprocal(&d, start, scope, || {
                 syn::Error::new(zero, format!("division by zero in {}", scope.what))
             })?;
