@@ -18,7 +18,7 @@ use crate::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use crate::numeric_error::SINGULARITY_TOLERANCE;
 use crate::{Equations, NonholonomicModel};
 use num_traits::Zero;
-use omni_core::analysis::input::{identifiers, is_pi, pi_multiple, with_pi};
+use omni_core::analysis::input::{pi_multiple, refuse_pi, with_pi};
 use omni_core::numeric::ode::{
     FnSystem, Invariants, Method, OdeError, Options, Output, Problem, Solution,
 };
@@ -218,12 +218,7 @@ pub fn parse_exact_values(
     check: impl Fn(&str, &str) -> Result<(), String>,
 ) -> Result<Vec<(String, String, Q)>, SimulateError> {
     let read = |name: &str, value: &str| {
-        if identifiers(value).iter().any(|id| is_pi(id, symbols)) {
-            return Err(format!(
-                "the value of `{name}`: π is not an exact value of omni (values are rationals \
-                 and square roots)"
-            ));
-        }
+        refuse_pi(name, value, symbols).map_err(|e| e.to_string())?;
         read_constant(name, value, symbols)
     };
     read_values(flag, text, (known, unknown), check, read)

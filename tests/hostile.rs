@@ -663,6 +663,29 @@ fn command_line_values_mean_one_thing() {
         ],
         "`v` is not a parameter or an input",
     );
+    let sleigh_at = [
+        "linearize",
+        "chaplygin-sleigh",
+        "--at",
+        "v=w, omega=0",
+        "--params",
+    ];
+    refused(
+        &[&sleigh_at[..], &["m=-1"]].concat(),
+        "`m = -1` contradicts the declared sign of `m` (positive)",
+    );
+    refused(
+        &[&sleigh_at[..], &["m=v"]].concat(),
+        "the value of `m` is not a number",
+    );
+    // A huge odd multiple of π is π: exact, reduced modulo 2π.
+    let odd = format!("theta=1{}1*pi, {disc}", "0".repeat(30));
+    let (code, out, err) = omni(&["linearize", "rolling-disc", "--at", &odd]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("cos θ = −1") && out.contains("sin θ = 0"),
+        "{out}"
+    );
 }
 
 #[test]

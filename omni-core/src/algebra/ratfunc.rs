@@ -417,6 +417,20 @@ impl RatFunc {
         s
     }
 
+    /// The symbols that occur, each once, in the order of their ids: a sine or cosine counts as
+    /// its argument's symbol, an algebraic constant √p as none.
+    pub fn symbol_ids(&self) -> Vec<super::SymbolId> {
+        let mut ids: Vec<super::SymbolId> = self
+            .vars()
+            .into_iter()
+            .filter(|v| v.role() != super::Role::Sqrt)
+            .filter_map(|v| v.symbol())
+            .collect();
+        ids.sort();
+        ids.dedup();
+        ids
+    }
+
     /// Simultaneous substitution of rational functions for variables; variables without a
     /// replacement are kept. Returns `None` if a substitution divides by zero.
     pub fn subs(&self, f: &dyn Fn(Var) -> Option<RatFunc>) -> Option<RatFunc> {

@@ -1,7 +1,7 @@
 //! Reading the command-line forms of a point, of written unknowns and of given relations:
 //! `name = expression` pairs, with typed errors.
 
-use crate::algebra::{RatFunc, Role, Sign, SymbolId, SymbolKind, Symbols, Var};
+use crate::algebra::{RatFunc, Sign, SymbolId, SymbolKind, Symbols, Var};
 use crate::front::{parse_str, Scope};
 use std::fmt;
 
@@ -187,7 +187,7 @@ pub fn pi_multiple(e: &RatFunc, pis: &[Var]) -> Option<(RatFunc, crate::algebra:
 
 /// Refuses a value of `name` that names π (see [`InputError::Pi`]), before it could be read as
 /// a new symbol.
-pub(crate) fn refuse_pi(name: &str, text: &str, symbols: &Symbols) -> Result<(), InputError> {
+pub fn refuse_pi(name: &str, text: &str, symbols: &Symbols) -> Result<(), InputError> {
     match identifiers(text).iter().any(|id| is_pi(id, symbols)) {
         true => Err(InputError::Pi { name: name.into() }),
         false => Ok(()),
@@ -222,19 +222,14 @@ pub(crate) fn parse_value_allowing_pi(
         message,
     };
     let e = parse_str(text, &Scope::everything(symbols)).map_err(|e| error(e.to_string()))?;
-    let state = e
-        .vars()
-        .into_iter()
-        .filter(|v| v.role() != Role::Sqrt)
-        .filter_map(|v| v.symbol())
-        .find(|&i| {
-            let kind = symbols.get(i).kind;
-            let value = matches!(
-                kind,
-                SymbolKind::Parameter | SymbolKind::Input | SymbolKind::Other
-            );
-            !value && !free.contains(&i)
-        });
+    let state = e.symbol_ids().into_iter().find(|&i| {
+        let kind = symbols.get(i).kind;
+        let value = matches!(
+            kind,
+            SymbolKind::Parameter | SymbolKind::Input | SymbolKind::Other
+        );
+        !value && !free.contains(&i)
+    });
     match state {
         None => Ok(e),
         Some(i) => {
@@ -284,15 +279,11 @@ pub(crate) fn new_angle_identifiers(
     text: &str,
     symbols: &Symbols,
 ) -> Result<Vec<String>, InputError> {
-    let mut table = symbols.clone();
-    for n in PI_NAMES.iter().filter(|n| is_pi(n, symbols)) {
-        table.add(n, SymbolKind::Other, Sign::Real);
-    }
-    new_identifiers(text, &table)
+    new_identifiers(text, &with_pi(symbols).0)
 }
 
 /// The identifiers of a text, in order (a digit does not start one).
-pub fn identifiers(text: &str) -> Vec<String> {
+pub(crate) fn identifiers(text: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut cur = String::new();
     for ch in text.chars().chain(std::iter::once(' ')) {

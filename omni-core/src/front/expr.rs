@@ -657,14 +657,12 @@ fn lookup(id: &Ident, scope: &Scope) -> syn::Result<RatFunc> {
     }
 }
 
-/// The first symbol of `v` (in the canonical order of its variables) whose kind the scope
+/// The first symbol of `v` (in the order of the table) whose kind the scope
 /// refuses: a coordinate's sine or cosine counts as the coordinate, an algebraic constant √p
 /// as nothing.
 fn refused_symbol(v: &RatFunc, scope: &Scope) -> Option<SymbolId> {
-    v.vars()
+    v.symbol_ids()
         .into_iter()
-        .filter(|x| x.role() != Role::Sqrt)
-        .filter_map(|x| x.symbol())
         .find(|&i| !(scope.allowed)(scope.symbols.get(i).kind))
 }
 

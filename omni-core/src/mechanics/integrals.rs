@@ -93,16 +93,10 @@ pub fn normalize_vector_by(v: Vec<RatFunc>, may_divide: &dyn Fn(&RatFunc) -> boo
 
 /// The inputs and input combinations an expression depends on, in the order of the table.
 fn inputs_of(spec: &crate::mechanics::ModelSpec, e: &RatFunc) -> Vec<crate::algebra::SymbolId> {
-    let mut out: Vec<crate::algebra::SymbolId> = e
-        .vars()
-        .into_iter()
-        .filter(|v| v.role() != crate::algebra::Role::Sqrt)
-        .filter_map(|v| v.symbol())
-        .filter(|&i| spec.symbols.get(i).kind == crate::algebra::SymbolKind::Input)
-        .collect();
-    out.sort();
-    out.dedup();
-    out
+    let input = |i: &crate::algebra::SymbolId| {
+        spec.symbols.get(*i).kind == crate::algebra::SymbolKind::Input
+    };
+    e.symbol_ids().into_iter().filter(input).collect()
 }
 
 /// The energy and the linear integrals of a derived model.

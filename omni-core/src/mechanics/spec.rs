@@ -233,10 +233,9 @@ impl ModelSpec {
         quantities.extend(self.combinations.iter().map(|(_, e)| (P::Combination, e)));
         quantities.into_iter().find_map(|(place, e)| {
             let s = e
-                .vars()
+                .symbol_ids()
                 .into_iter()
-                .filter(|v| v.role() != crate::algebra::Role::Sqrt)
-                .map(|v| self.symbols.get_var(v))
+                .map(|i| self.symbols.get(i))
                 .find(|s| !place.allows(s.kind))?;
             Some(ScopeViolation {
                 place,
