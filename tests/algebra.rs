@@ -858,6 +858,59 @@ mod gcd_laws {
         assert_eq!(got, Ok(RatFunc::new(Poly::one(), b1)));
     }
 
+    /// Deflation: operands in x², y³ and cos³θ have their gcd computed in x, y and cos θ and
+    /// inflated back; it equals the remainder sequence's gcd of the undeflated operands, and a
+    /// common factor that is not a polynomial in the powers (x + y here, in a product with
+    /// its conjugates) is still found.
+    #[test]
+    fn deflated_gcds_agree_with_the_remainder_sequence() {
+        let (x, y, c) = (var(real(X)), var(real(Y)), var(cos(0)));
+        let (x2, y3, c3) = (x.pow(2), y.pow(3), c.pow(3));
+        let common = &(&x2 - &y3) + &c3;
+        let cases = [
+            (&common * &(&x2 + &int(1)), &common * &(&y3 - &c3)),
+            (&common.pow(2) * &x2, &common * &(&(&x2 * &y3) + &int(3))),
+            (&(&x2 + &y3) * &x.pow(4), &(&x2 - &y3) * &y.pow(6)),
+            // x² − y² = (x − y)(x + y) and x⁴ + 2x²y² + y⁴ = (x² + y²)²: deflated by 2 in
+            // both variables, the gcd 1 of u − v and (u + v)².
+            (&x2 - &y.pow(2), (&x2 + &y.pow(2)).pow(2)),
+            // Exponents 2 and 4 in x but 3 in y on one side only: deflated in x alone.
+            (&(&x2 + &y) * &(&x.pow(4) - &y3), &(&x2 + &y) * &y3),
+        ];
+        for (a, b) in &cases {
+            let auto = gcd(a, b);
+            let prs = gcd_by(a, b, Method::RemainderSequence).expect("always ends");
+            assert_eq!(auto, prs, "gcd({a:?}, {b:?})");
+            assert!(div_exact(a, &auto).is_some() && div_exact(b, &auto).is_some());
+        }
+        assert_eq!(gcd(&cases[0].0, &cases[0].1), normalized(&common));
+    }
+
+    /// The differential run's two refusals (session 11, seed 8, mul cases 544 and 780): a
+    /// quotient whose numerator and denominator share (1 − cos²ψ)³ among six indeterminates of
+    /// degrees up to 20; the dense modular gcd ran out of its work budget (2·10⁸) and the
+    /// quotient was refused as too large. Every exponent of each variable is a multiple of 2,
+    /// 4 or 6, and the deflated gcd takes milliseconds.
+    #[test]
+    fn quotients_with_a_deflatable_common_factor_are_answered() {
+        let parsed = within(20, || {
+            let mut t = Symbols::new();
+            t.add("x", SymbolKind::Parameter, Sign::Real);
+            t.add("a", SymbolKind::Parameter, Sign::NonZero);
+            t.add("c", SymbolKind::Parameter, Sign::Positive);
+            t.add("psi", SymbolKind::Coordinate, Sign::Real);
+            let scope = Scope::everything(&t);
+            let p = |s: &str| parse_str(s, &scope).map_err(|e| e.to_string());
+            let num = "sin(psi)^2";
+            let den = "psi^2*a^(-1)*x*cos(x)^3*sqrt(3)*c*sin(psi)^2 + sin(psi)^5*x*c^3*a \
+                       + c*a*sin(psi)^2";
+            (p(&format!("({num})/({den})")), p(num), p(den))
+        });
+        let (q, n, d) = parsed.expect("terminates");
+        let (q, n, d) = (q.expect("answered"), n.unwrap(), d.unwrap());
+        assert_eq!(&q * &d, n);
+    }
+
     /// The SymPy differential run's slow derivative (query 78 of seed 8, minimal form): its
     /// normal form took 36 ms, its derivative did not finish in 15 s before the modular gcd; now
     /// milliseconds. Checked against the quotient rule written out.

@@ -174,6 +174,17 @@ fn gcd_free(a: &Poly, b: &Poly, mode: Mode) -> Option<Poly> {
             gcd_free(&a1, &b1, mode)?.mul_monomial(&Monomial::from_factors(common)),
         ));
     }
+    // Exponents that are all multiples of k in a variable: the gcd of the deflated operands,
+    // inflated back, at a fraction of the degrees the modular gcd would interpolate.
+    let ks = deflation(a, b);
+    if !ks.is_empty() {
+        let g = gcd_free(
+            &rescale(a, &ks, Scale::Deflate),
+            &rescale(b, &ks, Scale::Deflate),
+            mode,
+        )?;
+        return Some(normalize(rescale(&g, &ks, Scale::Inflate)));
+    }
     let (va, vb) = (a.vars(), b.vars());
     // Most gcds are trivial, and proving it variable by variable costs one evaluation of each
     // operand per shared variable, where the recursion below first computes the contents (gcds
@@ -247,6 +258,63 @@ fn certified_heuristic(a: &[Poly], b: &[Poly], x: Var) -> Option<Poly> {
     let h = heuristic::candidate(&fa, &fb)?;
     let (ca, cb) = (div_exact_free(&fa, &h)?, div_exact_free(&fb, &h)?);
     coprime_images(&univariate(&ca, x), &univariate(&cb, x)).then_some(h)
+}
+
+/// The variables x whose exponents in `a` and `b` (exponents ≥ 0) have a common divisor
+/// k > 1, with that k: both operands are then polynomials F(xᵏ), G(xᵏ), and
+/// gcd(F(xᵏ), G(xᵏ)) = gcd(F, G)(xᵏ). (gcd(F, G)(xᵏ) divides both. Conversely, write
+/// F = H·F₁, G = H·G₁ with F₁, G₁ coprime; an irreducible common factor p(x) of F₁(xᵏ) and
+/// G₁(xᵏ) gives, with ζ a primitive k-th root of unity, the common factor
+/// N(x) = lcm_j p(ζʲx), defined over ℚ and invariant under x ↦ ζx up to a constant, so
+/// N = xʳ·M(xᵏ): a nonconstant M(y) divides F₁ and G₁, and r > 0 makes y divide both; either
+/// contradicts their coprimality.) The variables one at a time give the same for several.
+/// SymPy's gcd deflates the same way (`dmp_deflate`).
+fn deflation(a: &Poly, b: &Poly) -> Vec<(Var, i32)> {
+    use num_integer::Integer;
+    let mut k: std::collections::BTreeMap<Var, i32> = Default::default();
+    for (m, _) in a.terms().iter().chain(b.terms()) {
+        for &(v, e) in m.factors() {
+            let g = k.entry(v).or_insert(0);
+            *g = g.gcd(&e);
+        }
+    }
+    // A variable absent from some term has exponent 0 there, which every k divides.
+    k.into_iter().filter(|&(_, g)| g > 1).collect()
+}
+
+/// Which way [`rescale`] maps the exponents.
+#[derive(Clone, Copy)]
+enum Scale {
+    /// e ↦ e / k (every e a multiple of k).
+    Deflate,
+    /// e ↦ e·k.
+    Inflate,
+}
+
+/// `p` with the exponent of each variable of `ks` divided (or multiplied) by its k. Inflation
+/// is applied only to a gcd of deflated operands, whose exponents are at most theirs, so the
+/// products stay at most the original exponents.
+fn rescale(p: &Poly, ks: &[(Var, i32)], scale: Scale) -> Poly {
+    let map = |v: Var, e: i32| -> i32 {
+        match ks.iter().find(|x| x.0 == v) {
+            None => e,
+            Some(&(_, k)) => match scale {
+                Scale::Deflate => e / k,
+                Scale::Inflate => e
+                    .checked_mul(k)
+                    .expect("a gcd's exponents are at most its operands'"),
+            },
+        }
+    };
+    Poly::from_terms(
+        p.terms()
+            .iter()
+            .map(|(m, c)| {
+                let f = m.factors().iter().map(|&(v, e)| (v, map(v, e))).collect();
+                (Monomial::from_factors(f), c.clone())
+            })
+            .collect(),
+    )
 }
 
 /// The monomial dividing every term (minimal exponent of each variable; exponents ≥ 0).
