@@ -156,9 +156,18 @@ pub(crate) fn text(size: u32) -> TextStyle<'static> {
     (FONT, size).into_font().color(&BLACK)
 }
 
-/// Pads a data range by a fraction on each side.
+/// Pads a data range by a fraction on each side: of its width, or, for a range of one value,
+/// of that value's size (of 1 at 0), so that data of any scale keep their shape.
 pub(crate) fn padded(lo: f64, hi: f64, frac: f64) -> std::ops::Range<f64> {
-    let d = (hi - lo).abs().max(1e-12) * frac;
+    let width = (hi - lo).abs();
+    let size = lo.abs().max(hi.abs());
+    let d = if width > 0.0 {
+        width
+    } else if size > 0.0 {
+        size
+    } else {
+        1.0
+    } * frac;
     (lo - d)..(hi + d)
 }
 

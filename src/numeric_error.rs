@@ -272,20 +272,78 @@ fn row_norm(row: impl Iterator<Item = f64> + Clone) -> f64 {
     big * row.map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
 }
 
+/// |det A| / ∏ᵢ ‖Aᵢ‖₂ of a row-major m × m matrix: the determinant of A with its rows scaled
+/// to unit norm, by elimination with partial pivoting (0 for a zero row or pivot, NaN for a
+/// non-finite entry). Scale-free: the same for A and for A with any row multiplied by any
+/// representable factor, however large or small (the norms are taken without squaring the
+/// entries, so entries of 10³⁰⁰ or 10⁻³⁰⁰ neither overflow nor underflow).
+pub fn hadamard_ratio(a: &[f64], m: usize) -> f64 {
+    if a.len() != m * m || a.iter().any(|v| !v.is_finite()) {
+        return f64::NAN;
+    }
+    if m == 0 {
+        return 1.0;
+    }
+    let norms: Vec<f64> = a
+        .chunks_exact(m)
+        .map(|r| row_norm(r.iter().copied()))
+        .collect();
+    if norms.contains(&0.0) {
+        return 0.0;
+    }
+    let mut w: Vec<f64> = a
+        .chunks_exact(m)
+        .zip(&norms)
+        .flat_map(|(r, n)| r.iter().map(move |v| v / n))
+        .collect();
+    let mut det = 1.0_f64;
+    for col in 0..m {
+        let pivot = (col..m)
+            .max_by(|&x, &y| w[x * m + col].abs().total_cmp(&w[y * m + col].abs()))
+            .unwrap_or(col);
+        let p = w[pivot * m + col];
+        if p == 0.0 {
+            return 0.0;
+        }
+        if pivot != col {
+            for c in 0..m {
+                w.swap(pivot * m + c, col * m + c);
+            }
+        }
+        det *= p;
+        for row in col + 1..m {
+            let f = w[row * m + col] / p;
+            for c in col..m {
+                w[row * m + c] -= f * w[col * m + c];
+            }
+        }
+    }
+    det.abs()
+}
+
 /// The singularity test of [`SINGULARITY_TOLERANCE`] on the value `det` of the exact
-/// determinant and the matrix `a` it belongs to. Allocates nothing.
+/// determinant and the matrix `a` it belongs to. When that value overflows or underflows f64
+/// (an A whose entries are all of order 10²⁰⁰ has det A = 10⁴⁰⁰ for m = 2) while the entries
+/// are finite, the ratio is that of the rows scaled to unit norm ([`hadamard_ratio`]), which
+/// does not depend on the scale. Allocates only in that case.
 pub fn nonsingular<M: NonholonomicModel + ?Sized>(
     det: f64,
     a: &M::Mass,
 ) -> Result<(), Singularity> {
     let m = M::PSEUDOVELOCITIES;
-    let finite = det.is_finite() && (0..m).all(|i| (0..m).all(|j| a[(i, j)].is_finite()));
+    let entries = (0..m).all(|i| (0..m).all(|j| a[(i, j)].is_finite()));
     let norm = |i: usize| row_norm((0..m).map(move |j| a[(i, j)]));
-    let relative = if !finite {
+    let relative = if !entries {
         f64::NAN
-    } else if det == 0.0 || (0..m).any(|i| norm(i) == 0.0) {
+    } else if (0..m).any(|i| norm(i) == 0.0) {
         // A zero row is a singular matrix whatever the determinant's rounding says.
         0.0
+    } else if !det.is_finite() || det == 0.0 {
+        // Out of f64's range, or 0: decided on the matrix itself, rows scaled to unit norm.
+        let flat: Vec<f64> = (0..m)
+            .flat_map(|i| (0..m).map(move |j| a[(i, j)]))
+            .collect();
+        hadamard_ratio(&flat, m)
     } else {
         // ln|det| − Σ ln‖Aᵢ‖ rather than the quotient, which could overflow or underflow.
         (0..m)

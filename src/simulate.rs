@@ -15,7 +15,7 @@
 
 use crate::core::algebra::{parse_str, Scope, SymbolId, Symbols, Var, Q};
 use crate::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
-use crate::numeric_error::SINGULARITY_TOLERANCE;
+use crate::numeric_error::{hadamard_ratio, SINGULARITY_TOLERANCE};
 use crate::{Equations, NonholonomicModel};
 use num_traits::Zero;
 use omni_core::analysis::input::{pi_multiple, refuse_pi, with_pi};
@@ -355,50 +355,6 @@ impl Invariants for TapeIntegrals<'_, '_> {
                 .eval_unchecked(Quantity::IntegralGradient(k), y, g);
         }
     }
-}
-
-/// |det A| / ∏ᵢ ‖Aᵢ‖₂ of a row-major m × m matrix, by elimination with partial pivoting (0 for
-/// a zero row or pivot, NaN for a non-finite entry).
-fn hadamard_ratio(a: &[f64], m: usize) -> f64 {
-    if a.iter().any(|v| !v.is_finite()) {
-        return f64::NAN;
-    }
-    let norms: Vec<f64> = a
-        .chunks_exact(m)
-        .map(|r| r.iter().map(|v| v * v).sum::<f64>().sqrt())
-        .collect();
-    if norms.contains(&0.0) {
-        return 0.0;
-    }
-    // Rows scaled to unit norm: the ratio is then |det| of the scaled matrix.
-    let mut w: Vec<f64> = a
-        .chunks_exact(m)
-        .zip(&norms)
-        .flat_map(|(r, n)| r.iter().map(move |v| v / n))
-        .collect();
-    let mut det = 1.0;
-    for col in 0..m {
-        let pivot = (col..m)
-            .max_by(|&x, &y| w[x * m + col].abs().total_cmp(&w[y * m + col].abs()))
-            .unwrap_or(col);
-        let p = w[pivot * m + col];
-        if p == 0.0 {
-            return 0.0;
-        }
-        if pivot != col {
-            for c in 0..m {
-                w.swap(pivot * m + c, col * m + c);
-            }
-        }
-        det *= p;
-        for row in col + 1..m {
-            let f = w[row * m + col] / p;
-            for c in col..m {
-                w[row * m + c] -= f * w[col * m + c];
-            }
-        }
-    }
-    det.abs()
 }
 
 /// A built-in's generated state derivative y ↦ ẏ.

@@ -36,6 +36,7 @@ mod models;
 mod ode;
 mod oracle;
 mod precision;
+mod scale;
 mod scopes;
 mod section1;
 mod section2;

@@ -91,6 +91,9 @@ struct Section {
     p: DVector<C64>,
     /// Orthonormal basis of the hyperplane Im z = 0 (⊥ Im p), the first along Re q.
     basis: Vec<DVector<f64>>,
+    /// The absolute tolerance of the integrations: 10⁻¹⁴ of the state's scale
+    /// max(|x₀|, guess), so that the cycle is found alike in any unit of the state.
+    atol: f64,
 }
 
 impl Section {
@@ -133,19 +136,28 @@ fn section(setup: &CycleSetup) -> Result<Section, CycleError> {
     let candidates = std::iter::once(DVector::from_fn(n, |i, _| setup.q[i].re))
         .chain((0..n).map(|k| DVector::from_fn(n, |i, _| f64::from(u8::from(i == k)))));
     for mut v in candidates {
+        // Kept when at least 10⁻⁸ of it is left after the projections (relative: Re q is not
+        // of unit length).
+        let before = v.norm();
         v -= &normal * normal.dot(&v);
         for b in &basis {
             v -= b * b.dot(&v);
         }
         let m = v.norm();
-        if m > 1e-8 && basis.len() < n - 1 {
+        if m > 1e-8 * before && basis.len() < n - 1 {
             basis.push(v / m);
         }
     }
     if basis.len() != n - 1 {
         return Err(CycleError::Input("no basis of the section"));
     }
-    Ok(Section { x0, p, basis })
+    let scale = x0.amax().max(setup.guess);
+    Ok(Section {
+        x0,
+        p,
+        basis,
+        atol: 1e-14 * scale,
+    })
 }
 
 /// One return to the section from x: (the state there, the return time).
@@ -160,7 +172,7 @@ fn ret<F: Fn(&[f64], &mut [f64])>(
     let sys = FnSystem::new(n, |_t, y: &[f64], dy: &mut [f64]| rhs(y, dy));
     let opts = Options {
         rtol: 1e-12,
-        atol: 1e-14,
+        atol: sec.atol,
         output: Output::Final,
         max_step: Some(t_max / 16.0),
         ..Options::default()
@@ -266,7 +278,7 @@ pub fn find_cycle<F: Fn(&[f64], &mut [f64])>(
     let sys = FnSystem::new(n, |_t, y: &[f64], dy: &mut [f64]| rhs(y, dy));
     let opts = Options {
         rtol: 1e-12,
-        atol: 1e-14,
+        atol: sec.atol,
         output: Output::Times(times),
         ..Options::default()
     };

@@ -14,7 +14,8 @@ use std::fmt;
 pub const MAX_ITERATIONS: usize = 10_000;
 
 /// The relative tolerance of the stability label: an eigenvalue with
-/// |Re μ| ≤ `AXIS_TOLERANCE` · max(1, max |μ_k|) counts as on the imaginary axis.
+/// |Re μ| ≤ `AXIS_TOLERANCE` · max |μ_k| counts as on the imaginary axis: relative to the
+/// spectrum, so that the verdict does not depend on the unit of time.
 pub const AXIS_TOLERANCE: f64 = 1e-9;
 
 /// Why the eigenvalues could not be computed.
@@ -103,13 +104,21 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, EigenError> {
     if m.nrows() == 0 {
         return Ok(Vec::new());
     }
+    // Scaled by a power of two near 1/max|mᵢⱼ| (exact in f64), and the eigenvalues scaled back:
+    // the QR iteration's norms then neither overflow nor underflow, whatever the unit of time.
+    let big = m.iter().fold(0.0_f64, |b, x| b.max(x.abs()));
+    if big == 0.0 {
+        return Ok(vec![Complex::new(0.0, 0.0); m.nrows()]);
+    }
+    let k = big.log2().round().clamp(-1000.0, 1000.0) as i32;
+    let (down, up) = (2f64.powi(-k), 2f64.powi(k));
     let schur =
-        m.clone()
+        (m * down)
             .try_schur(f64::EPSILON, MAX_ITERATIONS)
             .ok_or(EigenError::NoConvergence {
                 iterations: MAX_ITERATIONS,
             })?;
-    let mut e: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    let mut e: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().map(|z| z * up).collect();
     e.sort_by(|a, b| b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im)));
     Ok(e)
 }
@@ -128,21 +137,28 @@ pub fn generalized_eigenvalues(
     if a.iter().chain(b.iter()).any(|x| !x.is_finite()) {
         return Err(EigenError::NotFinite);
     }
-    let lu = a.clone().lu();
-    let det = lu.determinant();
-    // Hadamard's bound, as the checked path of the generated code measures singularity.
-    let bound: f64 = a.row_iter().map(|r| r.norm()).product();
-    let relative = if bound > 0.0 { det.abs() / bound } else { 0.0 };
+    // |det A| over Hadamard's bound, rows scaled to unit norm, as the checked path of the
+    // generated code measures singularity: the same for A and ΛA at any representable Λ.
+    let n = a.nrows();
+    let rows: Vec<f64> = (0..n)
+        .flat_map(|i| (0..n).map(move |j| a[(i, j)]))
+        .collect();
+    let relative = crate::numeric_error::hadamard_ratio(&rows, n);
     if relative.is_nan() || relative <= crate::SINGULARITY_TOLERANCE {
         return Err(EigenError::SingularMass { relative });
     }
-    let m = lu.solve(b).ok_or(EigenError::SingularMass { relative })?;
+    let m = a
+        .clone()
+        .lu()
+        .solve(b)
+        .ok_or(EigenError::SingularMass { relative })?;
     eigenvalues(&m)
 }
 
 /// The stability label of a spectrum, with the relative tolerance [`AXIS_TOLERANCE`].
 pub fn stability(eigenvalues: &[Complex<f64>]) -> Stability {
-    let scale = eigenvalues.iter().map(|z| z.norm()).fold(1.0, f64::max);
+    // Relative to the spectrum alone (no floor at 1): μ and Λμ get the same label.
+    let scale = eigenvalues.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let tol = AXIS_TOLERANCE * scale;
     if eigenvalues.iter().any(|z| z.re > tol) {
         Stability::Unstable

@@ -53,10 +53,17 @@ pub enum HopfError {
     },
     /// A linear solve of the formula failed (J or 2iω₀I − J singular to working precision).
     Singular,
-    /// The state is not an equilibrium: |f(x₀)| relative to the Jacobian's scale.
+    /// The state is not an equilibrium: the Newton step |J⁻¹f(x₀)| to the nearest one is
+    /// above 10⁻⁹ of the state's length scale.
     NotSteady {
         /// max_i |f_i(x₀)|.
         residual: f64,
+        /// max_i |(J⁻¹f(x₀))_i|: how far x₀ is from the equilibrium the linear part predicts.
+        step: f64,
+        /// The length it is compared with: max(max_i |x₀ᵢ|, ‖J‖/‖f''‖, (‖J‖/‖f'''‖)^½), the
+        /// last two being the distances at which the quadratic and the cubic terms are as
+        /// large as the linear ones (max-norms of the entries).
+        length: f64,
     },
 }
 
@@ -81,9 +88,16 @@ impl fmt::Display for HopfError {
                 show(eigenvalues)
             ),
             HopfError::Singular => f.write_str("J or 2iω₀I − J is singular to working precision"),
-            HopfError::NotSteady { residual } => {
-                write!(f, "the state is not steady: |f| = {residual:e}")
-            }
+            HopfError::NotSteady {
+                residual,
+                step,
+                length,
+            } => write!(
+                f,
+                "the state is not steady: |f| = {residual:e}, a Newton step of {step:e} from \
+                 an equilibrium against the state's length scale {length:e} (relative \
+                 tolerance 1e-9)"
+            ),
         }
     }
 }
@@ -201,22 +215,69 @@ fn trilinear(t: &TaylorAt, x: &DVector<C64>, y: &DVector<C64>, z: &DVector<C64>)
     })
 }
 
+/// max |xᵢ|.
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// Whether x₀ is an equilibrium to within the scale of the problem, in a test that does not
+/// depend on the units of the state or of time: the Newton step δ = J⁻¹f(x₀) (invariant under
+/// f ↦ kf, scaled with x under x ↦ Λx) against max(|x₀|, ‖J‖/‖f''‖, (‖J‖/‖f'''‖)^½) (likewise
+/// scaled). The last two are the distances at which the quadratic and cubic terms of f reach
+/// the linear ones; a linear field has only |x₀|, and at x₀ = 0 then only f(x₀) = 0 passes.
+fn steady_within_scale(t: &TaylorAt, jr: &DMatrix<f64>, state: &[f64]) -> Result<(), HopfError> {
+    let residual = max_abs(&t.value);
+    if !residual.is_finite() {
+        return Err(HopfError::NotSteady {
+            residual,
+            step: f64::NAN,
+            length: f64::NAN,
+        });
+    }
+    if residual == 0.0 {
+        return Ok(());
+    }
+    let f = DVector::from_column_slice(&t.value);
+    let step = jr
+        .clone()
+        .lu()
+        .solve(&f)
+        .map(|d| max_abs(d.as_slice()))
+        .unwrap_or(f64::INFINITY);
+    let linear = max_abs(jr.as_slice());
+    let (second, third) = (max_abs(&t.second), max_abs(&t.third));
+    let quadratic = if second > 0.0 { linear / second } else { 0.0 };
+    let cubic = if third > 0.0 {
+        (linear / third).sqrt()
+    } else {
+        0.0
+    };
+    let length = max_abs(state).max(quadratic).max(cubic);
+    if step.is_finite() && step <= 1e-9 * length {
+        Ok(())
+    } else {
+        Err(HopfError::NotSteady {
+            residual,
+            step,
+            length,
+        })
+    }
+}
+
 /// The Hopf point and L₁ at an equilibrium x₀ whose Taylor data is `t` (from
 /// `BoundTaylor::at`), with `state` = x₀ recorded in the result.
 ///
 /// The pair ±iω₀ is the eigenvalue pair with ω₀ > 0 nearest the imaginary axis; it must be
-/// within [`AXIS_TOLERANCE`] (relative to max(1, max|μ|)) of the axis, and every other
-/// eigenvalue must be off it.
+/// within [`AXIS_TOLERANCE`] (relative to max|μ|) of the axis, and every other eigenvalue must
+/// be off it. x₀ must be an equilibrium to within 10⁻⁹ of the problem's length scale (see
+/// [`HopfError::NotSteady`]).
 pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfError> {
     let n = t.n;
     let jr = DMatrix::from_row_slice(n, n, &t.jacobian);
-    let scale = jr.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    let residual = t.value.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    if residual.is_nan() || residual > 1e-9 * scale {
-        return Err(HopfError::NotSteady { residual });
-    }
+    steady_within_scale(t, &jr, state)?;
     let spectrum = eigenvalues(&jr)?;
-    let big = spectrum.iter().map(|z| z.norm()).fold(1.0, f64::max);
+    // Relative to the spectrum alone: J and kJ (another unit of time) get the same verdict.
+    let big = spectrum.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let tol = AXIS_TOLERANCE * big;
     let pick = spectrum
         .iter()
@@ -254,10 +315,24 @@ pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfErro
             eigenvalues: pairs(&spectrum),
         });
     }
+    // The rest in the unit of time where the spectrum has size about 1 (a power of two:
+    // exact), so that complex division and the shifted solves neither overflow nor underflow;
+    // l₁ = Re c₁/ω₀ does not depend on the unit of time, and ω₀ is kept in the given one.
+    let unit = big.log2().round().clamp(-1000.0, 1000.0) as i32;
+    let down = 2f64.powi(-unit);
+    let scaled = TaylorAt {
+        n,
+        value: Vec::new(),
+        jacobian: t.jacobian.iter().map(|x| x * down).collect(),
+        second: t.second.iter().map(|x| x * down).collect(),
+        third: t.third.iter().map(|x| x * down).collect(),
+    };
+    let t = &scaled;
+    let omega = omega0 * down;
     let i = C64::new(0.0, 1.0);
-    let j = jr.map(|x| C64::new(x, 0.0));
-    let q = null_vector(&j, i * omega0, big).ok_or(HopfError::Singular)?;
-    let pt = null_vector(&j.transpose(), -i * omega0, big).ok_or(HopfError::Singular)?;
+    let j = jr.map(|x| C64::new(x * down, 0.0));
+    let q = null_vector(&j, i * omega, 1.0).ok_or(HopfError::Singular)?;
+    let pt = null_vector(&j.transpose(), -i * omega, 1.0).ok_or(HopfError::Singular)?;
     // ⟨q, q⟩ = 1 already; ⟨p, q⟩ = 1 with p = p̃ / conj⟨p̃, q⟩.
     let s = dot(&pt, &q);
     if s.norm() == 0.0 {
@@ -274,11 +349,11 @@ pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfErro
     let b_qqb = bilinear(t, &q, &qb);
     let h11 = j.clone().lu().solve(&b_qqb).ok_or(HopfError::Singular)?;
     let b_qq = bilinear(t, &q, &q);
-    let m = DMatrix::<C64>::identity(n, n) * (i * (2.0 * omega0)) - &j;
+    let m = DMatrix::<C64>::identity(n, n) * (i * (2.0 * omega)) - &j;
     let h20 = m.lu().solve(&b_qq).ok_or(HopfError::Singular)?;
     let total =
         dot(&p, &c_term) - dot(&p, &bilinear(t, &q, &h11)) * 2.0 + dot(&p, &bilinear(t, &qb, &h20));
-    let l1 = total.re / (2.0 * omega0);
+    let l1 = total.re / (2.0 * omega);
     if !l1.is_finite() {
         return Err(HopfError::Singular);
     }

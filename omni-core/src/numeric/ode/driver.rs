@@ -226,8 +226,13 @@ where
         Output::Final => {}
     }
     let interpolating = options.dense && matches!(options.output, Output::Times(_));
-    // Two f64 times closer than this (relative) are the same time.
-    let same = |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1.0);
+    // Two f64 times closer than this are the same time: relative to the times and to the span
+    // of the run, so that a run over [0, 10⁻²⁰] is not "already at its end".
+    let span = (t1 - t0).abs();
+    let same =
+        |a: f64, b: f64| (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(span);
+    // Events are located to `event_tolerance` in t, relative to the span when it is below 1.
+    let event_tolerance = options.event_tolerance * span.min(1.0);
     let mut ybuf_work = y0.clone();
     let mut hits: Vec<(f64, usize)> = Vec::new();
 
@@ -319,20 +324,15 @@ where
             }
             if e.crosses(g_prev[i], g) {
                 let mut finite = true;
-                let root = locate(
-                    ta,
-                    tb,
-                    g_prev[i],
-                    g,
-                    options.event_tolerance,
-                    |tc| match method.interpolate(tc) {
+                let root = locate(ta, tb, g_prev[i], g, event_tolerance, |tc| {
+                    match method.interpolate(tc) {
                         Ok(y) => (e.g)(tc, y.as_ref()),
                         Err(_) => {
                             finite = false;
                             f64::NAN
                         }
-                    },
-                );
+                    }
+                });
                 match root {
                     Some(tr) if finite => hits.push((tr, i)),
                     _ => {

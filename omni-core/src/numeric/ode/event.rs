@@ -20,7 +20,8 @@ type EventFn<'a> = Box<dyn FnMut(f64, &[f64]) -> f64 + 'a>;
 /// A zero is detected when g changes sign between the ends of an accepted step (so two zeros
 /// inside one step are missed: bound the step with [`super::Options::max_step`] when g
 /// oscillates faster than the motion), then located on the method's interpolant to
-/// [`super::Options::event_tolerance`] in t.
+/// [`super::Options::event_tolerance`] in t (times the span of the run when it is below 1, so
+/// that a run over [0, 10⁻²⁰] locates its events as finely as one over [0, 1]).
 pub struct Event<'a> {
     pub(crate) g: EventFn<'a>,
     pub(crate) direction: Direction,
@@ -88,7 +89,8 @@ pub(crate) fn locate(
     let mut side = 0i8;
     // 200 halvings exhaust any f64 interval; Illinois needs far fewer.
     for _ in 0..200 {
-        if (b - a).abs() <= tol {
+        // Within the tolerance, or at adjacent floats (a tolerance below t's precision).
+        if (b - a).abs() <= tol.max(2.0 * f64::EPSILON * a.abs().max(b.abs())) {
             break;
         }
         let mut c = b - gb * (b - a) / (gb - ga);

@@ -58,7 +58,10 @@ pub struct Options {
     /// Project the state back onto the level sets of the invariants after each accepted step
     /// (only when invariants are given).
     pub project: bool,
-    /// Event times are located to within this absolute tolerance in t (> 0, finite).
+    /// Event times are located to within this tolerance in t (> 0, finite), times the span
+    /// |t₁ − t₀| of the run when that is below 1 (relative for short runs, so that the same
+    /// problem in another unit of time has its events located alike), and never below the
+    /// spacing of f64 near t.
     pub event_tolerance: f64,
 }
 
