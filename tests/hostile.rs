@@ -358,10 +358,13 @@ fn products_of_large_coefficients_are_bounded() {
             start.elapsed()
         );
     };
-    // 82 s of wall time under load before, in the modular gcd's univariate gcds.
+    // 82 s of wall time under load before, in the modular gcd's univariate gcds; refused by
+    // their work budget until the gcd deflated its operands (every exponent of x a multiple of
+    // 334 there), which finishes them: the normal form, past degree 1000 in x once the
+    // conjugates of √2 and √3 clear its denominator, is now refused by the degree bound.
     refused(
         "1/(1/(22/x^0-1/x^1/x^0332/3E333/23+3333/23/y^22 + sqrt(3))*L^ 1 + sqrt(2))*L^ 1",
-        "operations of work",
+        "a degree above 1000",
     );
     // Rationalizations of rationals of thousands of bits (5 s of wall time under load).
     refused(
@@ -378,7 +381,7 @@ fn fuzz_findings_are_refused_through_the_command_line() {
     refused(
         "fuzz-gcd",
         "potential_energy = m*(1/(1/(22/x^0-1/x^1/x^0332/3E333/23+3333/23/a^22 + sqrt(3))*I^ 1 + sqrt(2))*I^ 1)",
-        "operations of work",
+        "a degree above 1000",
     );
     refused(
         "fuzz-limbs",
@@ -652,6 +655,22 @@ fn command_line_values_mean_one_thing() {
         ],
         "`m` is given twice",
     );
+    // A new unknown of the point is not a parameter: `--given` on it is refused (the values
+    // fuzzer's first finding: the relation's symbol was looked up in the model's table and
+    // the lookup panicked).
+    for given in ["w=1", "w=w"] {
+        refused(
+            &[
+                "linearize",
+                "chaplygin-sleigh",
+                "--at",
+                "v=w, omega=0",
+                "--given",
+                given,
+            ],
+            "`w` is not a parameter or an input of the model",
+        );
+    }
     refused(
         &[
             "linearize",

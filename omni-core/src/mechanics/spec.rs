@@ -106,14 +106,16 @@ impl ModelSpec {
         self.pseudovelocities.len()
     }
     /// Whether a variable is constant along a motion: a parameter or an input (or a trig atom
-    /// of one, or an algebraic constant).
+    /// of one, or an algebraic constant). `false` for a variable of no symbol of the model's
+    /// table.
     pub fn is_parameter_var(&self, v: Var) -> bool {
         match v.role() {
             crate::algebra::Role::Sqrt => true,
-            _ => matches!(
-                self.symbols.get_var(v).kind,
-                SymbolKind::Parameter | SymbolKind::Input
-            ),
+            // A symbol of another table (a point's new unknown) is not one of the model's.
+            _ => self
+                .symbols
+                .of_var(v)
+                .is_some_and(|s| matches!(s.kind, SymbolKind::Parameter | SymbolKind::Input)),
         }
     }
     /// Whether a variable is a named input combination.
