@@ -279,24 +279,58 @@ fn sleigh_cases() -> (
     )
 }
 
-#[test]
-fn every_builtin_model_rejects_degenerate_parameters() {
-    // A new built-in model with generated code must be added here (the layout models are
-    // run-time models, as are the trains: `every_layout_model_rejects_degenerate_parameters_on_the_tape`).
-    let layouts = omni::models::layouts::all();
-    assert_eq!(omni::models::builtin().len(), 10 + layouts.len() + 1);
-    degenerate_parameters_are_errors(&omniwheel_case());
-    degenerate_parameters_are_errors(&friction_case());
-    degenerate_parameters_are_errors(&controlled_case());
+/// Both checks of one model with generated code: degenerate parameters are errors, valid ones
+/// pass and `try_acceleration` is `acceleration`.
+fn both<M: NonholonomicModel + std::fmt::Debug + PartialEq + 'static>(
+    case: Case<M>,
+) -> Box<dyn Fn()> {
+    Box::new(move || {
+        degenerate_parameters_are_errors(&case);
+        valid_parameters_pass(&case);
+    })
+}
+
+/// A built-in's struct name and its checks.
+type Checks = (&'static str, Box<dyn Fn()>);
+
+/// A case for every built-in with generated code, by its struct's name, in the registry's
+/// order.
+fn generated_cases() -> Vec<Checks> {
     let (sleigh, section2, incline, viscous) = sleigh_cases();
-    degenerate_parameters_are_errors(&sleigh);
-    degenerate_parameters_are_errors(&section2);
-    degenerate_parameters_are_errors(&incline);
-    degenerate_parameters_are_errors(&viscous);
-    let (two_wheeled, incline, disc) = vehicle_cases();
-    degenerate_parameters_are_errors(&two_wheeled);
-    degenerate_parameters_are_errors(&incline);
-    degenerate_parameters_are_errors(&disc);
+    let (two_wheeled, omni_incline, disc) = vehicle_cases();
+    vec![
+        ("OmniVehicle", both(omniwheel_case())),
+        ("OmniVehicleFriction", both(friction_case())),
+        ("OmniVehicleControlled", both(controlled_case())),
+        ("ChaplyginSleigh", both(sleigh)),
+        ("Section2Sleigh", both(section2)),
+        ("SleighIncline", both(incline)),
+        ("SleighViscous", both(viscous)),
+        ("TwoWheeledVehicle", both(two_wheeled)),
+        ("OmniVehicleIncline", both(omni_incline)),
+        ("RollingDisc", both(disc)),
+    ]
+}
+
+/// Every built-in of the registry with generated code (a struct) has its case here: a new one
+/// fails this test until it is added. The run-time models (no struct) are checked on the tape
+/// by `every_run_time_builtin_rejects_degenerate_parameters_on_the_tape`.
+#[test]
+fn every_builtin_model_checks_its_parameters_and_try_acceleration_is_acceleration() {
+    let cases = generated_cases();
+    let registry: Vec<&str> = omni::models::builtin()
+        .iter()
+        .map(|b| b.type_name)
+        .filter(|t| !t.is_empty())
+        .collect();
+    let listed: Vec<&str> = cases.iter().map(|c| c.0).collect();
+    assert_eq!(
+        listed, registry,
+        "a case for every built-in with generated code"
+    );
+    for (_, check) in &cases {
+        check();
+    }
 }
 
 /// The vehicles of `src/models/vehicles.rs`, each made from its fields in declaration order.
@@ -342,13 +376,6 @@ fn vehicle_cases() -> (
             valid: vec![1.5, 0.3, 0.04, 0.07, 9.8],
         },
     )
-}
-
-#[test]
-fn every_builtin_model_accepts_valid_parameters_and_try_acceleration_is_acceleration() {
-    valid_parameters_pass(&omniwheel_case());
-    valid_parameters_pass(&friction_case());
-    valid_parameters_pass(&controlled_case());
 }
 
 #[test]
@@ -577,14 +604,15 @@ fn errors_are_std_errors_with_a_source() {
 /// The layout models have no generated code: their numeric path is the tape, which checks
 /// every declared sign and finiteness when parameters are bound.
 #[test]
-fn every_layout_model_rejects_degenerate_parameters_on_the_tape() {
+fn every_run_time_builtin_rejects_degenerate_parameters_on_the_tape() {
     use omni_core::numeric::{Tape, TapeError};
-    // The train with two trailers is left out: its tape of a 22 000-term ν̇ takes minutes to
-    // build in a debug build.
-    let trains: [omni::models::layouts::Named; 1] =
-        [("sleigh-train-1", omni::models::trains::one_trailer)];
-    for (name, equations) in omni::models::layouts::all().into_iter().chain(trains) {
-        let eq = equations();
+    // Every built-in of the registry without a struct (the layouts and the train): they run
+    // on the tape.
+    let run_time = omni::models::builtin()
+        .into_iter()
+        .filter(|b| b.type_name.is_empty());
+    for b in run_time {
+        let (name, eq) = (b.name, (b.equations)());
         let tape = Tape::new(eq).unwrap_or_else(|e| panic!("{name}: {e}"));
         let valid: Vec<f64> = (0..tape.parameter_count())
             .map(|k| 0.5 + 0.1 * k as f64)

@@ -348,29 +348,153 @@ fn every_issue_id_is_listed_and_every_printed_formula_parses() {
 
 #[test]
 fn the_known_slips_are_found_with_their_corrections() {
-    // Each differs, and the search finds the edit that makes the print agree (checked exactly
-    // by the engine; here only its kind is asserted).
-    let cases = [
-        ("S1.constraints-eq1", "minus"),
-        ("S1.kinetic-energy", "exponent 2 added to `dot(chi3)`"),
-        ("S1.nu3-definition", "lost dot"),
-        ("S1.projection", "minus"),
-        ("S2.B", "Lambda^(-1)"),
-        ("S2.cubic", "`v` read as `v*Lambda^(-1)`"),
-        ("S2.eq5", "Lambda"),
-        ("S3.eq6", "exponent -1 → -2"),
-        ("S3.vertex-omega0", "Lambda^(-1)"),
-        ("S3.vertex-u2", "number 2 → 4"),
-        ("S3.sign-change", "Lambda^(-1)"),
+    // Each differs, the search finds the edit that makes the print agree, and the corrected
+    // formula is, exactly, the one written here by hand from the mathematics (arranged
+    // otherwise than the print, so that the comparison is of values): the edit's words and
+    // the corrected value are both checked in full.
+    let s2 = "rho^2 + 2*sigma^2";
+    let vertex = format!("-rho*u1/(2*Lambda*({s2}))");
+    // (claim, the edit in words, the corrected entries, the corrected definitions)
+    type Slip<'a> = (&'a str, &'a str, Vec<String>, &'a [(&'a str, &'a str)]);
+    let cases: [Slip; 11] = [
+        (
+            "S1.constraints-eq1",
+            "a minus before `nu1`",
+            vec![
+                "delta1*dot(theta) + nu2".into(),
+                "(delta2 - Delta)*dot(theta) - nu1".into(),
+                "delta1*dot(theta) - nu2".into(),
+            ],
+            &[],
+        ),
+        (
+            "S1.kinetic-energy",
+            "the exponent 2 added to `dot(chi3)`",
+            vec!["M/2*dot(x)^2 + M/2*dot(y)^2 + I_S/2*dot(theta)^2 \
+                  + J/2*dot(chi1)^2 + J/2*dot(chi2)^2 + J/2*dot(chi3)^2"
+                .into()],
+            &[],
+        ),
+        (
+            "S1.nu3-definition",
+            "`theta` → `dot(theta)` (a lost dot)",
+            vec![
+                "(cos(theta)*dot(x) + sin(theta)*dot(y))/R".into(),
+                "(cos(theta)*dot(y) - sin(theta)*dot(x))/R".into(),
+                "Lambda*dot(theta)".into(),
+            ],
+            &[],
+        ),
+        (
+            "S1.projection",
+            "a minus before `kappa*A3`",
+            vec![
+                "A2*dot(nu2) + (A3*nu3 - k)*nu3/(Lambda*kappa*A3)".into(),
+                "(A1/kappa - kappa*A3)*dot(nu3) - nu2*nu3/Lambda".into(),
+            ],
+            &[],
+        ),
+        (
+            "S2.B",
+            "a missing factor Lambda^(-1) in the term `v`",
+            ["-c", "0", "(v - c*Delta)/Lambda", "0", "0", "0"]
+                .into_iter()
+                .chain(["-c*Delta/Lambda", "0", "-c*(Delta/Lambda)^2"])
+                .map(String::from)
+                .collect(),
+            &[],
+        ),
+        (
+            "S2.cubic",
+            "`v` read as `v*Lambda^(-1)` throughout",
+            vec!["(A1*A3 - kappa^2*A3^2)*mu^3 + c*Delta*v/Lambda^2*mu \
+                  + (c*(Delta^2*A1/Lambda^2 + A3 + 2*Delta*kappa*A3/Lambda) - kappa*A3*v/Lambda)*mu^2"
+                .into()],
+            &[],
+        ),
+        (
+            "S2.eq5",
+            "a missing factor Lambda in the term \
+             `c*(Delta^2*Lambda^(-2)*A1 + A3 + 2*Delta*Lambda^(-1)*kappa*A3)/(kappa*A3)`",
+            vec![
+                "c*(Delta^2*A1/Lambda + Lambda*A3 + 2*Delta*kappa*A3)/(kappa*A3) - v".into(),
+                "c*Delta*v/Lambda".into(),
+            ],
+            &[],
+        ),
+        (
+            "S3.eq6",
+            "the exponent -1 → -2",
+            vec![
+                "u1 - nu1 + rho*nu3 + nu2*nu3/Lambda".into(),
+                "u2 - 2*nu2 - nu1*nu3/Lambda".into(),
+                "u3 + rho*nu1 - (rho^2 + 2*sigma^2)*nu3".into(),
+            ],
+            &[("K", "M*R^2*b*c^(-2)")],
+        ),
+        (
+            "S3.vertex-omega0",
+            "a missing factor Lambda^(-1)",
+            vec![vertex.clone()],
+            &[],
+        ),
+        (
+            "S3.vertex-u2",
+            "the number 2 → 4",
+            vec![format!("4*Lambda*sigma^2/rho - rho*u1^2/(4*Lambda*({s2}))")],
+            &[],
+        ),
+        (
+            "S3.sign-change",
+            "a missing factor Lambda^(-1)",
+            vec!["0".into(), vertex],
+            &[],
+        ),
     ];
-    for (id, edit) in cases {
+    let file = parse(omni::verify::PAPER_CLAIMS_NAME, omni::verify::PAPER_CLAIMS)
+        .expect("the paper's claims parse");
+    for (id, edit, expected, changed) in cases {
         let c = verdict(id);
         assert_eq!(c.verdict, Verdict::Differs, "{id}: {}", c.evidence);
         let k = c
             .correction
             .as_ref()
             .unwrap_or_else(|| panic!("{id}: no correction"));
-        assert!(k.edit.contains(edit), "{id}: {}", k.edit);
+        assert_eq!(k.edit, edit, "{id}");
+        // The file's abbreviations, then the claim's own (`where:`), with the corrected ones.
+        let defs: Vec<(String, String)> = file
+            .defines
+            .iter()
+            .chain(&c.claim.definitions)
+            .map(|d| {
+                let value = changed
+                    .iter()
+                    .find(|(n, _)| *n == d.name)
+                    .map_or(d.value.clone(), |(_, v)| (*v).to_string());
+                (d.name.clone(), value)
+            })
+            .collect();
+        let want = omni::verify::compare::parse_entries(&c.symbols, &defs, &expected)
+            .unwrap_or_else(|e| panic!("{id}: the expected form: {e}"));
+        let got: Vec<_> = k
+            .value
+            .as_ref()
+            .unwrap_or_else(|| panic!("{id}: no corrected value"))
+            .entries()
+            .into_iter()
+            .cloned()
+            .collect();
+        assert_eq!(
+            got, want,
+            "{id}: the corrected value is not the expected form"
+        );
+        for (name, value) in changed {
+            assert!(
+                k.text.ends_with(&format!(" where {name} = {value}")),
+                "{id}: {}",
+                k.text
+            );
+        }
     }
     // On the plane ν₁ = 0 the first printed equation holds and the second does not.
     assert!(
