@@ -321,11 +321,19 @@ pub fn hadamard_ratio(a: &[f64], m: usize) -> f64 {
     det.abs()
 }
 
+/// Whether Hadamard's bound ∏ᵢ ‖Aᵢ‖₂ (from the row norms `norm`) is so small that a
+/// determinant up to 10⁻¹² of it could round to 0 in f64.
+fn hadamard_underflows(m: usize, norm: impl Fn(usize) -> f64) -> bool {
+    let log_bound: f64 = (0..m).map(norm).map(f64::ln).sum();
+    log_bound + SINGULARITY_TOLERANCE.ln() < f64::MIN_POSITIVE.ln()
+}
+
 /// The singularity test of [`SINGULARITY_TOLERANCE`] on the value `det` of the exact
 /// determinant and the matrix `a` it belongs to. When that value overflows or underflows f64
-/// (an A whose entries are all of order 10²⁰⁰ has det A = 10⁴⁰⁰ for m = 2) while the entries
-/// are finite, the ratio is that of the rows scaled to unit norm ([`hadamard_ratio`]), which
-/// does not depend on the scale. Allocates only in that case.
+/// (an A whose entries are all of order 10²⁰⁰ has det A = 10⁴⁰⁰ for m = 2; of order 10⁻²⁰⁰,
+/// 10⁻⁴⁰⁰) while the entries are finite, the ratio is that of the rows scaled to unit norm
+/// ([`hadamard_ratio`]), which does not depend on the scale; an exact 0 where f64 could
+/// represent the determinant is singular. Allocates only in the first case.
 pub fn nonsingular<M: NonholonomicModel + ?Sized>(
     det: f64,
     a: &M::Mass,
@@ -338,12 +346,17 @@ pub fn nonsingular<M: NonholonomicModel + ?Sized>(
     } else if (0..m).any(|i| norm(i) == 0.0) {
         // A zero row is a singular matrix whatever the determinant's rounding says.
         0.0
-    } else if !det.is_finite() || det == 0.0 {
-        // Out of f64's range, or 0: decided on the matrix itself, rows scaled to unit norm.
+    } else if !det.is_finite() || (det == 0.0 && hadamard_underflows(m, &norm)) {
+        // Out of f64's range (det overflowed, or a det of 0 where Hadamard's bound itself is
+        // below f64's normal numbers, so the 0 may be an underflow): decided on the matrix
+        // itself, rows scaled to unit norm.
         let flat: Vec<f64> = (0..m)
             .flat_map(|i| (0..m).map(move |j| a[(i, j)]))
             .collect();
         hadamard_ratio(&flat, m)
+    } else if det == 0.0 {
+        // An exact 0 of the exact determinant at a scale f64 represents: singular.
+        0.0
     } else {
         // ln|det| − Σ ln‖Aᵢ‖ rather than the quotient, which could overflow or underflow.
         (0..m)
