@@ -1121,6 +1121,28 @@ fn a_long_wrong_print_is_decided_within_the_search_bound() {
     );
 }
 
+/// The claims fuzzer's finding: a printed integer near i64::MAX (6148914691236517204 in B of
+/// the §2 vehicle) made the correction search's candidate 2N overflow (a panic in a debug
+/// build, a wrapped number in release). The edits are checked: the claim differs, and the
+/// corrections tried are only those that exist.
+#[test]
+fn a_printed_integer_near_the_machine_limit_has_no_overflowing_edit() {
+    let printed = "[[-c, 6148914691236517204, v - c*Delta*Lambda^(-1)], [0, 0, 0], \
+                   [-c*Delta*Lambda^(-1), 0, -c*Delta^2*Lambda^(-2)]]";
+    let c = one(
+        "omniwheel-friction",
+        "linearization(nu1 = 0, nu2 = v, nu3 = 0).B",
+        printed,
+        "equal",
+        "",
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{}", c.evidence);
+    for big in [i64::MAX, i64::MAX / 2 + 1] {
+        let c = one("omniwheel", "nonholonomic", &big.to_string(), "equal", "");
+        assert_eq!(c.verdict, Verdict::Differs, "{big}: {}", c.evidence);
+    }
+}
+
 /// The certified-sampling comparison fails on a sampling with a point whose sign was not
 /// certified positive, and refuses a sampling with no point inside the domain.
 #[test]

@@ -165,7 +165,11 @@ pub fn edits_of(
             if in_exponent {
                 continue;
             }
-            let mut alts = vec![v + 1, 2 * v];
+            // Checked: a printed integer near i64::MAX has no N + 1 or 2N among the edits.
+            let mut alts: Vec<i64> = [v.checked_add(1), v.checked_mul(2)]
+                .into_iter()
+                .flatten()
+                .collect();
             if v > 1 {
                 alts.push(v - 1);
             }
