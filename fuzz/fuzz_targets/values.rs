@@ -3,12 +3,25 @@
 //! one selector byte (a built-in model and the analysis) and up to two lines (the point or unknowns, the
 //! relations). Never a panic or a hang; and a point means one thing: the same assignments in
 //! the reverse order give the same answer (both refused, or linearizations with the same
-//! characteristic polynomial's degree and size, zero roots and verdict; steady families of the
-//! same number and conditions' count).
+//! characteristic polynomial's degree and size, zero roots and verdict; steady motions in
+//! both orders or in neither). A refusal for want of a method (`TooHard`, an implicit family,
+//! an undecided sign) in either order is not compared: the pivots follow the order.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use omni_core::analysis::{linearization::linearize_given, steady::steady};
+use omni_core::analysis::{linearization::linearize_given, steady::steady, AnalysisError};
+
+/// A refusal for want of a method (a system the solver does not solve, a family it does not
+/// linearize, a sign it cannot decide), which the order of the pivots may avoid: not a
+/// difference of meaning.
+fn beyond_methods<T>(r: &Result<T, AnalysisError>) -> bool {
+    matches!(
+        r,
+        Err(AnalysisError::TooHard { .. }
+            | AnalysisError::ImplicitFamily { .. }
+            | AnalysisError::SignUnknown { .. })
+    )
+}
 
 /// The comma-separated assignments of `text` in reverse order (top-level commas only: a
 /// comma inside parentheses stays).
@@ -31,6 +44,25 @@ fn reversed(text: &str) -> String {
     parts.join(",")
 }
 
+/// `analysis` of the point and relations as written and reversed: both refused or the same
+/// fingerprint, unless either is beyond the methods.
+fn same_both_ways<T: PartialEq + std::fmt::Debug>(
+    point: &str,
+    given: &str,
+    what: &str,
+    analysis: impl Fn(&str, &str) -> Result<T, AnalysisError>,
+) {
+    let a = analysis(point, given);
+    let b = analysis(&reversed(point), &reversed(given));
+    if beyond_methods(&a) || beyond_methods(&b) {
+        return;
+    }
+    assert_eq!(a.is_ok(), b.is_ok(), "{what}: {a:?} against {b:?}");
+    if let (Ok(a), Ok(b)) = (a, b) {
+        assert_eq!(a, b, "{what} differs when the assignments are reversed");
+    }
+}
+
 fuzz_target!(|data: &[u8]| {
     let Some((&selector, rest)) = data.split_first() else {
         return;
@@ -49,7 +81,7 @@ fuzz_target!(|data: &[u8]| {
     let point = lines.next().unwrap_or("");
     let given = lines.next().unwrap_or("");
     if selector & 8 == 0 {
-        let fingerprint = |at: &str, given: &str| {
+        same_both_ways(point, given, "a linearization", |at, given| {
             linearize_given(eq, at, given).map(|l| {
                 (
                     l.charpoly.len(),
@@ -59,29 +91,13 @@ fuzz_target!(|data: &[u8]| {
                     l.unstable,
                 )
             })
-        };
-        let a = fingerprint(point, given);
-        let b = fingerprint(&reversed(point), &reversed(given));
-        assert_eq!(a.is_ok(), b.is_ok(), "{a:?} against {b:?}");
-        if let (Ok(a), Ok(b)) = (a, b) {
-            assert_eq!(a, b, "the reversed point linearizes differently");
-        }
+        });
     } else {
-        let fingerprint = |unknowns: &str, given: &str| {
-            steady(eq, unknowns, given).map(|s| {
-                let conditions: Vec<usize> = s
-                    .families
-                    .iter()
-                    .map(|f| f.nonzero.len() + f.relations.len())
-                    .collect();
-                (s.families.len(), conditions)
-            })
-        };
-        let a = fingerprint(point, given);
-        let b = fingerprint(&reversed(point), &reversed(given));
-        assert_eq!(a.is_ok(), b.is_ok(), "{a:?} against {b:?}");
-        if let (Ok(a), Ok(b)) = (a, b) {
-            assert_eq!(a.0, b.0, "the reversed relations give other families");
-        }
+        // The families are a decomposition of the solution set whose pivots follow the order
+        // of the unknowns (solving ω = 0 for r where b ≠ 0, or for b where r ≠ 0), so their
+        // number is not an invariant; that a solution exists, or the refusal, is.
+        same_both_ways(point, given, "a steady motion", |unknowns, given| {
+            steady(eq, unknowns, given).map(|s| s.families.is_empty())
+        });
     }
 });
