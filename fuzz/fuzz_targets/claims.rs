@@ -1,5 +1,6 @@
 //! The claims-file reader and the verifier on arbitrary text: `claims::parse`, and, for a file
-//! of at most three claims, `verify` against the built-in models. Never a panic or a hang; a
+//! of at most three claims (samplings of at most 8 points), `verify` against the built-in
+//! models. Never a panic or a hang; a
 //! file that parses is verified twice with byte-identical reports (verdicts, evidence and
 //! corrections are deterministic), and no claim of a file that names no model or selector
 //! agrees.
@@ -18,7 +19,22 @@ fuzz_target!(|data: &[u8]| {
     let Ok(file) = claims::parse("fuzz.claims", text) else {
         return;
     };
-    if file.claims.len() > 3 {
+    // A sampling's cost is linear in its count (an exact analysis per point, at most
+    // MAX_SAMPLES = 10 000 of them): counts above 8 are read but not verified, so that one
+    // execution stays within seconds.
+    let sampled = |s: &str| {
+        ["sampling(", "domains("].iter().any(|key| {
+            s.split(key).skip(1).any(|rest| {
+                let count = rest.split(|c| c == ';' || c == ')').next().unwrap_or("");
+                count.trim().parse::<u64>().map_or(true, |n| n > 8)
+            })
+        })
+    };
+    let heavy = file
+        .claims
+        .iter()
+        .any(|c| c.select.as_deref().is_some_and(sampled));
+    if file.claims.len() > 3 || heavy {
         return;
     }
     let report = verify(&file, &builtin_model);
