@@ -18,6 +18,10 @@
 //! | steady motions solved, not guessed (factored equations split into branches, implicit families not linearized at a generic point) | `steady.rs`: `factored_equations_split_into_branches` |
 //! | integrals at constant inputs | `measures.rs`: `an_integral_at_constant_inputs_says_so_and_does_not_divide_by_an_input` |
 //! | user strings in every output (names, displays, claims in text, LaTeX, HTML, Markdown, JSON) | `escaping.rs`, and `names_that_would_reach_a_report_raw_are_refused` here |
+//! | the precision of f64 code (cancellation of the normal form, constants out of f64's range) | `precision.rs` |
+//! | numerical verdicts in any unit (comparisons with zero relative to the quantities: stability, singularity of A, Hopf points, cycles, ODE end and event times) | `scale.rs` |
+//! | the verifier's corrections (the edit and the corrected value in full) and the registry's every built-in | `verify.rs`: `the_known_slips_are_found_with_their_corrections`; `checked.rs` |
+//! | arbitrary text (expressions, model attributes, claims files, command-line values) and random algebra | the fuzz targets of `fuzz/` (`docs/fuzzing.md`) and the SymPy differential run (`docs/benchmarks.md`); each finding a test here or in the file its class names |
 
 use omni::core::algebra::{Format, Monomial, Poly, Printer, Scope, Symbols, Var};
 use std::process::{Command, Stdio};
@@ -877,4 +881,28 @@ fn zero_over_a_large_denominator_is_zero() {
     assert!(q.is_zero());
     let err = parse_str("0/(sin(psi)^2 + cos(psi)^2 - 1)", &scope).expect_err("0/0");
     assert!(err.to_string().contains("division by zero"), "{err}");
+}
+
+/// The expression fuzzer's finding of session 12: a value with L^(-655) (L ≠ 0, a Laurent
+/// symbol) printed as `1/L^655*(… + c·L^655 + …)`, which did not parse back: the a priori
+/// degree bound of a product added the largest |exponent| of each side (655 + 655 > 1000),
+/// though the product's exponents lie in [−655, 655]. The bound now adds the ranges, and the
+/// printed form reads back to the same value; a product whose exponents do pass 1000 is still
+/// refused.
+#[test]
+fn laurent_products_are_bounded_by_their_exponent_ranges() {
+    use omni::core::algebra::parse_str;
+    let symbols = expr_fuzzer_symbols();
+    let scope = Scope::everything(&symbols);
+    let p = |s: &str| parse_str(s, &scope);
+    let q = p("(2*L^655 + th)/L^655").expect("exponents in [-655, 0]");
+    assert_eq!(q, p("2 + th*L^(-655)").expect("parses"));
+    let printed = Printer::new(&symbols).print(&q, Format::Ascii);
+    assert_eq!(p(&printed).expect("its printed form reads back"), q);
+    let err = p("L^600*L^600").expect_err("degree 1200").to_string();
+    assert!(err.contains("a degree above 1000"), "{err}");
+    let err = p("L^(-600)*L^(-600)")
+        .expect_err("degree -1200")
+        .to_string();
+    assert!(err.contains("a degree above 1000"), "{err}");
 }

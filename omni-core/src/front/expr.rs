@@ -253,24 +253,31 @@ fn size(r: &RatFunc) -> (usize, i64, u64) {
     (r.numer().len() + r.denom().len(), degree, bits)
 }
 
-/// The largest |exponent| of each symbol in `p`.
-fn degrees(p: &Poly) -> std::collections::BTreeMap<Var, i64> {
-    let mut d = std::collections::BTreeMap::new();
+/// The range [lowest, highest] of the exponents of each symbol in `p`, a term without the
+/// symbol counting as exponent 0 (exponents are negative for Laurent symbols).
+fn exponent_ranges(p: &Poly) -> std::collections::BTreeMap<Var, (i64, i64)> {
+    let mut d: std::collections::BTreeMap<Var, (i64, i64)> = std::collections::BTreeMap::new();
     for (m, _) in p.terms() {
         for &(v, e) in m.factors() {
-            let k = d.entry(v).or_insert(0i64);
-            *k = (*k).max(i64::from(e).abs());
+            let r = d.entry(v).or_insert((0, 0));
+            r.0 = r.0.min(i64::from(e));
+            r.1 = r.1.max(i64::from(e));
         }
     }
     d
 }
 
-/// A bound on the largest |exponent| of any symbol in the product `p·q`.
+/// A bound on the largest |exponent| of a symbol in p·q: the exponents of the product lie in
+/// [low_p + low_q, high_p + high_q] (so L^655 · L^(-655) is bounded by 655, not 1310).
 fn product_degree(p: &Poly, q: &Poly) -> i64 {
-    let (dp, dq) = (degrees(p), degrees(q));
+    let (dp, dq) = (exponent_ranges(p), exponent_ranges(q));
     dp.keys()
         .chain(dq.keys())
-        .map(|v| dp.get(v).copied().unwrap_or(0) + dq.get(v).copied().unwrap_or(0))
+        .map(|v| {
+            let (lp, hp) = dp.get(v).copied().unwrap_or((0, 0));
+            let (lq, hq) = dq.get(v).copied().unwrap_or((0, 0));
+            (lp + lq).abs().max((hp + hq).abs())
+        })
         .max()
         .unwrap_or(0)
 }
