@@ -906,3 +906,20 @@ fn laurent_products_are_bounded_by_their_exponent_ranges() {
         .to_string();
     assert!(err.contains("a degree above 1000"), "{err}");
 }
+
+/// Open (session 12, the values fuzzer): `omni steady omniwheel-controlled --unknowns` with
+/// one value in a dozen new symbols runs for minutes: the solver's substitution adds rational
+/// functions whose gcds, in some twelve variables, the dense modular gcd interpolates at the
+/// operands' degrees and the remainder sequence finishes without a bound. The analyses need
+/// the parser's bounded gcds (a refusal past a work budget); until then this test fails, and it
+/// is ignored so that the suite stays green. `cargo test --test lib -- --ignored
+/// a_steady_unknown_in_many_new_symbols_is_decided_within_bounds` runs it.
+#[test]
+#[ignore = "open: the steady solver's gcds in many variables are unbounded (docs/fuzzing.md, session 12)"]
+fn a_steady_unknown_in_many_new_symbols_is_decided_within_bounds() {
+    let value = "nu2=71 + 3*So^2*m^2*p^2/(a^4*b^2*c^4*d^2*e^4*f^2*g^2)";
+    let start = Instant::now();
+    let (code, _, err) = omni(&["steady", "omniwheel-controlled", "--unknowns", value]);
+    assert!(code == 0 || err.contains("too large"), "exit {code}: {err}");
+    assert!(start.elapsed() < HANG, "{:?}", start.elapsed());
+}
