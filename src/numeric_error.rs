@@ -346,7 +346,7 @@ pub fn nonsingular<M: NonholonomicModel + ?Sized>(
     } else if (0..m).any(|i| norm(i) == 0.0) {
         // A zero row is a singular matrix whatever the determinant's rounding says.
         0.0
-    } else if !det.is_finite() || (det == 0.0 && hadamard_underflows(m, &norm)) {
+    } else if !det.is_finite() || (det == 0.0 && hadamard_underflows(m, norm)) {
         // Out of f64's range (det overflowed, or a det of 0 where Hadamard's bound itself is
         // below f64's normal numbers, so the 0 may be an underflow): decided on the matrix
         // itself, rows scaled to unit norm.
