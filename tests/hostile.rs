@@ -917,9 +917,25 @@ fn laurent_products_are_bounded_by_their_exponent_ranges() {
 #[test]
 #[ignore = "open: the steady solver's gcds in many variables are unbounded (docs/fuzzing.md, session 12)"]
 fn a_steady_unknown_in_many_new_symbols_is_decided_within_bounds() {
-    let value = "nu2=71 + 3*So^2*m^2*p^2/(a^4*b^2*c^4*d^2*e^4*f^2*g^2)";
-    let start = Instant::now();
-    let (code, _, err) = omni(&["steady", "omniwheel-controlled", "--unknowns", value]);
-    assert!(code == 0 || err.contains("too large"), "exit {code}: {err}");
-    assert!(start.elapsed() < HANG, "{:?}", start.elapsed());
+    let cases = [
+        (
+            "omniwheel-controlled",
+            "nu2=71 + 3*So^2*m^2*p^2/(a^4*b^2*c^4*d^2*e^4*f^2*g^2)",
+        ),
+        // The same class on the plain sleigh (values fuzzer, run 5).
+        (
+            "chaplygin-sleigh",
+            "v=v, omega=A989999o/r- So*enu0/i/p/i/yy/yzLo* So*m/i/yy/yzL/py*y2p/i/yy/yzLo* \
+             So*m*me_nu09A______+Pi__A______o2u-___o0u+__9o1u-___o1u+___A___rhk+rk+r99990",
+        ),
+    ];
+    for (model, value) in cases {
+        let start = Instant::now();
+        let (code, _, err) = omni(&["steady", model, "--unknowns", value]);
+        assert!(
+            code == 0 || err.contains("too large"),
+            "{model}: exit {code}: {err}"
+        );
+        assert!(start.elapsed() < HANG, "{model}: {:?}", start.elapsed());
+    }
 }
