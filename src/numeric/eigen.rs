@@ -89,6 +89,14 @@ impl fmt::Display for Stability {
     }
 }
 
+/// The factors (2⁻ᵏ, 2ᵏ) with 2ᵏ the power of two nearest `size` (k within ±1000, so both are
+/// normal f64): multiplying by 2⁻ᵏ brings a quantity of that size to about 1 exactly, and 2ᵏ
+/// brings the result back. `size` must be positive and finite.
+pub(crate) fn unit_scale(size: f64) -> (f64, f64) {
+    let k = size.log2().round().clamp(-1000.0, 1000.0) as i32;
+    (2f64.powi(-k), 2f64.powi(k))
+}
+
 /// The eigenvalues of a square matrix, by a Schur decomposition with the iteration cap, sorted
 /// by decreasing real part, then increasing imaginary part.
 pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, EigenError> {
@@ -110,8 +118,7 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, EigenError> {
     if big == 0.0 {
         return Ok(vec![Complex::new(0.0, 0.0); m.nrows()]);
     }
-    let k = big.log2().round().clamp(-1000.0, 1000.0) as i32;
-    let (down, up) = (2f64.powi(-k), 2f64.powi(k));
+    let (down, up) = unit_scale(big);
     let schur =
         (m * down)
             .try_schur(f64::EPSILON, MAX_ITERATIONS)

@@ -318,8 +318,7 @@ pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfErro
     // The rest in the unit of time where the spectrum has size about 1 (a power of two:
     // exact), so that complex division and the shifted solves neither overflow nor underflow;
     // l₁ = Re c₁/ω₀ does not depend on the unit of time, and ω₀ is kept in the given one.
-    let unit = big.log2().round().clamp(-1000.0, 1000.0) as i32;
-    let down = 2f64.powi(-unit);
+    let (down, _) = super::eigen::unit_scale(big);
     let scaled = TaylorAt {
         n,
         value: Vec::new(),
