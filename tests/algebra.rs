@@ -795,6 +795,77 @@ mod gcd_laws {
         assert_eq!(q, &a / &b);
     }
 
+    /// Brown's gcd interpolates the gcd, not the cofactors, to a bound from univariate images,
+    /// and proves it by trial division; where one operand divides the other that is proved
+    /// first. The values fuzzer's session-12 steady analysis met gcd(B², B) with B of three
+    /// terms in thirteen parameters: 138 million units of work to interpolate over the
+    /// thirteen variables at the operands' degrees; and gcd(B²u, Bv) interpolates B at the
+    /// gcd's own degrees. Each is now decided within a budget a thousand times smaller.
+    #[test]
+    fn gcds_in_thirteen_variables_are_decided_within_small_budgets() {
+        let mut t = Symbols::new();
+        for n in ["v1", "v2", "v3", "v4", "v5", "w1", "w2", "w3"] {
+            t.add(n, SymbolKind::Parameter, Sign::Real);
+        }
+        for n in ["x1", "x2", "x3", "x4", "x5"] {
+            t.add(n, SymbolKind::Parameter, Sign::Real);
+        }
+        let scope = Scope::everything(&t);
+        let poly = |s: &str| parse_str(s, &scope).unwrap().as_poly().unwrap().clone();
+        let b = poly("-2*v1*v3*v4*v5*x1*x2*x3*x4*x5 + 71*v2*v4*v5*x1*x2*x3*x4*x5 + 3*v2*w1*w2*w3");
+        let (u, v) = (poly("v1 + w2 - 7*x3"), poly("x3*x4 - 5*v2 + 1"));
+        let normalized = |p: &Poly| p.primitive_integer().1;
+        let cases = [
+            (&b * &b, b.scale(&q(12, 1)), 1_000_000u64),
+            (&(&b * &b) * &u, &b * &v, 5_000_000),
+        ];
+        for (x, y, units) in cases {
+            let budget = std::cell::Cell::new(units);
+            let g = omni_core::algebra::gcd::gcd_within(&x, &y, &budget);
+            assert_eq!(g, Some(normalized(&b)), "within {units} units");
+            // Both methods agree on it.
+            assert_eq!(gcd_by(&x, &y, Method::Modular), Some(normalized(&b)));
+        }
+    }
+
+    /// The differential run's seed-9 refusal (case 417): the normal form of a quotient whose
+    /// numerator and denominator share the cube of a small polynomial in six indeterminates
+    /// (y, ψ, r, φ_h, cos y, cos r) was refused by the parser's bounded gcd; interpolating the
+    /// gcd at its own degrees decides it. Checked against the unreduced quotient by cross
+    /// multiplication.
+    #[test]
+    fn a_cubed_common_factor_in_six_indeterminates_is_cancelled() {
+        let mut t = Symbols::new();
+        t.add("psi", SymbolKind::Coordinate, Sign::Real);
+        t.add("y", SymbolKind::Parameter, Sign::Positive);
+        t.add("r", SymbolKind::Coordinate, Sign::Real);
+        t.add("ph", SymbolKind::Parameter, Sign::Real);
+        let scope = Scope::everything(&t);
+        let (num, den) = (
+            "(-49)*sin(r)^3*y*ph^2*sin(r)^2*cos(r)^2 + 28*sin(r)^3*y*cos(y)^3*ph*psi \
+             + 14*ph*psi^2*ph^2*sin(r)^2*cos(r)^2 + (-8)*ph*psi^2*cos(y)^3*ph*psi",
+            "(-7/3)*psi*y^2*sin(r)^2*cos(r)*ph^2*sin(r)^2*cos(r)^2 \
+             + (4/3)*psi*y^2*sin(r)^2*cos(r)*cos(y)^3*ph*psi \
+             + (49/2)*sin(y)*cos(y)^3*r^2*ph^2*ph^2*sin(r)^2*cos(r)^2 \
+             + (-14)*sin(y)*cos(y)^3*r^2*ph^2*cos(y)^3*ph*psi \
+             + (-7)*sqrt(1/2)*sin(r)*cos(r)^2*ph^2*sin(r)^2*cos(r)^2 \
+             + 4*sqrt(1/2)*sin(r)*cos(r)^2*cos(y)^3*ph*psi",
+        );
+        let whole = format!("({num})/({den})");
+        let table = t.clone();
+        let r = within(60, move || {
+            let scope = Scope::everything(&table);
+            parse_str(&whole, &scope).map_err(|e| e.to_string())
+        })
+        .expect("terminates")
+        .expect("the normal form is within the parser's bounds");
+        let (n, d) = (
+            parse_str(num, &scope).unwrap(),
+            parse_str(den, &scope).unwrap(),
+        );
+        assert_eq!(&r * &d, n);
+    }
+
     /// The bounded normal form (`RatFunc::new_within`, what the parser uses) equals the
     /// unbounded one within its budget and refuses before the work when past it: the algebra
     /// fuzzer's session-6 timeout, a·c/(b·c) with six square roots and a sine in c, took 5 s

@@ -13,10 +13,15 @@
 //! Unlucky primes and points are detected by degrees: the image of the gcd has at least the
 //! leading monomial of the true gcd (for a prime or point where the leading coefficient of the
 //! gcd survives), so an image with a larger leading monomial than another one is discarded, a
-//! smaller one restarts the interpolation. Each image mod p is proved by Brown's cofactor test
-//! (γ·a = h·ā holds at more points than its degree, so identically); the result over ℤ is
-//! accepted only when it divides both operands exactly over ℚ, and then it is the gcd (it is
-//! a common divisor whose leading monomial is at least that of the gcd).
+//! smaller one restarts the interpolation. In each variable the gcd (not the cofactors) is
+//! interpolated, at as many points as a bound on its degree needs: the degree of the gcd of
+//! univariate images at a point of the other variables (Geddes–Czapor–Labahn's PGCD with a
+//! tighter degree bound), so that a small gcd of large operands costs the product of its own
+//! degrees. Each image mod p is then proved by trial division: a common divisor whose leading
+//! monomial is at least the gcd's is the gcd. When one operand divides the other, that is
+//! tried first (one division, however many variables). The result over ℤ is accepted only
+//! when it divides both operands exactly over ℚ, and then it is the gcd (it is a common
+//! divisor whose leading monomial is at least that of the gcd).
 //!
 //! The path refuses (`None`, the caller falls back to the remainder sequence) when an operand
 //! has a negative exponent or a degree above [`MAX_DEGREE`], when more than [`MAX_PRIMES`] primes or more than [`MAX_WORK`]
@@ -493,12 +498,23 @@ fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut Work) -> Option<(Mp, Mp, Mp)
     let (ka, kb) = (udiv_exact(z, &ca, &cg)?, udiv_exact(z, &cb, &cg)?);
     let (lca, lcb) = (&ga.last()?.1, &gb.last()?.1);
     let gamma = ugcd(z, lca, lcb);
-    // Degrees in the last variable of γ·a and γ·b: the cofactor identities hold identically once
-    // they hold at more points than these (and than the degrees of the products).
-    let da = max_degree(&ga) + udeg(&gamma);
-    let db = max_degree(&gb) + udeg(&gamma);
+    // H = γ·G/lc(G), the gcd G of the primitive parts scaled to the leading coefficient γ, has
+    // degree at most deg γ + e in the last variable: `need` points determine it.
+    let (pa, pb) = (ungroup(&ga), ungroup(&gb));
+    let (ia, ib) = images(z, &ga, &gb, k, work)?;
+    // The gcd of the contents times the gcd of the primitive parts, with the cofactors.
+    let whole = |g: &Mp, qa: &Mp, qb: &Mp| {
+        let g = map_groups(&group(g, k), |u| Some(umul(z, u, &cg)))?;
+        let cof = |q: &Mp, kx: &Uni| map_groups(&group(q, k), |u| Some(umul(z, u, kx)));
+        finish(z, &g, &cof(qa, &ka)?, &cof(qb, &kb)?)
+    };
+    if let Some((g, qa, qb)) = one_divides_other(z, (&pa, &pb), (&ia, &ib), k, work)? {
+        return whole(&g, &qa, &qb);
+    }
+    let need = degree_bound(z, (&ga, &gb), (&ia, &ib), work)? + udeg(&gamma) + 1;
     let mut points = Points::new(z, k);
-    let mut state: Option<(Exps, Grouped, Grouped, Grouped, Uni)> = None;
+    // (leading exponents of the images, the interpolant, ∏ (x − αᵢ) over its points).
+    let mut state: Option<(Exps, Grouped, Uni)> = None;
     let mut tried: u64 = 0;
     loop {
         tried += 1;
@@ -518,14 +534,15 @@ fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut Work) -> Option<(Mp, Mp, Mp)
         let (aa, ba) = (eval(&ga), eval(&gb));
         work.terms(ga.len() + gb.len())?;
         work.ops(dense_len(&ga) + dense_len(&gb))?;
-        let (h, ha, hb) = pgcd(z, &aa, &ba, k - 1, work)?;
+        let (h, _, _) = pgcd(z, &aa, &ba, k - 1, work)?;
         if is_unit(&h) {
             // The primitive parts are coprime: the gcd is the gcd of the contents.
             let cofactor = |g: &Grouped, kx: &Uni| map_groups(g, |u| Some(umul(z, u, kx)));
             let g: Grouped = vec![(vec![0; k - 1], cg.clone())];
             return finish(z, &g, &cofactor(&ga, &ka)?, &cofactor(&gb, &kb)?);
         }
-        // The image of γ·gcd: h is monic, so γ(α)·a(α) = (γ(α)·h)·ā(α).
+        // The image of H: h is monic, so H(α) = γ(α)·h. An image with a larger leading
+        // monomial than G's comes from an unlucky point; one with G's is G(α) times a unit.
         let h = mscale(z, &h, ueval(z, &gamma, alpha));
         let lm = h.last()?.0.clone();
         let restart = match &state {
@@ -536,45 +553,165 @@ fn pgcd(z: Zp, a: &Mp, b: &Mp, k: usize, work: &mut Work) -> Option<(Mp, Mp, Mp)
                 Ordering::Equal => false,
             },
         };
-        let empty: Grouped = Vec::new();
-        let (hh, aa, bb, q) = if restart {
+        let (hh, q, stable) = if restart {
             let one: Uni = vec![1];
-            (
-                newton(z, &empty, &one, alpha, &h),
-                newton(z, &empty, &one, alpha, &ha),
-                newton(z, &empty, &one, alpha, &hb),
-                vec![z.sub(0, alpha), 1],
-            )
+            let hh = newton(z, &Vec::new(), &one, alpha, &h);
+            (hh, vec![z.sub(0, alpha), 1], false)
         } else {
-            let (_, h0, a0, b0, q0) = state.as_ref().expect("not a restart");
-            (
-                newton(z, h0, q0, alpha, &h),
-                newton(z, a0, q0, alpha, &ha),
-                newton(z, b0, q0, alpha, &hb),
-                umul(z, q0, &[z.sub(0, alpha), 1]),
-            )
+            let (_, h0, q0) = state.as_ref().expect("not a restart");
+            let hh = newton(z, h0, q0, alpha, &h);
+            let stable = hh == *h0;
+            (hh, umul(z, q0, &[z.sub(0, alpha), 1]), stable)
         };
         let n = udeg(&q);
-        // Newton's steps: an evaluation and a scaled q per group of the three interpolants.
-        work.ops(
-            2usize
-                .saturating_mul(hh.len() + aa.len() + bb.len())
-                .saturating_mul(n + 1),
-        )?;
-        let dh = max_degree(&hh);
-        if n > da.max(dh + max_degree(&aa)) && n > db.max(dh + max_degree(&bb)) {
-            // γ·a = hh·aa and γ·b = hh·bb identically: the primitive part of hh is the gcd of
-            // the primitive parts, and aa·cont(hh)/γ its cofactor.
-            let ch = content(z, &hh);
-            let g = map_groups(&hh, |u| udiv_exact(z, u, &ch))?;
-            let cof = |c: &Grouped, kx: &Uni| {
-                map_groups(c, |u| udiv_exact(z, &umul(z, &umul(z, u, &ch), kx), &gamma))
-            };
-            let g = map_groups(&g, |u| Some(umul(z, u, &cg)))?;
-            return finish(z, &g, &cof(&aa, &ka)?, &cof(&bb, &kb)?);
+        // Newton's step: an evaluation and a scaled q per group of the interpolant.
+        work.ops(2usize.saturating_mul(hh.len()).saturating_mul(n + 1))?;
+        // Past the bound the interpolant is H when the images were G's; the trial division
+        // proves it (and again whenever another point leaves the interpolant unchanged).
+        if n == need || (n > need && stable) {
+            if let Some((g, qa, qb)) = divides_both(z, &hh, (&pa, &pb), work)? {
+                return whole(&g, &qa, &qb);
+            }
         }
-        state = Some((lm, hh, aa, bb, q));
+        state = Some((lm, hh, q));
     }
+}
+
+/// The images of `ga` and `gb` (in k variables) at a point of the first k − 1 variables: two
+/// univariate polynomials in the last one. `None` when the work runs out.
+fn images(z: Zp, ga: &Grouped, gb: &Grouped, k: usize, work: &mut Work) -> Option<(Uni, Uni)> {
+    let mut points = Points::new(z, k + 1024);
+    let beta: Vec<u64> = (1..k).map(|_| points.take(z)).collect();
+    let words = dense_len(ga) + dense_len(gb) + (ga.len() + gb.len()) * (k - 1) * 64;
+    work.ops(words)?;
+    let image = |g: &Grouped| -> Uni {
+        let mut out: Uni = vec![0; max_degree(g) + 1];
+        for (pre, u) in g {
+            let w = pre
+                .iter()
+                .zip(&beta)
+                .fold(1, |acc, (&e, &b)| z.mul(acc, powmod(b, u64::from(e), z.p)));
+            for (o, &c) in out.iter_mut().zip(u) {
+                *o = z.add(*o, z.mul(c, w));
+            }
+        }
+        utrim(out)
+    };
+    Some((image(ga), image(gb)))
+}
+
+/// An upper bound on the degree in the last variable of the gcd of `ga` and `gb`, from their
+/// images `ia`, `ib` at a point of the other variables: the smaller of their degrees, and the
+/// degree of the gcd of the images where both keep their degree (the image of the gcd then
+/// keeps its degree too, and divides both images). `None` when the work runs out.
+fn degree_bound(
+    z: Zp,
+    (ga, gb): (&Grouped, &Grouped),
+    (ia, ib): (&Uni, &Uni),
+    work: &mut Work,
+) -> Option<usize> {
+    let (da, db) = (max_degree(ga), max_degree(gb));
+    let mut bound = da.min(db);
+    if !ia.is_empty() && !ib.is_empty() && udeg(ia) == da && udeg(ib) == db {
+        work.ops(ugcd_ops(ia, ib))?;
+        bound = bound.min(udeg(&ugcd(z, ia, ib)));
+    }
+    Some(bound)
+}
+
+/// When one of the primitive operands divides the other it is their gcd (a common divisor
+/// with the leading monomial of an operand, the largest a gcd can have): `Some(Some((g, a/g,
+/// b/g)))`, tried only when its image divides the other's (as it must); `Some(None)` when
+/// neither divides, `None` when the work runs out.
+fn one_divides_other(
+    z: Zp,
+    (pa, pb): (&Mp, &Mp),
+    (ia, ib): (&Uni, &Uni),
+    k: usize,
+    work: &mut Work,
+) -> Option<Option<(Mp, Mp, Mp)>> {
+    let one: Mp = vec![(vec![0; k], 1)];
+    let image_divides = |d: &Uni, a: &Uni| !d.is_empty() && udiv_exact(z, a, d).is_some();
+    if pb.len() <= pa.len() && image_divides(ib, ia) {
+        work.ops(ugcd_ops(ia, ib))?;
+        if let Some(q) = mdiv_exact(z, pa, pb, work)? {
+            return Some(Some((pb.clone(), q, one)));
+        }
+    }
+    if pa.len() <= pb.len() && image_divides(ia, ib) {
+        work.ops(ugcd_ops(ia, ib))?;
+        if let Some(q) = mdiv_exact(z, pb, pa, work)? {
+            return Some(Some((pa.clone(), one, q)));
+        }
+    }
+    Some(None)
+}
+
+/// Whether the primitive part g of the interpolant `hh` divides both primitive operands:
+/// `Some(Some((g, a/g, b/g)))` when it does, `Some(None)` when not, `None` when the work runs
+/// out. A common divisor whose leading monomial in the first k − 1 variables is at least the
+/// gcd's (as an interpolant of images is) is the gcd, up to a unit: the quotient has leading
+/// monomial 1, so it is free of those variables, and it divides a primitive polynomial.
+fn divides_both(
+    z: Zp,
+    hh: &Grouped,
+    (pa, pb): (&Mp, &Mp),
+    work: &mut Work,
+) -> Option<Option<(Mp, Mp, Mp)>> {
+    let ch = content(z, hh);
+    let g = map_groups(hh, |u| udiv_exact(z, u, &ch))?;
+    let gm = ungroup(&g);
+    let Some(qa) = mdiv_exact(z, pa, &gm, work)? else {
+        return Some(None);
+    };
+    let Some(qb) = mdiv_exact(z, pb, &gm, work)? else {
+        return Some(None);
+    };
+    Some(Some((gm, qa, qb)))
+}
+
+/// The exact quotient a / d of two polynomials mod p in the lexicographic order:
+/// `Some(Some(q))` when d divides a, `Some(None)` when it does not, `None` when the work runs
+/// out (each term of the quotient charges d's terms).
+fn mdiv_exact(z: Zp, a: &Mp, d: &Mp, work: &mut Work) -> Option<Option<Mp>> {
+    use std::collections::btree_map::Entry;
+    let (de, dc) = d.last()?;
+    let inv = z.inv(*dc)?;
+    let mut r: std::collections::BTreeMap<Exps, u64> = a.iter().cloned().collect();
+    let mut q: Mp = Vec::new();
+    while let Some((e, &c)) = r.last_key_value() {
+        let Some(qe) = e
+            .iter()
+            .zip(de)
+            .map(|(&x, &y)| x.checked_sub(y))
+            .collect::<Option<Exps>>()
+        else {
+            return Some(None);
+        };
+        let qc = z.mul(c, inv);
+        work.terms(d.len())?;
+        work.ops(d.len().saturating_mul(8))?;
+        for (te, tc) in d {
+            let key: Exps = te.iter().zip(&qe).map(|(&x, &y)| x + y).collect();
+            let s = z.mul(qc, *tc);
+            match r.entry(key) {
+                Entry::Occupied(mut o) => {
+                    let v = z.sub(*o.get(), s);
+                    if v == 0 {
+                        o.remove();
+                    } else {
+                        *o.get_mut() = v;
+                    }
+                }
+                Entry::Vacant(v) => {
+                    v.insert(z.sub(0, s));
+                }
+            }
+        }
+        q.push((qe, qc));
+    }
+    q.reverse();
+    Some(Some(q))
 }
 
 /// The gcd made monic (leading coefficient 1 in the lexicographic order), the cofactors scaled
