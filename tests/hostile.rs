@@ -907,15 +907,14 @@ fn laurent_products_are_bounded_by_their_exponent_ranges() {
     assert!(err.contains("a degree above 1000"), "{err}");
 }
 
-/// Open (session 12, the values fuzzer): `omni steady omniwheel-controlled --unknowns` with
-/// one value in a dozen new symbols runs for minutes: the solver's substitution adds rational
-/// functions whose gcds, in some twelve variables, the dense modular gcd interpolates at the
-/// operands' degrees and the remainder sequence finishes without a bound. The analyses need
-/// the parser's bounded gcds (a refusal past a work budget); until then this test fails, and it
-/// is ignored so that the suite stays green. `cargo test --test lib -- --ignored
-/// a_steady_unknown_in_many_new_symbols_is_decided_within_bounds` runs it.
+/// The values fuzzer's session-12 finding: `omni steady omniwheel-controlled --unknowns` with
+/// one value in a dozen new symbols ran for minutes: the solver's substitution adds rational
+/// functions whose gcds, in some twelve variables, the dense modular gcd interpolated at the
+/// operands' degrees, and the remainder sequence finished without a bound. Each analysis now
+/// runs within one budget of work that every gcd and product takes from (a typed "too large"
+/// past it), and the modular gcd interpolates the gcd at its own degrees, so both are decided
+/// in well under a second: the first is a clear refusal by the solver, the second a result.
 #[test]
-#[ignore = "open: the steady solver's gcds in many variables are unbounded (docs/fuzzing.md, session 12)"]
 fn a_steady_unknown_in_many_new_symbols_is_decided_within_bounds() {
     let cases = [
         (
@@ -933,9 +932,32 @@ fn a_steady_unknown_in_many_new_symbols_is_decided_within_bounds() {
         let start = Instant::now();
         let (code, _, err) = omni(&["steady", model, "--unknowns", value]);
         assert!(
-            code == 0 || err.contains("too large"),
+            code == 0 || err.contains("too large") || err.contains("beyond the solver"),
             "{model}: exit {code}: {err}"
         );
         assert!(start.elapsed() < HANG, "{model}: {:?}", start.elapsed());
     }
+}
+
+/// An analysis whose exact arithmetic outgrows its budget of work ends with a typed refusal
+/// within seconds: substituting ν₂ = (a + b + c + d + e)⁷/(f + g + h + i)⁵ into the controlled
+/// vehicle's equations adds rational functions of thousands of terms in nine new symbols,
+/// which ran for minutes in products and in the gcds' proofs of coprimality before those were
+/// charged to the budget too.
+#[test]
+fn an_analysis_past_its_budget_of_work_is_too_large() {
+    let start = Instant::now();
+    let (code, out, err) = omni(&[
+        "steady",
+        "omniwheel-controlled",
+        "--unknowns",
+        "nu2=(a+b+c+d+e)^7/(f+g+h+i)^5",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(
+        err.contains("omniwheel-controlled: the exact computation is too large"),
+        "{err}"
+    );
+    assert!(start.elapsed() < HANG, "{:?}", start.elapsed());
 }

@@ -2,6 +2,7 @@
 //! algebraic atoms in normal form, canonical rational functions, matrices and printing. (The
 //! parser of the ASCII form reads tokens, so it lives in the front end: `front::expr`.)
 
+pub mod budget;
 pub mod gcd;
 pub mod limits;
 pub mod matrix;

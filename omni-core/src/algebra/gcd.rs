@@ -72,7 +72,26 @@ fn normalize(p: Poly) -> Poly {
 /// divides both operands (in the free ring and in the normal-form ring) and every common
 /// divisor of the free ring divides it. A factor that exists only through the relations
 /// sin² = 1 − cos² or (√p)² = p is not found (gcd(x² − 2, x − √2) = 1).
+///
+/// Under a [`budget`](super::budget) the gcd is [`gcd_within`] what is left of it (the
+/// remainder sequence, whose coefficients can grow without a useful bound, is not used), and a
+/// refusal ends the computation under the budget.
 pub fn gcd(a: &Poly, b: &Poly) -> Poly {
+    if super::budget::active() {
+        // The cheap proofs before the modular gcd (coprime images in each variable, contents,
+        // deflation) read each operand once per variable.
+        let vars = a.vars().len().max(b.vars().len()) as u64 + 1;
+        super::budget::charge(
+            ((a.len() + b.len()) as u64)
+                .saturating_mul(vars)
+                .saturating_mul(super::budget::PRODUCT_WEIGHT),
+        );
+        let left = super::budget::left().unwrap_or(0);
+        let cell = std::cell::Cell::new(left);
+        let g = gcd_within(a, b, &cell);
+        super::budget::settle(cell.get());
+        return g.unwrap_or_else(|| super::budget::exhaust());
+    }
     gcd_by(a, b, Method::Auto).expect("the automatic ladder ends in the remainder sequence")
 }
 

@@ -740,6 +740,10 @@ impl Add for &Poly {
             return self.clone();
         }
         let (a, b) = (&self.terms, &o.terms);
+        // Under a budget (an analysis), the terms merged are its work.
+        super::budget::charge(
+            ((a.len() + b.len()) as u64).saturating_mul(super::budget::PRODUCT_WEIGHT),
+        );
         let mut out = Vec::with_capacity(a.len() + b.len());
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
@@ -796,6 +800,12 @@ impl Mul for &Poly {
         if let Some(c) = self.as_constant() {
             return o.scale(&c);
         }
+        // Under a budget (an analysis), the products are its work.
+        super::budget::charge(
+            (self.terms.len() as u64)
+                .saturating_mul(o.terms.len() as u64)
+                .saturating_mul(super::budget::PRODUCT_WEIGHT),
+        );
         let mut out = Vec::with_capacity(self.terms.len() * o.terms.len());
         for (m1, c1) in &self.terms {
             for (m2, c2) in &o.terms {

@@ -121,6 +121,15 @@ pub fn family_stability(
     values: &dyn Fn(Var) -> Option<Q>,
     excluded: &[Poly],
 ) -> Result<FamilyStability, AnalysisError> {
+    super::error::bounded(|| family_stability_unbounded(lin, x, values, excluded))
+}
+
+fn family_stability_unbounded(
+    lin: &Linearization,
+    x: Var,
+    values: &dyn Fn(Var) -> Option<Q>,
+    excluded: &[Poly],
+) -> Result<FamilyStability, AnalysisError> {
     let names = |v: Var| lin.symbols.get_var(v).name.clone();
     let mu = lin.mu;
     let n = lin.reduced.degree(mu).unwrap_or(0).max(0) as usize;

@@ -2,6 +2,7 @@
 //! [`crate::analysis`].
 
 use super::input::InputError;
+use crate::algebra::budget::{self, Exhausted};
 use std::fmt;
 
 /// Why an analysis failed.
@@ -57,6 +58,21 @@ pub enum AnalysisError {
         /// Its symbols that have no declared sign.
         undeclared: Vec<String>,
     },
+    /// The exact arithmetic of the analysis used up its budget of work
+    /// ([`crate::algebra::budget::ANALYSIS`]).
+    TooLarge(Exhausted),
+}
+
+impl From<Exhausted> for AnalysisError {
+    fn from(e: Exhausted) -> Self {
+        AnalysisError::TooLarge(e)
+    }
+}
+
+/// Runs an analysis within the budget of one analysis ([`budget::ANALYSIS`], shared with an
+/// enclosing budget): what runs out of it is [`AnalysisError::TooLarge`].
+pub(crate) fn bounded<T>(f: impl FnOnce() -> Result<T, AnalysisError>) -> Result<T, AnalysisError> {
+    budget::within(budget::ANALYSIS, f)?
 }
 
 impl fmt::Display for AnalysisError {
@@ -130,8 +146,33 @@ impl fmt::Display for AnalysisError {
                 }
                 Ok(())
             }
+            AnalysisError::TooLarge(e) => e.fmt(f),
         }
     }
 }
 
 impl std::error::Error for AnalysisError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_analysis_past_its_budget_is_too_large() {
+        let r: Result<(), _> = bounded(|| {
+            budget::charge(budget::ANALYSIS / 2);
+            budget::charge(budget::ANALYSIS / 2 + 1);
+            Ok(())
+        });
+        let e = r.expect_err("past the budget");
+        assert_eq!(
+            e,
+            AnalysisError::TooLarge(Exhausted {
+                budget: budget::ANALYSIS
+            })
+        );
+        assert!(e.to_string().contains("too large"), "{e}");
+        assert!(!budget::active());
+        assert_eq!(bounded(|| Ok(3)), Ok(3));
+    }
+}

@@ -91,6 +91,14 @@ pub fn linearize_given(
     at: &str,
     given: &str,
 ) -> Result<Linearization, AnalysisError> {
+    super::error::bounded(|| linearize_given_unbounded(eq, at, given))
+}
+
+fn linearize_given_unbounded(
+    eq: &Equations,
+    at: &str,
+    given: &str,
+) -> Result<Linearization, AnalysisError> {
     let spec = &eq.spec;
     let shape_coordinates = shape::closed_shape(eq)?;
     let mut symbols = spec.symbols.clone();

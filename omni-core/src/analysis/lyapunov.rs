@@ -41,6 +41,8 @@ pub enum ExactL1Error {
     Undecided,
     /// Every column of an adjugate vanishes at the point (a multiple eigenvalue).
     Degenerate,
+    /// The exact arithmetic used up its budget of work.
+    TooLarge(crate::algebra::budget::Exhausted),
 }
 
 impl fmt::Display for ExactL1Error {
@@ -62,6 +64,7 @@ impl fmt::Display for ExactL1Error {
                 f.write_str("the sign of l₁ is not decided at the finest enclosure tried")
             }
             ExactL1Error::Degenerate => f.write_str("the adjugate vanishes at the point"),
+            ExactL1Error::TooLarge(e) => e.fmt(f),
         }
     }
 }
@@ -275,6 +278,21 @@ fn sqrt_bounds(iv: &Iv, bits: u32) -> Iv {
 /// `values` substituting every symbol but x and the state (rational constants, or functions of
 /// x such as u₂ = g(ω)), at the real algebraic x = `root`. `symbols` must contain x.
 pub fn exact_first_lyapunov(
+    taylor: &TaylorData,
+    symbols: &Symbols,
+    x: Var,
+    state: &[RatFunc],
+    values: &dyn Fn(Var) -> Option<RatFunc>,
+    root: &RealAlgebraic,
+) -> Result<ExactL1, ExactL1Error> {
+    let work = crate::algebra::budget::ANALYSIS;
+    crate::algebra::budget::within(work, || {
+        exact_first_lyapunov_unbounded(taylor, symbols, x, state, values, root)
+    })
+    .map_err(ExactL1Error::TooLarge)?
+}
+
+fn exact_first_lyapunov_unbounded(
     taylor: &TaylorData,
     symbols: &Symbols,
     x: Var,

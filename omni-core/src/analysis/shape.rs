@@ -233,6 +233,17 @@ pub fn linearize_state(
     shape: Vec<ShapeValue>,
     given: &dyn Fn(Var) -> Option<RatFunc>,
 ) -> Result<Linearization, AnalysisError> {
+    super::error::bounded(|| linearize_state_unbounded(eq, symbols, mu, point, shape, given))
+}
+
+fn linearize_state_unbounded(
+    eq: &Equations,
+    symbols: Symbols,
+    mu: Var,
+    point: Vec<RatFunc>,
+    shape: Vec<ShapeValue>,
+    given: &dyn Fn(Var) -> Option<RatFunc>,
+) -> Result<Linearization, AnalysisError> {
     let spec = &eq.spec;
     let coordinates = closed_shape(eq)?;
     if coordinates.len() != shape.len() {

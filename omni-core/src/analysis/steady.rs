@@ -399,6 +399,15 @@ pub fn solve_on_circles(
     equations: Vec<Poly>,
     circles: &[(Var, Var)],
 ) -> Result<Vec<Branch>, AnalysisError> {
+    super::error::bounded(|| solve_unbounded(symbols, unknowns, equations, circles))
+}
+
+fn solve_unbounded(
+    symbols: &Symbols,
+    unknowns: &[Var],
+    equations: Vec<Poly>,
+    circles: &[(Var, Var)],
+) -> Result<Vec<Branch>, AnalysisError> {
     Solver {
         symbols,
         unknowns,
@@ -425,6 +434,14 @@ use super::InputError;
 /// Lambda*omega"`; empty: the pseudovelocities themselves); `given` substitutes relations for
 /// parameters or inputs (`"u3 = -rho*u1"`; may be empty).
 pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotions, AnalysisError> {
+    super::error::bounded(|| steady_unbounded(eq, unknowns, given))
+}
+
+fn steady_unbounded(
+    eq: &Equations,
+    unknowns: &str,
+    given: &str,
+) -> Result<SteadyMotions, AnalysisError> {
     let spec = &eq.spec;
     let shape_coordinates = super::shape::closed_shape(eq)?;
     // The model's own symbols come first in the extended table; new ones are neither
