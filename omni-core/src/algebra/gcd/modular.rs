@@ -673,10 +673,22 @@ fn divides_both(
 /// The exact quotient a / d of two polynomials mod p in the lexicographic order:
 /// `Some(Some(q))` when d divides a, `Some(None)` when it does not, `None` when the work runs
 /// out (each term of the quotient charges d's terms).
+///
+/// When d divides a, every term of a partial product (a prefix of the quotient) · d has at most
+/// a's degree in each variable (degrees add in an exact product), so a remainder term past
+/// them proves that d does not divide a: the division stops there, and exponents stay within
+/// a's (an inexact division's remainder could otherwise grow its trailing exponents without a
+/// bound, such as x₀ᴺ by x₀ − x₁ᴹ).
 fn mdiv_exact(z: Zp, a: &Mp, d: &Mp, work: &mut Work) -> Option<Option<Mp>> {
     use std::collections::btree_map::Entry;
     let (de, dc) = d.last()?;
     let inv = z.inv(*dc)?;
+    let mut top: Exps = vec![0; de.len()];
+    for (e, _) in a {
+        for (t, &x) in top.iter_mut().zip(e) {
+            *t = (*t).max(x);
+        }
+    }
     let mut r: std::collections::BTreeMap<Exps, u64> = a.iter().cloned().collect();
     let mut q: Mp = Vec::new();
     while let Some((e, &c)) = r.last_key_value() {
@@ -693,6 +705,9 @@ fn mdiv_exact(z: Zp, a: &Mp, d: &Mp, work: &mut Work) -> Option<Option<Mp>> {
         work.ops(d.len().saturating_mul(8))?;
         for (te, tc) in d {
             let key: Exps = te.iter().zip(&qe).map(|(&x, &y)| x + y).collect();
+            if key.iter().zip(&top).any(|(x, t)| x > t) {
+                return Some(None);
+            }
             let s = z.mul(qc, *tc);
             match r.entry(key) {
                 Entry::Occupied(mut o) => {
@@ -1031,6 +1046,43 @@ mod tests {
         assert_eq!(gcd(&a, &b), Some(normalized(&g)));
         // Out of primes: a refusal, not a wrong answer.
         assert_eq!(gcd_with_primes_below(&a, &b, 30, &mut terms_only()), None);
+    }
+
+    /// Exact division mod p, and a refusal of a non-divisor at the dividend's degrees: x^N by
+    /// x − y^M would grow the remainder's exponent of y by M at each of N steps.
+    #[test]
+    fn trial_division_mod_p() {
+        let z = Zp { p: 101 };
+        let vars = [v(0), v(1)].map(|p| *p.vars().iter().next().unwrap());
+        let reduce = |p: &Poly| -> Mp {
+            to_z(p, &vars)
+                .unwrap()
+                .iter()
+                .map(|(e, c)| (e.clone(), z.of_big(c)))
+                .filter(|t| t.1 != 0)
+                .collect()
+        };
+        let mut work = terms_only();
+        let (d, q) = (
+            &v(0) + &v(1),
+            &(&v(0) - &(&Poly::int(2) * &v(1))) + &Poly::int(3),
+        );
+        let a = &d * &q;
+        assert_eq!(
+            mdiv_exact(z, &reduce(&a), &reduce(&d), &mut work),
+            Some(Some(reduce(&q)))
+        );
+        assert_eq!(
+            mdiv_exact(z, &reduce(&(&a + &Poly::int(1))), &reduce(&d), &mut work),
+            Some(None)
+        );
+        let (a, d) = (v(0).pow(40_000), &v(0) - &v(1).pow(40_000));
+        let before = work.left;
+        assert_eq!(
+            mdiv_exact(z, &reduce(&a), &reduce(&d), &mut work),
+            Some(None)
+        );
+        assert!(before - work.left < 100, "{}", before - work.left);
     }
 
     #[test]
