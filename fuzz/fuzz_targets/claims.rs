@@ -37,7 +37,14 @@ fuzz_target!(|data: &[u8]| {
     if file.claims.len() > 3 || heavy {
         return;
     }
-    let report = verify(&file, &builtin_model);
+    // Within a tenth of an analysis's budget on this thread (the samplings' threads keep
+    // their own), so that an execution stays within seconds; a verification that runs out of
+    // it is skipped (the same work runs out the same way the second time).
+    let work = omni_core::algebra::budget::ANALYSIS / 10;
+    let Ok(report) = omni_core::algebra::budget::within(work, || verify(&file, &builtin_model))
+    else {
+        return;
+    };
     for check in &report.checks {
         let anchored = check.claim.model.is_some() && check.claim.select.is_some();
         assert!(
@@ -45,7 +52,8 @@ fuzz_target!(|data: &[u8]| {
             "a claim without a model or selector agrees: {check:?}"
         );
     }
-    let again = verify(&file, &builtin_model);
+    let again = omni_core::algebra::budget::within(work, || verify(&file, &builtin_model))
+        .expect("the same work as the first run");
     assert_eq!(
         format!("{report:?}"),
         format!("{again:?}"),

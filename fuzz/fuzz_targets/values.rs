@@ -19,8 +19,21 @@ fn beyond_methods<T>(r: &Result<T, AnalysisError>) -> bool {
         r,
         Err(AnalysisError::TooHard { .. }
             | AnalysisError::ImplicitFamily { .. }
-            | AnalysisError::SignUnknown { .. })
+            | AnalysisError::SignUnknown { .. }
+            | AnalysisError::TooLarge(_))
     )
+}
+
+/// The work one analysis may do here: a tenth of an analysis's own budget
+/// (`budget::ANALYSIS`), so that an execution stays within seconds in the instrumented build.
+/// Running out of it ends the analysis as its own budget would (the same unwinding, from an
+/// enclosing scope), and is a refusal for want of work, like `TooLarge`.
+const FUZZ_WORK: u64 = omni_core::algebra::budget::ANALYSIS / 10;
+
+/// The analysis within [`FUZZ_WORK`], a refusal for want of work as `TooLarge`.
+fn bounded<T>(f: impl FnOnce() -> Result<T, AnalysisError>) -> Result<T, AnalysisError> {
+    omni_core::algebra::budget::within(FUZZ_WORK, f)
+        .unwrap_or_else(|e| Err(AnalysisError::TooLarge(e)))
 }
 
 /// The comma-separated assignments of `text` in reverse order (top-level commas only: a
@@ -52,8 +65,8 @@ fn same_both_ways<T: PartialEq + std::fmt::Debug>(
     what: &str,
     analysis: impl Fn(&str, &str) -> Result<T, AnalysisError>,
 ) {
-    let a = analysis(point, given);
-    let b = analysis(&reversed(point), &reversed(given));
+    let a = bounded(|| analysis(point, given));
+    let b = bounded(|| analysis(&reversed(point), &reversed(given)));
     if beyond_methods(&a) || beyond_methods(&b) {
         return;
     }
