@@ -34,6 +34,11 @@ const HANG: Duration = Duration::from_secs(30);
 
 /// Runs `omni ARGS`, killing it after [`HANG`]: (exit code, stdout, stderr).
 fn omni(args: &[&str]) -> (i32, String, String) {
+    omni_within(args, HANG)
+}
+
+/// [`omni`], killing it after `limit`.
+fn omni_within(args: &[&str], limit: Duration) -> (i32, String, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_omni"))
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -43,9 +48,9 @@ fn omni(args: &[&str]) -> (i32, String, String) {
         .expect("the omni binary runs");
     let start = Instant::now();
     while child.try_wait().expect("wait").is_none() {
-        if start.elapsed() > HANG {
+        if start.elapsed() > limit {
             let _ = child.kill();
-            panic!("omni {args:?} did not finish in {HANG:?}");
+            panic!("omni {args:?} did not finish in {limit:?}");
         }
         std::thread::sleep(Duration::from_millis(20));
     }
@@ -940,25 +945,40 @@ fn a_steady_unknown_in_many_new_symbols_is_decided_within_bounds() {
     }
 }
 
-/// An analysis whose exact arithmetic outgrows its budget of work ends with a typed refusal
-/// within seconds: substituting ν₂ = (a + b + c + d + e)⁷/(f + g + h + i)⁵ into the controlled
-/// vehicle's equations adds rational functions of thousands of terms in nine new symbols,
-/// which ran for minutes in products and in the gcds' proofs of coprimality before those were
-/// charged to the budget too.
+/// An analysis whose exact arithmetic outgrows its budget of work ends with a typed refusal:
+/// substituting ν₂ = (a + b + c + d + e)⁷/(f + g + h + i)⁵ into the controlled vehicle's
+/// equations adds rational functions of thousands of terms in nine new symbols, which ran for
+/// minutes in products and in the gcds' proofs of coprimality before those were charged to the
+/// budget too. Running out of the whole budget (10⁹ units) takes 10–20 s of CPU, so the command
+/// is given two minutes here (a loaded machine); the same analysis within an enclosing budget of
+/// 10⁷ units ends within it, in the library, at once.
 #[test]
 fn an_analysis_past_its_budget_of_work_is_too_large() {
-    let start = Instant::now();
-    let (code, out, err) = omni(&[
-        "steady",
-        "omniwheel-controlled",
-        "--unknowns",
-        "nu2=(a+b+c+d+e)^7/(f+g+h+i)^5",
-    ]);
+    use omni_core::algebra::budget::{within, Exhausted};
+    let value = "nu2=(a+b+c+d+e)^7/(f+g+h+i)^5";
+    let eq = omni::verify::builtin_model("omniwheel-controlled").expect("a built-in");
+    let work = 10_000_000;
+    let r = within(work, || omni_core::analysis::steady::steady(eq, value, ""));
+    assert_eq!(r.err(), Some(Exhausted { budget: work }));
+    let args = ["steady", "omniwheel-controlled", "--unknowns", value];
+    let (code, out, err) = omni_within(&args, Duration::from_secs(120));
     assert_eq!(code, 1, "{err}");
     assert!(out.is_empty(), "{out}");
     assert!(
         err.contains("omniwheel-controlled: the exact computation is too large"),
         "{err}"
     );
-    assert!(start.elapsed() < HANG, "{:?}", start.elapsed());
+}
+
+/// The budget is not the limit of what the built-ins need: the steady motions of the one-trailer
+/// train at a given ω (about 4.6·10⁸ of the 10⁹ units, 5.5 s in release) are found, an
+/// implicit family, as before the budget (where they took 13 s).
+#[test]
+fn a_built_in_analysis_near_the_budget_is_within_it() {
+    let (code, out, err) = omni(&["steady", "sleigh-train-1", "--unknowns", "v=v, omega=9/11"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("the family is given implicitly by -81*b^2 + 81*l^2"),
+        "{out}"
+    );
 }

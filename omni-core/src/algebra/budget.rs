@@ -28,14 +28,18 @@ thread_local! {
     static LEFT: Cell<Option<u64>> = const { Cell::new(None) };
 }
 
-/// The units a product of two terms charges (a product of two rationals and of two monomials,
-/// against one operation mod p for the modular gcd's units).
-pub const PRODUCT_WEIGHT: u64 = 16;
+/// The units a product of two terms (or a term of a sum, or of a gcd's cheap proofs) charges:
+/// a product of two rationals and of two monomials, its share of the sort that collects the
+/// terms, and the allocations, against one operation mod p for the modular gcd's units. With
+/// it a unit costs 10–20 ns of CPU on the machines omni is built on, in the products and in
+/// the gcds alike.
+pub const PRODUCT_WEIGHT: u64 = 64;
 
-/// The budget of one analysis: about ten seconds of polynomial arithmetic on the 2-core
-/// machines omni is built on. The paper's largest analysis uses about 3·10⁴ units, the test
-/// suite's largest about 3·10⁶.
-pub const ANALYSIS: u64 = 200_000_000;
+/// The budget of one analysis: 10–20 seconds of polynomial arithmetic on the 2-core machines
+/// omni is built on. The paper's largest analysis uses about 10⁵ units, the steady motions of
+/// the built-in `sleigh-train-1` at a given ω about 4.6·10⁸ (5.5 s), the rest of the test suite at
+/// most about 10⁷.
+pub const ANALYSIS: u64 = 1_000_000_000;
 
 /// A computation ran out of its budget of work.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
