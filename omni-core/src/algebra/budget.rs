@@ -108,6 +108,12 @@ pub fn charge(n: u64) {
     }
 }
 
+/// Charges `n` terms (of a product, a sum or a gcd's cheap proofs), [`PRODUCT_WEIGHT`] units
+/// each: [`charge`].
+pub fn charge_terms(n: u64) {
+    charge(n.saturating_mul(PRODUCT_WEIGHT));
+}
+
 /// Sets what is left of the innermost budget to `rest` (at most what is left now), for a
 /// computation that counted its own work against [`left`]; unwinds when `rest` is 0 and the
 /// computation refused.

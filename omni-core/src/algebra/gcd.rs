@@ -81,11 +81,7 @@ pub fn gcd(a: &Poly, b: &Poly) -> Poly {
         // The cheap proofs before the modular gcd (coprime images in each variable, contents,
         // deflation) read each operand once per variable.
         let vars = a.vars().len().max(b.vars().len()) as u64 + 1;
-        super::budget::charge(
-            ((a.len() + b.len()) as u64)
-                .saturating_mul(vars)
-                .saturating_mul(super::budget::PRODUCT_WEIGHT),
-        );
+        super::budget::charge_terms(((a.len() + b.len()) as u64).saturating_mul(vars));
         let left = super::budget::left().unwrap_or(0);
         let cell = std::cell::Cell::new(left);
         let g = gcd_within(a, b, &cell);

@@ -741,9 +741,7 @@ impl Add for &Poly {
         }
         let (a, b) = (&self.terms, &o.terms);
         // Under a budget (an analysis), the terms merged are its work.
-        super::budget::charge(
-            ((a.len() + b.len()) as u64).saturating_mul(super::budget::PRODUCT_WEIGHT),
-        );
+        super::budget::charge_terms((a.len() + b.len()) as u64);
         let mut out = Vec::with_capacity(a.len() + b.len());
         let (mut i, mut j) = (0, 0);
         while i < a.len() && j < b.len() {
@@ -801,11 +799,7 @@ impl Mul for &Poly {
             return o.scale(&c);
         }
         // Under a budget (an analysis), the products are its work.
-        super::budget::charge(
-            (self.terms.len() as u64)
-                .saturating_mul(o.terms.len() as u64)
-                .saturating_mul(super::budget::PRODUCT_WEIGHT),
-        );
+        super::budget::charge_terms((self.terms.len() as u64).saturating_mul(o.terms.len() as u64));
         let mut out = Vec::with_capacity(self.terms.len() * o.terms.len());
         for (m1, c1) in &self.terms {
             for (m2, c2) in &o.terms {

@@ -796,13 +796,7 @@ fn gcd_with_primes_below(a: &Poly, b: &Poly, start: u64, work: &mut Work) -> Opt
             continue;
         }
         work.ops(words)?;
-        let reduce = |p: &Zpoly| -> Mp {
-            p.iter()
-                .map(|(e, c)| (e.clone(), z.of_big(c)))
-                .filter(|t| t.1 != 0)
-                .collect()
-        };
-        let (g, _, _) = pgcd(z, &reduce(&za), &reduce(&zb), k, work)?;
+        let (g, _, _) = pgcd(z, &reduce(z, &za), &reduce(z, &zb), k, work)?;
         if is_unit(&g) {
             // The image of the gcd has at least its degree (p divides neither leading
             // coefficient), so the gcd is a constant.
@@ -834,6 +828,14 @@ fn gcd_with_primes_below(a: &Poly, b: &Poly, start: u64, work: &mut Work) -> Opt
         }
     }
     None
+}
+
+/// The image mod p of an integer polynomial.
+fn reduce(z: Zp, p: &Zpoly) -> Mp {
+    p.iter()
+        .map(|(e, c)| (e.clone(), z.of_big(c)))
+        .filter(|t| t.1 != 0)
+        .collect()
 }
 
 /// The residue in (−p/2, p/2].
@@ -988,6 +990,12 @@ mod tests {
         Poly::var(Var::from_parts(i, super::super::super::var::Role::Real))
     }
 
+    /// The image mod p of a polynomial in the variables 0 and 1.
+    fn image(z: Zp, p: &Poly) -> Mp {
+        let vars = [v(0), v(1)].map(|p| *p.vars().iter().next().unwrap());
+        reduce(z, &to_z(p, &vars).unwrap())
+    }
+
     fn normalized(p: &Poly) -> Poly {
         p.primitive_integer().1
     }
@@ -1002,15 +1010,7 @@ mod tests {
             &(&v(0) + &v(1)) * &(&(&v(0) + &(&Poly::int(2) * &v(1))) + &Poly::int(1)),
             &(&v(0) + &v(1)) * &(&v(0) + &(&Poly::int(3) * &v(1))),
         );
-        let vars = [v(0), v(1)].map(|p| *p.vars().iter().next().unwrap());
-        let reduce = |p: &Poly| -> Mp {
-            to_z(p, &vars)
-                .unwrap()
-                .iter()
-                .map(|(e, c)| (e.clone(), z.of_big(c)))
-                .filter(|t| t.1 != 0)
-                .collect()
-        };
+        let reduce = |p: &Poly| image(z, p);
         let mut work = Work {
             left: MAX_WORK,
             charged: true,
@@ -1053,15 +1053,7 @@ mod tests {
     #[test]
     fn trial_division_mod_p() {
         let z = Zp { p: 101 };
-        let vars = [v(0), v(1)].map(|p| *p.vars().iter().next().unwrap());
-        let reduce = |p: &Poly| -> Mp {
-            to_z(p, &vars)
-                .unwrap()
-                .iter()
-                .map(|(e, c)| (e.clone(), z.of_big(c)))
-                .filter(|t| t.1 != 0)
-                .collect()
-        };
+        let reduce = |p: &Poly| image(z, p);
         let mut work = terms_only();
         let (d, q) = (
             &v(0) + &v(1),
