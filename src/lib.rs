@@ -151,6 +151,9 @@ pub trait NonholonomicModel {
     /// The exact det A of the derived mass matrix, in omni's ASCII syntax; the formula that
     /// [`Self::mass_determinant`] evaluates.
     const MASS_DETERMINANT: &'static str;
+    /// Number of the exact first integrals ([`Equations::first_integrals`]), the values of
+    /// [`Self::first_integrals`].
+    const FIRST_INTEGRALS: usize;
     /// A configuration q: `SVector<f64, n>`.
     type Config: StateVector;
     /// Pseudovelocities ν (and their derivatives ν̇, and F): `SVector<f64, m>`.
@@ -229,6 +232,31 @@ pub trait NonholonomicModel {
     /// # Panics
     /// If `state` or `out` does not have n + m entries.
     fn state_derivative(&self, state: &[f64], out: &mut [f64]);
+
+    /// The exact first integrals ([`Equations::first_integrals`], in their order) at the flat
+    /// state y = (q, ν): writes [`Self::FIRST_INTEGRALS`] values into `out`. Checks nothing but
+    /// the lengths.
+    ///
+    /// # Panics
+    /// If `state` does not have n + m entries or `out` not [`Self::FIRST_INTEGRALS`].
+    fn first_integrals(&self, state: &[f64], out: &mut [f64]);
+
+    /// The gradients ∂/∂y of [`Self::first_integrals`] at the flat state y = (q, ν), from the
+    /// exact derivatives: integral k's gradient in `out[k(n + m)..(k + 1)(n + m)]`, ∂/∂q then
+    /// ∂/∂ν. Checks nothing but the lengths.
+    ///
+    /// # Panics
+    /// If `state` does not have n + m entries or `out` not [`Self::FIRST_INTEGRALS`]·(n + m).
+    fn first_integral_gradients(&self, state: &[f64], out: &mut [f64]);
+
+    /// The model from its parameter values in declaration order (fields, inputs included): the
+    /// inverse of [`Self::parameter_values`]. Checks nothing; see [`Self::validate`].
+    ///
+    /// # Panics
+    /// If `values` does not have [`Self::PARAMETERS`] entries.
+    fn from_parameter_values(values: &[f64]) -> Self
+    where
+        Self: Sized;
 
     /// Checks the parameters: every field (parameters and inputs) finite, every declared sign
     /// (`positive` > 0, `nonzero` ≠ 0), the normalization factor, the time scale and every

@@ -296,16 +296,36 @@ pub struct Builtin {
     pub equations: fn() -> &'static Equations,
     /// The model's source as the compiler saw it (a variant's: its chain, the base first).
     pub source: &'static str,
+    /// Its generated code, from parameter values in declaration order (`None` for a run-time
+    /// model, which `omni simulate` runs on the tape).
+    pub compiled: Option<crate::simulate::Compile>,
+    /// Parameter values and an initial state for examples (`omni simulate`'s `--params` and
+    /// `--init` syntax), with which every built-in simulates (`tests/models.rs`).
+    pub example: Example,
+}
+
+/// A built-in's example point: values in `--params`/`--init` syntax.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Example {
+    /// Every parameter the equations of motion depend on.
+    pub params: &'static str,
+    /// Some nonzero pseudovelocities (and coordinates, where the motion depends on them).
+    pub init: &'static str,
 }
 
 macro_rules! builtin {
-    ($model:ident, $description:expr) => {
+    ($model:ident, $description:expr, $params:expr, $init:expr) => {
         Builtin {
             name: $model::NAME,
             type_name: stringify!($model),
             description: $description,
             equations: $model::equations,
             source: $model::SOURCE,
+            compiled: Some(crate::simulate::compile::<$model>),
+            example: Example {
+                params: $params,
+                init: $init,
+            },
         }
     };
 }
@@ -315,43 +335,63 @@ pub fn builtin() -> Vec<Builtin> {
     vec![
         builtin!(
             OmniVehicle,
-            "omniwheel vehicle moving by inertia (paper, section 1)"
+            "omniwheel vehicle moving by inertia (paper, section 1)",
+            "lambda=0.1, Lambda=1.2, rho=0.5, sigma=0.8",
+            "nu1=0.3, nu2=-0.4, nu3=0.5"
         ),
         builtin!(
             OmniVehicleFriction,
-            "omniwheel vehicle with viscous friction along Qξ (paper, section 2)"
+            "omniwheel vehicle with viscous friction along Qξ (paper, section 2)",
+            "lambda=0.1, Lambda=1.2, rho=0.5, sigma=0.8, Delta=0.3, c=0.5",
+            "nu1=0.3, nu2=-0.4, nu3=0.5"
         ),
         builtin!(
             OmniVehicleControlled,
-            "omniwheel vehicle under constant motor control (paper, section 3)"
+            "omniwheel vehicle under constant motor control (paper, section 3)",
+            "lambda=0.1, Lambda=1.2, rho=0.5, sigma=0.8, b=1, c=1, M=1, R=0.5, U1=0.2, U2=-0.1, U3=0.3",
+            "nu1=0.3, nu2=-0.4, nu3=0.5"
         ),
         builtin!(
             ChaplyginSleigh,
-            "Chaplygin sleigh: knife edge, centre of mass at signed distance a along the blade"
+            "Chaplygin sleigh: knife edge, centre of mass at signed distance a along the blade",
+            "m=1, a=0.5, I=0.8",
+            "v=1, omega=0.3"
         ),
         builtin!(
             Section2Sleigh,
-            "the paper's vehicle with v_Qξ = 0 and wheel 2 removed (paper, section 2)"
+            "the paper's vehicle with v_Qξ = 0 and wheel 2 removed (paper, section 2)",
+            "lambda=0.1, Lambda=1.2, sigma=0.8, Delta=0.3",
+            "nu2=1, nu3=0.3"
         ),
         builtin!(
             SleighIncline,
-            "Chaplygin sleigh on an inclined plane (potential energy of the coordinates)"
+            "Chaplygin sleigh on an inclined plane (potential energy of the coordinates)",
+            "m=1, a=0.5, I=0.8, g=0.2",
+            "v=1, omega=0.3"
         ),
         builtin!(
             SleighViscous,
-            "Chaplygin sleigh with viscous friction along the blade"
+            "Chaplygin sleigh with viscous friction along the blade",
+            "m=1, a=0.5, I=0.8, k=0.4",
+            "v=1, omega=0.3"
         ),
         builtin!(
             TwoWheeledVehicle,
-            "dynamically symmetric two-wheeled vehicle, free: reduces to the Chaplygin sleigh"
+            "dynamically symmetric two-wheeled vehicle, free: reduces to the Chaplygin sleigh",
+            "m_b=1, l=0.3, I_b=0.5, m_w=0.2, J=0.05, K=0.02, b=0.4, r=0.15",
+            "v=1, omega=0.3"
         ),
         builtin!(
             OmniVehicleIncline,
-            "omniwheel vehicle on an inclined plane (gravity along the slope)"
+            "omniwheel vehicle on an inclined plane (gravity along the slope)",
+            "lambda=0.1, Lambda=1.2, rho=0.5, sigma=0.8, R=1, g=0.2",
+            "nu1=0.3, nu2=-0.4, nu3=0.5"
         ),
         builtin!(
             RollingDisc,
-            "rolling disc on a horizontal plane, free to lean, turn and spin"
+            "rolling disc on a horizontal plane, free to lean, turn and spin",
+            "m=1, R=0.5, K=0.25, J=0.125, g=9.8",
+            "theta=0.2, w_theta=0.1, w_phi=1, w_psi=-3"
         ),
         Builtin {
             name: "regular-triangle",
@@ -359,6 +399,11 @@ pub fn builtin() -> Vec<Builtin> {
             description: "three omniwheels at the vertices of a regular triangle, free",
             equations: layouts::regular_triangle,
             source: layouts::REGULAR_TRIANGLE.0,
+            compiled: None,
+            example: Example {
+                params: "lambda=0.1, Lambda=1.2, d=0.8",
+                init: "nu1=0.3, nu2=-0.4, nu3=0.5",
+            },
         },
         Builtin {
             name: "regular-triangle-friction",
@@ -366,6 +411,11 @@ pub fn builtin() -> Vec<Builtin> {
             description: "the regular triangle with viscous friction on the wheel axles",
             equations: layouts::regular_triangle_friction,
             source: layouts::REGULAR_TRIANGLE_FRICTION.0,
+            compiled: None,
+            example: Example {
+                params: "lambda=0.1, Lambda=1.2, d=0.8, c=0.5",
+                init: "nu1=0.3, nu2=-0.4, nu3=0.5",
+            },
         },
         Builtin {
             name: "four-wheel",
@@ -374,6 +424,11 @@ pub fn builtin() -> Vec<Builtin> {
                 "four omniwheels at 45° at the corners of a rectangle (mecanum idealization)",
             equations: layouts::four_wheel,
             source: layouts::FOUR_WHEEL.0,
+            compiled: None,
+            example: Example {
+                params: "lambda=0.1, Lambda=1.2, a=0.6, b=0.4",
+                init: "nu1=0.3, nu2=-0.4, nu3=0.5",
+            },
         },
     ]
     .into_iter()

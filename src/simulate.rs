@@ -1,11 +1,13 @@
 //! `omni simulate`: one trajectory of a model from given parameters and initial state, with
 //! the drift of its exact first integrals.
 //!
-//! The right-hand side of a built-in model is its generated straight-line code
-//! ([`NonholonomicModel::state_derivative`]); a model read from a file runs on the numeric
-//! tape ([`Tape`]), which computes the same values. The first integrals (the energy and every
-//! linear integral the derivation proved) and their gradients always come from the tape, for
-//! monitoring and for the optional projection onto their level set.
+//! A built-in with generated code (its registry entry's [`crate::models::Builtin::compiled`])
+//! runs entirely on it: the vector field ([`NonholonomicModel::state_derivative`]), the mass
+//! matrix checked at the start, and the first integrals (the energy and every linear integral
+//! the derivation proved) with their gradients, for monitoring and for the optional projection
+//! onto their level set ([`NonholonomicModel::first_integrals`]); no tape is built. A model
+//! read from a file, or built at run time, runs on the numeric tape ([`Tape`]), which computes
+//! the same values. Both paths check the same things in the same order and say so alike.
 //!
 //! Parameters: every parameter that ν̇ = A⁻¹F depends on must be given. One that only scales
 //! the configuration's quadratures q̇ = V(q)ν or the integrals (the built-ins' M and R, which
@@ -14,7 +16,6 @@
 //! drifts do not either.
 
 use crate::core::algebra::{parse_str, Scope, SymbolId, Symbols, Var, Q};
-use crate::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use crate::numeric_error::{hadamard_ratio, SINGULARITY_TOLERANCE};
 use crate::{Equations, NonholonomicModel};
 use num_traits::Zero;
@@ -357,70 +358,6 @@ impl Invariants for TapeIntegrals<'_, '_> {
     }
 }
 
-/// A built-in's generated state derivative y ↦ ẏ.
-type GeneratedRhs = Box<dyn Fn(&[f64], &mut [f64])>;
-
-/// The generated right-hand side of a built-in model at these parameter values (declaration
-/// order), or `None` when `name` is no built-in.
-fn builtin_rhs(name: &str, p: &[f64]) -> Option<GeneratedRhs> {
-    fn boxed<M: NonholonomicModel + 'static>(m: M) -> GeneratedRhs {
-        Box::new(move |y, dy| m.state_derivative(y, dy))
-    }
-    Some(match name {
-        n if n == OmniVehicle::NAME => boxed(builtin_omniwheel(p)),
-        n if n == OmniVehicleFriction::NAME => boxed(builtin_friction(p)),
-        n if n == OmniVehicleControlled::NAME => boxed(builtin_controlled(p)),
-        _ => return None,
-    })
-}
-
-/// The built-in models from their parameter values in declaration order (the order of
-/// [`NonholonomicModel::parameter_values`], which the tests check these against).
-#[doc(hidden)]
-pub fn builtin_omniwheel(p: &[f64]) -> OmniVehicle {
-    OmniVehicle {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        mass: p[4],
-        radius: p[5],
-    }
-}
-
-#[doc(hidden)]
-/// See [`builtin_omniwheel`].
-pub fn builtin_friction(p: &[f64]) -> OmniVehicleFriction {
-    OmniVehicleFriction {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        delta: p[4],
-        c: p[5],
-        mass: p[6],
-        radius: p[7],
-    }
-}
-
-#[doc(hidden)]
-/// See [`builtin_omniwheel`].
-pub fn builtin_controlled(p: &[f64]) -> OmniVehicleControlled {
-    OmniVehicleControlled {
-        lambda: p[0],
-        big_lambda: p[1],
-        rho: p[2],
-        sigma: p[3],
-        b: p[4],
-        c: p[5],
-        mass: p[6],
-        radius: p[7],
-        u1: p[8],
-        u2: p[9],
-        u3: p[10],
-    }
-}
-
 /// Integrates the model `eq` (a built-in when `builtin` is its name) as `req` asks.
 ///
 /// # Errors
@@ -492,74 +429,25 @@ pub fn simulate(
     if req.max_steps == 0 {
         return option("--max-steps", 0.0, "must be at least 1");
     }
-    let tape = Tape::new(eq).map_err(SimulateError::Tape)?;
-    let bound = tape.bind(&values).map_err(SimulateError::Parameters)?;
-    let dim = tape.state_len();
-    let mut y0 = vec![0.0; dim];
+    let mut y0 = vec![0.0; state_names.len()];
     for (name, v) in &init {
         if let Some(i) = state_names.iter().position(|s| s == name) {
             y0[i] = *v;
         }
     }
-    let m = tape.m();
-    let mut a = vec![0.0; m * m];
-    bound
-        .eval(Quantity::MassMatrix, &y0, &mut a)
-        .map_err(SimulateError::InitialState)?;
-    let relative = hadamard_ratio(&a, m);
-    if relative.is_nan() || relative <= SINGULARITY_TOLERANCE {
-        return Err(SimulateError::SingularMass { relative });
-    }
-    let mut dy = vec![0.0; dim];
-    bound
-        .derivative(&y0, &mut dy)
-        .map_err(SimulateError::InitialState)?;
-    let count = tape.integral_count();
-    for k in 0..count {
-        let mut v = [0.0];
-        bound
-            .eval(Quantity::Integral(k), &y0, &mut v)
-            .map_err(SimulateError::InitialState)?;
-    }
-    let options = Options {
-        method: req.method.method(),
-        rtol: req.rtol,
-        atol: req.atol,
-        max_steps: req.max_steps,
-        output: if req.keep_steps {
-            Output::Steps
-        } else {
-            Output::Final
-        },
-        project: req.project && count > 0,
-        ..Options::default()
+    let compiled = builtin
+        .and_then(crate::models::find)
+        .and_then(|b| b.compiled);
+    let run = Run {
+        eq,
+        req,
+        values: &values,
+        y0: &y0,
     };
-    let mut integrals = TapeIntegrals {
-        bound: &bound,
-        count,
-        dim,
+    let (solution, count) = match compiled {
+        Some(compile) => run.generated(compile(&values).as_ref())?,
+        None => run.tape()?,
     };
-    let generated = builtin.and_then(|name| builtin_rhs(name, &values));
-    let is_generated = generated.is_some();
-    let result = match generated {
-        Some(f) => run(
-            FnSystem::new(dim, move |_t, y: &[f64], dy: &mut [f64]| f(y, dy)),
-            &y0,
-            req.t_end,
-            options,
-            &mut integrals,
-        ),
-        None => run(
-            FnSystem::new(dim, |_t, y: &[f64], dy: &mut [f64]| {
-                bound.derivative_unchecked(y, dy)
-            }),
-            &y0,
-            req.t_end,
-            options,
-            &mut integrals,
-        ),
-    };
-    let solution = result.map_err(SimulateError::Integration)?;
     let names = integral_names(eq);
     let integrals = solution
         .invariants
@@ -577,7 +465,7 @@ pub fn simulate(
         defaulted,
         state_names,
         initial_state: y0,
-        generated: is_generated,
+        generated: compiled.is_some(),
         method: req.method,
         projected: req.project && count > 0,
         solution,
@@ -585,15 +473,224 @@ pub fn simulate(
     })
 }
 
+/// A model's generated code behind one object-safe interface: what a simulation evaluates.
+/// Every [`NonholonomicModel`] is one; [`compile`] builds it from parameter values.
+pub trait Compiled {
+    /// [`NonholonomicModel::validate`].
+    ///
+    /// # Errors
+    /// As [`NonholonomicModel::validate`].
+    fn check(&self) -> Result<(), crate::ParamError>;
+    /// A (m × m, row-major) at the configuration q.
+    fn mass_at(&self, q: &[f64], out: &mut [f64]);
+    /// [`NonholonomicModel::state_derivative`].
+    fn derivative(&self, y: &[f64], dy: &mut [f64]);
+    /// [`NonholonomicModel::FIRST_INTEGRALS`].
+    fn integral_count(&self) -> usize;
+    /// [`NonholonomicModel::first_integrals`].
+    fn integrals(&self, y: &[f64], out: &mut [f64]);
+    /// [`NonholonomicModel::first_integral_gradients`].
+    fn integral_gradients(&self, y: &[f64], out: &mut [f64]);
+}
+
+impl<M: NonholonomicModel> Compiled for M {
+    fn check(&self) -> Result<(), crate::ParamError> {
+        NonholonomicModel::validate(self)
+    }
+    fn mass_at(&self, q: &[f64], out: &mut [f64]) {
+        let a = self.mass_matrix(&M::config(q));
+        let m = M::PSEUDOVELOCITIES;
+        for (k, o) in out.iter_mut().enumerate().take(m * m) {
+            *o = a[(k / m, k % m)];
+        }
+    }
+    fn derivative(&self, y: &[f64], dy: &mut [f64]) {
+        self.state_derivative(y, dy);
+    }
+    fn integral_count(&self) -> usize {
+        M::FIRST_INTEGRALS
+    }
+    fn integrals(&self, y: &[f64], out: &mut [f64]) {
+        self.first_integrals(y, out);
+    }
+    fn integral_gradients(&self, y: &[f64], out: &mut [f64]) {
+        self.first_integral_gradients(y, out);
+    }
+}
+
+/// Builds a model's generated code from its parameter values in declaration order.
+pub type Compile = fn(&[f64]) -> Box<dyn Compiled>;
+
+/// [`Compile`] for the model `M`.
+pub fn compile<M: NonholonomicModel + 'static>(values: &[f64]) -> Box<dyn Compiled> {
+    Box::new(M::from_parameter_values(values))
+}
+
+/// One requested run: the checks at the initial state and the integration, on the generated
+/// code or on the tape. Both check the same things in the same order and report them alike.
+struct Run<'a> {
+    eq: &'a Equations,
+    req: &'a SimulateRequest,
+    values: &'a [f64],
+    y0: &'a [f64],
+}
+
+impl Run<'_> {
+    fn options(&self, count: usize) -> Options {
+        Options {
+            method: self.req.method.method(),
+            rtol: self.req.rtol,
+            atol: self.req.atol,
+            max_steps: self.req.max_steps,
+            output: if self.req.keep_steps {
+                Output::Steps
+            } else {
+                Output::Final
+            },
+            project: self.req.project && count > 0,
+            ..Options::default()
+        }
+    }
+
+    /// The run on the tape (a model without generated code).
+    fn tape(&self) -> Result<(Solution, usize), SimulateError> {
+        let tape = Tape::new(self.eq).map_err(SimulateError::Tape)?;
+        let bound = tape.bind(self.values).map_err(SimulateError::Parameters)?;
+        let (dim, m, y0) = (tape.state_len(), tape.m(), self.y0);
+        let mut a = vec![0.0; m * m];
+        bound
+            .eval(Quantity::MassMatrix, y0, &mut a)
+            .map_err(SimulateError::InitialState)?;
+        nonsingular(&a, m)?;
+        let mut dy = vec![0.0; dim];
+        bound
+            .derivative(y0, &mut dy)
+            .map_err(SimulateError::InitialState)?;
+        let count = tape.integral_count();
+        for k in 0..count {
+            let mut v = [0.0];
+            bound
+                .eval(Quantity::Integral(k), y0, &mut v)
+                .map_err(SimulateError::InitialState)?;
+        }
+        let mut integrals = TapeIntegrals {
+            bound: &bound,
+            count,
+            dim,
+        };
+        let system = FnSystem::new(dim, |_t, y: &[f64], dy: &mut [f64]| {
+            bound.derivative_unchecked(y, dy)
+        });
+        let solution = run(
+            system,
+            y0,
+            self.req.t_end,
+            self.options(count),
+            &mut integrals,
+        );
+        Ok((solution.map_err(SimulateError::Integration)?, count))
+    }
+
+    /// The run on a built-in's generated code: no tape is built. The parameters are checked
+    /// as [`Tape::bind`] checks them (finite, declared signs, in declaration order, then the
+    /// generated [`NonholonomicModel::validate`]), the initial state as [`Bound::eval`] checks
+    /// it.
+    fn generated(&self, model: &dyn Compiled) -> Result<(Solution, usize), SimulateError> {
+        let spec = self.eq.spec();
+        omni_core::numeric::tape::check_parameters(spec, self.values)
+            .map_err(SimulateError::Parameters)?;
+        model.check().map_err(|e| match e {
+            crate::ParamError::SingularMassMatrix(s) => SimulateError::SingularMass {
+                relative: s.relative,
+            },
+            crate::ParamError::Vanishes { formula, value, .. } => {
+                SimulateError::Parameters(TapeError::Vanishes {
+                    formula: formula.to_string(),
+                    reciprocal: 1.0 / value,
+                })
+            }
+            // Finiteness and signs were checked above, in the tape's words.
+            e => SimulateError::Value {
+                flag: "--params",
+                message: e.to_string(),
+            },
+        })?;
+        let (n, m, y0) = (spec.n(), spec.m(), self.y0);
+        let dim = y0.len();
+        let mut a = vec![0.0; m * m];
+        model.mass_at(&y0[..n], &mut a);
+        finite_output(Quantity::MassMatrix, &a)?;
+        nonsingular(&a, m)?;
+        let mut dy = vec![0.0; dim];
+        model.derivative(y0, &mut dy);
+        finite_output(Quantity::Derivative, &dy)?;
+        let count = model.integral_count();
+        let mut v = vec![0.0; count];
+        model.integrals(y0, &mut v);
+        for (k, x) in v.iter().enumerate() {
+            finite_output(Quantity::Integral(k), std::slice::from_ref(x))?;
+        }
+        let mut integrals = GeneratedIntegrals { model, count };
+        let system = FnSystem::new(dim, |_t, y: &[f64], dy: &mut [f64]| model.derivative(y, dy));
+        let solution = run(
+            system,
+            y0,
+            self.req.t_end,
+            self.options(count),
+            &mut integrals,
+        );
+        Ok((solution.map_err(SimulateError::Integration)?, count))
+    }
+}
+
+/// The mass matrix at the initial state must be nonsingular (Hadamard's ratio).
+fn nonsingular(a: &[f64], m: usize) -> Result<(), SimulateError> {
+    let relative = hadamard_ratio(a, m);
+    if relative.is_nan() || relative <= SINGULARITY_TOLERANCE {
+        return Err(SimulateError::SingularMass { relative });
+    }
+    Ok(())
+}
+
+/// Every value of a quantity at the initial state finite, as [`Bound::eval`] requires.
+fn finite_output(quantity: Quantity, out: &[f64]) -> Result<(), SimulateError> {
+    match out.iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(SimulateError::InitialState(TapeError::NotFiniteOutput {
+            quantity,
+            index,
+            value: out[index],
+        })),
+        None => Ok(()),
+    }
+}
+
+/// The first integrals from the generated code, with their gradients.
+struct GeneratedIntegrals<'m> {
+    model: &'m dyn Compiled,
+    count: usize,
+}
+
+impl Invariants for GeneratedIntegrals<'_> {
+    fn count(&self) -> usize {
+        self.count
+    }
+    fn values(&mut self, _t: f64, y: &[f64], values: &mut [f64]) {
+        self.model.integrals(y, values);
+    }
+    fn gradients(&mut self, _t: f64, y: &[f64], gradients: &mut [f64]) {
+        self.model.integral_gradients(y, gradients);
+    }
+}
+
 fn run<F: FnMut(f64, &[f64], &mut [f64])>(
     system: FnSystem<F>,
     y0: &[f64],
     t_end: f64,
     options: Options,
-    integrals: &mut TapeIntegrals<'_, '_>,
+    integrals: &mut dyn Invariants,
 ) -> Result<Solution, OdeError> {
     let mut problem = Problem::new(system, 0.0, t_end, y0).options(options);
-    if integrals.count > 0 {
+    if integrals.count() > 0 {
         problem = problem.invariants(integrals);
     }
     problem.solve()

@@ -10,13 +10,23 @@ use omni::models::{
     ChaplyginSleigh, OmniVehicle, OmniVehicleControlled, OmniVehicleFriction, OmniVehicleIncline,
     RollingDisc, Section2Sleigh, SleighIncline, SleighViscous, TwoWheeledVehicle,
 };
-use omni::simulate::{
-    builtin_controlled as controlled, builtin_friction as friction, builtin_omniwheel as omniwheel,
-};
 use omni::{
     NonholonomicModel, NumericError, ParamError, SignAssumption, StateBuffer, StatePart,
     StateVector, SINGULARITY_TOLERANCE,
 };
+
+/// The built-ins from their parameter values in declaration order.
+fn omniwheel(p: &[f64]) -> OmniVehicle {
+    OmniVehicle::from_parameter_values(p)
+}
+
+fn friction(p: &[f64]) -> OmniVehicleFriction {
+    OmniVehicleFriction::from_parameter_values(p)
+}
+
+fn controlled(p: &[f64]) -> OmniVehicleControlled {
+    OmniVehicleControlled::from_parameter_values(p)
+}
 
 /// A built-in model, made from its parameter values in declaration order.
 struct Case<M> {

@@ -225,3 +225,27 @@ fn the_energy_derivative_without_the_inverse_is_the_one_over_cramer() {
         assert!(eq.time_derivative_along(h, &twice).is_none(), "{}", b.name);
     }
 }
+
+/// The parts of a derivation computed on first request (the first integrals, the invariant
+/// measure, the structure of the constraints) do not depend on who asks first: asked for first
+/// inside a budget of one unit of work, far too small for them, they are computed outside it,
+/// and the equations equal a fresh derivation's (whose parts are asked for outside any budget).
+#[test]
+fn cached_parts_of_a_derivation_do_not_depend_on_a_budget() {
+    use omni_core::algebra::budget;
+    for b in omni::models::builtin() {
+        let spec = (b.equations)().spec().clone();
+        let fresh = omni::core::mechanics::derive(&spec).expect("derives");
+        let asked = omni::core::mechanics::derive(&spec).expect("derives");
+        let inside = budget::within(1, || {
+            (
+                asked.first_integrals().len(),
+                asked.invariant_measure().is_some(),
+                asked.constraints().nonholonomic,
+            )
+        });
+        assert!(inside.is_ok(), "{}: {inside:?}", b.name);
+        assert_eq!(asked, fresh, "{}", b.name);
+        assert_eq!(format!("{asked:?}"), format!("{fresh:?}"), "{}", b.name);
+    }
+}

@@ -526,7 +526,9 @@ const _: () = {
         #[inline]
         fn state_derivative(&self, state: &[f64], out: &mut [f64]) {
             ::core::assert_eq!(state.len(), 6, "the state (q, ν) has {} entries", 6);
-            ::core::assert_eq!(out.len(), 6, "the output (q̇, ν̇) has {} entries", 6);
+            ::core::assert_eq!(
+                out.len(), 6, "the output (q\u{307}, ν\u{307}) has {} entries", 6
+            );
             {
                 let p8: f64 = self.k;
                 let p9: f64 = 1.0 / p8;
@@ -655,6 +657,37 @@ const _: () = {
                 out[4] = out4;
                 out[5] = out5;
             }
+        }
+        const FIRST_INTEGRALS: usize = 0;
+        fn from_parameter_values(values: &[f64]) -> Self {
+            ::core::assert_eq!(values.len(), 11, "the model has {} parameters", 11);
+            Self {
+                m: values[0],
+                a: values[1],
+                inertia: values[2],
+                wheel: values[3],
+                k: values[4],
+                r: values[5],
+                d: values[6],
+                g: values[7],
+                b: values[8],
+                c: values[9],
+                voltage: values[10],
+            }
+        }
+        #[inline]
+        fn first_integrals(&self, state: &[f64], out: &mut [f64]) {
+            ::core::assert_eq!(state.len(), 6, "the state (q, ν) has {} entries", 6);
+            ::core::assert_eq!(out.len(), 0, "the first integrals are {} values", 0);
+            {}
+        }
+        #[inline]
+        fn first_integral_gradients(&self, state: &[f64], out: &mut [f64]) {
+            ::core::assert_eq!(state.len(), 6, "the state (q, ν) has {} entries", 6);
+            ::core::assert_eq!(
+                out.len(), 0, "the first integrals' gradients are {} values", 0
+            );
+            {}
         }
         fn validate(&self) -> ::core::result::Result<(), ::omni::ParamError> {
             if !self.m.is_finite() {
@@ -1091,7 +1124,9 @@ const _: () = {
         #[inline]
         fn state_derivative(&self, state: &[f64], out: &mut [f64]) {
             ::core::assert_eq!(state.len(), 4, "the state (q, ν) has {} entries", 4);
-            ::core::assert_eq!(out.len(), 4, "the output (q̇, ν̇) has {} entries", 4);
+            ::core::assert_eq!(
+                out.len(), 4, "the output (q\u{307}, ν\u{307}) has {} entries", 4
+            );
             {
                 let p5: f64 = self.l;
                 let p6: f64 = 1.0 / p5;
@@ -1119,6 +1154,89 @@ const _: () = {
                 out[1] = out1;
                 out[2] = out2;
                 out[3] = out3;
+            }
+        }
+        const FIRST_INTEGRALS: usize = 2;
+        fn from_parameter_values(values: &[f64]) -> Self {
+            ::core::assert_eq!(values.len(), 3, "the model has {} parameters", 3);
+            Self {
+                m: values[0],
+                l: values[1],
+                g: values[2],
+            }
+        }
+        #[inline]
+        fn first_integrals(&self, state: &[f64], out: &mut [f64]) {
+            ::core::assert_eq!(state.len(), 4, "the state (q, ν) has {} entries", 4);
+            ::core::assert_eq!(out.len(), 2, "the first integrals are {} values", 2);
+            {
+                let p5: f64 = self.m;
+                let p6: f64 = self.l;
+                let p7: f64 = p5 * p6;
+                let p8: f64 = self.g;
+                let p9: f64 = p7 * p8;
+                let p14: f64 = p6 * p6;
+                let p15: f64 = p5 * p14;
+                let k16: f64 = 0.5 * p15;
+                let s1: f64 = state[0];
+                let s2: f64 = s1.sin();
+                let s3: f64 = s1.cos();
+                let s4: f64 = if s3 >= 0.0 { s2 * s2 / (1.0 + s3) } else { 1.0 - s3 };
+                let s10: f64 = state[3];
+                let s11: f64 = s10 * s10;
+                let s12: f64 = s2 * s2;
+                let s13: f64 = s11 * s12;
+                let s17: f64 = state[2];
+                let s18: f64 = s17 * s17;
+                let out0: f64 = p9 * s4 + k16 * s13 + k16 * s18;
+                let s19: f64 = s10 * s12;
+                let out1: f64 = p15 * s19;
+                out[0] = out0;
+                out[1] = out1;
+            }
+        }
+        #[inline]
+        fn first_integral_gradients(&self, state: &[f64], out: &mut [f64]) {
+            ::core::assert_eq!(state.len(), 4, "the state (q, ν) has {} entries", 4);
+            ::core::assert_eq!(
+                out.len(), 8, "the first integrals' gradients are {} values", 8
+            );
+            {
+                let p3: f64 = self.m;
+                let p4: f64 = self.l;
+                let p5: f64 = p3 * p4;
+                let p6: f64 = self.g;
+                let p7: f64 = p5 * p6;
+                let p13: f64 = p4 * p4;
+                let p14: f64 = p3 * p13;
+                let k19: f64 = 2.0 * p14;
+                let s1: f64 = state[0];
+                let s2: f64 = s1.sin();
+                let s8: f64 = s1.cos();
+                let s9: f64 = s8 * s2;
+                let s10: f64 = state[3];
+                let s11: f64 = s10 * s10;
+                let s12: f64 = s9 * s11;
+                let out0: f64 = p7 * s2 + p14 * s12;
+                let out1: f64 = 0.0;
+                let s15: f64 = state[2];
+                let out2: f64 = p14 * s15;
+                let s16: f64 = s2 * s2;
+                let s17: f64 = s10 * s16;
+                let out3: f64 = p14 * s17;
+                let s18: f64 = s9 * s10;
+                let out4: f64 = k19 * s18;
+                let out5: f64 = 0.0;
+                let out6: f64 = 0.0;
+                let out7: f64 = p14 * s16;
+                out[0] = out0;
+                out[1] = out1;
+                out[2] = out2;
+                out[3] = out3;
+                out[4] = out4;
+                out[5] = out5;
+                out[6] = out6;
+                out[7] = out7;
             }
         }
         fn validate(&self) -> ::core::result::Result<(), ::omni::ParamError> {

@@ -13,7 +13,6 @@ use omni::numeric::family::PreparedFamily;
 use omni::numeric::sweep::{
     boundary_r, sweep, Certificate, Domain, DomainConditions, Progress, Section, SweepError,
 };
-use omni::simulate::builtin_controlled;
 use omni::NonholonomicModel;
 
 fn q(n: i64, d: i64) -> Q {
@@ -356,7 +355,7 @@ fn unstable_cycle_amplitude_follows_the_square_root_law() {
         let state = [big_l * rho * w, 0.0, big_l * w];
         // The model's inputs are the voltages: with M = R = b = c = 1, u = (−U₂, U₁ − U₃,
         // σU₁ + ρU₂ + σU₃), so u₁ = u₃ = 0 and u₂ come from U = (u₂/2, 0, −u₂/2).
-        let model = builtin_controlled(&[
+        let model = omni::models::OmniVehicleControlled::from_parameter_values(&[
             0.1,
             big_l,
             rho,

@@ -316,3 +316,60 @@ fn motor_torques_map_through_the_constraint_matrix() {
     };
     check_generated(&v, 6, 32);
 }
+
+/// Every built-in of the registry simulates its example point, with projection, keeping every
+/// first integral to 1e-12; one with generated code runs on it (no tape), and the tape of its
+/// equations gives the same trajectory: the two evaluate the same program, so the steps, the
+/// evaluations and the final state agree exactly. A run-time model (no generated code) runs on
+/// the tape.
+#[test]
+fn every_builtin_simulates_its_example_on_its_generated_code_as_on_the_tape() {
+    use omni::simulate::{simulate, MethodName, SimulateRequest};
+    let registry = omni::models::builtin();
+    assert!(registry.iter().any(|b| b.compiled.is_some()));
+    for b in &registry {
+        let eq = (b.equations)();
+        let req = SimulateRequest {
+            params: b.example.params.into(),
+            init: b.example.init.into(),
+            t_end: 2.0,
+            rtol: 1e-10,
+            atol: 1e-12,
+            method: MethodName::Verner,
+            project: true,
+            max_steps: 100_000,
+            keep_steps: false,
+        };
+        let run = |name: Option<&str>| {
+            simulate(eq, name, &req).unwrap_or_else(|e| panic!("{}: {e}", b.name))
+        };
+        let built_in = run(Some(b.name));
+        assert_eq!(built_in.generated, b.compiled.is_some(), "{}", b.name);
+        assert!(
+            built_in.defaulted.len() < eq.spec().parameters.len(),
+            "{}",
+            b.name
+        );
+        assert_eq!(
+            built_in.integrals.len(),
+            eq.first_integrals().len(),
+            "{}",
+            b.name
+        );
+        for i in &built_in.integrals {
+            assert!(
+                i.drift.max_relative_drift <= 1e-12,
+                "{}: {} drifts {:e}",
+                b.name,
+                i.name,
+                i.drift.max_relative_drift
+            );
+        }
+        let tape = run(None);
+        assert!(!tape.generated);
+        let s = (&built_in.solution, &tape.solution);
+        assert_eq!(s.0.steps, s.1.steps, "{}", b.name);
+        assert_eq!(s.0.rhs_evaluations, s.1.rhs_evaluations, "{}", b.name);
+        assert_eq!(s.0.final_state, s.1.final_state, "{}", b.name);
+    }
+}

@@ -202,20 +202,26 @@ fn csv_has_every_accepted_step() {
 }
 
 #[test]
-fn builtin_constructors_follow_the_declaration_order() {
-    let p: Vec<f64> = (1..=11).map(f64::from).collect();
+fn generated_constructors_follow_the_declaration_order() {
     let pv = |v: &dyn AsRef<[f64]>| v.as_ref().to_vec();
+    let p: Vec<f64> = (1..=OmniVehicle::PARAMETERS).map(|k| k as f64).collect();
     assert_eq!(
-        pv(&omni::simulate::builtin_omniwheel(&p).parameter_values()),
-        p[..OmniVehicle::PARAMETERS]
+        pv(&OmniVehicle::from_parameter_values(&p).parameter_values()),
+        p
     );
+    let p: Vec<f64> = (1..=OmniVehicleFriction::PARAMETERS)
+        .map(|k| k as f64)
+        .collect();
     assert_eq!(
-        pv(&omni::simulate::builtin_friction(&p).parameter_values()),
-        p[..OmniVehicleFriction::PARAMETERS]
+        pv(&OmniVehicleFriction::from_parameter_values(&p).parameter_values()),
+        p
     );
+    let p: Vec<f64> = (1..=OmniVehicleControlled::PARAMETERS)
+        .map(|k| k as f64)
+        .collect();
     assert_eq!(
-        pv(&omni::simulate::builtin_controlled(&p).parameter_values()),
-        p[..OmniVehicleControlled::PARAMETERS]
+        pv(&OmniVehicleControlled::from_parameter_values(&p).parameter_values()),
+        p
     );
 }
 

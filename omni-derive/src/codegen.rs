@@ -357,6 +357,7 @@ fn emit_impl(
     let det_body = body(bindings(), std::slice::from_ref(&det), |e| quote!(#(#e)*))?;
     let validate_body = validate_body(eq, bindings(), krate, fields)?;
     let state_body = state_derivative_body(eq, &param, &qdot)?;
+    let integral_items = integral_items(eq, &param, fields)?;
     let [config_doc, velocity_doc, mass_doc, parameters_doc] = type_docs(spec, fields);
     let source_doc = source_doc(inputs);
     let values: Vec<TokenStream> = (0..fields.len()).map(param).collect();
@@ -469,6 +470,8 @@ fn emit_impl(
                 #[inline]
                 fn state_derivative(&self, state: &[f64], out: &mut [f64]) #state_body
 
+                #integral_items
+
                 fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #validate_body
             }
         };
@@ -481,6 +484,18 @@ fn state_derivative_body(
     eq: &Equations,
     param: &dyn Fn(usize) -> TokenStream,
     qdot: &[RatFunc],
+) -> Result<TokenStream, ProgramError> {
+    let outputs: Vec<RatFunc> = qdot.iter().chain(acceleration(eq)).cloned().collect();
+    flat_body(eq, param, &outputs, "the output (q̇, ν̇) has {} entries")
+}
+
+/// A straight-line body over the flat state y = (q, ν) (`state`) writing `outputs` into `out`
+/// in order; both lengths asserted, `out`'s with the message `what` (one `{}`: the length).
+fn flat_body(
+    eq: &Equations,
+    param: &dyn Fn(usize) -> TokenStream,
+    outputs: &[RatFunc],
+    what: &str,
 ) -> Result<TokenStream, ProgramError> {
     let spec = eq.spec();
     let n = spec.n();
@@ -499,15 +514,60 @@ fn state_derivative_body(
         coordinate: &coordinate,
         pseudovelocity: &pseudovelocity,
     };
-    let outputs: Vec<RatFunc> = qdot.iter().chain(acceleration(eq)).cloned().collect();
-    let slots = (0..len).map(Literal::usize_unsuffixed);
-    let inner = body(b, &outputs, |e| quote!(#(out[#slots] = #e;)*))?;
-    let len = Literal::usize_unsuffixed(len);
+    let slots = (0..outputs.len()).map(Literal::usize_unsuffixed);
+    let inner = body(b, outputs, |e| quote!(#(out[#slots] = #e;)*))?;
+    let (len, count) = (
+        Literal::usize_unsuffixed(len),
+        Literal::usize_unsuffixed(outputs.len()),
+    );
     Ok(quote!({
         ::core::assert_eq!(state.len(), #len, "the state (q, ν) has {} entries", #len);
-        ::core::assert_eq!(out.len(), #len, "the output (q̇, ν̇) has {} entries", #len);
+        ::core::assert_eq!(out.len(), #count, #what, #count);
         #inner
     }))
+}
+
+/// The trait items for the exact first integrals ([`Equations::first_integrals`]): their
+/// count, their values and their gradients over the flat state, and the model from its
+/// parameter values (what a simulation needs beside the vector field).
+fn integral_items(
+    eq: &Equations,
+    param: &dyn Fn(usize) -> TokenStream,
+    fields: &[Ident],
+) -> Result<TokenStream, ProgramError> {
+    let integrals: Vec<RatFunc> = eq
+        .first_integrals()
+        .iter()
+        .map(|fi| fi.expr.clone())
+        .collect();
+    let gradients: Vec<RatFunc> = integrals
+        .iter()
+        .flat_map(|e| eq.state_gradient(e))
+        .collect();
+    let values = flat_body(eq, param, &integrals, "the first integrals are {} values")?;
+    let grads = flat_body(
+        eq,
+        param,
+        &gradients,
+        "the first integrals' gradients are {} values",
+    )?;
+    let count = Literal::usize_unsuffixed(integrals.len());
+    let pcount = Literal::usize_unsuffixed(fields.len());
+    let index = (0..fields.len()).map(Literal::usize_unsuffixed);
+    Ok(quote! {
+        const FIRST_INTEGRALS: usize = #count;
+
+        fn from_parameter_values(values: &[f64]) -> Self {
+            ::core::assert_eq!(values.len(), #pcount, "the model has {} parameters", #pcount);
+            Self { #(#fields: values[#index]),* }
+        }
+
+        #[inline]
+        fn first_integrals(&self, state: &[f64], out: &mut [f64]) #values
+
+        #[inline]
+        fn first_integral_gradients(&self, state: &[f64], out: &mut [f64]) #grads
+    })
 }
 
 /// Rustdoc for the generated associated types, which rustdoc would show as nalgebra's
@@ -955,6 +1015,7 @@ fn fallback_in(input: &DeriveInput, root: &DeriveInput, err: syn::Error) -> Toke
                 const COORDINATE_NAMES: &'static [&'static str] = &[];
                 const PSEUDOVELOCITY_NAMES: &'static [&'static str] = &[];
                 const MASS_DETERMINANT: &'static str = "";
+                const FIRST_INTEGRALS: usize = 0;
                 type Config = #na::SVector<f64, #nn>;
                 type Velocity = #na::SVector<f64, #mm>;
                 type Mass = #na::SMatrix<f64, #mm, #mm>;
@@ -970,6 +1031,9 @@ fn fallback_in(input: &DeriveInput, root: &DeriveInput, err: syn::Error) -> Toke
                 fn kinematics(&self, _: &Self::Config, _: &Self::Velocity) -> Self::Config #stub
                 fn energy(&self, _: &Self::Config, _: &Self::Velocity) -> f64 #stub
                 fn state_derivative(&self, _: &[f64], _: &mut [f64]) #stub
+                fn first_integrals(&self, _: &[f64], _: &mut [f64]) #stub
+                fn first_integral_gradients(&self, _: &[f64], _: &mut [f64]) #stub
+                fn from_parameter_values(_: &[f64]) -> Self #stub
                 fn validate(&self) -> ::core::result::Result<(), #krate::ParamError> #stub
             }
         };

@@ -9,7 +9,6 @@
 //! `omniwheel`.
 
 use super::{arrowhead, draw_err, padded, text, Detail, Drawable, FigureError};
-use crate::simulate::builtin_omniwheel;
 use crate::NonholonomicModel;
 use omni_core::numeric::ode::{FnSystem, Options, Output, Problem};
 use plotters::prelude::*;
@@ -47,7 +46,8 @@ pub const PARAMS: [f64; 4] = [0.5, 1.0, 1.0, 0.5];
 /// Computes Fig. 2's curves.
 pub fn phase_curves(detail: Detail) -> Result<PhasePortrait, FigureError> {
     let [l, big_l, rho, sigma] = PARAMS;
-    let model = builtin_omniwheel(&[l, big_l, rho, sigma, 1.0, 1.0]);
+    let model =
+        crate::models::OmniVehicle::from_parameter_values(&[l, big_l, rho, sigma, 1.0, 1.0]);
     let l2 = l * l;
     let (a1, a2, a3) = (
         1.0 + l2,

@@ -190,5 +190,10 @@ pub fn builtin() -> [super::Builtin; 1] {
         description: "Chaplygin sleigh towing a trailer hitched behind its knife edge",
         equations: one_trailer,
         source: "omni::models::trains::sleigh_train(1)",
+        compiled: None,
+        example: super::Example {
+            params: "m=1, a=0.5, I=0.8, b=0.3, l=1, m_t=0.5, c=0.2, J=0.3",
+            init: "v=1, omega=0.3",
+        },
     }]
 }

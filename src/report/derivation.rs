@@ -148,7 +148,7 @@ fn header(eq: &Equations) -> Section {
     s
 }
 
-fn description(eq: &Equations) -> Vec<Section> {
+fn description(eq: &Equations, d: &Display) -> Vec<Section> {
     let spec = eq.spec();
     let mut out = Vec::new();
     let mut combos = Section::new(
@@ -199,15 +199,13 @@ fn description(eq: &Equations) -> Vec<Section> {
         });
     }
     out.push(xi);
-    out.push(energies(spec));
+    out.push(energies(spec, d));
     out.push(forces(spec));
     out
 }
 
 /// T, and U and Φ when the model has them.
-fn energies(spec: &ModelSpec) -> Section {
-    let abbr = abbreviations(spec);
-    let d = Display::with_abbreviations(&spec.symbols, &abbr);
+fn energies(spec: &ModelSpec, d: &Display) -> Section {
     let mut energies = Section::new("energies", None, Layout::Inline);
     energies.formula(
         "kinetic_energy",
@@ -251,19 +249,16 @@ fn forces(spec: &ModelSpec) -> Section {
     forces
 }
 
-fn dynamics(eq: &Equations) -> Vec<Section> {
-    let spec = eq.spec();
-    let abbr = abbreviations(spec);
-    let d = Display::with_abbreviations(&spec.symbols, &abbr);
+fn dynamics(eq: &Equations, d: &Display) -> Vec<Section> {
     let mut l = Section::new("lagrangian", None, Layout::Inline);
     l.formula(
         "lagrangian",
         Label::new("L*", "L^*"),
-        shown(eq, &d, eq.lagrangian()),
+        shown(eq, d, eq.lagrangian()),
     );
-    let mut out = vec![l, mass_matrix(eq, &d)];
+    let mut out = vec![l, mass_matrix(eq, d)];
     out.push(indexed_list(
-        &d,
+        d,
         "p_functions",
         Label::new("P_α = Σ p_i V_iα", "P_\\alpha = \\sum_i p_i V_{i\\alpha}"),
         ("P", "P"),
@@ -286,7 +281,7 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
     out.push(lagrangian_brackets(eq));
     if eq.generalized_forces().iter().any(|q| !q.is_zero()) {
         out.push(indexed_list(
-            &d,
+            d,
             "generalized_forces",
             Label::new("generalized forces Q_α = ∂Φ/∂ν_α + Σ F_i V_iα", "Q_\\alpha"),
             ("Q", "Q"),
@@ -294,18 +289,18 @@ fn dynamics(eq: &Equations) -> Vec<Section> {
         ));
     }
     out.push(indexed_list(
-        &d,
+        d,
         "rhs",
         Label::new("right-hand side F of A ν̇ = F", "\\mathbf{A}\\dot\\nu = F"),
         ("F", "F"),
         eq.rhs(),
     ));
-    out.push(acceleration(eq, &d));
+    out.push(acceleration(eq, d));
     let mut h = Section::new("energy", None, Layout::Inline);
     h.formula(
         "energy",
         Label::new("energy h = Σ q̇ ∂L/∂q̇ − L", "h"),
-        shown(eq, &d, eq.energy()),
+        shown(eq, d, eq.energy()),
     );
     out.push(h);
     out
@@ -434,14 +429,12 @@ fn acceleration(eq: &Equations, d: &Display) -> Section {
     list("acceleration", label, acc)
 }
 
-fn integrals(eq: &Equations) -> Vec<Section> {
+fn integrals(eq: &Equations, d: &Display) -> Vec<Section> {
     let spec = eq.spec();
-    let abbr = abbreviations(spec);
-    let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let items = eq
         .first_integrals()
         .iter()
-        .map(|fi| Item::Group(first_integral(eq, &d, fi)))
+        .map(|fi| Item::Group(first_integral(eq, d, fi)))
         .collect();
     let mut out = vec![
         list(
@@ -838,10 +831,13 @@ fn ranks(spec: &ModelSpec, c: &omni_core::mechanics::ConstraintStructure) -> Vec
 /// The document of a derivation.
 pub fn document(eq: &Equations) -> Document {
     let spec = eq.spec();
+    // One display for the whole document: its abbreviation products are formed once.
+    let abbr = abbreviations(spec);
+    let d = Display::with_abbreviations(&spec.symbols, &abbr);
     let mut sections = vec![header(eq)];
-    sections.extend(description(eq));
-    sections.extend(dynamics(eq));
-    sections.extend(integrals(eq));
+    sections.extend(description(eq, &d));
+    sections.extend(dynamics(eq, &d));
+    sections.extend(integrals(eq, &d));
     sections.push(constraints(eq));
     Document {
         symbols: spec.symbols.clone(),

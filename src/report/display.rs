@@ -453,15 +453,72 @@ type Terms = Vec<(Monomial, Q)>;
 pub struct Display<'a> {
     symbols: &'a Symbols,
     abbreviations: Vec<Abbreviation>,
-    /// Products ∏ aᵢ^eᵢ of the abbreviations (each eᵢ ≤ 2), with their values, in a fixed
-    /// order: fewer factors first.
+    /// Products ∏ aᵢ^eᵢ of the abbreviations (each eᵢ ≤ 2) that are polynomials, with their
+    /// values, in a fixed order: fewer factors first ([`products`]).
     products: Vec<(Vec<(usize, i32)>, RatFunc)>,
+    /// Whether the products were formed (between 1 and 6 abbreviations).
+    has_products: bool,
     /// The symbols the abbreviations are written in.
     abbreviated: Vec<Var>,
 }
 
 /// The most abbreviation products a sum is written with (A₁A₃ − κ²A₃² has two).
 const MAX_ABBREVIATED_TERMS: usize = 2;
+
+/// The products ∏ aᵢ^eᵢ (each eᵢ ≤ 2, not all 0) of the abbreviations that are polynomials
+/// (the only ones a display writes), with their exponents, fewer factors first.
+///
+/// Numerators and denominators are multiplied apart, each product from a smaller one (its
+/// first nonzero exponent lowered by one: index Σ eᵢ·3ⁱ), and a product is a polynomial
+/// exactly when its denominator divides its numerator: no gcd is taken.
+fn products(abbreviations: &[Abbreviation]) -> Vec<(Vec<(usize, i32)>, RatFunc)> {
+    let n = abbreviations.len();
+    let mut numers = vec![Poly::one()];
+    let mut denoms = vec![Poly::one()];
+    let mut all = Vec::new();
+    let mut exps = vec![0i32; n];
+    let count = (0..n).fold(1usize, |c, _| c.saturating_mul(3));
+    for index in 1..count {
+        let mut i = 0;
+        while exps[i] == 2 {
+            exps[i] = 0;
+            i += 1;
+        }
+        exps[i] += 1;
+        let first = exps.iter().position(|&e| e > 0).unwrap_or(i);
+        let lower = index - (0..first).fold(1usize, |c, _| c * 3);
+        let a = &abbreviations[first].value;
+        numers.push(&numers[lower] * a.numer());
+        denoms.push(&denoms[lower] * a.denom());
+        let (num, den) = (&numers[index], &denoms[index]);
+        let atoms = |p: &Poly| p.contains_where(|v| v.is_algebraic());
+        let value = if den.is_one() {
+            Some(RatFunc::from(num.clone()))
+        } else if atoms(num) || atoms(den) {
+            Some(RatFunc::new(num.clone(), den.clone())).filter(|v| v.denom().is_one())
+        } else {
+            // A divisor of higher degree in a variable cannot divide: most products fail here.
+            let fits = den
+                .vars()
+                .into_iter()
+                .all(|x| den.degree(x) <= num.degree(x));
+            fits.then(|| omni_core::algebra::div_exact(num, den))
+                .flatten()
+                .map(RatFunc::from)
+        };
+        if let Some(v) = value {
+            let factors: Vec<(usize, i32)> = exps
+                .iter()
+                .enumerate()
+                .filter(|x| *x.1 > 0)
+                .map(|(k, e)| (k, *e))
+                .collect();
+            all.push((factors, v));
+        }
+    }
+    all.sort_by_key(|(fs, _)| (fs.iter().map(|x| x.1).sum::<i32>(), fs.clone()));
+    all
+}
 
 impl<'a> Display<'a> {
     /// A display without abbreviations.
@@ -470,6 +527,7 @@ impl<'a> Display<'a> {
             symbols,
             abbreviations: Vec::new(),
             products: Vec::new(),
+            has_products: false,
             abbreviated: Vec::new(),
         }
     }
@@ -495,38 +553,8 @@ impl<'a> Display<'a> {
         d.abbreviated = vars;
         let n = d.abbreviations.len();
         if n > 0 && n <= 6 {
-            let mut exps = vec![0i32; n];
-            let mut all = Vec::new();
-            loop {
-                // Next exponent vector in base 3.
-                let mut i = 0;
-                while i < n {
-                    exps[i] += 1;
-                    if exps[i] <= 2 {
-                        break;
-                    }
-                    exps[i] = 0;
-                    i += 1;
-                }
-                if i == n {
-                    break;
-                }
-                let factors: Vec<(usize, i32)> = exps
-                    .iter()
-                    .enumerate()
-                    .filter(|x| *x.1 > 0)
-                    .map(|(k, e)| (k, *e))
-                    .collect();
-                let mut v = RatFunc::one();
-                for &(k, e) in &factors {
-                    if let Some(pk) = d.abbreviations[k].value.pow(e) {
-                        v = &v * &pk;
-                    }
-                }
-                all.push((factors, v));
-            }
-            all.sort_by_key(|(fs, _)| (fs.iter().map(|x| x.1).sum::<i32>(), fs.clone()));
-            d.products = all;
+            d.products = products(&d.abbreviations);
+            d.has_products = true;
         }
         d
     }
@@ -671,7 +699,7 @@ impl<'a> Display<'a> {
     /// p as Σ cᵢ·Pᵢ over at most [`MAX_ABBREVIATED_TERMS`] abbreviation products, fewer terms
     /// than p has.
     fn abbreviated_sum(&self, p: &Poly) -> Option<(Q, Node)> {
-        if self.products.is_empty() || !p.vars().iter().all(|v| self.abbreviated.contains(v)) {
+        if !self.has_products || !p.vars().iter().all(|v| self.abbreviated.contains(v)) {
             return None;
         }
         let pv = p.vars();
@@ -711,7 +739,7 @@ impl<'a> Display<'a> {
     /// coefficient)·(monomial in the others), when a coefficient of several terms shortens:
     /// Λ⁻²Δ²A₁ + 2Λ⁻¹ΔκA₃ + A₃.
     fn abbreviated_by_monomial(&self, p: &Poly) -> Option<Node> {
-        if self.products.is_empty() || !p.vars().iter().all(|&v| self.is_parameter(v)) {
+        if !self.has_products || !p.vars().iter().all(|&v| self.is_parameter(v)) {
             return None;
         }
         let mut groups: Vec<(Monomial, Vec<(Monomial, Q)>)> = Vec::new();

@@ -87,6 +87,22 @@ pub fn within<T>(work: u64, f: impl FnOnce() -> T) -> Result<T, Exhausted> {
     }
 }
 
+/// Runs `f` outside every budget: what it computes is charged to none and never refused. For
+/// the parts of a derivation computed on first request ([`crate::mechanics::Equations`]'s
+/// cached accessors), whose value must not depend on whether an analysis asked for them first.
+/// The enclosing budget is restored afterwards, also when `f` panics.
+pub fn outside<T>(f: impl FnOnce() -> T) -> T {
+    /// Puts the enclosing budget back on drop.
+    struct Restore(Option<u64>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            LEFT.with(|c| c.set(self.0));
+        }
+    }
+    let _restore = Restore(LEFT.with(|c| c.replace(None)));
+    f()
+}
+
 /// Whether this thread runs under a budget.
 pub fn active() -> bool {
     LEFT.with(Cell::get).is_some()
@@ -154,6 +170,26 @@ mod tests {
         assert!(!active());
         // Outside a budget nothing is charged.
         charge(u64::MAX);
+    }
+
+    #[test]
+    fn outside_a_budget_nothing_is_charged_and_the_budget_comes_back() {
+        let r = within(10, || {
+            charge(4);
+            let inner = outside(|| {
+                charge(1_000);
+                active()
+            });
+            (inner, left())
+        });
+        assert_eq!(r, Ok((false, Some(6))));
+        // Restored after a panic inside, too.
+        let r = within(10, || {
+            let caught = panic::catch_unwind(|| outside(|| panic!("inside")));
+            (caught.is_err(), left())
+        });
+        assert_eq!(r, Ok((true, Some(10))));
+        assert!(!active());
     }
 
     #[test]

@@ -11,12 +11,19 @@
 use super::constraints::{self, ConstraintStructure};
 use super::integrals::{self, FirstIntegral, InvariantMeasure};
 use super::spec::ModelSpec;
-use crate::algebra::{Budget, Matrix, Poly, RatFunc, TooLarge, Var};
+use crate::algebra::{budget, Budget, Matrix, Poly, RatFunc, TooLarge, Var};
 use std::fmt;
+use std::sync::OnceLock;
 
 /// The exact equations of motion of a model and everything derived on the way, built by
 /// [`derive`] and read through one accessor per part.
-#[derive(Clone, PartialEq, Eq, Debug)]
+///
+/// [`derive`] forms what every use needs (L*, A, the brackets, F, ν̇ when it fits, the
+/// energy); the first integrals, the invariant measure and the structure of the constraints
+/// are derived on first request and cached, outside any work budget of the caller
+/// ([`crate::algebra::budget::outside`]), so their value never depends on who asked first.
+/// Equality and `Debug` read them through their accessors.
+#[derive(Clone)]
 pub struct Equations {
     /// The model. See [`Equations::spec`].
     pub(crate) spec: ModelSpec,
@@ -44,12 +51,58 @@ pub struct Equations {
     pub(crate) acceleration_common: Option<(Vec<Poly>, Poly)>,
     /// The Jacobi integral. See [`Equations::energy`].
     pub(crate) energy: RatFunc,
-    /// Proved first integrals. See [`Equations::first_integrals`].
-    pub(crate) first_integrals: Vec<FirstIntegral>,
-    /// The invariant measure, if any. See [`Equations::invariant_measure`].
-    pub(crate) invariant_measure: Option<InvariantMeasure>,
-    /// Integrable combinations and the rank. See [`Equations::constraints`].
-    pub(crate) constraints: ConstraintStructure,
+    /// Proved first integrals, on first request. See [`Equations::first_integrals`].
+    first_integrals: OnceLock<Vec<FirstIntegral>>,
+    /// The invariant measure, if any, on first request. See [`Equations::invariant_measure`].
+    invariant_measure: OnceLock<Option<InvariantMeasure>>,
+    /// Integrable combinations and the rank, on first request. See [`Equations::constraints`].
+    constraints: OnceLock<ConstraintStructure>,
+}
+
+impl PartialEq for Equations {
+    fn eq(&self, o: &Self) -> bool {
+        self.spec == o.spec
+            && self.lagrangian == o.lagrangian
+            && self.momenta == o.momenta
+            && self.p_functions == o.p_functions
+            && self.brackets == o.brackets
+            && self.brackets_star == o.brackets_star
+            && self.lagrangian_brackets == o.lagrangian_brackets
+            && self.generalized_forces == o.generalized_forces
+            && self.mass_matrix == o.mass_matrix
+            && self.rhs == o.rhs
+            && self.acceleration == o.acceleration
+            && self.acceleration_common == o.acceleration_common
+            && self.energy == o.energy
+            && self.first_integrals() == o.first_integrals()
+            && self.invariant_measure() == o.invariant_measure()
+            && self.constraints() == o.constraints()
+    }
+}
+
+impl Eq for Equations {}
+
+impl fmt::Debug for Equations {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Equations")
+            .field("spec", &self.spec)
+            .field("lagrangian", &self.lagrangian)
+            .field("momenta", &self.momenta)
+            .field("p_functions", &self.p_functions)
+            .field("brackets", &self.brackets)
+            .field("brackets_star", &self.brackets_star)
+            .field("lagrangian_brackets", &self.lagrangian_brackets)
+            .field("generalized_forces", &self.generalized_forces)
+            .field("mass_matrix", &self.mass_matrix)
+            .field("rhs", &self.rhs)
+            .field("acceleration", &self.acceleration)
+            .field("acceleration_common", &self.acceleration_common)
+            .field("energy", &self.energy)
+            .field("first_integrals", &self.first_integrals())
+            .field("invariant_measure", &self.invariant_measure())
+            .field("constraints", &self.constraints())
+            .finish()
+    }
 }
 
 /// The bound on the canonical form of ν̇ = A⁻¹F ([`RatFunc::new_within`]): about 50 times
@@ -286,7 +339,7 @@ pub fn derive_with_forces(
     }
     let energy = spec.rescale(&(&energy - &lstar));
 
-    let mut eq = Equations {
+    Ok(Equations {
         spec: spec.clone(),
         lagrangian: lstar,
         momenta,
@@ -300,14 +353,10 @@ pub fn derive_with_forces(
         acceleration,
         acceleration_common,
         energy,
-        first_integrals: Vec::new(),
-        invariant_measure: None,
-        constraints: ConstraintStructure::default(),
-    };
-    eq.first_integrals = integrals::first_integrals(&eq);
-    eq.invariant_measure = integrals::invariant_measure(&eq);
-    eq.constraints = constraints::analyze(spec);
-    Ok(eq)
+        first_integrals: OnceLock::new(),
+        invariant_measure: OnceLock::new(),
+        constraints: OnceLock::new(),
+    })
 }
 
 /// ν̇ = A⁻¹F over Cramer's common denominator and in its canonical form, each formed within
@@ -483,19 +532,25 @@ impl Equations {
         &self.energy
     }
 
-    /// First integrals proved along the equations.
+    /// First integrals proved along the equations (derived on first request).
     pub fn first_integrals(&self) -> &[FirstIntegral] {
-        &self.first_integrals
+        self.first_integrals
+            .get_or_init(|| budget::outside(|| integrals::first_integrals(self)))
     }
 
-    /// An invariant measure ∏|ν_k|^{a_k} dν, when the reduced system admits one.
+    /// An invariant measure ∏|ν_k|^{a_k} dν, when the reduced system admits one (derived on
+    /// first request).
     pub fn invariant_measure(&self) -> Option<&InvariantMeasure> {
-        self.invariant_measure.as_ref()
+        self.invariant_measure
+            .get_or_init(|| budget::outside(|| integrals::invariant_measure(self)))
+            .as_ref()
     }
 
-    /// Integrable combinations of the constraints and the nonholonomic rank.
+    /// Integrable combinations of the constraints and the nonholonomic rank (derived on first
+    /// request).
     pub fn constraints(&self) -> &ConstraintStructure {
-        &self.constraints
+        self.constraints
+            .get_or_init(|| budget::outside(|| constraints::analyze(&self.spec)))
     }
 
     /// d/dt of a function of (q, ν) along the equations: ∇_ν f · A⁻¹F + ∇_q f · V(q)ν.
@@ -574,6 +629,16 @@ impl Equations {
             }
         }
         Some(acc)
+    }
+
+    /// The gradient of `e` over the flat state y = (q, ν): ∂e/∂q_i (reaching each coordinate's
+    /// sin/cos atoms), then ∂e/∂ν_α. The first integrals' gradients of the tape and of the
+    /// generated code, which project a trajectory back onto their level sets.
+    pub fn state_gradient(&self, e: &RatFunc) -> Vec<RatFunc> {
+        let spec = &self.spec;
+        let dq = spec.coordinates.iter().map(|&c| e.diff_symbol(c));
+        let dnu = (0..spec.m()).map(|a| e.diff_var(spec.nu(a)));
+        dq.chain(dnu).collect()
     }
 
     /// ∇_q f · V(q)ν.

@@ -35,7 +35,7 @@ use super::error::TapeError;
 use super::lower::{lower, Flat, Lowered, Step};
 use super::program::Builder;
 use crate::algebra::{Format, Printer, RatFunc, Sign};
-use crate::mechanics::Equations;
+use crate::mechanics::{Equations, ModelSpec};
 use std::cell::Cell;
 
 /// A quantity of the model, as a function of the state y = (q, ν).
@@ -72,6 +72,65 @@ struct ParameterInfo {
     sign: Sign,
 }
 
+/// Parameter values checked as [`Tape::bind`] checks them before it runs anything: each finite
+/// and within its declared sign, in declaration order, the first failure returned. (Also the
+/// generated code's path in `omni simulate`, so that both report a bad value alike.)
+///
+/// # Errors
+/// [`TapeError::ParameterCount`], [`TapeError::NotFiniteParameter`], [`TapeError::Sign`].
+pub fn check_parameters(spec: &ModelSpec, params: &[f64]) -> Result<(), TapeError> {
+    check_infos(&parameter_infos(spec), params)
+}
+
+/// The parameters of a model as the checks see them, in declaration order.
+fn parameter_infos(spec: &ModelSpec) -> Vec<ParameterInfo> {
+    spec.parameters
+        .iter()
+        .map(|p| {
+            let s = spec.symbols.get(p.symbol);
+            ParameterInfo {
+                symbol: s.name.clone(),
+                sign: s.sign,
+            }
+        })
+        .collect()
+}
+
+/// [`check_parameters`] on the infos.
+fn check_infos(infos: &[ParameterInfo], params: &[f64]) -> Result<(), TapeError> {
+    let expected = infos.len();
+    if params.len() != expected {
+        return Err(TapeError::ParameterCount {
+            expected,
+            found: params.len(),
+        });
+    }
+    for (index, (p, &value)) in infos.iter().zip(params).enumerate() {
+        let symbol = || p.symbol.clone();
+        if !value.is_finite() {
+            return Err(TapeError::NotFiniteParameter {
+                index,
+                symbol: symbol(),
+                value,
+            });
+        }
+        let violated = match p.sign {
+            Sign::Real => false,
+            Sign::Positive => value <= 0.0,
+            Sign::NonZero => value == 0.0,
+        };
+        if violated {
+            return Err(TapeError::Sign {
+                index,
+                symbol: symbol(),
+                value,
+                assumption: p.sign,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// A model's equations compiled to an `f64` tape.
 #[derive(Clone, Debug)]
 pub struct Tape {
@@ -95,16 +154,8 @@ fn derivative_and_jacobian(
         .map(|i| spec.velocity_in_nu(i))
         .chain(acceleration.iter().cloned())
         .collect();
-    let jac = f.iter().flat_map(|fi| gradient(eq, fi)).collect();
+    let jac = f.iter().flat_map(|fi| eq.state_gradient(fi)).collect();
     (f, jac)
-}
-
-/// ∂e/∂y, y = (q, ν): a coordinate's derivative reaches its sin/cos atoms.
-fn gradient(eq: &Equations, e: &RatFunc) -> Vec<RatFunc> {
-    let spec = &eq.spec;
-    let dq = spec.coordinates.iter().map(|&c| e.diff_symbol(c));
-    let dnu = (0..spec.m()).map(|a| e.diff_var(spec.nu(a)));
-    dq.chain(dnu).collect()
 }
 
 impl Tape {
@@ -132,9 +183,9 @@ impl Tape {
             vec![eq.energy.clone()],
             jacobian,
         ];
-        let integrals = &eq.first_integrals;
+        let integrals = eq.first_integrals();
         functions.extend(integrals.iter().map(|i| vec![i.expr.clone()]));
-        functions.extend(integrals.iter().map(|i| gradient(eq, &i.expr)));
+        functions.extend(integrals.iter().map(|i| eq.state_gradient(&i.expr)));
         let mut b = Builder::new(spec);
         for (k, outputs) in functions.iter().enumerate() {
             if k > 0 {
@@ -152,17 +203,7 @@ impl Tape {
             .iter()
             .map(|(_, d)| printer.print(&RatFunc::from(d.clone()), Format::Ascii))
             .collect();
-        let parameters = spec
-            .parameters
-            .iter()
-            .map(|p| {
-                let s = spec.symbols.get(p.symbol);
-                ParameterInfo {
-                    symbol: s.name.clone(),
-                    sign: s.sign,
-                }
-            })
-            .collect();
+        let parameters = parameter_infos(spec);
         let state_names = spec
             .coordinates
             .iter()
@@ -264,36 +305,7 @@ impl Tape {
     /// a parameter-only denominator of the formulas is zero; the first found, in that order
     /// (parameters in declaration order).
     pub fn bind(&self, params: &[f64]) -> Result<Bound<'_>, TapeError> {
-        let expected = self.parameters.len();
-        if params.len() != expected {
-            return Err(TapeError::ParameterCount {
-                expected,
-                found: params.len(),
-            });
-        }
-        for (index, (p, &value)) in self.parameters.iter().zip(params).enumerate() {
-            let symbol = || p.symbol.clone();
-            if !value.is_finite() {
-                return Err(TapeError::NotFiniteParameter {
-                    index,
-                    symbol: symbol(),
-                    value,
-                });
-            }
-            let violated = match p.sign {
-                Sign::Real => false,
-                Sign::Positive => value <= 0.0,
-                Sign::NonZero => value == 0.0,
-            };
-            if violated {
-                return Err(TapeError::Sign {
-                    index,
-                    symbol: symbol(),
-                    value,
-                    assumption: p.sign,
-                });
-            }
-        }
+        check_infos(&self.parameters, params)?;
         let bound = self.bind_unchecked(params);
         for ((r, _), text) in self.flat.divisors.iter().zip(&self.divisor_texts) {
             let v = bound.regs[*r as usize].get();
