@@ -3,7 +3,7 @@
 use crate::models;
 use crate::report;
 use crate::Equations;
-use omni_core::algebra::limits::{MAX_LITERAL_DIGITS, MAX_NESTING, MAX_SOURCE_BYTES};
+use omni_core::algebra::parse_limits::{MAX_LITERAL_DIGITS, MAX_NESTING, MAX_SOURCE_BYTES};
 use omni_core::algebra::Format;
 use std::fmt::Write;
 use std::path::Path;

@@ -32,7 +32,7 @@
 pub mod algebra {
     // The functions of the gcd module, not the module (a path to `gcd` would bring both).
     pub use omni_core::algebra::gcd::{div_exact, divide, gcd, lcm};
-    pub use omni_core::algebra::limits;
+    pub use omni_core::algebra::parse_limits;
     pub use omni_core::algebra::{
         q, Budget, Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, Sign, Symbol, SymbolId,
         SymbolKind, Symbols, TooLarge, Var, Q,

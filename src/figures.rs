@@ -18,6 +18,7 @@
 mod fig2;
 mod fig3;
 mod fig4;
+pub mod sweep;
 
 pub use fig2::{phase_curves, PhaseCurve, PhasePortrait};
 pub use fig3::{bifurcation_diagram, BifurcationDiagram, Branch};

@@ -49,6 +49,7 @@
 
 extern crate self as omni;
 
+pub mod checked;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod core;
@@ -56,13 +57,12 @@ pub mod core;
 pub mod figures;
 pub mod models;
 pub mod numeric;
-pub mod numeric_error;
 pub mod report;
 pub mod simulate;
 pub mod state;
 pub mod verify;
 
-pub use numeric_error::{
+pub use checked::{
     NumericError, ParamError, SignAssumption, Singularity, StateBuffer, StatePart,
     SINGULARITY_TOLERANCE,
 };
@@ -287,9 +287,9 @@ pub trait NonholonomicModel {
         q: &Self::Config,
         nu: &Self::Velocity,
     ) -> Result<Self::Velocity, NumericError> {
-        numeric_error::check_state(self, q.as_slice(), nu.as_slice())?;
+        checked::check_state(self, q.as_slice(), nu.as_slice())?;
         let acc = self.acceleration(q, nu);
-        numeric_error::check_result::<Self>(&[], acc.as_slice())?;
+        checked::check_result::<Self>(&[], acc.as_slice())?;
         Ok(acc)
     }
 
@@ -313,10 +313,10 @@ pub trait NonholonomicModel {
             }
         }
         let (q, nu) = state.split_at(Self::COORDINATES);
-        numeric_error::check_state(self, q, nu)?;
+        checked::check_state(self, q, nu)?;
         self.state_derivative(state, out);
         let (qdot, nudot) = out.split_at(Self::COORDINATES);
-        numeric_error::check_result::<Self>(qdot, nudot)
+        checked::check_result::<Self>(qdot, nudot)
     }
 }
 
@@ -327,7 +327,7 @@ pub struct ReadmeDoctests;
 
 #[doc(hidden)]
 pub mod __private {
-    pub use crate::numeric_error::nonsingular;
+    pub use crate::checked::nonsingular;
     pub use nalgebra;
     /// The second half of a variant's derive, called by its base's callback macro.
     pub use omni_derive::__extend as extend;

@@ -296,8 +296,9 @@ pub struct Builtin {
     pub equations: fn() -> &'static Equations,
     /// The model's source as the compiler saw it (a variant's: its chain, the base first).
     pub source: &'static str,
-    /// Its generated code, from parameter values in declaration order (`None` for a run-time
-    /// model, which `omni simulate` runs on the tape).
+    /// Its generated code, from parameter values in declaration order: the struct's, or for a
+    /// layout its derive twin's ([`layouts::RegularTriangle`], equal equations, same order of
+    /// parameters and state). `None` for the train, which `omni simulate` runs on the tape.
     pub compiled: Option<crate::simulate::Compile>,
     /// Parameter values and an initial state for examples (`omni simulate`'s `--params` and
     /// `--init` syntax), with which every built-in simulates (`tests/models.rs`).
@@ -399,7 +400,7 @@ pub fn builtin() -> Vec<Builtin> {
             description: "three omniwheels at the vertices of a regular triangle, free",
             equations: layouts::regular_triangle,
             source: layouts::REGULAR_TRIANGLE.0,
-            compiled: None,
+            compiled: Some(crate::simulate::compile::<layouts::RegularTriangle>),
             example: Example {
                 params: "lambda=0.1, Lambda=1.2, d=0.8",
                 init: "nu1=0.3, nu2=-0.4, nu3=0.5",
@@ -411,7 +412,7 @@ pub fn builtin() -> Vec<Builtin> {
             description: "the regular triangle with viscous friction on the wheel axles",
             equations: layouts::regular_triangle_friction,
             source: layouts::REGULAR_TRIANGLE_FRICTION.0,
-            compiled: None,
+            compiled: Some(crate::simulate::compile::<layouts::RegularTriangleFriction>),
             example: Example {
                 params: "lambda=0.1, Lambda=1.2, d=0.8, c=0.5",
                 init: "nu1=0.3, nu2=-0.4, nu3=0.5",
@@ -424,7 +425,7 @@ pub fn builtin() -> Vec<Builtin> {
                 "four omniwheels at 45° at the corners of a rectangle (mecanum idealization)",
             equations: layouts::four_wheel,
             source: layouts::FOUR_WHEEL.0,
-            compiled: None,
+            compiled: Some(crate::simulate::compile::<layouts::FourWheel>),
             example: Example {
                 params: "lambda=0.1, Lambda=1.2, a=0.6, b=0.4",
                 init: "nu1=0.3, nu2=-0.4, nu3=0.5",

@@ -15,8 +15,8 @@
 //! report lists it under `defaulted`: the motion of ν does not depend on it, and the relative
 //! drifts do not either.
 
+use crate::checked::{hadamard_ratio, SINGULARITY_TOLERANCE};
 use crate::core::algebra::{parse_str, Scope, SymbolId, Symbols, Var, Q};
-use crate::numeric_error::{hadamard_ratio, SINGULARITY_TOLERANCE};
 use crate::{Equations, NonholonomicModel};
 use num_traits::Zero;
 use omni_core::analysis::input::{pi_multiple, refuse_pi, with_pi};
@@ -282,8 +282,10 @@ pub fn parse_values(
         }
         Ok(())
     };
+    // The symbol table with π, built once for every value.
+    let pi = with_pi(symbols);
     let read = |name: &str, value: &str| {
-        let (a, b) = read_with_pi(name, value, symbols)?;
+        let (a, b) = read_with_pi(name, value, &pi)?;
         let f = |q: &Q| num_traits::ToPrimitive::to_f64(q).unwrap_or(f64::NAN);
         let x = if b.is_zero() {
             f(&a)
@@ -300,12 +302,15 @@ pub fn parse_values(
 }
 
 /// A value a + b·π with exact a and b, π written `pi` or `π` (when not a model symbol).
-fn read_with_pi(name: &str, value: &str, symbols: &Symbols) -> Result<(Q, Q), String> {
-    let (table, pis) = with_pi(symbols);
-    let e = parse_str(value, &Scope::everything(&table))
+fn read_with_pi(
+    name: &str,
+    value: &str,
+    (table, pis): &(Symbols, Vec<Var>),
+) -> Result<(Q, Q), String> {
+    let e = parse_str(value, &Scope::everything(table))
         .map_err(|e| format!("the value of `{name}`: {e}"))?;
     let not_a_number = || format!("the value of `{name}` is not a number (nor a + b·pi)");
-    let (rest, b) = pi_multiple(&e, &pis).ok_or_else(not_a_number)?;
+    let (rest, b) = pi_multiple(&e, pis).ok_or_else(not_a_number)?;
     Ok((rest.as_constant().ok_or_else(not_a_number)?, b))
 }
 

@@ -417,3 +417,55 @@ fn layout_directions_are_exact_or_refused() {
         "{missing}"
     );
 }
+
+/// A run-time built-in with generated code (each layout) runs `omni simulate` on the code of
+/// its derive twin, given the parameter values by position: the twin's equations are the
+/// layout's exactly, with the parameters and the state in the same order. A new run-time
+/// built-in with generated code fails here until its twin is listed.
+#[test]
+fn every_layout_builtin_compiles_to_a_twin_with_its_equations() {
+    use omni::models::layouts::{FourWheel, RegularTriangle, RegularTriangleFriction};
+    let twins: [(&str, &Equations); 3] = [
+        ("regular-triangle", RegularTriangle::equations()),
+        (
+            "regular-triangle-friction",
+            RegularTriangleFriction::equations(),
+        ),
+        ("four-wheel", FourWheel::equations()),
+    ];
+    let names = |eq: &Equations, ids: &[omni::core::algebra::SymbolId]| -> Vec<String> {
+        ids.iter()
+            .map(|&i| eq.spec().symbols.get(i).name.clone())
+            .collect()
+    };
+    let params = |eq: &Equations| -> Vec<String> {
+        let ids: Vec<_> = eq.spec().parameters.iter().map(|p| p.symbol).collect();
+        names(eq, &ids)
+    };
+    let run_time = omni::models::builtin()
+        .into_iter()
+        .filter(|b| b.type_name.is_empty() && b.compiled.is_some());
+    let mut seen = 0;
+    for b in run_time {
+        let (_, twin) = twins
+            .iter()
+            .find(|(n, _)| *n == b.name)
+            .unwrap_or_else(|| panic!("{}: no twin listed", b.name));
+        let layout = (b.equations)();
+        same_vehicle(twin, layout);
+        assert_eq!(params(twin), params(layout), "{}", b.name);
+        let state = |eq: &Equations| {
+            let s = eq.spec();
+            let ids: Vec<_> = s
+                .coordinates
+                .iter()
+                .chain(&s.pseudovelocities)
+                .copied()
+                .collect();
+            names(eq, &ids)
+        };
+        assert_eq!(state(twin), state(layout), "{}", b.name);
+        seen += 1;
+    }
+    assert_eq!(seen, twins.len(), "every twin is a built-in's");
+}

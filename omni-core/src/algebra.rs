@@ -4,9 +4,9 @@
 
 pub mod budget;
 pub mod gcd;
-pub mod limits;
 pub mod matrix;
 pub mod modp;
+pub mod parse_limits;
 pub mod poly;
 pub mod print;
 pub mod radical;

@@ -34,7 +34,7 @@
 //! recursive descent of its own; it is not an entry point for input written by people, which
 //! goes through the front end with its spans, limits and messages.
 
-use crate::algebra::limits::{MAX_EXPONENT, MAX_NESTING};
+use crate::algebra::parse_limits::{MAX_EXPONENT, MAX_NESTING};
 use crate::algebra::poly::Q;
 use crate::algebra::radical::sqrt_rational;
 use crate::algebra::{

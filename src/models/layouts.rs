@@ -1,7 +1,7 @@
 //! Built-in vehicles on ideal omniwheels, described by the layout of their wheels
 //! ([`OmniwheelLayout`]) rather than by a written-out constraint matrix.
 
-use crate::Equations;
+use crate::{Equations, NonholonomicModel};
 use omni_core::algebra::Sign;
 use omni_core::mechanics::{derive, OmniwheelLayout};
 use std::sync::OnceLock;
@@ -92,4 +92,85 @@ pub fn all() -> [Named; 3] {
         ("regular-triangle-friction", regular_triangle_friction),
         ("four-wheel", four_wheel),
     ]
+}
+
+/// `regular-triangle` written with the derive's `omniwheels(...)`: its generated code is what
+/// `omni simulate regular-triangle` runs. Its equations are the layout's exactly, with the
+/// parameters and the state in the same order (`tests/layouts.rs`); the registry keeps the
+/// layout's equations for everything else, so the derivation shown is the builder's.
+#[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
+#[model(
+    name = "regular-triangle",
+    omniwheels((0, d, 180), (-sqrt(3)/2*d, -d/2, -60), (sqrt(3)/2*d, -d/2, 60)),
+)]
+pub struct RegularTriangle {
+    /// λ: J = λ²MR².
+    #[param(positive)]
+    pub lambda: f64,
+    /// Λ: I_S = Λ²MR².
+    #[param(symbol = "Lambda", positive)]
+    pub big_lambda: f64,
+    /// M, the total mass.
+    #[param(symbol = "M", positive)]
+    pub mass: f64,
+    /// R, the wheel radius.
+    #[param(symbol = "R", positive)]
+    pub radius: f64,
+    /// d, the distance of each wheel from S, in wheel radii.
+    #[param(positive)]
+    pub d: f64,
+}
+
+/// `regular-triangle-friction` written with the derive: [`RegularTriangle`] with the Rayleigh
+/// function Φ = −(c/2)MR² Σ χ̇ᵢ² of `OmniwheelLayout::axle_friction`, χ̇ᵢ = Ξᵢν.
+#[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
+#[model(
+    extends(RegularTriangle),
+    name = "regular-triangle-friction",
+    with(dissipation = -c*M*R^2/2*((-nu1 + d/Lambda*nu3)^2
+        + (nu1/2 - sqrt(3)/2*nu2 + d/Lambda*nu3)^2
+        + (nu1/2 + sqrt(3)/2*nu2 + d/Lambda*nu3)^2)),
+)]
+pub struct RegularTriangleFriction {
+    /// λ: J = λ²MR².
+    pub lambda: f64,
+    /// Λ: I_S = Λ²MR².
+    pub big_lambda: f64,
+    /// M, the total mass.
+    pub mass: f64,
+    /// R, the wheel radius.
+    pub radius: f64,
+    /// d, the distance of each wheel from S, in wheel radii.
+    pub d: f64,
+    /// c, the viscous friction coefficient of the axles.
+    #[param(positive)]
+    pub c: f64,
+}
+
+/// `four-wheel` written with the derive: its generated code is what `omni simulate
+/// four-wheel` runs (see [`RegularTriangle`]).
+#[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
+#[model(
+    name = "four-wheel",
+    omniwheels((a, b, -45), (a, -b, 45), (-a, b, 45), (-a, -b, -45)),
+)]
+pub struct FourWheel {
+    /// λ: J = λ²MR².
+    #[param(positive)]
+    pub lambda: f64,
+    /// Λ: I_S = Λ²MR².
+    #[param(symbol = "Lambda", positive)]
+    pub big_lambda: f64,
+    /// M, the total mass.
+    #[param(symbol = "M", positive)]
+    pub mass: f64,
+    /// R, the wheel radius.
+    #[param(symbol = "R", positive)]
+    pub radius: f64,
+    /// a, half the length of the rectangle, in wheel radii.
+    #[param(positive)]
+    pub a: f64,
+    /// b, half its width.
+    #[param(positive)]
+    pub b: f64,
 }

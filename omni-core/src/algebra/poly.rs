@@ -28,7 +28,7 @@ type Factors = Vec<(Var, i32)>;
 /// `radical.rs`), so a monomial may hold several (√2·√3 is printed √6).
 ///
 /// Exponents are `i32` and every sum of exponents is checked: inputs are bounded by the parser's
-/// limits (`limits.rs`), so an overflow is a bug and panics rather than wraps.
+/// limits (`parse_limits.rs`), so an overflow is a bug and panics rather than wraps.
 #[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
 pub struct Monomial(Vec<(Var, i32)>);
 

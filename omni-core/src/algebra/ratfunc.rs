@@ -33,12 +33,12 @@ impl Budget {
         gcd_work: u64::MAX,
     };
 
-    /// The expression parser's budget for one operation (`limits.rs`).
+    /// The expression parser's budget for one operation (`parse_limits.rs`).
     pub const PARSER: Budget = Budget {
-        products: super::limits::MAX_PRODUCTS,
-        terms: super::limits::MAX_TERMS,
-        limbs: super::limits::MAX_LIMB_PRODUCTS,
-        gcd_work: super::limits::MAX_GCD_WORK,
+        products: super::parse_limits::MAX_PRODUCTS,
+        terms: super::parse_limits::MAX_TERMS,
+        limbs: super::parse_limits::MAX_LIMB_PRODUCTS,
+        gcd_work: super::parse_limits::MAX_GCD_WORK,
     };
 }
 

@@ -18,7 +18,7 @@
 //! Every input is bounded (see `limits.rs`): nesting depth, literal length, exponents, and the
 //! size of every intermediate result, checked before the work it would take is done.
 
-use crate::algebra::limits::{
+use crate::algebra::parse_limits::{
     MAX_COEFFICIENT_BITS, MAX_DECIMAL_EXPONENT, MAX_DEGREE, MAX_EXPONENT, MAX_GCD_WORK,
     MAX_LIMB_PRODUCTS, MAX_LITERAL_DIGITS, MAX_MULTIPLE_ANGLE, MAX_NESTING, MAX_PRODUCTS,
     MAX_TERMS,

@@ -32,7 +32,7 @@
 //! [`super::program`].
 
 use super::error::TapeError;
-use super::lower::{lower, Flat, Lowered, Step};
+use super::flat::{lower, Flat, Lowered, Step};
 use super::program::Builder;
 use crate::algebra::{Format, Printer, RatFunc, Sign};
 use crate::mechanics::{Equations, ModelSpec};

@@ -1,20 +1,18 @@
 //! Stability and Hopf points along an exact one-parameter family of steady motions (a curve
 //! u = g(x) of `omni steady`), at rational values of the other parameters: the critical values
-//! of x exactly (`omni_core::analysis::critical`), and at each root of Δₙ₋₁ the numeric Hopf
+//! of x exactly (`crate::analysis::critical`), and at each root of Δₙ₋₁ the numeric Hopf
 //! point with l₁ from the exact derivatives, optionally with l₁ enclosed exactly
-//! (`omni_core::analysis::lyapunov`).
+//! (`crate::analysis::lyapunov`).
 
 use super::hopf::{first_lyapunov, HopfError, HopfPoint};
+use crate::algebra::{RatFunc, Role, Var, Q};
+use crate::analysis::critical::{family_stability, CriticalKind, CriticalPoint, FamilyStability};
+use crate::analysis::lyapunov::{exact_first_lyapunov, ExactL1, ExactL1Error};
+use crate::analysis::steady::SteadyMotions;
+use crate::analysis::taylor::{TaylorData, TaylorError};
+use crate::analysis::{AnalysisError, Linearization};
+use crate::mechanics::Equations;
 use num_traits::ToPrimitive;
-use omni_core::algebra::{RatFunc, Role, Var, Q};
-use omni_core::analysis::critical::{
-    family_stability, CriticalKind, CriticalPoint, FamilyStability,
-};
-use omni_core::analysis::lyapunov::{exact_first_lyapunov, ExactL1, ExactL1Error};
-use omni_core::analysis::steady::SteadyMotions;
-use omni_core::analysis::taylor::{TaylorData, TaylorError};
-use omni_core::analysis::{AnalysisError, Linearization};
-use omni_core::mechanics::Equations;
 use std::fmt;
 
 /// Why a family could not be analysed.
@@ -169,7 +167,7 @@ fn analyse_prepared(
         .map(&resolve)
         .collect::<Option<_>>()
         .ok_or(FamilyError::Analysis(AnalysisError::Point(
-            omni_core::analysis::InputError::DividesByZero {
+            crate::analysis::InputError::DividesByZero {
                 what: "the family's point".into(),
             },
         )))?;

@@ -16,8 +16,8 @@
 //! period at equally spaced times: the quadratic terms of the normal-form transformation add
 //! harmonics e^{±iθ}, e^{±3iθ} to |z|² that average out, so it equals r(1 + O(r²)).
 
+use crate::numeric::ode::{Direction, Event, FnSystem, Options, Output, Problem};
 use nalgebra::{Complex, DMatrix, DVector};
-use omni_core::numeric::ode::{Direction, Event, FnSystem, Options, Output, Problem};
 use std::fmt;
 
 type C64 = Complex<f64>;

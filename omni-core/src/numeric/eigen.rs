@@ -30,7 +30,7 @@ pub enum EigenError {
     },
     /// An entry is NaN or infinite.
     NotFinite,
-    /// A is singular (|det A| / ∏ᵢ‖Aᵢ‖₂ ≤ [`crate::SINGULARITY_TOLERANCE`]): det(μA − B) has
+    /// A is singular (|det A| / ∏ᵢ‖Aᵢ‖₂ ≤ [`super::singular::SINGULARITY_TOLERANCE`]): det(μA − B) has
     /// fewer than n roots.
     SingularMass {
         /// |det A| / ∏ᵢ‖Aᵢ‖₂.
@@ -150,8 +150,8 @@ pub fn generalized_eigenvalues(
     let rows: Vec<f64> = (0..n)
         .flat_map(|i| (0..n).map(move |j| a[(i, j)]))
         .collect();
-    let relative = crate::numeric_error::hadamard_ratio(&rows, n);
-    if relative.is_nan() || relative <= crate::SINGULARITY_TOLERANCE {
+    let relative = super::singular::hadamard_ratio(&rows, n);
+    if relative.is_nan() || relative <= super::singular::SINGULARITY_TOLERANCE {
         return Err(EigenError::SingularMass { relative });
     }
     let m = a

@@ -1,5 +1,5 @@
 //! Hopf points and the first Lyapunov coefficient of ẋ = f(x), from the exact derivatives of
-//! the symbolic core ([`omni_core::analysis::taylor`]): no finite differences.
+//! the symbolic core ([`crate::analysis::taylor`]): no finite differences.
 //!
 //! # Normalization
 //!
@@ -29,8 +29,8 @@
 //! x = k·x̃ it changes by 1/k².
 
 use super::eigen::{eigenvalues, EigenError, AXIS_TOLERANCE};
+use crate::analysis::taylor::TaylorAt;
 use nalgebra::{Complex, DMatrix, DVector};
-use omni_core::analysis::taylor::TaylorAt;
 use std::fmt;
 
 type C64 = Complex<f64>;
