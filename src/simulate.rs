@@ -604,22 +604,24 @@ impl Run<'_> {
         let spec = self.eq.spec();
         omni_core::numeric::tape::check_parameters(spec, self.values)
             .map_err(SimulateError::Parameters)?;
-        model.check().map_err(|e| match e {
-            crate::ParamError::SingularMassMatrix(s) => SimulateError::SingularMass {
-                relative: s.relative,
-            },
-            crate::ParamError::Vanishes { formula, value, .. } => {
-                SimulateError::Parameters(TapeError::Vanishes {
+        match model.check() {
+            // The last of `validate`'s checks, so every other passed: A is checked below at
+            // the initial state, as on the tape (finite, then Hadamard's ratio).
+            Ok(()) | Err(crate::ParamError::SingularMassMatrix(_)) => {}
+            Err(crate::ParamError::Vanishes { formula, value, .. }) => {
+                return Err(SimulateError::Parameters(TapeError::Vanishes {
                     formula: formula.to_string(),
                     reciprocal: 1.0 / value,
-                })
+                }))
             }
             // Finiteness and signs were checked above, in the tape's words.
-            e => SimulateError::Value {
-                flag: "--params",
-                message: e.to_string(),
-            },
-        })?;
+            Err(e) => {
+                return Err(SimulateError::Value {
+                    flag: "--params",
+                    message: e.to_string(),
+                })
+            }
+        }
         let (n, m, y0) = (spec.n(), spec.m(), self.y0);
         let dim = y0.len();
         let mut a = vec![0.0; m * m];

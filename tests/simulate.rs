@@ -397,3 +397,54 @@ fn a_stopped_run_names_the_time_and_keeps_the_trajectory() {
         "10 steps reached only t = ",
     );
 }
+
+/// Hostile parameters and states on the generated code's path: each is refused with exactly
+/// the tape's error (the checks are the tape's, in the tape's order), and a run that is
+/// accepted is the tape's run. Denormal, huge and vanishing values, a singular A, a non-finite
+/// ν̇ at the start.
+#[test]
+fn the_generated_path_refuses_what_the_tape_refuses_in_its_words() {
+    use omni::simulate::{simulate, MethodName, SimulateRequest};
+    let cases = [
+        ("chaplygin-sleigh", "m=1, a=0.5, I=-1", "v=1"),
+        ("chaplygin-sleigh", "m=1e-300, a=1e300, I=1e-300", "v=1"),
+        ("two-wheeled", "m_b=1, l=0.3, I_b=0.5, m_w=0.2, J=0.05, K=0.02, b=0.4, r=0", "v=1"),
+        ("rolling-disc", "m=1, R=0.5, K=0.25, J=0.125, g=9.8", "theta=pi/2, w_phi=1"),
+        ("sleigh-section2", "lambda=0.1, Lambda=1.2, sigma=0.8, Delta=0.3", "nu2=1e308, nu3=1e308"),
+        ("omniwheel", "lambda=1e200, Lambda=1e-200, rho=1e200, sigma=0.8", "nu1=1"),
+        ("four-wheel", "lambda=0.1, Lambda=1e-320, a=0.6, b=0.4", "nu1=1"),
+        ("four-wheel", "lambda=0.1, Lambda=1e-150, a=0.6, b=0.4", "nu1=1"),
+        ("regular-triangle-friction", "lambda=1e-170, Lambda=1e170, d=1e-170, c=1", "nu1=1"),
+        (
+            "omniwheel-controlled",
+            "lambda=0.1, Lambda=1.2, rho=0.5, sigma=0.8, b=1, c=1e-200, M=1, R=0.5, U1=0.2, U2=-0.1, U3=0.3",
+            "nu1=1",
+        ),
+    ];
+    for (name, params, init) in cases {
+        let b = omni::models::find(name).expect("a built-in");
+        assert!(b.compiled.is_some(), "{name} has generated code");
+        let eq = (b.equations)();
+        let req = SimulateRequest {
+            params: params.into(),
+            init: init.into(),
+            t_end: 1.0,
+            rtol: 1e-10,
+            atol: 1e-12,
+            method: MethodName::Verner,
+            project: false,
+            max_steps: 10_000,
+            keep_steps: false,
+        };
+        let generated = simulate(eq, Some(name), &req);
+        let tape = simulate(eq, None, &req);
+        match (generated, tape) {
+            (Err(g), Err(t)) => assert_eq!(g.to_string(), t.to_string(), "{name}: {params}"),
+            (Ok(g), Ok(t)) => {
+                assert!(g.generated && !t.generated);
+                assert_eq!(g.solution.final_state, t.solution.final_state, "{name}");
+            }
+            (g, t) => panic!("{name}: {params}: generated {g:?}, tape {t:?}"),
+        }
+    }
+}

@@ -11,6 +11,7 @@
 use num_traits::{One, Zero};
 use omni_core::algebra::{Format, Matrix, Monomial, Poly, Printer, RatFunc, Role, SymbolKind};
 use omni_core::algebra::{Symbols, Var, Q};
+use std::cell::OnceCell;
 
 /// A name shown for a quantity, in the three printed forms.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -453,9 +454,9 @@ type Terms = Vec<(Monomial, Q)>;
 pub struct Display<'a> {
     symbols: &'a Symbols,
     abbreviations: Vec<Abbreviation>,
-    /// Products ∏ aᵢ^eᵢ of the abbreviations (each eᵢ ≤ 2) that are polynomials, with their
-    /// values, in a fixed order: fewer factors first ([`products`]).
-    products: Vec<(Vec<(usize, i32)>, RatFunc)>,
+    /// Products ∏ aᵢ^eᵢ of the abbreviations (each eᵢ ≤ 2), in a fixed order: fewer factors
+    /// first ([`products`]); a value is formed when first needed ([`Display::product`]).
+    products: Vec<Product>,
     /// Whether the products were formed (between 1 and 6 abbreviations).
     has_products: bool,
     /// The symbols the abbreviations are written in.
@@ -465,59 +466,130 @@ pub struct Display<'a> {
 /// The most abbreviation products a sum is written with (A₁A₃ − κ²A₃² has two).
 const MAX_ABBREVIATED_TERMS: usize = 2;
 
-/// The products ∏ aᵢ^eᵢ (each eᵢ ≤ 2, not all 0) of the abbreviations that are polynomials
-/// (the only ones a display writes), with their exponents, fewer factors first.
-///
-/// Numerators and denominators are multiplied apart, each product from a smaller one (its
-/// first nonzero exponent lowered by one: index Σ eᵢ·3ⁱ), and a product is a polynomial
-/// exactly when its denominator divides its numerator: no gcd is taken.
-fn products(abbreviations: &[Abbreviation]) -> Vec<(Vec<(usize, i32)>, RatFunc)> {
+/// A product ∏ aᵢ^eᵢ of the abbreviations (each eᵢ ≤ 2, not all 0), formed when a display
+/// first needs it. A display writes only the products that are polynomials, and such a
+/// product's degree range in each variable is the sum of its factors' (numerator's less
+/// denominator's), known without forming it: the candidates for a polynomial are chosen by
+/// degree first, and only those are formed.
+struct Product {
+    /// (abbreviation index, exponent), in index order.
+    factors: Vec<(usize, i32)>,
+    /// (variable, highest, lowest exponent) of the value if it is a polynomial, by variable,
+    /// without the variables of range (0, 0).
+    degrees: Vec<(Var, i32, i32)>,
+    /// The value if it is a polynomial, `None` if not; formed on first use.
+    value: OnceCell<Option<RatFunc>>,
+}
+
+impl Product {
+    /// Whether a polynomial value could be written in `pv` with degrees at most `p`'s.
+    fn may_fit(&self, p: &Poly, pv: &std::collections::BTreeSet<Var>) -> bool {
+        self.degrees
+            .iter()
+            .all(|&(x, hi, _)| pv.contains(&x) && Some(hi) <= p.degree(x))
+    }
+
+    /// Whether a polynomial value could be a multiple of the monomial `m`.
+    fn may_be(&self, m: &Monomial) -> bool {
+        let f = m.factors();
+        self.degrees.len() == f.len()
+            && self
+                .degrees
+                .iter()
+                .zip(f)
+                .all(|(&(x, hi, lo), &(y, e))| x == y && hi == e && lo == e)
+    }
+}
+
+/// The products of the abbreviations, fewer factors first (values not yet formed).
+fn products(abbreviations: &[Abbreviation]) -> Vec<Product> {
+    // Per abbreviation: (variable, highest, lowest) of numerator less denominator.
+    let ranges: Vec<Vec<(Var, i32, i32)>> = abbreviations
+        .iter()
+        .map(|a| {
+            let (num, den) = (a.value.numer(), a.value.denom());
+            let mut vars: Vec<Var> = num.vars().union(&den.vars()).copied().collect();
+            vars.sort();
+            vars.into_iter()
+                .map(|x| {
+                    let d = |p: &Poly, f: fn(&Poly, Var) -> Option<i32>| f(p, x).unwrap_or(0);
+                    let hi = d(num, Poly::degree) - d(den, Poly::degree);
+                    let lo = d(num, Poly::min_degree) - d(den, Poly::min_degree);
+                    (x, hi, lo)
+                })
+                .collect()
+        })
+        .collect();
     let n = abbreviations.len();
-    let mut numers = vec![Poly::one()];
-    let mut denoms = vec![Poly::one()];
     let mut all = Vec::new();
     let mut exps = vec![0i32; n];
     let count = (0..n).fold(1usize, |c, _| c.saturating_mul(3));
-    for index in 1..count {
+    for _ in 1..count {
         let mut i = 0;
         while exps[i] == 2 {
             exps[i] = 0;
             i += 1;
         }
         exps[i] += 1;
-        let first = exps.iter().position(|&e| e > 0).unwrap_or(i);
-        let lower = index - (0..first).fold(1usize, |c, _| c * 3);
-        let a = &abbreviations[first].value;
-        numers.push(&numers[lower] * a.numer());
-        denoms.push(&denoms[lower] * a.denom());
-        let (num, den) = (&numers[index], &denoms[index]);
-        let atoms = |p: &Poly| p.contains_where(|v| v.is_algebraic());
-        let value = if den.is_one() {
-            Some(RatFunc::from(num.clone()))
-        } else if atoms(num) || atoms(den) {
-            Some(RatFunc::new(num.clone(), den.clone())).filter(|v| v.denom().is_one())
-        } else {
-            // A divisor of higher degree in a variable cannot divide: most products fail here.
-            let fits = den
-                .vars()
-                .into_iter()
-                .all(|x| den.degree(x) <= num.degree(x));
-            fits.then(|| omni_core::algebra::div_exact(num, den))
-                .flatten()
-                .map(RatFunc::from)
-        };
-        if let Some(v) = value {
-            let factors: Vec<(usize, i32)> = exps
-                .iter()
-                .enumerate()
-                .filter(|x| *x.1 > 0)
-                .map(|(k, e)| (k, *e))
-                .collect();
-            all.push((factors, v));
+        let factors: Vec<(usize, i32)> = exps
+            .iter()
+            .enumerate()
+            .filter(|x| *x.1 > 0)
+            .map(|(k, e)| (k, *e))
+            .collect();
+        let mut sums: std::collections::BTreeMap<Var, (i32, i32)> = Default::default();
+        for &(k, e) in &factors {
+            for &(x, hi, lo) in &ranges[k] {
+                let s = sums.entry(x).or_default();
+                *s = (s.0 + e * hi, s.1 + e * lo);
+            }
+        }
+        let degrees = sums
+            .into_iter()
+            .filter(|&(_, r)| r != (0, 0))
+            .map(|(x, (hi, lo))| (x, hi, lo))
+            .collect();
+        all.push(Product {
+            factors,
+            degrees,
+            value: OnceCell::new(),
+        });
+    }
+    all.sort_by_key(|p| {
+        (
+            p.factors.iter().map(|x| x.1).sum::<i32>(),
+            p.factors.clone(),
+        )
+    });
+    all
+}
+
+/// The value of a product if it is a polynomial: numerator and denominator multiplied apart,
+/// and the denominator divided out exactly when it divides (no gcd is taken).
+fn product_value(abbreviations: &[Abbreviation], factors: &[(usize, i32)]) -> Option<RatFunc> {
+    let (mut num, mut den) = (Poly::one(), Poly::one());
+    for &(k, e) in factors {
+        let a = &abbreviations[k].value;
+        for _ in 0..e {
+            num = &num * a.numer();
+            den = &den * a.denom();
         }
     }
-    all.sort_by_key(|(fs, _)| (fs.iter().map(|x| x.1).sum::<i32>(), fs.clone()));
-    all
+    let atoms = |p: &Poly| p.contains_where(|v| v.is_algebraic());
+    if den.is_one() {
+        Some(RatFunc::from(num))
+    } else if atoms(&num) || atoms(&den) {
+        Some(RatFunc::new(num, den)).filter(|v| v.denom().is_one())
+    } else {
+        // A divisor of higher degree in a variable cannot divide.
+        let fits = den
+            .vars()
+            .into_iter()
+            .all(|x| den.degree(x) <= num.degree(x));
+        fits.then(|| omni_core::algebra::div_exact(&num, &den))
+            .flatten()
+            .map(RatFunc::from)
+    }
 }
 
 impl<'a> Display<'a> {
@@ -668,16 +740,28 @@ impl<'a> Display<'a> {
         if m.is_one() {
             return None;
         }
-        for (fs, v) in &self.products {
-            if !v.denom().is_one() || v.numer().len() != 1 {
+        for (i, pr) in self.products.iter().enumerate() {
+            if !pr.may_be(m) {
+                continue;
+            }
+            let Some(v) = self.product(i) else { continue };
+            if v.numer().len() != 1 {
                 continue;
             }
             let (mm, c) = &v.numer().terms()[0];
             if *mm == *m {
-                return Some((c.recip(), self.product_node(fs)));
+                return Some((c.recip(), self.product_node(&pr.factors)));
             }
         }
         None
+    }
+
+    /// The value of product `i` if it is a polynomial (formed once, on first use).
+    fn product(&self, i: usize) -> Option<&RatFunc> {
+        let pr = &self.products[i];
+        pr.value
+            .get_or_init(|| product_value(&self.abbreviations, &pr.factors))
+            .as_ref()
     }
 
     /// `p = q · value(node)` for a primitive polynomial without monomial content: by
@@ -712,7 +796,8 @@ impl<'a> Display<'a> {
                     .all(|&x| v.numer().degree(x) <= p.degree(x))
         };
         let cands: Vec<usize> = (0..self.products.len())
-            .filter(|&i| fits(&self.products[i].1))
+            .filter(|&i| self.products[i].may_fit(p, &pv))
+            .filter(|&i| self.product(i).is_some_and(fits))
             .collect();
         let max = MAX_ABBREVIATED_TERMS.min(p.len() - 1);
         for size in 1..=max {
@@ -722,8 +807,11 @@ impl<'a> Display<'a> {
                     .iter()
                     .map(|&i| cands.get(i).copied())
                     .collect::<Option<_>>()?;
-                let polys: Vec<&Poly> =
-                    chosen.iter().map(|&i| self.products[i].1.numer()).collect();
+                let polys: Vec<&Poly> = chosen
+                    .iter()
+                    .filter_map(|&i| self.product(i))
+                    .map(RatFunc::numer)
+                    .collect();
                 if let Some(cs) = combination(p, &polys) {
                     return Some(self.abbreviated_node(&chosen, &cs));
                 }
@@ -804,7 +892,7 @@ impl<'a> Display<'a> {
             .iter()
             .zip(cs)
             .map(|(&i, c)| {
-                let fs = self.product_node(&self.products[i].0);
+                let fs = self.product_node(&self.products[i].factors);
                 let body = if c.abs().is_one() && fs.len() == 1 {
                     fs.into_iter().next().unwrap_or(Node::Number(Q::one()))
                 } else {
