@@ -1,6 +1,6 @@
-//! The front end and the reports are read by people who change them: no function there is
-//! longer than [`MAX_LINES`] lines, so a rule or a JSON key is found in a function that fits
-//! on a screen. The test parses the sources with syn and measures every function, method and
+//! The front end, the reports and the verifier's selectors and comparisons are read by people
+//! who change them: no function there is longer than [`MAX_LINES`] lines, so a rule, a JSON key,
+//! a selector or a comparison is found in a function that fits on a screen. The test parses the sources with syn and measures every function, method and
 //! trait default from its signature to its closing brace (nested functions count in their
 //! parent).
 
@@ -10,10 +10,14 @@ use std::path::{Path, PathBuf};
 const MAX_LINES: usize = 80;
 
 /// The source trees the rule covers, relative to the workspace root.
-const ROOTS: [&str; 3] = [
+const ROOTS: [&str; 7] = [
     "omni-core/src/front",
     "omni-core/src/syntax.rs",
     "src/report",
+    "src/verify/select.rs",
+    "src/verify/select",
+    "src/verify/compare.rs",
+    "src/verify/compare",
 ];
 
 fn sources(path: &Path, out: &mut Vec<PathBuf>) {

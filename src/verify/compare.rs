@@ -2,11 +2,14 @@
 //! positive or a constant factor, after a substitution, a sign over the declared domain, sets
 //! of stability conditions, roots, exponents, equations on the motions.
 
+mod derived;
+mod entrywise;
+mod signs;
+
 use super::claims::{split_top, Comparison, Shape};
-use super::facts::{upoly_text, Fact};
-use super::select::{assignments_in, substitute, Motions};
-use num_traits::{ToPrimitive, Zero};
-use omni_core::algebra::sign::{provably_nonpositive, provably_positive};
+use super::facts::Fact;
+use super::select::Motions;
+use omni_core::algebra::sign::provably_positive;
 use omni_core::algebra::{Format, Printer, RatFunc, Role, Sign, Symbols, Var, Q};
 use omni_core::front::{parse_str, Scope};
 
@@ -87,7 +90,23 @@ fn entry_agrees(kind: &Comparison, d: &RatFunc, p: &RatFunc, s: &Symbols) -> boo
     }
 }
 
-/// Decides the comparison of printed (parsed) against derived. `table` is the table the
+/// One comparison's inputs: the derived quantity (and its entries), the printed side, the
+/// tables, and what the selector recorded beside the value.
+pub(super) struct Case<'a> {
+    derived: &'a Shape<RatFunc>,
+    d: Vec<&'a RatFunc>,
+    printed: Option<&'a [RatFunc]>,
+    table: &'a Symbols,
+    symbols: &'a Symbols,
+    motions: Option<&'a Motions>,
+    fact: Option<&'a Fact>,
+}
+
+/// Decides the comparison of printed (parsed) against derived: one function per kind of
+/// comparison, in `compare/entrywise.rs` (entry by entry: equality, factors, substitutions,
+/// equations on motions, condition sets, roots, exponents, rows), `compare/signs.rs` (signs
+/// over the declared domain) and `compare/derived.rs` (the derived facts that are not a formula:
+/// a supremum, a sampling, a sign pattern, the domains). `table` is the table the
 /// expressions were parsed in; `symbols` is the same table with the claim's sign assumptions
 /// (only signs are read from it, so the variables of both sides stay the same).
 pub fn judge(
@@ -99,429 +118,39 @@ pub fn judge(
     motions: Option<&Motions>,
     fact: Option<&Fact>,
 ) -> Result<Judgement, String> {
-    let d = derived.entries();
-    let need_printed = || printed.ok_or_else(|| "the claim prints no formula".to_string());
+    let c = Case {
+        derived,
+        d: derived.entries(),
+        printed,
+        table,
+        symbols,
+        motions,
+        fact,
+    };
     match kind {
         Comparison::Equal | Comparison::PositiveFactor | Comparison::ConstantFactor => {
-            let p = need_printed()?;
-            if p.len() != d.len() {
-                return ok(
-                    false,
-                    format!(
-                        "the derivation has {} entries, the print {}",
-                        d.len(),
-                        p.len()
-                    ),
-                );
-            }
-            let bad: Vec<usize> = (0..d.len())
-                .filter(|&i| !entry_agrees(kind, d[i], &p[i], symbols))
-                .collect();
-            let how = match kind {
-                Comparison::Equal => "exactly equal",
-                Comparison::PositiveFactor => {
-                    "equal up to a factor proved positive by the sign machinery"
-                }
-                _ => "equal up to a nonzero rational factor",
-            };
-            if bad.is_empty() {
-                ok(true, format!("{how} ({})", entries(d.len())))
-            } else {
-                ok(false, format!("not {how}: entries {} differ", list(&bad)))
-            }
+            entrywise::factor(&c, kind)
         }
-        Comparison::Substitution(subs) => {
-            let p = need_printed()?;
-            let text: Vec<String> = subs.iter().map(|(n, v)| format!("{n} = {v}")).collect();
-            let sub = assignments_in(table, &text.join(", "))?;
-            if p.len() != d.len() {
-                return ok(
-                    false,
-                    format!(
-                        "the derivation has {} entries, the print {}",
-                        d.len(),
-                        p.len()
-                    ),
-                );
-            }
-            let mut bad = Vec::new();
-            for i in 0..d.len() {
-                let ps = substitute(&p[i], &sub)?;
-                let ds = substitute(d[i], &sub)?;
-                if ps != ds {
-                    bad.push(i);
-                }
-            }
-            let what = format!("after {}", text.join(", "));
-            if bad.is_empty() {
-                ok(true, format!("exactly equal {what}"))
-            } else {
-                ok(false, format!("{what}, entries {} differ", list(&bad)))
-            }
-        }
-        Comparison::Holds => {
-            let p = need_printed()?;
-            let m = motions.ok_or("`holds` needs a selector of motions (level(...))")?;
-            let on = |v: Var| {
-                m.accelerations
-                    .iter()
-                    .find(|(x, _)| *x == v)
-                    .map(|(_, e)| e.clone())
-                    .or_else(|| (v == m.eliminated.0).then(|| m.eliminated.1.clone()))
-            };
-            let mut bad = Vec::new();
-            for (i, e) in p.iter().enumerate() {
-                // ν̇ of the eliminated velocity follows from the integral: substitute the others
-                // first, then the eliminated one (its derivative never appears on its own).
-                let r = e
-                    .subs(&on)
-                    .ok_or("the equation is singular on the motions")?;
-                let r = r
-                    .subs(&on)
-                    .ok_or("the equation is singular on the motions")?;
-                if !r.is_zero() {
-                    bad.push(i);
-                }
-            }
-            if bad.is_empty() {
-                ok(true, format!("each printed equation is an identity on the derived motions ({} equations)", p.len()))
-            } else {
-                ok(
-                    false,
-                    format!(
-                        "equations {} are not identities on the derived motions",
-                        list(&bad)
-                    ),
-                )
-            }
-        }
-        Comparison::Conditions => {
-            let p = need_printed()?;
-            // A bijection: each printed condition equals a distinct derived one up to a positive
-            // factor.
-            let mut used = vec![false; d.len()];
-            let mut unmatched = Vec::new();
-            for (i, c) in p.iter().enumerate() {
-                let hit = (0..d.len()).find(|&j| {
-                    !used[j] && entry_agrees(&Comparison::PositiveFactor, d[j], c, symbols)
-                });
-                match hit {
-                    Some(j) => used[j] = true,
-                    None => unmatched.push(i),
-                }
-            }
-            if unmatched.is_empty() && used.iter().all(|u| *u) {
-                ok(true, format!("the printed conditions ({}) are the derived ones up to factors proved positive", p.len()))
-            } else if !unmatched.is_empty() {
-                ok(
-                    false,
-                    format!(
-                        "printed conditions {} match no derived condition up to a positive factor",
-                        list(&unmatched)
-                    ),
-                )
-            } else {
-                ok(
-                    false,
-                    format!(
-                        "the derivation has {} conditions, the print {}",
-                        d.len(),
-                        p.len()
-                    ),
-                )
-            }
-        }
-        Comparison::Violated(subs) => {
-            let text: Vec<String> = subs.iter().map(|(n, v)| format!("{n} = {v}")).collect();
-            let sub = assignments_in(table, &text.join(", "))?;
-            for (i, c) in d.iter().enumerate() {
-                let e = substitute(c, &sub)?;
-                if provably_nonpositive(&e, symbols) {
-                    return ok(true, format!(
-                        "derived condition {} (> 0 needed) is ≤ 0 everywhere after {} (sign machinery)",
-                        i + 1,
-                        text.join(", ")
-                    ));
-                }
-            }
-            ok(
-                false,
-                format!(
-                    "no derived condition is proved violated after {}",
-                    text.join(", ")
-                ),
-            )
-        }
-        Comparison::Roots(x) => {
-            let p = need_printed()?;
-            let x = table
-                .var_named(x)
-                .ok_or_else(|| format!("no symbol `{x}`"))?;
-            let [e] = d.as_slice() else {
-                return Err("`roots in` needs one derived expression".into());
-            };
-            let mut bad = Vec::new();
-            for (i, r) in p.iter().enumerate() {
-                let at = e
-                    .subs(&|v| (v == x).then(|| r.clone()))
-                    .ok_or("singular at the root")?;
-                if !at.is_zero() {
-                    bad.push(i);
-                }
-            }
-            if bad.is_empty() {
-                ok(
-                    true,
-                    format!(
-                        "the derived expression vanishes exactly at each of the {} printed values",
-                        p.len()
-                    ),
-                )
-            } else {
-                ok(
-                    false,
-                    format!(
-                        "the derived expression does not vanish at printed values {}",
-                        list(&bad)
-                    ),
-                )
-            }
-        }
-        Comparison::Exponents(x) => {
-            let p = need_printed()?;
-            let x = table
-                .var_named(x)
-                .ok_or_else(|| format!("no symbol `{x}`"))?;
-            let exps = |e: &RatFunc| -> Option<Vec<i32>> {
-                (!e.denom().contains(x)).then(|| {
-                    e.numer()
-                        .coefficients_in(x)
-                        .iter()
-                        .map(|(k, _)| *k)
-                        .collect()
-                })
-            };
-            let (Some(de), Some(pe)) = (exps(d[0]), exps(&p[0])) else {
-                return Err("`exponents in` needs polynomials in the variable".into());
-            };
-            let show = |v: &[i32]| {
-                v.iter()
-                    .map(|k| k.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
-            ok(
-                de == pe,
-                format!(
-                    "exponents in the derived: {{{}}}, in the print: {{{}}}",
-                    show(&de),
-                    show(&pe)
-                ),
-            )
-        }
-        Comparison::Positive => {
-            if let Some(p) = printed {
-                if p.len() != d.len() || (0..d.len()).any(|i| d[i] != &p[i]) {
-                    return ok(false, "the printed expression is not the derived one");
-                }
-            }
-            let mut evidence = Vec::new();
-            for e in &d {
-                if provably_positive(e, symbols) {
-                    evidence.push("proved > 0 from the declared signs by the sign machinery (termwise, completed squares)".to_string());
-                    continue;
-                }
-                return match counterexample(e, symbols) {
-                    Search::Found(point, value) => ok(
-                        false,
-                        format!("not positive: {value} at the exact point {point}"),
-                    ),
-                    Search::None(n) => Err(format!(
-                        "not proved positive by the sign machinery, and no counterexample among {n} exact sample points"
-                    )),
-                    Search::Unsupported(why) => Err(format!("not proved positive by the sign machinery; {why}")),
-                };
-            }
-            ok(true, evidence.join("; "))
-        }
-        Comparison::AsymptoticallyStable { global } => stability_class(&d, *global),
-        Comparison::RowSigns(subs) => {
-            let p = need_printed()?;
-            let Shape::Matrix(rows) = derived else {
-                return Err("`equal up to a sign per row` needs a matrix".into());
-            };
-            let text: Vec<String> = subs.iter().map(|(n, v)| format!("{n} = {v}")).collect();
-            let sub = assignments_in(table, &text.join(", "))?;
-            let width = rows.first().map_or(0, |r| r.len());
-            if p.len() != rows.len() * width {
-                return ok(false, "the derived and printed matrices differ in shape");
-            }
-            let mut signs = Vec::new();
-            let mut bad = Vec::new();
-            for (i, row) in rows.iter().enumerate() {
-                let dr: Vec<RatFunc> = row
-                    .iter()
-                    .map(|e| substitute(e, &sub))
-                    .collect::<Result<_, _>>()?;
-                let pr: Vec<RatFunc> = p[i * width..(i + 1) * width]
-                    .iter()
-                    .map(|e| substitute(e, &sub))
-                    .collect::<Result<_, _>>()?;
-                if dr == pr {
-                    signs.push("+");
-                } else if dr.iter().zip(&pr).all(|(a, b)| &-a == b) {
-                    signs.push("−");
-                } else {
-                    bad.push(i);
-                }
-            }
-            if bad.is_empty() {
-                ok(
-                    true,
-                    format!(
-                        "each row equals the printed one after {} up to its sign ({}: the sense \
-                         in which each wheel angle is counted, which the text does not fix)",
-                        text.join(", "),
-                        signs.join(", ")
-                    ),
-                )
-            } else {
-                ok(
-                    false,
-                    format!(
-                        "after {}, rows {} differ from the printed ones by more than a sign",
-                        text.join(", "),
-                        list(&bad)
-                    ),
-                )
-            }
-        }
+        Comparison::Substitution(subs) => entrywise::substitution(&c, subs),
+        Comparison::Holds => entrywise::holds(&c),
+        Comparison::Conditions => entrywise::conditions(&c),
+        Comparison::Violated(subs) => signs::violated(&c, subs),
+        Comparison::Roots(x) => entrywise::roots(&c, x),
+        Comparison::Exponents(x) => entrywise::exponents(&c, x),
+        Comparison::Positive => signs::positive(&c),
+        Comparison::AsymptoticallyStable { global } => stability_class(&c.d, *global),
+        Comparison::RowSigns(subs) => entrywise::row_signs(&c, subs),
         Comparison::Ellipses { vars, centre } => {
-            let [e] = d.as_slice() else {
+            let [e] = c.d.as_slice() else {
                 return Err("`ellipses` needs one derived expression".into());
             };
             ellipses(e, table, symbols, vars, centre)
         }
-        Comparison::SupremumBelow => {
-            let p = need_printed()?;
-            let Some(Fact::Supremum(sup)) = fact else {
-                return Err("`supremum below` needs the selector `supremum_where_negative`".into());
-            };
-            let bound = p
-                .first()
-                .and_then(|b| b.as_constant())
-                .ok_or("the printed bound is not a number")?;
-            let Some(value) = &sup.value else {
-                return ok(false, format!("sup {} = +∞ ({})", sup.variable, sup.how));
-            };
-            let mut r = value.clone();
-            // Refine until the bound is outside the isolating interval (or is the value).
-            for _ in 0..400 {
-                if r.hi < bound || r.lo >= bound {
-                    break;
-                }
-                let w = (&r.hi - &r.lo) * Q::from_i128(1, 2);
-                r.refine(&w);
-            }
-            let below = r.hi < bound;
-            let (lo, hi) = r.enclosure(10);
-            let poly = sup
-                .polynomial
-                .as_ref()
-                .map(|p| upoly_text(p, "L", true))
-                .unwrap_or_default();
-            let kind = if sup.minimal {
-                "minimal polynomial"
-            } else {
-                "a defining polynomial"
-            };
-            ok(
-                below,
-                format!(
-                    "sup {} over the domain = the root of {poly} ({kind}) in [{lo}, {hi}], \
-                     {} the printed {} exactly; {}",
-                    sup.variable,
-                    if below { "below" } else { "not below" },
-                    bound.to_f64().map_or(bound.to_string(), |b| b.to_string()),
-                    sup.how
-                ),
-            )
-        }
-        Comparison::CertifiedPositive => {
-            let Some(Fact::Sampling(s)) = fact else {
-                return Err(
-                    "`certified positive at every sample` needs a sampling selector".into(),
-                );
-            };
-            if s.inside == 0 {
-                return Err(format!("no sample point inside the domain: {}", s.how));
-            }
-            if s.failures.is_empty() {
-                ok(
-                    true,
-                    format!("positive at every sample, each sign certified: {}", s.how),
-                )
-            } else {
-                ok(
-                    false,
-                    format!(
-                        "not certified positive at {} (first at {}): {}",
-                        s.failures.len(),
-                        s.failures[0],
-                        s.how
-                    ),
-                )
-            }
-        }
-        Comparison::SignPattern => {
-            let Some(Fact::Pattern(p)) = fact else {
-                return Err("`sign pattern` needs the selector `hurwitz_pattern`".into());
-            };
-            match (p.witness_holds, p.universal) {
-                (false, _) => ok(
-                    false,
-                    format!("the pattern fails at the witness: {}", p.witness),
-                ),
-                (true, Some(false)) => ok(false, format!("{}; but {}", p.witness, p.general)),
-                (true, Some(true)) => ok(true, format!("{}; {}", p.witness, p.general)),
-                (true, None) => Err(format!(
-                    "the pattern holds at the witness ({}), but {}",
-                    p.witness, p.general
-                )),
-            }
-        }
-        Comparison::Domains => {
-            let Some(Fact::Domains(dm)) = fact else {
-                return Err("`domains` needs the selector `domains`".into());
-            };
-            if dm.holds {
-                ok(true, dm.how.clone())
-            } else {
-                Err(format!("not every step is decided: {}", dm.how))
-            }
-        }
-        Comparison::BothSigns => {
-            let [e] = d.as_slice() else {
-                return Err("`takes both signs` needs one derived expression".into());
-            };
-            let neg = counterexample(e, symbols);
-            let pos = counterexample(&-*e, symbols);
-            match (neg, pos) {
-                (Search::Found(a, va), Search::Found(b, vb)) if !va.is_zero() && !vb.is_zero() => ok(
-                    true,
-                    format!("{va} < 0 at the exact point {a}, and {} > 0 at {b}", -vb),
-                ),
-                (Search::Found(a, va), _) if !va.is_zero() => ok(
-                    false,
-                    format!("{va} < 0 at {a}, but no point with a positive value among {SAMPLES} exact points"),
-                ),
-                (_, Search::Found(b, vb)) if !vb.is_zero() => ok(
-                    false,
-                    format!("{} > 0 at {b}, but no point with a negative value among {SAMPLES} exact points", -vb),
-                ),
-                _ => Err(format!("neither sign found among {SAMPLES} exact points")),
-            }
-        }
+        Comparison::SupremumBelow => derived::supremum_below(&c),
+        Comparison::CertifiedPositive => derived::certified_positive(&c),
+        Comparison::SignPattern => derived::sign_pattern(&c),
+        Comparison::Domains => derived::domains(&c),
+        Comparison::BothSigns => signs::both_signs(&c),
         Comparison::Unverifiable => Err("unverifiable".into()),
     }
 }

@@ -12,14 +12,24 @@
 //! `.hurwitz_pattern(witness)`, `.lyapunov_sampling(n; x, y, z; p = q)`, `.domains(…)`,
 //! `.curve.input`.
 
+//!
+//! Each kind of segment is a table of functions, one file per group: the first segment (a
+//! quantity of the model or an analysis, [`heads`]), the parts of a linearization
+//! ([`linearization`]), of steady motions and a steady family ([`family`]), and the
+//! operations on a value ([`value`]).
+
+mod family;
+mod heads;
+mod linearization;
+mod value;
+
 use super::claims::{split_top, Shape};
-use super::facts::{self, Fact};
+use super::facts::Fact;
 use crate::Equations;
-use omni_core::algebra::{Matrix, Poly, RatFunc, Sign, SymbolKind, Symbols, Var, Q};
-use omni_core::analysis::steady::{steady, Family, SteadyMotions};
-use omni_core::analysis::{conditions_at_infinity, linearize, Linearization};
+use omni_core::algebra::{Matrix, Poly, RatFunc, Sign, Symbols, Var, Q};
+use omni_core::analysis::steady::SteadyMotions;
+use omni_core::analysis::Linearization;
 use omni_core::front::{parse_str, Scope};
-use omni_core::mechanics::IntegralKind;
 
 /// A derived quantity and the symbol table its expressions live in.
 #[derive(Clone, Debug)]
@@ -136,508 +146,66 @@ fn single_index(args: &str, n: usize) -> Result<usize, String> {
 }
 
 /// What a path segment applies to.
-enum Node<'a> {
+enum Node {
     Value(Shape<RatFunc>),
     Lin(Box<Linearization>),
     Steady(Box<SteadyMotions>),
-    Family(Box<SteadyMotions>, &'a str, usize),
+    /// A steady family: the motions, the path inside the family (`""`, `"curve"`,
+    /// `"vertex"`) and the family's index.
+    Family(Box<SteadyMotions>, &'static str, usize),
+}
+
+/// What the segments of one selector share while it is evaluated: the model, the claim's
+/// symbols, the table the current value lives in, and what a segment records beside its value.
+struct Ctx<'e> {
+    eq: &'e Equations,
+    /// The model's table extended with the claim's own symbols.
+    base: &'e Symbols,
+    /// The table of the current value (an analysis's, extended by `base`).
+    symbols: Symbols,
+    motions: Option<Motions>,
+    fact: Option<Fact>,
+    how: Vec<String>,
+}
+
+/// A table of selector segments by name (one per file: [`heads`], [`linearization`],
+/// [`family`], [`value`]); a new selector is one entry and its function.
+type Table<F> = [(&'static str, F)];
+
+/// The function of `name` in a table.
+fn find<F: Copy>(table: &Table<F>, name: &str) -> Option<F> {
+    table.iter().find(|(n, _)| *n == name).map(|(_, f)| *f)
 }
 
 /// Evaluates `selector` on the model. `base` is the model's table extended with the claim's
 /// own symbols (for selectors that parse expressions).
 pub fn select(eq: &Equations, base: &Symbols, selector: &str) -> Result<Selected, String> {
     let segs = segments(selector)?;
-    let spec = eq.spec();
-    let m = spec.m();
-    let nu: Vec<RatFunc> = (0..m).map(|a| RatFunc::var(spec.nu(a))).collect();
-    let mut symbols = base.clone();
-    let mut motions = None;
-    let mut fact: Option<Fact> = None;
-    let mut how: Vec<String> = Vec::new();
-    let first = &segs[0];
-    let mut node: Node = match first.name.as_str() {
-        "linearization" => {
-            let at = first
-                .args
-                .as_deref()
-                .ok_or("linearization(point) needs the point")?;
-            let lin = linearize(eq, at).map_err(|e| e.to_string())?;
-            Node::Lin(Box::new(lin))
-        }
-        "steady" => {
-            let args = first.args.as_deref().unwrap_or("");
-            let (unknowns, given) = args.split_once(';').unwrap_or((args, ""));
-            let st = steady(eq, unknowns.trim(), given.trim()).map_err(|e| e.to_string())?;
-            Node::Steady(Box::new(st))
-        }
-        name => {
-            let v = match name {
-                "mass_matrix" => matrix_shape(eq.mass_matrix()),
-                "rhs" => Shape::Vector(eq.rhs().to_vec()),
-                "acceleration" => Shape::Vector(acceleration(eq)?.to_vec()),
-                "p_functions" => Shape::Vector(eq.p_functions().to_vec()),
-                "momenta" => Shape::Vector(eq.momenta().to_vec()),
-                "lagrangian_brackets" => Shape::Vector(eq.lagrangian_brackets().to_vec()),
-                "lagrangian" => Shape::Scalar(eq.lagrangian().clone()),
-                "brackets" => matrix_shape(eq.brackets()),
-                "brackets_star" => matrix_shape(eq.brackets_star()),
-                "dt_momenta" => Shape::Vector(
-                    (0..m)
-                        .map(|a| {
-                            eq.time_derivative(&eq.lagrangian().diff_var(spec.nu(a)))
-                                .ok_or_else(|| no_acceleration(eq))
-                        })
-                        .collect::<Result<_, _>>()?,
-                ),
-                "integrals" => {
-                    // The energy first, then the linear integrals, as a paper lists them.
-                    let mut v: Vec<RatFunc> = Vec::new();
-                    for kind in [IntegralKind::Energy, IntegralKind::Linear] {
-                        v.extend(
-                            eq.first_integrals()
-                                .iter()
-                                .filter(|i| i.kind == kind)
-                                .map(|i| i.expr.clone()),
-                        );
-                    }
-                    Shape::Vector(v)
-                }
-                "measure" => {
-                    let mu = eq
-                        .invariant_measure()
-                        .ok_or("the derivation found no invariant measure")?;
-                    let mut density = RatFunc::one();
-                    for (a, e) in mu.exponents.iter().enumerate() {
-                        let k = e
-                            .as_constant()
-                            .filter(|q| q.is_integer())
-                            .and_then(|q| i32::try_from(q.numer()).ok())
-                            .ok_or("the measure's exponents are not small integers")?;
-                        let p = nu[a].pow(k).ok_or("the measure's density is singular")?;
-                        density = &density * &p;
-                    }
-                    Shape::Scalar(density)
-                }
-                "xi" => Shape::Matrix(
-                    spec.constraint_rows
-                        .iter()
-                        .map(|&i| spec.map.row(i).to_vec())
-                        .collect(),
-                ),
-                "xi_nu" => Shape::Vector(
-                    spec.constraint_rows
-                        .iter()
-                        .map(|&i| {
-                            spec.map
-                                .row(i)
-                                .iter()
-                                .zip(&nu)
-                                .fold(RatFunc::zero(), |s, (x, n)| &s + &(x * n))
-                        })
-                        .collect(),
-                ),
-                "integrable" => {
-                    let c = eq
-                        .constraints()
-                        .integrable
-                        .first()
-                        .ok_or("no integrable combination of the constraints")?;
-                    Shape::Vector(c.coefficients.clone())
-                }
-                "nonholonomic" => Shape::Scalar(RatFunc::int(eq.constraints().nonholonomic as i64)),
-                "inverse_kinematics" => {
-                    // ν from the rows of q̇ = V(q)ν that are not constraints.
-                    let free: Vec<usize> = (0..spec.n())
-                        .filter(|i| !spec.constraint_rows.contains(i))
-                        .collect();
-                    if free.len() != m {
-                        return Err("the kinematic rows are not square".into());
-                    }
-                    let v =
-                        Matrix::from_rows(free.iter().map(|&i| spec.map.row(i).to_vec()).collect());
-                    let inv = v.inverse().ok_or("the kinematic rows are singular")?;
-                    let qdot: Vec<RatFunc> =
-                        free.iter().map(|&i| RatFunc::var(spec.qdot(i))).collect();
-                    Shape::Vector(inv.mul_vec(&qdot))
-                }
-                "rhs_in_inputs" => {
-                    let c = &spec.combinations;
-                    let sub = |v: Var| {
-                        c.iter()
-                            .find(|(i, _)| Some(*i) == v.symbol())
-                            .map(|(_, e)| e.clone())
-                    };
-                    Shape::Vector(
-                        eq.rhs()
-                            .iter()
-                            .map(|e| e.subs(&sub).ok_or("a combination is singular"))
-                            .collect::<Result<_, _>>()?,
-                    )
-                }
-                "rhs_at" => {
-                    let args = first
-                        .args
-                        .as_deref()
-                        .ok_or("rhs_at(point) needs the point")?;
-                    let sub = assignments_in(&symbols, args)?;
-                    Shape::Vector(
-                        eq.rhs()
-                            .iter()
-                            .map(|e| substitute(e, &sub))
-                            .collect::<Result<_, _>>()?,
-                    )
-                }
-                "level" => {
-                    let args = first
-                        .args
-                        .as_deref()
-                        .ok_or("level(kind = value; nu) needs arguments")?;
-                    let (lhs, var) = args.split_once(';').ok_or("level(kind = value; nu)")?;
-                    let (kind, value) = lhs.split_once('=').ok_or("level(kind = value; nu)")?;
-                    let kind = match kind.trim() {
-                        "energy" => IntegralKind::Energy,
-                        "linear" => IntegralKind::Linear,
-                        k => return Err(format!("`{k}` is not an integral kind (energy, linear)")),
-                    };
-                    let integral = eq
-                        .first_integrals()
-                        .iter()
-                        .find(|i| i.kind == kind)
-                        .ok_or("the derivation found no such integral")?;
-                    let level = parse_in(&symbols, value.trim())?;
-                    let x = var_in(&symbols, var)?;
-                    // I = a·x + b with a, b free of x: x = (level − b)/a.
-                    let zero = |v: Var| (v == x).then(RatFunc::zero);
-                    let b = integral
-                        .expr
-                        .subs(&zero)
-                        .ok_or("the integral is singular")?;
-                    let a = integral.expr.diff_var(x);
-                    if a.is_zero()
-                        || a.contains(x)
-                        || !(&(&a * &RatFunc::var(x)) + &b).eq(&integral.expr)
-                    {
-                        return Err("the integral is not linear in the eliminated velocity".into());
-                    }
-                    let value = (&level - &b).checked_div(&a).ok_or("division by zero")?;
-                    let on = |v: Var| (v == x).then(|| value.clone());
-                    let mut acc = Vec::new();
-                    for a in 0..m {
-                        if spec.nu(a) == x {
-                            continue;
-                        }
-                        let e = acceleration(eq)?[a]
-                            .subs(&on)
-                            .ok_or("singular on the level")?;
-                        acc.push((spec.nudot(a), e));
-                    }
-                    motions = Some(Motions {
-                        accelerations: acc.clone(),
-                        eliminated: (x, value),
-                    });
-                    Shape::Vector(acc.into_iter().map(|(_, e)| e).collect())
-                }
-                "point_velocity" => {
-                    let args = first
-                        .args
-                        .as_deref()
-                        .ok_or("point_velocity(xi, eta) needs the point")?;
-                    let p = exprs(&symbols, args, 2)?;
-                    Shape::Vector(facts::point_velocity(eq, &symbols, &p[0], &p[1])?.to_vec())
-                }
-                "wheel_rows" => {
-                    let args = first
-                        .args
-                        .as_deref()
-                        .ok_or("wheel_rows(xi, eta, e_xi, e_eta; ...) needs the wheels")?;
-                    let rows = split_top(args, ';')
-                        .ok_or("the parentheses do not balance")?
-                        .iter()
-                        .map(|w| {
-                            let p = exprs(&symbols, w, 4)?;
-                            let w = [p[0].clone(), p[1].clone(), p[2].clone(), p[3].clone()];
-                            facts::wheel_row(eq, &symbols, &w)
-                        })
-                        .collect::<Result<Vec<_>, String>>()?;
-                    Shape::Matrix(rows)
-                }
-                "energy_on_level" => {
-                    let args = first
-                        .args
-                        .as_deref()
-                        .ok_or("energy_on_level(linear = value; nu) needs arguments")?;
-                    let (lhs, var) = args
-                        .split_once(';')
-                        .ok_or("energy_on_level(linear = value; nu)")?;
-                    let (kind, value) = lhs
-                        .split_once('=')
-                        .ok_or("energy_on_level(linear = value; nu)")?;
-                    if kind.trim() != "linear" {
-                        return Err(
-                            "energy_on_level eliminates a velocity by the linear integral".into(),
-                        );
-                    }
-                    let level = parse_in(&symbols, value.trim())?;
-                    let x = var_in(&symbols, var)?;
-                    Shape::Scalar(facts::energy_on_level(eq, &level, x)?)
-                }
-                "lyapunov_scaling" => {
-                    let p = var_in(&symbols, first.args.as_deref().unwrap_or(""))?;
-                    let (factor, ev) = facts::lyapunov_scaling(eq, p)?;
-                    how.push(ev);
-                    Shape::Scalar(factor)
-                }
-                other => return Err(format!("unknown quantity `{other}`")),
-            };
-            if !matches!(
-                name,
-                "rhs_at"
-                    | "level"
-                    | "point_velocity"
-                    | "wheel_rows"
-                    | "energy_on_level"
-                    | "lyapunov_scaling"
-            ) {
-                no_args(first)?;
-            }
-            Node::Value(v)
-        }
+    let mut cx = Ctx {
+        eq,
+        base,
+        symbols: base.clone(),
+        motions: None,
+        fact: None,
+        how: Vec::new(),
     };
+    let mut node = heads::head(&mut cx, &segs[0])?;
     for s in &segs[1..] {
         node = match node {
-            Node::Lin(lin) => {
-                let v = match s.name.as_str() {
-                    "B" => matrix_shape(&lin.jacobian),
-                    "charpoly" => Shape::Scalar(RatFunc::from(lin.charpoly.clone())),
-                    "reduced" => Shape::Scalar(RatFunc::from(lin.reduced.clone())),
-                    "conditions" => Shape::Vector(lin.conditions.clone()),
-                    "zero_roots" => Shape::Scalar(RatFunc::int(lin.zero_roots as i64)),
-                    // The stability class as four counts, read by `compare: asymptotically
-                    // stable`: the zero roots, dim ker B, whether a condition is violated
-                    // (0 or 1), and the conditions left that the sign machinery did not decide.
-                    "stability" => Shape::Vector(
-                        [
-                            lin.zero_roots,
-                            lin.kernel_dimension,
-                            usize::from(lin.violated),
-                            lin.conditions.len(),
-                        ]
-                        .map(|k| RatFunc::int(i64::try_from(k).unwrap_or(i64::MAX)))
-                        .to_vec(),
-                    ),
-                    "hurwitz" => {
-                        let k = single_index(s.args.as_deref().unwrap_or(""), lin.hurwitz.len())?;
-                        Shape::Scalar(lin.hurwitz[k].clone())
-                    }
-                    "conditions_at_infinity" => {
-                        let x = var_in(&lin.symbols, s.args.as_deref().unwrap_or(""))?;
-                        Shape::Vector(conditions_at_infinity(&lin.conditions, x, &lin.symbols))
-                    }
-                    "coefficient" => {
-                        let k: i32 = s
-                            .args
-                            .as_deref()
-                            .unwrap_or("")
-                            .trim()
-                            .parse()
-                            .map_err(|_| "coefficient(k) needs a power of mu")?;
-                        Shape::Scalar(RatFunc::from(lin.charpoly.coefficient(lin.mu, k)))
-                    }
-                    other => return Err(format!("a linearization has no `{other}`")),
-                };
-                symbols = extend(&lin.symbols, base);
-                Node::Value(v)
-            }
-            Node::Steady(st) => match s.name.as_str() {
-                "family" => {
-                    let k = single_index(s.args.as_deref().unwrap_or(""), st.families.len())?;
-                    Node::Family(st, "", k)
-                }
-                other => return Err(format!("steady motions have no `{other}` (family(n))")),
-            },
-            Node::Family(st, path, k) => {
-                let fam: &Family = &st.families[k];
-                symbols = extend(&st.symbols, base);
-                match (path, s.name.as_str()) {
-                    ("", "linearization") => {
-                        let lin = st.linearize(eq, fam).map_err(|e| e.to_string())?;
-                        Node::Lin(Box::new(lin))
-                    }
-                    ("", "equation") => {
-                        let e = fam.equations.first().ok_or("the family has no equation")?;
-                        Node::Value(Shape::Scalar(RatFunc::from(e.clone())))
-                    }
-                    ("", "solved") => Node::Value(Shape::Vector(
-                        fam.solved.iter().map(|(_, e)| e.clone()).collect(),
-                    )),
-                    ("", "curve") => Node::Family(st, "curve", k),
-                    ("", "lyapunov_sampling") => {
-                        // `n; lambda, rho, sigma; Lambda = 1`
-                        let args = s.args.as_deref().unwrap_or("");
-                        let parts = split_top(args, ';').ok_or("unbalanced")?;
-                        let [n, vars, fixed] = parts.as_slice() else {
-                            return Err("lyapunov_sampling(n; x, y, z; p = value, ...)".into());
-                        };
-                        let n = sample_count(n)?;
-                        let vars = three_vars(&symbols, vars)?;
-                        let fixed = rationals(&symbols, fixed)?;
-                        let smp = facts::cached_sampling(eq, &st, k, vars, &fixed, n)?;
-                        let counts = [smp.points, smp.inside, smp.positive]
-                            .map(|c| RatFunc::int(i64::try_from(c).unwrap_or(i64::MAX)));
-                        fact = Some(Fact::Sampling(smp));
-                        Node::Value(Shape::Vector(counts.to_vec()))
-                    }
-                    ("", "domains") => {
-                        // `n; lambda, rho, sigma; Lambda = 1`: the sampling of l₁ as above.
-                        let args = s.args.as_deref().unwrap_or("");
-                        let parts = split_top(args, ';').ok_or("unbalanced")?;
-                        let [n, vars, fixed] = parts.as_slice() else {
-                            return Err("domains(n; x, y, z; p = value, ...)".into());
-                        };
-                        let n = sample_count(n)?;
-                        let vars = three_vars(&symbols, vars)?;
-                        let fixed = rationals(&symbols, fixed)?;
-                        let d = facts::domains(eq, &st, k, vars, &fixed, n)?;
-                        let value = Shape::Vector(vec![d.f.clone(), d.g.clone()]);
-                        fact = Some(Fact::Domains(d));
-                        Node::Value(value)
-                    }
-                    ("", "hurwitz_pattern") => {
-                        let c = fam.curve.as_ref().ok_or("the family is not a curve")?;
-                        let vertex = c.folds.first().ok_or("the curve has no vertex")?;
-                        let lin = st.linearize(eq, fam).map_err(|e| e.to_string())?;
-                        let deg = lin.reduced.degree(lin.mu).unwrap_or(0);
-                        if deg < 2 {
-                            return Err("no Hurwitz determinant Δₙ₋₁".into());
-                        }
-                        let r = lin.hurwitz[deg as usize - 2].clone();
-                        let witness = rational_values(&symbols, s.args.as_deref().unwrap_or(""))?;
-                        let p = facts::hurwitz_pattern(
-                            &r,
-                            &symbols,
-                            c.parameter,
-                            [&vertex.parameter, &RatFunc::zero()],
-                            &witness,
-                        )?;
-                        fact = Some(Fact::Pattern(p));
-                        Node::Value(Shape::Scalar(r))
-                    }
-                    ("", "vertex") => Node::Family(st, "vertex", k),
-                    ("curve", "solved") => {
-                        let c = fam.curve.as_ref().ok_or("the family is not a curve")?;
-                        Node::Value(Shape::Vector(
-                            c.solved.iter().map(|(_, e)| e.clone()).collect(),
-                        ))
-                    }
-                    ("curve", "input") => {
-                        let c = fam.curve.as_ref().ok_or("the family is not a curve")?;
-                        Node::Value(Shape::Scalar(c.input_value.clone()))
-                    }
-                    ("vertex", w) => {
-                        let c = fam.curve.as_ref().ok_or("the family is not a curve")?;
-                        let f = c.folds.first().ok_or("the curve has no vertex")?;
-                        Node::Value(Shape::Scalar(match w {
-                            "parameter" => f.parameter.clone(),
-                            "input" => f.input.clone(),
-                            "curvature" => f.curvature.clone(),
-                            _ => return Err(format!("a vertex has no `{w}`")),
-                        }))
-                    }
-                    (_, other) => return Err(format!("a family has no `{other}`")),
-                }
-            }
-            Node::Value(v) => match s.name.as_str() {
-                "upper" => match v {
-                    Shape::Matrix(rows) => {
-                        let mut out = Vec::new();
-                        for i in 0..rows.len() {
-                            for j in i + 1..rows.len() {
-                                out.push(rows[i][j].clone());
-                            }
-                        }
-                        Node::Value(Shape::Vector(out))
-                    }
-                    _ => return Err("`upper` needs a matrix".into()),
-                },
-                "at" => {
-                    let sub = assignments_in(&symbols, s.args.as_deref().unwrap_or(""))?;
-                    Node::Value(v.try_map(|e| substitute(e, &sub))?)
-                }
-                "times" => {
-                    let k = parse_in(&symbols, s.args.as_deref().unwrap_or(""))?;
-                    Node::Value(v.try_map(|e| Ok::<_, String>(e * &k))?)
-                }
-                "supremum_where_negative" => {
-                    let vars = three_vars(&symbols, s.args.as_deref().unwrap_or(""))?;
-                    let Shape::Scalar(e) = v else {
-                        return Err("`supremum_where_negative` needs one expression".into());
-                    };
-                    let sup = facts::supremum_where_negative(&e, &symbols, vars)?;
-                    let l = match symbols.var_named("L") {
-                        Some(l) => l,
-                        None => {
-                            let i = symbols.add("L", SymbolKind::Other, Sign::Positive);
-                            symbols.var(i)
-                        }
-                    };
-                    let value = sup
-                        .polynomial
-                        .as_ref()
-                        .map(|p| RatFunc::from(p.to_poly(l).primitive_integer().1))
-                        .unwrap_or_else(RatFunc::zero);
-                    fact = Some(Fact::Supremum(sup));
-                    Node::Value(Shape::Scalar(value))
-                }
-                "entries" => {
-                    let flat: Vec<RatFunc> = v.entries().into_iter().cloned().collect();
-                    let k = index_list(s.args.as_deref().unwrap_or(""), flat.len())?;
-                    Node::Value(Shape::Vector(k.iter().map(|&i| flat[i].clone()).collect()))
-                }
-                "minor" => match v {
-                    Shape::Matrix(rows) => {
-                        // A minor of a square block: rows and columns from 1 to the smaller.
-                        let width = rows.first().map_or(0, Vec::len);
-                        let k = index_list(s.args.as_deref().unwrap_or(""), rows.len().min(width))?;
-                        let sub = Matrix::from_rows(
-                            k.iter()
-                                .map(|&i| k.iter().map(|&j| rows[i][j].clone()).collect())
-                                .collect(),
-                        );
-                        Node::Value(Shape::Scalar(sub.determinant()))
-                    }
-                    _ => return Err("`minor` needs a matrix".into()),
-                },
-                "coefficient" => {
-                    let args = s.args.as_deref().unwrap_or("");
-                    let (x, k) = args.split_once(',').ok_or("coefficient(x, k)")?;
-                    let x = var_in(&symbols, x)?;
-                    let k: i32 = k
-                        .trim()
-                        .parse()
-                        .map_err(|_| "coefficient(x, k): k is a power")?;
-                    match v {
-                        Shape::Scalar(e) if !e.denom().contains(x) => {
-                            let c = RatFunc::from(e.numer().coefficient(x, k));
-                            Node::Value(Shape::Scalar(
-                                c.checked_div(&RatFunc::from(e.denom().clone()))
-                                    .ok_or("zero denominator")?,
-                            ))
-                        }
-                        _ => return Err("`coefficient` needs an expression polynomial in x".into()),
-                    }
-                }
-                other => return Err(format!("`{other}` does not apply here")),
-            },
+            Node::Lin(lin) => linearization::step(&mut cx, &lin, s)?,
+            Node::Steady(st) => family::steady_step(st, s)?,
+            Node::Family(st, path, k) => family::step(&mut cx, st, path, k, s)?,
+            Node::Value(v) => value::step(&mut cx, v, s)?,
         };
     }
     match node {
         Node::Value(value) => Ok(Selected {
-            symbols,
+            symbols: cx.symbols,
             value,
-            motions,
+            motions: cx.motions,
             note: selector.to_string(),
-            fact,
-            how,
+            fact: cx.fact,
+            how: cx.how,
         }),
         _ => Err("the selector names an analysis, not a quantity (add e.g. `.B`)".into()),
     }
