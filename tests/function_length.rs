@@ -1,6 +1,7 @@
-//! The front end, the reports and the verifier's selectors and comparisons are read by people
-//! who change them: no function there is longer than [`MAX_LINES`] lines, so a rule, a JSON key,
-//! a selector or a comparison is found in a function that fits on a screen. The test parses the sources with syn and measures every function, method and
+//! The front end, the numeric layer, the reports and the verifier's selectors and comparisons
+//! are read by people who change them: no function there is longer than [`MAX_LINES`] lines,
+//! so a rule, a step of the integrator, a JSON key, a selector or a comparison is found in a
+//! function that fits on a screen. The test parses the sources with syn and measures every function, method and
 //! trait default from its signature to its closing brace (nested functions count in their
 //! parent).
 
@@ -10,9 +11,11 @@ use std::path::{Path, PathBuf};
 const MAX_LINES: usize = 80;
 
 /// The source trees the rule covers, relative to the workspace root.
-const ROOTS: [&str; 7] = [
+const ROOTS: [&str; 9] = [
     "omni-core/src/front",
     "omni-core/src/syntax.rs",
+    "omni-core/src/numeric.rs",
+    "omni-core/src/numeric",
     "src/report",
     "src/verify/select.rs",
     "src/verify/select",

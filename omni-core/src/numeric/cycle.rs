@@ -202,6 +202,39 @@ pub fn find_cycle<F: Fn(&[f64], &mut [f64])>(
     rhs: F,
     setup: &CycleSetup,
 ) -> Result<Cycle, CycleError> {
+    check_setup(setup)?;
+    let gate = 0.75 * setup.period;
+    let sec = section(setup)?;
+    // The guess: z = guess on the section, x = x₀ + guess·(q + q̄).
+    let start: Vec<f64> = (0..setup.equilibrium.len())
+        .map(|i| setup.equilibrium[i] + 2.0 * setup.guess * setup.q[i].re)
+        .collect();
+    let map = |s: &[f64]| -> Result<(Vec<f64>, f64), CycleError> {
+        let (y, t) = ret(&rhs, &sec, &sec.point(s), gate, setup.max_period)?;
+        Ok((sec.coords(&y), t))
+    };
+    let (s, iterations) = fixed_point(&map, sec.coords(&start), setup.guess)?;
+    let x = sec.point(&s);
+    let (y, period) = ret(&rhs, &sec, &x, gate, setup.max_period)?;
+    let residual = sec
+        .coords(&y)
+        .iter()
+        .zip(&s)
+        .map(|(a, b)| (a - b) * (a - b))
+        .sum::<f64>()
+        .sqrt();
+    Ok(Cycle {
+        amplitude: rms_amplitude(&rhs, &sec, &x, period)?,
+        point: x,
+        period,
+        iterations,
+        residual,
+    })
+}
+
+/// The guess, the period estimate and its bound: finite, positive, the estimate below the
+/// bound.
+fn check_setup(setup: &CycleSetup) -> Result<(), CycleError> {
     if !(setup.guess.is_finite() && setup.guess > 0.0) {
         return Err(CycleError::Input(
             "the amplitude guess must be finite and positive",
@@ -217,25 +250,28 @@ pub fn find_cycle<F: Fn(&[f64], &mut [f64])>(
             "the period estimate must be in (0, max_period)",
         ));
     }
-    let gate = 0.75 * setup.period;
-    let sec = section(setup)?;
-    let m = sec.basis.len();
-    // The guess: z = guess on the section, x = x₀ + guess·(q + q̄).
-    let start: Vec<f64> = (0..setup.equilibrium.len())
-        .map(|i| setup.equilibrium[i] + 2.0 * setup.guess * setup.q[i].re)
-        .collect();
-    let mut s = sec.coords(&start);
-    let map = |s: &[f64]| -> Result<(Vec<f64>, f64), CycleError> {
-        let (y, t) = ret(&rhs, &sec, &sec.point(s), gate, setup.max_period)?;
-        Ok((sec.coords(&y), t))
-    };
+    Ok(())
+}
+
+/// The return map on the section's coordinates: the image and the return time.
+type ReturnMap<'a> = dyn Fn(&[f64]) -> Result<(Vec<f64>, f64), CycleError> + 'a;
+
+/// Newton's method on P(s) − s = 0 for the return map P on the section's coordinates, its
+/// Jacobian by forward differences of step 10⁻⁷·guess: the fixed point and the iterations
+/// (at most 30, converged when the correction is below 10⁻¹⁰·guess, accepted below 10⁻⁸·guess).
+fn fixed_point(
+    map: &ReturnMap<'_>,
+    mut s: Vec<f64>,
+    guess: f64,
+) -> Result<(Vec<f64>, usize), CycleError> {
+    let m = s.len();
     let mut iterations = 0;
     let mut correction = f64::INFINITY;
     while iterations < 30 {
         iterations += 1;
         let (ps, _) = map(&s)?;
         let g: Vec<f64> = ps.iter().zip(&s).map(|(a, b)| a - b).collect();
-        let h = 1e-7 * setup.guess;
+        let h = 1e-7 * guess;
         let mut jac = DMatrix::<f64>::zeros(m, m);
         for k in 0..m {
             let mut sk = s.clone();
@@ -253,47 +289,40 @@ pub fn find_cycle<F: Fn(&[f64], &mut [f64])>(
             *si -= di;
         }
         correction = step.norm();
-        if correction < 1e-10 * setup.guess {
+        if correction < 1e-10 * guess {
             break;
         }
     }
-    if correction >= 1e-8 * setup.guess {
+    if correction >= 1e-8 * guess {
         return Err(CycleError::NoConvergence { correction });
     }
-    let x = sec.point(&s);
-    let (y, period) = ret(&rhs, &sec, &x, gate, setup.max_period)?;
-    let residual = sec
-        .coords(&y)
-        .iter()
-        .zip(&s)
-        .map(|(a, b)| (a - b) * (a - b))
-        .sum::<f64>()
-        .sqrt();
-    // √(mean |z|²) at equally spaced times over one period.
+    Ok((s, iterations))
+}
+
+/// √(mean |z|²) over one period from `x`, at 256 equally spaced times.
+fn rms_amplitude<F: Fn(&[f64], &mut [f64])>(
+    rhs: &F,
+    sec: &Section,
+    x: &[f64],
+    period: f64,
+) -> Result<f64, CycleError> {
     let samples = 256;
-    let n = x.len();
     let times: Vec<f64> = (0..samples)
         .map(|i| period * i as f64 / samples as f64)
         .collect();
-    let sys = FnSystem::new(n, |_t, y: &[f64], dy: &mut [f64]| rhs(y, dy));
+    let sys = FnSystem::new(x.len(), |_t, y: &[f64], dy: &mut [f64]| rhs(y, dy));
     let opts = Options {
         rtol: 1e-12,
         atol: sec.atol,
         output: Output::Times(times),
         ..Options::default()
     };
-    let sol = Problem::new(sys, 0.0, period, &x)
+    let sol = Problem::new(sys, 0.0, period, x)
         .options(opts)
         .solve()
         .map_err(|e| CycleError::Integration(e.to_string()))?;
     let mean_sq = sol.samples().map(|(_, y)| sec.z(y).norm_sqr()).sum::<f64>() / sol.len() as f64;
-    Ok(Cycle {
-        point: x,
-        period,
-        amplitude: mean_sq.sqrt(),
-        iterations,
-        residual,
-    })
+    Ok(mean_sq.sqrt())
 }
 
 /// Least-squares fit of log y = log c + p log x: (p, c).

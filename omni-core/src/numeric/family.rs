@@ -119,6 +119,60 @@ pub fn analyse_family(
     PreparedFamily::new(eq, taylor, st, index)?.analyse(values, exact)
 }
 
+/// The family as exact functions of its parameter x: the point, and every other symbol.
+struct Along<'a> {
+    x: Var,
+    /// The steady state along the family.
+    state: &'a [RatFunc],
+    /// A symbol's value (a user value, a given relation, a relation of the family or the
+    /// curve's input), `None` for x and the free ones.
+    fixed: &'a dyn Fn(Var) -> Option<RatFunc>,
+    /// An expression with `fixed` substituted to a fixed point (at most four rounds).
+    resolve: &'a dyn Fn(&RatFunc) -> Option<RatFunc>,
+}
+
+/// The Hopf point at the root `c` of Δₙ₋₁: x to 2⁻⁸⁰, the parameters there, l₁ from the
+/// Taylor data bound at those values, and with `exact` the exact enclosure of l₁.
+fn hopf_on_family(
+    c: &CriticalPoint,
+    along: &Along<'_>,
+    taylor: &TaylorData,
+    symbols: &crate::algebra::Symbols,
+    exact: bool,
+) -> Result<HopfOnFamily, FamilyError> {
+    let x = along.x;
+    let mut r = c.value.clone();
+    r.refine(&Q::from_i128(1, 1 << 80));
+    let xf = ((&r.lo + &r.hi) * Q::from_i128(1, 2))
+        .to_f64()
+        .unwrap_or(f64::NAN);
+    let at_x = |e: &RatFunc| e.eval_f64(&|v| if v == x { xf } else { f64::NAN });
+    let mut bound_values = Vec::new();
+    for (v, n) in taylor.parameters.iter().zip(taylor.parameter_names()) {
+        if v.role() == Role::Sqrt {
+            continue;
+        }
+        let e = (along.resolve)(&RatFunc::var(*v)).unwrap_or_else(|| RatFunc::var(*v));
+        bound_values.push((n.clone(), at_x(&e)));
+    }
+    let bound = taylor
+        .bind(&|n| bound_values.iter().find(|(k, _)| k == n).map(|(_, v)| *v))
+        .map_err(FamilyError::Taylor)?;
+    let nu: Vec<f64> = along.state.iter().map(at_x).collect();
+    let h = first_lyapunov(&bound.at(&nu), &nu);
+    let ex = exact.then(|| exact_first_lyapunov(taylor, symbols, x, along.state, along.fixed, &r));
+    Ok(HopfOnFamily {
+        critical: CriticalPoint {
+            kind: c.kind,
+            value: r,
+        },
+        parameter: xf,
+        values: bound_values,
+        hopf: h,
+        exact: ex,
+    })
+}
+
 fn analyse_prepared(
     prep: &PreparedFamily<'_>,
     values: &[(&str, Q)],
@@ -171,42 +225,17 @@ fn analyse_prepared(
                 what: "the family's point".into(),
             },
         )))?;
-    let mut hopf = Vec::new();
-    for c in stability
+    let along = Along {
+        x,
+        state: &state,
+        fixed: &fixed,
+        resolve: &resolve,
+    };
+    let hopf = stability
         .points
         .iter()
         .filter(|c| c.kind == CriticalKind::PairSumZero)
-    {
-        let mut r = c.value.clone();
-        r.refine(&Q::from_i128(1, 1 << 80));
-        let xf = ((&r.lo + &r.hi) * Q::from_i128(1, 2))
-            .to_f64()
-            .unwrap_or(f64::NAN);
-        let at_x = |e: &RatFunc| e.eval_f64(&|v| if v == x { xf } else { f64::NAN });
-        let mut bound_values = Vec::new();
-        for (v, n) in taylor.parameters.iter().zip(taylor.parameter_names()) {
-            if v.role() == Role::Sqrt {
-                continue;
-            }
-            let e = resolve(&RatFunc::var(*v)).unwrap_or_else(|| RatFunc::var(*v));
-            bound_values.push((n.clone(), at_x(&e)));
-        }
-        let bound = taylor
-            .bind(&|n| bound_values.iter().find(|(k, _)| k == n).map(|(_, v)| *v))
-            .map_err(FamilyError::Taylor)?;
-        let nu: Vec<f64> = state.iter().map(at_x).collect();
-        let h = first_lyapunov(&bound.at(&nu), &nu);
-        let ex = exact.then(|| exact_first_lyapunov(taylor, &st.symbols, x, &state, &fixed, &r));
-        hopf.push(HopfOnFamily {
-            critical: CriticalPoint {
-                kind: c.kind,
-                value: r,
-            },
-            parameter: xf,
-            values: bound_values,
-            hopf: h,
-            exact: ex,
-        });
-    }
+        .map(|c| hopf_on_family(c, &along, taylor, &st.symbols, exact))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(FamilyAnalysis { stability, hopf })
 }

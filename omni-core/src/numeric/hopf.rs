@@ -264,21 +264,9 @@ fn steady_within_scale(t: &TaylorAt, jr: &DMatrix<f64>, state: &[f64]) -> Result
     }
 }
 
-/// The Hopf point and L₁ at an equilibrium x₀ whose Taylor data is `t` (from
-/// `BoundTaylor::at`), with `state` = x₀ recorded in the result.
-///
-/// The pair ±iω₀ is the eigenvalue pair with ω₀ > 0 nearest the imaginary axis; it must be
-/// within [`AXIS_TOLERANCE`] (relative to max|μ|) of the axis, and every other eigenvalue must
-/// be off it. x₀ must be an equilibrium to within 10⁻⁹ of the problem's length scale (see
-/// [`HopfError::NotSteady`]).
-pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfError> {
-    let n = t.n;
-    let jr = DMatrix::from_row_slice(n, n, &t.jacobian);
-    steady_within_scale(t, &jr, state)?;
-    let spectrum = eigenvalues(&jr)?;
-    // Relative to the spectrum alone: J and kJ (another unit of time) get the same verdict.
-    let big = spectrum.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    let tol = AXIS_TOLERANCE * big;
+/// The pair ±iω₀ of `spectrum` nearest the imaginary axis (ω₀ > 0), within `tol` of it, and
+/// the other eigenvalues, every one off the axis.
+fn imaginary_pair(spectrum: &[C64], tol: f64) -> Result<(C64, Vec<C64>), HopfError> {
     let pick = spectrum
         .iter()
         .enumerate()
@@ -288,11 +276,10 @@ pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfErro
         Some((k, z)) if z.re.abs() <= tol => (k, *z),
         _ => {
             return Err(HopfError::NoImaginaryPair {
-                eigenvalues: pairs(&spectrum),
+                eigenvalues: pairs(spectrum),
             })
         }
     };
-    let omega0 = mu.im;
     // The partner −iω₀ is the conjugate; the rest must be off the axis.
     let partner = spectrum
         .iter()
@@ -312,9 +299,29 @@ pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfErro
         .collect();
     if others.iter().any(|z| z.re.abs() <= tol) {
         return Err(HopfError::Degenerate {
-            eigenvalues: pairs(&spectrum),
+            eigenvalues: pairs(spectrum),
         });
     }
+    Ok((mu, others))
+}
+
+/// The Hopf point and L₁ at an equilibrium x₀ whose Taylor data is `t` (from
+/// `BoundTaylor::at`), with `state` = x₀ recorded in the result.
+///
+/// The pair ±iω₀ is the eigenvalue pair with ω₀ > 0 nearest the imaginary axis; it must be
+/// within [`AXIS_TOLERANCE`] (relative to max|μ|) of the axis, and every other eigenvalue must
+/// be off it. x₀ must be an equilibrium to within 10⁻⁹ of the problem's length scale (see
+/// [`HopfError::NotSteady`]).
+pub fn first_lyapunov(t: &TaylorAt, state: &[f64]) -> Result<HopfPoint, HopfError> {
+    let n = t.n;
+    let jr = DMatrix::from_row_slice(n, n, &t.jacobian);
+    steady_within_scale(t, &jr, state)?;
+    let spectrum = eigenvalues(&jr)?;
+    // Relative to the spectrum alone: J and kJ (another unit of time) get the same verdict.
+    let big = spectrum.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let tol = AXIS_TOLERANCE * big;
+    let (mu, others) = imaginary_pair(&spectrum, tol)?;
+    let omega0 = mu.im;
     // The rest in the unit of time where the spectrum has size about 1 (a power of two:
     // exact), so that complex division and the shifted solves neither overflow nor underflow;
     // l₁ = Re c₁/ω₀ does not depend on the unit of time, and ω₀ is kept in the given one.
