@@ -107,7 +107,13 @@ fn embedded_description_gives_the_equations_of_the_original_one() {
         assert_eq!((b.equations)(), &fresh, "{}", b.name);
         checked.push(b.name);
     }
-    assert_eq!(checked.len(), 10, "{checked:?}");
+    // Every derive built-in of the registry, however many there are.
+    let derive_builtins = omni::models::builtin()
+        .iter()
+        .filter(|b| !b.type_name.is_empty())
+        .count();
+    assert!(derive_builtins > 0);
+    assert_eq!(checked.len(), derive_builtins, "{checked:?}");
     // A variant, whose description is a chain: the composed spec is embedded.
     use crate::variants_fixture::TurnDamper;
     let fresh = omni::core::syntax::equations_from_source(TurnDamper::SOURCE).expect("derives");
