@@ -557,6 +557,24 @@ impl Run<'_> {
         }
     }
 
+    /// Integrates `system` from the initial state to `t_end`, monitoring (and with `--project`
+    /// projecting onto) the first integrals: the solution and the number of integrals.
+    fn integrate<F: FnMut(f64, &[f64], &mut [f64])>(
+        &self,
+        system: FnSystem<F>,
+        integrals: &mut dyn Invariants,
+    ) -> Result<(Solution, usize), SimulateError> {
+        let count = integrals.count();
+        let solution = run(
+            system,
+            self.y0,
+            self.req.t_end,
+            self.options(count),
+            integrals,
+        );
+        Ok((solution.map_err(SimulateError::Integration)?, count))
+    }
+
     /// The run on the tape (a model without generated code).
     fn tape(&self) -> Result<(Solution, usize), SimulateError> {
         let tape = Tape::new(self.eq).map_err(SimulateError::Tape)?;
@@ -586,14 +604,7 @@ impl Run<'_> {
         let system = FnSystem::new(dim, |_t, y: &[f64], dy: &mut [f64]| {
             bound.derivative_unchecked(y, dy)
         });
-        let solution = run(
-            system,
-            y0,
-            self.req.t_end,
-            self.options(count),
-            &mut integrals,
-        );
-        Ok((solution.map_err(SimulateError::Integration)?, count))
+        self.integrate(system, &mut integrals)
     }
 
     /// The run on a built-in's generated code: no tape is built. The parameters are checked
@@ -639,14 +650,7 @@ impl Run<'_> {
         }
         let mut integrals = GeneratedIntegrals { model, count };
         let system = FnSystem::new(dim, |_t, y: &[f64], dy: &mut [f64]| model.derivative(y, dy));
-        let solution = run(
-            system,
-            y0,
-            self.req.t_end,
-            self.options(count),
-            &mut integrals,
-        );
-        Ok((solution.map_err(SimulateError::Integration)?, count))
+        self.integrate(system, &mut integrals)
     }
 }
 

@@ -15,18 +15,7 @@ use omni::{
     StateVector, SINGULARITY_TOLERANCE,
 };
 
-/// The built-ins from their parameter values in declaration order.
-fn omniwheel(p: &[f64]) -> OmniVehicle {
-    OmniVehicle::from_parameter_values(p)
-}
-
-fn friction(p: &[f64]) -> OmniVehicleFriction {
-    OmniVehicleFriction::from_parameter_values(p)
-}
-
-fn controlled(p: &[f64]) -> OmniVehicleControlled {
-    OmniVehicleControlled::from_parameter_values(p)
-}
+use crate::common::{controlled, friction, omniwheel};
 
 /// A built-in model, made from its parameter values in declaration order.
 struct Case<M> {

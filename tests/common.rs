@@ -220,3 +220,18 @@ pub fn claim_differs(id: &str, edit: &str) -> omni::verify::Check {
     assert!(c.edit.contains(edit), "{id}: {}", c.edit);
     k
 }
+
+/// The paper's three built-ins from their parameter values in declaration order.
+pub fn omniwheel(p: &[f64]) -> omni::models::OmniVehicle {
+    omni::NonholonomicModel::from_parameter_values(p)
+}
+
+/// See [`omniwheel`].
+pub fn friction(p: &[f64]) -> omni::models::OmniVehicleFriction {
+    omni::NonholonomicModel::from_parameter_values(p)
+}
+
+/// See [`omniwheel`].
+pub fn controlled(p: &[f64]) -> omni::models::OmniVehicleControlled {
+    omni::NonholonomicModel::from_parameter_values(p)
+}

@@ -22,6 +22,7 @@
 //! | the precision of f64 code (cancellation of the normal form, constants out of f64's range) | `precision.rs` |
 //! | numerical verdicts in any unit (comparisons with zero relative to the quantities: stability, singularity of A, Hopf points, cycles, ODE end and event times) | `scale.rs` |
 //! | the verifier's corrections (the edit and the corrected value in full) and the registry's every built-in | `verify.rs`: `the_known_slips_are_found_with_their_corrections`; `checked.rs` |
+//! | simulation on generated code (every built-in but the train: denormal, huge and vanishing parameters, a singular A, a non-finite ν̇ at the start, each refused in the tape's words and order) | `simulate.rs`: `the_generated_path_refuses_what_the_tape_refuses_in_its_words`; `generated_simulation_refuses_degenerate_values` here; `models.rs`: the registry test |
 //! | arbitrary text (expressions, model attributes, claims files, command-line values) and random algebra | the fuzz targets of `fuzz/` (`docs/fuzzing.md`) and the SymPy differential run (`docs/benchmarks.md`); each finding a test here or in the file its class names |
 
 use omni::core::algebra::{Format, Monomial, Poly, Printer, Scope, Symbols, Var};
@@ -981,4 +982,45 @@ fn a_built_in_analysis_near_the_budget_is_within_it() {
         out.contains("the family is given implicitly by -81*b^2 + 81*l^2"),
         "{out}"
     );
+}
+
+/// `omni simulate` on generated code (no tape): values that make the equations degenerate are
+/// refused with exit 1 and the tape's words, never integrated into NaNs.
+#[test]
+fn generated_simulation_refuses_degenerate_values() {
+    let cases = [
+        (
+            "four-wheel",
+            "lambda=0.1, Lambda=1e-320, a=0.6, b=0.4",
+            "nu1=1",
+            "MassMatrix[8] is not finite",
+        ),
+        (
+            "chaplygin-sleigh",
+            "m=1e-300, a=1e300, I=1e-300",
+            "v=1",
+            "the denominator I + m*a^2 vanishes",
+        ),
+        (
+            "rolling-disc",
+            "m=1, R=0.5, K=0.25, J=0.125, g=9.8",
+            "theta=pi/2, w_phi=1",
+            "the mass matrix is singular at the initial state",
+        ),
+        (
+            "sleigh-section2",
+            "lambda=0.1, Lambda=1.2, sigma=0.8, Delta=0.3",
+            "nu2=1e308, nu3=1e308",
+            "Derivative[3] is not finite",
+        ),
+    ];
+    for (model, params, init, message) in cases {
+        let args = [
+            "simulate", model, "--params", params, "--init", init, "--t-end", "1",
+        ];
+        let (code, out, err) = omni(&args);
+        assert_eq!(code, 1, "{model}: {out}{err}");
+        assert!(out.is_empty(), "{model}: {out}");
+        assert!(err.contains(message), "{model}: {err}");
+    }
 }

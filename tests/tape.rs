@@ -13,18 +13,7 @@ use omni::models::{OmniVehicle, OmniVehicleControlled, OmniVehicleFriction};
 use omni::{Equations, NonholonomicModel};
 use omni_core::numeric::program::{Builder, ProgramError};
 
-/// The built-ins from their parameter values in declaration order.
-fn omniwheel(p: &[f64]) -> OmniVehicle {
-    OmniVehicle::from_parameter_values(p)
-}
-
-fn friction(p: &[f64]) -> OmniVehicleFriction {
-    OmniVehicleFriction::from_parameter_values(p)
-}
-
-fn controlled(p: &[f64]) -> OmniVehicleControlled {
-    OmniVehicleControlled::from_parameter_values(p)
-}
+use crate::common::{controlled, friction, omniwheel};
 
 /// A uniform f64 in [-4, 4) with 31 random bits.
 fn uniform(rng: &mut Lcg) -> f64 {

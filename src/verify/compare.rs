@@ -102,6 +102,22 @@ pub(super) struct Case<'a> {
     fact: Option<&'a Fact>,
 }
 
+impl Case<'_> {
+    /// The printed side, which every comparison but a few needs.
+    fn printed(&self) -> Result<&[RatFunc], String> {
+        self.printed
+            .ok_or_else(|| "the claim prints no formula".to_string())
+    }
+}
+
+/// The judgement when the derivation and the print have different numbers of entries.
+fn counts_differ(derived: usize, printed: usize) -> Result<Judgement, String> {
+    ok(
+        false,
+        format!("the derivation has {derived} entries, the print {printed}"),
+    )
+}
+
 /// Decides the comparison of printed (parsed) against derived: one function per kind of
 /// comparison, in `compare/entrywise.rs` (entry by entry: equality, factors, substitutions,
 /// equations on motions, condition sets, roots, exponents, rows), `compare/signs.rs` (signs

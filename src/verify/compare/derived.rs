@@ -8,12 +8,8 @@ use omni_core::algebra::Q;
 
 /// The supremum of `supremum_where_negative` below the printed bound, exactly.
 pub(super) fn supremum_below(c: &Case) -> Result<Judgement, String> {
-    let need_printed = || {
-        c.printed
-            .ok_or_else(|| "the claim prints no formula".to_string())
-    };
     let fact = c.fact;
-    let p = need_printed()?;
+    let p = c.printed()?;
     let Some(Fact::Supremum(sup)) = fact else {
         return Err("`supremum below` needs the selector `supremum_where_negative`".into());
     };

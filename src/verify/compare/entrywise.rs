@@ -2,29 +2,18 @@
 //! after a substitution, up to a sign per row, equations on the derived motions, a set of
 //! stability conditions, roots and exponents.
 
-use super::{entries, entry_agrees, list, ok, Case, Judgement};
+use super::{counts_differ, entries, entry_agrees, list, ok, Case, Judgement};
 use crate::verify::claims::{Comparison, Shape};
 use crate::verify::select::{assignments_in, substitute};
 use omni_core::algebra::{RatFunc, Var};
 
 /// Equal, or equal up to a positive or a nonzero constant factor, entry by entry.
 pub(super) fn factor(c: &Case, kind: &Comparison) -> Result<Judgement, String> {
-    let need_printed = || {
-        c.printed
-            .ok_or_else(|| "the claim prints no formula".to_string())
-    };
     let d = c.d.clone();
     let symbols = c.symbols;
-    let p = need_printed()?;
+    let p = c.printed()?;
     if p.len() != d.len() {
-        return ok(
-            false,
-            format!(
-                "the derivation has {} entries, the print {}",
-                d.len(),
-                p.len()
-            ),
-        );
+        return counts_differ(d.len(), p.len());
     }
     let bad: Vec<usize> = (0..d.len())
         .filter(|&i| !entry_agrees(kind, d[i], &p[i], symbols))
@@ -43,24 +32,13 @@ pub(super) fn factor(c: &Case, kind: &Comparison) -> Result<Judgement, String> {
 
 /// Equal after a substitution in both sides.
 pub(super) fn substitution(c: &Case, subs: &[(String, String)]) -> Result<Judgement, String> {
-    let need_printed = || {
-        c.printed
-            .ok_or_else(|| "the claim prints no formula".to_string())
-    };
     let d = c.d.clone();
     let table = c.table;
-    let p = need_printed()?;
+    let p = c.printed()?;
     let text: Vec<String> = subs.iter().map(|(n, v)| format!("{n} = {v}")).collect();
     let sub = assignments_in(table, &text.join(", "))?;
     if p.len() != d.len() {
-        return ok(
-            false,
-            format!(
-                "the derivation has {} entries, the print {}",
-                d.len(),
-                p.len()
-            ),
-        );
+        return counts_differ(d.len(), p.len());
     }
     let mut bad = Vec::new();
     for i in 0..d.len() {
@@ -80,12 +58,8 @@ pub(super) fn substitution(c: &Case, subs: &[(String, String)]) -> Result<Judgem
 
 /// Each printed equation an identity on the derived motions.
 pub(super) fn holds(c: &Case) -> Result<Judgement, String> {
-    let need_printed = || {
-        c.printed
-            .ok_or_else(|| "the claim prints no formula".to_string())
-    };
     let motions = c.motions;
-    let p = need_printed()?;
+    let p = c.printed()?;
     let m = motions.ok_or("`holds` needs a selector of motions (level(...))")?;
     let on = |v: Var| {
         m.accelerations
@@ -129,13 +103,9 @@ pub(super) fn holds(c: &Case) -> Result<Judgement, String> {
 
 /// The printed stability conditions are the derived ones up to positive factors (a bijection).
 pub(super) fn conditions(c: &Case) -> Result<Judgement, String> {
-    let need_printed = || {
-        c.printed
-            .ok_or_else(|| "the claim prints no formula".to_string())
-    };
     let d = c.d.clone();
     let symbols = c.symbols;
-    let p = need_printed()?;
+    let p = c.printed()?;
     // A bijection: each printed condition equals a distinct derived one up to a positive
     // factor.
     let mut used = vec![false; d.len()];
@@ -178,13 +148,9 @@ pub(super) fn conditions(c: &Case) -> Result<Judgement, String> {
 
 /// The derived expression vanishes at each printed value of x.
 pub(super) fn roots(c: &Case, x: &str) -> Result<Judgement, String> {
-    let need_printed = || {
-        c.printed
-            .ok_or_else(|| "the claim prints no formula".to_string())
-    };
     let d = c.d.clone();
     let table = c.table;
-    let p = need_printed()?;
+    let p = c.printed()?;
     let x = table
         .var_named(x)
         .ok_or_else(|| format!("no symbol `{x}`"))?;
@@ -221,13 +187,9 @@ pub(super) fn roots(c: &Case, x: &str) -> Result<Judgement, String> {
 
 /// The same exponents of x in the derived and the printed polynomial.
 pub(super) fn exponents(c: &Case, x: &str) -> Result<Judgement, String> {
-    let need_printed = || {
-        c.printed
-            .ok_or_else(|| "the claim prints no formula".to_string())
-    };
     let d = c.d.clone();
     let table = c.table;
-    let p = need_printed()?;
+    let p = c.printed()?;
     let x = table
         .var_named(x)
         .ok_or_else(|| format!("no symbol `{x}`"))?;
@@ -261,13 +223,9 @@ pub(super) fn exponents(c: &Case, x: &str) -> Result<Judgement, String> {
 
 /// Each row the printed one up to its sign, after a substitution.
 pub(super) fn row_signs(c: &Case, subs: &[(String, String)]) -> Result<Judgement, String> {
-    let need_printed = || {
-        c.printed
-            .ok_or_else(|| "the claim prints no formula".to_string())
-    };
     let derived = c.derived;
     let table = c.table;
-    let p = need_printed()?;
+    let p = c.printed()?;
     let Shape::Matrix(rows) = derived else {
         return Err("`equal up to a sign per row` needs a matrix".into());
     };
