@@ -55,14 +55,16 @@ pub mod mechanics {
 /// the steady motions in families, their critical points, Hopf points and L₁.
 pub mod analysis {
     pub use omni_core::analysis::{
-        conditions_at_infinity, hurwitz_determinants, limit_at_infinity, linearize,
+        conditions_at_infinity, hurwitz_determinants, limit_at_infinity, linearize, linearize_at,
         linearize_given, without_positive_factors, AnalysisError, InputError, Limit, Linearization,
+        Point,
     };
 
     /// The steady motions: the exact solution of F(ν) = 0 in families, with their stability.
     pub mod steady {
         pub use omni_core::analysis::steady::{
-            steady, Branch, Curve, Family, Fold, Opening, ShapeUnknown, SteadyMotions,
+            shape_unknowns, steady, steady_motions, Branch, Curve, Family, Fold, Opening,
+            ShapeUnknown, SteadyMotions, SteadyProblem,
         };
     }
 
@@ -75,6 +77,13 @@ pub mod analysis {
     pub use omni_core::analysis::lyapunov;
     /// Exact second and third derivatives of the reduced vector field (for L₁).
     pub use omni_core::analysis::taylor;
+}
+
+/// The command line's text forms of a point (`--at`), of a steady-motion problem
+/// (`--unknowns`, `--given`) and of an angle, read into the analyses' typed values
+/// ([`analysis::Point`], [`analysis::steady::SteadyProblem`]).
+pub mod point {
+    pub use omni_core::front::point::{angle_value, read_point, read_steady, InputError};
 }
 
 pub use omni_core::syntax;

@@ -19,7 +19,7 @@ use crate::checked::{hadamard_ratio, SINGULARITY_TOLERANCE};
 use crate::core::algebra::{parse_str, Scope, SymbolId, Symbols, Var, Q};
 use crate::{Equations, NonholonomicModel};
 use num_traits::Zero;
-use omni_core::analysis::input::{pi_multiple, refuse_pi, with_pi};
+use omni_core::front::point::{pi_multiple, refuse_pi, with_pi};
 use omni_core::numeric::ode::{
     FnSystem, Invariants, Method, OdeError, Options, Output, Problem, Solution,
 };

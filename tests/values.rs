@@ -5,7 +5,8 @@
 
 use crate::common::formula;
 use omni::core::algebra::RatFunc;
-use omni::core::analysis::{linearize, linearize_given, shape::angle_value};
+use omni::core::analysis::{linearize, linearize_given};
+use omni::core::point::angle_value;
 use omni::models;
 
 fn disc() -> &'static omni::Equations {
@@ -94,5 +95,166 @@ fn linearize_with_params_and_given_is_the_linearization_with_them_substituted() 
     // A value that contradicts a declared sign, a state variable, π: refused.
     for bad in ["m=-1", "a=v", "m=pi", "a=2*m, m=a"] {
         assert!(linearize_given(eq, at, bad).is_err(), "{bad}");
+    }
+}
+
+/// The typed point the command line's text is read into gives the linearization the text
+/// gives (two paths: `linearize_given`, and `read_point` then `linearize_at`), and a point
+/// built by hand with the same values does too.
+#[test]
+fn a_typed_point_linearizes_as_its_text_does() {
+    use omni::core::analysis::{linearize_at, Point};
+    use omni::core::point::read_point;
+    let eq = (models::find("chaplygin-sleigh")
+        .expect("built-in")
+        .equations)();
+    let (at, given) = ("v=w*a, omega=0", "a=2*m, m=3");
+    let text = linearize_given(eq, at, given).expect("with values");
+    let read = read_point(eq, at, given).expect("reads");
+    assert_eq!(linearize_at(eq, read.clone()).expect("typed"), text);
+    // By hand: the model's table, a new symbol w, μ, ν = (w·a, 0), a = 2m and m = 3.
+    let mut symbols = eq.spec().symbols.clone();
+    let w = symbols.add(
+        "w",
+        omni::core::algebra::SymbolKind::Other,
+        omni::core::algebra::Sign::Real,
+    );
+    let mu = symbols.add(
+        "mu",
+        omni::core::algebra::SymbolKind::Other,
+        omni::core::algebra::Sign::Real,
+    );
+    let (a, m) = (
+        symbols.var_named("a").unwrap(),
+        symbols.var_named("m").unwrap(),
+    );
+    let point = Point {
+        velocities: vec![formula(&symbols, "w*a"), RatFunc::zero()],
+        mu: symbols.var(mu),
+        shape: Vec::new(),
+        given: vec![(a, formula(&symbols, "6")), (m, formula(&symbols, "3"))],
+        symbols,
+    };
+    assert_eq!(point.symbols.var(w), read.symbols.var_named("w").unwrap());
+    assert_eq!(linearize_at(eq, point).expect("by hand"), text);
+}
+
+/// What a typed point can hold that would make the linearization wrong is refused, as the
+/// text's reader refuses it: a relation for the state, a value in the state, a circular
+/// relation, a value against a declared sign, a point of the wrong length, μ one of the
+/// model's symbols or in a value.
+#[test]
+fn a_typed_point_that_would_make_the_answer_wrong_is_refused() {
+    use omni::core::analysis::{linearize_at, AnalysisError, Point};
+    use omni::core::point::read_point;
+    let eq = (models::find("chaplygin-sleigh")
+        .expect("built-in")
+        .equations)();
+    let base = read_point(eq, "v=w*a, omega=0", "").expect("reads");
+    let s = base.symbols.clone();
+    let var = |n: &str| s.var_named(n).unwrap();
+    let f = |t: &str| formula(&s, t);
+    let with = |edit: &dyn Fn(&mut Point)| {
+        let mut p = base.clone();
+        edit(&mut p);
+        linearize_at(eq, p)
+    };
+    let given = |g: &[(&'static str, &'static str)]| {
+        let g: Vec<_> = g.iter().map(|(v, e)| (var(v), f(e))).collect();
+        move |p: &mut Point| p.given = g.clone()
+    };
+    let refused: Vec<(&str, Result<_, AnalysisError>)> = vec![
+        ("a relation for the state", with(&given(&[("omega", "1")]))),
+        ("a value in the state", with(&given(&[("a", "v")]))),
+        ("a circular relation", with(&given(&[("a", "2*a")]))),
+        (
+            "two relations in each other",
+            with(&given(&[("a", "m"), ("m", "a")])),
+        ),
+        ("a positive mass set negative", with(&given(&[("m", "-1")]))),
+        ("too few values", with(&|p| p.velocities.truncate(1))),
+        ("μ a parameter", with(&|p| p.mu = var("m"))),
+        (
+            "μ in a value",
+            with(&|p| p.velocities[1] = RatFunc::var(p.mu)),
+        ),
+    ];
+    for (what, r) in refused {
+        assert!(r.is_err(), "{what}: {r:?}");
+    }
+    assert!(with(&given(&[("a", "2*m")])).is_ok(), "a valid relation");
+}
+
+/// Relations read in order are substituted in one another, and the sign of each is checked
+/// on its final value: `m = a, a = -1` sets the positive mass m to −1 and is refused (it was
+/// once read as m = −1 and gave a linearization with a negative mass, with exit 0).
+#[test]
+fn a_relation_whose_final_value_contradicts_a_sign_is_refused() {
+    let eq = (models::find("chaplygin-sleigh")
+        .expect("built-in")
+        .equations)();
+    let at = "v=w*a, omega=0";
+    for given in ["m = a, a = -1", "a = -1, m = a"] {
+        let e = linearize_given(eq, at, given).expect_err(given);
+        assert!(
+            e.to_string()
+                .contains("contradicts the declared sign of `m`"),
+            "{given}: {e}"
+        );
+    }
+    let e = omni::core::analysis::steady::steady(eq, "", "m = a, a = -1").expect_err("steady");
+    assert!(
+        e.to_string()
+            .contains("contradicts the declared sign of `m`"),
+        "{e}"
+    );
+}
+
+/// A steady-motion problem read from its text and solved as a typed value is solved as the
+/// text is; what a typed problem can hold that would make the answer wrong is refused.
+#[test]
+fn a_typed_steady_problem_is_solved_as_its_text_and_checked_as_its_text() {
+    use omni::core::analysis::shape::ShapeValue;
+    use omni::core::analysis::steady::{steady, steady_motions, ShapeUnknown, SteadyProblem};
+    use omni::core::point::read_steady;
+    let eq = (models::find("chaplygin-sleigh")
+        .expect("built-in")
+        .equations)();
+    let text = steady(eq, "v = p", "a = 2*m").expect("solves");
+    let read = read_steady(eq, "v = p", "a = 2*m").expect("reads");
+    assert_eq!(steady_motions(eq, read.clone()).expect("typed"), text);
+    let s = read.symbols.clone();
+    let with = |edit: &dyn Fn(&mut SteadyProblem)| {
+        let mut p = read.clone();
+        edit(&mut p);
+        steady_motions(eq, p)
+    };
+    let x = s.id("x").expect("a coordinate");
+    let refused = [
+        (
+            "a relation for the state",
+            with(&|p| p.given = vec![(s.var_named("omega").unwrap(), RatFunc::zero())]),
+        ),
+        (
+            "a positive mass set negative",
+            with(&|p| p.given = vec![(s.var_named("m").unwrap(), formula(&s, "-2"))]),
+        ),
+        ("too few values", with(&|p| p.point.truncate(1))),
+        (
+            "a shape coordinate the model has not",
+            with(&|p| {
+                p.shape.push(ShapeUnknown {
+                    coordinate: x,
+                    value: ShapeValue {
+                        coordinate: x,
+                        cos: RatFunc::one(),
+                        sin: RatFunc::zero(),
+                    },
+                })
+            }),
+        ),
+    ];
+    for (what, r) in refused {
+        assert!(r.is_err(), "{what}: {r:?}");
     }
 }

@@ -6,14 +6,15 @@
 //! and its polynomial), [`hurwitz`] (Hurwitz determinants, Liénard–Chipart), [`implication`]
 //! (sign proofs between conditions), [`limits`] (limits at infinity), [`fresh`] (new symbols),
 //! and the analyses built on them: [`steady`], [`shape`], [`kernel`], [`critical`],
-//! [`lyapunov`], [`taylor`]; [`input`] reads points and relations.
+//! [`lyapunov`], [`taylor`]. They take typed points and problems ([`Point`],
+//! [`steady::SteadyProblem`]); the command line's text forms are read by
+//! [`crate::front::point`].
 
 pub mod critical;
 pub mod error;
 pub mod fresh;
 pub mod hurwitz;
 pub mod implication;
-pub mod input;
 pub mod kernel;
 pub mod limits;
 pub mod linearization;
@@ -22,11 +23,13 @@ pub mod shape;
 pub mod steady;
 pub mod taylor;
 
+pub use crate::front::point::InputError;
 pub use error::AnalysisError;
 pub use fresh::fresh_symbol;
 pub use hurwitz::hurwitz_determinants;
 pub(crate) use hurwitz::lienard_chipart;
 pub use implication::{implied_by, without_implied, without_positive_factors};
-pub use input::InputError;
 pub use limits::{conditions_at_infinity, limit_at_infinity, Limit};
-pub use linearization::{linearize, linearize_given, linearize_point, Linearization};
+pub use linearization::{
+    linearize, linearize_at, linearize_given, linearize_point, Linearization, Point,
+};

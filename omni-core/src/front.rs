@@ -29,6 +29,7 @@ mod items;
 mod lower;
 pub mod names;
 mod omniwheels;
+pub mod point;
 #[cfg(test)]
 mod tests;
 mod validate;

@@ -12,7 +12,7 @@
 //! and is decided by the Routh–Hurwitz criterion (all Δ_k > 0 with c₀ > 0) at one rational
 //! sample point, exactly.
 
-use super::input::InputError;
+use super::InputError;
 use super::{AnalysisError, Linearization};
 use crate::algebra::univariate::{RealAlgebraic, UPoly};
 use crate::algebra::{Poly, RatFunc, Var, Q};

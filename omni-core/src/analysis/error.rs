@@ -1,7 +1,7 @@
 //! Why an analysis failed: one error type for linearization, steady motions and the rest of
 //! [`crate::analysis`].
 
-use super::input::InputError;
+use super::InputError;
 use crate::algebra::budget::{self, Exhausted};
 use std::fmt;
 

@@ -1,10 +1,10 @@
 //! The linearization A δν̇ = B δν at a steady motion given exactly, and its characteristic
 //! polynomial with the zero roots that a manifold of equilibria explains set apart.
 
-use super::fresh::fresh_symbol;
-use super::input::{new_identifiers, pairs, parse_value, InputError};
+use super::InputError;
 use super::{shape, AnalysisError};
-use crate::algebra::{Matrix, Poly, RatFunc, Sign, SymbolId, SymbolKind, Symbols, Var};
+use crate::algebra::sign::provably_nonpositive;
+use crate::algebra::{Format, Matrix, Poly, Printer, RatFunc, Role, Sign, Symbols, Var};
 use crate::mechanics::Equations;
 
 /// The linearization A δν̇ = B δν at a steady motion and its characteristic polynomial.
@@ -77,6 +77,79 @@ impl Linearization {
     }
 }
 
+/// A point of the reduced state, typed: where [`linearize_at`] linearizes. The command line's
+/// form (`--at`, `--params`) is read into one by [`crate::front::point::read_point`].
+#[derive(Clone, PartialEq, Debug)]
+pub struct Point {
+    /// The model's symbols, extended with the point's new ones and μ.
+    pub symbols: Symbols,
+    /// μ, the variable of the characteristic polynomial (a symbol of `symbols`).
+    pub mu: Var,
+    /// ν at the point, one expression over `symbols` per pseudovelocity.
+    pub velocities: Vec<RatFunc>,
+    /// The value of each shape coordinate, in the order of [`shape::closed_shape`] (none when A
+    /// and F are free of the coordinates).
+    pub shape: Vec<shape::ShapeValue>,
+    /// Relations substituted for parameters and inputs (symbol, expression in the others),
+    /// in the point's values too.
+    pub given: Vec<(Var, RatFunc)>,
+}
+
+/// The value a symbol's variable (or its sine, cosine) takes under given relations.
+pub(crate) fn given_value(given: &[(Var, RatFunc)], v: Var) -> Option<RatFunc> {
+    given
+        .iter()
+        .find(|(g, _)| g.same_symbol(v))
+        .map(|(_, e)| e.clone())
+}
+
+/// Refuses typed relations that would make an analysis wrong: a relation for a symbol that is
+/// not a parameter or an input (`is_param`), a value in anything else, a value in a given
+/// symbol (circular: every relation is substituted in the others), or a value against the
+/// declared sign of its symbol — what the reader of the text refuses too.
+pub(crate) fn check_given(
+    symbols: &Symbols,
+    given: &[(Var, RatFunc)],
+    is_param: &dyn Fn(Var) -> bool,
+) -> Result<(), AnalysisError> {
+    let refuse = |e: InputError| Err(AnalysisError::Given(e));
+    let printer = Printer::new(symbols);
+    for (v, e) in given {
+        let value = || printer.print(e, Format::Ascii);
+        if !matches!(v.role(), Role::Real | Role::NonZero) || !is_param(*v) {
+            let name = printer.print(&RatFunc::var(*v), Format::Ascii);
+            return refuse(InputError::NotAParameter { name });
+        }
+        let name = symbols.get_var(*v).name.clone();
+        if e.contains_where(|x| !is_param(x)) {
+            return refuse(InputError::NotParametersOnly {
+                name,
+                value: value(),
+            });
+        }
+        if given
+            .iter()
+            .any(|(g, _)| e.contains_where(|x| x.same_symbol(*g)))
+        {
+            return refuse(InputError::Circular { name });
+        }
+        let sign = symbols.get_var(*v).sign;
+        let wrong = match sign {
+            Sign::Positive => provably_nonpositive(e, symbols),
+            Sign::NonZero => e.is_zero(),
+            Sign::Real => false,
+        };
+        if wrong {
+            return refuse(InputError::ContradictsSign {
+                name,
+                value: value(),
+                sign,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Linearizes the reduced equations at `at`, written `"nu1 = 0, nu2 = v, nu3 = 0"`; names the
 /// model does not know (such as `v`) become new real symbols.
 pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisError> {
@@ -85,87 +158,56 @@ pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisErro
 
 /// [`linearize`] after substituting `given` for parameters and inputs, written as `omni
 /// steady` reads it (`"u3 = -rho*u1, lambda = 1/10"`: each a parameter or input of the model
-/// in terms of the others and of numbers; the values of `--params` are such relations).
+/// in terms of the others and of numbers; the values of `--params` are such relations). The
+/// text is read by [`crate::front::point::read_point`] into the point [`linearize_at`] takes.
 pub fn linearize_given(
     eq: &Equations,
     at: &str,
     given: &str,
 ) -> Result<Linearization, AnalysisError> {
-    super::error::bounded(|| linearize_given_unbounded(eq, at, given))
+    super::error::bounded(|| {
+        linearize_at_unbounded(eq, crate::front::point::read_point(eq, at, given)?)
+    })
 }
 
-fn linearize_given_unbounded(
-    eq: &Equations,
-    at: &str,
-    given: &str,
-) -> Result<Linearization, AnalysisError> {
+/// Linearizes the reduced equations at a typed point ([`Point`]).
+///
+/// # Errors
+/// As [`linearize_given`]; a point whose parts do not fit the model (not one value per
+/// pseudovelocity, a relation for a symbol that is not a parameter or an input, μ not a
+/// symbol of its table) is refused as a point or as given relations that cannot be read.
+pub fn linearize_at(eq: &Equations, point: Point) -> Result<Linearization, AnalysisError> {
+    super::error::bounded(|| linearize_at_unbounded(eq, point))
+}
+
+fn linearize_at_unbounded(eq: &Equations, point: Point) -> Result<Linearization, AnalysisError> {
     let spec = &eq.spec;
-    let shape_coordinates = shape::closed_shape(eq)?;
-    let mut symbols = spec.symbols.clone();
-    let pairs = pairs(at).map_err(AnalysisError::Point)?;
-    let is_shape = |name: &str| {
-        shape_coordinates
-            .iter()
-            .position(|&i| spec.symbols.get(spec.coordinates[i]).name == name)
-    };
-    // The new symbols of the values (in an angle, `pi` is π).
-    for (name, value) in &pairs {
-        let ids = match is_shape(name) {
-            Some(_) => super::input::new_angle_identifiers(value, &symbols),
-            None => {
-                super::input::refuse_pi(name, value, &symbols).map_err(AnalysisError::Point)?;
-                new_identifiers(value, &symbols)
-            }
-        };
-        for id in ids.map_err(AnalysisError::Point)? {
-            symbols.add(&id, SymbolKind::Other, Sign::Real);
-        }
-    }
-    // The state variables left free at the point (`v = v`): their symbols mean their values.
-    let free: Vec<SymbolId> = pairs
-        .iter()
-        .filter(|(name, value)| name == value)
-        .filter_map(|(name, _)| spec.symbols.id(name))
-        .collect();
-    let given = super::input::given_relations(given, &symbols, &|v| spec.is_parameter_var(v))
-        .map_err(AnalysisError::Given)?;
-    let mu_index = fresh_symbol(&mut symbols, "mu", Sign::Real);
-    let mu = symbols.var(mu_index);
-    let mut point: Vec<Option<RatFunc>> = vec![None; spec.m()];
-    let mut shape_values: Vec<Option<shape::ShapeValue>> = vec![None; shape_coordinates.len()];
-    for (name, value) in &pairs {
-        if let Some(s) = is_shape(name) {
-            let c = spec.coordinates[shape_coordinates[s]];
-            let v = shape::angle_value(&symbols, c, name, value).map_err(AnalysisError::Point)?;
-            shape_values[s] = Some(v);
-            continue;
-        }
-        let k = spec
-            .pseudovelocities
-            .iter()
-            .position(|&i| spec.symbols.get(i).name == *name)
-            .ok_or_else(|| {
-                AnalysisError::Point(InputError::NotAPseudovelocity { name: name.clone() })
-            })?;
-        let v = parse_value(name, value, &symbols, &free).map_err(AnalysisError::Point)?;
-        point[k] = Some(v);
-    }
-    let missing = |id: SymbolId| {
-        AnalysisError::Point(InputError::Missing {
-            name: spec.symbols.get(id).name.clone(),
+    let not_fitting = |what: &str| {
+        AnalysisError::Point(InputError::Expression {
+            name: "the point".into(),
+            message: what.into(),
         })
     };
-    let point: Vec<RatFunc> = point
-        .into_iter()
-        .enumerate()
-        .map(|(k, p)| p.ok_or_else(|| missing(spec.pseudovelocities[k])))
-        .collect::<Result<_, _>>()?;
-    let shape_values: Vec<shape::ShapeValue> = shape_values
-        .into_iter()
-        .enumerate()
-        .map(|(s, v)| v.ok_or_else(|| missing(spec.coordinates[shape_coordinates[s]])))
-        .collect::<Result<_, _>>()?;
-    let given_fn = |v: Var| super::input::given_value(&given, v);
+    if point.velocities.len() != spec.m() {
+        return Err(not_fitting("it has not one value per pseudovelocity"));
+    }
+    // μ is a new symbol of the point's table, in none of its values.
+    let mu_ok = point.mu.symbol().is_some_and(|s| {
+        (spec.symbols.len()..point.symbols.len()).contains(&s.index())
+            && point.symbols.var(s) == point.mu
+    });
+    let values = point
+        .velocities
+        .iter()
+        .chain(point.given.iter().map(|(_, e)| e));
+    let shape_values = point.shape.iter().flat_map(|s| [&s.cos, &s.sin]);
+    if !mu_ok || values.chain(shape_values).any(|e| e.contains(point.mu)) {
+        return Err(not_fitting(
+            "its μ is not a new symbol of its table, apart from its values",
+        ));
+    }
+    check_given(&point.symbols, &point.given, &|v| spec.is_parameter_var(v))?;
+    let given_fn = |v: Var| given_value(&point.given, v);
     // The relations hold in the point's values too (nu2 = v*rho with rho given).
     let holds = |e: &RatFunc| {
         e.subs(&given_fn).ok_or_else(|| {
@@ -174,18 +216,30 @@ fn linearize_given_unbounded(
             })
         })
     };
-    let point = point.iter().map(holds).collect::<Result<Vec<_>, _>>()?;
-    let shape_values = shape_values
-        .into_iter()
+    let velocities = point
+        .velocities
+        .iter()
+        .map(holds)
+        .collect::<Result<Vec<_>, _>>()?;
+    let shape_values = point
+        .shape
+        .iter()
         .map(|v| {
             Ok(shape::ShapeValue {
                 cos: holds(&v.cos)?,
                 sin: holds(&v.sin)?,
-                ..v
+                coordinate: v.coordinate,
             })
         })
         .collect::<Result<Vec<_>, AnalysisError>>()?;
-    shape::linearize_state(eq, symbols, mu, point, shape_values, &given_fn)
+    shape::linearize_state(
+        eq,
+        point.symbols,
+        point.mu,
+        velocities,
+        shape_values,
+        &given_fn,
+    )
 }
 
 /// Linearizes the reduced equations at an exact point ν = `point` (expressions over

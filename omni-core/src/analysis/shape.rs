@@ -23,14 +23,12 @@
 //! cosine and sine, computed exactly by the expression language; in the steady-motion solver
 //! the cosine and sine are two unknowns `cos_psi1`, `sin_psi1` with cos² + sin² = 1.
 
-use super::input::{parse_value_allowing_pi, pi_multiple, with_pi, InputError};
+use super::InputError;
 use super::Linearization;
 use super::{hurwitz_determinants, lienard_chipart, without_implied, AnalysisError};
 use crate::algebra::Printer;
-use crate::algebra::{Format, Matrix, Poly, RatFunc, Role, SymbolId, Symbols, Var, Q};
-use crate::front::{parse_str, Scope};
+use crate::algebra::{Format, Matrix, Poly, RatFunc, Role, SymbolId, Symbols, Var};
 use crate::mechanics::Equations;
-use num_integer::Integer;
 
 /// The value of a shape coordinate at a point: its cosine and sine.
 #[derive(Clone, PartialEq, Eq, Debug)]
@@ -120,89 +118,6 @@ pub fn closed_shape(eq: &Equations) -> Result<Vec<usize>, AnalysisError> {
         }
     }
     Ok(shape)
-}
-
-/// The cosine and sine of an angle written as text (`0`, `p`, `2*p - q`, `pi/2`,
-/// `alpha + 2*pi/3`), over `symbols`: an integer combination of parameters and new symbols
-/// plus a rational multiple rπ of π, where `pi` (or `π`) is π unless the model declares a
-/// symbol of that name. The multiple's cosine and sine are exact when 12r is an integer (the
-/// angles kπ/12, in √2, √3 and √6), and refused otherwise; the state (a coordinate, a
-/// pseudovelocity) is refused, as in every value.
-pub fn angle_value(
-    symbols: &Symbols,
-    coordinate: SymbolId,
-    name: &str,
-    text: &str,
-) -> Result<ShapeValue, InputError> {
-    let error = |message: String| InputError::Expression {
-        name: name.to_string(),
-        message,
-    };
-    let (table, pis) = with_pi(symbols);
-    // `theta = theta` keeps the angle free: its own symbol may stand for it.
-    let free: Vec<SymbolId> = (text.trim() == name)
-        .then_some(coordinate)
-        .into_iter()
-        .collect();
-    let angle = parse_value_allowing_pi(name, text, &table, &free)?;
-    let (rest, multiple) = pi_multiple(&angle, &pis)
-        .ok_or_else(|| error("the multiple of pi in an angle must be a rational number".into()))?;
-    let (c0, s0) = cos_sin_of_pi_multiple(&multiple).ok_or_else(|| {
-        error(format!(
-            "the angle {multiple}·π has no exact cosine and sine in omni's numbers (the \
-             multiples of π/12 have: pi/2, pi/3, pi/4, pi/6, pi/12, …)"
-        ))
-    })?;
-    let (c, s) = if rest.is_zero() {
-        (RatFunc::one(), RatFunc::zero())
-    } else {
-        let rest = Printer::new(symbols).print(&rest, Format::Ascii);
-        let read = |f: &str| parse_value_allowing_pi(name, &format!("{f}({rest})"), symbols, &free);
-        (read("cos")?, read("sin")?)
-    };
-    Ok(ShapeValue {
-        coordinate,
-        cos: &(&c * &c0) - &(&s * &s0),
-        sin: &(&s * &c0) + &(&c * &s0),
-    })
-}
-
-/// The exact cosine and sine of rπ when 12r is an integer: cos and sin of kπ/12 for k in
-/// 0..=6 from the half- and third-angle values, the other quadrants by symmetry.
-fn cos_sin_of_pi_multiple(r: &Q) -> Option<(RatFunc, RatFunc)> {
-    let twelve = r * &Q::int(12);
-    if !twelve.is_integer() {
-        return None;
-    }
-    let k = twelve.numer().mod_floor(&24.into());
-    let k: usize = k.try_into().ok()?;
-    const FIRST_QUADRANT: [(&str, &str); 7] = [
-        ("1", "0"),
-        ("(sqrt(6) + sqrt(2))/4", "(sqrt(6) - sqrt(2))/4"),
-        ("sqrt(3)/2", "1/2"),
-        ("sqrt(2)/2", "sqrt(2)/2"),
-        ("1/2", "sqrt(3)/2"),
-        ("(sqrt(6) - sqrt(2))/4", "(sqrt(6) + sqrt(2))/4"),
-        ("0", "1"),
-    ];
-    let table = Symbols::new();
-    let read = |t: &str| parse_str(t, &Scope::everything(&table)).ok();
-    let at = |j: usize| Some((read(FIRST_QUADRANT[j].0)?, read(FIRST_QUADRANT[j].1)?));
-    Some(match k {
-        0..=6 => at(k)?,
-        7..=12 => {
-            let (c, s) = at(12 - k)?;
-            (-&c, s)
-        }
-        13..=18 => {
-            let (c, s) = at(k - 12)?;
-            (-&c, -&s)
-        }
-        _ => {
-            let (c, s) = at(24 - k)?;
-            (c, -&s)
-        }
-    })
 }
 
 /// Substitutes a shape coordinate's cosine and sine in an expression.

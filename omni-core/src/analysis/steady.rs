@@ -425,109 +425,42 @@ fn solve_unbounded(
     })
 }
 
-use super::input::pairs;
 use super::InputError;
 
-/// The steady motions of the reduced equations A ν̇ = F(ν).
-///
-/// `unknowns` writes the pseudovelocities in new symbols (`"nu1 = p, nu2 = r, nu3 =
-/// Lambda*omega"`; empty: the pseudovelocities themselves); `given` substitutes relations for
-/// parameters or inputs (`"u3 = -rho*u1"`; may be empty).
-pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotions, AnalysisError> {
-    super::error::bounded(|| steady_unbounded(eq, unknowns, given))
+/// A steady-motion problem, typed: what [`steady_motions`] solves. The command line's form
+/// (`--unknowns`, `--given`) is read into one by [`crate::front::point::read_steady`].
+#[derive(Clone, PartialEq, Debug)]
+pub struct SteadyProblem {
+    /// The model's symbols, extended with the unknowns, the cosine and sine unknowns of the
+    /// free shape angles, and μ.
+    pub symbols: Symbols,
+    /// ν_α in the unknowns, one per pseudovelocity.
+    pub point: Vec<RatFunc>,
+    /// The unknowns, in the order they were introduced.
+    pub unknowns: Vec<Var>,
+    /// Each shape coordinate ([`super::shape::closed_shape`], in its order) with its value:
+    /// fixed, or its two unknowns ([`shape_unknowns`]).
+    pub shape: Vec<ShapeUnknown>,
+    /// The variable μ for linearizations.
+    pub mu: Var,
+    /// Relations substituted for parameters and inputs (symbol, expression in the others).
+    pub given: Vec<(Var, RatFunc)>,
 }
 
-fn steady_unbounded(
-    eq: &Equations,
-    unknowns: &str,
-    given: &str,
-) -> Result<SteadyMotions, AnalysisError> {
-    let spec = &eq.spec;
-    let shape_coordinates = super::shape::closed_shape(eq)?;
-    // The model's own symbols come first in the extended table; new ones are neither
-    // parameters nor state.
-    let own = spec.symbols.len();
-    let is_own = |v: Var| v.symbol().is_some_and(|s| s.index() < own);
-    let is_param = |v: Var| v.role() == Role::Sqrt || (is_own(v) && spec.is_parameter_var(v));
-    let mut symbols = spec.symbols.clone();
-    let m = spec.m();
-    let mut point: Vec<RatFunc> = (0..m).map(|a| RatFunc::var(spec.nu(a))).collect();
-    let mut unknown_vars: Vec<Var> = Vec::new();
-    let mut fixed_shape: Vec<Option<ShapeValue>> = vec![None; shape_coordinates.len()];
-    let written = pairs(unknowns).map_err(AnalysisError::Point)?;
-    if written.is_empty() {
-        unknown_vars = (0..m).map(|a| spec.nu(a)).collect();
-    } else {
-        let mut seen = vec![false; m];
-        // The pseudovelocities that stay unknowns of their own (not written, or written as
-        // themselves): their symbols may appear in the others' values.
-        let free: Vec<SymbolId> = spec
-            .pseudovelocities
-            .iter()
-            .copied()
-            .filter(|&i| {
-                let n = &spec.symbols.get(i).name;
-                written.iter().all(|(w, v)| w != n || v == n)
-            })
-            .collect();
-        for (name, value) in &written {
-            if let Some(s) = shape_coordinates
-                .iter()
-                .position(|&i| spec.symbols.get(spec.coordinates[i]).name == *name)
-            {
-                let c = spec.coordinates[shape_coordinates[s]];
-                let fresh = |id: &String| {
-                    symbols.id(id).is_none()
-                        && !crate::mechanics::spec::RESERVED_NAMES.contains(&id.as_str())
-                        && !super::input::is_pi(id, &symbols)
-                };
-                if super::input::identifiers(value).iter().any(fresh) {
-                    return Err(AnalysisError::Point(InputError::Expression {
-                        name: name.clone(),
-                        message: "a shape coordinate among the unknowns is fixed at an angle \
-                                  in the model's symbols (psi = 0); leave it out to solve for it"
-                            .into(),
-                    }));
-                }
-                fixed_shape[s] = Some(
-                    super::shape::angle_value(&symbols, c, name, value)
-                        .map_err(AnalysisError::Point)?,
-                );
-                continue;
-            }
-            let k = spec
-                .pseudovelocities
-                .iter()
-                .position(|&i| spec.symbols.get(i).name == *name)
-                .ok_or_else(|| {
-                    AnalysisError::Point(InputError::NotAPseudovelocity { name: name.clone() })
-                })?;
-            if value == name {
-                continue; // written as itself: an unknown of its own, as if not written
-            }
-            seen[k] = true;
-            super::input::refuse_pi(name, value, &symbols).map_err(AnalysisError::Point)?;
-            for id in
-                super::input::new_identifiers(value, &symbols).map_err(AnalysisError::Point)?
-            {
-                let i = symbols.add(&id, SymbolKind::Other, Sign::Real);
-                unknown_vars.push(symbols.var(i));
-            }
-            point[k] = super::input::parse_value(name, value, &symbols, &free)
-                .map_err(AnalysisError::Point)?;
-        }
-        // Pseudovelocities not written stay unknowns of their own.
-        for (k, s) in seen.iter().enumerate() {
-            if !s {
-                unknown_vars.push(spec.nu(k));
-            }
-        }
-    }
-    // A shape angle not fixed is two unknowns, its cosine and sine, on the unit circle.
+/// The shape coordinates of a steady-motion problem: each fixed one with its value, and each
+/// one not fixed (`None` in `fixed`, in the order of `shape_coordinates`) as two unknowns
+/// `cos_s`, `sin_s`, added to `symbols` and to `unknowns`, on the unit circle.
+pub fn shape_unknowns(
+    spec: &ModelSpec,
+    shape_coordinates: &[usize],
+    fixed: Vec<Option<ShapeValue>>,
+    symbols: &mut Symbols,
+    unknowns: &mut Vec<Var>,
+) -> Vec<ShapeUnknown> {
     let mut shape: Vec<ShapeUnknown> = Vec::new();
-    for (s, &i) in shape_coordinates.iter().enumerate() {
+    for (&i, fixed) in shape_coordinates.iter().zip(fixed) {
         let c = spec.coordinates[i];
-        let value = match fixed_shape[s].take() {
+        let value = match fixed {
             Some(v) => v,
             None => {
                 let sym = spec.symbols.get(c);
@@ -542,8 +475,8 @@ fn steady_unbounded(
                     symbols.var(k)
                 };
                 let (cos, sin) = (atom("cos"), atom("sin"));
-                unknown_vars.push(cos);
-                unknown_vars.push(sin);
+                unknowns.push(cos);
+                unknowns.push(sin);
                 ShapeValue {
                     coordinate: c,
                     cos: RatFunc::var(cos),
@@ -556,12 +489,83 @@ fn steady_unbounded(
             value,
         });
     }
+    shape
+}
+
+/// The steady motions of the reduced equations A ν̇ = F(ν).
+///
+/// `unknowns` writes the pseudovelocities in new symbols (`"nu1 = p, nu2 = r, nu3 =
+/// Lambda*omega"`; empty: the pseudovelocities themselves); `given` substitutes relations for
+/// parameters or inputs (`"u3 = -rho*u1"`; may be empty). The text is read by
+/// [`crate::front::point::read_steady`] into the problem [`steady_motions`] solves.
+pub fn steady(eq: &Equations, unknowns: &str, given: &str) -> Result<SteadyMotions, AnalysisError> {
+    super::error::bounded(|| {
+        steady_unbounded(eq, crate::front::point::read_steady(eq, unknowns, given)?)
+    })
+}
+
+/// The steady motions of a typed problem ([`SteadyProblem`]).
+///
+/// # Errors
+/// As [`steady`]; a problem whose parts do not fit the model (a point of the wrong length,
+/// shape coordinates other than the model's, a relation for a symbol that is not a parameter
+/// or an input) is refused as a point or as given relations that cannot be read.
+pub fn steady_motions(
+    eq: &Equations,
+    problem: SteadyProblem,
+) -> Result<SteadyMotions, AnalysisError> {
+    super::error::bounded(|| steady_unbounded(eq, problem))
+}
+
+/// Whether `v` may be given a relation in a steady-motion problem: a radical, or a parameter
+/// or an input among the model's own symbols (the first `spec.symbols.len()` of the table).
+pub fn is_given_parameter(spec: &ModelSpec, v: Var) -> bool {
+    let own = spec.symbols.len();
+    let is_own = v.symbol().is_some_and(|s| s.index() < own);
+    v.role() == Role::Sqrt || (is_own && spec.is_parameter_var(v))
+}
+
+/// Refuses a typed problem whose parts do not fit the model; the model's shape coordinates
+/// ([`super::shape::closed_shape`]) otherwise.
+fn check_problem(eq: &Equations, p: &SteadyProblem) -> Result<Vec<usize>, AnalysisError> {
+    let spec = &eq.spec;
+    let shape_coordinates = super::shape::closed_shape(eq)?;
+    let not_fitting = |what: &str| {
+        AnalysisError::Point(InputError::Expression {
+            name: "the steady-motion problem".into(),
+            message: what.into(),
+        })
+    };
+    if p.point.len() != spec.m() {
+        return Err(not_fitting("it has not one value per pseudovelocity"));
+    }
+    let coordinates = shape_coordinates.iter().map(|&i| spec.coordinates[i]);
+    if !p.shape.iter().map(|s| s.coordinate).eq(coordinates) {
+        return Err(not_fitting(
+            "its shape coordinates are not the model's, in the model's order",
+        ));
+    }
+    super::linearization::check_given(&p.symbols, &p.given, &|v| is_given_parameter(spec, v))?;
+    Ok(shape_coordinates)
+}
+
+fn steady_unbounded(
+    eq: &Equations,
+    problem: SteadyProblem,
+) -> Result<SteadyMotions, AnalysisError> {
+    let shape_coordinates = check_problem(eq, &problem)?;
+    let spec = &eq.spec;
+    let m = spec.m();
+    let SteadyProblem {
+        symbols,
+        mut point,
+        unknowns: unknown_vars,
+        shape,
+        mu,
+        given: given_subs,
+    } = problem;
     let shape_values: Vec<ShapeValue> = shape.iter().map(|s| s.value.clone()).collect();
-    let mu_index = super::fresh_symbol(&mut symbols, "mu", Sign::Real);
-    let mu = symbols.var(mu_index);
-    let given_subs =
-        super::input::given_relations(given, &symbols, &is_param).map_err(AnalysisError::Given)?;
-    let given_fn = |v: Var| super::input::given_value(&given_subs, v);
+    let given_fn = |v: Var| super::linearization::given_value(&given_subs, v);
     // The given relations hold in the written pseudovelocities too (nu3 = Lambda*omega).
     for x in point.iter_mut() {
         *x = x.subs(&given_fn).ok_or_else(|| {
