@@ -1,26 +1,24 @@
-//! The front end, the numeric layer, the reports and the verifier's selectors and comparisons
-//! are read by people who change them: no function there is longer than [`MAX_LINES`] lines,
-//! so a rule, a step of the integrator, a JSON key, a selector or a comparison is found in a
-//! function that fits on a screen. The test parses the sources with syn and measures every function, method and
-//! trait default from its signature to its closing brace (nested functions count in their
-//! parent).
+//! The front end, the numeric layer, the reports and the verifier are read by people who change
+//! them: no function there is longer than [`MAX_LINES`] lines, so a rule, a step of the
+//! integrator, a JSON key, a selector, a comparison, a kind of edit of the correction search or
+//! a derived fact is found in a function that fits on a screen. The test parses the sources
+//! with syn and measures every function, method and trait default from its signature to its
+//! closing brace (nested functions count in their parent).
 
 use std::path::{Path, PathBuf};
 
-/// The longest function allowed in the front end and the reports.
+/// The longest function allowed in the covered trees.
 const MAX_LINES: usize = 80;
 
 /// The source trees the rule covers, relative to the workspace root.
-const ROOTS: [&str; 9] = [
+const ROOTS: [&str; 7] = [
     "omni-core/src/front",
     "omni-core/src/syntax.rs",
     "omni-core/src/numeric.rs",
     "omni-core/src/numeric",
     "src/report",
-    "src/verify/select.rs",
-    "src/verify/select",
-    "src/verify/compare.rs",
-    "src/verify/compare",
+    "src/verify.rs",
+    "src/verify",
 ];
 
 fn sources(path: &Path, out: &mut Vec<PathBuf>) {
@@ -89,7 +87,7 @@ fn too_long() -> Vec<String> {
     }
     assert!(
         files.len() > 20,
-        "the covered trees hold the front end and the reports"
+        "the covered trees hold the front end, the reports and the verifier"
     );
     let mut long = Vec::new();
     for f in files {
@@ -108,7 +106,7 @@ fn too_long() -> Vec<String> {
 }
 
 #[test]
-fn no_function_in_the_front_end_or_the_reports_is_longer_than_the_bound() {
+fn no_function_in_the_covered_trees_is_longer_than_the_bound() {
     let long = too_long();
     assert!(
         long.is_empty(),

@@ -357,85 +357,142 @@ fn assignments(text: &str) -> Result<Vec<(String, String)>, String> {
         .collect()
 }
 
+/// How a comparison's keyword is followed in a claims file.
+enum Reading {
+    /// The keyword is the whole text.
+    Alone(Comparison),
+    /// The keyword, then its arguments in parentheses: `roots in (omega)`.
+    Arguments(fn(&str) -> Result<Comparison, String>),
+    /// The keyword, then the rest of the text: `ellipses in (x, y) centred on (x = e)`.
+    Rest(fn(&str) -> Result<Comparison, String>),
+}
+
+/// Every comparison a claims file names, by its keyword, with how the rest of the text is
+/// read. No text matches two entries (no keyword begins with a keyword that is followed by
+/// more), so their order decides nothing. A new comparison is its variant of [`Comparison`],
+/// one entry here (and its keyword in the list [`comparison`] gives for an unknown one), one
+/// line of the dispatch of `compare::judge` and its function in `compare/`.
+const COMPARISONS: &[(&str, Reading)] = &[
+    ("equal", Reading::Alone(Comparison::Equal)),
+    (
+        "equal up to a positive factor",
+        Reading::Alone(Comparison::PositiveFactor),
+    ),
+    (
+        "equal up to a constant factor",
+        Reading::Alone(Comparison::ConstantFactor),
+    ),
+    (
+        "equal after substitution",
+        Reading::Arguments(|a| Ok(Comparison::Substitution(assignments(a)?))),
+    ),
+    (
+        "equal up to a sign per row after substitution",
+        Reading::Arguments(|a| Ok(Comparison::RowSigns(assignments(a)?))),
+    ),
+    ("positive", Reading::Alone(Comparison::Positive)),
+    ("conditions", Reading::Alone(Comparison::Conditions)),
+    (
+        "violated after substitution",
+        Reading::Arguments(|a| Ok(Comparison::Violated(assignments(a)?))),
+    ),
+    (
+        "roots in",
+        Reading::Arguments(|v| Ok(Comparison::Roots(variable(v)?))),
+    ),
+    (
+        "exponents in",
+        Reading::Arguments(|v| Ok(Comparison::Exponents(variable(v)?))),
+    ),
+    ("holds", Reading::Alone(Comparison::Holds)),
+    (
+        "asymptotically stable",
+        Reading::Alone(Comparison::AsymptoticallyStable { global: false }),
+    ),
+    (
+        "globally asymptotically stable",
+        Reading::Alone(Comparison::AsymptoticallyStable { global: true }),
+    ),
+    ("ellipses in", Reading::Rest(ellipses)),
+    ("supremum below", Reading::Alone(Comparison::SupremumBelow)),
+    (
+        "certified positive at every sample",
+        Reading::Alone(Comparison::CertifiedPositive),
+    ),
+    ("sign pattern", Reading::Alone(Comparison::SignPattern)),
+    ("domains", Reading::Alone(Comparison::Domains)),
+    ("takes both signs", Reading::Alone(Comparison::BothSigns)),
+    ("unverifiable", Reading::Alone(Comparison::Unverifiable)),
+];
+
+/// The argument of `roots in (x)` and `exponents in (x)`: a variable's name.
+fn variable(v: &str) -> Result<String, String> {
+    if !is_name(v) {
+        return Err(format!("`{v}` is not a variable name"));
+    }
+    Ok(v.to_string())
+}
+
+/// The rest of `ellipses in (x, y) centred on (x = value)`, after `ellipses in`.
+fn ellipses(rest: &str) -> Result<Comparison, String> {
+    let (vars, centre) = rest
+        .split_once("centred on")
+        .ok_or("ellipses in (x, y) centred on (x = value)")?;
+    let strip = |s: &str| -> Option<String> {
+        s.trim()
+            .strip_prefix('(')
+            .and_then(|r| r.strip_suffix(')'))
+            .map(|r| r.trim().to_string())
+    };
+    let vars = strip(vars).ok_or("ellipses in (x, y) centred on (x = value)")?;
+    let (x, y) = vars.split_once(',').ok_or("ellipses in (x, y)")?;
+    let centre = strip(centre).ok_or("centred on (x = value)")?;
+    let c = assignments(&centre)?;
+    let [c] = c.as_slice() else {
+        return Err("centred on (x = value): one coordinate".into());
+    };
+    let (x, y) = (x.trim(), y.trim());
+    if !is_name(x) || !is_name(y) {
+        return Err(format!("`{vars}` are not two variable names"));
+    }
+    Ok(Comparison::Ellipses {
+        vars: (x.to_string(), y.to_string()),
+        centre: c.clone(),
+    })
+}
+
+/// The comparison a `compare:` value names, read by its entry of [`COMPARISONS`].
 fn comparison(text: &str) -> Result<Comparison, String> {
     let t = text.trim();
-    let with = |prefix: &str| -> Option<&str> {
-        t.strip_prefix(prefix)
-            .map(str::trim)
-            .and_then(|r| r.strip_prefix('('))
-            .and_then(|r| r.strip_suffix(')'))
-    };
-    Ok(match t {
-        "equal" => Comparison::Equal,
-        "equal up to a positive factor" => Comparison::PositiveFactor,
-        "equal up to a constant factor" => Comparison::ConstantFactor,
-        "positive" => Comparison::Positive,
-        "conditions" => Comparison::Conditions,
-        "holds" => Comparison::Holds,
-        "asymptotically stable" => Comparison::AsymptoticallyStable { global: false },
-        "globally asymptotically stable" => Comparison::AsymptoticallyStable { global: true },
-        "unverifiable" => Comparison::Unverifiable,
-        "supremum below" => Comparison::SupremumBelow,
-        "certified positive at every sample" => Comparison::CertifiedPositive,
-        "sign pattern" => Comparison::SignPattern,
-        "domains" => Comparison::Domains,
-        "takes both signs" => Comparison::BothSigns,
-        _ => {
-            if let Some(a) = with("equal up to a sign per row after substitution") {
-                Comparison::RowSigns(assignments(a)?)
-            } else if let Some(rest) = t.strip_prefix("ellipses in") {
-                // ellipses in (x, y) centred on (x = value)
-                let (vars, centre) = rest
-                    .split_once("centred on")
-                    .ok_or("ellipses in (x, y) centred on (x = value)")?;
-                let strip = |s: &str| -> Option<String> {
-                    s.trim()
-                        .strip_prefix('(')
-                        .and_then(|r| r.strip_suffix(')'))
-                        .map(|r| r.trim().to_string())
-                };
-                let vars = strip(vars).ok_or("ellipses in (x, y) centred on (x = value)")?;
-                let (x, y) = vars.split_once(',').ok_or("ellipses in (x, y)")?;
-                let centre = strip(centre).ok_or("centred on (x = value)")?;
-                let c = assignments(&centre)?;
-                let [c] = c.as_slice() else {
-                    return Err("centred on (x = value): one coordinate".into());
-                };
-                let (x, y) = (x.trim(), y.trim());
-                if !is_name(x) || !is_name(y) {
-                    return Err(format!("`{vars}` are not two variable names"));
+    for (keyword, reading) in COMPARISONS {
+        match reading {
+            Reading::Alone(c) if t == *keyword => return Ok(c.clone()),
+            Reading::Alone(_) => {}
+            Reading::Arguments(read) => {
+                let arguments = t
+                    .strip_prefix(keyword)
+                    .map(str::trim)
+                    .and_then(|r| r.strip_prefix('('))
+                    .and_then(|r| r.strip_suffix(')'));
+                if let Some(a) = arguments {
+                    return read(a);
                 }
-                Comparison::Ellipses {
-                    vars: (x.to_string(), y.to_string()),
-                    centre: c.clone(),
+            }
+            Reading::Rest(read) => {
+                if let Some(rest) = t.strip_prefix(keyword) {
+                    return read(rest);
                 }
-            } else if let Some(a) = with("equal after substitution") {
-                Comparison::Substitution(assignments(a)?)
-            } else if let Some(a) = with("violated after substitution") {
-                Comparison::Violated(assignments(a)?)
-            } else if let Some(v) = with("roots in") {
-                if !is_name(v) {
-                    return Err(format!("`{v}` is not a variable name"));
-                }
-                Comparison::Roots(v.to_string())
-            } else if let Some(v) = with("exponents in") {
-                if !is_name(v) {
-                    return Err(format!("`{v}` is not a variable name"));
-                }
-                Comparison::Exponents(v.to_string())
-            } else {
-                return Err(format!(
-                    "unknown comparison `{t}` (equal, equal up to a positive factor, equal up \
-                     to a constant factor, equal after substitution (x = e, ...), equal up to a \
-                     sign per row after substitution (x = e, ...), positive, conditions, \
-                     violated after substitution (x = e, ...), roots in (x), exponents in (x), \
-                     holds, ellipses in (x, y) centred on (x = e), supremum below, certified \
-                     positive at every sample, sign pattern, domains, takes both signs, \
-                     unverifiable)"
-                ));
             }
         }
-    })
+    }
+    Err(format!(
+        "unknown comparison `{t}` (equal, equal up to a positive factor, equal up to a constant \
+         factor, equal after substitution (x = e, ...), equal up to a sign per row after \
+         substitution (x = e, ...), positive, conditions, violated after substitution (x = e, \
+         ...), roots in (x), exponents in (x), holds, ellipses in (x, y) centred on (x = e), \
+         supremum below, certified positive at every sample, sign pattern, domains, takes both \
+         signs, unverifiable)"
+    ))
 }
 
 fn definition(text: &str, line: usize) -> Result<Definition, String> {
@@ -491,27 +548,153 @@ fn logical_lines(text: &str) -> Vec<(usize, String)> {
     out
 }
 
-/// Parses a claims file; `file` names it in errors.
-pub fn parse(file: &str, text: &str) -> Result<ClaimFile, ClaimError> {
-    let err = |line: usize, message: String| ClaimError {
-        file: file.to_string(),
+/// Whether a claim with this comparison may print no formula (the derivation alone decides it).
+fn print_optional(c: &Comparison) -> bool {
+    matches!(
+        c,
+        Comparison::Positive
+            | Comparison::Violated(_)
+            | Comparison::AsymptoticallyStable { .. }
+            | Comparison::Ellipses { .. }
+            | Comparison::CertifiedPositive
+            | Comparison::SignPattern
+            | Comparison::Domains
+            | Comparison::BothSigns
+    )
+}
+
+/// The keys a claim gives at most once.
+const ONCE: [&str; 9] = [
+    "section",
+    "words",
+    "model",
+    "select",
+    "printed_text",
+    "printed",
+    "compare",
+    "reason",
+    "assume",
+];
+
+/// The claim a header `claim ID` begins: only its id (letters, digits, `.`, `_`, `-`) and the
+/// line.
+fn header(id: &str, line: usize) -> Result<Claim, String> {
+    let id = id.trim();
+    let ok = !id.is_empty()
+        && id
+            .chars()
+            .all(|ch| ch.is_ascii_alphanumeric() || "._-".contains(ch));
+    if !ok {
+        return Err(format!("`{id}` is not a claim id (letters, digits, . _ -)"));
+    }
+    Ok(Claim {
+        id: id.to_string(),
+        section: String::new(),
+        words: String::new(),
+        model: None,
+        select: None,
+        printed_text: String::new(),
+        printed: None,
+        compare: Comparison::Unverifiable,
+        symbols: Vec::new(),
+        assume: Vec::new(),
+        definitions: Vec::new(),
+        reason: None,
         line,
-        message,
-    };
-    let mut out = ClaimFile {
-        paper: String::new(),
-        source: String::new(),
-        defines: Vec::new(),
-        claims: Vec::new(),
-    };
-    let mut current: Option<Claim> = None;
-    let mut seen: Vec<&'static str> = Vec::new();
-    let finish = |c: Claim, out: &mut ClaimFile| -> Result<(), ClaimError> {
+    })
+}
+
+/// A key before the first claim (on `line`): the paper, its source, an abbreviation.
+fn file_key(out: &mut ClaimFile, key: &str, value: String, line: usize) -> Result<(), String> {
+    match key {
+        "paper" => out.paper = value,
+        "source" => out.source = value,
+        "define" => out.defines.push(definition(&value, line)?),
+        _ => {
+            return Err(format!(
+                "`{key}` before the first claim (paper, source, define)"
+            ))
+        }
+    }
+    Ok(())
+}
+
+/// A key of the claim `c` (on `line`): given once when it is one of [`ONCE`] (`seen` holds
+/// those given so far), with a value (but `printed_text`).
+fn claim_key(
+    c: &mut Claim,
+    seen: &mut Vec<&'static str>,
+    key: &str,
+    value: String,
+    line: usize,
+) -> Result<(), String> {
+    if let Some(k) = ONCE.iter().find(|k| **k == key) {
+        if seen.contains(k) {
+            return Err(format!("`{key}` is given twice in claim {}", c.id));
+        }
+        seen.push(k);
+    }
+    if value.is_empty() && key != "printed_text" {
+        return Err(format!("`{key}` has no value"));
+    }
+    match key {
+        "section" => c.section = value,
+        "words" => c.words = value,
+        "model" => c.model = Some(value),
+        "select" => c.select = Some(value),
+        "printed_text" => c.printed_text = value,
+        "printed" => {
+            parse_shape(&value)?;
+            c.printed = Some(value)
+        }
+        "compare" => c.compare = comparison(&value)?,
+        "symbols" => c.symbols.extend(signed_names(&value)?),
+        "assume" => c.assume = signed_names(&value)?,
+        "where" => c.definitions.push(definition(&value, line)?),
+        "reason" => c.reason = Some(value),
+        _ => {
+            return Err(format!(
+                "unknown key `{key}` (section, words, model, select, printed_text, printed, \
+                 compare, symbols, assume, where, reason)"
+            ))
+        }
+    }
+    Ok(())
+}
+
+/// The parser's state: the file read so far, the claim being read and the keys it has given
+/// that are allowed once.
+struct Reader<'a> {
+    /// The file's name, for the errors.
+    file: &'a str,
+    /// The file read so far (its finished claims).
+    out: ClaimFile,
+    /// The claim being read.
+    current: Option<Claim>,
+    /// The keys of [`ONCE`] the current claim has given.
+    seen: Vec<&'static str>,
+}
+
+impl Reader<'_> {
+    /// An error at `line` of the file.
+    fn err(&self, line: usize, message: String) -> ClaimError {
+        ClaimError {
+            file: self.file.to_string(),
+            line,
+            message,
+        }
+    }
+
+    /// Ends the current claim: every key it needs is given and its id is new.
+    fn finish(&mut self) -> Result<(), ClaimError> {
+        let Some(c) = self.current.take() else {
+            return Ok(());
+        };
         let need = |ok: bool, what: &str| {
             if ok {
                 Ok(())
             } else {
-                Err(err(c.line, format!("claim {} has no `{what}`", c.id)))
+                Err(self.err(c.line, format!("claim {} has no `{what}`", c.id)))
             }
         };
         need(!c.section.is_empty(), "section")?;
@@ -521,137 +704,58 @@ pub fn parse(file: &str, text: &str) -> Result<ClaimFile, ClaimError> {
         } else {
             need(c.model.is_some(), "model")?;
             need(c.select.is_some(), "select")?;
-            let printed_optional = matches!(
-                c.compare,
-                Comparison::Positive
-                    | Comparison::Violated(_)
-                    | Comparison::AsymptoticallyStable { .. }
-                    | Comparison::Ellipses { .. }
-                    | Comparison::CertifiedPositive
-                    | Comparison::SignPattern
-                    | Comparison::Domains
-                    | Comparison::BothSigns
-            );
-            need(printed_optional || c.printed.is_some(), "printed")?;
+            need(print_optional(&c.compare) || c.printed.is_some(), "printed")?;
         }
-        if out.claims.iter().any(|d| d.id == c.id) {
-            return Err(err(c.line, format!("claim {} is defined twice", c.id)));
+        if self.out.claims.iter().any(|d| d.id == c.id) {
+            return Err(self.err(c.line, format!("claim {} is defined twice", c.id)));
         }
-        out.claims.push(c);
+        self.out.claims.push(c);
         Ok(())
-    };
-    for (line, text) in logical_lines(text) {
+    }
+
+    /// A logical line of the file: a claim's header (the claim before it ends), or a
+    /// `key: value` of the file or of the current claim.
+    fn line(&mut self, line: usize, text: &str) -> Result<(), ClaimError> {
         if let Some(id) = text.strip_prefix("claim ") {
-            if let Some(c) = current.take() {
-                finish(c, &mut out)?;
-            }
-            let id = id.trim();
-            let ok = !id.is_empty()
-                && id
-                    .chars()
-                    .all(|ch| ch.is_ascii_alphanumeric() || "._-".contains(ch));
-            if !ok {
-                return Err(err(
-                    line,
-                    format!("`{id}` is not a claim id (letters, digits, . _ -)"),
-                ));
-            }
-            current = Some(Claim {
-                id: id.to_string(),
-                section: String::new(),
-                words: String::new(),
-                model: None,
-                select: None,
-                printed_text: String::new(),
-                printed: None,
-                compare: Comparison::Unverifiable,
-                symbols: Vec::new(),
-                assume: Vec::new(),
-                definitions: Vec::new(),
-                reason: None,
-                line,
-            });
-            seen.clear();
-            continue;
+            self.finish()?;
+            self.current = Some(header(id, line).map_err(|m| self.err(line, m))?);
+            self.seen.clear();
+            return Ok(());
         }
         let Some((key, value)) = text.split_once(':') else {
-            return Err(err(
+            return Err(self.err(
                 line,
                 format!("`{}` is neither `claim ID` nor `key: value`", text.trim()),
             ));
         };
         let (key, value) = (key.trim(), value.trim().to_string());
-        let Some(c) = current.as_mut() else {
-            match key {
-                "paper" => out.paper = value,
-                "source" => out.source = value,
-                "define" => out
-                    .defines
-                    .push(definition(&value, line).map_err(|m| err(line, m))?),
-                _ => {
-                    return Err(err(
-                        line,
-                        format!("`{key}` before the first claim (paper, source, define)"),
-                    ))
-                }
-            }
-            continue;
+        let read = match self.current.as_mut() {
+            None => file_key(&mut self.out, key, value, line),
+            Some(c) => claim_key(c, &mut self.seen, key, value, line),
         };
-        const ONCE: [&str; 9] = [
-            "section",
-            "words",
-            "model",
-            "select",
-            "printed_text",
-            "printed",
-            "compare",
-            "reason",
-            "assume",
-        ];
-        if let Some(k) = ONCE.iter().find(|k| **k == key) {
-            if seen.contains(k) {
-                return Err(err(
-                    line,
-                    format!("`{key}` is given twice in claim {}", c.id),
-                ));
-            }
-            seen.push(k);
-        }
-        if value.is_empty() && key != "printed_text" {
-            return Err(err(line, format!("`{key}` has no value")));
-        }
-        let e = |m: String| err(line, m);
-        match key {
-            "section" => c.section = value,
-            "words" => c.words = value,
-            "model" => c.model = Some(value),
-            "select" => c.select = Some(value),
-            "printed_text" => c.printed_text = value,
-            "printed" => {
-                parse_shape(&value).map_err(e)?;
-                c.printed = Some(value)
-            }
-            "compare" => c.compare = comparison(&value).map_err(e)?,
-            "symbols" => c.symbols.extend(signed_names(&value).map_err(e)?),
-            "assume" => c.assume = signed_names(&value).map_err(e)?,
-            "where" => c.definitions.push(definition(&value, line).map_err(e)?),
-            "reason" => c.reason = Some(value),
-            _ => {
-                return Err(err(
-                    line,
-                    format!(
-                        "unknown key `{key}` (section, words, model, select, printed_text, \
-                         printed, compare, symbols, assume, where, reason)"
-                    ),
-                ))
-            }
-        }
+        read.map_err(|m| self.err(line, m))
     }
-    if let Some(c) = current.take() {
-        finish(c, &mut out)?;
+}
+
+/// Parses a claims file; `file` names it in errors.
+pub fn parse(file: &str, text: &str) -> Result<ClaimFile, ClaimError> {
+    let mut r = Reader {
+        file,
+        out: ClaimFile {
+            paper: String::new(),
+            source: String::new(),
+            defines: Vec::new(),
+            claims: Vec::new(),
+        },
+        current: None,
+        seen: Vec::new(),
+    };
+    for (line, text) in logical_lines(text) {
+        r.line(line, &text)?;
     }
-    if out.claims.is_empty() {
-        return Err(err(1, "the file has no claim".into()));
+    r.finish()?;
+    if r.out.claims.is_empty() {
+        return Err(r.err(1, "the file has no claim".into()));
     }
-    Ok(out)
+    Ok(r.out)
 }

@@ -96,102 +96,124 @@ pub fn factor_forms(names: &[String]) -> Vec<String> {
     out
 }
 
-/// Single-target edits of `s` (target index `t`), cheapest kinds first.
-pub fn edits_of(
-    t: usize,
-    s: &str,
-    factors: &[String],
-    coordinates: &[String],
-    functions: &[&str],
-) -> Vec<Edit> {
-    let toks = tokens(s);
-    let mut out: Vec<Edit> = Vec::new();
-    let mut push = |d: String, text: String| {
-        out.push(Edit {
-            description: d,
-            texts: vec![(t, text)],
-        })
-    };
-    let prev = |k: usize| if k == 0 { None } else { Some(&toks[k - 1].0) };
-    // Term starts: the text's start, after `(`, `=`, `,` and before a binary sign.
-    let mut starts: Vec<usize> = vec![toks.first().map_or(0, |x| x.1)];
-    for (k, (tok, _, _)) in toks.iter().enumerate() {
-        if let Tok::Op(c) = tok {
-            if matches!(c, '(' | '=') {
-                if let Some(n) = toks.get(k + 1) {
-                    starts.push(n.1);
+/// An edit of one text: what was changed, in words, and the new text.
+type Change = (String, String);
+
+/// A printed text read for edits: its tokens and where its terms start.
+struct Printed<'a> {
+    /// The text.
+    s: &'a str,
+    /// Its tokens with their byte ranges.
+    toks: Vec<(Tok, usize, usize)>,
+    /// The byte offsets where its terms start.
+    starts: Vec<usize>,
+}
+
+impl<'a> Printed<'a> {
+    /// The text tokenized, with its term starts: the text's start, after `(`, `=`, `,` and
+    /// before a binary sign.
+    fn new(s: &'a str) -> Self {
+        let toks = tokens(s);
+        let mut p = Printed {
+            s,
+            starts: vec![toks.first().map_or(0, |x| x.1)],
+            toks,
+        };
+        for (k, (tok, _, _)) in p.toks.iter().enumerate() {
+            if let Tok::Op(c) = tok {
+                let after = p.toks.get(k + 1).map(|n| n.1);
+                if matches!(c, '(' | '=') {
+                    p.starts.extend(after);
+                }
+                if matches!(c, '+' | '-') && p.prev(k).is_some_and(ends_operand) {
+                    p.starts.extend(after);
                 }
             }
-            if matches!(c, '+' | '-') && prev(k).is_some_and(ends_operand) {
-                if let Some(n) = toks.get(k + 1) {
-                    starts.push(n.1);
+        }
+        p
+    }
+
+    /// The token before token `k`.
+    fn prev(&self, k: usize) -> Option<&Tok> {
+        if k == 0 {
+            None
+        } else {
+            Some(&self.toks[k - 1].0)
+        }
+    }
+
+    /// Whether token `k` is the operator `c`.
+    fn is_op(&self, k: usize, c: char) -> bool {
+        matches!(self.toks.get(k), Some((Tok::Op(x), _, _)) if *x == c)
+    }
+
+    /// 1. Signs: a binary sign flipped, a unary minus dropped or added.
+    fn signs(&self, out: &mut Vec<Change>) {
+        let s = self.s;
+        for (k, (tok, a, b)) in self.toks.iter().enumerate() {
+            if let Tok::Op(c @ ('+' | '-')) = tok {
+                let binary = self.prev(k).is_some_and(ends_operand);
+                if binary {
+                    let o = if *c == '+' { "-" } else { "+" };
+                    out.push((
+                        format!("the sign before `{}`: {c} → {o}", term_at(s, *b)),
+                        splice(s, *a, *b, o),
+                    ));
+                } else if *c == '-' && !matches!(self.prev(k), Some(Tok::Op('^'))) {
+                    out.push((
+                        format!("the minus before `{}` dropped", term_at(s, *b)),
+                        splice(s, *a, *b, ""),
+                    ));
+                }
+            }
+        }
+        for &p in &self.starts {
+            if !s[p..].starts_with('-') {
+                out.push((
+                    format!("a minus before `{}`", term_at(s, p)),
+                    splice(s, p, p, "-"),
+                ));
+            }
+        }
+    }
+
+    /// 2. Numbers (not exponents): N → N ± 1, 2N, N/2.
+    fn numbers(&self, out: &mut Vec<Change>) {
+        let toks = &self.toks;
+        for (k, (tok, a, b)) in toks.iter().enumerate() {
+            if let Tok::Num(n) = tok {
+                let in_exponent = matches!(self.prev(k), Some(Tok::Op('^')))
+                    || (k >= 2 && matches!(toks[k - 2].0, Tok::Op('^')))
+                    || (k >= 3 && matches!(toks[k - 3].0, Tok::Op('^')));
+                let Ok(v) = n.parse::<i64>() else { continue };
+                if in_exponent {
+                    continue;
+                }
+                // Checked: a printed integer near i64::MAX has no N + 1 or 2N among the edits.
+                let mut alts: Vec<i64> = [v.checked_add(1), v.checked_mul(2)]
+                    .into_iter()
+                    .flatten()
+                    .collect();
+                if v > 1 {
+                    alts.push(v - 1);
+                }
+                if v % 2 == 0 && v > 0 {
+                    alts.push(v / 2);
+                }
+                for w in alts {
+                    out.push((
+                        format!("the number {v} → {w}"),
+                        splice(self.s, *a, *b, &w.to_string()),
+                    ));
                 }
             }
         }
     }
-    // 1. Signs: a binary sign flipped, a unary minus dropped or added.
-    for (k, (tok, a, b)) in toks.iter().enumerate() {
-        if let Tok::Op(c @ ('+' | '-')) = tok {
-            let binary = prev(k).is_some_and(ends_operand);
-            if binary {
-                let o = if *c == '+' { "-" } else { "+" };
-                push(
-                    format!("the sign before `{}`: {c} → {o}", term_at(s, *b)),
-                    splice(s, *a, *b, o),
-                );
-            } else if *c == '-' && !matches!(prev(k), Some(Tok::Op('^'))) {
-                push(
-                    format!("the minus before `{}` dropped", term_at(s, *b)),
-                    splice(s, *a, *b, ""),
-                );
-            }
-        }
-    }
-    for &p in &starts {
-        if !s[p..].starts_with('-') {
-            push(
-                format!("a minus before `{}`", term_at(s, p)),
-                splice(s, p, p, "-"),
-            );
-        }
-    }
-    // 2. Numbers (not exponents): N → N ± 1, 2N, N/2.
-    for (k, (tok, a, b)) in toks.iter().enumerate() {
-        if let Tok::Num(n) = tok {
-            let in_exponent = matches!(prev(k), Some(Tok::Op('^')))
-                || (k >= 2 && matches!(toks[k - 2].0, Tok::Op('^')))
-                || (k >= 3 && matches!(toks[k - 3].0, Tok::Op('^')));
-            let Ok(v) = n.parse::<i64>() else { continue };
-            if in_exponent {
-                continue;
-            }
-            // Checked: a printed integer near i64::MAX has no N + 1 or 2N among the edits.
-            let mut alts: Vec<i64> = [v.checked_add(1), v.checked_mul(2)]
-                .into_iter()
-                .flatten()
-                .collect();
-            if v > 1 {
-                alts.push(v - 1);
-            }
-            if v % 2 == 0 && v > 0 {
-                alts.push(v / 2);
-            }
-            for w in alts {
-                push(
-                    format!("the number {v} → {w}"),
-                    splice(s, *a, *b, &w.to_string()),
-                );
-            }
-        }
-    }
-    // 3. Exponents: ^N changed or dropped; ^2 or ^(-1) added after an atom.
-    for (k, (tok, a, _)) in toks.iter().enumerate() {
-        if *tok != Tok::Op('^') {
-            continue;
-        }
-        // ^N, ^-N, ^(N), ^(-N)
-        let rest = &toks[k + 1..];
-        let (value, end) = match rest {
+
+    /// The integer exponent after the `^` at token `k` (`^N`, `^-N`, `^(N)`, `^(-N)`) and the
+    /// byte where it ends.
+    fn exponent_after(&self, k: usize) -> Option<(i64, usize)> {
+        let (value, end) = match &self.toks[k + 1..] {
             [(Tok::Num(n), _, e), ..] => (n.parse::<i64>().ok(), *e),
             [(Tok::Op('-'), _, _), (Tok::Num(n), _, e), ..] => {
                 (n.parse::<i64>().ok().map(|x| -x), *e)
@@ -204,20 +226,37 @@ pub fn edits_of(
             }
             _ => (None, 0),
         };
-        let Some(v) = value else { continue };
-        push(format!("the exponent {v} dropped"), splice(s, *a, end, ""));
-        for w in [-3i64, -2, -1, 2, 3, 4] {
-            if w != v {
-                push(
-                    format!("the exponent {v} → {w}"),
-                    splice(s, *a, end, &format!("^({w})")),
-                );
+        value.map(|v| (v, end))
+    }
+
+    /// 3. Exponents: ^N changed or dropped.
+    fn exponents(&self, out: &mut Vec<Change>) {
+        for (k, (tok, a, _)) in self.toks.iter().enumerate() {
+            if *tok != Tok::Op('^') {
+                continue;
+            }
+            let Some((v, end)) = self.exponent_after(k) else {
+                continue;
+            };
+            out.push((
+                format!("the exponent {v} dropped"),
+                splice(self.s, *a, end, ""),
+            ));
+            for w in [-3i64, -2, -1, 2, 3, 4] {
+                if w != v {
+                    out.push((
+                        format!("the exponent {v} → {w}"),
+                        splice(self.s, *a, end, &format!("^({w})")),
+                    ));
+                }
             }
         }
     }
-    // The text of the atom that ends at token k: an identifier, or a call or parenthesis
-    // with the name before it.
-    let atom_text = |k: usize| -> String {
+
+    /// The text of the atom that ends at token k: an identifier, or a call or parenthesis
+    /// with the name before it.
+    fn atom_text(&self, k: usize) -> String {
+        let toks = &self.toks;
         let end = toks[k].2;
         let mut j = k;
         if toks[k].0 == Tok::Op(')') {
@@ -237,46 +276,50 @@ pub fn edits_of(
                 j -= 1;
             }
         }
-        s[toks[j].1..end].chars().take(40).collect()
-    };
-    for (k, (tok, _, b)) in toks.iter().enumerate() {
-        let atom = match tok {
-            Tok::Ident(n) => !functions.contains(&n.as_str()),
-            Tok::Op(')') => true,
-            _ => false,
-        };
-        let next_is = |c: char| matches!(toks.get(k + 1), Some((Tok::Op(x), _, _)) if *x == c);
-        if atom && !next_is('^') && !next_is('(') {
-            for (w, text) in [(2, "^2"), (-1, "^(-1)")] {
-                push(
-                    format!("the exponent {w} added to `{}`", atom_text(k)),
-                    splice(s, *b, *b, text),
-                );
+        self.s[toks[j].1..end].chars().take(40).collect()
+    }
+
+    /// 3. Exponents: ^2 or ^(-1) added after an atom (not a function's name).
+    fn added_exponents(&self, functions: &[&str], out: &mut Vec<Change>) {
+        for (k, (tok, _, b)) in self.toks.iter().enumerate() {
+            let atom = match tok {
+                Tok::Ident(n) => !functions.contains(&n.as_str()),
+                Tok::Op(')') => true,
+                _ => false,
+            };
+            if atom && !self.is_op(k + 1, '^') && !self.is_op(k + 1, '(') {
+                for (w, text) in [(2, "^2"), (-1, "^(-1)")] {
+                    out.push((
+                        format!("the exponent {w} added to `{}`", self.atom_text(k)),
+                        splice(self.s, *b, *b, text),
+                    ));
+                }
             }
         }
     }
-    // 4. A lost dot: a coordinate read as its velocity.
-    for (k, (tok, a, b)) in toks.iter().enumerate() {
-        if let Tok::Ident(n) = tok {
-            let inside_dot =
-                k >= 2 && matches!(&toks[k - 2].0, Tok::Ident(d) if d == "dot" || d == "ddot");
-            if coordinates.contains(n) && !inside_dot {
-                push(
-                    format!("`{n}` → `dot({n})` (a lost dot)"),
-                    splice(s, *a, *b, &format!("dot({n})")),
-                );
+
+    /// 4. A lost dot: a coordinate read as its velocity.
+    fn lost_dots(&self, coordinates: &[String], out: &mut Vec<Change>) {
+        let toks = &self.toks;
+        for (k, (tok, a, b)) in toks.iter().enumerate() {
+            if let Tok::Ident(n) = tok {
+                let inside_dot =
+                    k >= 2 && matches!(&toks[k - 2].0, Tok::Ident(d) if d == "dot" || d == "ddot");
+                if coordinates.contains(n) && !inside_dot {
+                    out.push((
+                        format!("`{n}` → `dot({n})` (a lost dot)"),
+                        splice(self.s, *a, *b, &format!("dot({n})")),
+                    ));
+                }
             }
         }
     }
-    // 5. An extra factor: a symbol with its exponent removed from a product.
-    for (k, (tok, a, b)) in toks.iter().enumerate() {
-        let Tok::Ident(n) = tok else { continue };
-        if functions.contains(&n.as_str()) || matches!(toks.get(k + 1), Some((Tok::Op('('), _, _)))
-        {
-            continue;
-        }
-        // The atom's end, with its exponent.
-        let mut end = *b;
+
+    /// The end of the atom that starts with the identifier at token `k`, with its exponent
+    /// (`None` when a `^` is followed by neither a number nor a parenthesis).
+    fn atom_end(&self, k: usize) -> Option<usize> {
+        let toks = &self.toks;
+        let mut end = toks[k].2;
         let mut j = k + 1;
         if matches!(toks.get(j), Some((Tok::Op('^'), _, _))) {
             j += 1;
@@ -290,41 +333,84 @@ pub fn edits_of(
                         end = toks[j].2;
                     }
                 }
-                _ => continue,
+                _ => return None,
             }
         }
-        match prev(k) {
-            Some(Tok::Op('*' | '/')) => {
-                let op = toks[k - 1].1;
-                push(
-                    format!("an extra factor `{}`", &s[*a..end]),
-                    splice(s, op, end, ""),
-                );
+        Some(end)
+    }
+
+    /// 5. An extra factor: a symbol with its exponent removed from a product.
+    fn extra_factors(&self, functions: &[&str], out: &mut Vec<Change>) {
+        let (s, toks) = (self.s, &self.toks);
+        for (k, (tok, a, _)) in toks.iter().enumerate() {
+            let Tok::Ident(n) = tok else { continue };
+            if functions.contains(&n.as_str()) || self.is_op(k + 1, '(') {
+                continue;
             }
-            _ => {
-                let after = toks.iter().find(|x| x.1 >= end);
-                if let Some((Tok::Op('*'), _, e)) = after {
-                    push(
+            let Some(end) = self.atom_end(k) else {
+                continue;
+            };
+            match self.prev(k) {
+                Some(Tok::Op('*' | '/')) => {
+                    let op = toks[k - 1].1;
+                    out.push((
                         format!("an extra factor `{}`", &s[*a..end]),
-                        splice(s, *a, *e, ""),
-                    );
+                        splice(s, op, end, ""),
+                    ));
+                }
+                _ => {
+                    let after = toks.iter().find(|x| x.1 >= end);
+                    if let Some((Tok::Op('*'), _, e)) = after {
+                        out.push((
+                            format!("an extra factor `{}`", &s[*a..end]),
+                            splice(s, *a, *e, ""),
+                        ));
+                    }
                 }
             }
         }
     }
-    // 6. A missing factor of the whole formula, then of one term.
-    for f in factors {
-        push(format!("a missing factor {f}"), format!("({s})*{f}"));
-    }
-    for &p in &starts {
+
+    /// 6. A missing factor of the whole formula, then of one term.
+    fn missing_factors(&self, factors: &[String], out: &mut Vec<Change>) {
+        let s = self.s;
         for f in factors {
-            push(
-                format!("a missing factor {f} in the term `{}`", term_at(s, p)),
-                splice(s, p, p, &format!("{f}*")),
-            );
+            out.push((format!("a missing factor {f}"), format!("({s})*{f}")));
+        }
+        for &p in &self.starts {
+            for f in factors {
+                out.push((
+                    format!("a missing factor {f} in the term `{}`", term_at(s, p)),
+                    splice(s, p, p, &format!("{f}*")),
+                ));
+            }
         }
     }
-    out
+}
+
+/// Single-target edits of `s` (target index `t`), cheapest kinds first.
+pub fn edits_of(
+    t: usize,
+    s: &str,
+    factors: &[String],
+    coordinates: &[String],
+    functions: &[&str],
+) -> Vec<Edit> {
+    let p = Printed::new(s);
+    let mut out: Vec<Change> = Vec::new();
+    p.signs(&mut out);
+    p.numbers(&mut out);
+    p.exponents(&mut out);
+    p.added_exponents(functions, &mut out);
+    p.lost_dots(coordinates, &mut out);
+    p.extra_factors(functions, &mut out);
+    p.missing_factors(factors, &mut out);
+    out.into_iter()
+        .map(|(description, text)| Edit {
+            description,
+            texts: vec![(t, text)],
+        })
+        .collect()
 }
 
 /// Edits that change every target at once: one symbol read as the symbol times a factor

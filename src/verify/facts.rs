@@ -340,6 +340,122 @@ pub fn upoly_text(p: &UPoly, x: &str, primitive: bool) -> String {
     Printer::new(&t).print(&RatFunc::from(poly), Format::Ascii)
 }
 
+/// A polynomial f in even powers of three variables, rewritten in their squares L, s, t, with
+/// the quadratic part in (s, t) proved positive and the Hessian determinant in (s, t) proved
+/// negative: what [`supremum_where_negative`] decides on.
+struct InSquares {
+    /// The table of L, s, t (each positive).
+    t: Symbols,
+    /// L.
+    l: Var,
+    /// s.
+    s: Var,
+    /// t.
+    tt: Var,
+    /// f in L, s, t.
+    h: Poly,
+    /// The Hessian determinant of f in (s, t).
+    hess: Poly,
+}
+
+impl InSquares {
+    /// f in the squares of `vars`, with the conditions proved (or why not).
+    fn new(f: &RatFunc, vars: &[Var; 3]) -> Result<Self, String> {
+        if !f.denom().is_constant() {
+            return Err("f is not a polynomial".into());
+        }
+        let mut t = Symbols::new();
+        let li = t.add("L", SymbolKind::Other, Sign::Positive);
+        let si = t.add("s", SymbolKind::Other, Sign::Positive);
+        let ti = t.add("t", SymbolKind::Other, Sign::Positive);
+        let (l, s, tt) = (t.var(li), t.var(si), t.var(ti));
+        let h = halved(f.numer(), vars, &[l, s, tt])
+            .ok_or("f is not a polynomial in the squares of the three variables")?;
+        let coef = |i: i32, j: i32| h.coefficient(s, i).coefficient(tt, j);
+        for (i, j) in [(3, 0), (0, 3), (2, 1), (1, 2), (2, 2)] {
+            if h.degree(s).unwrap_or(0) > 2
+                || h.degree(tt).unwrap_or(0) > 2
+                || !coef(i, j).is_zero()
+            {
+                return Err("f is not quadratic in the squares of the last two variables".into());
+            }
+        }
+        let pos = |p: &Poly| provably_positive(&RatFunc::from(p.clone()), &t);
+        if !(pos(&coef(2, 0)) && pos(&coef(1, 1)) && pos(&coef(0, 2))) {
+            return Err("the quadratic part of f is not proved positive on the quadrant".into());
+        }
+        let hess = &(&coef(2, 0).scale(&q(4, 1)) * &coef(0, 2)) - &(&coef(1, 1) * &coef(1, 1));
+        if !pos(&-&hess) {
+            return Err("the Hessian determinant of f in (s, t) is not proved negative".into());
+        }
+        Ok(InSquares {
+            t,
+            l,
+            s,
+            tt,
+            h,
+            hess,
+        })
+    }
+
+    /// The coefficient of sⁱtʲ, a polynomial in L.
+    fn coef(&self, i: i32, j: i32) -> Poly {
+        self.h.coefficient(self.s, i).coefficient(self.tt, j)
+    }
+}
+
+/// What the two edges s = 0, t = 0 of the quadrant say of the supremum.
+struct Edges {
+    /// The largest end of a last cell where f < 0 on an edge.
+    best: Option<RealAlgebraic>,
+    /// Whether f < 0 on an edge beyond every root (the supremum is +∞).
+    unbounded: bool,
+    /// The polynomials in L whose roots bound the cells: e, d and d² − 4ae of each edge.
+    polys: Vec<UPoly>,
+    /// Each edge's quadratic, in words.
+    text: Vec<String>,
+}
+
+/// On each edge f = a x² + d x + e (a > 0) is negative for some x ≥ 0 iff e < 0, or d < 0 and
+/// d² − 4ae > 0: decided between the real roots of e, d and d² − 4ae.
+fn edges(f: &InSquares) -> Result<Edges, String> {
+    let in_l = |p: &Poly| UPoly::from_poly(p, f.l).ok_or("a coefficient depends on more than L");
+    let mut out = Edges {
+        best: None,
+        unbounded: false,
+        polys: Vec::new(),
+        text: Vec::new(),
+    };
+    for (edge, a, d, e) in [
+        ("t = 0", f.coef(2, 0), f.coef(1, 0), f.coef(0, 0)),
+        ("s = 0", f.coef(0, 2), f.coef(0, 1), f.coef(0, 0)),
+    ] {
+        let (a, d, e) = (in_l(&a)?, in_l(&d)?, in_l(&e)?);
+        let disc = &umul(&d, &d) - &umul(&umul(&a, &e), &UPoly::new(vec![q(4, 1)]));
+        let cond = |x: &Q| {
+            let (dv, ev, dis) = (d.eval(x), e.eval(x), disc.eval(x));
+            ev.is_negative() || (dv.is_negative() && dis.is_positive())
+        };
+        let c = cells(&[e.clone(), d.clone(), disc.clone()], &cond);
+        match last_end(&c) {
+            None => out.unbounded = true,
+            Some(None) => {}
+            Some(Some(r)) => {
+                out.best = Some(match out.best {
+                    None => r,
+                    Some(b) => larger(b, r),
+                })
+            }
+        }
+        out.text.push(format!(
+            "on {edge} f = a·x² + d·x + e with d² − 4ae = {}",
+            upoly_text(&disc, "L", false)
+        ));
+        out.polys.extend([e, d, disc]);
+    }
+    Ok(out)
+}
+
 /// The supremum of L over {f < 0, s ≥ 0, t ≥ 0, L > 0}, where f is written in even powers of
 /// `vars` = (the sought variable, two more) and L, s, t are their squares. Decided exactly for
 /// f quadratic in (s, t) with the coefficients of s², st, t² proved positive for L > 0 (so f →
@@ -357,62 +473,8 @@ pub fn supremum_where_negative(
         .iter()
         .map(|v| symbols.get_var(*v).unicode.clone())
         .collect();
-    if !f.denom().is_constant() {
-        return Err("f is not a polynomial".into());
-    }
-    let mut t = Symbols::new();
-    let li = t.add("L", SymbolKind::Other, Sign::Positive);
-    let si = t.add("s", SymbolKind::Other, Sign::Positive);
-    let ti = t.add("t", SymbolKind::Other, Sign::Positive);
-    let (l, s, tt) = (t.var(li), t.var(si), t.var(ti));
-    let h = halved(f.numer(), &vars, &[l, s, tt])
-        .ok_or("f is not a polynomial in the squares of the three variables")?;
-    let coef = |i: i32, j: i32| h.coefficient(s, i).coefficient(tt, j);
-    for (i, j) in [(3, 0), (0, 3), (2, 1), (1, 2), (2, 2)] {
-        if h.degree(s).unwrap_or(0) > 2 || h.degree(tt).unwrap_or(0) > 2 || !coef(i, j).is_zero() {
-            return Err("f is not quadratic in the squares of the last two variables".into());
-        }
-    }
-    let pos = |p: &Poly| provably_positive(&RatFunc::from(p.clone()), &t);
-    if !(pos(&coef(2, 0)) && pos(&coef(1, 1)) && pos(&coef(0, 2))) {
-        return Err("the quadratic part of f is not proved positive on the quadrant".into());
-    }
-    let hess = &(&coef(2, 0).scale(&q(4, 1)) * &coef(0, 2)) - &(&coef(1, 1) * &coef(1, 1));
-    if !pos(&-&hess) {
-        return Err("the Hessian determinant of f in (s, t) is not proved negative".into());
-    }
-    let in_l = |p: &Poly| UPoly::from_poly(p, l).ok_or("a coefficient depends on more than L");
-    let mut best: Option<RealAlgebraic> = None;
-    let mut unbounded = false;
-    let mut all_polys = Vec::new();
-    let mut edges = Vec::new();
-    for (edge, a, d, e) in [
-        ("t = 0", coef(2, 0), coef(1, 0), coef(0, 0)),
-        ("s = 0", coef(0, 2), coef(0, 1), coef(0, 0)),
-    ] {
-        let (a, d, e) = (in_l(&a)?, in_l(&d)?, in_l(&e)?);
-        let disc = &umul(&d, &d) - &umul(&umul(&a, &e), &UPoly::new(vec![q(4, 1)]));
-        let cond = |x: &Q| {
-            let (dv, ev, dis) = (d.eval(x), e.eval(x), disc.eval(x));
-            ev.is_negative() || (dv.is_negative() && dis.is_positive())
-        };
-        let c = cells(&[e.clone(), d.clone(), disc.clone()], &cond);
-        match last_end(&c) {
-            None => unbounded = true,
-            Some(None) => {}
-            Some(Some(r)) => {
-                best = Some(match best {
-                    None => r,
-                    Some(b) => larger(b, r),
-                })
-            }
-        }
-        edges.push(format!(
-            "on {edge} f = a·x² + d·x + e with d² − 4ae = {}",
-            upoly_text(&disc, "L", false)
-        ));
-        all_polys.extend([e, d, disc]);
-    }
+    let h = InSquares::new(f, &vars)?;
+    let edges = edges(&h)?;
     let how = format!(
         "with L = {n0}², s = {n1}², t = {n2}², f is quadratic in (s, t) with s², st, t² \
          coefficients proved > 0 and Hessian determinant {hess} proved < 0, so inf f over s, t \
@@ -420,10 +482,10 @@ pub fn supremum_where_negative(
         n0 = names[0],
         n1 = names[1],
         n2 = names[2],
-        hess = Printer::new(&t).print(&RatFunc::from(hess.clone()), Format::Unicode),
-        edges = edges.join("; "),
+        hess = Printer::new(&h.t).print(&RatFunc::from(h.hess.clone()), Format::Unicode),
+        edges = edges.text.join("; "),
     );
-    if unbounded {
+    if edges.unbounded {
         return Ok(Supremum {
             value: None,
             polynomial: None,
@@ -432,20 +494,89 @@ pub fn supremum_where_negative(
             how,
         });
     }
-    let (polynomial, minimal) = match &best {
+    let (polynomial, minimal) = match &edges.best {
         Some(r) => {
-            let (p, m) = defining(r, &all_polys);
+            let (p, m) = defining(r, &edges.polys);
             (Some(p), m)
         }
         None => (None, false),
     };
     Ok(Supremum {
-        value: best,
+        value: edges.best,
         polynomial,
         minimal,
         variable: format!("{}²", names[0]),
         how,
     })
+}
+
+/// The power m of p with f(p^w ν, p^{w_u} u; p) = p^m f(ν, u; 1) for every component f of
+/// the `acceleration` (w = `wnu` for the pseudovelocities, w_u = `wu` for the inputs), when
+/// one m fits them all and some component does not vanish at p = 1.
+fn acceleration_power(
+    eq: &Equations,
+    acceleration: &[RatFunc],
+    p: Var,
+    wnu: i32,
+    wu: i32,
+) -> Option<i32> {
+    let spec = eq.spec();
+    let pr = RatFunc::var(p);
+    let scaled = |v: Var| -> Option<RatFunc> {
+        let w = if spec.is_pseudovelocity_var(v) {
+            wnu
+        } else if spec.symbols.get_var(v).kind == SymbolKind::Input {
+            wu
+        } else {
+            return None;
+        };
+        pr.pow(w).map(|k| &k * &RatFunc::var(v))
+    };
+    let mut m: Option<i32> = None;
+    for f in acceleration {
+        let lhs = f.subs(&scaled)?;
+        let at_one = f.subs(&|v| (v == p).then(RatFunc::one))?;
+        if at_one.is_zero() {
+            if !lhs.is_zero() {
+                return None;
+            }
+            continue;
+        }
+        let ratio = lhs.checked_div(&at_one)?;
+        // The ratio must be a pure power of p.
+        let k = ratio.numer().degree(p).unwrap_or(0) - ratio.denom().degree(p).unwrap_or(0);
+        if pr.pow(k).is_none_or(|pk| pk != ratio) || m.is_some_and(|m| m != k) {
+            return None;
+        }
+        m = Some(k);
+    }
+    m
+}
+
+/// The evidence of a scaling of the pseudovelocities by p^`wnu` and the inputs by p^`wu`
+/// under which the acceleration scales by p^`m`.
+fn scaling_evidence(pname: &str, wnu: i32, wu: i32, m: i32) -> String {
+    let pw = |k: i32| match k {
+        0 => "1".to_string(),
+        1 => pname.to_string(),
+        k => format!("{pname}^{k}"),
+    };
+    let time = if m == wnu {
+        "the same time".to_string()
+    } else {
+        format!("time scaled by {}", pw(m - wnu))
+    };
+    format!(
+        "exactly, each component of the derived acceleration satisfies f({}·ν, {}·u; \
+         {pname}) = {}·f(ν, u; 1): with ν = {}·a the motion in a is the {pname} = 1 \
+         motion ({time}), so the Hopf points correspond, and l₁ (⟨q, q⟩ = 1, \
+         unchanged by a time scale, 1/k² under x = k·x̃) is L₁({pname}) = {}·L₁(1)",
+        pw(wnu),
+        pw(wu),
+        pw(m),
+        pw(wnu),
+        pw(-2 * wnu)
+    )
 }
 
 /// The scaling of the first Lyapunov coefficient in the parameter `p`: weights w of the
@@ -455,79 +586,15 @@ pub fn supremum_where_negative(
 /// change with the time scale and scales as 1/k² under x = k·x̃ (⟨q, q⟩ = 1), so
 /// l₁(p) = p^{−2w} l₁(1). Returns (p^{−2w}, the evidence).
 pub fn lyapunov_scaling(eq: &Equations, p: Var) -> Result<(RatFunc, String), String> {
-    let spec = eq.spec();
-    let symbols = &spec.symbols;
-    let pname = symbols.get_var(p).unicode.clone();
-    let is_input = |v: Var| symbols.get_var(v).kind == SymbolKind::Input;
-    let pr = RatFunc::var(p);
+    let pname = eq.spec().symbols.get_var(p).unicode.clone();
+    let acceleration = eq
+        .acceleration()
+        .ok_or_else(|| "the scaling needs ν̇ = A⁻¹F, which was not formed".to_string())?;
     for wnu in [1i32, -1, 2, -2] {
         for wu in [wnu, 0, 1, -1, 2, -2] {
-            let scaled = |v: Var| -> Option<RatFunc> {
-                let w = if spec.is_pseudovelocity_var(v) {
-                    wnu
-                } else if is_input(v) {
-                    wu
-                } else {
-                    return None;
-                };
-                pr.pow(w).map(|k| &k * &RatFunc::var(v))
-            };
-            let mut m: Option<i32> = None;
-            let mut ok = true;
-            let acceleration = eq
-                .acceleration()
-                .ok_or_else(|| "the scaling needs ν̇ = A⁻¹F, which was not formed".to_string())?;
-            for f in acceleration {
-                let lhs = f.subs(&scaled);
-                let at_one = f.subs(&|v| (v == p).then(RatFunc::one));
-                let (Some(lhs), Some(at_one)) = (lhs, at_one) else {
-                    ok = false;
-                    break;
-                };
-                if at_one.is_zero() {
-                    if !lhs.is_zero() {
-                        ok = false;
-                        break;
-                    }
-                    continue;
-                }
-                let Some(ratio) = lhs.checked_div(&at_one) else {
-                    ok = false;
-                    break;
-                };
-                // The ratio must be a pure power of p.
-                let k = ratio.numer().degree(p).unwrap_or(0) - ratio.denom().degree(p).unwrap_or(0);
-                if pr.pow(k).is_none_or(|pk| pk != ratio) || m.is_some_and(|m| m != k) {
-                    ok = false;
-                    break;
-                }
-                m = Some(k);
-            }
-            if ok {
-                let Some(m) = m else { continue };
-                let factor = pr.pow(-2 * wnu).ok_or("p is zero")?;
-                let pw = |k: i32| match k {
-                    0 => "1".to_string(),
-                    1 => pname.clone(),
-                    k => format!("{pname}^{k}"),
-                };
-                let time = if m == wnu {
-                    "the same time".to_string()
-                } else {
-                    format!("time scaled by {}", pw(m - wnu))
-                };
-                let ev = format!(
-                    "exactly, each component of the derived acceleration satisfies f({}·ν, {}·u; \
-                     {pname}) = {}·f(ν, u; 1): with ν = {}·a the motion in a is the {pname} = 1 \
-                     motion ({time}), so the Hopf points correspond, and l₁ (⟨q, q⟩ = 1, \
-                     unchanged by a time scale, 1/k² under x = k·x̃) is L₁({pname}) = {}·L₁(1)",
-                    pw(wnu),
-                    pw(wu),
-                    pw(m),
-                    pw(wnu),
-                    pw(-2 * wnu)
-                );
-                return Ok((factor, ev));
+            if let Some(m) = acceleration_power(eq, acceleration, p, wnu, wu) {
+                let factor = RatFunc::var(p).pow(-2 * wnu).ok_or("p is zero")?;
+                return Ok((factor, scaling_evidence(&pname, wnu, wu, m)));
             }
         }
     }
@@ -616,84 +683,73 @@ fn hurwitz_quadratic<'a>(
     })
 }
 
-/// The sign of l₁ at the Hopf points of the family `index` of `st` over the domain
-/// {f(λ, ρ, σ) < 0} of the parameters `vars` = (λ, ρ, σ), f the coefficient of x² in the
-/// Hurwitz determinant R = f·x² + g of the family (x its parameter), `fixed` the other
-/// parameters (rational). The domain is covered whole by (L, θ, τ) ∈ (0, L*) × [0, π/2] ×
-/// (0, 1): L = λ², (ρ², σ²) = r(cos θ, sin θ) with r between the roots of the quadratic f
-/// along the ray, r = r₁ + τ(r₂ − r₁), L* the exact supremum of L over the domain. Points:
-/// Halton in bases 2, 3, 5 from index 1, each (λ, ρ, σ) rounded to a multiple of 1/4096; a
-/// point without two critical values counts as outside. At each point inside, the critical
-/// values are found exactly and l₁'s sign at each Hopf point is certified by the exact
-/// enclosure (`omni_core::analysis::lyapunov`).
-pub fn lyapunov_sampling(
-    eq: &Equations,
-    st: &SteadyMotions,
-    index: usize,
-    vars: [Var; 3],
-    fixed: &[(String, Q)],
-    n: usize,
-) -> Result<Sampling, String> {
-    let hq = hurwitz_quadratic(eq, st, index)?;
-    if !provably_positive(&hq.g, &st.symbols) {
-        return Err("g is not proved positive".into());
+/// The domain {f < 0} of a family's parameters (λ, ρ, σ) as [`lyapunov_sampling`] covers it:
+/// f along the rays of (ρ², σ²) and the supremum L* of L = λ².
+struct Rays {
+    /// L* (the midpoint of its isolating interval).
+    l_star: f64,
+    /// The terms (i, j, k, c) of f along a ray: Σ c·L^{i/2}·(r cos θ)^{j/2}·(r sin θ)^{k/2}.
+    terms: Vec<(i32, i32, i32, f64)>,
+}
+
+impl Rays {
+    /// The domain {f < 0} of the family `index`, f the coefficient of x² in its Hurwitz
+    /// determinant, with g proved positive and the determinant's denominator too.
+    fn new(
+        eq: &Equations,
+        st: &SteadyMotions,
+        index: usize,
+        vars: [Var; 3],
+    ) -> Result<Self, String> {
+        let hq = hurwitz_quadratic(eq, st, index)?;
+        if !provably_positive(&hq.g, &st.symbols) {
+            return Err("g is not proved positive".into());
+        }
+        // The domain {f < 0} is sampled through f's numerator: the same set when d > 0 only.
+        if !hq.denominator_positive {
+            return Err(
+                "the Hurwitz determinant's denominator d is not proved positive: {f < 0} is not \
+                 the domain of f's numerator"
+                    .into(),
+            );
+        }
+        let f = hq.f_numerator;
+        let sup = supremum_where_negative(&f, &st.symbols, vars)?;
+        let l_star = sup
+            .value
+            .as_ref()
+            .ok_or("the domain is unbounded in the first variable")?;
+        let l_star = (&l_star.lo + &l_star.hi) * q(1, 2);
+        let l_star = l_star.to_f64().ok_or("L* is not finite")?;
+        let terms: Vec<(i32, i32, i32, f64)> = f
+            .numer()
+            .terms()
+            .iter()
+            .map(|(m, c)| {
+                (
+                    m.exponent(vars[0]),
+                    m.exponent(vars[1]),
+                    m.exponent(vars[2]),
+                    c.to_f64().unwrap_or(f64::NAN)
+                        / f.denom()
+                            .as_constant()
+                            .and_then(|d| d.to_f64())
+                            .unwrap_or(1.0),
+                )
+            })
+            .collect();
+        Ok(Rays { l_star, terms })
     }
-    // The domain {f < 0} is sampled through f's numerator: the same set when d > 0 only.
-    if !hq.denominator_positive {
-        return Err(
-            "the Hurwitz determinant's denominator d is not proved positive: {f < 0} is not \
-             the domain of f's numerator"
-                .into(),
-        );
-    }
-    let f = hq.f_numerator;
-    let sup = supremum_where_negative(&f, &st.symbols, vars)?;
-    let l_star = sup
-        .value
-        .as_ref()
-        .ok_or("the domain is unbounded in the first variable")?;
-    let l_star = (&l_star.lo + &l_star.hi) * q(1, 2);
-    let l_star = l_star.to_f64().ok_or("L* is not finite")?;
-    // f along a ray: Σ c·L^{i/2}·(r cos θ)^{j/2}·(r sin θ)^{k/2}.
-    let terms: Vec<(i32, i32, i32, f64)> = f
-        .numer()
-        .terms()
-        .iter()
-        .map(|(m, c)| {
-            (
-                m.exponent(vars[0]),
-                m.exponent(vars[1]),
-                m.exponent(vars[2]),
-                c.to_f64().unwrap_or(f64::NAN)
-                    / f.denom()
-                        .as_constant()
-                        .and_then(|d| d.to_f64())
-                        .unwrap_or(1.0),
-            )
-        })
-        .collect();
-    let taylor = TaylorData::new(eq).map_err(|e| e.to_string())?;
-    let prep = PreparedFamily::new(eq, &taylor, st, index).map_err(|e| e.to_string())?;
-    let name = |v: Var| st.symbols.get_var(v).name.clone();
-    let mut out = Sampling {
-        points: 0,
-        inside: 0,
-        positive: 0,
-        failures: Vec::new(),
-        how: String::new(),
-    };
-    let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
-    // The points first (cheap, in order), then the exact analyses on the available cores;
-    // the tally is taken in the points' order, so the result does not depend on the threads.
-    let mut candidates: Vec<Vec<(String, Q)>> = Vec::new();
-    for k in 1..=n as u64 {
-        out.points += 1;
-        let big_l = l_star * halton(k, 2);
+
+    /// The point (λ, ρ, σ) of the Halton index k: (L, θ, τ) from bases 2, 3, 5, r between
+    /// the roots of f along the ray θ; `None` when f has no negative stretch on that ray.
+    fn point(&self, k: u64) -> Result<Option<[f64; 3]>, String> {
+        let big_l = self.l_star * halton(k, 2);
         let theta = std::f64::consts::FRAC_PI_2 * halton(k, 3);
         let tau = halton(k, 5);
         let (c, s) = (theta.cos(), theta.sin());
         let mut a = [0.0f64; 3];
-        for &(i, j, kk, coef) in &terms {
+        for &(i, j, kk, coef) in &self.terms {
             let d = ((j + kk) / 2) as usize;
             if d > 2 {
                 return Err("f is not quadratic along the rays".into());
@@ -702,49 +758,58 @@ pub fn lyapunov_sampling(
         }
         let disc = a[1] * a[1] - 4.0 * a[0] * a[2];
         if !(disc > 0.0 && a[1] < 0.0 && a[2] > 0.0) {
-            continue;
+            return Ok(None);
         }
         let (r1, r2) = (
             (-a[1] - disc.sqrt()) / (2.0 * a[2]),
             (-a[1] + disc.sqrt()) / (2.0 * a[2]),
         );
         let rr = r1 + tau * (r2 - r1);
-        let point = [big_l.sqrt(), (rr * c).sqrt(), (rr * s).sqrt()];
-        let mut values: Vec<(String, Q)> = fixed.to_vec();
-        for (v, p) in vars.iter().zip(point) {
-            values.push((name(*v), grid(p)));
-        }
-        candidates.push(values);
+        Ok(Some([big_l.sqrt(), (rr * c).sqrt(), (rr * s).sqrt()]))
     }
-    // For each candidate: None outside (not two Hopf points), else the exact l₁ at each.
-    type Outcome = Result<Option<Vec<Option<f64>>>, String>;
-    let analyse = |values: &Vec<(String, Q)>| -> Outcome {
-        let borrowed: Vec<(&str, Q)> = values
+}
+
+/// A sampled point's analysis: `None` outside (not two Hopf points), else the exact l₁ at
+/// each Hopf point when certified positive.
+type Outcome = Result<Option<Vec<Option<f64>>>, String>;
+
+/// The analysis of the family at the parameter values `values`.
+fn analyse(prep: &PreparedFamily, values: &[(String, Q)]) -> Outcome {
+    let borrowed: Vec<(&str, Q)> = values
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.clone()))
+        .collect();
+    let an = prep.analyse(&borrowed, true).map_err(|e| e.to_string())?;
+    if an.hopf.len() != 2 {
+        return Ok(None);
+    }
+    Ok(Some(
+        an.hopf
             .iter()
-            .map(|(n, v)| (n.as_str(), v.clone()))
-            .collect();
-        let an = prep.analyse(&borrowed, true).map_err(|e| e.to_string())?;
-        if an.hopf.len() != 2 {
-            return Ok(None);
-        }
-        Ok(Some(
-            an.hopf
-                .iter()
-                .map(|h| match &h.exact {
-                    Some(Ok(e)) if e.sign > 0 => Some(e.value()),
-                    _ => None,
-                })
-                .collect(),
-        ))
-    };
+            .map(|h| match &h.exact {
+                Some(Ok(e)) if e.sign > 0 => Some(e.value()),
+                _ => None,
+            })
+            .collect(),
+    ))
+}
+
+/// The analyses of the candidates on the available cores (up to 8), in the candidates' order.
+fn analyse_all(prep: &PreparedFamily, candidates: &[Vec<(String, Q)>]) -> Vec<Outcome> {
     let threads = std::thread::available_parallelism()
         .map_or(1, |k| k.get())
         .clamp(1, 8);
     let chunk = candidates.len().div_ceil(threads).max(1);
-    let outcomes: Vec<Outcome> = std::thread::scope(|scope| {
+    std::thread::scope(|scope| {
         let handles: Vec<_> = candidates
             .chunks(chunk)
-            .map(|part| scope.spawn(|| part.iter().map(analyse).collect::<Vec<Outcome>>()))
+            .map(|part| {
+                scope.spawn(|| {
+                    part.iter()
+                        .map(|values| analyse(prep, values))
+                        .collect::<Vec<Outcome>>()
+                })
+            })
             .collect();
         handles
             .into_iter()
@@ -753,7 +818,17 @@ pub fn lyapunov_sampling(
                     .unwrap_or_else(|_| vec![Err("a sampling thread panicked".to_string())])
             })
             .collect()
-    });
+    })
+}
+
+/// The outcomes counted into `out` in the points' order: the points inside, those certified
+/// positive at both Hopf points and the others; returns the range of the certified l₁.
+fn tally(
+    out: &mut Sampling,
+    candidates: &[Vec<(String, Q)>],
+    outcomes: Vec<Outcome>,
+) -> Result<(f64, f64), String> {
+    let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
     for (values, outcome) in candidates.iter().zip(outcomes) {
         let Some(signs) = outcome? else { continue };
         out.inside += 1;
@@ -774,6 +849,53 @@ pub fn lyapunov_sampling(
             out.failures.push(format!("({})", at.join(", ")));
         }
     }
+    Ok((min, max))
+}
+
+/// The sign of l₁ at the Hopf points of the family `index` of `st` over the domain
+/// {f(λ, ρ, σ) < 0} of the parameters `vars` = (λ, ρ, σ), f the coefficient of x² in the
+/// Hurwitz determinant R = f·x² + g of the family (x its parameter), `fixed` the other
+/// parameters (rational). The domain is covered whole by (L, θ, τ) ∈ (0, L*) × [0, π/2] ×
+/// (0, 1): L = λ², (ρ², σ²) = r(cos θ, sin θ) with r between the roots of the quadratic f
+/// along the ray, r = r₁ + τ(r₂ − r₁), L* the exact supremum of L over the domain. Points:
+/// Halton in bases 2, 3, 5 from index 1, each (λ, ρ, σ) rounded to a multiple of 1/4096; a
+/// point without two critical values counts as outside. At each point inside, the critical
+/// values are found exactly and l₁'s sign at each Hopf point is certified by the exact
+/// enclosure (`omni_core::analysis::lyapunov`).
+pub fn lyapunov_sampling(
+    eq: &Equations,
+    st: &SteadyMotions,
+    index: usize,
+    vars: [Var; 3],
+    fixed: &[(String, Q)],
+    n: usize,
+) -> Result<Sampling, String> {
+    let rays = Rays::new(eq, st, index, vars)?;
+    let taylor = TaylorData::new(eq).map_err(|e| e.to_string())?;
+    let prep = PreparedFamily::new(eq, &taylor, st, index).map_err(|e| e.to_string())?;
+    let mut out = Sampling {
+        points: 0,
+        inside: 0,
+        positive: 0,
+        failures: Vec::new(),
+        how: String::new(),
+    };
+    // The points first (cheap, in order), then the exact analyses on the available cores;
+    // the tally is taken in the points' order, so the result does not depend on the threads.
+    let mut candidates: Vec<Vec<(String, Q)>> = Vec::new();
+    for k in 1..=n as u64 {
+        out.points += 1;
+        let Some(point) = rays.point(k)? else {
+            continue;
+        };
+        let mut values: Vec<(String, Q)> = fixed.to_vec();
+        for (v, p) in vars.iter().zip(point) {
+            values.push((st.symbols.get_var(*v).name.clone(), grid(p)));
+        }
+        candidates.push(values);
+    }
+    let outcomes = analyse_all(&prep, &candidates);
+    let (min, max) = tally(&mut out, &candidates, outcomes)?;
     let fixed_text: Vec<String> = fixed.iter().map(|(n, v)| format!("{n} = {v}")).collect();
     out.how = format!(
         "{n} Halton points (bases 2, 3, 5) of a map onto the whole domain f < 0 ((L, θ, τ) ↦ \
@@ -788,79 +910,98 @@ pub fn lyapunov_sampling(
     Ok(out)
 }
 
-/// The sign pattern of the family's Hurwitz determinant R in its parameter x: at the witness
-/// point, the real roots of R and whether R < 0 exactly outside [x₋, x₊] with
-/// x₋ < a < b < x₊ (a, b the interval's ends there); over all parameters, the sign of R on
-/// (a, b) by the sign machinery on R(a + (b − a)/(1 + s)), s > 0, or a counterexample at an
-/// exact point.
-pub fn hurwitz_pattern(
+/// The name of `v` in Unicode.
+fn unicode_name(symbols: &Symbols, v: Var) -> String {
+    Printer::new(symbols).print(&RatFunc::var(v), Format::Unicode)
+}
+
+/// The sign of R on the interval (a, b) = `ends` over every parameter value where the
+/// pattern holds: `Some(true)` proved positive, `Some(false)` refuted at an exact point,
+/// `None` undecided; with the evidence in words. When R is quadratic in x, the pattern
+/// (R < 0 exactly outside [x₋, x₊]) means a negative leading coefficient, R concave: then
+/// R > 0 on [a, b] iff R(a) > 0 and R(b) > 0, decided at the two ends for every parameter
+/// value. Otherwise x = a + (b − a)/(1 + s), s > 0, runs over (a, b) for every parameter.
+fn sign_on_interval(
     r: &RatFunc,
     symbols: &Symbols,
     x: Var,
     ends: [&RatFunc; 2],
-    witness: &[(Var, Q)],
-) -> Result<Pattern, String> {
-    let p = Printer::new(symbols);
-    let name = |v: Var| p.print(&RatFunc::var(v), Format::Unicode);
-    // Over all parameters where the pattern holds. When R is quadratic in x, the pattern
-    // (R < 0 exactly outside [x₋, x₊]) means a negative leading coefficient, R concave: then
-    // R > 0 on [a, b] iff R(a) > 0 and R(b) > 0, decided at the two ends for every parameter
-    // value. Otherwise x = a + (b − a)/(1 + s), s > 0, runs over (a, b) for every parameter.
+) -> Result<(Option<bool>, String), String> {
     let end_value = |e: &RatFunc| r.subs(&|v| (v == x).then(|| e.clone()));
     let quadratic = !r.denom().contains(x) && r.numer().degree(x) == Some(2);
-    let (universal, general) = match (quadratic, end_value(ends[0]), end_value(ends[1])) {
+    match (quadratic, end_value(ends[0]), end_value(ends[1])) {
         (true, Some(ra), Some(rb))
             if provably_positive(&ra, symbols) && provably_positive(&rb, symbols) =>
         {
-            (
+            Ok((
                 Some(true),
                 format!(
                     "for every parameter value with the pattern (R quadratic in {} with negative \
                  leading coefficient, so concave), R > 0 on the closed interval, since R at its \
                  ends (the vertex, where R = M₁M₂, and 0) is proved > 0 by the sign machinery",
-                    name(x)
+                    unicode_name(symbols, x)
                 ),
-            )
+            ))
         }
-        _ => {
-            let mut t = symbols.clone();
-            let si = t.add("s_", SymbolKind::Other, Sign::Positive);
-            let s = t.var(si);
-            let through = &(ends[0]
-                + &(ends[1] - ends[0])
-                    .checked_div(&(&RatFunc::one() + &RatFunc::var(s)))
-                    .ok_or("division by zero")?);
-            let on = r
-                .subs(&|v| (v == x).then(|| through.clone()))
-                .ok_or("R is singular on the interval")?;
-            if provably_positive(&on, &t) {
-                (
-                    Some(true),
-                    format!(
-                        "for every parameter value R > 0 on the interval: R({} = a + (b − a)/(1 + s)) \
-                         proved > 0 for s > 0 by the sign machinery",
-                        name(x)
-                    ),
-                )
-            } else {
-                match counterexample(&on, &t) {
-                    Search::Found(point, value) => (
-                        Some(false),
-                        format!("R ≤ 0 inside the interval: {value} at the exact point {point} (s_ ↦ x = a + (b − a)/(1 + s_))"),
-                    ),
-                    Search::None(n) => (
-                        None,
-                        format!(
-                            "over all parameters R > 0 on the interval is not proved by the sign \
-                             machinery, and no counterexample among {n} exact points"
-                        ),
-                    ),
-                    Search::Unsupported(why) => (None, format!("not decided in general: {why}")),
-                }
-            }
-        }
-    };
-    // At the witness.
+        _ => sign_through_interval(r, symbols, x, ends),
+    }
+}
+
+/// The sign of R on (a, b) = `ends` over every parameter value, through
+/// x = a + (b − a)/(1 + s), s > 0: proved positive by the sign machinery, or refuted at an
+/// exact point, or undecided.
+fn sign_through_interval(
+    r: &RatFunc,
+    symbols: &Symbols,
+    x: Var,
+    ends: [&RatFunc; 2],
+) -> Result<(Option<bool>, String), String> {
+    let mut t = symbols.clone();
+    let si = t.add("s_", SymbolKind::Other, Sign::Positive);
+    let s = t.var(si);
+    let through = &(ends[0]
+        + &(ends[1] - ends[0])
+            .checked_div(&(&RatFunc::one() + &RatFunc::var(s)))
+            .ok_or("division by zero")?);
+    let on = r
+        .subs(&|v| (v == x).then(|| through.clone()))
+        .ok_or("R is singular on the interval")?;
+    if provably_positive(&on, &t) {
+        return Ok((
+            Some(true),
+            format!(
+                "for every parameter value R > 0 on the interval: R({} = a + (b − a)/(1 + s)) \
+                 proved > 0 for s > 0 by the sign machinery",
+                unicode_name(symbols, x)
+            ),
+        ));
+    }
+    Ok(match counterexample(&on, &t) {
+        Search::Found(point, value) => (
+            Some(false),
+            format!("R ≤ 0 inside the interval: {value} at the exact point {point} (s_ ↦ x = a + (b − a)/(1 + s_))"),
+        ),
+        Search::None(n) => (
+            None,
+            format!(
+                "over all parameters R > 0 on the interval is not proved by the sign \
+                 machinery, and no counterexample among {n} exact points"
+            ),
+        ),
+        Search::Unsupported(why) => (None, format!("not decided in general: {why}")),
+    })
+}
+
+/// The pattern at the witness point: R, a polynomial in x there, has exactly two simple real
+/// roots x₋ < x₊, is negative outside them, and the interval [a, b] = `ends` lies strictly
+/// between them. Returns the finding in words and whether the pattern holds.
+fn witness_pattern(
+    r: &RatFunc,
+    symbols: &Symbols,
+    x: Var,
+    ends: [&RatFunc; 2],
+    witness: &[(Var, Q)],
+) -> Result<(String, bool), String> {
     let at = |e: &RatFunc| -> Result<RatFunc, String> {
         e.subs(&|v| {
             witness
@@ -903,14 +1044,14 @@ pub fn hurwitz_pattern(
         && sf.count_roots(&roots[0].hi, &roots[1].lo) == 0;
     let wtext: Vec<String> = witness
         .iter()
-        .map(|(v, q)| format!("{} = {q}", name(*v)))
+        .map(|(v, q)| format!("{} = {q}", unicode_name(symbols, *v)))
         .collect();
     let rtext: Vec<String> = roots.iter().map(|r| r.to_string()).collect();
-    let witness_text = format!(
+    let text = format!(
         "at {}: R has degree {deg} in {} with leading coefficient {}, real roots {} ({} = \
          [{}, {}] between them: {})",
         wtext.join(", "),
-        name(x),
+        unicode_name(symbols, x),
         if lead_negative { "< 0" } else { "≥ 0" },
         if rtext.is_empty() {
             "none".to_string()
@@ -922,9 +1063,27 @@ pub fn hurwitz_pattern(
         hi,
         if holds { "yes" } else { "no" }
     );
+    Ok((text, holds))
+}
+
+/// The sign pattern of the family's Hurwitz determinant R in its parameter x: at the witness
+/// point, the real roots of R and whether R < 0 exactly outside [x₋, x₊] with
+/// x₋ < a < b < x₊ (a, b the interval's ends there); over all parameters, the sign of R on
+/// (a, b) by the sign machinery on R(a + (b − a)/(1 + s)), s > 0, or a counterexample at an
+/// exact point.
+pub fn hurwitz_pattern(
+    r: &RatFunc,
+    symbols: &Symbols,
+    x: Var,
+    ends: [&RatFunc; 2],
+    witness: &[(Var, Q)],
+) -> Result<Pattern, String> {
+    // Over all parameters where the pattern holds, then at the witness.
+    let (universal, general) = sign_on_interval(r, symbols, x, ends)?;
+    let (witness, witness_holds) = witness_pattern(r, symbols, x, ends, witness)?;
     Ok(Pattern {
-        witness: witness_text,
-        witness_holds: holds,
+        witness,
+        witness_holds,
         universal,
         general,
     })

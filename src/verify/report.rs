@@ -279,13 +279,9 @@ fn figure_number(id: &str) -> Option<usize> {
     digits.parse().ok()
 }
 
-/// One self-contained HTML page: the summary table, then each claim with the printed text,
-/// the formula as read, the derived one and the correction as MathML, the verdict and the
-/// evidence; `figures` (caption, SVG text) are put inline at the end. No script, nothing
-/// fetched.
-pub fn html(r: &Report, figures: &[(String, String)]) -> String {
+/// The summary of [`html`]: the source, the counts and the table of verdicts.
+fn html_summary(b: &mut String, r: &Report) {
     let esc = mathml::escape;
-    let mut b = String::new();
     let (a, d, u) = r.summary();
     let _ = writeln!(
         b,
@@ -307,103 +303,137 @@ pub fn html(r: &Report, figures: &[(String, String)]) -> String {
         );
     }
     b.push_str("</table>\n");
-    for c in &r.checks {
-        let p = Printer::new(&c.symbols);
+}
+
+/// The formulas of one claim of [`html`] as MathML: the print as read and the derived one.
+fn html_formulas(b: &mut String, c: &Check, p: &Printer) {
+    let esc = mathml::escape;
+    let equations = c.claim.compare == Comparison::Holds;
+    if let Some(v) = &c.printed {
+        let what = if equations {
+            "Read as (lhs − rhs of each equation)"
+        } else {
+            "Read as"
+        };
         let _ = writeln!(
             b,
-            "<section id=\"{}\">\n<h2>{}</h2>\n<p>§{}: {}</p>",
-            anchor(&c.claim.id),
-            esc(&c.claim.id),
-            esc(&c.claim.section),
-            esc(&c.claim.words)
+            "<div class=\"item\">{what}: {}</div>",
+            mathml_shape(v, |e| mathml::expr(e, p))
         );
-        if !c.claim.printed_text.is_empty() {
-            let _ = writeln!(
-                b,
-                "<p>Printed (as in the source text):</p>\n<pre class=\"source\" style=\"white-space:pre-wrap\">{}</pre>",
-                esc(&c.claim.printed_text)
-            );
-        }
-        if let Some(t) = &c.claim.printed {
-            let _ = writeln!(b, "<p>Transcribed: <code>{}</code></p>", esc(t));
-        }
-        let equations = c.claim.compare == Comparison::Holds;
-        if let Some(v) = &c.printed {
-            let what = if equations {
-                "Read as (lhs − rhs of each equation)"
-            } else {
-                "Read as"
-            };
-            let _ = writeln!(
-                b,
-                "<div class=\"item\">{what}: {}</div>",
-                mathml_shape(v, |e| mathml::expr(e, &p))
-            );
-        }
-        if let Some(dv) = &c.derived {
-            let what = if equations {
-                ", the remaining ν̇ on the motions"
-            } else {
-                ""
-            };
-            let _ = writeln!(
-                b,
-                "<div class=\"item\">Derived (<code>{}</code>{what}): {}</div>",
-                esc(c.claim.select.as_deref().unwrap_or("")),
-                mathml_shape(dv, |e| mathml::shown_inner(e, &p))
-            );
-        }
-        let _ = writeln!(b, "<p>Verdict: {}</p>", verdict_html(c.verdict));
-        if let Some(k) = &c.correction {
-            let _ = writeln!(
-                b,
-                "<p>Correction (found by search, checked exactly): {}: <code>{}</code></p>",
-                esc(&k.edit),
-                esc(&k.text)
-            );
-            if let Some(v) = &k.value {
-                let _ = writeln!(
-                    b,
-                    "<div class=\"item\">{}</div>",
-                    mathml_shape(v, |e| mathml::expr(e, &p))
-                );
-            }
-        } else if c.verdict == Verdict::Differs {
-            b.push_str(
-                "<p>Correction: no single edit of the printed formula makes it agree.</p>\n",
-            );
-        }
-        let _ = writeln!(b, "<p>Evidence: {}</p>", esc(&c.evidence));
-        // A figure claim points at the figure as omni draws it (the figures are in the order
-        // fig2, fig3, fig4).
-        if let Some(k) = figure_number(&c.claim.id).filter(|k| (2..2 + figures.len()).contains(k)) {
-            let _ = writeln!(
-                b,
-                "<p>Illustration: <a href=\"#figure-{}\">Fig. {k} as omni computes it</a>.</p>",
-                k - 1
-            );
-        }
-        b.push_str("</section>\n");
     }
-    if !figures.is_empty() {
-        b.push_str("<section id=\"figures\">\n<h2>Figures</h2>\n");
-        for (k, (caption, svg)) in figures.iter().enumerate() {
-            // The SVG's own XML declaration is not allowed inside HTML.
-            let svg = svg
-                .trim_start()
-                .strip_prefix("<?xml")
-                .and_then(|s| s.split_once("?>").map(|(_, rest)| rest))
-                .unwrap_or(svg);
+    if let Some(dv) = &c.derived {
+        let what = if equations {
+            ", the remaining ν̇ on the motions"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            b,
+            "<div class=\"item\">Derived (<code>{}</code>{what}): {}</div>",
+            esc(c.claim.select.as_deref().unwrap_or("")),
+            mathml_shape(dv, |e| mathml::shown_inner(e, p))
+        );
+    }
+}
+
+/// The correction of one claim of [`html`], or that no single edit makes a differing print
+/// agree.
+fn html_correction(b: &mut String, c: &Check, p: &Printer) {
+    let esc = mathml::escape;
+    if let Some(k) = &c.correction {
+        let _ = writeln!(
+            b,
+            "<p>Correction (found by search, checked exactly): {}: <code>{}</code></p>",
+            esc(&k.edit),
+            esc(&k.text)
+        );
+        if let Some(v) = &k.value {
             let _ = writeln!(
                 b,
-                "<figure id=\"figure-{}\">\n{}\n<figcaption>{}</figcaption>\n</figure>",
-                k + 1,
-                svg.trim(),
-                esc(caption)
+                "<div class=\"item\">{}</div>",
+                mathml_shape(v, |e| mathml::expr(e, p))
             );
         }
-        b.push_str("</section>\n");
+    } else if c.verdict == Verdict::Differs {
+        b.push_str("<p>Correction: no single edit of the printed formula makes it agree.</p>\n");
     }
+}
+
+/// One claim of [`html`], a section: its heading, words, printed and transcribed forms, the
+/// formulas, the verdict, the correction, the evidence and the figure it is about (of the
+/// `figures` figures drawn).
+fn html_check(b: &mut String, c: &Check, figures: usize) {
+    let esc = mathml::escape;
+    let p = Printer::new(&c.symbols);
+    let _ = writeln!(
+        b,
+        "<section id=\"{}\">\n<h2>{}</h2>\n<p>§{}: {}</p>",
+        anchor(&c.claim.id),
+        esc(&c.claim.id),
+        esc(&c.claim.section),
+        esc(&c.claim.words)
+    );
+    if !c.claim.printed_text.is_empty() {
+        let _ = writeln!(
+            b,
+            "<p>Printed (as in the source text):</p>\n<pre class=\"source\" style=\"white-space:pre-wrap\">{}</pre>",
+            esc(&c.claim.printed_text)
+        );
+    }
+    if let Some(t) = &c.claim.printed {
+        let _ = writeln!(b, "<p>Transcribed: <code>{}</code></p>", esc(t));
+    }
+    html_formulas(b, c, &p);
+    let _ = writeln!(b, "<p>Verdict: {}</p>", verdict_html(c.verdict));
+    html_correction(b, c, &p);
+    let _ = writeln!(b, "<p>Evidence: {}</p>", esc(&c.evidence));
+    // A figure claim points at the figure as omni draws it (the figures are in the order
+    // fig2, fig3, fig4).
+    if let Some(k) = figure_number(&c.claim.id).filter(|k| (2..2 + figures).contains(k)) {
+        let _ = writeln!(
+            b,
+            "<p>Illustration: <a href=\"#figure-{}\">Fig. {k} as omni computes it</a>.</p>",
+            k - 1
+        );
+    }
+    b.push_str("</section>\n");
+}
+
+/// The figures of [`html`] (caption, SVG text), inline.
+fn html_figures(b: &mut String, figures: &[(String, String)]) {
+    if figures.is_empty() {
+        return;
+    }
+    b.push_str("<section id=\"figures\">\n<h2>Figures</h2>\n");
+    for (k, (caption, svg)) in figures.iter().enumerate() {
+        // The SVG's own XML declaration is not allowed inside HTML.
+        let svg = svg
+            .trim_start()
+            .strip_prefix("<?xml")
+            .and_then(|s| s.split_once("?>").map(|(_, rest)| rest))
+            .unwrap_or(svg);
+        let _ = writeln!(
+            b,
+            "<figure id=\"figure-{}\">\n{}\n<figcaption>{}</figcaption>\n</figure>",
+            k + 1,
+            svg.trim(),
+            mathml::escape(caption)
+        );
+    }
+    b.push_str("</section>\n");
+}
+
+/// One self-contained HTML page: the summary table, then each claim with the printed text,
+/// the formula as read, the derived one and the correction as MathML, the verdict and the
+/// evidence; `figures` (caption, SVG text) are put inline at the end. No script, nothing
+/// fetched.
+pub fn html(r: &Report, figures: &[(String, String)]) -> String {
+    let mut b = String::new();
+    html_summary(&mut b, r);
+    for c in &r.checks {
+        html_check(&mut b, c, figures.len());
+    }
+    html_figures(&mut b, figures);
     page::page(
         &format!("{}: the claims checked by derivation", r.paper),
         &b,
@@ -456,6 +486,84 @@ fn code(s: &str) -> String {
     escape::markdown_code(s, true)
 }
 
+/// The evidence cell of one claim in [`paper_markdown`]: the evidence, and for a print that
+/// differs, the derived form and the correction (or that none was found).
+fn paper_evidence(c: &Check) -> String {
+    let mut evidence = cell(&c.evidence);
+    if c.verdict == Verdict::Differs {
+        if let Some(dv) = derived_ascii(c) {
+            let _ = write!(evidence, "; derived: {}", code(&dv));
+        }
+        match &c.correction {
+            Some(k) => {
+                let _ = write!(
+                    evidence,
+                    "; fix (found by search, checked exactly): {} → {}",
+                    cell(&k.edit),
+                    code(&k.text)
+                );
+            }
+            None => evidence.push_str("; no single edit of the print makes it agree"),
+        }
+    }
+    evidence
+}
+
+/// One claim's row of [`paper_markdown`]: the claim, the print, the verdict, the evidence.
+fn paper_row(out: &mut String, c: &Check) {
+    let printed = match &c.claim.printed {
+        Some(t) => code(t),
+        None if !c.claim.printed_text.is_empty() => {
+            format!("text: {}", code(&c.claim.printed_text))
+        }
+        None => String::new(),
+    };
+    let _ = writeln!(
+        out,
+        "| **{}**: {} | {} | {} | {} |",
+        cell(&c.claim.id),
+        cell(&c.claim.words),
+        printed,
+        bold(c.verdict),
+        paper_evidence(c)
+    );
+}
+
+/// Whether a part of the notes is about the section `sec` (its key `sec` or `§sec`).
+fn about(p: &NotesPart, sec: &str) -> bool {
+    p.key == sec || p.key == format!("§{sec}")
+}
+
+/// One section of the paper in [`paper_markdown`]: its heading (with the notes' title), the
+/// table of its claims and the notes on it.
+fn paper_section(out: &mut String, r: &Report, sec: &str, parts: &[NotesPart]) {
+    let part = parts.iter().find(|p| about(p, sec));
+    let title = part.map(|p| p.title).unwrap_or("");
+    // The title is the hand-written notes' (Markdown by their author); the section is the
+    // claims file's.
+    let shown = cell(sec);
+    let _ = if title.is_empty() {
+        writeln!(out, "\n## §{shown}\n")
+    } else {
+        writeln!(out, "\n## §{shown}, {title}\n")
+    };
+    let _ = writeln!(
+        out,
+        "| claim | as printed (transcribed) | verdict | evidence (generated) |\n|---|---|---|---|"
+    );
+    for c in r.checks.iter().filter(|c| c.claim.section == sec) {
+        paper_row(out, c);
+    }
+    if let Some(p) = part.filter(|p| !p.text.trim().is_empty()) {
+        let _ = writeln!(
+            out,
+            "\n### Notes on §{} (hand-written, not generated)\n\n{}",
+            cell(sec),
+            p.text.trim()
+        );
+    }
+}
+
 /// `docs/paper.md`: the verdicts of a report as one table per section of the paper, each
 /// followed by the hand-written notes on that section, clearly marked as such. `notes` holds a
 /// preamble and parts introduced by `<!-- part KEY: TITLE -->` lines, KEY a section of the
@@ -493,71 +601,12 @@ pub fn paper_markdown(r: &Report, notes: &str) -> String {
         }
     }
     for sec in &sections {
-        let part = parts
-            .iter()
-            .find(|p| p.key == *sec || p.key == format!("§{sec}"));
-        let title = part.map(|p| p.title).unwrap_or("");
-        // The title is the hand-written notes' (Markdown by their author); the section is the
-        // claims file's.
-        let shown = cell(sec);
-        let _ = if title.is_empty() {
-            writeln!(out, "\n## §{shown}\n")
-        } else {
-            writeln!(out, "\n## §{shown}, {title}\n")
-        };
-        let _ = writeln!(
-            out,
-            "| claim | as printed (transcribed) | verdict | evidence (generated) |\n|---|---|---|---|"
-        );
-        for c in r.checks.iter().filter(|c| c.claim.section == *sec) {
-            let printed = match &c.claim.printed {
-                Some(t) => code(t),
-                None if !c.claim.printed_text.is_empty() => {
-                    format!("text: {}", code(&c.claim.printed_text))
-                }
-                None => String::new(),
-            };
-            let mut evidence = cell(&c.evidence);
-            if c.verdict == Verdict::Differs {
-                if let Some(dv) = derived_ascii(c) {
-                    let _ = write!(evidence, "; derived: {}", code(&dv));
-                }
-                match &c.correction {
-                    Some(k) => {
-                        let _ = write!(
-                            evidence,
-                            "; fix (found by search, checked exactly): {} → {}",
-                            cell(&k.edit),
-                            code(&k.text)
-                        );
-                    }
-                    None => evidence.push_str("; no single edit of the print makes it agree"),
-                }
-            }
-            let _ = writeln!(
-                out,
-                "| **{}**: {} | {} | {} | {} |",
-                cell(&c.claim.id),
-                cell(&c.claim.words),
-                printed,
-                bold(c.verdict),
-                evidence
-            );
-        }
-        if let Some(p) = part.filter(|p| !p.text.trim().is_empty()) {
-            let _ = writeln!(
-                out,
-                "\n### Notes on §{} (hand-written, not generated)\n\n{}",
-                cell(sec),
-                p.text.trim()
-            );
-        }
+        paper_section(&mut out, r, sec, &parts);
     }
-    for p in parts.iter().filter(|p| {
-        !sections
-            .iter()
-            .any(|s| p.key == *s || p.key == format!("§{s}"))
-    }) {
+    for p in parts
+        .iter()
+        .filter(|p| !sections.iter().any(|s| about(p, s)))
+    {
         let _ = writeln!(
             out,
             "\n## {} (hand-written, not generated)\n\n{}",
