@@ -361,16 +361,18 @@ fn assignments(text: &str) -> Result<Vec<(String, String)>, String> {
 enum Reading {
     /// The keyword is the whole text.
     Alone(Comparison),
-    /// The keyword, then its arguments in parentheses: `roots in (omega)`.
-    Arguments(fn(&str) -> Result<Comparison, String>),
-    /// The keyword, then the rest of the text: `ellipses in (x, y) centred on (x = e)`.
-    Rest(fn(&str) -> Result<Comparison, String>),
+    /// The keyword, then its arguments in parentheses (`roots in (omega)`): their form as the
+    /// list of comparisons shows it (`x`), and their reader.
+    Arguments(&'static str, fn(&str) -> Result<Comparison, String>),
+    /// The keyword, then the rest of the text (`ellipses in (x, y) centred on (x = e)`): its
+    /// form as the list shows it, and its reader.
+    Rest(&'static str, fn(&str) -> Result<Comparison, String>),
 }
 
 /// Every comparison a claims file names, by its keyword, with how the rest of the text is
 /// read. No text matches two entries (no keyword begins with a keyword that is followed by
-/// more), so their order decides nothing. A new comparison is its variant of [`Comparison`],
-/// one entry here (and its keyword in the list [`comparison`] gives for an unknown one), one
+/// more), so their order decides nothing; the list of comparisons an unknown one is answered
+/// with is this table's. A new comparison is its variant of [`Comparison`], one entry here, one
 /// line of the dispatch of `compare::judge` and its function in `compare/`.
 const COMPARISONS: &[(&str, Reading)] = &[
     ("equal", Reading::Alone(Comparison::Equal)),
@@ -384,25 +386,27 @@ const COMPARISONS: &[(&str, Reading)] = &[
     ),
     (
         "equal after substitution",
-        Reading::Arguments(|a| Ok(Comparison::Substitution(assignments(a)?))),
+        Reading::Arguments("x = e, ...", |a| {
+            Ok(Comparison::Substitution(assignments(a)?))
+        }),
     ),
     (
         "equal up to a sign per row after substitution",
-        Reading::Arguments(|a| Ok(Comparison::RowSigns(assignments(a)?))),
+        Reading::Arguments("x = e, ...", |a| Ok(Comparison::RowSigns(assignments(a)?))),
     ),
     ("positive", Reading::Alone(Comparison::Positive)),
     ("conditions", Reading::Alone(Comparison::Conditions)),
     (
         "violated after substitution",
-        Reading::Arguments(|a| Ok(Comparison::Violated(assignments(a)?))),
+        Reading::Arguments("x = e, ...", |a| Ok(Comparison::Violated(assignments(a)?))),
     ),
     (
         "roots in",
-        Reading::Arguments(|v| Ok(Comparison::Roots(variable(v)?))),
+        Reading::Arguments("x", |v| Ok(Comparison::Roots(variable(v)?))),
     ),
     (
         "exponents in",
-        Reading::Arguments(|v| Ok(Comparison::Exponents(variable(v)?))),
+        Reading::Arguments("x", |v| Ok(Comparison::Exponents(variable(v)?))),
     ),
     ("holds", Reading::Alone(Comparison::Holds)),
     (
@@ -413,7 +417,10 @@ const COMPARISONS: &[(&str, Reading)] = &[
         "globally asymptotically stable",
         Reading::Alone(Comparison::AsymptoticallyStable { global: true }),
     ),
-    ("ellipses in", Reading::Rest(ellipses)),
+    (
+        "ellipses in",
+        Reading::Rest(" (x, y) centred on (x = e)", ellipses),
+    ),
     ("supremum below", Reading::Alone(Comparison::SupremumBelow)),
     (
         "certified positive at every sample",
@@ -468,7 +475,7 @@ fn comparison(text: &str) -> Result<Comparison, String> {
         match reading {
             Reading::Alone(c) if t == *keyword => return Ok(c.clone()),
             Reading::Alone(_) => {}
-            Reading::Arguments(read) => {
+            Reading::Arguments(_, read) => {
                 let arguments = t
                     .strip_prefix(keyword)
                     .map(str::trim)
@@ -478,21 +485,22 @@ fn comparison(text: &str) -> Result<Comparison, String> {
                     return read(a);
                 }
             }
-            Reading::Rest(read) => {
+            Reading::Rest(_, read) => {
                 if let Some(rest) = t.strip_prefix(keyword) {
                     return read(rest);
                 }
             }
         }
     }
-    Err(format!(
-        "unknown comparison `{t}` (equal, equal up to a positive factor, equal up to a constant \
-         factor, equal after substitution (x = e, ...), equal up to a sign per row after \
-         substitution (x = e, ...), positive, conditions, violated after substitution (x = e, \
-         ...), roots in (x), exponents in (x), holds, ellipses in (x, y) centred on (x = e), \
-         supremum below, certified positive at every sample, sign pattern, domains, takes both \
-         signs, unverifiable)"
-    ))
+    let known: Vec<String> = COMPARISONS
+        .iter()
+        .map(|(keyword, reading)| match reading {
+            Reading::Alone(_) => keyword.to_string(),
+            Reading::Arguments(form, _) => format!("{keyword} ({form})"),
+            Reading::Rest(form, _) => format!("{keyword}{form}"),
+        })
+        .collect();
+    Err(format!("unknown comparison `{t}` ({})", known.join(", ")))
 }
 
 fn definition(text: &str, line: usize) -> Result<Definition, String> {
@@ -758,4 +766,39 @@ pub fn parse(file: &str, text: &str) -> Result<ClaimFile, ClaimError> {
         return Err(r.err(1, "the file has no claim".into()));
     }
     Ok(r.out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every comparison of the table is read back from its keyword (with arguments where it
+    /// takes them), and the list an unknown comparison is answered with names every one.
+    #[test]
+    fn every_comparison_reads_back_and_is_listed_for_an_unknown_one() {
+        let Err(unknown) = comparison("roughly") else {
+            panic!("`roughly` is no comparison")
+        };
+        for (keyword, reading) in COMPARISONS {
+            assert!(
+                unknown.contains(keyword),
+                "{keyword} is not listed: {unknown}"
+            );
+            let text = match reading {
+                Reading::Alone(c) => {
+                    assert_eq!(comparison(keyword).as_ref(), Ok(c), "{keyword}");
+                    continue;
+                }
+                Reading::Arguments(form, _) => format!("{keyword} ({})", form.replace(", ...", "")),
+                Reading::Rest(form, _) => format!("{keyword}{form}"),
+            };
+            let text = text.replace("x = e", "x = 1");
+            assert!(comparison(&text).is_ok(), "{text}: {:?}", comparison(&text));
+        }
+        // The two stability comparisons were once missing from the list.
+        assert!(
+            unknown.contains("globally asymptotically stable"),
+            "{unknown}"
+        );
+    }
 }
