@@ -297,8 +297,9 @@ pub struct Builtin {
     /// The model's source as the compiler saw it (a variant's: its chain, the base first).
     pub source: &'static str,
     /// Its generated code, from parameter values in declaration order: the struct's, or for a
-    /// layout its derive twin's ([`layouts::RegularTriangle`], equal equations, same order of
-    /// parameters and state). `None` for the train, which `omni simulate` runs on the tape.
+    /// model made at run time its derive twin's ([`layouts::RegularTriangle`],
+    /// [`trains::SleighTrain1`]: equal equations, same order of parameters and state). `None`
+    /// would have `omni simulate` run it on the tape; every built-in has generated code.
     pub compiled: Option<crate::simulate::Compile>,
     /// Parameter values and an initial state for examples (`omni simulate`'s `--params` and
     /// `--init` syntax), with which every built-in simulates (`tests/models.rs`).

@@ -423,15 +423,17 @@ fn layout_directions_are_exact_or_refused() {
 /// layout's exactly, with the parameters and the state in the same order. A new run-time
 /// built-in with generated code fails here until its twin is listed.
 #[test]
-fn every_layout_builtin_compiles_to_a_twin_with_its_equations() {
+fn every_run_time_builtin_compiles_to_a_twin_with_its_equations() {
     use omni::models::layouts::{FourWheel, RegularTriangle, RegularTriangleFriction};
-    let twins: [(&str, &Equations); 3] = [
+    use omni::models::trains::SleighTrain1;
+    let twins: [(&str, &Equations); 4] = [
         ("regular-triangle", RegularTriangle::equations()),
         (
             "regular-triangle-friction",
             RegularTriangleFriction::equations(),
         ),
         ("four-wheel", FourWheel::equations()),
+        ("sleigh-train-1", SleighTrain1::equations()),
     ];
     let names = |eq: &Equations, ids: &[omni::core::algebra::SymbolId]| -> Vec<String> {
         ids.iter()

@@ -37,7 +37,7 @@
 //! terms; the kinetic energy keeps its terms in cos(ψⱼ₊₁ + ⋯ + ψₖ), 2ᵏ⁻ʲ⁻¹ monomials each
 //! (docs/benchmarks.md, "Trains of n trailers").
 
-use crate::Equations;
+use crate::{Equations, NonholonomicModel};
 use omni_core::algebra::Sign;
 use omni_core::mechanics::{derive, SpecBuilder};
 use std::sync::OnceLock;
@@ -182,6 +182,58 @@ pub fn two_trailers() -> &'static Equations {
     derived(&CELL, 2)
 }
 
+/// `sleigh-train-1` written with the derive: [`sleigh_train`]`(1)`'s kinematics and kinetic
+/// energy as its text gives them for one trailer. Its generated code is what `omni simulate
+/// sleigh-train-1` runs; its equations are the builder's exactly, with the parameters and the
+/// state in the same order (`tests/layouts.rs`), and the registry keeps the builder's equations
+/// for everything else.
+#[derive(NonholonomicModel, Clone, Copy, Debug, PartialEq)]
+#[model(
+    name = "sleigh-train-1",
+    coordinates(x, y, theta, psi1),
+    pseudovelocities(v, omega),
+    kinematics(
+        x = cos(theta)*v,
+        y = sin(theta)*v,
+        theta = omega,
+        psi1 = omega - (sin(psi1)*v - b*cos(psi1)*omega)/l,
+    ),
+    kinetic_energy = m/2*((dot(x) - a*sin(theta)*dot(theta))^2
+        + (dot(y) + a*cos(theta)*dot(theta))^2) + I/2*dot(theta)^2
+        + m_t/2*(dot(x)^2 + dot(y)^2
+            + 2*b*dot(theta)*(dot(x)*sin(theta) - dot(y)*cos(theta))
+            + b^2*dot(theta)^2
+            + 2*b*(l - c)*dot(theta)*(dot(theta) - dot(psi1))*cos(psi1)
+            + 2*(l - c)*(dot(theta) - dot(psi1))
+                *(dot(x)*sin(theta - psi1) - dot(y)*cos(theta - psi1))
+            + (l - c)^2*(dot(theta) - dot(psi1))^2)
+        + J/2*(dot(theta) - dot(psi1))^2,
+)]
+pub struct SleighTrain1 {
+    /// m, the tractor's mass.
+    #[param(positive)]
+    pub m: f64,
+    /// a, the signed distance from the tractor's knife edge to its centre of mass.
+    pub a: f64,
+    /// I, the tractor's moment of inertia about its centre of mass.
+    #[param(symbol = "I", positive)]
+    pub inertia: f64,
+    /// b, the distance of the pin behind the tractor's knife edge.
+    #[param(positive)]
+    pub b: f64,
+    /// l, the distance of the trailer's knife edge behind the pin.
+    #[param(positive)]
+    pub l: f64,
+    /// m_t, the trailer's mass.
+    #[param(positive)]
+    pub m_t: f64,
+    /// c, the signed distance from the trailer's knife edge to its centre of mass.
+    pub c: f64,
+    /// J, the trailer's moment of inertia about its centre of mass.
+    #[param(symbol = "J", positive)]
+    pub trailer_inertia: f64,
+}
+
 /// The built-in trains: `sleigh-train-1`.
 pub fn builtin() -> [super::Builtin; 1] {
     [super::Builtin {
@@ -190,7 +242,7 @@ pub fn builtin() -> [super::Builtin; 1] {
         description: "Chaplygin sleigh towing a trailer hitched behind its knife edge",
         equations: one_trailer,
         source: "omni::models::trains::sleigh_train(1)",
-        compiled: None,
+        compiled: Some(crate::simulate::compile::<SleighTrain1>),
         example: super::Example {
             params: "m=1, a=0.5, I=0.8, b=0.3, l=1, m_t=0.5, c=0.2, J=0.3",
             init: "v=1, omega=0.3",
