@@ -210,6 +210,26 @@ mod sleigh_train {
         assert!(text.contains("ν̇ = A⁻¹F not formed"), "{text}");
     }
 
+    /// Four trailers off the axle: the report is written, with L* = ½νᵀAν. The display's search
+    /// for that form once divided two entries of about 10⁵ terms and asked for a product of
+    /// 685 GB (an abort); it now sees c = 1 without the quotient and runs any quotient within a
+    /// budget of its own (`report::display::QUADRATIC_WORK`), past which the expression is shown
+    /// expanded.
+    #[test]
+    fn four_trailers_off_the_axle_are_reported() {
+        let spec = trains::sleigh_train(4).build().expect("valid");
+        let eq = omni::core::mechanics::derive(&spec).expect("derives");
+        let text = omni::report::text(&eq);
+        assert!(text.contains("\nL* = ½νᵀAν\n"), "L* as a quadratic form");
+        assert!(
+            text.contains("energy h = Σ q̇ ∂L/∂q̇ − L = ½νᵀAν"),
+            "h as one"
+        );
+        let json = omni::report::json_model(&eq);
+        let lagrangian = json["lagrangian"].as_str().expect("L* in the JSON");
+        assert!(lagrangian.contains("psi4"), "L* in full");
+    }
+
     /// Four trailers hitched on the axle (b = 0, the standard n-trailer system): the map has
     /// 2n + 3 terms (vᵢ = v cos ψ₁ ⋯ cos ψᵢ is one monomial), A is diagonal with n + 5 terms in
     /// A_vv (the trailers' inertia loads v only: ωᵢ = vᵢ₋₁ sin ψᵢ / l), ν̇ is formed, A and F

@@ -194,6 +194,11 @@ impl Node {
 
 /// ½ c vᵀMv: the quadratic form by its matrix's name in Unicode and LaTeX, written out in
 /// ASCII (which has no matrices).
+/// The work (units of `omni_core::algebra::budget`, about one machine operation each) the
+/// display may spend looking for L* = ½c·νᵀAν + …: about a second here. The built-ins take at
+/// most 2·10⁴ (`sleigh-train-1`), the train with three trailers 4.5·10⁷.
+pub const QUADRATIC_WORK: u64 = 100_000_000;
+
 fn quadratic(
     p: &Printer,
     f: Format,
@@ -1114,7 +1119,27 @@ impl<'a> Display<'a> {
 
     /// `e = ½·c·vᵀMv (+ the rest)` when the part of `e` quadratic in `vars` has Hessian c·M;
     /// `None` when it is not so (or M is zero).
+    ///
+    /// The search is a display's nicety, not part of the derivation: it runs within
+    /// [`QUADRATIC_WORK`] units of polynomial arithmetic (`omni_core::algebra::budget`), and
+    /// past them the expression is shown as it is (`None`), never an abort or a wait. (A
+    /// sleigh towing four trailers once asked it for a product of 685 GB.)
     pub fn quadratic(
+        &self,
+        e: &RatFunc,
+        vars: &[Var],
+        m: &Matrix,
+        vector: Name,
+        matrix: Name,
+    ) -> Option<Node> {
+        omni_core::algebra::budget::within(QUADRATIC_WORK, || {
+            self.quadratic_unbounded(e, vars, m, vector, matrix)
+        })
+        .ok()
+        .flatten()
+    }
+
+    fn quadratic_unbounded(
         &self,
         e: &RatFunc,
         vars: &[Var],
@@ -1142,7 +1167,13 @@ impl<'a> Display<'a> {
         let (i0, j0) = (0..n)
             .flat_map(|i| (0..n).map(move |j| (i, j)))
             .find(|&(i, j)| !m.row(i)[j].is_zero())?;
-        let c = hess[i0][j0].checked_div(&m.row(i0)[j0])?;
+        // c = 1 (L* = ½νᵀAν + …, the common case) is seen without a quotient, whose
+        // normal form can be far larger than the entries.
+        let c = if hess[i0][j0] == m.row(i0)[j0] {
+            RatFunc::one()
+        } else {
+            hess[i0][j0].checked_div(&m.row(i0)[j0])?
+        };
         if c.is_zero() {
             return None;
         }

@@ -786,6 +786,9 @@ impl Sub for &Poly {
     }
 }
 
+/// The most terms a product reserves before it forms them (about 6 MB).
+const PRODUCT_RESERVE: usize = 1 << 16;
+
 impl Mul for &Poly {
     type Output = Poly;
     fn mul(self, o: &Poly) -> Poly {
@@ -799,8 +802,12 @@ impl Mul for &Poly {
             return o.scale(&c);
         }
         // Under a budget (an analysis), the products are its work.
-        super::budget::charge_terms((self.terms.len() as u64).saturating_mul(o.terms.len() as u64));
-        let mut out = Vec::with_capacity(self.terms.len() * o.terms.len());
+        let products = self.terms.len().saturating_mul(o.terms.len());
+        super::budget::charge_terms(u64::try_from(products).unwrap_or(u64::MAX));
+        // Reserved up to a bound, then grown as the terms come: a product too large to form
+        // fails where its terms run out of memory (or, under a budget, before), never on
+        // reserving m·n terms at once.
+        let mut out = Vec::with_capacity(products.min(PRODUCT_RESERVE));
         for (m1, c1) in &self.terms {
             for (m2, c2) in &o.terms {
                 reduce_into(m1.mul(m2), c1 * c2, &mut out);
