@@ -575,9 +575,10 @@ impl Run<'_> {
         Ok((solution.map_err(SimulateError::Integration)?, count))
     }
 
-    /// The run on the tape (a model without generated code).
+    /// The run on the tape (a model without generated code), built without the Jacobian that
+    /// the explicit methods do not read (the implicit one differentiates numerically).
     fn tape(&self) -> Result<(Solution, usize), SimulateError> {
-        let tape = Tape::new(self.eq).map_err(SimulateError::Tape)?;
+        let tape = Tape::without_jacobian(self.eq).map_err(SimulateError::Tape)?;
         let bound = tape.bind(self.values).map_err(SimulateError::Parameters)?;
         let (dim, m, y0) = (tape.state_len(), tape.m(), self.y0);
         let mut a = vec![0.0; m * m];

@@ -476,3 +476,42 @@ fn a_bound_tape_is_deterministic_and_clones_independently() {
         "rebuilt",
     );
 }
+
+/// A tape without the Jacobian evaluates every other quantity bit for bit as the full tape,
+/// and says so, typed, when the Jacobian is asked for.
+#[test]
+fn a_tape_without_the_jacobian_is_the_full_tape_but_for_it() {
+    let eq = OmniVehicleFriction::equations();
+    let (full, lean) = (
+        Tape::new(eq).expect("tapes"),
+        Tape::without_jacobian(eq).expect("tapes"),
+    );
+    assert!(lean.step_count() < full.step_count());
+    let mut rng = Lcg(53);
+    let params = random_parameters(eq, &mut rng);
+    let (a, b) = (
+        full.bind(&params).expect("valid"),
+        lean.bind(&params).expect("valid"),
+    );
+    let y: Vec<f64> = (0..full.state_len()).map(|_| uniform(&mut rng)).collect();
+    let mut quantities = vec![
+        Quantity::Derivative,
+        Quantity::Acceleration,
+        Quantity::Kinematics,
+        Quantity::MassMatrix,
+        Quantity::Forces,
+        Quantity::Energy,
+    ];
+    for k in 0..full.integral_count() {
+        quantities.extend([Quantity::Integral(k), Quantity::IntegralGradient(k)]);
+    }
+    for q in quantities {
+        same_bits(&eval(&b, q, &y), &eval(&a, q, &y), &format!("{q:?}"));
+    }
+    assert_eq!(
+        lean.output_len(Quantity::Jacobian),
+        Err(TapeError::NoJacobian)
+    );
+    let mut jac = vec![0.0; full.state_len() * full.state_len()];
+    assert_eq!(b.jacobian(&y, &mut jac), Err(TapeError::NoJacobian));
+}

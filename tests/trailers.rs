@@ -151,6 +151,37 @@ mod sleigh_train {
         snapshot!("family-sleigh-train-2-mass-matrix", part(eq, "mass_matrix"));
     }
 
+    /// Two trailers on the tape: without the Jacobian (what `omni simulate` builds for a file
+    /// model) the tape is built in well under a second and integrates with the energy kept;
+    /// with it, the exact Jacobian of a ν̇ of about 22 000 terms a component (minutes and
+    /// gigabytes, once) is refused at the tape's work budget with a typed error.
+    #[test]
+    fn two_trailers_on_the_tape_without_and_with_the_jacobian() {
+        use omni::core::numeric::{Quantity, Tape, TapeError};
+        let eq = trains::two_trailers();
+        let tape = Tape::without_jacobian(eq).expect("the tape without the Jacobian");
+        let bound = tape
+            .bind(&[1.0, 0.5, 0.8, 0.3, 1.0, 0.5, 0.2, 0.3])
+            .expect("valid parameters");
+        let y = [0.0, 0.0, 0.1, 0.2, -0.1, 1.0, 0.3];
+        let mut dy = [0.0; 7];
+        bound.derivative(&y, &mut dy).expect("finite");
+        let mut jac = [0.0; 49];
+        assert_eq!(
+            bound.eval(Quantity::Jacobian, &y, &mut jac),
+            Err(TapeError::NoJacobian)
+        );
+        match Tape::new(eq) {
+            Err(TapeError::Exhausted(e)) => {
+                assert!(e.to_string().contains("budget"), "{e}");
+            }
+            other => panic!(
+                "the Jacobian within the budget: {:?}",
+                other.map(|t| t.step_count())
+            ),
+        }
+    }
+
     #[test]
     fn straight_motion_of_two_trailers() {
         let eq = trains::two_trailers();

@@ -15,6 +15,11 @@ pub enum TapeError {
     /// ν̇ = A⁻¹F was not formed (the reason, in words: [`crate::mechanics::AccelerationOmitted`]),
     /// so there is no state derivative to compile.
     NoAcceleration(String),
+    /// The tape was built without the Jacobian ([`super::Tape::without_jacobian`]).
+    NoJacobian,
+    /// Building the tape's exact quantities (the Jacobian of ν̇ above all: a quotient rule on
+    /// every entry) ran out of the tape's work budget ([`super::tape::TAPE_WORK`]).
+    Exhausted(crate::algebra::budget::Exhausted),
     /// A bug in the lowering (an invariant of [`super::program::Program`] broken).
     Internal(&'static str),
     /// Not one value per parameter.
@@ -99,6 +104,12 @@ impl fmt::Display for TapeError {
             TapeError::Program(e) => write!(f, "cannot build the program: {e}"),
             TapeError::TooLarge => write!(f, "the program has more than 2³² registers"),
             TapeError::NoAcceleration(why) => write!(f, "no state derivative to compile: {why}"),
+            TapeError::NoJacobian => write!(
+                f,
+                "the tape was built without the Jacobian (Tape::without_jacobian); build it \
+                 with Tape::new to evaluate the Jacobian"
+            ),
+            TapeError::Exhausted(e) => write!(f, "cannot build the tape: {e}"),
             TapeError::Internal(what) => write!(f, "internal error in the tape: {what}"),
             TapeError::ParameterCount { expected, found } => {
                 write!(f, "expected {expected} parameter values, got {found}")

@@ -4,7 +4,8 @@
 //! [`Tape::new`] builds one [`Program`](super::program::Program) for all of a model's
 //! quantities ([`Quantity`]): one shared parameter segment, then one function per quantity,
 //! among them the exact Jacobian of the state derivative, differentiated symbolically before it
-//! is taped. [`Tape::bind`] checks the parameter values, runs the parameter segment once and
+//! is taped ([`Tape::without_jacobian`] leaves it out). Its exact arithmetic runs within
+//! [`TAPE_WORK`]. [`Tape::bind`] checks the parameter values, runs the parameter segment once and
 //! returns a [`Bound`] evaluator; each call then runs one function's state segment into the
 //! caller's slice, without allocating.
 //!
@@ -131,11 +132,19 @@ fn check_infos(infos: &[ParameterInfo], params: &[f64]) -> Result<(), TapeError>
     Ok(())
 }
 
+/// The work (units of [`crate::algebra::budget`]) building a tape may spend in its exact
+/// arithmetic: the analyses' budget, 10–20 s here. The built-ins' tapes take a small part of it;
+/// the Jacobian of a sleigh towing two trailers off the axle (ν̇ of about 22 000 terms a
+/// component) would take minutes and gigabytes, and is refused at it.
+pub const TAPE_WORK: u64 = crate::algebra::budget::ANALYSIS;
+
 /// A model's equations compiled to an `f64` tape.
 #[derive(Clone, Debug)]
 pub struct Tape {
     n: usize,
     m: usize,
+    /// Whether the exact Jacobian was built ([`Tape::new`]; not [`Tape::without_jacobian`]).
+    jacobian: bool,
     integrals: usize,
     parameters: Vec<ParameterInfo>,
     state_names: Vec<String>,
@@ -144,34 +153,60 @@ pub struct Tape {
     divisor_texts: Vec<String>,
 }
 
-/// The state derivative (V(q)ν, ν̇) and its Jacobian, exact.
+/// The state derivative (V(q)ν, ν̇) and, when asked for, its Jacobian, exact (empty
+/// otherwise).
 fn derivative_and_jacobian(
     eq: &Equations,
     acceleration: &[RatFunc],
+    with_jacobian: bool,
 ) -> (Vec<RatFunc>, Vec<RatFunc>) {
     let spec = &eq.spec;
     let f: Vec<RatFunc> = (0..spec.n())
         .map(|i| spec.velocity_in_nu(i))
         .chain(acceleration.iter().cloned())
         .collect();
-    let jac = f.iter().flat_map(|fi| eq.state_gradient(fi)).collect();
+    let jac = match with_jacobian {
+        true => f.iter().flat_map(|fi| eq.state_gradient(fi)).collect(),
+        false => Vec::new(),
+    };
     (f, jac)
 }
 
 impl Tape {
-    /// Compiles a model's equations.
+    /// Compiles a model's equations, the exact Jacobian of the state derivative among them.
     ///
     /// # Errors
     /// [`TapeError::Program`] if an expression reads a variable the model does not bind,
-    /// [`TapeError::TooLarge`] beyond `u32` register indexes.
+    /// [`TapeError::TooLarge`] beyond `u32` register indexes, [`TapeError::Exhausted`] when
+    /// the exact quantities take more than [`TAPE_WORK`].
     pub fn new(eq: &Equations) -> Result<Tape, TapeError> {
+        Tape::build(eq, true)
+    }
+
+    /// [`Tape::new`] without the Jacobian, which an explicit integrator does not read and
+    /// which is most of a large model's tape (a quotient rule on every entry of ν̇):
+    /// [`Quantity::Jacobian`] is then [`TapeError::NoJacobian`], every other quantity the same
+    /// bit for bit.
+    ///
+    /// # Errors
+    /// As [`Tape::new`].
+    pub fn without_jacobian(eq: &Equations) -> Result<Tape, TapeError> {
+        Tape::build(eq, false)
+    }
+
+    fn build(eq: &Equations, with_jacobian: bool) -> Result<Tape, TapeError> {
+        crate::algebra::budget::within(TAPE_WORK, || Tape::build_unbounded(eq, with_jacobian))
+            .map_err(TapeError::Exhausted)?
+    }
+
+    fn build_unbounded(eq: &Equations, with_jacobian: bool) -> Result<Tape, TapeError> {
         let spec = &eq.spec;
         let (n, m) = (spec.n(), spec.m());
         let acceleration = eq
             .acceleration
             .as_ref()
             .map_err(|why| TapeError::NoAcceleration(why.to_string()))?;
-        let (derivative, jacobian) = derivative_and_jacobian(eq, acceleration);
+        let (derivative, jacobian) = derivative_and_jacobian(eq, acceleration, with_jacobian);
         let mass: Vec<RatFunc> = eq.mass_matrix.to_rows().into_iter().flatten().collect();
         let kinematics = derivative[..n].to_vec();
         let mut functions: Vec<Vec<RatFunc>> = vec![
@@ -213,6 +248,7 @@ impl Tape {
         Ok(Tape {
             n,
             m,
+            jacobian: with_jacobian,
             integrals: integrals.len(),
             parameters,
             state_names,
@@ -272,6 +308,7 @@ impl Tape {
             Quantity::MassMatrix => 3,
             Quantity::Forces => 4,
             Quantity::Energy => 5,
+            Quantity::Jacobian if !self.jacobian => return Err(TapeError::NoJacobian),
             Quantity::Jacobian => 6,
         };
         self.flat
@@ -411,7 +448,8 @@ impl Bound<'_> {
     ///
     /// # Panics
     /// If `y` does not have n + m values, `out` does not have the quantity's length, or the
-    /// quantity is a first integral the model does not have.
+    /// quantity is a first integral the model does not have (or the Jacobian of a tape built
+    /// without it).
     pub fn eval_unchecked(&self, q: Quantity, y: &[f64], out: &mut [f64]) {
         let f = match self.tape.function(q) {
             Ok(f) => f,
