@@ -178,11 +178,22 @@ fn a_typed_point_that_would_make_the_answer_wrong_is_refused() {
             "μ in a value",
             with(&|p| p.velocities[1] = RatFunc::var(p.mu)),
         ),
+        (
+            "a value in a pseudovelocity with a value of its own",
+            with(&|p| p.velocities[0] = f("omega")),
+        ),
+        (
+            "a value in a coordinate",
+            with(&|p| p.velocities[0] = f("cos(theta)")),
+        ),
     ];
     for (what, r) in refused {
         assert!(r.is_err(), "{what}: {r:?}");
     }
     assert!(with(&given(&[("a", "2*m")])).is_ok(), "a valid relation");
+    // v left free (its value itself, `--at "v = v, omega = 0"`) is a value of the point.
+    let free = with(&|p| p.velocities[0] = f("v"));
+    assert!(free.is_ok(), "{free:?}");
 }
 
 /// Relations read in order are substituted in one another, and the sign of each is checked
@@ -240,6 +251,10 @@ fn a_typed_steady_problem_is_solved_as_its_text_and_checked_as_its_text() {
             with(&|p| p.given = vec![(s.var_named("m").unwrap(), formula(&s, "-2"))]),
         ),
         ("too few values", with(&|p| p.point.truncate(1))),
+        (
+            "a value in a pseudovelocity that is not an unknown",
+            with(&|p| p.point[1] = formula(&s, "v")),
+        ),
         (
             "a shape coordinate the model has not",
             with(&|p| {

@@ -150,6 +150,57 @@ pub(crate) fn check_given(
     Ok(())
 }
 
+/// A value of a typed point that would give the state two meanings, described: a
+/// pseudovelocity in a value is allowed only when its own value is itself (left free, as
+/// `--at "v = v"` writes it), a coordinate's sine or cosine only in the value of that shape
+/// coordinate when it is left free.
+fn state_in_values(eq: &Equations, point: &Point) -> Option<String> {
+    let spec = &eq.spec;
+    let free_nu = |k: usize| point.velocities[k] == RatFunc::var(spec.nu(k));
+    let name = |v: Var| point.symbols.get_var(v).name.clone();
+    let pseudovelocity = |v: Var| (0..spec.m()).find(|&k| spec.nu(k).same_symbol(v));
+    let free_shape = |c| {
+        point.shape.iter().any(|s| {
+            s.coordinate == c
+                && s.cos == RatFunc::var(Var::cos(c))
+                && s.sin == RatFunc::var(Var::sin(c))
+        })
+    };
+    for e in &point.velocities {
+        for v in e.vars() {
+            if let Some(k) = pseudovelocity(v).filter(|&k| !free_nu(k)) {
+                return Some(format!(
+                    "a value is written in `{}`, which has a value of its own",
+                    name(spec.nu(k))
+                ));
+            }
+            if v.symbol()
+                .is_some_and(|c| spec.coordinates.contains(&c) && !free_shape(c))
+            {
+                return Some(format!(
+                    "a pseudovelocity's value is written in `{}`",
+                    name(v)
+                ));
+            }
+        }
+    }
+    for s in &point.shape {
+        for v in s.cos.vars().into_iter().chain(s.sin.vars()) {
+            let other_coordinate = v.symbol().is_some_and(|c| {
+                spec.coordinates.contains(&c) && (c != s.coordinate || !free_shape(c))
+            });
+            if pseudovelocity(v).is_some() || other_coordinate {
+                return Some(format!(
+                    "the angle of `{}` is written in `{}`",
+                    point.symbols.get(s.coordinate).name,
+                    name(v)
+                ));
+            }
+        }
+    }
+    None
+}
+
 /// Linearizes the reduced equations at `at`, written `"nu1 = 0, nu2 = v, nu3 = 0"`; names the
 /// model does not know (such as `v`) become new real symbols.
 pub fn linearize(eq: &Equations, at: &str) -> Result<Linearization, AnalysisError> {
@@ -207,6 +258,9 @@ fn linearize_at_unbounded(eq: &Equations, point: Point) -> Result<Linearization,
         ));
     }
     check_given(&point.symbols, &point.given, &|v| spec.is_parameter_var(v))?;
+    if let Some(what) = state_in_values(eq, &point) {
+        return Err(not_fitting(&what));
+    }
     let given_fn = |v: Var| given_value(&point.given, v);
     // The relations hold in the point's values too (nu2 = v*rho with rho given).
     let holds = |e: &RatFunc| {

@@ -546,6 +546,19 @@ fn check_problem(eq: &Equations, p: &SteadyProblem) -> Result<Vec<usize>, Analys
         ));
     }
     super::linearization::check_given(&p.symbols, &p.given, &|v| is_given_parameter(spec, v))?;
+    // A pseudovelocity in a value is one of the unknowns (left free), never one with a value.
+    let is_nu = |v: Var| (0..spec.m()).any(|k| spec.nu(k).same_symbol(v));
+    let fixed_nu = p
+        .point
+        .iter()
+        .flat_map(|e| e.vars())
+        .find(|&v| is_nu(v) && !p.unknowns.iter().any(|u| u.same_symbol(v)));
+    if let Some(v) = fixed_nu {
+        return Err(not_fitting(&format!(
+            "a value is written in `{}`, which is not an unknown",
+            p.symbols.get_var(v).name
+        )));
+    }
     Ok(shape_coordinates)
 }
 
