@@ -28,6 +28,7 @@ mod families;
 mod features;
 mod figures;
 mod function_length;
+mod graph;
 mod hopf;
 mod hostile;
 mod layouts;

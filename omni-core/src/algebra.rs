@@ -4,6 +4,7 @@
 
 pub mod budget;
 pub mod gcd;
+pub mod graph;
 pub mod matrix;
 pub mod modp;
 pub mod parse_limits;

@@ -1,0 +1,215 @@
+//! The expression graph (`omni_core::algebra::graph`): a rational function put in the graph
+//! expands back to itself; its value mod p at a point is the rational function's there; its
+//! derivative on the graph expands to the exact derivative; a zero test says how it decided;
+//! and a graph holds what the expanded form cannot.
+
+use omni::core::algebra::{RatFunc, Var};
+use omni::Equations;
+use omni_core::algebra::graph::{Graph, Identity};
+use omni_core::algebra::modp;
+
+/// Every expression of a derivation that the graph is meant to hold: A, F and ν̇.
+fn derived(eq: &Equations) -> Vec<RatFunc> {
+    let mut out: Vec<RatFunc> = eq.mass_matrix().to_rows().into_iter().flatten().collect();
+    out.extend(eq.rhs().iter().cloned());
+    out.extend(eq.acceleration().into_iter().flatten().cloned());
+    out
+}
+
+fn every_builtin() -> Vec<(&'static str, &'static Equations)> {
+    omni::models::builtin()
+        .into_iter()
+        .map(|b| (b.name, (b.equations)()))
+        .collect()
+}
+
+#[test]
+fn every_builtin_expression_expands_back_from_the_graph() {
+    for (name, eq) in every_builtin() {
+        let mut g = Graph::new();
+        let exprs = derived(eq);
+        let ids: Vec<_> = exprs.iter().map(|e| g.insert(e).expect("fits")).collect();
+        for (e, &id) in exprs.iter().zip(&ids) {
+            let back = g.expand(id, u64::MAX).expect("within").expect("defined");
+            assert_eq!(&back, e, "{name}");
+        }
+        // Shared by construction: the same expression is the same node.
+        let again = g.insert(&exprs[0]).expect("fits");
+        assert_eq!(again, ids[0], "{name}");
+    }
+}
+
+#[test]
+fn the_value_mod_p_is_the_rational_functions_value() {
+    for (name, eq) in every_builtin() {
+        let mut g = Graph::new();
+        for (k, e) in derived(eq).iter().enumerate() {
+            let id = g.insert(e).expect("fits");
+            let salt = 7 + k as u64;
+            let at = |v: Var| modp::sample(v, salt);
+            assert_eq!(g.eval_mod(id, &at), modp::eval(e, &at), "{name}[{k}]");
+        }
+    }
+}
+
+#[test]
+fn the_derivative_on_the_graph_is_the_exact_derivative() {
+    for name in ["sleigh-train-1", "rolling-disc", "omniwheel-incline"] {
+        let eq = (omni::models::find(name).expect("built-in").equations)();
+        let spec = eq.spec();
+        let mut g = Graph::new();
+        for e in derived(eq) {
+            let id = g.insert(&e).expect("fits");
+            for &q in &spec.coordinates {
+                let d = g.diff(id, q).expect("fits");
+                let expanded = g.expand(d, u64::MAX).expect("within").expect("defined");
+                assert_eq!(
+                    expanded,
+                    e.diff_symbol(q),
+                    "{name}: d/d{}",
+                    spec.symbols.get(q).name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_zero_test_says_how_it_decided() {
+    let eq = (omni::models::find("omniwheel").expect("built-in").equations)();
+    let a = eq.mass_matrix();
+    let (f, nudot) = (eq.rhs(), eq.acceleration().expect("formed"));
+    let mut g = Graph::new();
+    // A ν̇ − F = 0, built on the graph without expanding: an identity, with its error bound.
+    let mut residuals = Vec::new();
+    for i in 0..f.len() {
+        let mut r = g.insert(&-&f[i]).expect("fits");
+        for j in 0..nudot.len() {
+            let (x, y) = (
+                g.insert(&a[(i, j)]).expect("fits"),
+                g.insert(&nudot[j]).expect("fits"),
+            );
+            let t = g.mul(x, y).expect("fits");
+            r = g.add(r, t).expect("fits");
+        }
+        residuals.push(r);
+    }
+    for &r in &residuals {
+        match g.zero_test(r, 3) {
+            Identity::ZeroWithError { points: 3, error } => assert!(error < 1e-40, "{error}"),
+            other => panic!("A ν̇ − F: {other:?}"),
+        }
+    }
+    // cos²θ + sin²θ − 1, zero only through the circle's relation.
+    let theta = eq.spec().symbols.id("theta").expect("the heading");
+    let (c, s) = (
+        g.atom(Var::cos(theta)).expect("fits"),
+        g.atom(Var::sin(theta)).expect("fits"),
+    );
+    let (c2, s2) = (g.mul(c, c).expect("fits"), g.mul(s, s).expect("fits"));
+    let one = g.constant(omni::core::algebra::Q::int(1)).expect("fits");
+    let sum = g.add(c2, s2).expect("fits");
+    let circle = g.sub(sum, one).expect("fits");
+    assert!(matches!(
+        g.zero_test(circle, 2),
+        Identity::ZeroWithError { points: 2, .. }
+    ));
+    // A perturbed residual is not zero, and that is a proof.
+    let perturbed = g.add(residuals[0], c).expect("fits");
+    assert!(matches!(
+        g.zero_test(perturbed, 3),
+        Identity::NonZero { .. }
+    ));
+}
+
+/// √3 has no square root mod 2⁶¹ − 1 (p ≡ 7 mod 12): a zero test of an expression in it is
+/// undecided, not guessed.
+#[test]
+fn a_zero_test_without_values_is_undecided() {
+    let mut g = Graph::new();
+    let root3 = g.atom(Var::sqrt(3).expect("a prime")).expect("fits");
+    assert_eq!(g.zero_test(root3, 3), Identity::Undecided);
+    // √2 has one (p ≡ 7 mod 8): √2·√2 − 2 is zero at every point.
+    let root2 = g.atom(Var::sqrt(2).expect("a prime")).expect("fits");
+    let square = g.mul(root2, root2).expect("fits");
+    let two = g.constant(omni::core::algebra::Q::int(2)).expect("fits");
+    let zero = g.sub(square, two).expect("fits");
+    assert!(matches!(
+        g.zero_test(zero, 2),
+        Identity::ZeroWithError { .. }
+    ));
+}
+
+/// (cos θ + sin θ + v)^(2³⁰) is 31 nodes; its expansion would have about 2⁵⁹ terms and is
+/// refused at its budget at once, while its value mod p and its zero test are immediate.
+#[test]
+fn the_graph_holds_what_the_expansion_cannot() {
+    let eq = (omni::models::find("chaplygin-sleigh")
+        .expect("built-in")
+        .equations)();
+    let symbols = &eq.spec().symbols;
+    let (theta, v) = (
+        symbols.id("theta").expect("θ"),
+        symbols.var_named("v").expect("v"),
+    );
+    let mut g = Graph::new();
+    let (c, s, x) = (
+        g.atom(Var::cos(theta)).expect("fits"),
+        g.atom(Var::sin(theta)).expect("fits"),
+        g.atom(v).expect("fits"),
+    );
+    let cs = g.add(c, s).expect("fits");
+    let base = g.add(cs, x).expect("fits");
+    let huge = g.pow(base, 1 << 30).expect("fits");
+    assert!(g.len() < 40, "{} nodes", g.len());
+    assert!(
+        g.expand(huge, 1_000_000).is_err(),
+        "the expansion is refused"
+    );
+    // A bound, not the degree: cos θ and sin θ are each (2, 2) in their t (numerator,
+    // denominator), their sum (4, 4) with the denominators counted apart, and with v (5, 4); the
+    // true numerator, 1 − t² + 2t + v(1 + t²), has degree 3.
+    assert_eq!(g.degree_bound(huge), 5 << 30);
+    assert!(matches!(g.zero_test(huge, 1), Identity::NonZero { .. }));
+    // f64 evaluation, each node once: (cos 0 + sin 0 − 1)^(2³⁰) = 0.
+    let value = g.eval_f64(huge, &|w| match w {
+        w if w == Var::cos(theta) => 1.0,
+        w if w == Var::sin(theta) => 0.0,
+        _ => -1.0,
+    });
+    assert_eq!(value, 0.0);
+}
+
+/// An expansion visits only what its node reads: a huge node beside it costs nothing.
+#[test]
+fn an_expansion_reads_only_its_own_cone() {
+    let eq = (omni::models::find("chaplygin-sleigh")
+        .expect("built-in")
+        .equations)();
+    let symbols = &eq.spec().symbols;
+    let (v, w) = (
+        symbols.var_named("v").expect("v"),
+        symbols.var_named("omega").expect("ω"),
+    );
+    let mut g = Graph::new();
+    let one = g.constant(omni::core::algebra::Q::int(1)).expect("fits");
+    // Made first, so that its nodes come before the small one's.
+    let y = g.atom(w).expect("fits");
+    let other = g.add(y, one).expect("fits");
+    let huge = g.pow(other, 1 << 30).expect("fits");
+    let x = g.atom(v).expect("fits");
+    let base = g.add(x, one).expect("fits");
+    let small = g.mul(base, base).expect("fits");
+    assert!(huge < small);
+    let expanded = g.expand(small, 1_000).expect("within").expect("defined");
+    assert_eq!(
+        expanded,
+        crate::common::formula(&eq.spec().symbols, "v^2 + 2*v + 1")
+    );
+    let cone = g.cone(small);
+    assert_eq!(
+        cone.iter().filter(|&&c| c).count(),
+        4,
+        "v, 1, v + 1, (v + 1)²"
+    );
+}
