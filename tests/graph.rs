@@ -122,22 +122,53 @@ fn a_zero_test_says_how_it_decided() {
     ));
 }
 
-/// √3 has no square root mod 2⁶¹ − 1 (p ≡ 7 mod 12): a zero test of an expression in it is
-/// undecided, not guessed.
+/// Radicals take a square root mod a prime that has one: √3 (none mod 2⁶¹ − 1, which is 7 mod
+/// 12) and √2 are both decided, and √3·√3 − 3 is zero while √3 − √2 is not.
 #[test]
-fn a_zero_test_without_values_is_undecided() {
+fn a_zero_test_takes_a_prime_with_the_roots_it_needs() {
     let mut g = Graph::new();
     let root3 = g.atom(Var::sqrt(3).expect("a prime")).expect("fits");
-    assert_eq!(g.zero_test(root3, 3), Identity::Undecided);
-    // √2 has one (p ≡ 7 mod 8): √2·√2 − 2 is zero at every point.
     let root2 = g.atom(Var::sqrt(2).expect("a prime")).expect("fits");
-    let square = g.mul(root2, root2).expect("fits");
-    let two = g.constant(omni::core::algebra::Q::int(2)).expect("fits");
-    let zero = g.sub(square, two).expect("fits");
+    let three = g.constant(omni::core::algebra::Q::int(3)).expect("fits");
+    let square = g.mul(root3, root3).expect("fits");
+    let zero = g.sub(square, three).expect("fits");
     assert!(matches!(
         g.zero_test(zero, 2),
-        Identity::ZeroWithError { .. }
+        Identity::ZeroWithError { points: 2, .. }
     ));
+    let difference = g.sub(root3, root2).expect("fits");
+    assert!(matches!(
+        g.zero_test(difference, 2),
+        Identity::NonZero { .. }
+    ));
+}
+
+/// A ν̇ − F = 0 for every built-in, decided on the graph without expanding the products, with
+/// its error bound: √3 of the regular triangle, the lean of the rolling disc, the hitch angle.
+#[test]
+fn every_builtin_solves_its_equations_on_the_graph() {
+    for (name, eq) in every_builtin() {
+        let Some(nudot) = eq.acceleration() else {
+            continue;
+        };
+        let (a, f) = (eq.mass_matrix(), eq.rhs());
+        let mut g = Graph::new();
+        for i in 0..f.len() {
+            let mut r = g.insert(&-&f[i]).expect("fits");
+            for j in 0..nudot.len() {
+                let x = g.insert(&a[(i, j)]).expect("fits");
+                let y = g.insert(&nudot[j]).expect("fits");
+                let t = g.mul(x, y).expect("fits");
+                r = g.add(r, t).expect("fits");
+            }
+            match g.zero_test(r, 3) {
+                Identity::ZeroWithError { points: 3, error } => {
+                    assert!(error < 1e-30, "{name}: {error}")
+                }
+                other => panic!("{name}, row {i}: {other:?}"),
+            }
+        }
+    }
 }
 
 /// (cos θ + sin θ + v)^(2³⁰) is 31 nodes; its expansion would have about 2⁵⁹ terms and is
@@ -212,4 +243,26 @@ fn an_expansion_reads_only_its_own_cone() {
         4,
         "v, 1, v + 1, (v + 1)²"
     );
+}
+
+/// A coordinate and its cosine are independent atoms of the ring: (1 + x²)·cos x − (1 − x²)
+/// is not zero, although it vanishes if x were drawn as the t of cos x's point on the circle.
+#[test]
+fn a_symbol_and_its_angle_are_drawn_apart() {
+    let eq = (omni::models::find("chaplygin-sleigh")
+        .expect("built-in")
+        .equations)();
+    let x = eq.spec().symbols.id("x").expect("x");
+    let mut g = Graph::new();
+    let (q, c) = (
+        g.atom(Var::real(x)).expect("fits"),
+        g.atom(Var::cos(x)).expect("fits"),
+    );
+    let one = g.constant(omni::core::algebra::Q::int(1)).expect("fits");
+    let q2 = g.mul(q, q).expect("fits");
+    let plus = g.add(one, q2).expect("fits");
+    let minus = g.sub(one, q2).expect("fits");
+    let left = g.mul(plus, c).expect("fits");
+    let e = g.sub(left, minus).expect("fits");
+    assert!(matches!(g.zero_test(e, 3), Identity::NonZero { .. }));
 }

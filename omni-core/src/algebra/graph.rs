@@ -16,12 +16,15 @@
 //!   ([`crate::algebra::modp`]: angles on the circle c = (1 − t²)/(1 + t²), s = 2t/(1 + t²), so
 //!   the normal form's relation c² + s² = 1 holds; √n a square root of n mod p where there is
 //!   one).
-//! - [`Graph::zero_test`]: whether the node is the zero rational function. A nonzero value at a
-//!   point proves it nonzero. Zero at k points is an identity with error probability at most
-//!   (d/p)ᵏ, d a bound on the degree of its numerator ([`Graph::degree_bound`]) in the
-//!   variables drawn at random (Schwartz–Zippel: a nonzero polynomial of degree d over F_p
-//!   vanishes at a uniformly random point with probability at most d/p). The points are drawn
-//!   by a fixed hash of the variable and of the point's index, so the answer is deterministic;
+//! - [`Graph::zero_test`]: whether the node is the zero rational function, at k points, the
+//!   j-th modulo the j-th prime below 2⁶¹ (descending) in which every radicand of the node has a
+//!   square root. A nonzero value at a point proves it nonzero. Zero at k points is an identity
+//!   with error probability at most ∏ d/p_j, d a bound on the degree of its numerator
+//!   ([`Graph::degree_bound`]) in the variables drawn at random (Schwartz–Zippel: a nonzero
+//!   polynomial of degree d over F_p vanishes at a uniformly random point with probability at
+//!   most d/p). A symbol and the angle t of its cosine and sine are drawn apart (they are
+//!   independent atoms of the ring). The points are drawn by a fixed hash of the variable and
+//!   of the point's index, so the answer is deterministic;
 //!   the statement is the probabilistic one, and the result says so
 //!   ([`Identity::ZeroWithError`]), never that it is proved. (One more way to be wrong is
 //!   independent of the points: p divides every coefficient of the numerator; for an identity
@@ -91,15 +94,16 @@ pub enum Identity {
         point: u64,
     },
     /// Zero at `points` random points: the node is zero with error probability at most
-    /// `error` (Schwartz–Zippel, see the module documentation).
+    /// `error`, the product of d/p over the points (Schwartz–Zippel, see the module
+    /// documentation).
     ZeroWithError {
         /// The number of points at which the value was 0.
         points: u32,
         /// The bound (d/p)^points.
         error: f64,
     },
-    /// No point gave a value: every one was a pole mod p, or an atom had no value mod p (√n for
-    /// an n that is not a square mod p).
+    /// No point gave a value: every one was a pole mod its prime, or no prime among a thousand
+    /// candidates had a square root of every radicand.
     Undecided,
 }
 
@@ -388,15 +392,33 @@ impl Graph {
         d[id.index()].0
     }
 
-    /// Whether `id` is the zero function, decided at up to `points` points mod p (see
+    /// Whether `id` is the zero function, decided at up to `points` points, the k-th modulo
+    /// the k-th prime below 2⁶¹ that has a square root of every radicand of the node (see
     /// [`Identity`] and the module documentation for what each answer means).
     pub fn zero_test(&self, id: Id, points: u32) -> Identity {
         let degree = self.degree_bound(id) as f64;
-        let per_point = (degree / modp::P as f64).min(1.0);
-        let mut zeros = 0u32;
+        let cone = self.cone(id);
+        let radicands: Vec<u64> = self.nodes[..=id.index()]
+            .iter()
+            .zip(&cone)
+            .filter(|(_, &c)| c)
+            .filter_map(|(n, _)| match n {
+                Node::Atom(v) => v.radicand().map(u64::from),
+                _ => None,
+            })
+            .collect();
+        let mut primes = Primes::below(1 << 61);
+        let (mut zeros, mut error) = (0u32, 1.0f64);
         for k in 0..u64::from(points) {
-            match self.eval_mod(id, &|v| point_value(v, k)) {
-                Some(0) => zeros += 1,
+            let Some(field) = primes.next_with_roots(&radicands) else {
+                break;
+            };
+            let at = |v: Var| field.value(v, k);
+            match self.values_in(id, &cone, &field, &at) {
+                Some(0) => {
+                    zeros += 1;
+                    error *= (degree / field.p as f64).min(1.0);
+                }
                 Some(_) => return Identity::NonZero { point: k },
                 None => {}
             }
@@ -405,9 +427,37 @@ impl Graph {
             0 => Identity::Undecided,
             _ => Identity::ZeroWithError {
                 points: zeros,
-                error: per_point.powi(zeros as i32),
+                error,
             },
         }
+    }
+
+    /// The value of `id` in `field` at `at`, over the cone's nodes.
+    fn values_in(
+        &self,
+        id: Id,
+        cone: &[bool],
+        field: &Field,
+        at: &dyn Fn(Var) -> Option<u64>,
+    ) -> Option<u64> {
+        let mut values: Vec<Option<u64>> = Vec::with_capacity(id.index() + 1);
+        for (node, &needed) in self.nodes[..=id.index()].iter().zip(cone) {
+            if !needed {
+                values.push(None);
+                continue;
+            }
+            let v = |i: &Id| values[i.index()];
+            let value = match node {
+                Node::Const(c) => field.rational(c),
+                Node::Atom(x) => at(*x),
+                Node::Add(a, b) => v(a).zip(v(b)).map(|(x, y)| field.add(x, y)),
+                Node::Mul(a, b) => v(a).zip(v(b)).map(|(x, y)| field.mul(x, y)),
+                Node::Neg(a) => v(a).map(|x| field.sub(0, x)),
+                Node::Inv(a) => v(a).and_then(|x| field.inv(x)),
+            };
+            values.push(value);
+        }
+        values[id.index()]
     }
 
     /// ∂/∂s of `id` for the symbol `s` (a coordinate enters through its cos and sin, and by
@@ -457,16 +507,161 @@ impl Graph {
     }
 }
 
-/// The value of a variable at the k-th point: [`modp::sample`] (a symbol, and an angle on the
-/// circle), and for √n a square root of n mod p when n is a square mod p
-/// (p ≡ 3 mod 4: n^((p+1)/4)).
-fn point_value(v: Var, k: u64) -> Option<u64> {
-    match v.radicand() {
-        Some(n) => {
-            let n = u64::from(n);
-            let r = modp::pow(n, (modp::P + 1) / 4);
-            (modp::mul(r, r) == n % modp::P).then_some(r)
+/// The prime field F_p, p < 2⁶², in `u128` arithmetic.
+struct Field {
+    p: u64,
+    /// A square root of each radicand the point needs, mod p.
+    roots: Vec<(u64, u64)>,
+}
+
+impl Field {
+    fn add(&self, a: u64, b: u64) -> u64 {
+        ((u128::from(a) + u128::from(b)) % u128::from(self.p)) as u64
+    }
+
+    fn sub(&self, a: u64, b: u64) -> u64 {
+        ((u128::from(a) + u128::from(self.p) - u128::from(b)) % u128::from(self.p)) as u64
+    }
+
+    fn mul(&self, a: u64, b: u64) -> u64 {
+        ((u128::from(a) * u128::from(b)) % u128::from(self.p)) as u64
+    }
+
+    fn pow(&self, mut a: u64, mut e: u64) -> u64 {
+        let mut r = 1;
+        while e > 0 {
+            if e & 1 == 1 {
+                r = self.mul(r, a);
+            }
+            a = self.mul(a, a);
+            e >>= 1;
         }
-        None => modp::sample(v, k.wrapping_mul(0x9E37_79B9).wrapping_add(1)),
+        r
+    }
+
+    fn inv(&self, a: u64) -> Option<u64> {
+        (a % self.p != 0).then(|| self.pow(a, self.p - 2))
+    }
+
+    fn residue(&self, n: &num_bigint::BigInt) -> u64 {
+        let p = num_bigint::BigInt::from(self.p);
+        (((n % &p) + &p) % &p).to_u64().unwrap_or(0)
+    }
+
+    /// A rational mod p (`None` when p divides its denominator).
+    fn rational(&self, c: &Q) -> Option<u64> {
+        let n = self.residue(&c.numer());
+        let d = self.inv(self.residue(&c.denom()))?;
+        Some(self.mul(n, d))
+    }
+
+    /// A square root of n mod p (Tonelli–Shanks), or `None` when n is not a square mod p.
+    fn sqrt(&self, n: u64) -> Option<u64> {
+        let (p, n) = (self.p, n % self.p);
+        if n == 0 {
+            return Some(0);
+        }
+        if self.pow(n, (p - 1) / 2) != 1 {
+            return None;
+        }
+        let (mut q, mut s) = (p - 1, 0u32);
+        while q % 2 == 0 {
+            q /= 2;
+            s += 1;
+        }
+        let z = (2..p).find(|&z| self.pow(z, (p - 1) / 2) == p - 1)?;
+        let (mut m, mut c, mut t, mut r) = (
+            s,
+            self.pow(z, q),
+            self.pow(n, q),
+            self.pow(n, q.div_ceil(2)),
+        );
+        while t != 1 {
+            let mut i = 0;
+            let mut t2 = t;
+            while t2 != 1 {
+                t2 = self.mul(t2, t2);
+                i += 1;
+                if i == m {
+                    return None;
+                }
+            }
+            let b = self.pow(c, 1u64 << (m - i - 1));
+            m = i;
+            c = self.mul(b, b);
+            t = self.mul(t, c);
+            r = self.mul(r, b);
+        }
+        Some(r)
+    }
+
+    /// The value of a variable at the k-th point: a symbol uniform by a fixed hash of the
+    /// variable and k, an angle's cosine and sine from one t on the circle
+    /// ((1 − t²)/(1 + t²), 2t/(1 + t²)), √n its square root mod p.
+    fn value(&self, v: Var, k: u64) -> Option<u64> {
+        if let Some(n) = v.radicand() {
+            let n = u64::from(n);
+            return self.roots.iter().find(|(m, _)| *m == n).map(|(_, r)| *r);
+        }
+        let h = |x: u64| {
+            let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        };
+        // cos q and sin q of one symbol share their t; the symbol q itself (an atom of its own,
+        // independent of cos q and sin q in the ring) takes another value, so that no relation
+        // between them holds at the point that does not hold in the ring.
+        let symbol = v.symbol().map_or(u64::MAX, |s| s.index() as u64);
+        let angle = u64::from(matches!(v.role(), Role::Cos | Role::Sin));
+        let t = h(symbol.wrapping_mul(0x1_0000_0001) ^ h(k) ^ h(angle + 2)) % self.p;
+        match v.role() {
+            Role::Real | Role::NonZero => Some(t),
+            Role::Cos | Role::Sin => {
+                let t2 = self.mul(t, t);
+                let d = self.inv(self.add(1, t2))?;
+                match v.role() {
+                    Role::Cos => Some(self.mul(self.sub(1, t2), d)),
+                    _ => Some(self.mul(self.mul(2, t), d)),
+                }
+            }
+            Role::Sqrt => None,
+        }
+    }
+}
+
+/// The primes below a bound, descending (Miller–Rabin, deterministic for 64 bits).
+struct Primes {
+    next: u64,
+}
+
+impl Primes {
+    fn below(bound: u64) -> Primes {
+        Primes { next: bound - 1 }
+    }
+
+    /// The next prime (descending) at which every radicand has a square root, its field with
+    /// the roots; `None` after 1000 candidates without one.
+    fn next_with_roots(&mut self, radicands: &[u64]) -> Option<Field> {
+        for _ in 0..1000 {
+            let p = self.next;
+            self.next = self.next.checked_sub(1)?;
+            if !super::radical::is_prime_u64(p) {
+                continue;
+            }
+            let mut field = Field {
+                p,
+                roots: Vec::new(),
+            };
+            let roots: Option<Vec<(u64, u64)>> = radicands
+                .iter()
+                .map(|&n| field.sqrt(n).map(|r| (n, r)))
+                .collect();
+            if let Some(roots) = roots {
+                field.roots = roots;
+                return Some(field);
+            }
+        }
+        None
     }
 }
