@@ -12,10 +12,9 @@
 //!
 //! - [`Graph::expand`]: the node's normal form as a [`RatFunc`], within a work budget
 //!   ([`crate::algebra::budget`]): the expanded form is a view, computed when it fits.
-//! - [`Graph::eval_mod`]: the node's value modulo p = 2⁶¹ − 1 at a point
-//!   ([`crate::algebra::modp`]: angles on the circle c = (1 − t²)/(1 + t²), s = 2t/(1 + t²), so
-//!   the normal form's relation c² + s² = 1 holds; √n a square root of n mod p where there is
-//!   one).
+//! - [`Graph::eval_mod`]: the node's value modulo p = 2⁶¹ − 1 at a point given by the caller
+//!   (such as [`crate::algebra::modp::sample`]'s, with angles on the circle
+//!   c = (1 − t²)/(1 + t²), s = 2t/(1 + t²), so that c² + s² = 1 holds there).
 //! - [`Graph::zero_test`]: whether the node is the zero rational function, at k points, the
 //!   j-th modulo the j-th prime below 2⁶¹ (descending) in which every radicand of the node has a
 //!   square root. A nonzero value at a point proves it nonzero. Zero at k points is an identity
@@ -315,29 +314,14 @@ impl Graph {
         })
     }
 
-    /// The values mod p of the nodes up to `id` at the point `at` (`None` for a node whose
-    /// value is undefined: a pole mod p, an atom without a value).
-    fn values_mod(&self, id: Id, at: &dyn Fn(Var) -> Option<u64>) -> Vec<Option<u64>> {
-        let mut values: Vec<Option<u64>> = Vec::with_capacity(id.index() + 1);
-        for node in &self.nodes[..=id.index()] {
-            let v = |i: &Id| values[i.index()];
-            let value = match node {
-                Node::Const(c) => modp::rational(c),
-                Node::Atom(x) => at(*x),
-                Node::Add(a, b) => v(a).zip(v(b)).map(|(x, y)| modp::add(x, y)),
-                Node::Mul(a, b) => v(a).zip(v(b)).map(|(x, y)| modp::mul(x, y)),
-                Node::Neg(a) => v(a).map(|x| modp::sub(0, x)),
-                Node::Inv(a) => v(a).and_then(modp::inv),
-            };
-            values.push(value);
-        }
-        values
-    }
-
     /// The value of `id` mod p at the point `at`; `None` at a pole mod p or where an atom has
     /// no value.
     pub fn eval_mod(&self, id: Id, at: &dyn Fn(Var) -> Option<u64>) -> Option<u64> {
-        self.values_mod(id, at)[id.index()]
+        let field = Field {
+            p: modp::P,
+            roots: Vec::new(),
+        };
+        self.values_in(id, &self.cone(id), &field, at)
     }
 
     /// The value of `id` in `f64` at `at` (each node once, in order).

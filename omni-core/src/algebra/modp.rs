@@ -14,8 +14,7 @@ use num_traits::ToPrimitive;
 /// The modulus, 2⁶¹ − 1.
 pub const P: u64 = (1 << 61) - 1;
 
-/// a·b mod p.
-pub fn mul(a: u64, b: u64) -> u64 {
+fn mul(a: u64, b: u64) -> u64 {
     // p = 2⁶¹ − 1 is a Mersenne prime: 2⁶¹ ≡ 1, so x = hi·2⁶¹ + lo ≡ hi + lo (two folds and
     // one subtraction instead of a 128-bit division, the hot spot of the coprimality proofs).
     let x = a as u128 * b as u128;
@@ -28,18 +27,11 @@ pub fn mul(a: u64, b: u64) -> u64 {
     }
 }
 
-/// a + b mod p (both reduced).
-pub fn add(a: u64, b: u64) -> u64 {
+fn add(a: u64, b: u64) -> u64 {
     (a + b) % P
 }
 
-/// a − b mod p (both reduced).
-pub fn sub(a: u64, b: u64) -> u64 {
-    (a + P - b) % P
-}
-
-/// aᵉ mod p.
-pub fn pow(mut a: u64, mut e: u64) -> u64 {
+fn pow(mut a: u64, mut e: u64) -> u64 {
     let mut r = 1;
     while e > 0 {
         if e & 1 == 1 {
