@@ -266,3 +266,45 @@ fn a_symbol_and_its_angle_are_drawn_apart() {
     let e = g.sub(left, minus).expect("fits");
     assert!(matches!(g.zero_test(e, 3), Identity::NonZero { .. }));
 }
+
+/// The mass matrix derived on the graph — L* = (T − V)(q, V(q)ν) by substitution, A by two
+/// derivatives, over the normalization — is the derivation's A for every built-in, exactly (by
+/// expansion) and as an identity decided by evaluation.
+#[test]
+fn the_mass_matrix_derived_on_the_graph_is_the_derivations() {
+    for (name, eq) in every_builtin() {
+        let spec = eq.spec();
+        let (n, m) = (spec.n(), spec.m());
+        let mut g = Graph::new();
+        let lagrangian = g
+            .insert(&(&spec.kinetic_energy - &spec.potential_energy))
+            .expect("fits");
+        let qdot: Vec<_> = (0..n)
+            .map(|i| g.insert(&spec.velocity_in_nu(i)).expect("fits"))
+            .collect();
+        let lstar = g
+            .substitute(lagrangian, &|v| {
+                (0..n).position(|i| spec.qdot(i) == v).map(|i| qdot[i])
+            })
+            .expect("fits")
+            .expect("no division by zero");
+        let norm = g.insert(&spec.normalization).expect("fits");
+        let norm = g.inv(norm).expect("fits").expect("a nonzero normalization");
+        for a in 0..m {
+            let da = g.diff(lstar, spec.pseudovelocities[a]).expect("fits");
+            for b in 0..m {
+                let dab = g.diff(da, spec.pseudovelocities[b]).expect("fits");
+                let entry = g.mul(dab, norm).expect("fits");
+                let derived = &eq.mass_matrix()[(a, b)];
+                let expanded = g.expand(entry, u64::MAX).expect("within").expect("defined");
+                assert_eq!(&expanded, derived, "{name}: A[{a}][{b}]");
+                let known = g.insert(derived).expect("fits");
+                let difference = g.sub(entry, known).expect("fits");
+                assert!(
+                    matches!(g.zero_test(difference, 2), Identity::ZeroWithError { .. }),
+                    "{name}: A[{a}][{b}]"
+                );
+            }
+        }
+    }
+}

@@ -285,6 +285,40 @@ impl Graph {
         Ok(sum)
     }
 
+    /// `id` with atoms replaced (`map(v)`: the node that stands for `v`, or `None` to keep
+    /// it), as nodes of this graph: the composition without expanding (L* = T(q, V(q)ν) is T
+    /// with each q̇ replaced by its row of V(q)ν). `Ok(None)` when a reciprocal's operand
+    /// becomes the constant 0.
+    ///
+    /// # Errors
+    /// [`TooManyNodes`] past the `u32` indexes.
+    pub fn substitute(
+        &mut self,
+        id: Id,
+        map: &dyn Fn(Var) -> Option<Id>,
+    ) -> Result<Option<Id>, TooManyNodes> {
+        let cone = self.cone(id);
+        let mut image: HashMap<Id, Id> = HashMap::new();
+        for i in (0..=id.index()).filter(|&i| cone[i]) {
+            let me = Id(i as u32);
+            let node = self.nodes[i].clone();
+            let to = |j: &Id| image[j];
+            let new = match node {
+                Node::Const(_) => me,
+                Node::Atom(v) => map(v).unwrap_or(me),
+                Node::Add(a, b) => self.add(to(&a), to(&b))?,
+                Node::Mul(a, b) => self.mul(to(&a), to(&b))?,
+                Node::Neg(a) => self.neg(to(&a))?,
+                Node::Inv(a) => match self.inv(to(&a))? {
+                    Some(x) => x,
+                    None => return Ok(None),
+                },
+            };
+            image.insert(me, new);
+        }
+        Ok(Some(image[&id]))
+    }
+
     /// The normal form of `id` as a rational function, within `work` units of the polynomial
     /// arithmetic's budget (the expanded form may be exponentially larger than the graph).
     ///
