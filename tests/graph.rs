@@ -308,3 +308,41 @@ fn the_mass_matrix_derived_on_the_graph_is_the_derivations() {
         }
     }
 }
+
+/// The derivation on the graph (`mechanics::on_graph`): every built-in's L*, A and F, derived
+/// without expanding, are the expanded derivation's exactly (by expansion) and as identities
+/// decided by evaluation.
+#[test]
+fn every_builtin_derives_on_the_graph_as_it_derives_expanded() {
+    use omni_core::mechanics::on_graph::derive_on_graph;
+    for (name, eq) in every_builtin() {
+        let mut d = derive_on_graph(eq.spec()).expect("derives on the graph");
+        let expand = |g: &Graph, id| g.expand(id, u64::MAX).expect("within").expect("defined");
+        assert_eq!(
+            &expand(&d.graph, d.lagrangian),
+            eq.lagrangian(),
+            "{name}: L*"
+        );
+        for (a, row) in d.mass_matrix.iter().enumerate() {
+            for (b, &id) in row.iter().enumerate() {
+                assert_eq!(
+                    &expand(&d.graph, id),
+                    &eq.mass_matrix()[(a, b)],
+                    "{name}: A[{a}][{b}]"
+                );
+            }
+        }
+        for (a, &id) in d.rhs.clone().iter().enumerate() {
+            assert_eq!(&expand(&d.graph, id), &eq.rhs()[a], "{name}: F[{a}]");
+            let known = d.graph.insert(&eq.rhs()[a]).expect("fits");
+            let difference = d.graph.sub(id, known).expect("fits");
+            assert!(
+                matches!(
+                    d.graph.zero_test(difference, 2),
+                    Identity::ZeroWithError { .. }
+                ),
+                "{name}: F[{a}]"
+            );
+        }
+    }
+}

@@ -6,6 +6,7 @@ pub mod derive;
 pub mod integrals;
 pub mod lagrange;
 pub mod measure;
+pub mod on_graph;
 pub mod spec;
 
 pub use crate::front::{ExprPlace, Omniwheel, OmniwheelLayout, SpecBuilder, SpecError};
