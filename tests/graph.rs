@@ -23,6 +23,29 @@ fn every_builtin() -> Vec<(&'static str, &'static Equations)> {
         .collect()
 }
 
+/// The rows of A ν̇ − F as nodes of `g`, ν̇ given, nothing expanded.
+fn residuals(
+    g: &mut Graph,
+    eq: &Equations,
+    nudot: &[RatFunc],
+) -> Vec<omni_core::algebra::graph::Id> {
+    let (a, f) = (eq.mass_matrix(), eq.rhs());
+    (0..f.len())
+        .map(|i| {
+            let mut r = g.insert(&-&f[i]).expect("fits");
+            for (j, x) in nudot.iter().enumerate() {
+                let (aij, xj) = (
+                    g.insert(&a[(i, j)]).expect("fits"),
+                    g.insert(x).expect("fits"),
+                );
+                let t = g.mul(aij, xj).expect("fits");
+                r = g.add(r, t).expect("fits");
+            }
+            r
+        })
+        .collect()
+}
+
 #[test]
 fn every_builtin_expression_expands_back_from_the_graph() {
     for (name, eq) in every_builtin() {
@@ -77,23 +100,9 @@ fn the_derivative_on_the_graph_is_the_exact_derivative() {
 #[test]
 fn a_zero_test_says_how_it_decided() {
     let eq = (omni::models::find("omniwheel").expect("built-in").equations)();
-    let a = eq.mass_matrix();
-    let (f, nudot) = (eq.rhs(), eq.acceleration().expect("formed"));
     let mut g = Graph::new();
     // A ν̇ − F = 0, built on the graph without expanding: an identity, with its error bound.
-    let mut residuals = Vec::new();
-    for i in 0..f.len() {
-        let mut r = g.insert(&-&f[i]).expect("fits");
-        for j in 0..nudot.len() {
-            let (x, y) = (
-                g.insert(&a[(i, j)]).expect("fits"),
-                g.insert(&nudot[j]).expect("fits"),
-            );
-            let t = g.mul(x, y).expect("fits");
-            r = g.add(r, t).expect("fits");
-        }
-        residuals.push(r);
-    }
+    let residuals = residuals(&mut g, eq, eq.acceleration().expect("formed"));
     for &r in &residuals {
         match g.zero_test(r, 3) {
             Identity::ZeroWithError { points: 3, error } => assert!(error < 1e-40, "{error}"),
@@ -151,16 +160,8 @@ fn every_builtin_solves_its_equations_on_the_graph() {
         let Some(nudot) = eq.acceleration() else {
             continue;
         };
-        let (a, f) = (eq.mass_matrix(), eq.rhs());
         let mut g = Graph::new();
-        for i in 0..f.len() {
-            let mut r = g.insert(&-&f[i]).expect("fits");
-            for j in 0..nudot.len() {
-                let x = g.insert(&a[(i, j)]).expect("fits");
-                let y = g.insert(&nudot[j]).expect("fits");
-                let t = g.mul(x, y).expect("fits");
-                r = g.add(r, t).expect("fits");
-            }
+        for (i, r) in residuals(&mut g, eq, nudot).into_iter().enumerate() {
             match g.zero_test(r, 3) {
                 Identity::ZeroWithError { points: 3, error } => {
                     assert!(error < 1e-30, "{name}: {error}")

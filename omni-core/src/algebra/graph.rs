@@ -327,25 +327,32 @@ impl Graph {
     pub fn expand(&self, id: Id, work: u64) -> Result<Option<RatFunc>, Exhausted> {
         let cone = self.cone(id);
         budget::within(work, || {
-            let mut values: Vec<Option<RatFunc>> = Vec::with_capacity(id.index() + 1);
-            for (node, &needed) in self.nodes[..=id.index()].iter().zip(&cone) {
-                if !needed {
-                    values.push(None);
-                    continue;
-                }
-                let at = |i: &Id| values[i.index()].as_ref();
-                let value = match node {
-                    Node::Const(c) => Some(RatFunc::from(c.clone())),
-                    Node::Atom(v) => Some(RatFunc::var(*v)),
-                    Node::Add(a, b) => at(a).zip(at(b)).map(|(x, y)| x + y),
-                    Node::Mul(a, b) => at(a).zip(at(b)).map(|(x, y)| x * y),
-                    Node::Neg(a) => at(a).map(|x| -x),
-                    Node::Inv(a) => at(a).and_then(RatFunc::recip),
-                };
-                values.push(value);
-            }
-            values.pop().flatten()
+            self.fold(id, &cone, |node, v| match node {
+                Node::Const(c) => Some(RatFunc::from(c.clone())),
+                Node::Atom(x) => Some(RatFunc::var(*x)),
+                Node::Add(a, b) => at(v, a).zip(at(v, b)).map(|(x, y)| x + y),
+                Node::Mul(a, b) => at(v, a).zip(at(v, b)).map(|(x, y)| x * y),
+                Node::Neg(a) => at(v, a).map(|x| -x),
+                Node::Inv(a) => at(v, a).and_then(RatFunc::recip),
+            })
         })
+    }
+
+    /// One pass over the cone of `id` ([`Graph::cone`]), children first: `rule` gives a node's
+    /// value from the values so far (`None`: undefined, and for the nodes outside the cone);
+    /// the value of `id`.
+    fn fold<T>(
+        &self,
+        id: Id,
+        cone: &[bool],
+        rule: impl Fn(&Node, &[Option<T>]) -> Option<T>,
+    ) -> Option<T> {
+        let mut values: Vec<Option<T>> = Vec::with_capacity(id.index() + 1);
+        for (node, &needed) in self.nodes[..=id.index()].iter().zip(cone) {
+            let value = if needed { rule(node, &values) } else { None };
+            values.push(value);
+        }
+        values.pop().flatten()
     }
 
     /// The value of `id` mod p at the point `at`; `None` at a pole mod p or where an atom has
@@ -359,21 +366,19 @@ impl Graph {
     }
 
     /// The value of `id` in `f64` at `at` (each node once, in order).
-    pub fn eval_f64(&self, id: Id, at: &dyn Fn(Var) -> f64) -> f64 {
-        let mut values: Vec<f64> = Vec::with_capacity(id.index() + 1);
-        for node in &self.nodes[..=id.index()] {
-            let v = |i: &Id| values[i.index()];
-            let value = match node {
+    pub fn eval_f64(&self, id: Id, point: &dyn Fn(Var) -> f64) -> f64 {
+        let value = self.fold(id, &self.cone(id), |node, v| {
+            let x = |i: &Id| at(v, i).copied().unwrap_or(f64::NAN);
+            Some(match node {
                 Node::Const(c) => c.to_f64().unwrap_or(f64::NAN),
-                Node::Atom(x) => at(*x),
-                Node::Add(a, b) => v(a) + v(b),
-                Node::Mul(a, b) => v(a) * v(b),
-                Node::Neg(a) => -v(a),
-                Node::Inv(a) => 1.0 / v(a),
-            };
-            values.push(value);
-        }
-        values[id.index()]
+                Node::Atom(y) => point(*y),
+                Node::Add(a, b) => x(a) + x(b),
+                Node::Mul(a, b) => x(a) * x(b),
+                Node::Neg(a) => -x(a),
+                Node::Inv(a) => 1.0 / x(a),
+            })
+        });
+        value.unwrap_or(f64::NAN)
     }
 
     /// A bound on the degree of the numerator of `id` (as a reduced fraction, over the
@@ -381,10 +386,9 @@ impl Graph {
     /// rational of degree 2), saturating at `u64::MAX`.
     pub fn degree_bound(&self, id: Id) -> u64 {
         // (numerator, denominator) degree bounds of each node.
-        let mut d: Vec<(u64, u64)> = Vec::with_capacity(id.index() + 1);
-        for node in &self.nodes[..=id.index()] {
-            let g = |i: &Id| d[i.index()];
-            let bound = match node {
+        let bound = self.fold(id, &self.cone(id), |node, d| {
+            let g = |i: &Id| -> (u64, u64) { at(d, i).copied().unwrap_or((0, 0)) };
+            Some(match node {
                 Node::Const(_) => (0, 0),
                 Node::Atom(v) => match v.role() {
                     Role::Real | Role::NonZero => (1, 0),
@@ -404,10 +408,9 @@ impl Graph {
                 }
                 Node::Neg(a) => g(a),
                 Node::Inv(a) => (g(a).1, g(a).0),
-            };
-            d.push(bound);
-        }
-        d[id.index()].0
+            })
+        });
+        bound.map_or(0, |(n, _)| n)
     }
 
     /// Whether `id` is the zero function, decided at up to `points` points, the k-th modulo
@@ -456,26 +459,19 @@ impl Graph {
         id: Id,
         cone: &[bool],
         field: &Field,
-        at: &dyn Fn(Var) -> Option<u64>,
+        point: &dyn Fn(Var) -> Option<u64>,
     ) -> Option<u64> {
-        let mut values: Vec<Option<u64>> = Vec::with_capacity(id.index() + 1);
-        for (node, &needed) in self.nodes[..=id.index()].iter().zip(cone) {
-            if !needed {
-                values.push(None);
-                continue;
-            }
-            let v = |i: &Id| values[i.index()];
-            let value = match node {
+        self.fold(id, cone, |node, v| {
+            let x = |i: &Id| at(v, i).copied();
+            match node {
                 Node::Const(c) => field.rational(c),
-                Node::Atom(x) => at(*x),
-                Node::Add(a, b) => v(a).zip(v(b)).map(|(x, y)| field.add(x, y)),
-                Node::Mul(a, b) => v(a).zip(v(b)).map(|(x, y)| field.mul(x, y)),
-                Node::Neg(a) => v(a).map(|x| field.sub(0, x)),
-                Node::Inv(a) => v(a).and_then(|x| field.inv(x)),
-            };
-            values.push(value);
-        }
-        values[id.index()]
+                Node::Atom(y) => point(*y),
+                Node::Add(a, b) => x(a).zip(x(b)).map(|(p, q)| field.add(p, q)),
+                Node::Mul(a, b) => x(a).zip(x(b)).map(|(p, q)| field.mul(p, q)),
+                Node::Neg(a) => x(a).map(|p| field.sub(0, p)),
+                Node::Inv(a) => x(a).and_then(|p| field.inv(p)),
+            }
+        })
     }
 
     /// ∂/∂s of `id` for the symbol `s` (a coordinate enters through its cos and sin, and by
@@ -523,6 +519,11 @@ impl Graph {
         }
         Ok(memo[&id])
     }
+}
+
+/// The value of node `i` in a [`Graph::fold`]'s values so far.
+fn at<'v, T>(values: &'v [Option<T>], i: &Id) -> Option<&'v T> {
+    values[i.index()].as_ref()
 }
 
 /// The prime field F_p, p < 2⁶², in `u128` arithmetic.

@@ -49,6 +49,14 @@ impl std::fmt::Display for GraphDeriveError {
 
 impl std::error::Error for GraphDeriveError {}
 
+/// The partial derivatives of a function of (q, p) a bracket reads.
+struct Partials {
+    /// ∂/∂q_i.
+    q: Vec<Id>,
+    /// ∂/∂p_i.
+    p: Vec<Id>,
+}
+
 /// The parts of the derivation on the graph, as the expanded derivation names them.
 struct Parts<'s> {
     spec: &'s ModelSpec,
@@ -75,16 +83,26 @@ impl Parts<'_> {
         Ok(self.g.insert(e)?)
     }
 
-    /// The Poisson bracket {f, g} = Σ_i ∂f/∂q_i ∂g/∂p_i − ∂f/∂p_i ∂g/∂q_i.
-    fn poisson(&mut self, f: Id, h: Id) -> Result<Id, GraphDeriveError> {
+    /// ∂f/∂q_i and ∂f/∂p_i for every coordinate, taken once for all the brackets of `f`.
+    fn partials(&mut self, f: Id) -> Result<Partials, GraphDeriveError> {
         let spec = self.spec;
-        let mut acc = self.insert(&RatFunc::zero())?;
+        let mut out = Partials {
+            q: Vec::with_capacity(spec.n()),
+            p: Vec::with_capacity(spec.n()),
+        };
         for i in 0..spec.n() {
-            let (q, p) = (spec.coordinates[i], spec.momenta[i]);
-            let (fq, fp) = (self.g.diff(f, q)?, self.g.diff(f, p)?);
-            let (hq, hp) = (self.g.diff(h, q)?, self.g.diff(h, p)?);
-            let plus = self.g.mul(fq, hp)?;
-            let minus = self.g.mul(fp, hq)?;
+            out.q.push(self.g.diff(f, spec.coordinates[i])?);
+            out.p.push(self.g.diff(f, spec.momenta[i])?);
+        }
+        Ok(out)
+    }
+
+    /// The Poisson bracket {f, h} = Σ_i ∂f/∂q_i ∂h/∂p_i − ∂f/∂p_i ∂h/∂q_i.
+    fn poisson(&mut self, f: &Partials, h: &Partials) -> Result<Id, GraphDeriveError> {
+        let mut acc = self.insert(&RatFunc::zero())?;
+        for i in 0..f.q.len() {
+            let plus = self.g.mul(f.q[i], h.p[i])?;
+            let minus = self.g.mul(f.p[i], h.q[i])?;
             let term = self.g.sub(plus, minus)?;
             acc = self.g.add(acc, term)?;
         }
@@ -194,29 +212,45 @@ pub fn derive_on_graph(spec: &ModelSpec) -> Result<GraphEquations, GraphDeriveEr
         .map(|a| w.g.atom(spec.nu(a)))
         .collect::<Result<_, _>>()?;
     let qdot = w.qdot.clone();
+    // The brackets {P_α, P_β}* (antisymmetric, each pair once) and {P_α, L*}.
+    let p_partials: Vec<Partials> = p_functions
+        .iter()
+        .map(|&f| w.partials(f))
+        .collect::<Result<_, _>>()?;
+    let lstar_partials = w.partials(lstar)?;
+    let zero = w.insert(&RatFunc::zero())?;
+    let mut stars = vec![vec![zero; m]; m];
+    for a in 0..m {
+        for b in a + 1..m {
+            let br = w.poisson(&p_partials[a], &p_partials[b])?;
+            let br =
+                w.g.substitute(br, &star)?
+                    .ok_or(GraphDeriveError::DividesByZero)?;
+            stars[a][b] = br;
+            stars[b][a] = w.g.neg(br)?;
+        }
+    }
+    // Q_α = ∂Φ/∂ν_α + Σ_i F_i V_iα, the forces on the constraints.
+    let phi = w.insert(&spec.dissipation)?;
+    let forces: Vec<Id> = spec
+        .forces
+        .iter()
+        .map(|f| {
+            let f = w.insert(f)?;
+            w.on_constraints(f)
+        })
+        .collect::<Result<_, _>>()?;
     let mut rhs = Vec::with_capacity(m);
     for a in 0..m {
-        // Q_α = ∂Φ/∂ν_α + Σ_i F_i V_iα, the forces on the constraints.
-        let phi = w.insert(&spec.dissipation)?;
         let mut q = w.g.diff(phi, spec.pseudovelocities[a])?;
-        for (i, force) in spec.forces.iter().enumerate() {
-            let f = w.insert(force)?;
-            let f = w.on_constraints(f)?;
-            let v = w.insert(&spec.map[(i, a)])?;
-            let t = w.g.mul(f, v)?;
-            q = w.g.add(q, t)?;
-        }
-        let lagrangian_bracket = w.poisson(p_functions[a], lstar)?;
+        let column: Vec<Id> = (0..forces.len())
+            .map(|i| w.insert(&spec.map[(i, a)]))
+            .collect::<Result<_, _>>()?;
+        let applied = w.dot(&forces, &column)?;
+        q = w.g.add(q, applied)?;
+        let lagrangian_bracket = w.poisson(&p_partials[a], &lstar_partials)?;
         let mut f = w.g.sub(q, lagrangian_bracket)?;
-        let mut stars = Vec::with_capacity(m);
-        for b in 0..m {
-            let br = w.poisson(p_functions[a], p_functions[b])?;
-            stars.push(
-                w.g.substitute(br, &star)?
-                    .ok_or(GraphDeriveError::DividesByZero)?,
-            );
-        }
-        let brackets = w.dot(&nus, &stars)?;
+        let brackets = w.dot(&nus, &stars[a])?;
         f = w.g.add(f, brackets)?;
         // The q-dependent part of d/dt ∂L*/∂ν_α, moved to the right-hand side.
         let dq: Vec<Id> = (0..n)
