@@ -103,6 +103,14 @@ pub(crate) fn given_value(given: &[(Var, RatFunc)], v: Var) -> Option<RatFunc> {
         .map(|(_, e)| e.clone())
 }
 
+/// The refusal of a typed point or problem (`what`) whose parts do not fit the model, and why.
+pub(crate) fn not_fitting(what: &str, why: &str) -> AnalysisError {
+    AnalysisError::Point(InputError::Expression {
+        name: what.into(),
+        message: why.into(),
+    })
+}
+
 /// Refuses typed relations that would make an analysis wrong: a relation for a symbol that is
 /// not a parameter or an input (`is_param`), a value in anything else, a value in a given
 /// symbol (circular: every relation is substituted in the others), or a value against the
@@ -233,12 +241,7 @@ pub fn linearize_at(eq: &Equations, point: Point) -> Result<Linearization, Analy
 
 fn linearize_at_unbounded(eq: &Equations, point: Point) -> Result<Linearization, AnalysisError> {
     let spec = &eq.spec;
-    let not_fitting = |what: &str| {
-        AnalysisError::Point(InputError::Expression {
-            name: "the point".into(),
-            message: what.into(),
-        })
-    };
+    let not_fitting = |why: &str| not_fitting("the point", why);
     if point.velocities.len() != spec.m() {
         return Err(not_fitting("it has not one value per pseudovelocity"));
     }

@@ -530,12 +530,8 @@ pub fn is_given_parameter(spec: &ModelSpec, v: Var) -> bool {
 fn check_problem(eq: &Equations, p: &SteadyProblem) -> Result<Vec<usize>, AnalysisError> {
     let spec = &eq.spec;
     let shape_coordinates = super::shape::closed_shape(eq)?;
-    let not_fitting = |what: &str| {
-        AnalysisError::Point(InputError::Expression {
-            name: "the steady-motion problem".into(),
-            message: what.into(),
-        })
-    };
+    let not_fitting =
+        |why: &str| super::linearization::not_fitting("the steady-motion problem", why);
     if p.point.len() != spec.m() {
         return Err(not_fitting("it has not one value per pseudovelocity"));
     }

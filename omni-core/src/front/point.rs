@@ -526,6 +526,28 @@ fn fixed_angle(
     angle_value(symbols, c, name, value).map_err(AnalysisError::Point)
 }
 
+/// Which of the shape coordinates (indices into the coordinates) is named `name`.
+fn shape_named(
+    spec: &crate::mechanics::ModelSpec,
+    shape_coordinates: &[usize],
+    name: &str,
+) -> Option<usize> {
+    shape_coordinates
+        .iter()
+        .position(|&i| spec.symbols.get(spec.coordinates[i]).name == name)
+}
+
+/// The index of the pseudovelocity named `name`, or the point's error that there is none.
+fn pseudovelocity_named(
+    spec: &crate::mechanics::ModelSpec,
+    name: &str,
+) -> Result<usize, AnalysisError> {
+    spec.pseudovelocities
+        .iter()
+        .position(|&i| spec.symbols.get(i).name == name)
+        .ok_or_else(|| AnalysisError::Point(InputError::NotAPseudovelocity { name: name.into() }))
+}
+
 /// Reads the command line's form of a point (`--at`, with `--params` as given relations; see
 /// [`crate::analysis::linearize_given`]) into the typed point, with every refusal of the text:
 /// a name that is not a pseudovelocity or a shape coordinate, a value missing, π outside an
@@ -536,11 +558,7 @@ pub fn read_point(eq: &Equations, at: &str, given: &str) -> Result<Point, Analys
     let shape_coordinates = closed_shape(eq)?;
     let mut symbols = spec.symbols.clone();
     let pairs = pairs(at).map_err(AnalysisError::Point)?;
-    let is_shape = |name: &str| {
-        shape_coordinates
-            .iter()
-            .position(|&i| spec.symbols.get(spec.coordinates[i]).name == name)
-    };
+    let is_shape = |name: &str| shape_named(spec, &shape_coordinates, name);
     // The new symbols of the values (in an angle, `pi` is π).
     for (name, value) in &pairs {
         let ids = match is_shape(name) {
@@ -573,13 +591,7 @@ pub fn read_point(eq: &Equations, at: &str, given: &str) -> Result<Point, Analys
             shape_values[s] = Some(v);
             continue;
         }
-        let k = spec
-            .pseudovelocities
-            .iter()
-            .position(|&i| spec.symbols.get(i).name == *name)
-            .ok_or_else(|| {
-                AnalysisError::Point(InputError::NotAPseudovelocity { name: name.clone() })
-            })?;
+        let k = pseudovelocity_named(spec, name)?;
         let v = parse_value(name, value, &symbols, &free).map_err(AnalysisError::Point)?;
         point[k] = Some(v);
     }
@@ -639,21 +651,12 @@ impl Written<'_> {
             })
             .collect();
         for (name, value) in written {
-            if let Some(s) = shape_coordinates
-                .iter()
-                .position(|&i| spec.symbols.get(spec.coordinates[i]).name == *name)
-            {
+            if let Some(s) = shape_named(spec, shape_coordinates, name) {
                 let c = spec.coordinates[shape_coordinates[s]];
                 self.fixed_shape[s] = Some(fixed_angle(self.symbols, c, name, value)?);
                 continue;
             }
-            let k = spec
-                .pseudovelocities
-                .iter()
-                .position(|&i| spec.symbols.get(i).name == *name)
-                .ok_or_else(|| {
-                    AnalysisError::Point(InputError::NotAPseudovelocity { name: name.clone() })
-                })?;
+            let k = pseudovelocity_named(spec, name)?;
             if value == name {
                 continue; // written as itself: an unknown of its own, as if not written
             }
