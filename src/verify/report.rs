@@ -142,22 +142,12 @@ fn markdown_check(out: &mut String, c: &Check) {
     if let Some(t) = &c.claim.printed {
         let _ = writeln!(out, "Transcribed: {}\n", code(t));
     }
-    // Equations are read as lhs − rhs and checked against the accelerations on the motions.
-    let equations = c.claim.compare == Comparison::Holds;
     if let Some(v) = &c.printed {
-        let what = if equations {
-            "Read as (lhs − rhs of each equation)"
-        } else {
-            "Read as"
-        };
+        let what = labels(c).0;
         let _ = writeln!(out, "{what}:\n\n$$\n{}\n$$\n", latex_of(v, &p));
     }
     if let Some(d) = &c.derived {
-        let what = if equations {
-            ", the remaining ν̇ on the motions"
-        } else {
-            ""
-        };
+        let what = labels(c).1;
         let _ = writeln!(
             out,
             "Derived ({}{what}):\n\n$$\n{}\n$$\n",
@@ -305,16 +295,24 @@ fn html_summary(b: &mut String, r: &Report) {
     b.push_str("</table>\n");
 }
 
+/// How the reports label a claim's two sides: the print as read and what follows the
+/// selector after "Derived (". Equations are read as lhs − rhs and checked against the
+/// accelerations on the motions.
+fn labels(c: &Check) -> (&'static str, &'static str) {
+    match c.claim.compare == Comparison::Holds {
+        true => (
+            "Read as (lhs − rhs of each equation)",
+            ", the remaining ν̇ on the motions",
+        ),
+        false => ("Read as", ""),
+    }
+}
+
 /// The formulas of one claim of [`html`] as MathML: the print as read and the derived one.
 fn html_formulas(b: &mut String, c: &Check, p: &Printer) {
     let esc = mathml::escape;
-    let equations = c.claim.compare == Comparison::Holds;
     if let Some(v) = &c.printed {
-        let what = if equations {
-            "Read as (lhs − rhs of each equation)"
-        } else {
-            "Read as"
-        };
+        let what = labels(c).0;
         let _ = writeln!(
             b,
             "<div class=\"item\">{what}: {}</div>",
@@ -322,11 +320,7 @@ fn html_formulas(b: &mut String, c: &Check, p: &Printer) {
         );
     }
     if let Some(dv) = &c.derived {
-        let what = if equations {
-            ", the remaining ν̇ on the motions"
-        } else {
-            ""
-        };
+        let what = labels(c).1;
         let _ = writeln!(
             b,
             "<div class=\"item\">Derived (<code>{}</code>{what}): {}</div>",
