@@ -1024,3 +1024,91 @@ fn generated_simulation_refuses_degenerate_values() {
         assert!(err.contains(message), "{model}: {err}");
     }
 }
+
+/// What a user can put into `omni linearize`'s `--at` and `--given` (read into the analyses'
+/// typed point by `front::point`): a relation whose final value contradicts a declared sign
+/// (`m = a, a = -1` once gave a linearization with a negative mass, exit 0), the state or an
+/// unknown name on a right-hand side, a state variable given two meanings, a point of the wrong
+/// shape, a division by zero, circular relations — each refused with exit 1 and a message that
+/// says what; huge and tiny exact values are taken exactly.
+#[test]
+fn linearize_points_and_relations_that_would_mislead_are_refused() {
+    let refused: [(&[&str], &str); 10] = [
+        (
+            &["--at", "v=w*a, omega=0", "--given", "m = a, a = -1"],
+            "contradicts the declared sign of `m`",
+        ),
+        (
+            &["--at", "v=w*a, omega=0", "--given", "a = -1, m = a"],
+            "contradicts the declared sign of `m`",
+        ),
+        (
+            &["--at", "v=1, omega=0", "--given", "a = v"],
+            "must relate parameters and inputs only",
+        ),
+        (
+            &["--at", "v=1, omega=0", "--given", "a = mu"],
+            "unknown symbol `mu`",
+        ),
+        (
+            &["--at", "v=1, omega=0", "--given", "m = 1/0"],
+            "division by zero",
+        ),
+        (
+            &["--at", "v=1, omega=0", "--given", "a = 2*m, m = a"],
+            "appears on both sides or twice",
+        ),
+        (&["--at", "v=1"], "no value for `omega`"),
+        (
+            &["--at", "v=1, omega=0, x=0"],
+            "`x` is not a pseudovelocity",
+        ),
+        (
+            &["--at", "v = omega, omega = 1"],
+            "`omega` is a pseudovelocity and cannot appear",
+        ),
+        (&["--at", "v=10^1000000000, omega=0"], "is too large"),
+    ];
+    for (args, expect) in refused {
+        let mut all = vec!["linearize", "chaplygin-sleigh"];
+        all.extend_from_slice(args);
+        let (code, out, err) = omni(&all);
+        assert_eq!(code, 1, "{args:?}: {out}{err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+    for (value, digits) in [("1e400", "1"), ("1e-400", "1/1")] {
+        let at = format!("v={value}, omega=0");
+        let (code, out, err) = omni(&[
+            "linearize",
+            "chaplygin-sleigh",
+            "--at",
+            &at,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(code, 0, "{value}: {err}");
+        let exact = format!("\"{digits}{}\"", "0".repeat(400));
+        assert!(out.contains(&exact), "{value}: the point taken exactly");
+    }
+}
+
+/// The same for `omni steady`'s `--unknowns` and `--given`.
+#[test]
+fn steady_unknowns_and_relations_that_would_mislead_are_refused() {
+    let refused: [(&[&str], &str); 4] = [
+        (
+            &["--given", "m = a, a = -1"],
+            "contradicts the declared sign of `m`",
+        ),
+        (&["--unknowns", "x = p"], "`x` is not a pseudovelocity"),
+        (&["--unknowns", "v = pi"], "π is not an exact value"),
+        (&["--unknowns", "v = NaN"], "is not a value omni can use"),
+    ];
+    for (args, expect) in refused {
+        let mut all = vec!["steady", "chaplygin-sleigh"];
+        all.extend_from_slice(args);
+        let (code, out, err) = omni(&all);
+        assert_eq!(code, 1, "{args:?}: {out}{err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+}
